@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(fingering VERSION 0.1.0 LANGUAGES C CXX)  # C: FindHDF5 probes with a C compile
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+option(FINGERING_WERROR "Treat compiler warnings as errors" OFF)
+option(FINGERING_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FINGERING_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+
+include(FingeringDependencies)   # every find_package, with the Debian package to install
+include(FingeringWarnings)       # fingering_set_warnings(target)
+
+if(FINGERING_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(FINGERING_BUILD_TESTS)
+  enable_testing()
+  include(GoogleTest)
+endif()
+
+# Helper: one unit-test executable per module, registered with ctest.
+function(fingering_module_tests module)
+  if(NOT FINGERING_BUILD_TESTS)
+    return()
+  endif()
+  file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
+  if(NOT test_sources)
+    return()
+  endif()
+  add_executable(fingering_${module}_tests ${test_sources})
+  target_link_libraries(fingering_${module}_tests PRIVATE fingering::${module} GTest::gtest_main ${ARGN})
+  target_compile_definitions(fingering_${module}_tests PRIVATE
+    FINGERING_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FINGERING_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/data_samples")
+  fingering_set_warnings(fingering_${module}_tests)
+  gtest_discover_tests(fingering_${module}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
+endfunction()
+
+add_subdirectory(lib)
+add_subdirectory(apps/fingering)
+if(FINGERING_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

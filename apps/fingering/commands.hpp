@@ -1,0 +1,18 @@
+#pragma once
+// Subcommand registration. Each register_* adds its subcommand to `app` and, when the user picks
+// it, stores the work to run in `run` (parsing first, work after, so errors in flags never leave
+// partial output). Runners return the process exit code.
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace fingering::app {
+
+using Runner = std::function<int()>;
+
+void register_theory(CLI::App& app, Runner& run);
+void register_images(CLI::App& app, Runner& run);
+void register_dumps(CLI::App& app, Runner& run);
+void register_synth(CLI::App& app, Runner& run);
+void register_report(CLI::App& app, Runner& run);
+
+}  // namespace fingering::app

@@ -1,0 +1,51 @@
+// fingering: Rayleigh-Taylor-like fingering in binary granular beds.
+//
+// Sample runs:
+//   fingering theory viscosity --lambda-mm 66.7
+//   fingering theory dispersion --model eq8 --eta 1.98 --k-range-per-mm 0.005:0.1:20 --json
+//   fingering images data_samples/frames --px-per-mm 2 --fps 50 --out r.h5 --summary s.json
+//   fingering dumps data_samples/liggghts/dump.*.txt --out d.h5 --summary d.json
+//   fingering report r.h5 d.h5 --out report/
+//
+// Exit codes: 0 success, 2 bad input (flag, file or line named on stderr), 1 internal error.
+#include <cstdio>
+#include <exception>
+
+#include "commands.hpp"
+#include "fingering/core/error.hpp"
+#include "fingering/core/version.hpp"
+
+int main(int argc, char** argv) {
+  using namespace fingering;
+  CLI::App app{"fingering: Rayleigh-Taylor-like fingering in binary granular beds", "fingering"};
+  app.set_version_flag("--version", kVersion);
+  app.require_subcommand(1);
+  app::Runner run;
+  // Subcommands (one line each; each lives in cmd_<name>.cpp).
+  app::register_theory(app, run);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // One line naming the flag; usage is one --help away.
+    std::fprintf(stderr, "fingering: error: %s (see --help)\n", e.what());
+    return 2;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "fingering: error: %s\n", e.what());
+    return 2;
+  }
+  try {
+    return run ? run() : 2;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "fingering: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fingering: internal error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,10 @@
+configure_file(src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/fingering/core/version.hpp @ONLY)
+add_library(fingering_core src/atomic_file.cpp src/parse.cpp src/progress.cpp src/natural_sort.cpp)
+add_library(fingering::core ALIAS fingering_core)
+target_include_directories(fingering_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
+target_compile_features(fingering_core PUBLIC cxx_std_20)
+target_link_libraries(fingering_core PUBLIC Threads::Threads)
+fingering_set_warnings(fingering_core)
+fingering_module_tests(core)
