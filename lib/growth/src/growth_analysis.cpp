@@ -1,0 +1,76 @@
+#include "fingering/growth/growth_analysis.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <string>
+
+#include "fingering/core/error.hpp"
+
+namespace fingering::growth {
+
+GrowthAnalysis analyse_growth(const AmplitudeHistory& h, const FitOptions& options) {
+  const std::size_t T = h.time_s.size();
+  if (h.amplitude_m.size() != h.k_per_m.size()) {
+    throw InputError("growth analysis: " + std::to_string(h.k_per_m.size()) +
+                     " wavenumbers but " + std::to_string(h.amplitude_m.size()) +
+                     " amplitude series");
+  }
+  for (std::size_t i = 1; i < T; ++i) {
+    if (!(h.time_s[i] > h.time_s[i - 1])) {
+      throw InputError("growth analysis: times must increase strictly (sample " +
+                       std::to_string(i) + " at " + std::to_string(h.time_s[i]) + " s)");
+    }
+  }
+  for (std::size_t m = 0; m < h.amplitude_m.size(); ++m) {
+    if (h.amplitude_m[m].size() != T) {
+      throw InputError("growth analysis: mode " + std::to_string(m + 1) + " has " +
+                       std::to_string(h.amplitude_m[m].size()) + " samples, expected " +
+                       std::to_string(T));
+    }
+    for (double v : h.amplitude_m[m]) {
+      if (!std::isfinite(v) || v < 0) {
+        throw InputError("growth analysis: mode " + std::to_string(m + 1) +
+                         " has a negative or non-finite amplitude");
+      }
+    }
+  }
+
+  GrowthAnalysis out;
+  out.modes.reserve(h.k_per_m.size());
+  for (std::size_t m = 0; m < h.k_per_m.size(); ++m) {
+    out.modes.push_back(fit_mode(h.time_s, h.amplitude_m[m], h.k_per_m[m], options));
+  }
+  for (std::size_t m = 0; m < out.modes.size(); ++m) {
+    const auto& f = out.modes[m];
+    if (f.status != ModeStatus::Grew) continue;
+    if (!out.kc_index || f.n_per_s > out.modes[*out.kc_index].n_per_s) out.kc_index = m;
+  }
+  out.dominant_index.resize(T, 0);
+  for (std::size_t t = 0; t < T; ++t) {
+    double best = -1;
+    for (std::size_t m = 0; m < h.amplitude_m.size(); ++m) {
+      if (h.amplitude_m[m][t] > best) {
+        best = h.amplitude_m[m][t];
+        out.dominant_index[t] = m;
+      }
+    }
+  }
+  if (out.kc_index) {
+    const auto& kc = out.modes[*out.kc_index];
+    std::size_t in_window = 0, same = 0;
+    std::set<std::size_t> dominant;
+    for (std::size_t t = 0; t < T; ++t) {
+      if (h.time_s[t] < kc.window_start_s || h.time_s[t] > kc.window_end_s) continue;
+      ++in_window;
+      dominant.insert(out.dominant_index[t]);
+      if (out.dominant_index[t] == *out.kc_index) ++same;
+    }
+    out.dominant_is_kc_fraction =
+        in_window ? static_cast<double>(same) / static_cast<double>(in_window) : 0.0;
+    out.dominant_constant = dominant.size() == 1;
+  }
+  return out;
+}
+
+}  // namespace fingering::growth

@@ -1,0 +1,71 @@
+#pragma once
+// Amplitude spectra of an interface z(x) (paper Eq. 7).
+//
+// Which amplitude: `amplitude_m` is the cosine amplitude of each mode, i.e. z(x) = mean +
+// sum_m amplitude_m[m] cos(2 pi k_m x + phase_m), so a pure mode of height a gives a (this is
+// 2|Z_m|/N for the unnormalised DFT of Eq. 7). `raw_abs_m` is |Z_m| of Eq. 7 itself (it grows with
+// the number of samples N). Growth rates do not depend on the choice; amplitudes and the
+// A < 0.4 lambda fit window do (paper-notes).
+//
+// Which modes (the leakage trap of paper-notes): the physical box imposes modes k_m = m / L_box
+// with L_box the wall-to-wall width, but the analysed samples exclude the columns next to the
+// side walls. A DFT of the cropped window puts the box modes between its bins, and the leakage of
+// the fastest-growing mode makes every bin appear to grow at n(k_c). The default basis therefore
+// keeps the box modes and finds their amplitudes by linear least squares on the samples actually
+// analysed (Basis::BoxModes). Where the samples cover the whole box evenly this is exactly the DFT,
+// and FFTW computes it. Basis::WindowFft is the plain DFT of the analysed window (k_m = m / L_window),
+// optionally with a Hann window, for comparison with scripts that do that.
+#include <cstddef>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace fingering::spectral {
+
+enum class Basis { BoxModes, WindowFft };
+enum class Window { None, Hann };
+
+struct SpectrumOptions {
+  Basis basis = Basis::BoxModes;
+  Window window = Window::None;  ///< WindowFft only; amplitudes corrected by the coherent gain
+  /// Highest mode number m reported; 0 = automatic: min(100, (N-1)/4) for BoxModes (keeps the
+  /// least-squares problem well conditioned), N/2 for WindowFft.
+  int max_mode = 0;
+};
+
+/// One spectrum: modes m = 1..M (the mean is removed and reported separately).
+struct Spectrum {
+  std::vector<double> k_per_m;      ///< cycles per metre, k_m = m / L
+  std::vector<double> amplitude_m;  ///< cosine amplitude of mode m, m
+  std::vector<double> raw_abs_m;    ///< |Z_m| of Eq. 7 (N/2 * amplitude for BoxModes), m
+  double mean_m = 0.0;              ///< removed mean height, m
+};
+
+/// Computes spectra of many profiles sampled at the same positions. Construct once (the FFTW plan
+/// or the least-squares projector is made here), then call analyse() from any number of threads.
+class SpectrumAnalyzer {
+ public:
+  /// x_m: sample positions in box coordinates (0 = left wall), strictly increasing, inside
+  /// [0, box_width_m]. Throws InputError if fewer than 8 samples or positions are invalid.
+  SpectrumAnalyzer(std::vector<double> x_m, double box_width_m, SpectrumOptions options = {});
+  ~SpectrumAnalyzer();
+  SpectrumAnalyzer(SpectrumAnalyzer&&) noexcept;
+  SpectrumAnalyzer& operator=(SpectrumAnalyzer&&) noexcept;
+
+  /// z_m.size() must equal the number of positions. Thread-safe.
+  Spectrum analyse(std::span<const double> z_m) const;
+
+  const std::vector<double>& k_per_m() const;
+  int max_mode() const;
+  /// "box-modes least squares (M modes, N samples)" or "FFT of the analysed window"; for files.
+  std::string description() const;
+  /// Length the wavenumbers refer to (box width, or the analysed window for WindowFft), m.
+  double reference_length_m() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fingering::spectral
