@@ -4,14 +4,17 @@
 // partial output). Runners return the process exit code.
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
+#include <vector>
 
 namespace fingering::app {
 
 using Runner = std::function<int()>;
 
 void register_theory(CLI::App& app, Runner& run);
-void register_images(CLI::App& app, Runner& run);
-void register_dumps(CLI::App& app, Runner& run);
+// The front ends that write results files also get argv, which they record in the file.
+void register_images(CLI::App& app, Runner& run, const std::vector<std::string>& argv);
+void register_dumps(CLI::App& app, Runner& run, const std::vector<std::string>& argv);
 void register_synth(CLI::App& app, Runner& run);
 void register_report(CLI::App& app, Runner& run);
 

@@ -10,6 +10,8 @@
 // Exit codes: 0 success, 2 bad input (flag, file or line named on stderr), 1 internal error.
 #include <cstdio>
 #include <exception>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "fingering/core/error.hpp"
@@ -21,8 +23,10 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", kVersion);
   app.require_subcommand(1);
   app::Runner run;
+  const std::vector<std::string> args(argv, argv + argc);
   // Subcommands (one line each; each lives in cmd_<name>.cpp).
   app::register_theory(app, run);
+  app::register_images(app, run, args);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

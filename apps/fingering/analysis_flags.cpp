@@ -1,0 +1,173 @@
+#include "analysis_flags.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "fingering/core/atomic_file.hpp"
+#include "fingering/core/error.hpp"
+#include "fingering/core/parse.hpp"
+
+namespace fingering::app {
+
+void add_analysis_flags(CLI::App& cmd, AnalysisFlags& f) {
+  cmd.add_option("--basis", f.basis,
+                 "spectrum basis: box (box modes k = m/L_box by least squares on the analysed "
+                 "columns) or fft (plain FFT of the analysed window)")
+      ->check(CLI::IsMember({"box", "fft"}))
+      ->capture_default_str();
+  cmd.add_option("--window", f.window, "window for --basis fft: none or hann")
+      ->check(CLI::IsMember({"none", "hann"}))
+      ->capture_default_str();
+  cmd.add_option("--max-mode", f.max_mode, "highest mode number analysed (0 = automatic)");
+  cmd.add_option("--max-k-per-mm", f.max_k_per_mm,
+                 "fit and report only modes with k <= this, 1/mm (0 = all)");
+  cmd.add_option("--fit-window", f.fit_window,
+                 "T0:T1 in s: fit every mode on this window instead of choosing it automatically");
+  cmd.add_option("--onset-factor", f.onset_factor,
+                 "the automatic fit window starts once A stays above this times the plateau")
+      ->capture_default_str();
+  cmd.add_option("--min-growth-factor", f.min_growth_factor,
+                 "a mode grew if max A exceeds this times its plateau")
+      ->capture_default_str();
+  cmd.add_option("--max-amplitude-per-lambda", f.max_amplitude_per_lambda,
+                 "fit only while A < this times the wavelength (paper: 0.4)")
+      ->capture_default_str();
+  cmd.add_option("--rho-heavy", f.rho_heavy, "heavy particle density, kg/m^3")->capture_default_str();
+  cmd.add_option("--rho-light", f.rho_light, "light particle density, kg/m^3")->capture_default_str();
+  cmd.add_option("--phi", f.phi, "bulk solid fraction")->capture_default_str();
+  cmd.add_option("--g", f.g, "gravitational acceleration, m/s^2")->capture_default_str();
+  cmd.add_option("--eta-ratio", f.eta_ratio, "eta_heavy / eta_light held fixed in the fits")
+      ->capture_default_str();
+}
+
+growth::AnalysisOptions analysis_options(const AnalysisFlags& f) {
+  auto positive = [](double v, const char* flag) {
+    if (!std::isfinite(v) || !(v > 0)) {
+      throw InputError(std::string(flag) + ": expected a positive number, got " +
+                       std::to_string(v));
+    }
+  };
+  growth::AnalysisOptions o;
+  o.spectrum.basis = f.basis == "fft" ? spectral::Basis::WindowFft : spectral::Basis::BoxModes;
+  o.spectrum.window = f.window == "hann" ? spectral::Window::Hann : spectral::Window::None;
+  if (f.window == "hann" && f.basis != "fft") {
+    throw InputError("--window hann: only with --basis fft (the box basis needs no window)");
+  }
+  if (f.max_mode < 0) throw InputError("--max-mode: expected 0 or a positive mode number");
+  o.spectrum.max_mode = f.max_mode;
+  if (f.max_k_per_mm < 0 || !std::isfinite(f.max_k_per_mm)) {
+    throw InputError("--max-k-per-mm: expected 0 or a positive wavenumber");
+  }
+  o.max_k_per_m = f.max_k_per_mm * 1e3;
+  if (!f.fit_window.empty()) {
+    const auto colon = f.fit_window.find(':');
+    if (colon == std::string::npos) {
+      throw InputError("--fit-window: expected T0:T1 in s, got '" + f.fit_window + "'");
+    }
+    const double t0 = parse_double(f.fit_window.substr(0, colon), "--fit-window");
+    const double t1 = parse_double(f.fit_window.substr(colon + 1), "--fit-window");
+    if (!(t1 > t0)) throw InputError("--fit-window: expected T0 < T1, got '" + f.fit_window + "'");
+    o.fit.window_start_s = t0;
+    o.fit.window_end_s = t1;
+  }
+  positive(f.onset_factor, "--onset-factor");
+  positive(f.min_growth_factor, "--min-growth-factor");
+  positive(f.max_amplitude_per_lambda, "--max-amplitude-per-lambda");
+  positive(f.eta_ratio, "--eta-ratio");
+  o.fit.onset_factor = f.onset_factor;
+  o.fit.min_growth_factor = f.min_growth_factor;
+  o.fit.max_amplitude_per_wavelength = f.max_amplitude_per_lambda;
+  o.eta_fit.eta_ratio = f.eta_ratio;
+  o.bed.rho_heavy = f.rho_heavy;
+  o.bed.rho_light = f.rho_light;
+  o.bed.phi = f.phi;
+  o.bed.g = f.g;
+  // Flag names in the message: the theory library names quantities, the user typed flags.
+  try {
+    o.bed.validate_densities();
+  } catch (const InputError& e) {
+    throw InputError(std::string("--rho-heavy/--rho-light/--phi/--g: ") + e.what());
+  }
+  return o;
+}
+
+nlohmann::json to_json(const AnalysisFlags& f) {
+  return {{"basis", f.basis},
+          {"window", f.window},
+          {"max_mode", f.max_mode},
+          {"max_k_per_mm", f.max_k_per_mm},
+          {"fit_window", f.fit_window},
+          {"onset_factor", f.onset_factor},
+          {"min_growth_factor", f.min_growth_factor},
+          {"max_amplitude_per_lambda", f.max_amplitude_per_lambda},
+          {"rho_heavy_kg_m3", f.rho_heavy},
+          {"rho_light_kg_m3", f.rho_light},
+          {"phi", f.phi},
+          {"g_m_s2", f.g},
+          {"eta_ratio", f.eta_ratio}};
+}
+
+void add_output_flags(CLI::App& cmd, OutputFlags& f) {
+  cmd.add_option("--out", f.out, "results file (HDF5) to write")->required();
+  cmd.add_option("--summary", f.summary, "summary JSON file to write");
+  cmd.add_flag("--force", f.force, "overwrite existing output files");
+  cmd.add_flag("--quiet", f.quiet, "no progress bar and no report on stdout");
+}
+
+void check_outputs(const OutputFlags& f) {
+  check_can_write(f.out, f.force, "--out");
+  if (!f.summary.empty()) check_can_write(f.summary, f.force, "--summary");
+}
+
+void write_outputs(const OutputFlags& f, const results::Provenance& provenance,
+                   const InterfaceHistory& history, const growth::InterfaceAnalysis& analysis,
+                   const growth::AnalysisOptions& options,
+                   const std::function<void(const results::Group&, const results::Group&)>& extra,
+                   const nlohmann::json& summary_extra) {
+  nlohmann::json summary = results::analysis_summary(analysis, options);
+  summary.update(summary_extra);
+  {
+    results::H5Writer writer(f.out);
+    const results::Group root = writer.root();
+    results::write_provenance(root, provenance);
+    const results::Group interface = results::write_interface(root, history);
+    results::write_analysis(root, analysis, options);
+    if (extra) extra(root, interface);
+    root.attr("summary_json", summary.dump());
+    writer.commit();
+  }
+  if (!f.summary.empty()) write_text_atomically(f.summary, summary.dump(2) + "\n");
+}
+
+void print_analysis(const growth::InterfaceAnalysis& a, const OutputFlags& f) {
+  if (f.quiet) return;
+  std::printf("frames analysed        %zu\n", a.spectra.time_s.size());
+  std::printf("spectrum               %s\n", a.spectrum_description.c_str());
+  const auto* kc = a.growth.kc();
+  if (!kc) {
+    std::printf("result                 no mode grew (%s)\n", a.theory.note.c_str());
+    return;
+  }
+  std::printf("k_c                    %.5g 1/mm (lambda_c %.4g mm)\n", kc->k_per_m * 1e-3,
+              1e3 / kc->k_per_m);
+  std::printf("n(k_c)                 %.4g +- %.2g 1/s on [%.3g, %.3g] s (%zu samples)\n",
+              kc->n_per_s, kc->n_stderr_per_s, kc->window_start_s, kc->window_end_s,
+              kc->window_points);
+  std::printf("onset                  %.4g s\n", kc->onset_s);
+  std::printf("dominant mode constant %s (k_c largest in %.0f%% of its window)\n",
+              a.growth.dominant_constant ? "yes" : "no", 100 * a.growth.dominant_is_kc_fraction);
+  std::printf("modes that grew        %zu\n", a.dispersion.size());
+  for (const auto& p : a.dispersion) {
+    std::printf("  k %.5g 1/mm  n %.4g +- %.2g 1/s\n", p.k_per_m * 1e-3, p.n_per_s,
+                p.n_stderr_per_s);
+  }
+  std::printf("eta from lambda_c      %.4g Pa s (Eq. 12; Eq. 8 chi2/dof %.3g)\n",
+              a.theory.eta_from_lambda_pa_s, a.theory.at_eta_from_lambda.chi2_reduced);
+  if (a.theory.fitted.ok) {
+    std::printf("eta fitted to n(k)     %.4g Pa s (Eq. 8; chi2/dof %.3g)%s%s\n",
+                a.theory.fitted.eta_light_pa_s, a.theory.fitted.chi2_reduced,
+                a.theory.fitted.note.empty() ? "" : "  note: ", a.theory.fitted.note.c_str());
+  }
+}
+
+}  // namespace fingering::app

@@ -1,0 +1,57 @@
+#pragma once
+// Flags shared by the front ends that end in the one analysis (images, dumps): spectrum basis,
+// fit window rules, and the bed properties for the theory comparison; plus writing results.h5
+// and summary.json the same way for both.
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "fingering/growth/interface_analysis.hpp"
+#include "fingering/results/analysis_io.hpp"
+
+namespace fingering::app {
+
+struct AnalysisFlags {
+  std::string basis = "box";    // box | fft
+  std::string window = "none";  // none | hann (fft only)
+  int max_mode = 0;
+  double max_k_per_mm = 0;
+  std::string fit_window;       // "T0:T1" in s, empty = automatic
+  double onset_factor = 2.0;
+  double min_growth_factor = 3.0;
+  double max_amplitude_per_lambda = 0.4;
+  double rho_heavy = 6000, rho_light = 2500, phi = 0.6, g = 9.81, eta_ratio = 1.0;
+};
+
+void add_analysis_flags(CLI::App& cmd, AnalysisFlags& f);
+/// Validates and converts (InputError naming the flag).
+growth::AnalysisOptions analysis_options(const AnalysisFlags& f);
+nlohmann::json to_json(const AnalysisFlags& f);
+
+struct OutputFlags {
+  std::filesystem::path out;      // results.h5
+  std::filesystem::path summary;  // summary.json
+  bool force = false;
+  bool quiet = false;
+};
+
+void add_output_flags(CLI::App& cmd, OutputFlags& f);
+/// Refuses to overwrite existing outputs without --force, before any work is done.
+void check_outputs(const OutputFlags& f);
+
+/// Writes results.h5 (provenance, interface, analysis, then `extra` for front-end groups) and
+/// summary.json (the analysis summary merged with `summary_extra`), each atomically.
+void write_outputs(const OutputFlags& f, const results::Provenance& provenance,
+                   const InterfaceHistory& history, const growth::InterfaceAnalysis& analysis,
+                   const growth::AnalysisOptions& options,
+                   const std::function<void(const results::Group& root,
+                                            const results::Group& interface)>& extra,
+                   const nlohmann::json& summary_extra);
+
+/// A short human-readable account of the analysis on stdout (unless quiet).
+void print_analysis(const growth::InterfaceAnalysis& a, const OutputFlags& f);
+
+}  // namespace fingering::app

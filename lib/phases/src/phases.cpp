@@ -1,0 +1,211 @@
+#include "fingering/phases/phases.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "fingering/core/error.hpp"
+
+namespace fingering::phases {
+
+std::vector<std::uint8_t> classify(const particles::Snapshot& s, const PhaseRule& rule) {
+  const bool by_type = !rule.heavy_types.empty() || !rule.light_types.empty();
+  const bool by_radius = rule.radius_threshold_m > 0;
+  const bool by_density = rule.density_threshold_kg_m3 > 0;
+  if (by_type + by_radius + by_density != 1) {
+    throw InputError(
+        "phases: give exactly one of --heavy-type/--light-type, --radius-threshold-mm or "
+        "--density-threshold");
+  }
+  std::vector<std::uint8_t> heavy(s.size());
+  if (by_type) {
+    if (!s.has_type()) {
+      throw InputError(s.source + ": the dump has no 'type' column, needed by --heavy-type");
+    }
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const int t = s.type[i];
+      const bool h = std::find(rule.heavy_types.begin(), rule.heavy_types.end(), t) !=
+                     rule.heavy_types.end();
+      const bool l = std::find(rule.light_types.begin(), rule.light_types.end(), t) !=
+                     rule.light_types.end();
+      if (h == l) {
+        throw InputError(s.source + ": particle id " + std::to_string(s.id[i]) + " has type " +
+                         std::to_string(t) +
+                         (h ? ", listed as both heavy and light"
+                            : ", in neither --heavy-type nor --light-type"));
+      }
+      heavy[i] = h ? 1 : 0;
+    }
+  } else if (by_radius) {
+    if (!s.has_radius()) {
+      throw InputError(s.source + ": the dump has no radius or diameter column, needed by "
+                                  "--radius-threshold-mm");
+    }
+    for (std::size_t i = 0; i < s.size(); ++i) heavy[i] = s.radius_m[i] < rule.radius_threshold_m;
+  } else {
+    std::vector<double> rho = s.density_kg_per_m3;
+    if (rho.size() != s.size()) {
+      if (!s.has_mass() || !s.has_radius()) {
+        throw InputError(s.source + ": the dump has neither density nor mass and radius, "
+                                    "needed by --density-threshold");
+      }
+      rho.resize(s.size());
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        rho[i] = s.mass_kg[i] / (4.0 / 3.0 * std::numbers::pi * std::pow(s.radius_m[i], 3));
+      }
+    }
+    for (std::size_t i = 0; i < s.size(); ++i) heavy[i] = rho[i] > rule.density_threshold_kg_m3;
+  }
+  return heavy;
+}
+
+namespace {
+
+struct Frame {
+  double x_lo, x_hi, z_lo, z_hi, px_per_m;
+  int width, height;
+};
+
+Frame frame_of(const particles::Snapshot& s, const RenderOptions& o) {
+  Frame f{o.x_lo, o.x_hi, o.z_lo, o.z_hi, o.px_per_m, 0, 0};
+  if (!(f.x_hi > f.x_lo)) {
+    f.x_lo = s.box.lo.x();
+    f.x_hi = s.box.hi.x();
+  }
+  if (!(f.z_hi > f.z_lo)) {
+    f.z_lo = s.box.lo.z();
+    f.z_hi = s.box.hi.z();
+  }
+  if (!(o.px_per_m > 0) || !(f.x_hi > f.x_lo) || !(f.z_hi > f.z_lo)) {
+    throw InputError(s.source + ": cannot render: empty region or resolution");
+  }
+  f.width = static_cast<int>(std::lround((f.x_hi - f.x_lo) * o.px_per_m));
+  f.height = static_cast<int>(std::lround((f.z_hi - f.z_lo) * o.px_per_m));
+  if (f.width < 8 || f.height < 8 || f.width > 20000 || f.height > 20000) {
+    throw InputError(s.source + ": rendered image would be " + std::to_string(f.width) + "x" +
+                     std::to_string(f.height) + " px; choose another --render-px-per-mm");
+  }
+  return f;
+}
+
+// Thickness through the slab of each phase, per pixel: sum of sphere chords 2 sqrt(r^2 - d^2).
+void thickness(const particles::Snapshot& s, const std::vector<std::uint8_t>& heavy,
+               const Frame& f, cv::Mat& th_heavy, cv::Mat& th_light) {
+  FINGERING_ASSERT(heavy.size() == s.size(), "one phase flag per particle");
+  th_heavy = cv::Mat::zeros(f.height, f.width, CV_32F);
+  th_light = cv::Mat::zeros(f.height, f.width, CV_32F);
+  const double pix = 1.0 / f.px_per_m;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double r = s.radius_m[i];
+    const double cx = (s.position_m[i].x() - f.x_lo) * f.px_per_m;  // pixel units
+    const double cz = (f.z_hi - s.position_m[i].z()) * f.px_per_m;
+    const double rp = r * f.px_per_m;
+    const int c0 = std::max(0, static_cast<int>(std::floor(cx - rp)));
+    const int c1 = std::min(f.width - 1, static_cast<int>(std::ceil(cx + rp)));
+    const int r0 = std::max(0, static_cast<int>(std::floor(cz - rp)));
+    const int r1 = std::min(f.height - 1, static_cast<int>(std::ceil(cz + rp)));
+    cv::Mat& target = heavy[i] ? th_heavy : th_light;
+    for (int row = r0; row <= r1; ++row) {
+      float* p = target.ptr<float>(row);
+      const double dz = (row + 0.5 - cz) * pix;
+      for (int col = c0; col <= c1; ++col) {
+        const double dx = (col + 0.5 - cx) * pix;
+        const double d2 = r * r - dx * dx - dz * dz;
+        if (d2 > 0) p[col] += static_cast<float>(2.0 * std::sqrt(d2));
+      }
+    }
+  }
+}
+
+}  // namespace
+
+cv::Mat render_heavy_mask(const particles::Snapshot& s, const std::vector<std::uint8_t>& heavy,
+                          const RenderOptions& o) {
+  if (!s.has_radius()) {
+    throw InputError(s.source + ": the dump has no radius column, needed to render the slab");
+  }
+  const Frame f = frame_of(s, o);
+  cv::Mat th, tl;
+  thickness(s, heavy, f, th, tl);
+  cv::Mat mask(f.height, f.width, CV_8U);
+  for (int col = 0; col < f.width; ++col) {
+    std::uint8_t above = 255;  // the air above the bed counts as heavy
+    for (int row = 0; row < f.height; ++row) {
+      const float h = th.at<float>(row, col), l = tl.at<float>(row, col);
+      std::uint8_t v = above;
+      if (h > 0 || l > 0) v = h > l ? 255 : 0;
+      mask.at<std::uint8_t>(row, col) = v;
+      above = v;
+    }
+  }
+  return mask;
+}
+
+cv::Mat render_grey(const particles::Snapshot& s, const std::vector<std::uint8_t>& heavy,
+                    const RenderOptions& o) {
+  if (!s.has_radius()) {
+    throw InputError(s.source + ": the dump has no radius column, needed to render the slab");
+  }
+  const Frame f = frame_of(s, o);
+  cv::Mat th, tl;
+  thickness(s, heavy, f, th, tl);
+  cv::Mat grey(f.height, f.width, CV_8U);
+  for (int row = 0; row < f.height; ++row) {
+    for (int col = 0; col < f.width; ++col) {
+      const float h = th.at<float>(row, col), l = tl.at<float>(row, col);
+      grey.at<std::uint8_t>(row, col) = (h == 0 && l == 0) ? 0 : (h > l ? 200 : 50);
+    }
+  }
+  return grey;
+}
+
+ParticleInterface particle_interface(const particles::Snapshot& s,
+                                     const std::vector<std::uint8_t>& heavy, double dx,
+                                     double dz, double x_lo, double x_hi, double z_lo,
+                                     double z_hi) {
+  if (!(dx > 0) || !(dz > 0) || !(x_hi > x_lo) || !(z_hi > z_lo)) {
+    throw InputError("particle interface: column width, bin height and region must be positive");
+  }
+  if (!s.has_radius()) {
+    throw InputError(s.source + ": the dump has no radius column, needed for volumes");
+  }
+  const auto nx = static_cast<std::size_t>(std::max(1.0, std::floor((x_hi - x_lo) / dx)));
+  const auto nz = static_cast<std::size_t>(std::max(1.0, std::ceil((z_hi - z_lo) / dz)));
+  const double cdx = (x_hi - x_lo) / static_cast<double>(nx);
+  std::vector<double> vh(nx * nz, 0.0), vl(nx * nz, 0.0);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const auto& p = s.position_m[i];
+    if (p.x() < x_lo || p.x() >= x_hi || p.z() < z_lo || p.z() >= z_hi) continue;
+    const auto cx = std::min(nx - 1, static_cast<std::size_t>((p.x() - x_lo) / cdx));
+    const auto cz = std::min(nz - 1, static_cast<std::size_t>((p.z() - z_lo) / dz));
+    const double v = std::pow(s.radius_m[i], 3);  // 4/3 pi cancels in the fraction
+    (heavy[i] ? vh : vl)[cx * nz + cz] += v;
+  }
+  ParticleInterface out;
+  for (std::size_t c = 0; c < nx; ++c) {
+    out.x_m.push_back((static_cast<double>(c) + 0.5) * cdx);
+    double z = 0;
+    bool found = false;
+    double prev_f = 1.0, prev_z = z_hi;  // above the bed: heavy (fraction 1)
+    for (std::size_t b = nz; b-- > 0;) {
+      const double tot = vh[c * nz + b] + vl[c * nz + b];
+      if (tot <= 0) continue;  // empty bins (air, gaps) do not change the running phase
+      const double frac = vh[c * nz + b] / tot;
+      const double zc = z_lo + (static_cast<double>(b) + 0.5) * dz;
+      if (frac < 0.5) {
+        z = prev_f == frac ? zc : zc + (prev_z - zc) * (0.5 - frac) / (prev_f - frac);
+        z = std::min(z, prev_z);
+        found = true;
+        break;
+      }
+      prev_f = frac;
+      prev_z = zc;
+    }
+    out.z_m.push_back(found ? z - z_lo : 0.0);
+    out.valid.push_back(found ? 1 : 0);
+  }
+  return out;
+}
+
+}  // namespace fingering::phases

@@ -1,0 +1,42 @@
+#pragma once
+// The results.h5 layout shared by `fingering images` and `fingering dumps` (docs/formats.md),
+// and the summary.json they print. Lengths in mm, wavenumbers in mm^-1 (cycles per mm), times in
+// s, rates in 1/s, viscosities in Pa s at this edge; every dataset carries a "units" attribute.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "fingering/core/interface_history.hpp"
+#include "fingering/growth/interface_analysis.hpp"
+#include "fingering/results/h5.hpp"
+
+namespace fingering::results {
+
+inline constexpr int kFormatVersion = 1;
+
+struct Provenance {
+  std::string kind;                       ///< "images" or "dumps"
+  std::vector<std::string> command_line;  ///< argv
+  std::vector<std::string> inputs;        ///< every input file, in analysis order
+  nlohmann::json parameters;              ///< effective options, stored as JSON text
+};
+
+/// Root attributes (format, version, toolkit version, kind, command line, UTC time), /inputs and
+/// /parameters.
+void write_provenance(const Group& root, const Provenance& p);
+/// /interface: x_mm, time_s, z_mm (T x N), valid (T x N).
+Group write_interface(const Group& root, const InterfaceHistory& h);
+/// /spectra, /growth and /theory from the shared analysis.
+void write_analysis(const Group& root, const growth::InterfaceAnalysis& a,
+                    const growth::AnalysisOptions& options);
+
+/// The summary keys common to images and dumps: frames, k_c_per_mm, lambda_c_mm,
+/// growth_rate_per_s, growth_rate_stderr_per_s, fit_window_s, onset_s, modes,
+/// eta_from_lambda_pa_s, eta_from_dispersion_fit_pa_s, and more (null where nothing grew).
+nlohmann::json analysis_summary(const growth::InterfaceAnalysis& a,
+                                const growth::AnalysisOptions& options);
+
+/// The command line as one shell-quoted string.
+std::string join_command_line(const std::vector<std::string>& argv);
+
+}  // namespace fingering::results

@@ -1,0 +1,246 @@
+#include "fingering/results/analysis_io.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <limits>
+
+#include "fingering/core/units.hpp"
+#include "fingering/core/version.hpp"
+#include "fingering/theory/dispersion.hpp"
+
+namespace fingering::results {
+namespace {
+
+using growth::ModeStatus;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::vector<double> scaled(const std::vector<double>& v, double f) {
+  std::vector<double> out(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) out[i] = v[i] * f;
+  return out;
+}
+
+std::string utc_now() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+nlohmann::json number_or_null(bool ok, double v) {
+  return ok && std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+std::string join_command_line(const std::vector<std::string>& argv) {
+  std::string s;
+  for (const auto& a : argv) {
+    if (!s.empty()) s += ' ';
+    const bool plain = !a.empty() && a.find_first_of(" \t\"'\\$`*?;&|<>()") == std::string::npos;
+    if (plain) {
+      s += a;
+    } else {
+      s += '\'';
+      for (char c : a) s += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+      s += '\'';
+    }
+  }
+  return s;
+}
+
+void write_provenance(const Group& root, const Provenance& p) {
+  root.attr("format", std::string("fingering-results"));
+  root.attr("format_version", static_cast<std::int64_t>(kFormatVersion));
+  root.attr("toolkit_version", std::string(kVersion));
+  root.attr("kind", p.kind);
+  root.attr("command_line", join_command_line(p.command_line));
+  root.attr("created_utc", utc_now());
+  root.write_strings("inputs", p.inputs, "input files in analysis order");
+  root.attr("parameters_json", p.parameters.dump());
+}
+
+Group write_interface(const Group& root, const InterfaceHistory& h) {
+  Group g = root.group("interface");
+  g.attr("box_width_mm", units::m_to_mm(h.box_width_m));
+  g.write("x_mm", scaled(h.x_m, 1e3), "mm", "column positions from the left wall");
+  g.write("time_s", h.time_s, "s");
+  g.write("z_mm", scaled(h.z_m, 1e3), h.frames(), h.columns(), "mm",
+          "interface height above the bottom, [time, x]");
+  std::vector<std::uint8_t> valid = h.valid;
+  if (valid.empty()) valid.assign(h.frames() * h.columns(), 1);
+  g.write("valid", valid, h.frames(), h.columns(), "1 where the column had an interface");
+  return g;
+}
+
+void write_analysis(const Group& root, const growth::InterfaceAnalysis& a,
+                    const growth::AnalysisOptions& options) {
+  const auto& sp = a.spectra;
+  const std::size_t M = sp.k_per_m.size(), T = sp.time_s.size();
+  {
+    Group g = root.group("spectra");
+    g.attr("basis", a.spectrum_description);
+    g.attr("amplitude", std::string("cosine amplitude 2|Z_m|/N of Eq. (7), mean removed"));
+    g.write("k_per_mm", scaled(sp.k_per_m, 1e-3), "1/mm", "wavenumber k = m / L (cycles per mm)");
+    g.write("time_s", sp.time_s, "s");
+    std::vector<double> amp;
+    amp.reserve(M * T);
+    for (const auto& row : sp.amplitude_m) {
+      for (double v : row) amp.push_back(v * 1e3);
+    }
+    g.write("amplitude_mm", amp, M, T, "mm", "A(k, t), [mode, time]");
+    g.write("mean_height_mm", scaled(a.mean_height_m, 1e3), "mm");
+    std::vector<std::int64_t> filled(a.filled_columns.begin(), a.filled_columns.end());
+    g.write("filled_columns", filled, "columns without interface, interpolated, per time");
+  }
+  {
+    Group g = root.group("growth");
+    const auto& o = options.fit;
+    g.attr("max_amplitude_per_wavelength", o.max_amplitude_per_wavelength);
+    g.attr("onset_factor", o.onset_factor);
+    g.attr("min_growth_factor", o.min_growth_factor);
+    g.attr("missing_values", std::string("NaN where status != 'grew'"));
+    std::vector<double> k, n, ne, a0, t0, t1, plateau, onset, rms;
+    std::vector<std::int64_t> pts;
+    std::vector<std::string> status, note;
+    for (const auto& f : a.growth.modes) {
+      const bool grew = f.status == ModeStatus::Grew;
+      k.push_back(f.k_per_m * 1e-3);
+      n.push_back(grew ? f.n_per_s : kNaN);
+      ne.push_back(grew ? f.n_stderr_per_s : kNaN);
+      a0.push_back(grew ? f.a0_m * 1e3 : kNaN);
+      t0.push_back(grew ? f.window_start_s : kNaN);
+      t1.push_back(grew ? f.window_end_s : kNaN);
+      onset.push_back(grew ? f.onset_s : kNaN);
+      rms.push_back(grew ? f.rms_log_residual : kNaN);
+      plateau.push_back(f.plateau_m * 1e3);
+      pts.push_back(static_cast<std::int64_t>(f.window_points));
+      status.push_back(growth::to_string(f.status));
+      note.push_back(f.note);
+    }
+    g.write("k_per_mm", k, "1/mm");
+    g.write_strings("status", status, "grew | no growth | too few points");
+    g.write_strings("note", note);
+    g.write("growth_rate_per_s", n, "1/s", "n in A = A0 exp(n t)");
+    g.write("growth_rate_stderr_per_s", ne, "1/s");
+    g.write("a0_mm", a0, "mm");
+    g.write("window_start_s", t0, "s");
+    g.write("window_end_s", t1, "s");
+    g.write("plateau_mm", plateau, "mm", "noise plateau level P");
+    g.write("onset_s", onset, "s", "ln(P / A0) / n");
+    g.write("rms_log_residual", rms, "1");
+    g.write("window_points", pts);
+    std::vector<std::int64_t> dom(a.growth.dominant_index.begin(), a.growth.dominant_index.end());
+    g.write("dominant_mode_index", dom, "index into k_per_mm of the largest mode, per time");
+    g.attr("kc_index", a.growth.kc_index ? static_cast<std::int64_t>(*a.growth.kc_index)
+                                         : std::int64_t{-1});
+    g.attr("dominant_constant", static_cast<std::int64_t>(a.growth.dominant_constant));
+    g.attr("dominant_is_kc_fraction", a.growth.dominant_is_kc_fraction);
+  }
+  {
+    Group g = root.group("theory");
+    const auto& bed = options.bed;
+    g.attr("rho_heavy_kg_m3", bed.rho_heavy);
+    g.attr("rho_light_kg_m3", bed.rho_light);
+    g.attr("phi", bed.phi);
+    g.attr("g_m_s2", bed.g);
+    g.attr("eta_ratio", options.eta_fit.eta_ratio);
+    const auto& th = a.theory;
+    g.attr("available", static_cast<std::int64_t>(th.available));
+    g.attr("note", th.note.empty() ? th.fitted.note : th.note);
+    std::vector<double> mk, mn, me;
+    for (const auto& p : a.dispersion) {
+      mk.push_back(p.k_per_m * 1e-3);
+      mn.push_back(p.n_per_s);
+      me.push_back(p.n_stderr_per_s);
+    }
+    g.write("measured_k_per_mm", mk, "1/mm");
+    g.write("measured_n_per_s", mn, "1/s");
+    g.write("measured_n_stderr_per_s", me, "1/s");
+    if (!th.available) return;
+    g.attr("lambda_c_mm", th.lambda_c_m * 1e3);
+    g.attr("eta_from_lambda_pa_s", th.eta_from_lambda_pa_s);
+    g.attr("eta_fit_pa_s", th.fitted.eta_light_pa_s);
+    g.attr("eta_fit_chi2_reduced", th.fitted.chi2_reduced);
+    g.attr("eta_from_lambda_chi2_reduced", th.at_eta_from_lambda.chi2_reduced);
+    g.write("eq8_fit_n_per_s", th.fitted.model_n_per_s, "1/s", "Eq. (8), fitted eta");
+    g.write("eq8_fit_residual_per_s", th.fitted.residual_per_s, "1/s", "measured - model");
+    g.write("eq8_lambda_n_per_s", th.at_eta_from_lambda.model_n_per_s, "1/s",
+            "Eq. (8), eta from Eq. (12)");
+    g.write("eq8_lambda_residual_per_s", th.at_eta_from_lambda.residual_per_s, "1/s");
+    // Smooth theory curves over the measured range (and a little beyond) for figures.
+    const double kmin = 0.5 * sp.k_per_m.front(), kmax = 1.5 * sp.k_per_m.back();
+    constexpr std::size_t kCurve = 200;
+    std::vector<double> ck(kCurve), K(kCurve);
+    for (std::size_t i = 0; i < kCurve; ++i) {
+      ck[i] = kmin * std::pow(kmax / kmin, static_cast<double>(i) / (kCurve - 1));
+      K[i] = 2 * units::kPi * ck[i];
+    }
+    g.write("curve_k_per_mm", scaled(ck, 1e-3), "1/mm");
+    auto curve = [&](theory::Model m, double eta) {
+      const theory::Bed b = theory::with_viscosities(bed, options.eta_fit.eta_ratio * eta, eta);
+      std::vector<double> n;
+      for (const auto& r : theory::growth_rates(m, b, K)) n.push_back(r.n);
+      return n;
+    };
+    g.write("curve_eq8_fit_n_per_s", curve(theory::Model::Eq8, th.fitted.eta_light_pa_s), "1/s");
+    g.write("curve_eq8_lambda_n_per_s", curve(theory::Model::Eq8, th.eta_from_lambda_pa_s),
+            "1/s");
+    g.write("curve_chandrasekhar_fit_n_per_s",
+            curve(theory::Model::Chandrasekhar, th.fitted.eta_light_pa_s), "1/s");
+    g.write("curve_inviscid_n_per_s", curve(theory::Model::Inviscid, 0.0), "1/s");
+  }
+}
+
+nlohmann::json analysis_summary(const growth::InterfaceAnalysis& a,
+                                const growth::AnalysisOptions& options) {
+  nlohmann::json j;
+  const auto* kc = a.growth.kc();
+  j["frames"] = a.spectra.time_s.size();
+  j["spectrum_basis"] = a.spectrum_description;
+  j["k_c_per_mm"] = number_or_null(kc, kc ? kc->k_per_m * 1e-3 : 0);
+  j["lambda_c_mm"] = number_or_null(kc, kc ? 1e3 / kc->k_per_m : 0);
+  j["growth_rate_per_s"] = number_or_null(kc, kc ? kc->n_per_s : 0);
+  j["growth_rate_stderr_per_s"] = number_or_null(kc, kc ? kc->n_stderr_per_s : 0);
+  j["fit_window_s"] = kc ? nlohmann::json::array({kc->window_start_s, kc->window_end_s})
+                         : nlohmann::json(nullptr);
+  j["onset_s"] = number_or_null(kc, kc ? kc->onset_s : 0);
+  j["plateau_mm"] = number_or_null(kc, kc ? kc->plateau_m * 1e3 : 0);
+  j["dominant_mode_constant"] = a.growth.dominant_constant;
+  j["dominant_is_kc_fraction"] = a.growth.dominant_is_kc_fraction;
+  nlohmann::json modes = nlohmann::json::array();
+  for (const auto& f : a.growth.modes) {
+    if (f.status != ModeStatus::Grew) continue;
+    modes.push_back({{"k_per_mm", f.k_per_m * 1e-3},
+                     {"growth_rate_per_s", f.n_per_s},
+                     {"growth_rate_stderr_per_s", f.n_stderr_per_s},
+                     {"onset_s", f.onset_s},
+                     {"fit_window_s", {f.window_start_s, f.window_end_s}}});
+  }
+  j["modes"] = modes;
+  const auto& th = a.theory;
+  j["eta_from_lambda_pa_s"] = number_or_null(th.available, th.eta_from_lambda_pa_s);
+  j["eta_from_dispersion_fit_pa_s"] =
+      number_or_null(th.available && th.fitted.ok, th.fitted.eta_light_pa_s);
+  j["eta_ratio"] = options.eta_fit.eta_ratio;
+  j["eta_fit_chi2_reduced"] = number_or_null(th.available && th.fitted.ok, th.fitted.chi2_reduced);
+  j["eta_from_lambda_chi2_reduced"] =
+      number_or_null(th.available, th.at_eta_from_lambda.chi2_reduced);
+  if (th.available && kc) {
+    j["eq8_n_at_k_c_with_eta_from_lambda_per_s"] =
+        theory::growth_rate(theory::Model::Eq8,
+                            theory::with_viscosities(options.bed,
+                                                     options.eta_fit.eta_ratio *
+                                                         th.eta_from_lambda_pa_s,
+                                                     th.eta_from_lambda_pa_s),
+                            2 * units::kPi * kc->k_per_m)
+            .n;
+  }
+  j["note"] = th.available ? th.fitted.note : th.note;
+  return j;
+}
+
+}  // namespace fingering::results
