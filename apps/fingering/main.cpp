@@ -25,8 +25,10 @@ int main(int argc, char** argv) {
   app::Runner run;
   const std::vector<std::string> args(argv, argv + argc);
   // Subcommands (one line each; each lives in cmd_<name>.cpp).
+  app::register_synth(app, run);
   app::register_theory(app, run);
   app::register_images(app, run, args);
+  app::register_dumps(app, run, args);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <vector>
 
@@ -257,6 +258,15 @@ ModeFit fit_mode(std::span<const double> t, std::span<const double> a, double k_
     rms += r * r;
   }
   fit.rms_log_residual = std::sqrt(rms / static_cast<double>(count));
+  const double efolds = e.n * (tw.back() - tw.front());
+  if (e.n < o.min_significance * e.n_err || efolds < o.min_efolds) {
+    fit.status = ModeStatus::NoGrowth;
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "rate %.3g +- %.2g 1/s over %.2g e-folds is not a clear exponential growth",
+                  e.n, e.n_err, efolds);
+    fit.note = buf;
+  }
   return fit;
 }
 

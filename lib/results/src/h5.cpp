@@ -100,10 +100,25 @@ void Group::write(const std::string& name, std::span<const double> values,
 void Group::write(const std::string& name, std::span<const double> values, std::size_t rows,
                   std::size_t cols, const std::string& units,
                   const std::string& description) const {
-  FINGERING_ASSERT(values.size() == rows * cols, "dataset shape");
-  const hsize_t dims[2] = {rows, cols};
-  const int rank = cols == 1 ? 1 : 2;
-  H5Id space(check(H5Screate_simple(rank, dims, nullptr), "make a dataspace"),
+  if (cols == 1) {
+    write_array(name, values, std::vector<std::size_t>{rows}, units, description);
+  } else {
+    write_array(name, values, std::vector<std::size_t>{rows, cols}, units, description);
+  }
+}
+
+void Group::write_array(const std::string& name, std::span<const double> values,
+                  const std::vector<std::size_t>& dims, const std::string& units,
+                  const std::string& description) const {
+  std::size_t count = 1;
+  std::vector<hsize_t> hd;
+  for (auto d : dims) {
+    count *= d;
+    hd.push_back(d);
+  }
+  FINGERING_ASSERT(values.size() == count, "dataset shape");
+  H5Id space(check(H5Screate_simple(static_cast<int>(hd.size()), hd.data(), nullptr),
+                   "make a dataspace"),
              H5Id::Kind::Dataspace);
   H5Id ds(check(H5Dcreate2(static_cast<hid_t>(id_.get()), name.c_str(), H5T_IEEE_F64LE,
                            space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
@@ -135,20 +150,32 @@ void Group::write(const std::string& name, std::span<const std::int64_t> values,
 
 void Group::write(const std::string& name, std::span<const std::uint8_t> values, std::size_t rows,
                   std::size_t cols, const std::string& description) const {
-  FINGERING_ASSERT(values.size() == rows * cols, "dataset shape");
-  const hsize_t dims[2] = {rows, cols};
-  H5Id space(check(H5Screate_simple(2, dims, nullptr), "make a dataspace"), H5Id::Kind::Dataspace);
-  // Chunked and deflated: masks and flags compress well.
+  write_array(name, values, std::vector<std::size_t>{rows, cols}, description);
+}
+
+void Group::write_array(const std::string& name, std::span<const std::uint8_t> values,
+                  const std::vector<std::size_t>& dims, const std::string& description) const {
+  std::size_t count = 1;
+  std::vector<hsize_t> hd, chunk;
+  for (auto d : dims) {
+    count *= d;
+    hd.push_back(d);
+    chunk.push_back(std::max<hsize_t>(d, 1));
+  }
+  FINGERING_ASSERT(values.size() == count, "dataset shape");
+  H5Id space(check(H5Screate_simple(static_cast<int>(hd.size()), hd.data(), nullptr),
+                   "make a dataspace"),
+             H5Id::Kind::Dataspace);
+  // Chunked and deflated: masks, flags and images compress well. One chunk per leading index.
   H5Id plist(check(H5Pcreate(H5P_DATASET_CREATE), "make a property list"),
              H5Id::Kind::PropertyList);
-  const hid_t dcpl = plist.get();
-  if (rows > 0 && cols > 0) {
-    const hsize_t chunk[2] = {std::min<hsize_t>(rows, 64), cols};
-    H5Pset_chunk(dcpl, 2, chunk);
-    H5Pset_deflate(dcpl, 4);
+  if (count > 0) {
+    chunk[0] = std::min<hsize_t>(hd[0], hd.size() > 2 ? 1 : 64);
+    H5Pset_chunk(plist.get(), static_cast<int>(chunk.size()), chunk.data());
+    H5Pset_deflate(plist.get(), 4);
   }
   H5Id ds(check(H5Dcreate2(static_cast<hid_t>(id_.get()), name.c_str(), H5T_STD_U8LE,
-                           space.get(), H5P_DEFAULT, dcpl, H5P_DEFAULT),
+                           space.get(), H5P_DEFAULT, plist.get(), H5P_DEFAULT),
                 "create dataset " + path_ + "/" + name),
           H5Id::Kind::Dataset);
   if (!values.empty()) {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <mutex>
 #include <numbers>
 
@@ -34,6 +35,26 @@ FftwBuffer<T> fftw_buffer(std::size_t n) {
 
 // True when the samples are the N cell centres (or N left edges) of an even grid over the box:
 // then the box modes are exactly the DFT bins and FFTW gives the least-squares answer directly.
+Eigen::MatrixXd box_design(const std::vector<double>& x, double width, int modes) {
+  Eigen::MatrixXd design(static_cast<Eigen::Index>(x.size()), 2 * modes + 1);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const auto r = static_cast<Eigen::Index>(i);
+    design(r, 0) = 1.0;
+    for (int m = 1; m <= modes; ++m) {
+      const double phase = 2.0 * std::numbers::pi * m * x[i] / width;
+      design(r, 2 * m - 1) = std::cos(phase);
+      design(r, 2 * m) = std::sin(phase);
+    }
+  }
+  return design;
+}
+
+double condition(const Eigen::MatrixXd& design) {
+  const Eigen::BDCSVD<Eigen::MatrixXd> svd(design);
+  const auto& sv = svd.singularValues();
+  return sv(sv.size() - 1) > 0 ? sv(0) / sv(sv.size() - 1) : std::numeric_limits<double>::infinity();
+}
+
 bool covers_box_evenly(const std::vector<double>& x, double width) {
   const auto n = static_cast<double>(x.size());
   const double dx = width / n;
@@ -54,6 +75,7 @@ struct SpectrumAnalyzer::Impl {
   SpectrumOptions options;
   bool use_fft = false;
   int modes = 0;
+  double cond = 1.0;
   std::vector<double> k;
   // FFT path
   fftw_plan plan = nullptr;
@@ -112,10 +134,20 @@ SpectrumAnalyzer::SpectrumAnalyzer(std::vector<double> x_m, double box_width_m,
   } else {
     s.reference_length = box_width_m;
     s.use_fft = covers_box_evenly(s.x, box_width_m);
-    const int automatic = std::min(100, (n_int - 1) / 4);
-    s.modes = options.max_mode > 0 ? options.max_mode : automatic;
+    const int ceiling = std::max(1, std::min(100, (n_int - 1) / 4));
+    s.modes = options.max_mode > 0 ? options.max_mode : ceiling;
     if (s.use_fft) {
       s.modes = std::min(s.modes, n_int / 2);
+    } else if (options.max_mode == 0) {
+      // The condition number grows with M; bisect for the largest acceptable M.
+      int lo = 1, hi = ceiling;
+      if (condition(box_design(s.x, box_width_m, hi)) > options.max_condition) {
+        while (hi - lo > 1) {
+          const int mid = (lo + hi) / 2;
+          (condition(box_design(s.x, box_width_m, mid)) <= options.max_condition ? lo : hi) = mid;
+        }
+        s.modes = lo;
+      }
     } else if (2 * s.modes + 1 > n_int) {
       throw InputError("spectrum: --max-mode " + std::to_string(s.modes) + " needs at least " +
                        std::to_string(2 * s.modes + 1) + " samples, have " + std::to_string(n));
@@ -135,16 +167,8 @@ SpectrumAnalyzer::SpectrumAnalyzer(std::vector<double> x_m, double box_width_m,
     // Householder QR, well conditioned for M <= (N-1)/4 and a few cropped columns) maps a
     // profile to the mode coefficients with one matrix-vector product per frame.
     const Eigen::Index cols = 2 * s.modes + 1;
-    Eigen::MatrixXd design(static_cast<Eigen::Index>(n), cols);
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto r = static_cast<Eigen::Index>(i);
-      design(r, 0) = 1.0;
-      for (int m = 1; m <= s.modes; ++m) {
-        const double phase = 2.0 * std::numbers::pi * m * s.x[i] / box_width_m;
-        design(r, 2 * m - 1) = std::cos(phase);
-        design(r, 2 * m) = std::sin(phase);
-      }
-    }
+    const Eigen::MatrixXd design = box_design(s.x, box_width_m, s.modes);
+    s.cond = condition(design);
     Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(design);
     if (qr.rank() < cols) {
       throw InputError("spectrum: the analysed samples cannot resolve " +
@@ -161,6 +185,7 @@ SpectrumAnalyzer& SpectrumAnalyzer::operator=(SpectrumAnalyzer&&) noexcept = def
 
 const std::vector<double>& SpectrumAnalyzer::k_per_m() const { return impl_->k; }
 int SpectrumAnalyzer::max_mode() const { return impl_->modes; }
+double SpectrumAnalyzer::condition_number() const { return impl_->cond; }
 double SpectrumAnalyzer::reference_length_m() const { return impl_->reference_length; }
 
 std::string SpectrumAnalyzer::description() const {
@@ -172,7 +197,8 @@ std::string SpectrumAnalyzer::description() const {
   }
   return "box modes k = m / L_box" +
          std::string(s.use_fft ? " by FFT (samples cover the box evenly, " + n + " samples)"
-                               : " by least squares on " + n + " cropped samples") +
+                               : " by least squares on " + n + " cropped samples (condition " +
+                                     std::to_string(s.cond).substr(0, 4) + ")") +
          ", " + std::to_string(s.modes) + " modes";
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <random>
 #include <thread>
 
 #include "fingering/core/error.hpp"
@@ -119,6 +120,40 @@ TEST(Spectrum, RejectsUnusableSamples) {
   EXPECT_THROW(SpectrumAnalyzer(x, 0.2), InputError);
   EXPECT_THROW(SpectrumAnalyzer(centres(100, 0.2), -1.0), InputError);
   EXPECT_THROW(SpectrumAnalyzer(centres(100, 0.2, 5), 0.2, {.max_mode = 60}), InputError);
+}
+
+}  // namespace
+}  // namespace fingering::spectral
+
+namespace fingering::spectral {
+namespace {
+
+TEST(Spectrum, AutomaticModeCountKeepsTheLeastSquaresWellConditioned) {
+  // 800 px across a 200 mm box, 10 px cut at each wall (the paper's set-up at 4 px/mm). With 100
+  // modes the condition number is ~1000: noise in z(x) is amplified into every mode.
+  const double L = 0.2;
+  const auto x = centres(800, L, 10);
+  SpectrumAnalyzer an(x, L);
+  EXPECT_LE(an.condition_number(), 5.0);
+  EXPECT_GE(an.max_mode(), 20);  // k up to 0.1 mm^-1, the paper's range
+  // Independent white noise of 0.4 mm: every mode's amplitude stays at the noise level expected
+  // for N samples (about sigma * sqrt(pi / N)), not amplified.
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> g(0.0, 4e-4);
+  double mean_amp = 0;
+  const int trials = 20;
+  for (int t = 0; t < trials; ++t) {
+    std::vector<double> z(x.size());
+    for (auto& v : z) v = g(rng);
+    const auto s = an.analyse(z);
+    for (double a : s.amplitude_m) mean_amp += a;
+  }
+  mean_amp /= trials * an.max_mode();
+  const double expected = 4e-4 * std::sqrt(kPi / static_cast<double>(x.size()));
+  EXPECT_LT(mean_amp, 1.5 * expected);
+  EXPECT_GT(mean_amp, 0.7 * expected);
+  SpectrumAnalyzer all(x, L, {.max_mode = 100});
+  EXPECT_GT(all.condition_number(), 100.0);
 }
 
 }  // namespace

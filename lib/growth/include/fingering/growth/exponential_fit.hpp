@@ -15,8 +15,11 @@
 //     Levenberg-Marquardt, parameters ln A0 and n, started from the log-linear regression);
 //     standard errors from the covariance scaled by the residual variance chi^2 / (N - 2).
 //  5. Onset: intersection of the plateau line with the fit, t_on = ln(P / A0) / n.
-// A mode whose amplitude never exceeds min_growth_factor * P is reported as NoGrowth, one whose
-// window has fewer than min_points samples as TooFewPoints: results, not errors.
+// A mode whose amplitude never exceeds min_growth_factor * P, or whose fitted rate is not
+// significant (n < min_significance standard errors) or spans less than min_efolds e-folds over
+// its window, is reported as NoGrowth (harmonics and noise that cross the plateau late and
+// briefly); one whose window has fewer than min_points samples as TooFewPoints. Results, not
+// errors.
 #include <cstddef>
 #include <optional>
 #include <span>
@@ -29,6 +32,8 @@ struct FitOptions {
   double onset_factor = 2.0;       ///< window starts once A stays above onset_factor * plateau
   double min_growth_factor = 3.0;  ///< max A / plateau needed to call it growth
   std::size_t min_points = 5;      ///< fewest samples in the fit window
+  double min_significance = 3.0;   ///< n must exceed this many standard errors
+  double min_efolds = 1.0;         ///< n (t1 - t0) over the window must reach this
   std::size_t min_plateau_points = 3;
   std::optional<double> window_start_s;  ///< user override of the fit window
   std::optional<double> window_end_s;

@@ -44,10 +44,18 @@ class Group {
   /// rows x cols, row-major.
   void write(const std::string& name, std::span<const double> values, std::size_t rows,
              std::size_t cols, const std::string& units, const std::string& description = "") const;
+  /// Any rank, row-major (last index fastest).
+  void write_array(const std::string& name, std::span<const double> values,
+             const std::vector<std::size_t>& dims, const std::string& units,
+             const std::string& description = "") const;
   void write(const std::string& name, std::span<const std::int64_t> values,
              const std::string& description = "") const;
   void write(const std::string& name, std::span<const std::uint8_t> values, std::size_t rows,
              std::size_t cols, const std::string& description = "") const;
+  /// uint8 of any rank (images: [count, rows, cols]), chunked and deflated.
+  void write_array(const std::string& name, std::span<const std::uint8_t> values,
+                   const std::vector<std::size_t>& dims,
+                   const std::string& description = "") const;
   void write_strings(const std::string& name, const std::vector<std::string>& values,
                      const std::string& description = "") const;
 

@@ -29,9 +29,13 @@ enum class Window { None, Hann };
 struct SpectrumOptions {
   Basis basis = Basis::BoxModes;
   Window window = Window::None;  ///< WindowFft only; amplitudes corrected by the coherent gain
-  /// Highest mode number m reported; 0 = automatic: min(100, (N-1)/4) for BoxModes (keeps the
-  /// least-squares problem well conditioned), N/2 for WindowFft.
+  /// Highest mode number m reported; 0 = automatic: for BoxModes the largest M <= min(100,
+  /// (N-1)/4) whose least-squares problem has a condition number <= max_condition (with columns
+  /// cut at the walls, high modes can combine into a function that lives in the cut columns
+  /// only; its amplitude is undetermined and noise projected onto it shows in every mode);
+  /// N/2 for WindowFft.
   int max_mode = 0;
+  double max_condition = 5.0;
 };
 
 /// One spectrum: modes m = 1..M (the mean is removed and reported separately).
@@ -58,6 +62,8 @@ class SpectrumAnalyzer {
 
   const std::vector<double>& k_per_m() const;
   int max_mode() const;
+  /// Condition number of the box-mode least-squares problem (1 for the FFT paths).
+  double condition_number() const;
   /// "box-modes least squares (M modes, N samples)" or "FFT of the analysed window"; for files.
   std::string description() const;
   /// Length the wavenumbers refer to (box width, or the analysed window for WindowFft), m.
