@@ -32,6 +32,8 @@ void add_analysis_flags(CLI::App& cmd, AnalysisFlags& f) {
   cmd.add_option("--max-amplitude-per-lambda", f.max_amplitude_per_lambda,
                  "fit only while A < this times the wavelength (paper: 0.4)")
       ->capture_default_str();
+  cmd.add_flag("--no-plateau-correction", f.no_plateau_correction,
+               "fit A itself (the paper's plain fit) instead of sqrt(A^2 - plateau^2)");
   cmd.add_option("--rho-heavy", f.rho_heavy, "heavy particle density, kg/m^3")->capture_default_str();
   cmd.add_option("--rho-light", f.rho_light, "light particle density, kg/m^3")->capture_default_str();
   cmd.add_option("--phi", f.phi, "bulk solid fraction")->capture_default_str();
@@ -77,6 +79,7 @@ growth::AnalysisOptions analysis_options(const AnalysisFlags& f) {
   o.fit.onset_factor = f.onset_factor;
   o.fit.min_growth_factor = f.min_growth_factor;
   o.fit.max_amplitude_per_wavelength = f.max_amplitude_per_lambda;
+  o.fit.subtract_plateau = !f.no_plateau_correction;
   o.eta_fit.eta_ratio = f.eta_ratio;
   o.bed.rho_heavy = f.rho_heavy;
   o.bed.rho_light = f.rho_light;
@@ -100,6 +103,7 @@ nlohmann::json to_json(const AnalysisFlags& f) {
           {"onset_factor", f.onset_factor},
           {"min_growth_factor", f.min_growth_factor},
           {"max_amplitude_per_lambda", f.max_amplitude_per_lambda},
+          {"plateau_correction", !f.no_plateau_correction},
           {"rho_heavy_kg_m3", f.rho_heavy},
           {"rho_light_kg_m3", f.rho_light},
           {"phi", f.phi},

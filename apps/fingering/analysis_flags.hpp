@@ -23,6 +23,7 @@ struct AnalysisFlags {
   double onset_factor = 2.0;
   double min_growth_factor = 3.0;
   double max_amplitude_per_lambda = 0.4;
+  bool no_plateau_correction = false;
   double rho_heavy = 6000, rho_light = 2500, phi = 0.6, g = 9.81, eta_ratio = 1.0;
 };
 

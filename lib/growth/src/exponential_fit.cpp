@@ -154,6 +154,10 @@ ModeFit fit_mode(std::span<const double> t, std::span<const double> a, double k_
       fit.reached_nonlinear = true;
       break;
     }
+    if (o.linear_end_s && t[i] >= *o.linear_end_s) {
+      end = i;
+      break;
+    }
   }
 
   // 2. Hinge fit on ln A over [0, end).
@@ -230,7 +234,12 @@ ModeFit fit_mode(std::span<const double> t, std::span<const double> a, double k_
     return fit;
   }
   const auto tw = t.subspan(w0, count);
-  const auto aw = a.subspan(w0, count);
+  std::vector<double> corrected(a.begin() + static_cast<std::ptrdiff_t>(w0),
+                                a.begin() + static_cast<std::ptrdiff_t>(w0 + count));
+  if (o.subtract_plateau) {
+    for (double& v : corrected) v = std::sqrt(std::max(v * v - plateau * plateau, 0.0));
+  }
+  const std::span<const double> aw(corrected);
 
   // 4. Log-linear start, then nonlinear least squares on A.
   std::vector<double> lw(count);

@@ -37,9 +37,26 @@ GrowthAnalysis analyse_growth(const AmplitudeHistory& h, const FitOptions& optio
   }
 
   GrowthAnalysis out;
+  // The interface leaves the linear regime when its first mode reaches 0.4 lambda (the paper
+  // bounds every fit by A < 0.4 lambda_c); from then on mode coupling feeds harmonics, which must
+  // not be mistaken for fast-growing modes.
+  FitOptions o = options;
+  for (std::size_t m = 0; m < h.k_per_m.size(); ++m) {
+    const double limit = options.max_amplitude_per_wavelength / h.k_per_m[m];
+    for (std::size_t t = 0; t < T; ++t) {
+      if (h.amplitude_m[m][t] >= limit) {
+        if (!o.linear_end_s || h.time_s[t] < *o.linear_end_s) {
+          o.linear_end_s = h.time_s[t];
+          out.nonlinear_mode_index = m;
+        }
+        break;
+      }
+    }
+  }
+  out.linear_end_s = o.linear_end_s;
   out.modes.reserve(h.k_per_m.size());
   for (std::size_t m = 0; m < h.k_per_m.size(); ++m) {
-    out.modes.push_back(fit_mode(h.time_s, h.amplitude_m[m], h.k_per_m[m], options));
+    out.modes.push_back(fit_mode(h.time_s, h.amplitude_m[m], h.k_per_m[m], o));
   }
   for (std::size_t m = 0; m < out.modes.size(); ++m) {
     const auto& f = out.modes[m];

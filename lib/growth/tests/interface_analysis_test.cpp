@@ -80,6 +80,20 @@ TEST(InterfaceAnalysis, RecoversPerModeRatesAndKcOnCroppedWindow) {
   EXPECT_GT(a.theory.fitted.eta_light_pa_s, 0.0);
 }
 
+TEST(InterfaceAnalysis, PlainFitIsBiasedLowForASlowMode) {
+  // The slow mode 6 spans only ~2 e-folds before mode 3 ends the linear regime; fitting A itself
+  // (the paper's plain fit) lets the plateau, which adds in quadrature, bias n low by ~6 %.
+  const auto h = make_history(kModes, 3e-4, 5e-5);
+  AnalysisOptions o;
+  o.max_k_per_m = 10 / 0.2;
+  o.fit.subtract_plateau = false;
+  const auto a = analyse_interfaces(h, o);
+  const auto& f = a.growth.modes[5];
+  ASSERT_EQ(f.status, ModeStatus::Grew);
+  EXPECT_LT(f.n_per_s, 0.97 * 0.8);
+  EXPECT_GT(f.n_per_s, 0.85 * 0.8);
+}
+
 TEST(InterfaceAnalysis, PlainWindowFftFallsIntoTheLeakageTrap) {
   // Without the box basis, the dominant mode leaks into every bin of the cropped window, so the
   // neighbouring bins appear to grow at nearly n(k_c) and the measured dispersion flattens.

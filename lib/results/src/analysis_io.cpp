@@ -102,6 +102,7 @@ void write_analysis(const Group& root, const growth::InterfaceAnalysis& a,
     g.attr("max_amplitude_per_wavelength", o.max_amplitude_per_wavelength);
     g.attr("onset_factor", o.onset_factor);
     g.attr("min_growth_factor", o.min_growth_factor);
+    g.attr("plateau_correction", static_cast<std::int64_t>(o.subtract_plateau));
     g.attr("missing_values", std::string("NaN where status != 'grew'"));
     std::vector<double> k, n, ne, a0, t0, t1, plateau, onset, rms;
     std::vector<std::int64_t> pts;
@@ -139,6 +140,11 @@ void write_analysis(const Group& root, const growth::InterfaceAnalysis& a,
                                          : std::int64_t{-1});
     g.attr("dominant_constant", static_cast<std::int64_t>(a.growth.dominant_constant));
     g.attr("dominant_is_kc_fraction", a.growth.dominant_is_kc_fraction);
+    if (a.growth.linear_end_s) {
+      g.attr("linear_end_s", *a.growth.linear_end_s);
+      g.attr("linear_end_mode_k_per_mm",
+             a.growth.modes[*a.growth.nonlinear_mode_index].k_per_m * 1e-3);
+    }
   }
   {
     Group g = root.group("theory");
@@ -210,6 +216,8 @@ nlohmann::json analysis_summary(const growth::InterfaceAnalysis& a,
   j["onset_s"] = number_or_null(kc, kc ? kc->onset_s : 0);
   j["plateau_mm"] = number_or_null(kc, kc ? kc->plateau_m * 1e3 : 0);
   j["dominant_mode_constant"] = a.growth.dominant_constant;
+  j["linear_regime_end_s"] =
+      a.growth.linear_end_s ? nlohmann::json(*a.growth.linear_end_s) : nlohmann::json(nullptr);
   j["dominant_is_kc_fraction"] = a.growth.dominant_is_kc_fraction;
   nlohmann::json modes = nlohmann::json::array();
   for (const auto& f : a.growth.modes) {

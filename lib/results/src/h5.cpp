@@ -18,20 +18,17 @@ void check_status(herr_t s, const std::string& what) {
 
 H5Id scalar_space() { return H5Id(check(H5Screate(H5S_SCALAR), "make a dataspace"), H5Id::Kind::Dataspace); }
 
-H5Id string_type(std::size_t size) {
-  H5Id t(check(H5Tcopy(H5T_C_S1), "copy a string type"), H5Id::Kind::Datatype);
-  check_status(H5Tset_size(t.get(), std::max<std::size_t>(size, 1)), "size a string type");
-  check_status(H5Tset_cset(t.get(), H5T_CSET_UTF8), "set UTF-8");
-  return t;
-}
-
 void write_string_attr(hid_t obj, const std::string& name, const std::string& value) {
-  H5Id type = string_type(value.size());
+  // Variable-length UTF-8, so h5py reads it as str (fixed-length strings come back as bytes).
+  H5Id type(check(H5Tcopy(H5T_C_S1), "copy a string type"), H5Id::Kind::Datatype);
+  check_status(H5Tset_size(type.get(), H5T_VARIABLE), "make a variable string type");
+  check_status(H5Tset_cset(type.get(), H5T_CSET_UTF8), "set UTF-8");
   H5Id space = scalar_space();
   H5Id a(check(H5Acreate2(obj, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
                "create attribute " + name),
          H5Id::Kind::Attribute);
-  check_status(H5Awrite(a.get(), type.get(), value.c_str()), "write attribute " + name);
+  const char* ptr = value.c_str();
+  check_status(H5Awrite(a.get(), type.get(), &ptr), "write attribute " + name);
 }
 
 }  // namespace

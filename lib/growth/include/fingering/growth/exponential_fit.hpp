@@ -14,6 +14,10 @@
 //  4. A = A0 exp(n t) is fitted on the window by nonlinear least squares (GSL multifit_nlinear,
 //     Levenberg-Marquardt, parameters ln A0 and n, started from the log-linear regression);
 //     standard errors from the covariance scaled by the residual variance chi^2 / (N - 2).
+//     By default the plateau is first removed in quadrature, A_c = sqrt(A^2 - P^2): the
+//     measurement noise of a mode is incoherent with the growing mode, so their powers add, and
+//     a pure exponential fitted to A itself is biased low when the window spans few e-folds
+//     (6-8 % for 2 e-folds). subtract_plateau = false gives the paper's plain fit.
 //  5. Onset: intersection of the plateau line with the fit, t_on = ln(P / A0) / n.
 // A mode whose amplitude never exceeds min_growth_factor * P, or whose fitted rate is not
 // significant (n < min_significance standard errors) or spans less than min_efolds e-folds over
@@ -34,7 +38,12 @@ struct FitOptions {
   std::size_t min_points = 5;      ///< fewest samples in the fit window
   double min_significance = 3.0;   ///< n must exceed this many standard errors
   double min_efolds = 1.0;         ///< n (t1 - t0) over the window must reach this
+  bool subtract_plateau = true;    ///< fit sqrt(A^2 - P^2) instead of A (see step 4)
   std::size_t min_plateau_points = 3;
+  /// End of the linear regime for the whole interface (set by analyse_growth: the first time any
+  /// mode reaches max_amplitude_per_wavelength of its wavelength; after that, mode coupling
+  /// makes harmonics grow). Samples after it are not fitted.
+  std::optional<double> linear_end_s;
   std::optional<double> window_start_s;  ///< user override of the fit window
   std::optional<double> window_end_s;
 };

@@ -27,6 +27,9 @@ struct GrowthAnalysis {
   double dominant_is_kc_fraction = 0;
   /// True when one mode is the largest at every sample of k_c's fit window.
   bool dominant_constant = false;
+  /// First time any mode reached 0.4 of its wavelength (no fit uses later samples), and which.
+  std::optional<double> linear_end_s;
+  std::optional<std::size_t> nonlinear_mode_index;
 
   const ModeFit* kc() const { return kc_index ? &modes[*kc_index] : nullptr; }
 };

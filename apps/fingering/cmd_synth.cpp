@@ -1,0 +1,207 @@
+// fingering synth frames: a synthetic image sequence of a growing multi-mode interface with known
+// n(k) (lib/imaging/synth.hpp, docs/imaging.md), plus truth.json, so users can validate their
+// imaging set-up and the analysis end to end.
+//
+//   fingering synth frames --out synth/ --frames 150 --fps 25 --width-px 808 --height-px 640
+//                          --px-per-mm 4
+//   fingering synth frames --out s2/ --modes "3:1.7:0.0009:0.15,4.5:1.2:0.002:0.15" --bit-depth 16
+//   fingering images synth/ --px-per-mm 4 --fps 25 --roi 4,0,800,640 --out r.h5 --summary s.json
+//
+// Steps: 1. parse the flags into SI options (mm and px converted here), check them all;
+// 2. render and write the frames in parallel, then truth.json.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <random>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "commands.hpp"
+#include "fingering/core/error.hpp"
+#include "fingering/core/parse.hpp"
+#include "fingering/core/progress.hpp"
+#include "fingering/core/units.hpp"
+#include "fingering/imaging/synth.hpp"
+
+namespace fingering::app {
+namespace {
+
+struct SynthFlags {
+  std::filesystem::path out;
+  std::size_t frames = 150;
+  double fps = 25.0;
+  int width_px = 808;
+  int height_px = 640;
+  double px_per_mm = 4.0;
+  int wall_px = 4;
+  double z0_mm = -1.0;
+  std::string modes;
+  std::uint64_t seed = 1;
+  int bit_depth = 8;
+  bool overhang = false;
+  std::string format = "png";
+  std::string heavy = "bright";
+  double d_heavy_mm = 1.16;
+  double d_light_mm = 1.70;
+  double noise = 6.0;
+  unsigned threads = 0;
+  bool force = false;
+  bool quiet = false;
+};
+
+// "m:n:A0_mm:plateau_mm[:phase_rad],..."; a missing phase is drawn from the seed.
+std::vector<imaging::SynthMode> parse_modes(const std::string& text, std::uint64_t seed) {
+  std::vector<imaging::SynthMode> modes;
+  std::mt19937_64 rng(seed ^ 0x51ed270b27f3a9c5ull);
+  std::uniform_real_distribution<double> phase(0.0, 2.0 * units::kPi);
+  std::size_t start = 0;
+  std::size_t index = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = text.find(',', start);
+    const std::string entry =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    ++index;
+    const std::string what = "--modes entry " + std::to_string(index);
+    std::vector<std::string> parts;
+    std::size_t p = 0;
+    while (true) {
+      const std::size_t colon = entry.find(':', p);
+      parts.push_back(entry.substr(p, colon == std::string::npos ? std::string::npos : colon - p));
+      if (colon == std::string::npos) break;
+      p = colon + 1;
+    }
+    if (parts.size() != 4 && parts.size() != 5) {
+      throw InputError(what + ": expected m:n:A0_mm:plateau_mm[:phase_rad], got '" + entry + "'");
+    }
+    imaging::SynthMode m;
+    m.m = parse_double(parts[0], what + " (m)");
+    m.n_per_s = parse_double(parts[1], what + " (n)");
+    m.a0_m = units::mm_to_m(parse_double(parts[2], what + " (A0_mm)"));
+    m.plateau_m = units::mm_to_m(parse_double(parts[3], what + " (plateau_mm)"));
+    const double drawn = phase(rng);  // drawn always, so later entries do not depend on this one
+    m.phase_rad = parts.size() == 5 ? parse_double(parts[4], what + " (phase_rad)") : drawn;
+    modes.push_back(m);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return modes;
+}
+
+std::string command_line(const SynthFlags& f) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "fingering synth frames --out %s --frames %zu --fps %g --width-px %d --height-px "
+                "%d --px-per-mm %g --wall-px %d --seed %llu --bit-depth %d --format %s --heavy %s",
+                f.out.string().c_str(), f.frames, f.fps, f.width_px, f.height_px, f.px_per_mm,
+                f.wall_px, static_cast<unsigned long long>(f.seed), f.bit_depth, f.format.c_str(),
+                f.heavy.c_str());
+  std::string s = buf;
+  if (!f.modes.empty()) s += " --modes \"" + f.modes + "\"";
+  if (f.overhang) s += " --overhang";
+  if (f.z0_mm >= 0) s += " --z0-mm " + std::to_string(f.z0_mm);
+  return s;
+}
+
+int run_synth(const SynthFlags& f) {
+  // 1. Flags -> SI options, all checked before anything is written.
+  imaging::SynthOptions o;
+  o.frames = f.frames;
+  o.fps = f.fps;
+  o.width_px = f.width_px;
+  o.height_px = f.height_px;
+  if (!(f.px_per_mm > 0.0) || !std::isfinite(f.px_per_mm)) {
+    throw InputError("--px-per-mm: expected a positive number");
+  }
+  o.px_per_m = f.px_per_mm * 1e3;
+  o.wall_px = f.wall_px;
+  o.z0_m = f.z0_mm >= 0.0 ? units::mm_to_m(f.z0_mm) : -1.0;
+  o.modes = f.modes.empty() ? imaging::paper_like_modes(f.seed) : parse_modes(f.modes, f.seed);
+  o.seed = f.seed;
+  o.bit_depth = f.bit_depth;
+  o.overhang = f.overhang;
+  if (f.heavy != "bright" && f.heavy != "dark") {
+    throw InputError("--heavy: expected bright or dark, got '" + f.heavy + "'");
+  }
+  o.heavy = f.heavy == "dark" ? imaging::HeavyPhase::kDark : imaging::HeavyPhase::kBright;
+  o.d_heavy_m = units::mm_to_m(f.d_heavy_mm);
+  o.d_light_m = units::mm_to_m(f.d_light_mm);
+  if (!(f.noise >= 0.0) || !std::isfinite(f.noise)) {
+    throw InputError("--noise: expected a grey-level standard deviation >= 0");
+  }
+  o.noise_sd = f.noise;
+  imaging::validate(o);
+
+  imaging::SynthWriteOptions w;
+  w.format = f.format;
+  w.force = f.force;
+  w.threads = f.threads;
+  w.command_line = command_line(f);
+
+  // 2. Frames in parallel (each from its own seeded stream), then truth.json.
+  Progress progress("frames", o.frames, Progress::terminal_enabled(f.quiet));
+  imaging::write_synth_frames(o, f.out, w, &progress);
+  progress.finish();
+
+  if (!f.quiet) {
+    std::size_t dominant = 0;
+    for (std::size_t i = 0; i < o.modes.size(); ++i) {
+      if (o.modes[i].n_per_s > o.modes[dominant].n_per_s) dominant = i;
+    }
+    const imaging::SynthMode& d = o.modes[dominant];
+    const double L = imaging::box_width_m(o);
+    const imaging::Roi roi = imaging::interior_roi(o);
+    std::printf("wrote %zu frames (%dx%d px, %d-bit %s) and truth.json to %s\n", o.frames,
+                o.width_px, o.height_px, o.bit_depth, f.format.c_str(), f.out.string().c_str());
+    std::printf("box %.6g mm wall to wall; fastest mode m = %g: k = %.6g mm^-1, n = %.6g s^-1, "
+                "onset %.4g s\n",
+                units::m_to_mm(L), d.m, units::per_m_to_per_mm(d.k_per_m(L)), d.n_per_s,
+                d.onset_s());
+    std::printf("analyse with: fingering images %s --px-per-mm %g --fps %g --roi %d,%d,%d,%d\n",
+                f.out.string().c_str(), f.px_per_mm, f.fps, roi.x, roi.y, roi.width, roi.height);
+  }
+  return 0;
+}
+
+}  // namespace
+
+void register_synth(CLI::App& app, Runner& run) {
+  CLI::App* synth = app.add_subcommand("synth", "synthetic data with a known answer");
+  synth->require_subcommand(1);
+  CLI::App* cmd = synth->add_subcommand(
+      "frames", "image sequence of a growing multi-mode interface with known n(k), + truth.json");
+  auto f = std::make_shared<SynthFlags>();
+  cmd->add_option("--out", f->out, "output folder (created; must be empty unless --force)")
+      ->required();
+  cmd->add_option("--frames", f->frames, "number of frames")->capture_default_str();
+  cmd->add_option("--fps", f->fps, "frame rate, 1/s (frame i is at t = i/fps)")
+      ->capture_default_str();
+  cmd->add_option("--width-px", f->width_px, "frame width, walls included")->capture_default_str();
+  cmd->add_option("--height-px", f->height_px, "frame height")->capture_default_str();
+  cmd->add_option("--px-per-mm", f->px_per_mm, "pixels per mm")->capture_default_str();
+  cmd->add_option("--wall-px", f->wall_px, "dark side-wall strip at each side, px")
+      ->capture_default_str();
+  cmd->add_option("--z0-mm", f->z0_mm, "mean interface height above the frame bottom, mm "
+                                       "(default: mid-height)");
+  cmd->add_option("--modes", f->modes,
+                  "m:n:A0_mm:plateau_mm[:phase_rad],... (m may be non-integer; default: modes "
+                  "2..6 with an Eq. (10)-shaped n(k), n = 1.7/s at mode 3, onsets 3.0-3.6 s)");
+  cmd->add_option("--seed", f->seed, "random seed (grains, noise, phases)")->capture_default_str();
+  cmd->add_option("--bit-depth", f->bit_depth, "8 or 16")->capture_default_str();
+  cmd->add_flag("--overhang", f->overhang, "mushroom cap on the deepest heavy finger");
+  cmd->add_option("--format", f->format, "png | tiff | jpg | bmp")->capture_default_str();
+  cmd->add_option("--heavy", f->heavy, "heavy particles bright | dark")->capture_default_str();
+  cmd->add_option("--d-heavy-mm", f->d_heavy_mm, "heavy particle diameter, mm")
+      ->capture_default_str();
+  cmd->add_option("--d-light-mm", f->d_light_mm, "light particle diameter, mm")
+      ->capture_default_str();
+  cmd->add_option("--noise", f->noise, "Gaussian pixel noise, grey levels of 255")
+      ->capture_default_str();
+  cmd->add_option("--threads", f->threads, "worker threads (0: all cores)")->capture_default_str();
+  cmd->add_flag("--force", f->force, "write into a non-empty folder (replaces frame_* and truth.json)");
+  cmd->add_flag("--quiet", f->quiet, "no progress bar, no summary");
+  cmd->callback([f, &run]() { run = [f]() { return run_synth(*f); }; });
+}
+
+}  // namespace fingering::app

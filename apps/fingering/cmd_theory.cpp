@@ -1,0 +1,411 @@
+// fingering theory: the paper's theory on the command line (lib/theory, docs/theory.md).
+//
+// Sample runs:
+//   fingering theory viscosity --lambda-mm 66.7
+//   fingering theory dispersion --model eq8 --eta 1.98 --k-range-per-mm 0.005:0.1:20 --json
+//   fingering theory dispersion --model chandrasekhar --eta-heavy 1 --eta-light 3 --k-per-mm 0.015
+//   fingering theory yield --pressure-pa 800 --lambda-mm 66.7 --critical 15.7
+//   fingering theory correlation --shear-rate 1.67
+//
+// Every numeric flag is read as text and parsed with fingering::parse_double, so a bad value gives
+// the same one-line message everywhere ("--phi: expected a finite number, got 'x'"); range checks
+// name the flag too. mm and mm⁻¹ are converted to SI right after parsing; the library works in SI.
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "fingering/core/error.hpp"
+#include "fingering/core/parse.hpp"
+#include "fingering/core/units.hpp"
+#include "fingering/theory/theory.hpp"
+
+namespace fingering::app {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// Flags every theory subcommand that needs the bed takes (defaults: the paper's values).
+struct BedFlags {
+  std::string rho_heavy = "6000";
+  std::string rho_light = "2500";
+  std::string phi = "0.6";
+  std::string g = "9.81";
+  bool json = false;
+};
+
+void add_bed_flags(CLI::App* cmd, BedFlags& f) {
+  cmd->add_option("--rho-heavy", f.rho_heavy, "particle density of the heavy (upper) layer, kg/m^3")
+      ->capture_default_str();
+  cmd->add_option("--rho-light", f.rho_light, "particle density of the light (lower) layer, kg/m^3")
+      ->capture_default_str();
+  cmd->add_option("--phi", f.phi, "bulk solid fraction, in (0, 1] (1: fluids)")->capture_default_str();
+  cmd->add_option("--g", f.g, "gravitational acceleration, m/s^2")->capture_default_str();
+  cmd->add_flag("--json", f.json, "print one JSON object instead of a table");
+}
+
+[[noreturn]] void bad(const std::string& flag, const std::string& expected, const std::string& text) {
+  throw InputError(flag + ": expected " + expected + ", got '" + text + "'");
+}
+
+double positive(const std::string& text, const std::string& flag, const std::string& expected) {
+  const double v = parse_double(text, flag);
+  if (!(v > 0)) bad(flag, expected, text);
+  return v;
+}
+
+double non_negative(const std::string& text, const std::string& flag, const std::string& expected) {
+  const double v = parse_double(text, flag);
+  if (!(v >= 0)) bad(flag, expected, text);
+  return v;
+}
+
+double parse_phi(const std::string& text) {
+  const double v = parse_double(text, "--phi");
+  if (!(v > 0 && v <= 1)) bad("--phi", "a solid fraction in (0, 1]", text);
+  return v;
+}
+
+theory::Bed parse_bed(const BedFlags& f) {
+  theory::Bed b;
+  b.rho_heavy = positive(f.rho_heavy, "--rho-heavy", "a density > 0 kg/m^3");
+  b.rho_light = positive(f.rho_light, "--rho-light", "a density > 0 kg/m^3");
+  b.phi = parse_phi(f.phi);
+  b.g = positive(f.g, "--g", "a gravitational acceleration > 0 m/s^2");
+  if (!(b.rho_heavy > b.rho_light)) {
+    throw InputError("--rho-heavy " + f.rho_heavy + " <= --rho-light " + f.rho_light +
+                     " kg/m^3: stable, no mode grows (the upper layer must be the denser one)");
+  }
+  b.validate_densities();  // cannot fail after the checks above; keeps the library the authority
+  return b;
+}
+
+void bed_json(Json& j, const theory::Bed& b) {
+  j["rho_heavy_kg_m3"] = b.rho_heavy;
+  j["rho_light_kg_m3"] = b.rho_light;
+  j["phi"] = b.phi;
+  j["g_m_s2"] = b.g;
+}
+
+void print_bed(const theory::Bed& b) {
+  std::printf("  bed: rho_H = %g kg/m^3, rho_L = %g kg/m^3, phi = %g, g = %g m/s^2 (densities x phi)\n",
+              b.rho_heavy, b.rho_light, b.phi, b.g);
+}
+
+void print_json(const Json& j) { std::printf("%s\n", j.dump(2).c_str()); }
+
+// ---- viscosity ------------------------------------------------------------------------------
+
+struct ViscosityFlags : BedFlags {
+  std::string lambda_mm;
+  std::string eta_ratio = "1";
+};
+
+int run_viscosity(const ViscosityFlags& f) {
+  const theory::Bed bed = parse_bed(f);
+  const double lambda_mm = positive(f.lambda_mm, "--lambda-mm", "a wavelength > 0 mm");
+  const double ratio = positive(f.eta_ratio, "--eta-ratio", "a ratio eta_heavy/eta_light > 0");
+  const double lambda = units::mm_to_m(lambda_mm);
+  const double K_c = 2.0 * units::kPi / lambda;
+  const theory::ViscosityPair v12 = theory::eta_from_lambda_eq12(bed, lambda, ratio);
+  const theory::ViscosityPair v8 = theory::eta_from_kc_eq8(bed, K_c, ratio);
+  const theory::Bed b12 = theory::with_viscosities(bed, v12.eta_heavy, v12.eta_light);
+  const theory::Bed b8 = theory::with_viscosities(bed, v8.eta_heavy, v8.eta_light);
+  const double n8_12 = theory::growth_rate(theory::Model::Eq8, b12, K_c).n;
+  const double n10_12 = theory::growth_rate(theory::Model::Eq10, b12, K_c).n;
+  const double n8_8 = theory::growth_rate(theory::Model::Eq8, b8, K_c).n;
+  if (f.json) {
+    Json j;
+    j["lambda_mm"] = lambda_mm;
+    j["k_c_per_mm"] = 1.0 / lambda_mm;
+    j["eta_ratio"] = ratio;
+    bed_json(j, bed);
+    j["eta_pa_s"] = v12.mean();
+    j["eta_heavy_pa_s"] = v12.eta_heavy;
+    j["eta_light_pa_s"] = v12.eta_light;
+    j["eta_eq8_pa_s"] = v8.mean();
+    j["eta_eq8_heavy_pa_s"] = v8.eta_heavy;
+    j["eta_eq8_light_pa_s"] = v8.eta_light;
+    j["n_eq8_at_kc_per_s"] = n8_12;
+    j["n_eq10_at_kc_per_s"] = n10_12;
+    j["n_eq8_at_kc_eta_eq8_per_s"] = n8_8;
+    j["note"] = "eta_pa_s: Eq. (12) inverse; eta_eq8_pa_s: eta for which Eq. (8)'s fastest mode is "
+                "k_c; *_pa_s without heavy/light is the mean (eta_H + eta_L)/2; n_*: growth rates "
+                "at k_c with the Eq. (12) viscosity (last: with the Eq. (8) one)";
+    print_json(j);
+    return 0;
+  }
+  std::printf("fingering theory viscosity: lambda_c = %g mm (k_c = %g mm^-1), eta_H/eta_L = %g\n",
+              lambda_mm, 1.0 / lambda_mm, ratio);
+  print_bed(bed);
+  std::printf("  %-44s %10.4g Pa s  (eta_H %.4g, eta_L %.4g)\n", "eta from Eq. (12) inverse", v12.mean(),
+              v12.eta_heavy, v12.eta_light);
+  std::printf("  %-44s %10.4g Pa s  (eta_H %.4g, eta_L %.4g)\n", "eta with Eq. (8) fastest mode at k_c",
+              v8.mean(), v8.eta_heavy, v8.eta_light);
+  std::printf("  %-44s %10.4g 1/s\n", "n(k_c), Eq. (8),  eta from Eq. (12)", n8_12);
+  std::printf("  %-44s %10.4g 1/s\n", "n(k_c), Eq. (10), eta from Eq. (12)", n10_12);
+  std::printf("  %-44s %10.4g 1/s\n", "n(k_c), Eq. (8),  eta from Eq. (8) maximum", n8_8);
+  return 0;
+}
+
+// ---- dispersion -----------------------------------------------------------------------------
+
+struct DispersionFlags : BedFlags {
+  std::string model = "eq8";
+  std::string eta, eta_heavy, eta_light;
+  std::string surface_tension;
+  std::string k_list, k_range;
+};
+
+int run_dispersion(const DispersionFlags& f) {
+  const theory::Model model = theory::parse_model(f.model, "--model");
+  theory::Bed bed = parse_bed(f);
+  const std::string name(theory::model_name(model));
+  // Viscosity: --eta, or --eta-heavy with --eta-light; none for the inviscid model.
+  const bool any_eta = !f.eta.empty() || !f.eta_heavy.empty() || !f.eta_light.empty();
+  if (!theory::model_has_viscosity(model)) {
+    if (any_eta) {
+      throw InputError(std::string(!f.eta.empty() ? "--eta" : !f.eta_heavy.empty() ? "--eta-heavy"
+                                                                                   : "--eta-light") +
+                       ": the inviscid model has no viscosity (leave out --eta, --eta-heavy, "
+                       "--eta-light)");
+    }
+    bed.eta_heavy = bed.eta_light = 0.0;
+  } else if (!f.eta.empty()) {
+    if (!f.eta_heavy.empty() || !f.eta_light.empty()) {
+      throw InputError("--eta: give either --eta or --eta-heavy and --eta-light, not both");
+    }
+    bed.eta_heavy = bed.eta_light = non_negative(f.eta, "--eta", "a viscosity >= 0 Pa s");
+  } else if (!f.eta_heavy.empty() || !f.eta_light.empty()) {
+    if (f.eta_heavy.empty()) throw InputError("--eta-heavy: needed together with --eta-light");
+    if (f.eta_light.empty()) throw InputError("--eta-light: needed together with --eta-heavy");
+    bed.eta_heavy = non_negative(f.eta_heavy, "--eta-heavy", "a viscosity >= 0 Pa s");
+    bed.eta_light = non_negative(f.eta_light, "--eta-light", "a viscosity >= 0 Pa s");
+  } else {
+    throw InputError("--eta: the " + name +
+                     " model needs a viscosity (--eta, or --eta-heavy and --eta-light)");
+  }
+  if (!f.surface_tension.empty()) {
+    if (!theory::model_has_surface_tension(model)) {
+      throw InputError("--surface-tension: the " + name +
+                       " model has no surface tension (use chandrasekhar or inviscid)");
+    }
+    bed.surface_tension =
+        non_negative(f.surface_tension, "--surface-tension", "a surface tension >= 0 N/m");
+  }
+  // Wavenumbers, cycles per mm at the edge.
+  std::vector<double> k_per_mm;
+  std::string k_flag;
+  if (!f.k_list.empty() && !f.k_range.empty()) {
+    throw InputError("--k-per-mm: give either --k-per-mm or --k-range-per-mm, not both");
+  } else if (!f.k_list.empty()) {
+    k_flag = "--k-per-mm";
+    k_per_mm = parse_double_list(f.k_list, k_flag);
+  } else if (!f.k_range.empty()) {
+    k_flag = "--k-range-per-mm";
+    k_per_mm = parse_range(f.k_range, k_flag);
+  } else {
+    throw InputError("--k-per-mm: give the wavenumbers (--k-per-mm K1,K2,... or --k-range-per-mm "
+                     "MIN:MAX:COUNT, in mm^-1)");
+  }
+  for (double k : k_per_mm) {
+    if (!(k > 0)) {
+      bad(k_flag, "wavenumbers > 0 mm^-1", k_flag == "--k-per-mm" ? f.k_list : f.k_range);
+    }
+  }
+  std::vector<double> K;
+  for (double k : k_per_mm) K.push_back(units::angular(units::per_mm_to_per_m(k)));
+  const std::vector<theory::GrowthRate> rates = theory::growth_rates(model, bed, K);
+  const theory::FastestMode fm = theory::fastest_mode(model, bed);
+  const double k_max_per_mm = units::per_m_to_per_mm(units::cycles(fm.K));
+
+  if (f.json) {
+    Json j;
+    j["model"] = name;
+    bed_json(j, bed);
+    if (theory::model_has_viscosity(model)) {
+      j["eta_heavy_pa_s"] = bed.eta_heavy;
+      j["eta_light_pa_s"] = bed.eta_light;
+    } else {
+      j["eta_heavy_pa_s"] = nullptr;
+      j["eta_light_pa_s"] = nullptr;
+    }
+    j["surface_tension_n_m"] = bed.surface_tension;
+    Json points = Json::array();
+    for (std::size_t i = 0; i < K.size(); ++i) {
+      points.push_back({{"k_per_mm", k_per_mm[i]},
+                        {"n_per_s", rates[i].n},
+                        {"status", std::string(theory::status_name(rates[i].status))}});
+    }
+    j["points"] = points;
+    if (fm.found()) {
+      j["k_max_per_mm"] = k_max_per_mm;
+      j["lambda_max_mm"] = 1.0 / k_max_per_mm;
+      j["n_max_per_s"] = fm.n;
+    } else {
+      j["k_max_per_mm"] = nullptr;
+      j["lambda_max_mm"] = nullptr;
+      j["n_max_per_s"] = nullptr;
+    }
+    j["max_status"] = std::string(theory::max_status_name(fm.status));
+    j["note"] = fm.note.empty() ? Json(nullptr) : Json(fm.note);
+    print_json(j);
+    return 0;
+  }
+  std::printf("fingering theory dispersion: model %s", name.c_str());
+  if (theory::model_has_viscosity(model)) {
+    std::printf(", eta_H = %g Pa s, eta_L = %g Pa s", bed.eta_heavy, bed.eta_light);
+  }
+  if (bed.surface_tension > 0) std::printf(", T = %g N/m", bed.surface_tension);
+  std::printf("\n");
+  print_bed(bed);
+  std::printf("  %14s  %14s  %s\n", "k (1/mm)", "n (1/s)", "status");
+  for (std::size_t i = 0; i < K.size(); ++i) {
+    std::printf("  %14.6g  %14.6g  %s\n", k_per_mm[i], rates[i].n,
+                std::string(theory::status_name(rates[i].status)).c_str());
+  }
+  if (fm.found()) {
+    std::printf("  fastest mode: k_max = %.6g 1/mm (lambda = %.6g mm), n_max = %.6g 1/s\n",
+                k_max_per_mm, 1.0 / k_max_per_mm, fm.n);
+  } else {
+    std::printf("  fastest mode: none (%s)\n", fm.note.c_str());
+  }
+  return 0;
+}
+
+// ---- yield ----------------------------------------------------------------------------------
+
+struct YieldFlags : BedFlags {
+  std::string pressure_pa, lambda_mm;
+  std::string mu_s = "0.38";
+  std::string critical;
+};
+
+int run_yield(const YieldFlags& f) {
+  const theory::Bed bed = parse_bed(f);
+  const double P = positive(f.pressure_pa, "--pressure-pa", "a pressure > 0 Pa");
+  const double lambda_mm = positive(f.lambda_mm, "--lambda-mm", "a wavelength > 0 mm");
+  const double mu_s = positive(f.mu_s, "--mu-s", "a friction coefficient > 0");
+  std::optional<double> Y_c;
+  if (!f.critical.empty()) Y_c = positive(f.critical, "--critical", "a critical yield parameter > 0");
+  const double lambda = units::mm_to_m(lambda_mm);
+  const double tau_y = theory::yield_stress(P, mu_s);                 // Eq. (17)
+  const double Y = theory::yield_parameter(bed, lambda, tau_y);        // Eq. (18)
+  const double P_c = Y_c ? theory::critical_pressure(bed, lambda, *Y_c, mu_s) : 0.0;
+  if (f.json) {
+    Json j;
+    j["pressure_pa"] = P;
+    j["lambda_mm"] = lambda_mm;
+    j["mu_s"] = mu_s;
+    bed_json(j, bed);
+    j["tau_y_pa"] = tau_y;
+    j["Y"] = Y;
+    if (Y_c) {
+      j["Y_c"] = *Y_c;
+      j["critical_pressure_pa"] = P_c;
+      j["fingering_expected"] = Y > *Y_c;
+    }
+    print_json(j);
+    return 0;
+  }
+  std::printf("fingering theory yield: P = %g Pa, lambda_c = %g mm, mu_s = %g\n", P, lambda_mm, mu_s);
+  print_bed(bed);
+  std::printf("  %-36s %12.6g Pa\n", "yield stress tau_y = mu_s P (17)", tau_y);
+  std::printf("  %-36s %12.6g\n", "yield parameter Y (18)", Y);
+  if (Y_c) {
+    std::printf("  %-36s %12.6g Pa  (Y = %g there; fingering expected: %s)\n",
+                "critical pressure", P_c, *Y_c, Y > *Y_c ? "yes, Y > Y_c" : "no, Y <= Y_c");
+  }
+  return 0;
+}
+
+// ---- correlation ----------------------------------------------------------------------------
+
+struct CorrelationFlags {
+  std::string shear_rate;
+  std::string phi = "0.6";
+  bool json = false;
+};
+
+int run_correlation(const CorrelationFlags& f) {
+  const double rate = non_negative(f.shear_rate, "--shear-rate", "a shear rate >= 0 1/s");
+  const double phi = parse_phi(f.phi);
+  const theory::ViscosityCorrelation c;
+  const double eta = theory::eta_correlation(rate, phi, c);
+  if (f.json) {
+    Json j;
+    j["shear_rate_per_s"] = rate;
+    j["phi"] = phi;
+    j["eta_air_pa_s"] = c.eta_air;
+    j["k0"] = c.k0;
+    j["k1"] = c.k1;
+    j["k2"] = c.k2;
+    j["eta_pa_s"] = eta;
+    print_json(j);
+    return 0;
+  }
+  std::printf("fingering theory correlation (ref. [26]): eta = eta_air exp(k0 + k1 rate + k2 phi)\n");
+  std::printf("  eta_air = %g Pa s, k0 = %g, k1 = %g s, k2 = %g\n", c.eta_air, c.k0, c.k1, c.k2);
+  std::printf("  shear rate %g 1/s, phi %g: eta = %.6g Pa s\n", rate, phi, eta);
+  return 0;
+}
+
+}  // namespace
+
+void register_theory(CLI::App& app, Runner& run) {
+  CLI::App* theory = app.add_subcommand(
+      "theory", "dispersion relations, viscosity from lambda_c, yield parameter (docs/theory.md)");
+  theory->require_subcommand(1);
+
+  {
+    auto f = std::make_shared<ViscosityFlags>();
+    CLI::App* cmd = theory->add_subcommand(
+        "viscosity", "granular viscosity from the characteristic wavelength (Eq. 12, and Eq. 8)");
+    cmd->add_option("--lambda-mm", f->lambda_mm, "characteristic wavelength lambda_c = 1/k_c, mm")
+        ->required();
+    cmd->add_option("--eta-ratio", f->eta_ratio, "eta_heavy/eta_light (1: equal viscosities)")
+        ->capture_default_str();
+    add_bed_flags(cmd, *f);
+    cmd->callback([f, &run] { run = [f] { return run_viscosity(*f); }; });
+  }
+  {
+    auto f = std::make_shared<DispersionFlags>();
+    CLI::App* cmd = theory->add_subcommand("dispersion", "growth rate n(k) and the fastest mode");
+    cmd->add_option("--model", f->model, "eq8 | eq10 | inviscid | chandrasekhar")
+        ->capture_default_str();
+    cmd->add_option("--eta", f->eta, "viscosity of both layers, Pa s");
+    cmd->add_option("--eta-heavy", f->eta_heavy, "viscosity of the heavy (upper) layer, Pa s");
+    cmd->add_option("--eta-light", f->eta_light, "viscosity of the light (lower) layer, Pa s");
+    cmd->add_option("--surface-tension", f->surface_tension,
+                    "interfacial tension, N/m (chandrasekhar and inviscid only)");
+    cmd->add_option("--k-per-mm", f->k_list, "wavenumbers k (cycles per mm), K1,K2,...");
+    cmd->add_option("--k-range-per-mm", f->k_range, "wavenumbers MIN:MAX:COUNT, cycles per mm");
+    add_bed_flags(cmd, *f);
+    cmd->callback([f, &run] { run = [f] { return run_dispersion(*f); }; });
+  }
+  {
+    auto f = std::make_shared<YieldFlags>();
+    CLI::App* cmd = theory->add_subcommand("yield", "yield stress (Eq. 17) and yield parameter Y (Eq. 18)");
+    cmd->add_option("--pressure-pa", f->pressure_pa, "granular pressure at the interface, Pa")->required();
+    cmd->add_option("--lambda-mm", f->lambda_mm, "characteristic wavelength, mm")->required();
+    cmd->add_option("--mu-s", f->mu_s, "static friction coefficient mu_s")->capture_default_str();
+    cmd->add_option("--critical", f->critical,
+                    "critical yield parameter Y_c: also print the pressure where Y = Y_c (paper: 15.7)");
+    add_bed_flags(cmd, *f);
+    cmd->callback([f, &run] { run = [f] { return run_yield(*f); }; });
+  }
+  {
+    auto f = std::make_shared<CorrelationFlags>();
+    CLI::App* cmd = theory->add_subcommand(
+        "correlation", "viscosity correlation of ref. [26]: eta_air exp(k0 + k1 rate + k2 phi)");
+    cmd->add_option("--shear-rate", f->shear_rate, "shear rate, 1/s (paper: n(k_c) = 1.67)")->required();
+    cmd->add_option("--phi", f->phi, "solid fraction, in (0, 1]")->capture_default_str();
+    cmd->add_flag("--json", f->json, "print one JSON object instead of a table");
+    cmd->callback([f, &run] { run = [f] { return run_correlation(*f); }; });
+  }
+}
+
+}  // namespace fingering::app
