@@ -1,0 +1,93 @@
+#pragma once
+// The toolkit's own particle file: HDF5, one file per run (many snapshots) or per snapshot.
+// Layout (format "fingering-particles", version 1; full description in docs/formats-particles.md):
+//
+//   /                      attrs format, format_version, creator, snapshot_count
+//   /snapshots/000000      attrs step, time_s, time_known, box_lo_m[3], box_hi_m[3],
+//                                box_periodic[3], origin (where the snapshot came from)
+//     id (N, int64)  type (N, int32)  position (N x 3, m)  velocity (N x 3, m/s)
+//     radius (N, m)  mass (N, kg)  density (N, kg/m^3)  force (N x 3, N)  omega (N x 3, rad/s)
+//     contacts/            attrs step
+//       id_i, id_j (M, int64; id_j = -1 for walls)  force (M x 3, N, on i by j)
+//       contact_point (M x 3, m)  position_i, position_j (M x 3, m)  periodic (M, uint8)
+//       wall_mesh_id (M, int32)
+//
+// Every dataset carries a "units" attribute. Only id and position are required; the optional
+// per-particle datasets are written when the Snapshot has them. The writer goes through
+// AtomicOutput: nothing appears at the target until commit().
+//
+// **Example**:
+//   Hdf5SnapshotWriter out("run.h5");
+//   out.write(snapshot, &contacts);
+//   out.commit();
+//   Hdf5SnapshotReader in("run.h5");
+//   Snapshot s; Contacts c;
+//   while (in.next(s, &c)) { ... }
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fingering/particles/snapshot.hpp"
+
+namespace fingering::particles {
+
+inline constexpr int kHdf5FormatVersion = 1;
+
+struct Hdf5WriteOptions {
+  /// gzip level 0..9 for the datasets (0: uncompressed); shuffle is on with compression.
+  int compression_level = 4;
+  /// Free text stored in the root attribute "creator" (the toolkit version is added).
+  std::string creator = "fingering";
+};
+
+class Hdf5SnapshotWriter {
+ public:
+  /// Starts a temporary file beside `path` (InputError if that is impossible).
+  explicit Hdf5SnapshotWriter(const std::filesystem::path& path, Hdf5WriteOptions options = {});
+  /// Without commit() the temporary file is removed.
+  ~Hdf5SnapshotWriter();
+  Hdf5SnapshotWriter(const Hdf5SnapshotWriter&) = delete;
+  Hdf5SnapshotWriter& operator=(const Hdf5SnapshotWriter&) = delete;
+
+  /// Appends one snapshot (and its contacts, if given). Both are validated first
+  /// (validate_snapshot / validate_contacts: InputError naming the snapshot's source).
+  void write(const Snapshot& snapshot, const Contacts* contacts = nullptr);
+  /// Closes the file and renames it onto the target.
+  void commit();
+  std::size_t count() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Writes all snapshots (contacts[k] belongs to snapshots[k] when given) and commits.
+void write_hdf5_snapshots(const std::filesystem::path& path,
+                          const std::vector<Snapshot>& snapshots,
+                          const std::vector<Contacts>* contacts = nullptr,
+                          const Hdf5WriteOptions& options = {});
+
+class Hdf5SnapshotReader {
+ public:
+  /// InputError if the file is not HDF5, not of format "fingering-particles", or newer.
+  explicit Hdf5SnapshotReader(const std::filesystem::path& path);
+  ~Hdf5SnapshotReader();
+  Hdf5SnapshotReader(Hdf5SnapshotReader&&) noexcept;
+  Hdf5SnapshotReader& operator=(Hdf5SnapshotReader&&) noexcept;
+
+  std::size_t size() const;
+  /// Snapshot `index` (0-based, in file order); Snapshot::source is "<file>:/snapshots/NNNNNN".
+  Snapshot read(std::size_t index) const;
+  bool has_contacts(std::size_t index) const;
+  /// Contacts of snapshot `index`; false (and `out` emptied) if it has none.
+  bool read_contacts(std::size_t index, Contacts& out) const;
+  /// Streaming: the next snapshot (and its contacts into *contacts, emptied if none).
+  bool next(Snapshot& out, Contacts* contacts = nullptr);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fingering::particles

@@ -1,0 +1,175 @@
+#include "dump_header.hpp"
+
+#include <cmath>
+
+namespace fingering::particles::detail {
+namespace {
+
+constexpr std::string_view kItem = "ITEM:";
+
+bool starts_with_item(std::string_view line) { return trim(line).starts_with(kItem); }
+
+std::string_view item_name(std::string_view line) { return trim(trim(line).substr(kItem.size())); }
+
+// The one value line after an item.
+std::string_view value_line(LineReader& in, std::string_view item) {
+  std::string_view line;
+  if (!in.next(line)) {
+    in.fail_at(in.line_number() + 1,
+               "file ends after 'ITEM: " + std::string(item) + "' (truncated snapshot)");
+  }
+  return trim(line);
+}
+
+std::int64_t integer_after(LineReader& in, std::string_view item) {
+  const std::string_view v = value_line(in, item);
+  std::int64_t value = 0;
+  auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), value);
+  if (v.empty() || ec != std::errc() || ptr != v.data() + v.size()) {
+    in.fail("expected an integer after 'ITEM: " + std::string(item) + "', got " + quote(v));
+  }
+  return value;
+}
+
+}  // namespace
+
+void validate_units(const UnitScale& units, const std::string& what) {
+  for (double v : {units.length_m, units.mass_kg, units.time_s}) {
+    if (!std::isfinite(v) || v <= 0.0) {
+      throw InputError(what + ": unit scale must be finite and > 0 (length " +
+                       std::to_string(units.length_m) + " m, mass " +
+                       std::to_string(units.mass_kg) + " kg, time " + std::to_string(units.time_s) +
+                       " s)");
+    }
+  }
+}
+
+bool read_dump_header(LineReader& in,
+                      DumpKind kind,
+                      const UnitScale& units,
+                      std::uintmax_t file_bytes,
+                      DumpHeader& out) {
+  const bool custom = kind == DumpKind::custom;
+  const std::string count_item = custom ? "NUMBER OF ATOMS" : "NUMBER OF ENTRIES";
+  const std::string data_item = custom ? "ATOMS" : "ENTRIES";
+  const std::string other_count = custom ? "NUMBER OF ENTRIES" : "NUMBER OF ATOMS";
+
+  out = DumpHeader{};
+  bool have_step = false;
+  bool have_count = false;
+  std::string_view line;
+  // Skip blank lines between snapshots and at the end.
+  for (;;) {
+    if (!in.next(line)) return false;
+    if (!trim(line).empty()) break;
+  }
+  out.first_line = in.line_number();
+  for (;;) {
+    if (!starts_with_item(line)) {
+      in.fail("expected an 'ITEM:' line of a dump " + std::string(custom ? "custom" : "local") +
+              " header, got " + quote(trim(line)));
+    }
+    const std::string_view name = item_name(line);
+    if (name == "TIMESTEP") {
+      out.step = integer_after(in, name);
+      have_step = true;
+    } else if (name == "TIME") {
+      const std::string_view v = value_line(in, name);
+      double t = 0.0;
+      if (!scan_double(v.data(), v.data() + v.size(), t) || !std::isfinite(t)) {
+        in.fail("expected a finite time after 'ITEM: TIME', got " + quote(v));
+      }
+      out.time_s = t * units.time_s;
+    } else if (name == "UNITS") {
+      const std::string_view v = value_line(in, name);
+      if (v != "si" && units.is_identity()) {
+        in.fail("dump written with 'units " + std::string(v) +
+                "'; values are read as SI (LIGGGHTS 'units si') unless a unit scale is given");
+      }
+    } else if (name == count_item) {
+      out.count = integer_after(in, name);
+      if (out.count < 0) in.fail("negative " + count_item + " " + std::to_string(out.count));
+      // Each data line holds at least one character and a newline; a larger count is garbage
+      // (and would make us allocate it).
+      if (static_cast<std::uintmax_t>(out.count) > file_bytes / 2) {
+        in.fail(count_item + " " + std::to_string(out.count) + " cannot fit in a file of " +
+                std::to_string(file_bytes) + " bytes");
+      }
+      have_count = true;
+    } else if (name == other_count) {
+      in.fail(std::string("'ITEM: ") + other_count + "': this is a dump " +
+              (custom ? "local (contacts)" : "custom (particles)") + " file, not a dump " +
+              (custom ? "custom" : "local") + " file");
+    } else if (name.starts_with("BOX BOUNDS")) {
+      const auto flags = split(name.substr(std::string_view("BOX BOUNDS").size()));
+      for (std::string_view f : flags) {
+        if (f == "xy" || f == "xz" || f == "yz") {
+          in.fail("triclinic box ('ITEM: " + std::string(name) +
+                  "') is not supported; dump an orthogonal box");
+        }
+      }
+      if (!flags.empty() && flags.size() != 3) {
+        in.fail("expected three boundary flags after 'ITEM: BOX BOUNDS' (e.g. 'pp pp ff'), got " +
+                quote(name));
+      }
+      for (int axis = 0; axis < 3; ++axis) {
+        const std::string_view v = value_line(in, name);
+        const auto tokens = split(v);
+        if (tokens.size() != 2) {
+          in.fail("expected 'lo hi' of box axis " + std::string(1, "xyz"[axis]) + ", got " +
+                  quote(v) + (tokens.size() == 3 ? " (triclinic boxes are not supported)" : ""));
+        }
+        double lo = 0.0;
+        double hi = 0.0;
+        if (!scan_double(tokens[0].data(), tokens[0].data() + tokens[0].size(), lo) ||
+            !scan_double(tokens[1].data(), tokens[1].data() + tokens[1].size(), hi) ||
+            !std::isfinite(lo) || !std::isfinite(hi) || !(lo <= hi)) {
+          in.fail("expected finite box bounds 'lo hi' with lo <= hi for axis " +
+                  std::string(1, "xyz"[axis]) + ", got " + quote(v));
+        }
+        out.box.lo[axis] = lo * units.length_m;
+        out.box.hi[axis] = hi * units.length_m;
+        if (!flags.empty()) out.box.periodic[static_cast<std::size_t>(axis)] = flags[axis] == "pp";
+      }
+      out.has_box = true;
+    } else if (name == data_item || name.starts_with(data_item + " ")) {
+      out.data_line = in.line_number();
+      for (std::string_view c : split(name.substr(data_item.size()))) out.columns.emplace_back(c);
+      if (out.columns.empty()) in.fail("'ITEM: " + data_item + "' names no columns");
+      if (!have_step) in.fail("snapshot has no 'ITEM: TIMESTEP' before 'ITEM: " + data_item + "'");
+      if (!have_count) {
+        in.fail("snapshot has no 'ITEM: " + count_item + "' before 'ITEM: " + data_item + "'");
+      }
+      if (custom && !out.has_box) {
+        in.fail("snapshot has no 'ITEM: BOX BOUNDS' before 'ITEM: ATOMS'");
+      }
+      return true;
+    } else {
+      in.fail("unknown header item " + quote(trim(line)) + " (expected TIMESTEP, " + count_item +
+              ", BOX BOUNDS or " + data_item + ")");
+    }
+    if (!in.next(line)) {
+      in.fail_at(in.line_number() + 1,
+                 "file ends inside a snapshot header (no 'ITEM: " + data_item +
+                     "' line; truncated snapshot)");
+    }
+  }
+}
+
+void expect_end_of_block(LineReader& in, DumpKind kind, std::int64_t count) {
+  std::string_view line;
+  while (in.next(line)) {
+    const std::string_view t = trim(line);
+    if (t.empty()) continue;
+    if (t.starts_with(kItem)) {
+      in.unread();
+      return;
+    }
+    in.fail(std::string("more ") + (kind == DumpKind::custom ? "atom" : "entry") +
+            " lines than the header's " +
+            (kind == DumpKind::custom ? "NUMBER OF ATOMS" : "NUMBER OF ENTRIES") + " (" +
+            std::to_string(count) + ")");
+  }
+}
+
+}  // namespace fingering::particles::detail

@@ -1,0 +1,361 @@
+// HDF5 snapshot files: round trips (exact), attributes an outside reader relies on (checked with
+// the HDF5 C API directly, not through our reader), atomic writing, and bad files.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "fingering/particles/checks.hpp"
+#include "fingering/particles/dump_custom.hpp"
+#include "fingering/particles/dump_local.hpp"
+#include "fingering/particles/format.hpp"
+#include "fingering/particles/hdf5_snapshots.hpp"
+#include "test_util.hpp"
+
+namespace fingering::particles {
+namespace {
+
+using testing::expect_input_error;
+using testing::ScratchDir;
+
+Snapshot make_snapshot(std::size_t n, unsigned seed, bool full) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Snapshot s;
+  s.step = 12345 + seed;
+  s.time_s = 0.12345 + seed;
+  s.time_known = true;
+  s.box.lo = {-0.001, 0.0, -0.002};
+  s.box.hi = {0.041, 0.006, 0.045};
+  s.box.periodic = {false, true, false};
+  s.source = "made-up:" + std::to_string(seed);
+  for (std::size_t i = 0; i < n; ++i) {
+    s.id.push_back(static_cast<std::int64_t>(1000 + 2 * i));
+    s.position_m.emplace_back(u(rng), u(rng), u(rng));
+    if (full) {
+      s.type.push_back(1 + static_cast<int>(i % 2));
+      s.velocity_m_per_s.emplace_back(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5);
+      s.radius_m.push_back(0.0005 + 1e-4 * u(rng));
+      s.mass_kg.push_back(1e-6 * (1.0 + u(rng)));
+      s.density_kg_per_m3.push_back(2500.0 + u(rng));
+      s.force_n.emplace_back(u(rng), u(rng), u(rng));
+      s.omega_rad_per_s.emplace_back(u(rng), u(rng), u(rng));
+    }
+  }
+  return s;
+}
+
+Contacts make_contacts(const Snapshot& s, std::size_t m, unsigned seed, bool wall) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Contacts c;
+  c.step = s.step;
+  c.source = "made-up contacts";
+  for (std::size_t k = 0; k < m; ++k) {
+    c.id_i.push_back(s.id[rng() % s.size()]);
+    c.id_j.push_back(wall ? Contacts::kWallId : s.id[rng() % s.size()]);
+    c.force_on_i_n.emplace_back(u(rng), u(rng), u(rng));
+    c.position_i_m.emplace_back(u(rng), u(rng), u(rng));
+    if (wall) {
+      c.contact_point_m.emplace_back(u(rng), u(rng), 0.0);
+      c.wall_mesh_id.push_back(static_cast<int>(rng() % 3));
+    } else {
+      c.position_j_m.emplace_back(u(rng), u(rng), u(rng));
+      c.periodic.push_back(static_cast<std::uint8_t>(rng() % 2));
+    }
+  }
+  return c;
+}
+
+void expect_equal(const Snapshot& a, const Snapshot& b) {
+  EXPECT_EQ(a.step, b.step);
+  EXPECT_EQ(a.time_s, b.time_s);
+  EXPECT_EQ(a.time_known, b.time_known);
+  EXPECT_EQ(a.box.lo, b.box.lo);
+  EXPECT_EQ(a.box.hi, b.box.hi);
+  EXPECT_EQ(a.box.periodic, b.box.periodic);
+  EXPECT_EQ(a.id, b.id);
+  EXPECT_EQ(a.type, b.type);
+  EXPECT_EQ(a.position_m, b.position_m);
+  EXPECT_EQ(a.velocity_m_per_s, b.velocity_m_per_s);
+  EXPECT_EQ(a.radius_m, b.radius_m);
+  EXPECT_EQ(a.mass_kg, b.mass_kg);
+  EXPECT_EQ(a.density_kg_per_m3, b.density_kg_per_m3);
+  EXPECT_EQ(a.force_n, b.force_n);
+  EXPECT_EQ(a.omega_rad_per_s, b.omega_rad_per_s);
+}
+
+void expect_equal(const Contacts& a, const Contacts& b) {
+  EXPECT_EQ(a.step, b.step);
+  EXPECT_EQ(a.id_i, b.id_i);
+  EXPECT_EQ(a.id_j, b.id_j);
+  EXPECT_EQ(a.force_on_i_n, b.force_on_i_n);
+  EXPECT_EQ(a.contact_point_m, b.contact_point_m);
+  EXPECT_EQ(a.position_i_m, b.position_i_m);
+  EXPECT_EQ(a.position_j_m, b.position_j_m);
+  EXPECT_EQ(a.periodic, b.periodic);
+  EXPECT_EQ(a.wall_mesh_id, b.wall_mesh_id);
+}
+
+// Reads a string attribute with the plain C API.
+std::string attr_string(hid_t obj, const char* name) {
+  if (H5Aexists(obj, name) <= 0) return "<missing>";
+  const hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+  const hid_t t = H5Aget_type(a);
+  std::string buf(H5Tget_size(t), '\0');
+  H5Aread(a, t, buf.data());
+  H5Tclose(t);
+  H5Aclose(a);
+  return buf.substr(0, buf.find('\0'));
+}
+
+TEST(Hdf5, RoundTripIsExactForEveryField) {
+  ScratchDir dir;
+  const auto path = dir.file("run.h5");
+  const Snapshot a = make_snapshot(500, 1, true);
+  const Snapshot b = make_snapshot(7, 2, false);  // only id and position
+  Snapshot c = make_snapshot(0, 3, true);         // an empty snapshot
+  const Contacts ca = make_contacts(a, 900, 4, false);
+  const Contacts cb = make_contacts(b, 5, 5, true);
+  {
+    Hdf5SnapshotWriter out(path);
+    out.write(a, &ca);
+    out.write(b, &cb);
+    out.write(c);
+    EXPECT_EQ(out.count(), 3u);
+    EXPECT_FALSE(std::filesystem::exists(path)) << "nothing at the target before commit()";
+    out.commit();
+  }
+  ASSERT_TRUE(std::filesystem::exists(path));
+  EXPECT_EQ(detect_format(path), ParticleFormat::hdf5);
+  Hdf5SnapshotReader in(path);
+  ASSERT_EQ(in.size(), 3u);
+  expect_equal(in.read(0), a);
+  expect_equal(in.read(1), b);
+  expect_equal(in.read(2), c);
+  EXPECT_TRUE(in.has_contacts(0));
+  EXPECT_TRUE(in.has_contacts(1));
+  EXPECT_FALSE(in.has_contacts(2));
+  Contacts got;
+  ASSERT_TRUE(in.read_contacts(0, got));
+  expect_equal(got, ca);
+  ASSERT_TRUE(in.read_contacts(1, got));
+  expect_equal(got, cb);
+  EXPECT_EQ(got.box.periodic, b.box.periodic);
+  EXPECT_FALSE(in.read_contacts(2, got));
+  EXPECT_EQ(got.size(), 0u);
+  // Streaming gives the same, in order.
+  Snapshot s;
+  Contacts sc;
+  int k = 0;
+  while (in.next(s, &sc)) {
+    EXPECT_EQ(s.step, (k == 0 ? a : k == 1 ? b : c).step);
+    EXPECT_EQ(sc.size(), k == 0 ? ca.size() : k == 1 ? cb.size() : 0u);
+    ++k;
+  }
+  EXPECT_EQ(k, 3);
+  // What the reader reports for provenance and columns.
+  const Snapshot rb = in.read(1);
+  EXPECT_EQ(rb.source, path.string() + ":/snapshots/000001");
+  EXPECT_EQ(rb.columns, (std::vector<std::string>{"id", "x", "y", "z"}));
+  EXPECT_FALSE(rb.has_velocity());
+  EXPECT_EQ(in.read(0).columns.size(),
+            17u);  // id type x y z vx vy vz radius mass density fx fy fz omega*3
+}
+
+TEST(Hdf5, AttributesAndUnitsAreInTheFile) {
+  ScratchDir dir;
+  const auto path = dir.file("attrs.h5");
+  const Snapshot a = make_snapshot(20, 1, true);
+  const Contacts ca = make_contacts(a, 10, 2, false);
+  Hdf5WriteOptions options;
+  options.creator = "unit test";
+  {
+    Hdf5SnapshotWriter out(path, options);
+    out.write(a, &ca);
+    out.commit();
+  }
+  // Plain HDF5, as h5py or another program would see it.
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  EXPECT_EQ(attr_string(f, "format"), "fingering-particles");
+  EXPECT_NE(attr_string(f, "creator").find("unit test"), std::string::npos);
+  int version = 0;
+  const hid_t va = H5Aopen(f, "format_version", H5P_DEFAULT);
+  H5Aread(va, H5T_NATIVE_INT, &version);
+  H5Aclose(va);
+  EXPECT_EQ(version, kHdf5FormatVersion);
+  const hid_t g = H5Gopen2(f, "/snapshots/000000", H5P_DEFAULT);
+  ASSERT_GE(g, 0);
+  std::int64_t step = 0;
+  const hid_t sa = H5Aopen(g, "step", H5P_DEFAULT);
+  H5Aread(sa, H5T_NATIVE_INT64, &step);
+  H5Aclose(sa);
+  EXPECT_EQ(step, a.step);
+  double lo[3] = {0, 0, 0};
+  const hid_t la = H5Aopen(g, "box_lo_m", H5P_DEFAULT);
+  H5Aread(la, H5T_NATIVE_DOUBLE, lo);
+  H5Aclose(la);
+  EXPECT_EQ(lo[2], a.box.lo[2]);
+  EXPECT_EQ(attr_string(g, "origin"), a.source);
+  const std::pair<const char*, const char*> units[] = {{"id", "1"},
+                                                       {"type", "1"},
+                                                       {"position", "m"},
+                                                       {"velocity", "m/s"},
+                                                       {"radius", "m"},
+                                                       {"mass", "kg"},
+                                                       {"density", "kg/m^3"},
+                                                       {"force", "N"},
+                                                       {"omega", "rad/s"},
+                                                       {"contacts/id_i", "1"},
+                                                       {"contacts/force", "N"},
+                                                       {"contacts/position_j", "m"}};
+  for (const auto& [name, unit] : units) {
+    const hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
+    ASSERT_GE(d, 0) << name;
+    EXPECT_EQ(attr_string(d, "units"), unit) << name;
+    // Shapes: N or N x 3.
+    const hid_t sp = H5Dget_space(d);
+    hsize_t dims[2] = {0, 0};
+    const int rank = H5Sget_simple_extent_dims(sp, dims, nullptr);
+    const bool vector = std::string(name).find("position") != std::string::npos ||
+                        std::string(name) == "velocity" ||
+                        std::string(name).find("force") != std::string::npos ||
+                        std::string(name) == "omega";
+    EXPECT_EQ(rank, vector ? 2 : 1) << name;
+    if (vector) {
+      EXPECT_EQ(dims[1], 3u) << name;
+    }
+    H5Sclose(sp);
+    H5Dclose(d);
+  }
+  H5Gclose(g);
+  H5Fclose(f);
+}
+
+TEST(Hdf5, UncompressedAndCompressedReadTheSame) {
+  ScratchDir dir;
+  const Snapshot a = make_snapshot(70000, 9, true);  // more rows than one chunk
+  Hdf5WriteOptions plain;
+  plain.compression_level = 0;
+  write_hdf5_snapshots(dir.file("plain.h5"), {a}, nullptr, plain);
+  write_hdf5_snapshots(dir.file("gzip.h5"), {a});
+  expect_equal(Hdf5SnapshotReader(dir.file("plain.h5")).read(0), a);
+  expect_equal(Hdf5SnapshotReader(dir.file("gzip.h5")).read(0), a);
+  Hdf5WriteOptions bad;
+  bad.compression_level = 12;
+  expect_input_error([&] { Hdf5SnapshotWriter w(dir.file("x.h5"), bad); }, {"x.h5", "compression"});
+}
+
+TEST(Hdf5, NoCommitLeavesNothingBehind) {
+  ScratchDir dir;
+  const auto path = dir.file("never.h5");
+  {
+    Hdf5SnapshotWriter out(path);
+    out.write(make_snapshot(10, 1, true));
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path())) << "the temporary file must be removed too";
+  expect_input_error([&] { Hdf5SnapshotWriter w(dir.file("nofolder/x.h5")); },
+                     {"nofolder", "does not exist"});
+}
+
+TEST(Hdf5, WriterRejectsInvalidSnapshots) {
+  ScratchDir dir;
+  Hdf5SnapshotWriter out(dir.file("bad.h5"));
+  Snapshot s = make_snapshot(10, 1, true);
+  s.position_m[3][1] = std::nan("");
+  expect_input_error([&] { out.write(s); }, {"made-up:1", "position of entry 3", "NaN"});
+  s = make_snapshot(10, 1, true);
+  s.id[5] = s.id[2];
+  expect_input_error([&] { out.write(s); }, {"made-up:1", "appears twice"});
+  s = make_snapshot(10, 1, true);
+  s.radius_m[0] = 0.0;
+  expect_input_error([&] { out.write(s); }, {"radius of entry 0", "> 0"});
+  s = make_snapshot(10, 1, true);
+  s.mass_kg.pop_back();
+  expect_input_error([&] { out.write(s); }, {"mass has 9 entries, expected 10"});
+  s = make_snapshot(10, 1, true);
+  Contacts c = make_contacts(s, 4, 2, false);
+  c.force_on_i_n[1][0] = std::numeric_limits<double>::infinity();
+  expect_input_error([&] { out.write(s, &c); }, {"made-up contacts", "force of entry 1"});
+  EXPECT_EQ(out.count(), 0u);
+}
+
+TEST(Hdf5, ReaderRejectsOtherFiles) {
+  ScratchDir dir;
+  const auto text = dir.write("text.h5", "ITEM: TIMESTEP\n0\n");
+  expect_input_error([&] { Hdf5SnapshotReader r(text); }, {text.string(), "not an HDF5 file"});
+  expect_input_error([&] { Hdf5SnapshotReader r(dir.file("missing.h5")); },
+                     {"missing.h5", "no such file"});
+  // An HDF5 file of someone else's.
+  const auto other = dir.file("other.h5");
+  {
+    const hid_t f = H5Fcreate(other.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    H5Fclose(f);
+  }
+  expect_input_error([&] { Hdf5SnapshotReader r(other); },
+                     {other.string(), "not a fingering particle file"});
+  // A newer format version, and a dataset whose length disagrees with id.
+  const auto newer = dir.file("newer.h5");
+  write_hdf5_snapshots(newer, {make_snapshot(10, 1, true)});
+  {
+    const hid_t f = H5Fopen(newer.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    const hid_t a = H5Aopen(f, "format_version", H5P_DEFAULT);
+    const int v = 99;
+    H5Awrite(a, H5T_NATIVE_INT, &v);
+    H5Aclose(a);
+    H5Fclose(f);
+  }
+  expect_input_error([&] { Hdf5SnapshotReader r(newer); }, {newer.string(), "format_version 99"});
+  const auto shorter = dir.file("short.h5");
+  write_hdf5_snapshots(shorter, {make_snapshot(10, 1, true)});
+  {
+    const hid_t f = H5Fopen(shorter.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    const hid_t g = H5Gopen2(f, "/snapshots/000000", H5P_DEFAULT);
+    H5Ldelete(g, "mass", H5P_DEFAULT);
+    const hsize_t n = 9;
+    const hid_t sp = H5Screate_simple(1, &n, nullptr);
+    const hid_t d =
+        H5Dcreate2(g, "mass", H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const std::vector<double> m(9, 1e-6);
+    H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, m.data());
+    H5Dclose(d);
+    H5Sclose(sp);
+    H5Gclose(g);
+    H5Fclose(f);
+  }
+  Hdf5SnapshotReader r(shorter);
+  expect_input_error([&] { (void)r.read(0); },
+                     {shorter.string() + ":/snapshots/000000/mass", "9 rows, expected 10"});
+}
+
+TEST(Hdf5, LiggghtsSampleSurvivesTheRoundTrip) {
+  ScratchDir dir;
+  DumpCustomOptions o;
+  o.timestep_s = 1e-5;
+  const Snapshot s = read_dump_custom(testing::samples() / "dump.settled.txt", o).at(0);
+  DumpLocalOptions lo;
+  lo.layout = ContactLayout::from_keywords("pos id force");
+  const Contacts c = read_dump_local(testing::samples() / "pair.settled.local", lo).at(0);
+  const auto path = dir.file("settled.h5");
+  const std::vector<Contacts> contacts = {c};
+  write_hdf5_snapshots(path, {s}, &contacts);
+  Hdf5SnapshotReader in(path);
+  const Snapshot back = in.read(0);
+  expect_equal(back, s);
+  EXPECT_EQ(back.columns.size(), 16u);
+  Contacts cb;
+  ASSERT_TRUE(in.read_contacts(0, cb));
+  expect_equal(cb, c);
+  check_contacts(cb, back);
+  // The compressed file is smaller than the two text files it holds.
+  EXPECT_LT(std::filesystem::file_size(path),
+            std::filesystem::file_size(testing::samples() / "dump.settled.txt") +
+                std::filesystem::file_size(testing::samples() / "pair.settled.local"));
+}
+
+}  // namespace
+}  // namespace fingering::particles
