@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # README's main command: sets up a fresh machine, builds the release preset, and runs the main
-# analyses on data_samples/. Outputs go to out/ (ignored by git).
+# analyses on data_samples/: theory, the image front end on the sample frames, the dump front end
+# on the LIGGGHTS sample, then the report. Outputs go to out/ (ignored by git).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -15,3 +16,15 @@ echo
 echo "== theory: Eq. (8) dispersion curve with that viscosity"
 eta=$("$bin" theory viscosity --lambda-mm 66.7 --json | /usr/bin/python3 -c 'import json,sys; print(json.load(sys.stdin)["eta_pa_s"])')
 "$bin" theory dispersion --model eq8 --eta "$eta" --k-range-per-mm 0.005:0.1:20
+echo
+echo "== images: data_samples/frames (synthetic, truth in data_samples/frames/truth.json)"
+"$bin" images data_samples/frames --px-per-mm 2 --fps 10 --roi 4,0,400,240 --max-k-per-mm 0.05 \
+  --out out/images.h5 --summary out/images.json --force --quiet
+/usr/bin/python3 -c 'import json; s=json.load(open("out/images.json")); print("k_c %.4g 1/mm, n(k_c) %.3f +- %.3f 1/s, onset %.2f s, eta %.3g Pa s (Eq. 12) / %.3g Pa s (fit)" % (s["k_c_per_mm"], s["growth_rate_per_s"], s["growth_rate_stderr_per_s"], s["onset_s"], s["eta_from_lambda_pa_s"], s["eta_from_dispersion_fit_pa_s"]))'
+echo
+echo "== dumps: data_samples/liggghts (a real LIGGGHTS run of a shaken layered bed)"
+"$bin" dumps data_samples/liggghts/dump.vibrated.txt --dt 1e-5 \
+  --contacts data_samples/liggghts/pair.vibrated.local --contact-layout "pos id force" \
+  --wall-contacts data_samples/liggghts/wall.vibrated.local \
+  --heavy-type 2 --light-type 1 --lambda-c-mm 20 \
+  --out out/dumps.h5 --summary out/dumps.json --force

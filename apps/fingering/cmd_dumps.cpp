@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <numeric>
 
@@ -328,41 +329,65 @@ int run_dumps(const DumpsFlags& f) {
     lambda_c = 1.0 / a.growth.kc()->k_per_m;
     lambda_source = "spectra (fastest-growing mode)";
   }
-  std::vector<double> P, Y, tau, zi, sfb;
+  // Contact stresses exist only for snapshots with contact dumps: P, tau_y and Y are reported
+  // for those, and as missing (null in JSON, NaN beside a flag in results.h5) for the others.
+  std::vector<double> P, Y, tau, zi, sfb, tY;
+  std::vector<std::uint8_t> has_p;
+  bool any_contacts = false;
   for (const auto& r : results) {
-    P.push_back(r.pressure_interface_pa);
     zi.push_back(r.interface_height_m * 1e3);
     sfb.push_back(r.solid_fraction_bulk);
-    tau.push_back(theory::yield_stress(r.pressure_interface_pa, f.mu_s));
+    has_p.push_back(r.with_contacts ? 1 : 0);
+    any_contacts = any_contacts || r.with_contacts;
   }
-  const bool yield_ok = lambda_c > 0 && results[0].with_contacts;
   std::string yield_note;
-  if (!results[0].with_contacts) {
-    yield_note = "no contact forces given (--contacts): no contact stress, no yield parameter";
+  if (!any_contacts) {
+    yield_note = "no contact forces for any snapshot (--contacts): no contact stress, no yield "
+                 "parameter";
   } else if (!(lambda_c > 0)) {
     yield_note = "no characteristic wavelength (no mode grew; give --lambda-c-mm)";
   }
-  if (yield_ok) {
-    for (double t : tau) {
-      Y.push_back(t > 0 ? theory::yield_parameter(analysis.bed, lambda_c, t) : 0.0);
-    }
+  const bool yield_ok = any_contacts && lambda_c > 0;
+  nlohmann::json P_json = nlohmann::json::array(), Y_json = nlohmann::json::array();
+  for (const auto& r : results) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const double p = r.with_contacts ? r.pressure_interface_pa : nan;
+    const double t = r.with_contacts ? theory::yield_stress(p, f.mu_s) : nan;
+    const double y = (r.with_contacts && yield_ok && t > 0)
+                         ? theory::yield_parameter(analysis.bed, lambda_c, t)
+                         : nan;
+    P.push_back(p);
+    tau.push_back(t);
+    Y.push_back(y);
+    P_json.push_back(std::isfinite(p) ? nlohmann::json(p) : nlohmann::json(nullptr));
+    Y_json.push_back(std::isfinite(y) ? nlohmann::json(y) : nlohmann::json(nullptr));
   }
+  // Y at the onset: linear interpolation in time between the snapshots that have Y.
   nlohmann::json yield_at_onset = nullptr;
   std::string onset_verdict;
-  if (yield_ok && a.growth.kc()) {
+  std::vector<double> ty, yy;
+  for (std::size_t i = 0; i < Y.size(); ++i) {
+    if (std::isfinite(Y[i])) {
+      ty.push_back(h.time_s[i]);
+      yy.push_back(Y[i]);
+    }
+  }
+  if (yield_ok && a.growth.kc() && !yy.empty()) {
     const double ton = a.growth.kc()->onset_s;
-    double y = Y.front();
-    if (ton >= h.time_s.back()) {
-      y = Y.back();
-    } else if (ton > h.time_s.front()) {
+    double y = yy.front();
+    if (ton >= ty.back()) {
+      y = yy.back();
+    } else if (ton > ty.front()) {
       std::size_t i = 1;
-      while (h.time_s[i] < ton) ++i;
-      const double w = (ton - h.time_s[i - 1]) / (h.time_s[i] - h.time_s[i - 1]);
-      y = (1 - w) * Y[i - 1] + w * Y[i];
+      while (ty[i] < ton) ++i;
+      const double w = (ton - ty[i - 1]) / (ty[i] - ty[i - 1]);
+      y = (1 - w) * yy[i - 1] + w * yy[i];
     }
     yield_at_onset = y;
     onset_verdict = y >= f.yc - f.yc_error ? "consistent with Y_c (fingers grow once Y > Y_c)"
                                            : "below Y_c - error: growth below the critical value";
+  } else if (yield_ok) {
+    onset_verdict = "no onset (no mode grew); Y(t) reported against Y_c";
   }
   double sf_mean = std::accumulate(sfb.begin(), sfb.end(), 0.0) / static_cast<double>(sfb.size());
 
@@ -390,9 +415,9 @@ int run_dumps(const DumpsFlags& f) {
                           {"Y_c_error", f.yc_error}});
   nlohmann::json extra = {{"snapshots", results.size()},
                           {"solid_fraction_bulk", sf_mean},
-                          {"pressure_interface_pa", P},
+                          {"pressure_interface_pa", P_json},
                           {"interface_height_mm", zi},
-                          {"yield_parameter", yield_ok ? nlohmann::json(Y) : nlohmann::json(nullptr)},
+                          {"yield_parameter", Y_json},
                           {"yield_at_onset", yield_at_onset},
                           {"Y_c", f.yc},
                           {"Y_c_error", f.yc_error},
@@ -475,9 +500,11 @@ int run_dumps(const DumpsFlags& f) {
         }
         y.write("time_s", h.time_s, "s");
         y.write("interface_height_mm", zi, "mm", "mean interface height");
-        y.write("pressure_interface_pa", P, "Pa", "mean over x of P at the interface");
+        y.write("pressure_interface_pa", P, "Pa",
+                "mean over x of P at the interface; NaN where the snapshot had no contacts");
+        y.write("has_contacts", has_p, 1, has_p.size(), "1 where contact forces were given");
         y.write("tau_y_pa", tau, "Pa", "mu_s P (Eq. 17)");
-        if (yield_ok) y.write("yield_parameter", Y, "1", "Eq. (18)");
+        y.write("yield_parameter", Y, "1", "Eq. (18); NaN where not available");
         y.write("solid_fraction_bulk", sfb, "1");
         // A few rendered snapshots (first, middle, last) for figures (Fig. 2).
         std::vector<std::size_t> keep = {0, S / 2, S - 1};
@@ -507,10 +534,10 @@ int run_dumps(const DumpsFlags& f) {
   if (!f.output.quiet) {
     std::printf("snapshots              %zu\n", S);
     std::printf("bulk solid fraction    %.3f\n", sf_mean);
-    if (yield_ok) {
-      std::printf("Y(t)                   %.3g ... %.3g (lambda_c %.4g mm from %s)\n",
-                  *std::min_element(Y.begin(), Y.end()), *std::max_element(Y.begin(), Y.end()),
-                  lambda_c * 1e3, lambda_source.c_str());
+    if (!yy.empty()) {
+      std::printf("Y(t)                   %.3g ... %.3g at %zu snapshots (lambda_c %.4g mm from %s)\n",
+                  *std::min_element(yy.begin(), yy.end()), *std::max_element(yy.begin(), yy.end()),
+                  yy.size(), lambda_c * 1e3, lambda_source.c_str());
     }
     if (yield_at_onset.is_number()) {
       std::printf("Y at onset             %.3g vs Y_c %.3g +- %.3g: %s\n",
