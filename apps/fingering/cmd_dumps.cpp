@@ -410,6 +410,7 @@ int run_dumps(const DumpsFlags& f) {
                           {"cg_width_mm", f.cg_width_mm},
                           {"cg_dz_mm", f.cg_dz_mm},
                           {"cg_cell_mm", f.cg_cell_mm},
+                          {"cg_average", f.cg_average},
                           {"mu_s", f.mu_s},
                           {"Y_c", f.yc},
                           {"Y_c_error", f.yc_error}});
@@ -486,6 +487,31 @@ int run_dumps(const DumpsFlags& f) {
                     "[snapshot, z, x]; void fraction = 1 - this");
           map.write_array("pressure_pa", flatten(results, &F::pressure_pa, true), dims, "Pa",
                     "[snapshot, z, x]");
+        }
+        if (f.cg_average) {
+          // Time average over every snapshot (mass-weighted velocity, pressure from the mean
+          // stress), for steady or statistically stationary states.
+          coarsegrain::TimeAverage prof_avg, map_avg;
+          for (const auto& r : results) {
+            prof_avg.add(r.profile);
+            map_avg.add(r.map);
+          }
+          const coarsegrain::Fields pa = prof_avg.result(), ma = map_avg.result();
+          results::Group avg = fields.group("average");
+          avg.attr("snapshots", static_cast<std::int64_t>(S));
+          std::vector<double> phi(pa.solid_fraction.data(),
+                                  pa.solid_fraction.data() + pa.solid_fraction.size());
+          std::vector<double> pp(pa.pressure_pa.data(), pa.pressure_pa.data() + pa.pressure_pa.size());
+          avg.write("profile_solid_fraction", phi, "1", "time-averaged phi(z) on profile/z_mm");
+          avg.write("profile_pressure_pa", pp, "Pa", "time-averaged P(z) on profile/z_mm");
+          std::vector<double> mphi(ma.solid_fraction.data(),
+                                   ma.solid_fraction.data() + ma.solid_fraction.size());
+          std::vector<double> mp(ma.pressure_pa.data(), ma.pressure_pa.data() + ma.pressure_pa.size());
+          const auto& g = results[0].map.grid;
+          const std::vector<std::size_t> dims2 = {static_cast<std::size_t>(g.n[2]),
+                                                  static_cast<std::size_t>(g.n[0])};
+          avg.write_array("map_solid_fraction", mphi, dims2, "1", "[z, x] on map/z_mm, map/x_mm");
+          avg.write_array("map_pressure_pa", mp, dims2, "Pa", "[z, x]");
         }
         results::Group y = root.group("yield");
         y.attr("mu_s", f.mu_s);
@@ -602,6 +628,8 @@ void register_dumps(CLI::App& app, Runner& run, const std::vector<std::string>& 
       ->capture_default_str();
   cmd->add_option("--cg-cell-mm", f->cg_cell_mm, "cell size of the x-z map, mm")
       ->capture_default_str();
+  cmd->add_flag("--cg-average", f->cg_average,
+               "also store the time average of the fields over all snapshots");
   cmd->add_option("--mu-s", f->mu_s, "static bulk friction mu_s for tau_y = mu_s P (Eq. 17)")
       ->capture_default_str();
   cmd->add_option("--lambda-c-mm", f->lambda_c_mm,

@@ -41,7 +41,7 @@ class DumpsOnTheLiggghtsSample(unittest.TestCase):
         run("dumps", os.path.join(SAMPLES, "dump.vibrated.txt"), "--dt", "1e-5",
             "--contacts", os.path.join(SAMPLES, "pair.vibrated.local"), "--contact-layout", "pos id force",
             "--wall-contacts", os.path.join(SAMPLES, "wall.vibrated.local"),
-            "--heavy-type", 2, "--light-type", 1, "--lambda-c-mm", 20,
+            "--heavy-type", 2, "--light-type", 1, "--lambda-c-mm", 20, "--cg-average",
             "--out", cls.out, "--summary", cls.summary, "--quiet")
         with open(cls.summary) as f:
             cls.s = json.load(f)
@@ -83,6 +83,29 @@ class DumpsOnTheLiggghtsSample(unittest.TestCase):
             else:
                 expect = 3500 * 0.6 * 9.81 * 0.020 / (0.38 * p)
                 self.assertAlmostEqual(y, expect, delta=1e-9 * expect)
+
+
+    def test_fields_in_results_file(self):
+        code = f"""
+import h5py, json, numpy as np
+f = h5py.File({self.out!r}, 'r')
+phi = f['fields/profile/solid_fraction'][:]
+avg = f['fields/average/profile_solid_fraction'][:]
+m = f['fields/map/solid_fraction']
+print(json.dumps(dict(shape=list(phi.shape), avg_err=float(np.max(np.abs(avg - phi.mean(axis=0)))),
+                      map=list(m.shape), units=f['fields/profile/pressure_pa'].attrs['units'],
+                      render=list(f['render/grey'].shape), kind=f.attrs['kind'])))
+"""
+        p = subprocess.run([os.environ.get("FINGERING_PYTHON", "/usr/bin/python3"), "-c", code],
+                           capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        info = json.loads(p.stdout)
+        self.assertEqual(info["kind"], "dumps")
+        self.assertEqual(info["shape"][0], 5)
+        self.assertLess(info["avg_err"], 1e-12)  # the time average of phi is the mean
+        self.assertEqual(info["map"][0], 5)
+        self.assertEqual(info["units"], "Pa")
+        self.assertEqual(info["render"][0], 3)
 
 
 class DumpsOnAConstructedGrowingInterface(unittest.TestCase):
@@ -176,6 +199,11 @@ class DumpsBadInput(unittest.TestCase):
                     "1 77 0 0 0 -1\n")
         self.assert_fails(["dumps", path, "--heavy-type", 2, "--light-type", 1, "--contacts", local,
                            "--contact-layout", "id force", "--out", self.out], "77")
+
+    def test_missing_column_names_it_and_the_analysis(self):
+        path = self.small("noradius.txt", columns="id type x y z vx vy vz diamx mass")
+        self.assert_fails(["dumps", path, "--heavy-type", 2, "--light-type", 1, "--out", self.out],
+                          "radius")
 
     def test_nan_in_dump(self):
         path = self.small("nan.txt")
