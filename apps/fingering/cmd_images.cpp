@@ -103,9 +103,14 @@ FrameResult process(imaging::InterfaceExtractor& extract, const cv::Mat& grey,
   FrameResult r;
   try {
     r.interface = extract(grey);
+    const auto columns = r.interface.state.size();
     if (r.interface.status == imaging::FrameStatus::kNoInterface) {
       r.error = name + ": no interface found (the frame is all one phase; check --heavy, --roi "
                        "and the threshold)";
+    } else if (2 * r.interface.valid_columns < columns) {
+      // A wrong --heavy or a bad ROI leaves a few columns where highlights touch the top row.
+      r.error = name + ": an interface in only " + std::to_string(r.interface.valid_columns) +
+                " of " + std::to_string(columns) + " columns (check --heavy, --roi and the threshold)";
     } else {
       r.ok = true;
     }
@@ -192,6 +197,8 @@ int run_images(const ImagesFlags& f) {
 
   const unsigned threads =
       f.threads > 0 ? f.threads : std::max(1u, std::thread::hardware_concurrency());
+  // Frames are processed in parallel here; OpenCV's own pool would only oversubscribe the cores.
+  cv::setNumThreads(1);
   std::vector<FrameResult> frames;
   std::vector<std::string> names;
   std::vector<double> times;

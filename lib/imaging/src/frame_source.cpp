@@ -1,0 +1,274 @@
+#include "fingering/imaging/frame_source.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdint>
+#include <fstream>
+#include <system_error>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "fingering/core/error.hpp"
+#include "fingering/core/natural_sort.hpp"
+
+namespace fingering::imaging {
+namespace {
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+std::string size_text(cv::Size s) {
+  return std::to_string(s.width) + "x" + std::to_string(s.height) + " px";
+}
+
+std::string depth_text(int depth) {
+  switch (depth) {
+    case CV_8U: return "8-bit";
+    case CV_16U: return "16-bit";
+    case CV_8S: return "8-bit signed";
+    case CV_16S: return "16-bit signed";
+    case CV_32S: return "32-bit integer";
+    case CV_32F: return "32-bit float";
+    case CV_64F: return "64-bit float";
+    default: return "depth " + std::to_string(depth);
+  }
+}
+
+// Selection checks name the CLI flags: the selection only ever comes from --start/--stop/--step.
+void check_selection(const FrameSelection& sel) {
+  if (sel.step == 0) throw InputError("--step: expected an integer >= 1, got 0");
+  if (sel.stop <= sel.start) {
+    throw InputError("--stop " + std::to_string(sel.stop) + ": must be greater than --start " +
+                     std::to_string(sel.start));
+  }
+}
+
+}  // namespace
+
+bool is_image_file(const std::filesystem::path& file) {
+  const std::string ext = lower(file.extension().string());
+  return ext == ".png" || ext == ".tif" || ext == ".tiff" || ext == ".jpg" || ext == ".jpeg" ||
+         ext == ".bmp";
+}
+
+cv::Mat to_grey(const cv::Mat& image, const std::string& what) {
+  if (image.depth() != CV_8U && image.depth() != CV_16U) {
+    throw InputError(what + ": unsupported pixel type " + depth_text(image.depth()) +
+                     " (expected 8- or 16-bit unsigned)");
+  }
+  switch (image.channels()) {
+    case 1: return image;
+    case 3: {
+      cv::Mat grey;
+      cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+      return grey;
+    }
+    case 4: {
+      cv::Mat grey;
+      cv::cvtColor(image, grey, cv::COLOR_BGRA2GRAY);
+      return grey;
+    }
+    case 2: {
+      // Grey + alpha (PNG "LA"): keep the grey plane.
+      cv::Mat grey;
+      cv::extractChannel(image, grey, 0);
+      return grey;
+    }
+    default:
+      throw InputError(what + ": unsupported image with " + std::to_string(image.channels()) +
+                       " channels (expected grey or colour)");
+  }
+}
+
+cv::Mat decode_frame(const std::filesystem::path& file) {
+  const std::string what = file.string() + ": cannot decode image";
+  std::vector<std::uint8_t> bytes;
+  {
+    std::ifstream in(file, std::ios::binary | std::ios::ate);
+    if (!in) throw InputError(what);
+    const std::streamoff size = in.tellg();
+    if (size <= 0) throw InputError(what);
+    bytes.resize(static_cast<std::size_t>(size));
+    in.seekg(0);
+    if (!in.read(reinterpret_cast<char*>(bytes.data()), size)) throw InputError(what);
+  }
+  // libjpeg decodes a truncated file without an error (it fills the rest with grey and prints a
+  // warning), so check for the end-of-image marker FF D9 near the end (padding may follow it).
+  const std::string ext = lower(file.extension().string());
+  if (ext == ".jpg" || ext == ".jpeg") {
+    bool eoi = false;
+    const std::size_t from = bytes.size() > 64 ? bytes.size() - 64 : 0;
+    for (std::size_t i = from; i + 1 < bytes.size(); ++i) {
+      if (bytes[i] == 0xFF && bytes[i + 1] == 0xD9) eoi = true;
+    }
+    if (!eoi) throw InputError(what + " (truncated JPEG)");
+  }
+  cv::Mat image;
+  try {
+    image = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception&) {
+    image.release();  // some codecs throw on truncated data instead of returning empty
+  }
+  if (image.empty()) throw InputError(what);
+  return to_grey(image, file.string());
+}
+
+SourceKind classify_source(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return SourceKind::kFolder;
+  if (!std::filesystem::exists(path, ec)) {
+    throw InputError(path.string() + ": no such folder or video file");
+  }
+  if (is_image_file(path)) {
+    throw InputError(path.string() +
+                     ": is a single image; pass the folder that holds the frames");
+  }
+  return SourceKind::kVideo;
+}
+
+std::vector<std::filesystem::path> list_frame_files(const std::filesystem::path& folder) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(folder, ec)) {
+    throw InputError(folder.string() + ": no such folder");
+  }
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || name.front() == '.') continue;  // hidden, e.g. AtomicOutput temp files
+    if (!is_image_file(entry.path())) continue;
+    if (!entry.is_regular_file(ec)) continue;  // follows symlinks
+    files.push_back(entry.path());
+  }
+  if (ec) throw InputError(folder.string() + ": cannot list folder (" + ec.message() + ")");
+  if (files.empty()) {
+    throw InputError(folder.string() +
+                     ": no image files (expected .png, .tif, .tiff, .jpg, .jpeg or .bmp)");
+  }
+  std::sort(files.begin(), files.end(), [](const auto& a, const auto& b) {
+    return natural_less(a.filename().string(), b.filename().string());
+  });
+  return files;
+}
+
+FolderSource::FolderSource(const std::filesystem::path& folder, const FrameSelection& selection)
+    : files_(list_frame_files(folder)) {
+  check_selection(selection);
+  if (selection.start >= files_.size()) {
+    throw InputError("--start " + std::to_string(selection.start) + ": the folder '" +
+                     folder.string() + "' has only " + std::to_string(files_.size()) +
+                     " frames (indices 0.." + std::to_string(files_.size() - 1) + ")");
+  }
+  const std::size_t stop = std::min(selection.stop, files_.size());
+  for (std::size_t i = selection.start; i < stop; i += selection.step) selected_.push_back(i);
+
+  // The reference frame fixes size and depth. A corrupt first frame must not stop a run that
+  // skips bad frames, so take the first selected frame that decodes; read() reports the others.
+  std::string first_error;
+  for (std::size_t i : selected_) {
+    try {
+      const cv::Mat grey = decode_frame(files_[i]);
+      reference_ = files_[i];
+      size_ = grey.size();
+      depth_ = grey.depth();
+      return;
+    } catch (const InputError& e) {
+      if (first_error.empty()) first_error = e.what();
+    }
+  }
+  throw InputError(first_error + " (and no other selected frame decodes either)");
+}
+
+cv::Mat FolderSource::read(std::size_t i) const {
+  const std::filesystem::path& file = path(i);
+  cv::Mat grey = decode_frame(file);
+  if (grey.size() != size_) {
+    throw InputError(file.string() + ": frame is " + size_text(grey.size()) + ", expected " +
+                     size_text(size_) + " like " + reference_.filename().string());
+  }
+  if (grey.depth() != depth_) {
+    throw InputError(file.string() + ": frame is " + depth_text(grey.depth()) + ", expected " +
+                     depth_text(depth_) + " like " + reference_.filename().string());
+  }
+  return grey;
+}
+
+struct VideoReader::Impl {
+  cv::VideoCapture capture;
+};
+
+VideoReader::VideoReader(const std::filesystem::path& file, const FrameSelection& selection)
+    : impl_(std::make_unique<Impl>()), path_(file), selection_(selection) {
+  check_selection(selection);
+  // File backends only, FFmpeg first: CAP_ANY would also try camera backends (gPhoto2 probes
+  // USB and leaks in libusb) and image-sequence patterns, each printing errors on failure.
+  bool opened = false;
+  for (const int api : {static_cast<int>(cv::CAP_FFMPEG), static_cast<int>(cv::CAP_GSTREAMER),
+                        static_cast<int>(cv::CAP_OPENCV_MJPEG)}) {
+    try {
+      opened = impl_->capture.open(file.string(), api) && impl_->capture.isOpened();
+    } catch (const cv::Exception&) {
+      opened = false;
+    }
+    if (opened) break;
+  }
+  if (!opened) {
+    throw InputError(file.string() + ": cannot open video (no OpenCV backend reads it)");
+  }
+}
+
+VideoReader::~VideoReader() = default;
+
+bool VideoReader::next(cv::Mat& grey, std::size_t& index) {
+  // The stream ended: an error only when it ended before the first selected frame.
+  const auto end_of_stream = [&]() {
+    if (position_ == 0) throw InputError(path_.string() + ": cannot decode video frame 0");
+    if (returned_ == 0) {
+      throw InputError("--start " + std::to_string(selection_.start) + ": the video '" +
+                       path_.string() + "' has only " + std::to_string(position_) + " frames");
+    }
+    return false;
+  };
+  while (position_ < selection_.stop) {
+    const bool wanted =
+        position_ >= selection_.start && (position_ - selection_.start) % selection_.step == 0;
+    if (!wanted) {
+      // grab() skips without converting the frame to BGR.
+      if (!impl_->capture.grab()) return end_of_stream();
+      ++position_;
+      continue;
+    }
+    cv::Mat frame;
+    if (!impl_->capture.read(frame) || frame.empty()) return end_of_stream();
+    const std::string what = path_.string() + " frame " + std::to_string(position_);
+    cv::Mat g = to_grey(frame, what);
+    if (size_.empty()) {
+      size_ = g.size();
+    } else if (g.size() != size_) {
+      throw InputError(what + ": frame is " + size_text(g.size()) + ", expected " +
+                       size_text(size_));
+    }
+    // VideoCapture reuses its buffer: hand out a copy the caller may keep.
+    grey = (g.data == frame.data) ? g.clone() : g;
+    index = position_++;
+    ++returned_;
+    return true;
+  }
+  return false;
+}
+
+double VideoReader::fps() const {
+  const double f = impl_->capture.get(cv::CAP_PROP_FPS);
+  return (f > 0.0 && f < 1e6) ? f : 0.0;
+}
+
+std::size_t VideoReader::frame_count_hint() const {
+  const double n = impl_->capture.get(cv::CAP_PROP_FRAME_COUNT);
+  return (n > 0.0 && n < 1e12) ? static_cast<std::size_t>(n) : 0;
+}
+
+}  // namespace fingering::imaging

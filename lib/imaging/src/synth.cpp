@@ -1,0 +1,360 @@
+// The synthetic interface model, its ground truth, and frame rendering.
+#include "fingering/imaging/synth.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include <opencv2/imgproc.hpp>
+
+#include "fingering/core/error.hpp"
+
+namespace fingering::imaging {
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// Independent, reproducible stream per frame: the same frame gives the same pixels whatever
+// the thread count or the order frames are rendered in.
+std::mt19937_64 frame_rng(std::uint64_t seed, std::size_t frame) {
+  const auto f = static_cast<std::uint64_t>(frame);
+  std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+                    static_cast<std::uint32_t>(f), static_cast<std::uint32_t>(f >> 32),
+                    0x5eed1234u};
+  return std::mt19937_64(seq);
+}
+
+// Vertical extent of the cap at x (false when x is outside it).
+bool cap_span(const SynthCap& cap, double x_m, double& bottom_m, double& top_m) {
+  if (!cap.present) return false;
+  const double u = (x_m - cap.x_m) / cap.half_width_m;
+  if (u * u >= 1.0) return false;
+  const double half = cap.half_height_m * std::sqrt(1.0 - u * u);
+  bottom_m = cap.z_m - half;
+  top_m = cap.z_m + half;
+  return true;
+}
+
+}  // namespace
+
+double SynthMode::amplitude_m(double t_s) const {
+  const double e = a0_m * std::exp(n_per_s * t_s);
+  return std::sqrt(plateau_m * plateau_m + e * e);
+}
+
+double SynthMode::onset_s() const { return std::log(plateau_m / a0_m) / n_per_s; }
+
+double paper_like_rate(double m, double n_c, double m_c) {
+  // Eq. (10) with B = n_c/K_c^2, G = 2 n_c^2/K_c, in units x = K/K_c = m/m_c:
+  // (n/n_c)^2 + x^2 (n/n_c) - 2x = 0, positive root.
+  const double x = m / m_c;
+  return n_c * (-0.5 * x * x + std::sqrt(0.25 * x * x * x * x + 2.0 * x));
+}
+
+std::vector<SynthMode> paper_like_modes(std::uint64_t seed, double n_c, double m_c,
+                                        double onset_c_s, double plateau_m) {
+  // One A0 for every mode (a white initial perturbation): faster modes reach their plateau
+  // crossing earlier, so the onset order follows n(k).
+  const double a0 = plateau_m * std::exp(-n_c * onset_c_s);
+  std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ull);
+  std::uniform_real_distribution<double> phase(0.0, kTwoPi);
+  std::vector<SynthMode> modes;
+  for (double m : {2.0, 3.0, 4.0, 5.0, 6.0}) {
+    SynthMode mode;
+    mode.m = m;
+    mode.n_per_s = paper_like_rate(m, n_c, m_c);
+    mode.a0_m = a0;
+    mode.plateau_m = plateau_m;
+    mode.phase_rad = phase(rng);
+    modes.push_back(mode);
+  }
+  return modes;
+}
+
+void validate(const SynthOptions& o) {
+  if (o.width_px < 16 || o.width_px > 20000) {
+    throw InputError("--width-px: expected 16..20000, got " + std::to_string(o.width_px));
+  }
+  if (o.height_px < 16 || o.height_px > 20000) {
+    throw InputError("--height-px: expected 16..20000, got " + std::to_string(o.height_px));
+  }
+  if (!(o.px_per_m > 0.0) || !std::isfinite(o.px_per_m)) {
+    throw InputError("--px-per-mm: expected a positive number, got " + num(o.px_per_m * 1e-3));
+  }
+  if (o.wall_px < 0 || o.width_px - 2 * o.wall_px < 8) {
+    throw InputError("--wall-px " + std::to_string(o.wall_px) + ": leaves fewer than 8 px of box");
+  }
+  if (o.frames < 1 || o.frames > 1000000) {
+    throw InputError("--frames: expected 1..1000000, got " + std::to_string(o.frames));
+  }
+  if (!(o.fps > 0.0) || !std::isfinite(o.fps)) {
+    throw InputError("--fps: expected a positive number, got " + num(o.fps));
+  }
+  if (o.bit_depth != 8 && o.bit_depth != 16) {
+    throw InputError("--bit-depth: expected 8 or 16, got " + std::to_string(o.bit_depth));
+  }
+  const double d_min = std::min(o.d_heavy_m, o.d_light_m) * o.px_per_m;
+  if (!(o.d_heavy_m > 0.0) || !(o.d_light_m > 0.0) || d_min < 1.0) {
+    throw InputError("particle diameters must be at least 1 px (got " +
+                     num(o.d_heavy_m * o.px_per_m) + " and " + num(o.d_light_m * o.px_per_m) +
+                     " px)");
+  }
+  if (std::max(o.d_heavy_m, o.d_light_m) * o.px_per_m > 0.25 * o.height_px) {
+    throw InputError("particle diameters must be below a quarter of --height-px");
+  }
+  if (!(o.spacing > 0.3 && o.spacing <= 2.0) || !(o.jitter >= 0.0 && o.jitter <= 0.5) ||
+      !(o.polydispersity >= 0.0 && o.polydispersity < 0.5)) {
+    throw InputError("packing: expected 0.3 < spacing <= 2, 0 <= jitter <= 0.5, "
+                     "0 <= polydispersity < 0.5");
+  }
+  if (!(o.noise_sd >= 0.0) || !(o.highlights_per_mpx >= 0.0) || o.highlight_radius_px < 0) {
+    throw InputError("noise and highlights must be >= 0");
+  }
+  if (o.modes.empty()) throw InputError("--modes: expected at least one mode");
+  for (std::size_t i = 0; i < o.modes.size(); ++i) {
+    const SynthMode& m = o.modes[i];
+    const std::string where = "--modes entry " + std::to_string(i + 1);
+    if (!(m.m > 0.0) || !std::isfinite(m.m)) {
+      throw InputError(where + ": mode number must be > 0, got " + num(m.m));
+    }
+    if (!std::isfinite(m.n_per_s)) throw InputError(where + ": growth rate must be finite");
+    if (!(m.a0_m > 0.0) || !std::isfinite(m.a0_m)) {
+      throw InputError(where + ": A0 must be > 0 mm, got " + num(m.a0_m * 1e3));
+    }
+    if (!(m.plateau_m > 0.0) || !std::isfinite(m.plateau_m)) {
+      throw InputError(where + ": plateau must be > 0 mm, got " + num(m.plateau_m * 1e3));
+    }
+    if (!std::isfinite(m.phase_rad)) throw InputError(where + ": phase must be finite");
+  }
+  if (o.z0_m >= 0.0 && o.z0_m * o.px_per_m > o.height_px) {
+    throw InputError("--z0-mm: the mean interface height lies above the frame");
+  }
+}
+
+double box_width_m(const SynthOptions& o) { return (o.width_px - 2 * o.wall_px) / o.px_per_m; }
+
+double mean_height_m(const SynthOptions& o) {
+  return o.z0_m >= 0.0 ? o.z0_m : 0.5 * o.height_px / o.px_per_m;
+}
+
+Roi interior_roi(const SynthOptions& o) {
+  return {o.wall_px, 0, o.width_px - 2 * o.wall_px, o.height_px};
+}
+
+double frame_time_s(const SynthOptions& o, std::size_t frame) {
+  return static_cast<double>(frame) / o.fps;
+}
+
+double model_z_m(const SynthOptions& o, double x_m, double t_s) {
+  const double L = box_width_m(o);
+  double z = mean_height_m(o);
+  for (const SynthMode& m : o.modes) {
+    z += m.amplitude_m(t_s) * std::cos(kTwoPi * m.m * x_m / L + m.phase_rad);
+  }
+  return z;
+}
+
+SynthCap overhang_cap(const SynthOptions& o, double t_s) {
+  SynthCap cap;
+  if (!o.overhang) return cap;
+  const int cols = o.width_px - 2 * o.wall_px;
+  double best_z = 0.0;
+  double best_x = 0.0;
+  for (int c = 0; c < cols; ++c) {
+    const double x = (c + 0.5) / o.px_per_m;
+    const double z = model_z_m(o, x, t_s);
+    if (c == 0 || z < best_z) {
+      best_z = z;
+      best_x = x;
+    }
+  }
+  const double depth = mean_height_m(o) - best_z;
+  if (!(depth > 0.0)) return cap;
+  cap.present = true;
+  cap.x_m = best_x;
+  cap.z_m = best_z;
+  cap.half_width_m = 0.4 * depth;
+  cap.half_height_m = 0.12 * depth;
+  return cap;
+}
+
+bool is_heavy_at(const SynthOptions& o, const SynthCap& cap, double x_m, double z_m,
+                 double t_s) {
+  if (z_m > model_z_m(o, x_m, t_s)) return true;
+  double bottom = 0.0;
+  double top = 0.0;
+  return cap_span(cap, x_m, bottom, top) && z_m >= bottom && z_m <= top;
+}
+
+SynthTruth truth_columns(const SynthOptions& o, std::size_t frame, int wall_exclusion_px) {
+  const double t = frame_time_s(o, frame);
+  const SynthCap cap = overhang_cap(o, t);
+  const int cols = o.width_px - 2 * o.wall_px;
+  const double h_m = o.height_px / o.px_per_m;
+  SynthTruth truth;
+  for (int c = wall_exclusion_px; c < cols - wall_exclusion_px; ++c) {
+    const double x = (c + 0.5) / o.px_per_m;
+    double z = model_z_m(o, x, t);
+    double deepest = z;
+    bool overhang = false;
+    double bottom = 0.0;
+    double top = 0.0;
+    if (cap_span(cap, x, bottom, top)) {
+      if (top >= z) {
+        // The cap joins the heavy region above: one crossing, at the lower of the two.
+        z = std::min(z, bottom);
+        deepest = z;
+      } else {
+        deepest = bottom;  // heavy -> light -> heavy (cap) -> light
+        overhang = true;
+      }
+    }
+    truth.x_m.push_back(x);
+    truth.z_m.push_back(std::clamp(z, 0.0, h_m));
+    truth.z_deepest_m.push_back(std::clamp(deepest, 0.0, h_m));
+    truth.overhang.push_back(overhang && deepest > 0.0 ? 1 : 0);
+  }
+  return truth;
+}
+
+cv::Mat render_frame(const SynthOptions& o, std::size_t frame) {
+  const double t = frame_time_s(o, frame);
+  const int W = o.width_px;
+  const int H = o.height_px;
+  const int wall = o.wall_px;
+  const int cols = W - 2 * wall;
+  const double ppm = o.px_per_m;
+  std::mt19937_64 rng = frame_rng(o.seed, frame);
+  const SynthCap cap = overhang_cap(o, t);
+
+  // Model height (px above the bottom edge) at every interior column centre; disc centres
+  // between columns interpolate linearly (the model varies on the scale of the box, not px).
+  std::vector<double> zcol(static_cast<std::size_t>(cols));
+  for (int c = 0; c < cols; ++c) {
+    zcol[static_cast<std::size_t>(c)] = model_z_m(o, (c + 0.5) / ppm, t) * ppm;
+  }
+  const auto z_px_at = [&](double x_px) {  // x_px from the left wall, continuous
+    const double u = std::clamp(x_px - 0.5, 0.0, static_cast<double>(cols - 1));
+    const auto i = static_cast<std::size_t>(u);
+    const std::size_t j = std::min(i + 1, static_cast<std::size_t>(cols - 1));
+    const double f = u - static_cast<double>(i);
+    return zcol[i] * (1.0 - f) + zcol[j] * f;
+  };
+  // Heavy test at a continuous point: x_px from the left wall, h_px above the bottom edge.
+  const auto heavy_at = [&](double x_px, double h_px) {
+    if (h_px > z_px_at(x_px)) return true;
+    double bottom = 0.0;
+    double top = 0.0;
+    return cap_span(cap, x_px / ppm, bottom, top) && h_px >= bottom * ppm && h_px <= top * ppm;
+  };
+
+  cv::Mat canvas(H, W, CV_32F);
+  // 1. Interstices: the shade between the discs of each phase. Pixel row r (centre at height
+  // H - r - 0.5 px) is heavy above the model, r < H - 0.5 - z, or inside the cap.
+  std::vector<double> split(static_cast<std::size_t>(cols));
+  std::vector<double> cap_r0(static_cast<std::size_t>(cols), 1.0);
+  std::vector<double> cap_r1(static_cast<std::size_t>(cols), 0.0);
+  for (int c = 0; c < cols; ++c) {
+    const auto j = static_cast<std::size_t>(c);
+    split[j] = H - 0.5 - zcol[j];
+    double bottom = 0.0;
+    double top = 0.0;
+    if (cap_span(cap, (c + 0.5) / ppm, bottom, top)) {
+      cap_r0[j] = H - 0.5 - top * ppm;     // h <= top
+      cap_r1[j] = H - 0.5 - bottom * ppm;  // h >= bottom
+    }
+  }
+  const auto heavy_gap = static_cast<float>(o.heavy_gap_grey);
+  const auto light_gap = static_cast<float>(o.light_gap_grey);
+  for (int r = 0; r < H; ++r) {
+    float* row = canvas.ptr<float>(r) + wall;
+    const double rr = r;
+    for (int c = 0; c < cols; ++c) {
+      const auto j = static_cast<std::size_t>(c);
+      const bool heavy = rr < split[j] || (rr >= cap_r0[j] && rr <= cap_r1[j]);
+      row[c] = heavy ? heavy_gap : light_gap;
+    }
+  }
+
+  // 2. Discs on a jittered hexagonal lattice per phase; a disc belongs to the phase its centre
+  // lies in. Light first, heavy on top: small heavy grains settle into the light ones' gaps.
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  for (int phase = 0; phase < 2; ++phase) {
+    const bool heavy_phase = phase == 1;
+    const double d_px = (heavy_phase ? o.d_heavy_m : o.d_light_m) * ppm;
+    const double cell = o.spacing * d_px;
+    const double row_step = cell * std::sqrt(3.0) / 2.0;
+    std::normal_distribution<double> grey(heavy_phase ? o.heavy_grey : o.light_grey,
+                                          heavy_phase ? o.heavy_grey_sd : o.light_grey_sd);
+    const int n_rows = static_cast<int>(H / row_step) + 2;
+    const int n_cols = static_cast<int>(cols / cell) + 2;
+    for (int j = -1; j < n_rows; ++j) {
+      const double offset = (j % 2 != 0) ? 0.5 * cell : 0.0;
+      for (int i = -1; i < n_cols; ++i) {
+        // Draw all random numbers before any test so the stream does not depend on the model.
+        const double jx = uni(rng) * o.jitter * cell;
+        const double jy = uni(rng) * o.jitter * cell;
+        const double radius = 0.5 * d_px * (1.0 + o.polydispersity * uni(rng));
+        double g = std::clamp(grey(rng), 0.0, 255.0);
+        if (o.heavy == HeavyPhase::kDark) g = 255.0 - g;  // the particles swap shades
+        const double x = (i + 0.5) * cell + offset + jx;     // from the left wall
+        const double y = (j + 0.5) * row_step + jy;          // from the top edge
+        if (x < 0.0 || x >= cols) continue;
+        if (heavy_at(x, H - y) != heavy_phase) continue;
+        // cv::circle puts integer coordinates at pixel centres; shift 4 = 1/16 px precision.
+        const cv::Point centre(static_cast<int>(std::lround((x + wall - 0.5) * 16.0)),
+                               static_cast<int>(std::lround((y - 0.5) * 16.0)));
+        cv::circle(canvas, centre, static_cast<int>(std::lround(radius * 16.0)),
+                   cv::Scalar(g), cv::FILLED, cv::LINE_8, 4);
+      }
+    }
+  }
+  if (wall > 0) {  // after the discs, which may have spilled onto the walls
+    canvas(cv::Rect(0, 0, wall, H)).setTo(o.wall_grey);
+    canvas(cv::Rect(W - wall, 0, wall, H)).setTo(o.wall_grey);
+  }
+
+  // 3. Pixel noise. cv::RNG is a local object seeded from this frame's stream (no global RNG);
+  // it fills a million normals several times faster than std::normal_distribution.
+  if (o.noise_sd > 0.0) {
+    cv::RNG cvrng(rng());
+    cv::Mat noise(H, W, CV_32F);
+    cvrng.fill(noise, cv::RNG::NORMAL, 0.0, o.noise_sd);
+    canvas += noise;
+  }
+
+  // 4. Specular highlights: saturated spots in both phases (after the noise, so they saturate).
+  const double area = static_cast<double>(cols) * H;
+  const auto spots = static_cast<long>(std::lround(o.highlights_per_mpx * area * 1e-6));
+  const double margin = o.highlight_radius_px;  // keep spots off the walls
+  std::uniform_real_distribution<double> ux(margin, cols - margin);
+  std::uniform_real_distribution<double> uy(0.0, H);
+  for (long s = 0; s < spots; ++s) {
+    const double x = ux(rng);
+    const double y = uy(rng);
+    const cv::Point centre(static_cast<int>(x) + wall, static_cast<int>(y));
+    if (o.highlight_radius_px == 0) {
+      canvas.at<float>(centre) = 255.0f;
+    } else {
+      cv::circle(canvas, centre, o.highlight_radius_px, cv::Scalar(255.0), cv::FILLED,
+                 cv::LINE_8);
+    }
+  }
+
+  cv::Mat out;
+  if (o.bit_depth == 16) {
+    canvas.convertTo(out, CV_16U, 257.0);  // 255 -> 65535; noise keeps sub-8-bit detail
+  } else {
+    canvas.convertTo(out, CV_8U);  // rounds and saturates
+  }
+  return out;
+}
+
+}  // namespace fingering::imaging

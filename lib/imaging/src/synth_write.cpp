@@ -1,0 +1,223 @@
+// Writing synthetic frame sets: image files (encoded in memory, written via AtomicOutput) and
+// truth.json.
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "fingering/core/atomic_file.hpp"
+#include "fingering/core/error.hpp"
+#include "fingering/core/progress.hpp"
+#include "fingering/core/version.hpp"
+#include "fingering/imaging/frame_source.hpp"
+#include "fingering/imaging/synth.hpp"
+
+namespace fingering::imaging {
+namespace {
+
+std::string extension(const std::string& format) {
+  if (format == "png") return ".png";
+  if (format == "tiff") return ".tiff";
+  if (format == "jpg") return ".jpg";
+  if (format == "bmp") return ".bmp";
+  throw InputError("--format: expected png, tiff, jpg or bmp, got '" + format + "'");
+}
+
+void check_format(const SynthOptions& o, const std::string& format) {
+  extension(format);
+  if (o.bit_depth == 16 && format != "png" && format != "tiff") {
+    throw InputError("--bit-depth 16: --format " + format +
+                     " holds 8-bit images only (use png or tiff)");
+  }
+}
+
+std::vector<int> encode_params(const std::string& format) {
+  if (format == "png") return {cv::IMWRITE_PNG_COMPRESSION, 1};  // speed over size
+  if (format == "jpg") return {cv::IMWRITE_JPEG_QUALITY, 95};
+  return {};
+}
+
+bool is_our_file(const std::filesystem::path& p) {
+  const std::string name = p.filename().string();
+  return name == "truth.json" || (name.rfind("frame_", 0) == 0 && is_image_file(p));
+}
+
+void prepare_folder(const std::filesystem::path& folder, bool force) {
+  std::error_code ec;
+  if (std::filesystem::exists(folder, ec)) {
+    if (!std::filesystem::is_directory(folder, ec)) {
+      throw InputError("--out " + folder.string() + ": exists and is not a folder");
+    }
+    bool empty = true;
+    for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+      (void)entry;
+      empty = false;
+      break;
+    }
+    if (!empty && !force) {
+      throw InputError("--out " + folder.string() +
+                       ": folder is not empty; pass --force to write into it");
+    }
+    if (!empty) {
+      // Stale frames from a longer earlier run would join a later analysis of this folder, so
+      // remove what this command writes (frame_* images, truth.json) and nothing else.
+      std::vector<std::filesystem::path> ours;
+      for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+        if (entry.is_regular_file(ec) && is_our_file(entry.path())) ours.push_back(entry.path());
+      }
+      for (const auto& p : ours) std::filesystem::remove(p, ec);
+    }
+    return;
+  }
+  const auto parent = folder.has_parent_path() ? folder.parent_path() : ".";
+  if (!std::filesystem::is_directory(parent, ec)) {
+    throw InputError("--out " + folder.string() + ": parent folder '" + parent.string() +
+                     "' does not exist");
+  }
+  if (!std::filesystem::create_directory(folder, ec) || ec) {
+    throw InputError("--out " + folder.string() + ": cannot create folder (" + ec.message() +
+                     ")");
+  }
+}
+
+void write_frame(const SynthOptions& o, const std::filesystem::path& folder,
+                 const std::string& format, std::size_t frame) {
+  const cv::Mat image = render_frame(o, frame);
+  std::vector<std::uint8_t> bytes;
+  if (!cv::imencode(extension(format), image, bytes, encode_params(format))) {
+    throw InputError((folder / frame_file_name(o, frame, format)).string() +
+                     ": cannot encode image");
+  }
+  AtomicOutput out(folder / frame_file_name(o, frame, format));
+  {
+    std::ofstream f(out.temp_path(), std::ios::binary);
+    f.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
+    f.flush();
+    if (!f) throw InputError(out.target().string() + ": cannot write");
+  }
+  out.commit();
+}
+
+}  // namespace
+
+std::string frame_file_name(const SynthOptions& o, std::size_t frame, const std::string& format) {
+  std::size_t digits = 4;
+  for (std::size_t n = o.frames > 0 ? o.frames - 1 : 0; n >= 10000; n /= 10) ++digits;
+  std::string index = std::to_string(frame);
+  if (index.size() < digits) index.insert(0, digits - index.size(), '0');
+  return "frame_" + index + extension(format);
+}
+
+std::string truth_json(const SynthOptions& o, const SynthWriteOptions& w) {
+  using nlohmann::json;
+  const double L = box_width_m(o);
+  const double mm = 1e3;
+  json j;
+  j["format"] = "fingering-synth-truth";
+  j["version"] = 1;
+  j["toolkit_version"] = kVersion;
+  if (!w.command_line.empty()) j["command"] = w.command_line;
+  j["units"] = {{"length", "mm"}, {"k", "cycles per mm"}, {"n", "1/s"}, {"time", "s"},
+                {"phase", "rad"}};
+  j["model"] =
+      "z(x,t) = z0 + sum_m a_m(t) cos(2 pi m x / L + phase_m), a_m(t) = sqrt(plateau_m^2 + "
+      "(A0_m exp(n_m t))^2), onset_m = ln(plateau_m / A0_m) / n_m; x from the left side wall "
+      "(left edge of box_roi_px), z above the bottom edge of the frame, L = box_width_mm; heavy "
+      "above z";
+  const Roi roi = interior_roi(o);
+  j["geometry"] = {
+      {"width_px", o.width_px},
+      {"height_px", o.height_px},
+      {"px_per_mm", o.px_per_m / mm},
+      {"wall_px", o.wall_px},
+      {"box_roi_px", {roi.x, roi.y, roi.width, roi.height}},
+      {"box_width_mm", L * mm},
+      {"height_mm", o.height_px / o.px_per_m * mm},
+      {"z0_mm", mean_height_m(o) * mm},
+      {"heavy_phase", o.heavy == HeavyPhase::kBright ? "bright" : "dark"},
+  };
+  j["particles"] = {
+      {"d_heavy_mm", o.d_heavy_m * mm},     {"d_light_mm", o.d_light_m * mm},
+      {"d_heavy_px", o.d_heavy_m * o.px_per_m}, {"d_light_px", o.d_light_m * o.px_per_m},
+      {"heavy_grey", o.heavy_grey},         {"light_grey", o.light_grey},
+      {"noise_sd", o.noise_sd},             {"highlights_per_mpx", o.highlights_per_mpx},
+  };
+  json modes = json::array();
+  std::size_t dominant = 0;
+  for (std::size_t i = 0; i < o.modes.size(); ++i) {
+    const SynthMode& m = o.modes[i];
+    if (m.n_per_s > o.modes[dominant].n_per_s) dominant = i;
+    modes.push_back({{"m", m.m},
+                     {"k_per_mm", m.k_per_m(L) / mm},
+                     {"wavelength_mm", L / m.m * mm},
+                     {"n_per_s", m.n_per_s},
+                     {"A0_mm", m.a0_m * mm},
+                     {"plateau_mm", m.plateau_m * mm},
+                     {"phase_rad", m.phase_rad},
+                     {"onset_s", m.onset_s()}});
+  }
+  j["modes"] = modes;
+  j["dominant_mode"] = {{"index", dominant},
+                        {"m", o.modes[dominant].m},
+                        {"k_per_mm", o.modes[dominant].k_per_m(L) / mm},
+                        {"n_per_s", o.modes[dominant].n_per_s}};
+  j["overhang"] = o.overhang;
+  j["bit_depth"] = o.bit_depth;
+  j["file_format"] = w.format;
+  j["seed"] = o.seed;
+  j["fps"] = o.fps;
+  j["frame_count"] = o.frames;
+  json frames = json::array();
+  for (std::size_t f = 0; f < o.frames; ++f) {
+    const double t = frame_time_s(o, f);
+    json amps = json::array();
+    for (const SynthMode& m : o.modes) amps.push_back(m.amplitude_m(t) * mm);
+    frames.push_back({{"file", frame_file_name(o, f, w.format)}, {"t_s", t}, {"a_mm", amps}});
+  }
+  j["frames"] = frames;
+  return j.dump(1) + "\n";
+}
+
+void write_synth_frames(const SynthOptions& o, const std::filesystem::path& folder,
+                        const SynthWriteOptions& w, Progress* progress) {
+  validate(o);
+  check_format(o, w.format);
+  prepare_folder(folder, w.force);
+
+  unsigned threads = w.threads == 0 ? std::thread::hardware_concurrency() : w.threads;
+  threads = std::clamp<unsigned>(threads, 1u,
+                                 static_cast<unsigned>(std::min<std::size_t>(o.frames, 256)));
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  const auto worker = [&]() {
+    while (!failed.load()) {
+      const std::size_t f = next.fetch_add(1);
+      if (f >= o.frames) return;
+      try {
+        write_frame(o, folder, w.format, f);
+      } catch (...) {
+        std::lock_guard lock(error_mutex);
+        if (!error) error = std::current_exception();
+        failed = true;
+        return;
+      }
+      if (progress) progress->advance();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned i = 1; i < threads; ++i) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  write_text_atomically(folder / "truth.json", truth_json(o, w));
+}
+
+}  // namespace fingering::imaging

@@ -1,0 +1,365 @@
+// The synthetic generator: its model against independent evaluations, and the extraction
+// against the generator's ground truth on textured, noisy frames with highlights.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "fingering/core/error.hpp"
+#include "fingering/imaging/frame_source.hpp"
+#include "fingering/imaging/interface.hpp"
+#include "fingering/imaging/synth.hpp"
+
+namespace fingering::imaging {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A small frame set that still has real grains: 4 px/mm, 100 mm box, 60 mm high.
+SynthOptions small_options() {
+  SynthOptions o;
+  o.px_per_m = 4000.0;
+  o.wall_px = 4;
+  o.width_px = 408;
+  o.height_px = 240;
+  o.frames = 100;
+  o.fps = 20.0;
+  // m, n (1/s), A0 (m), plateau (m), phase: onsets 2.5, 2.9 and 2.3 s; about 25 mm of
+  // displacement at the last frame (t = 4.95 s). 4.5 is a mode that fits no window.
+  o.modes = {{2.0, 1.2, 0.025e-3, 0.5e-3, 0.3}, {3.0, 1.6, 0.004e-3, 0.4e-3, 2.0},
+             {4.5, 1.0, 0.03e-3, 0.3e-3, 4.0}};
+  o.seed = 42;
+  return o;
+}
+
+ExtractOptions extraction_for(const SynthOptions& s) {
+  ExtractOptions e;
+  e.px_per_m = s.px_per_m;
+  e.roi = interior_roi(s);
+  e.wall_px = 10;
+  e.heavy = s.heavy;
+  return e;
+}
+
+// RMS of extracted minus true z over the analysed columns, in px.
+double rms_px(const Interface& f, const SynthTruth& truth, double px_per_m) {
+  EXPECT_EQ(f.z_m.size(), truth.z_m.size());
+  double sum = 0.0;
+  for (std::size_t j = 0; j < truth.z_m.size(); ++j) {
+    const double d = (f.z_m[j] - truth.z_m[j]) * px_per_m;
+    sum += d * d;
+  }
+  return std::sqrt(sum / static_cast<double>(truth.z_m.size()));
+}
+
+TEST(SynthModel, PlateauThenExponentialWithExactOnset) {
+  const SynthMode m{3.0, 1.7, 2e-6, 1.5e-4, 0.0};
+  const double t_on = std::log(1.5e-4 / 2e-6) / 1.7;
+  EXPECT_DOUBLE_EQ(m.onset_s(), t_on);
+  EXPECT_NEAR(m.amplitude_m(t_on), std::sqrt(2.0) * 1.5e-4, 1e-15);  // plateau meets exponential
+  EXPECT_DOUBLE_EQ(m.amplitude_m(0.0), std::hypot(1.5e-4, 2e-6));     // on the plateau
+  const double late = t_on + 4.0;
+  EXPECT_NEAR(m.amplitude_m(late) / (2e-6 * std::exp(1.7 * late)), 1.0, 1e-6);
+  EXPECT_DOUBLE_EQ(m.k_per_m(0.2), 15.0);  // 0.015 mm^-1
+}
+
+TEST(SynthModel, PaperLikeRatesFollowEquationTen) {
+  // Eq. (10) with eta_H = eta_L: n^2 + B K^2 n - G K = 0, solved here directly with K in rad/m
+  // for an L = 200 mm box and B, G chosen so the peak is n_c = 1.7 at mode 3.
+  const double L = 0.2;
+  const double Kc = 2.0 * std::numbers::pi * 3.0 / L;
+  const double B = 1.7 / (Kc * Kc);
+  const double G = 2.0 * 1.7 * 1.7 / Kc;
+  for (double m : {1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.5}) {
+    const double K = 2.0 * std::numbers::pi * m / L;
+    const double b = B * K * K;
+    const double n = 0.5 * (-b + std::sqrt(b * b + 4.0 * G * K));
+    EXPECT_NEAR(paper_like_rate(m), n, 1e-12) << "mode " << m;
+  }
+  EXPECT_DOUBLE_EQ(paper_like_rate(3.0), 1.7);
+  EXPECT_LT(paper_like_rate(2.9), 1.7);
+  EXPECT_LT(paper_like_rate(3.1), 1.7);
+
+  const std::vector<SynthMode> modes = paper_like_modes(5);
+  ASSERT_EQ(modes.size(), 5u);
+  EXPECT_DOUBLE_EQ(modes[1].m, 3.0);
+  EXPECT_NEAR(modes[1].onset_s(), 3.0, 1e-12);
+  for (const SynthMode& m : modes) {
+    EXPECT_GE(m.onset_s(), 3.0 - 1e-12);
+    EXPECT_LE(m.onset_s(), 3.7);
+    EXPECT_LE(m.n_per_s, 1.7);
+  }
+  EXPECT_NE(paper_like_modes(6)[0].phase_rad, modes[0].phase_rad);
+}
+
+TEST(SynthModel, TruthIsTheCosineSumAtColumnCentres) {
+  const SynthOptions o = small_options();
+  const std::size_t frame = 70;
+  const double t = 70.0 / 20.0;
+  const SynthTruth truth = truth_columns(o, frame, 10);
+  const double L = 0.1;  // (408 - 8) px / 4000 px/m
+  EXPECT_DOUBLE_EQ(box_width_m(o), L);
+  ASSERT_EQ(truth.z_m.size(), 380u);
+  for (std::size_t j = 0; j < truth.z_m.size(); j += 37) {
+    const double x = (10.0 + static_cast<double>(j) + 0.5) / 4000.0;
+    double z = 0.03;  // mid-height of 60 mm
+    for (const SynthMode& m : o.modes) {
+      const double e = m.a0_m * std::exp(m.n_per_s * t);
+      z += std::sqrt(m.plateau_m * m.plateau_m + e * e) *
+           std::cos(2.0 * std::numbers::pi * m.m * x / L + m.phase_rad);
+    }
+    EXPECT_DOUBLE_EQ(truth.x_m[j], x);
+    EXPECT_NEAR(truth.z_m[j], z, 1e-12);
+    EXPECT_EQ(truth.overhang[j], 0);
+  }
+}
+
+TEST(SynthRender, DeterministicPerFrameAndSeed) {
+  const SynthOptions o = small_options();
+  const cv::Mat a = render_frame(o, 30);
+  const cv::Mat b = render_frame(o, 30);
+  EXPECT_EQ(cv::countNonZero(a != b), 0);
+  SynthOptions other = o;
+  other.seed = 43;
+  EXPECT_GT(cv::countNonZero(render_frame(other, 30) != a), static_cast<int>(a.total() / 2));
+  EXPECT_GT(cv::countNonZero(render_frame(o, 31) != a), static_cast<int>(a.total() / 2));
+  EXPECT_EQ(a.type(), CV_8UC1);
+  EXPECT_EQ(a.size(), cv::Size(408, 240));
+  // Dark side walls: the first and last wall_px columns are near-black.
+  EXPECT_LT(cv::mean(a(cv::Rect(0, 0, 4, 240)))[0], 30.0);
+  EXPECT_LT(cv::mean(a(cv::Rect(404, 0, 4, 240)))[0], 30.0);
+  // Saturated highlights also in the dark (light-particle) bottom rows.
+  EXPECT_GT(cv::countNonZero(a(cv::Rect(4, 200, 400, 40)) == 255), 0);
+}
+
+TEST(SynthExtract, MatchesTruthWithinAGrainOnTexturedNoisyFrames) {
+  const SynthOptions o = small_options();
+  const double d_light_px = o.d_light_m * o.px_per_m;  // 6.8 px
+  InterfaceExtractor extract(extraction_for(o));
+  for (std::size_t frame : {0u, 40u, 70u, 99u}) {
+    const cv::Mat img = render_frame(o, frame);
+    const Interface f = extract(img);
+    EXPECT_EQ(f.status, FrameStatus::kOk) << "frame " << frame;
+    const double rms = rms_px(f, truth_columns(o, frame, 10), o.px_per_m);
+    EXPECT_LT(rms, 1.0 * d_light_px) << "frame " << frame;
+    // Otsu's level lies between the two phases' grey levels.
+    EXPECT_GT(f.threshold, o.light_grey);
+    EXPECT_LT(f.threshold, o.heavy_grey);
+    EXPECT_EQ(f.overhang_columns, 0u) << "frame " << frame;
+  }
+}
+
+TEST(SynthExtract, FramesOfOnePhaseAreReported) {
+  SynthOptions o = small_options();
+  o.modes = {{3.0, 1.0, 1e-7, 1e-4, 0.0}};  // 0.4 px of plateau only
+  const ExtractOptions e = extraction_for(o);
+  const Interface two = extract_interface(render_frame(o, 0), e);
+  EXPECT_EQ(two.status, FrameStatus::kOk);
+  EXPECT_GT(two.contrast, 4.0);
+  EXPECT_FALSE(two.low_contrast);
+  // Interface at the bottom edge (all heavy) or the top edge (all light): Otsu still splits the
+  // grain texture, and some columns would look valid, but the split has no contrast.
+  for (double z0 : {0.0, o.height_px / o.px_per_m}) {
+    o.z0_m = z0;
+    const Interface one = extract_interface(render_frame(o, 0), e);
+    EXPECT_EQ(one.status, FrameStatus::kNoInterface) << "z0 " << z0;
+    EXPECT_TRUE(one.low_contrast);
+    EXPECT_LT(one.contrast, 3.0);
+    EXPECT_GT(one.contrast, 1.5);
+  }
+}
+
+TEST(SynthExtract, PapersColumnRuleNeedsAClosingOnGrainTextures) {
+  const SynthOptions o = small_options();
+  const cv::Mat img = render_frame(o, 70);
+  const SynthTruth truth = truth_columns(o, 70, 10);
+  ExtractOptions e = extraction_for(o);
+  e.rule = InterfaceRule::kColumn;
+  const double raw = rms_px(extract_interface(img, e), truth, o.px_per_m);
+  e.close_px = 7;  // ~1.5 heavy grain diameters fills the gaps between heavy grains
+  const double closed = rms_px(extract_interface(img, e), truth, o.px_per_m);
+  EXPECT_GT(raw, 10.0 * closed);  // gaps between grains stop the raw scan early
+  EXPECT_LT(closed, o.d_light_m * o.px_per_m);
+}
+
+TEST(SynthExtract, HeavyDarkFramesInvertCorrectly) {
+  SynthOptions o = small_options();
+  o.heavy = HeavyPhase::kDark;
+  const cv::Mat img = render_frame(o, 70);
+  // Heavy on top is dark now.
+  EXPECT_LT(cv::mean(img(cv::Rect(20, 0, 360, 20)))[0], 100.0);
+  ExtractOptions e = extraction_for(o);
+  const Interface f = extract_interface(img, e);
+  EXPECT_EQ(f.status, FrameStatus::kOk);
+  EXPECT_LT(rms_px(f, truth_columns(o, 70, 10), o.px_per_m), o.d_light_m * o.px_per_m);
+  // The wrong phase finds no heavy layer on top: only a few columns under highlights that touch
+  // the top row see a "heavy" speck there.
+  e.heavy = HeavyPhase::kBright;
+  const Interface wrong = extract_interface(img, e);
+  EXPECT_NE(wrong.status, FrameStatus::kOk);
+  EXPECT_LT(wrong.valid_columns, wrong.z_m.size() / 20);
+  e.open_px = 5;  // an opening removes those specks: nothing is left
+  EXPECT_EQ(extract_interface(img, e).status, FrameStatus::kNoInterface);
+}
+
+TEST(SynthExtract, SixteenBitFramesWork) {
+  SynthOptions o = small_options();
+  o.bit_depth = 16;
+  const cv::Mat img = render_frame(o, 70);
+  ASSERT_EQ(img.type(), CV_16UC1);
+  const Interface f = extract_interface(img, extraction_for(o));
+  EXPECT_EQ(f.status, FrameStatus::kOk);
+  EXPECT_GT(f.threshold, 257.0 * o.light_grey);  // 16-bit units
+  EXPECT_LT(f.threshold, 257.0 * o.heavy_grey);
+  EXPECT_LT(rms_px(f, truth_columns(o, 70, 10), o.px_per_m), o.d_light_m * o.px_per_m);
+}
+
+TEST(SynthExtract, MushroomCapIsReportedAsOverhang) {
+  SynthOptions o = small_options();
+  // One deep finger: 1.5 cycles with phase -pi/2 put the only minimum at x = L/2, 25 mm deep.
+  o.modes = {{1.5, 1.0, 25e-3, 0.1e-3, -std::numbers::pi / 2.0}};
+  o.overhang = true;
+  o.height_px = 320;  // z0 = 40 mm: the tip at 15 mm, the cap's bottom at 12 mm
+  const std::size_t frame = 0;
+  const SynthCap cap = overhang_cap(o, 0.0);
+  ASSERT_TRUE(cap.present);
+  EXPECT_NEAR(cap.x_m, 0.05, 1.0 / o.px_per_m);
+  const SynthTruth truth = truth_columns(o, frame, 10);
+  std::size_t truth_count = 0;
+  for (auto v : truth.overhang) truth_count += v;
+  ASSERT_GT(truth_count, 20u);
+
+  // Default overhang_min_m (3 mm): grain-scale notches on the steep flanks do not count.
+  const Interface f = extract_interface(render_frame(o, frame), extraction_for(o));
+  const double grain = o.d_light_m;
+  std::size_t hits = 0;
+  std::size_t left = 0;
+  std::size_t right = 0;
+  for (std::size_t j = 0; j < f.overhang.size(); ++j) {
+    if (!f.overhang[j]) continue;
+    // Every flagged column lies under the cap (give or take a grain), and the column is
+    // multi-valued there: the deepest heavy lies below the first crossing.
+    EXPECT_LT(std::abs(f.x_m[j] - cap.x_m), cap.half_width_m + grain) << j;
+    EXPECT_LT(f.z_deepest_m[j], f.z_m[j] - grain);
+    if (truth.overhang[j]) ++hits;
+    (f.x_m[j] < cap.x_m ? left : right) += 1;
+  }
+  // Both sides of the stem; not all true columns, because the 3 mm opening drops those where
+  // the light wedge above the cap is thinner than that.
+  EXPECT_GE(left, 5u);
+  EXPECT_GE(right, 5u);
+  EXPECT_GE(hits, truth_count / 3);
+  EXPECT_GE(hits + 3, f.overhang_columns);
+}
+
+class SynthFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("fingering_synth_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(SynthFiles, WritesFramesAndTruthThatReadBack) {
+  SynthOptions o = small_options();
+  o.frames = 12;
+  SynthWriteOptions w;
+  w.threads = 3;
+  w.command_line = "test";
+  write_synth_frames(o, dir_, w, nullptr);
+  const FolderSource src(dir_);
+  ASSERT_EQ(src.size(), 12u);
+  EXPECT_EQ(src.path(11).filename(), "frame_0011.png");
+  // Parallel writing gives the same pixels as rendering in order.
+  EXPECT_EQ(cv::countNonZero(src.read(7) != render_frame(o, 7)), 0);
+
+  std::ifstream in(dir_ / "truth.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["frame_count"], 12);
+  EXPECT_EQ(j["frames"].size(), 12u);
+  EXPECT_EQ(j["frames"][5]["file"], "frame_0005.png");
+  EXPECT_DOUBLE_EQ(j["frames"][5]["t_s"].get<double>(), 0.25);
+  EXPECT_NEAR(j["geometry"]["box_width_mm"].get<double>(), 100.0, 1e-9);
+  EXPECT_EQ(j["geometry"]["box_roi_px"], nlohmann::json({4, 0, 400, 240}));
+  ASSERT_EQ(j["modes"].size(), 3u);
+  EXPECT_DOUBLE_EQ(j["modes"][2]["m"].get<double>(), 4.5);
+  EXPECT_NEAR(j["modes"][1]["k_per_mm"].get<double>(), 0.03, 1e-15);
+  EXPECT_NEAR(j["modes"][1]["onset_s"].get<double>(), o.modes[1].onset_s(), 1e-12);
+  EXPECT_NEAR(j["frames"][5]["a_mm"][1].get<double>(), o.modes[1].amplitude_m(0.25) * 1e3, 1e-12);
+  EXPECT_EQ(j["dominant_mode"]["m"], 3.0);
+}
+
+TEST_F(SynthFiles, RefusesNonEmptyFolderWithoutForce) {
+  SynthOptions o = small_options();
+  o.frames = 3;
+  write_synth_frames(o, dir_, {}, nullptr);
+  try {
+    write_synth_frames(o, dir_, {}, nullptr);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "--out " + dir_.string() + ": folder is not empty; pass --force to write into it");
+  }
+  // --force removes stale frames of a longer earlier run, and only our files.
+  o.frames = 5;
+  SynthWriteOptions w;
+  w.force = true;
+  write_synth_frames(o, dir_, w, nullptr);
+  std::ofstream(dir_ / "keep.txt") << "user file";
+  o.frames = 2;
+  write_synth_frames(o, dir_, w, nullptr);
+  EXPECT_EQ(FolderSource(dir_).size(), 2u);
+  EXPECT_TRUE(fs::exists(dir_ / "keep.txt"));
+}
+
+TEST_F(SynthFiles, FormatsAndBitDepths) {
+  SynthOptions o = small_options();
+  o.frames = 2;
+  o.bit_depth = 16;
+  SynthWriteOptions w;
+  w.format = "tiff";
+  write_synth_frames(o, dir_, w, nullptr);
+  const FolderSource src(dir_);
+  EXPECT_EQ(src.depth(), CV_16U);
+  EXPECT_EQ(src.path(0).extension(), ".tiff");
+  EXPECT_EQ(cv::countNonZero(src.read(1) != render_frame(o, 1)), 0);
+  w.format = "jpg";
+  w.force = true;
+  EXPECT_THROW(write_synth_frames(o, dir_, w, nullptr), InputError);  // JPEG is 8-bit
+  w.format = "gif";
+  o.bit_depth = 8;
+  EXPECT_THROW(write_synth_frames(o, dir_, w, nullptr), InputError);
+  w.format = "bmp";
+  write_synth_frames(o, dir_, w, nullptr);
+  EXPECT_EQ(FolderSource(dir_).path(0).extension(), ".bmp");
+}
+
+TEST(SynthValidate, BadOptionsAreNamed) {
+  SynthOptions o = small_options();
+  o.frames = 0;
+  EXPECT_THROW(validate(o), InputError);
+  o = small_options();
+  o.modes[1].plateau_m = 0.0;
+  try {
+    validate(o);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "--modes entry 2: plateau must be > 0 mm, got 0");
+  }
+  o = small_options();
+  o.bit_depth = 12;
+  EXPECT_THROW(validate(o), InputError);
+}
+
+}  // namespace
+}  // namespace fingering::imaging

@@ -1,0 +1,186 @@
+"""End-to-end tests of `fingering synth frames` (Python 3 standard library only).
+
+The binary comes from the environment variable FINGERING_BIN (set by ctest).
+"""
+import json
+import os
+import shutil
+import struct
+import subprocess
+import tempfile
+import unittest
+import zlib
+
+BIN = os.environ.get("FINGERING_BIN", "fingering")
+
+
+def run(*args):
+    return subprocess.run([BIN, *args], capture_output=True, text=True, timeout=300)
+
+
+def png_header(path):
+    """(width, height, bit depth, colour type) from a PNG's IHDR chunk."""
+    with open(path, "rb") as f:
+        data = f.read(33)
+    if data[:8] != b"\x89PNG\r\n\x1a\n" or data[12:16] != b"IHDR":
+        raise AssertionError(f"{path}: not a PNG")
+    width, height, depth, colour = struct.unpack(">IIBB", data[16:26])
+    return width, height, depth, colour
+
+
+def png_rows(path):
+    """Decoded rows of an 8-bit grey PNG (filter types 0-4), as lists of ints."""
+    with open(path, "rb") as f:
+        data = f.read()
+    pos, idat, width, height = 8, b"", 0, 0
+    while pos < len(data):
+        length = struct.unpack(">I", data[pos:pos + 4])[0]
+        kind = data[pos + 4:pos + 8]
+        body = data[pos + 8:pos + 8 + length]
+        if kind == b"IHDR":
+            width, height = struct.unpack(">II", body[:8])
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + length
+    raw = zlib.decompress(idat)
+    rows, prev, stride = [], [0] * width, width + 1
+    for r in range(height):
+        line = raw[r * stride:(r + 1) * stride]
+        ftype, cur = line[0], list(line[1:])
+        for i in range(width):
+            a = cur[i - 1] if i > 0 else 0
+            b = prev[i]
+            c = prev[i - 1] if i > 0 else 0
+            if ftype == 1:
+                cur[i] = (cur[i] + a) & 255
+            elif ftype == 2:
+                cur[i] = (cur[i] + b) & 255
+            elif ftype == 3:
+                cur[i] = (cur[i] + (a + b) // 2) & 255
+            elif ftype == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                pred = a if pa <= pb and pa <= pc else (b if pb <= pc else c)
+                cur[i] = (cur[i] + pred) & 255
+        rows.append(cur)
+        prev = cur
+    return rows
+
+
+class SynthFramesTest(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="fingering_cli_synth_")
+        self.out = os.path.join(self.tmp, "frames")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def synth(self, *extra, out=None):
+        return run("synth", "frames", "--out", out or self.out, "--frames", "6", "--fps", "25",
+                   "--width-px", "208", "--height-px", "120", "--px-per-mm", "2", "--quiet",
+                   *extra)
+
+    def assert_bad(self, result, flag):
+        self.assertEqual(result.returncode, 2, result.stderr)
+        lines = result.stderr.strip().splitlines()
+        self.assertEqual(len(lines), 1, result.stderr)
+        self.assertIn(flag, lines[0])
+        self.assertTrue(lines[0].startswith("fingering: error: "), lines[0])
+
+    def test_writes_frames_and_truth(self):
+        r = self.synth("--seed", "7")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        files = sorted(os.listdir(self.out))
+        self.assertEqual(files, [f"frame_{i:04d}.png" for i in range(6)] + ["truth.json"])
+        self.assertEqual(png_header(os.path.join(self.out, "frame_0003.png")), (208, 120, 8, 0))
+        with open(os.path.join(self.out, "truth.json")) as f:
+            truth = json.load(f)
+        self.assertEqual(truth["format"], "fingering-synth-truth")
+        self.assertEqual(truth["frame_count"], 6)
+        self.assertEqual([fr["file"] for fr in truth["frames"]], files[:6])
+        self.assertAlmostEqual(truth["frames"][5]["t_s"], 5 / 25)
+        geo = truth["geometry"]
+        self.assertEqual(geo["box_roi_px"], [4, 0, 200, 120])
+        self.assertAlmostEqual(geo["box_width_mm"], 100.0)
+        self.assertAlmostEqual(geo["px_per_mm"], 2.0)
+        # Default modes: 2..6, mode 3 fastest at 1.7/s with its onset at 3 s; k = m / L.
+        modes = truth["modes"]
+        self.assertEqual([m["m"] for m in modes], [2, 3, 4, 5, 6])
+        fastest = max(modes, key=lambda m: m["n_per_s"])
+        self.assertEqual(fastest["m"], 3)
+        self.assertAlmostEqual(fastest["n_per_s"], 1.7)
+        self.assertAlmostEqual(fastest["onset_s"], 3.0)
+        for m in modes:
+            self.assertAlmostEqual(m["k_per_mm"], m["m"] / 100.0)
+            # The onset is where the plateau meets the exponential.
+            self.assertAlmostEqual(m["A0_mm"] * 2.718281828459045 ** (m["n_per_s"] * m["onset_s"]),
+                                   m["plateau_mm"], places=9)
+
+    def test_frames_show_heavy_bright_on_top_and_dark_walls(self):
+        r = self.synth()
+        self.assertEqual(r.returncode, 0, r.stderr)
+        rows = png_rows(os.path.join(self.out, "frame_0000.png"))
+        top = [v for row in rows[:20] for v in row[20:188]]
+        bottom = [v for row in rows[-20:] for v in row[20:188]]
+        wall = [v for row in rows for v in row[:4]]
+        self.assertGreater(sum(top) / len(top), 150)
+        self.assertLess(sum(bottom) / len(bottom), 80)
+        self.assertLess(sum(wall) / len(wall), 30)
+
+    def test_same_seed_same_frames(self):
+        other = os.path.join(self.tmp, "again")
+        self.assertEqual(self.synth("--seed", "3").returncode, 0)
+        self.assertEqual(self.synth("--seed", "3", "--threads", "1", out=other).returncode, 0)
+        for name in ("frame_0002.png", "truth.json"):
+            with open(os.path.join(self.out, name), "rb") as a, \
+                    open(os.path.join(other, name), "rb") as b:
+                if name == "truth.json":
+                    ja, jb = json.load(a), json.load(b)
+                    ja.pop("command"), jb.pop("command")
+                    self.assertEqual(ja, jb)
+                else:
+                    self.assertEqual(a.read(), b.read())
+
+    def test_custom_modes_sixteen_bit_tiff_and_overhang(self):
+        r = self.synth("--modes", "3:1.7:0.001:0.2,4.5:1.2:0.002:0.1:0.5", "--bit-depth", "16",
+                       "--format", "tiff", "--overhang")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertTrue(os.path.exists(os.path.join(self.out, "frame_0005.tiff")))
+        with open(os.path.join(self.out, "truth.json")) as f:
+            truth = json.load(f)
+        self.assertEqual(truth["bit_depth"], 16)
+        self.assertTrue(truth["overhang"])
+        self.assertEqual([m["m"] for m in truth["modes"]], [3, 4.5])
+        self.assertAlmostEqual(truth["modes"][1]["phase_rad"], 0.5)
+        self.assertAlmostEqual(truth["modes"][1]["A0_mm"], 0.002)
+        self.assertAlmostEqual(truth["modes"][0]["onset_s"], __import__("math").log(200) / 1.7)
+
+    def test_refuses_non_empty_folder_without_force(self):
+        self.assertEqual(self.synth().returncode, 0)
+        r = self.synth()
+        self.assert_bad(r, "--out")
+        self.assertIn("--force", r.stderr)
+        r = self.synth("--force", "--format", "bmp")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        files = sorted(os.listdir(self.out))
+        self.assertEqual(files, [f"frame_{i:04d}.bmp" for i in range(6)] + ["truth.json"])
+
+    def test_bad_flags_exit_2_with_one_line(self):
+        self.assert_bad(self.synth("--bit-depth", "12"), "--bit-depth")
+        self.assert_bad(self.synth("--format", "gif"), "--format")
+        self.assert_bad(self.synth("--format", "jpg", "--bit-depth", "16"), "--bit-depth")
+        self.assert_bad(self.synth("--modes", "3:1.7:0.001"), "--modes entry 1")
+        self.assert_bad(self.synth("--modes", "3:1.7:0.001:0.2,x:1:1:1"), "--modes entry 2")
+        self.assert_bad(self.synth("--modes", "3:1.7:0:0.2"), "--modes entry 1")
+        self.assert_bad(self.synth("--fps", "0"), "--fps")
+        self.assert_bad(self.synth("--px-per-mm", "-1"), "--px-per-mm")
+        self.assert_bad(self.synth("--heavy", "grey"), "--heavy")
+        self.assert_bad(self.synth("--frames", "many"), "--frames")
+        self.assert_bad(run("synth", "frames", "--frames", "3"), "--out")
+        missing_parent = os.path.join(self.tmp, "no", "such", "dir")
+        self.assert_bad(self.synth(out=missing_parent), "--out")
+        self.assertFalse(os.path.exists(self.out))  # nothing written for bad flags
+
+
+if __name__ == "__main__":
+    unittest.main()
