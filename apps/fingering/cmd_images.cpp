@@ -107,8 +107,9 @@ FrameResult process(imaging::InterfaceExtractor& extract, const cv::Mat& grey,
     if (r.interface.status == imaging::FrameStatus::kNoInterface) {
       r.error = name + ": no interface found (the frame is all one phase; check --heavy, --roi "
                        "and the threshold)";
-    } else if (2 * r.interface.valid_columns < columns) {
-      // A wrong --heavy or a bad ROI leaves a few columns where highlights touch the top row.
+    } else if (10 * r.interface.valid_columns < columns) {
+      // A wrong --heavy or a bad ROI leaves a few columns where highlights touch the top row
+      // (late frames whose fingers leave the ROI lose columns too, but far fewer).
       r.error = name + ": an interface in only " + std::to_string(r.interface.valid_columns) +
                 " of " + std::to_string(columns) + " columns (check --heavy, --roi and the threshold)";
     } else {
