@@ -16,6 +16,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <optional>
 
 #include "analysis_flags.hpp"
 #include "commands.hpp"
@@ -141,17 +142,43 @@ double pressure_at_interface(const coarsegrain::Fields& map, const std::vector<d
   return x.empty() ? 0.0 : sum / static_cast<double>(x.size());
 }
 
+// The region analysed: the simulation box, with x (and y unless periodic) narrowed to where the
+// particles are. LIGGGHTS boxes are usually a little larger than the container (mesh walls must
+// stay inside), and averaging over the empty margins would dilute phi and sigma and shift the
+// box modes. Fixed from the first snapshot, so every snapshot uses the same grids.
+particles::Box analysis_region(const particles::Snapshot& s) {
+  particles::Box r = s.box;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double rad = s.has_radius() ? s.radius_m[i] : 0.0;
+    lo = lo.cwiseMin(s.position_m[i] - Eigen::Vector3d::Constant(rad));
+    hi = hi.cwiseMax(s.position_m[i] + Eigen::Vector3d::Constant(rad));
+  }
+  for (int a = 0; a < 2; ++a) {
+    if (s.box.periodic[static_cast<std::size_t>(a)] || s.size() == 0) continue;
+    r.lo[a] = std::max(s.box.lo[a], lo[a]);
+    r.hi[a] = std::min(s.box.hi[a], hi[a]);
+  }
+  return r;
+}
+
 SnapshotResult process(const particles::Snapshot& s, const particles::Contacts* pair,
                        const particles::Contacts* wall, const DumpsFlags& f,
-                       const phases::PhaseRule& rule, bool keep_render) {
+                       const phases::PhaseRule& rule, const particles::Box& region,
+                       bool keep_render) {
   particles::validate_snapshot(s);
   particles::require_columns(s, {"x", "y", "z", "radius"}, "phases and coarse-graining");
+  std::vector<particles::Contacts> cs;
+  if (pair) cs.push_back(*pair);
+  if (wall) cs.push_back(*wall);
+  for (const auto& c : cs) particles::check_contacts(c, s);
   SnapshotResult r;
   r.time_s = s.time_s;
   r.step = s.step;
   r.source = s.source;
   const auto heavy = phases::classify(s, rule);
-  const auto& box = s.box;
+  const auto& box = region;
   // Interface.
   if (f.interface == "particles") {
     const auto pi = phases::particle_interface(s, heavy, f.column_mm * 1e-3, f.bin_mm * 1e-3,
@@ -163,6 +190,10 @@ SnapshotResult process(const particles::Snapshot& s, const particles::Contacts* 
   } else {
     phases::RenderOptions ro;
     ro.px_per_m = f.render_px_per_mm * 1e3;
+    ro.x_lo = box.lo.x();
+    ro.x_hi = box.hi.x();
+    ro.z_lo = box.lo.z();
+    ro.z_hi = box.hi.z();
     const cv::Mat mask = phases::render_heavy_mask(s, heavy, ro);
     imaging::ExtractOptions eo;
     eo.px_per_m = ro.px_per_m;
@@ -189,15 +220,12 @@ SnapshotResult process(const particles::Snapshot& s, const particles::Contacts* 
   r.interface_height_m = zsum / static_cast<double>(zn);
 
   // Coarse-graining: 1D profile over z and 2D x-z map.
-  std::vector<particles::Contacts> cs;
-  if (pair) cs.push_back(*pair);
-  if (wall) cs.push_back(*wall);
-  for (const auto& c : cs) particles::check_contacts(c, s);
   r.with_contacts = !cs.empty();
   coarsegrain::Options co;
   co.kernel = kernel_of(f.cg_kernel);
   co.width_m = f.cg_width_mm * 1e-3;
-  co.periodic = box.periodic;
+  co.periodic = s.box.periodic;
+  co.grid.region = box;
   co.threads = 2;
   co.grid.axes = {false, false, true};
   co.grid.cells = {1, 1, std::max(4, static_cast<int>(std::lround((box.hi.z() - box.lo.z()) /
@@ -255,11 +283,12 @@ int run_dumps(const DumpsFlags& f) {
   std::vector<SnapshotResult> results;
   std::vector<std::string> inputs;
   Progress progress("snapshots", 0, Progress::terminal_enabled(f.output.quiet));
-  auto handle = [&](const particles::Snapshot& s) {
-    const auto p = pairs.find(s.step);
+  std::optional<particles::Box> region;
+  auto handle = [&](const particles::Snapshot& s, const particles::Contacts* pair) {
+    if (!region) region = analysis_region(s);
     const auto w = walls.find(s.step);
-    results.push_back(process(s, p == pairs.end() ? nullptr : &p->second,
-                              w == walls.end() ? nullptr : &w->second, f, rule, true));
+    results.push_back(process(s, pair, w == walls.end() ? nullptr : &w->second, f, rule, *region,
+                              true));
     progress.advance();
   };
   for (const auto& path : f.inputs) {
@@ -275,8 +304,7 @@ int run_dumps(const DumpsFlags& f) {
       particles::Snapshot s;
       particles::Contacts c;
       while (reader.next(s, &c)) {
-        results.push_back(process(s, c.size() ? &c : nullptr, nullptr, f, rule, true));
-        progress.advance();
+        handle(s, c.size() ? &c : nullptr);
         c = particles::Contacts{};
       }
     } else {
@@ -284,7 +312,10 @@ int run_dumps(const DumpsFlags& f) {
       o.timestep_s = f.dt;
       particles::DumpCustomReader reader(path, o);
       particles::Snapshot s;
-      while (reader.next(s)) handle(s);
+      while (reader.next(s)) {
+        const auto p = pairs.find(s.step);
+        handle(s, p == pairs.end() ? nullptr : &p->second);
+      }
     }
   }
   progress.finish();

@@ -167,7 +167,7 @@ class DumpsBadInput(unittest.TestCase):
         self.assertFalse(os.path.exists(self.out))
 
     def small(self, name, columns="id type x y z vx vy vz radius mass", types=(1, 2)):
-        atoms = [(1, types[0], 0.01, 0.001, 0.01, 0.001, 1e-5), (2, types[1], 0.01, 0.001, 0.03, 0.001, 2e-5)]
+        atoms = [(1, types[0], 0.005, 0.001, 0.01, 0.001, 1e-5), (2, types[1], 0.035, 0.001, 0.03, 0.001, 2e-5)]
         path = os.path.join(self.tmp, name)
         write_dump(path, [(0, atoms), (100, atoms)], [(0, 0.04), (0, 0.002), (0, 0.04)], columns)
         return path
@@ -208,7 +208,7 @@ class DumpsBadInput(unittest.TestCase):
     def test_nan_in_dump(self):
         path = self.small("nan.txt")
         with open(path) as f:
-            text = f.read().replace("0.03 0 0 0", "nan 0 0 0", 1)
+            text = f.read().replace("0.035 0.001 0.03", "0.035 0.001 nan", 1)
         with open(path, "w") as f:
             f.write(text)
         self.assert_fails(["dumps", path, "--heavy-type", 2, "--light-type", 1, "--out", self.out],
