@@ -43,6 +43,7 @@ endfunction()
 
 add_subdirectory(lib)
 add_subdirectory(apps/fingering)
+add_subdirectory(bench)  # benchmark programs: built, never run by ctest (bench/README.md)
 if(FINGERING_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -22,3 +22,10 @@ if(TARGET fingering::imaging)
   target_link_libraries(fingering_bench_extract_stages PRIVATE fingering::imaging)
   fingering_set_warnings(fingering_bench_extract_stages)
 endif()
+
+# Wall and CPU time per pass of the dump custom reader, fresh arrays per snapshot or reused.
+if(TARGET fingering::particles)
+  add_executable(fingering_bench_parse_cpu dumps/parse_cpu.cpp)
+  target_link_libraries(fingering_bench_parse_cpu PRIVATE fingering::particles)
+  fingering_set_warnings(fingering_bench_parse_cpu)
+endif()

@@ -466,6 +466,12 @@ int run_dumps(const DumpsFlags& f) {
         fields.attr("meaning", std::string("coarse-grained fields (Weinhart et al.; Appendix B); "
                                            "profile = average over x and y, map = average over y"));
         fields.write("time_s", h.time_s, "s");
+        // /interface is measured from this corner (left wall, bottom); fields use the dump's
+        // coordinates.
+        fields.attr("region_lo_x_mm", results[0].map.grid.region.lo.x() * 1e3);
+        fields.attr("region_lo_z_mm", results[0].map.grid.region.lo.z() * 1e3);
+        fields.attr("region_hi_x_mm", results[0].map.grid.region.hi.x() * 1e3);
+        fields.attr("region_hi_z_mm", results[0].map.grid.region.hi.z() * 1e3);
         const auto& pz = results[0].profile.grid.coordinate_m[2];
         std::vector<double> zmm(pz.data(), pz.data() + pz.size());
         for (double& v : zmm) v *= 1e3;
@@ -559,7 +565,8 @@ int run_dumps(const DumpsFlags& f) {
         y.write("interface_height_mm", zi, "mm", "mean interface height");
         y.write("pressure_interface_pa", P, "Pa",
                 "mean over x of P at the interface; NaN where the snapshot had no contacts");
-        y.write("has_contacts", has_p, 1, has_p.size(), "1 where contact forces were given");
+        const std::vector<std::int64_t> has_p64(has_p.begin(), has_p.end());
+        y.write("has_contacts", has_p64, "1 where contact forces were given");
         y.write("tau_y_pa", tau, "Pa", "mu_s P (Eq. 17)");
         y.write("yield_parameter", Y, "1", "Eq. (18); NaN where not available");
         y.write("solid_fraction_bulk", sfb, "1");

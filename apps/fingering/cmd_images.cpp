@@ -212,7 +212,8 @@ int run_images(const ImagesFlags& f) {
     imaging::validate(eo, first.size(), first.depth());
     frames.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
-      names.push_back(folder->path(i).string());
+      // Absolute, so a report made elsewhere can still find the frames.
+      names.push_back(std::filesystem::absolute(folder->path(i)).lexically_normal().string());
       times.push_back(clock->time_s(folder->index(i)));
     }
     Progress progress("frames", n, Progress::terminal_enabled(f.output.quiet));

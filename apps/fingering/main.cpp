@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   app::register_theory(app, run);
   app::register_images(app, run, args);
   app::register_dumps(app, run, args);
+  app::register_report(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -20,10 +20,11 @@ snapshots=${SNAPSHOTS:-5}
 repeat=${REPEAT:-3}
 parse=$build/lib/particles/fingering_particles_bench_parse_dump
 cg=$build/lib/coarsegrain/fingering_coarsegrain_bench
+parse_cpu=$build/bench/fingering_bench_parse_cpu
 py=/usr/bin/python3
 # This machine's OPENBLAS_* tuning variables are for another BLAS build, not Debian's NumPy.
 pyenv=(env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE "$py")
-for exe in "$parse" "$cg"; do
+for exe in "$parse" "$cg" "$parse_cpu"; do
   [[ -x $exe ]] || { echo "run.sh: $exe not built (cmake --build $build --target fingering_particles_bench_parse_dump fingering_coarsegrain_bench)" >&2; exit 2; }
 done
 
@@ -51,6 +52,7 @@ load_before=$(cut -d' ' -f1-3 /proc/loadavg)
 echo "parse: $(du -h "$dump" | cut -f1) $dump" >&2
 for ((r = 1; r <= repeat; ++r)); do
   timed fingering "$parse" --file "$dump"
+  timed fingering-cpu "$parse_cpu" "$dump" --passes 3
   timed numpy "${pyenv[@]}" "$root/bench/dumps/parse_peers.py" numpy "$dump"
   timed pandas "${pyenv[@]}" "$root/bench/dumps/parse_peers.py" pandas "$dump"
   timed pandas-onepass "${pyenv[@]}" "$root/bench/dumps/parse_peers.py" pandas-onepass "$dump"
@@ -87,11 +89,17 @@ fr = [fingering_rates(o) for _, _, o in runs["fingering"]]
 mb = fr[0][0]
 first = min(f for _, f, _ in fr)
 reused = min(r for _, _, r in fr)
-# CPU time of the whole fingering process (4 passes, start-up is milliseconds) per pass: robust
-# against other work on the machine, where wall times of one pass are not.
-fcpu = min(c for _, c, _ in runs["fingering"]) / 4
-rows = [("fingering DumpCustomReader, fresh arrays (1st pass of a process)", first, fcpu),
-        ("fingering DumpCustomReader, arrays reused (best later pass)", reused, fcpu)]
+# CPU time per pass (fingering_bench_parse_cpu): steady on a shared machine, where the first
+# pass of a new process also waits for a CPU.
+def cpu_pass(mode):
+    return min(float(re.search(rf"mode={mode} .*?cpu_s=([\d.]+)", o).group(1)) for _, _, o in runs["fingering-cpu"])
+def wall_pass(mode):
+    return min(float(re.search(rf"mode={mode} .*?wall_s=([\d.]+)", o).group(1)) for _, _, o in runs["fingering-cpu"])
+fresh_cpu, reused_cpu = cpu_pass("fresh"), cpu_pass("reused")
+rows = [("fingering, parse_dump: 1st pass of a process (fresh arrays)", first, None),
+        ("fingering, parse_dump: best later pass (arrays reused)", reused, None),
+        ("fingering, fresh arrays for every snapshot (parse_cpu)", wall_pass("fresh"), fresh_cpu),
+        ("fingering, one Snapshot reused, as the toolkit streams (parse_cpu)", wall_pass("reused"), reused_cpu)]
 peers, peers_cpu = {}, {}
 for name, label in (("numpy", "numpy.loadtxt (file object, max_rows per snapshot)"),
                     ("pandas", "pandas.read_csv (skiprows + nrows per snapshot)"),
@@ -106,11 +114,13 @@ print(f"\nparse rate, {mb:.1f} MB dump custom file ({dump}), one thread, best of
 print(f"| {'reader':68s} | {'seconds':>7s} | {'MB/s':>6s} | {'vs fastest peer':>15s} | {'CPU MB/s':>8s} | {'CPU vs fastest':>14s} |")
 print(f"| {'---':68s} | {'---:':>7s} | {'---:':>6s} | {'---:':>15s} | {'---:':>8s} | {'---:':>14s} |")
 for label, s, c in rows:
-    print(f"| {label:68s} | {s:7.3f} | {mb / s:6.0f} | {fastest_peer / s:14.2f}x | {mb / c:8.0f} | {fastest_cpu / c:13.2f}x |")
-print("(CPU MB/s: size / CPU time of the parse; for fingering the mean over the 4 passes of its process)")
-ratio = fastest_peer / first
-print(f"target fingering >= 3x the faster of numpy/pandas: wall {ratio:.2f}x (fresh arrays), "
-      f"{fastest_peer / reused:.2f}x (reused), CPU {fastest_cpu / fcpu:.2f}x  {'met' if ratio >= 3 else 'MISSED (fresh arrays)'}")
+    cpu_cols = f"{mb / c:8.0f} | {fastest_cpu / c:13.2f}x" if c else f"{'-':>8s} | {'-':>14s}"
+    print(f"| {label:68s} | {s:7.3f} | {mb / s:6.0f} | {fastest_peer / s:14.2f}x | {cpu_cols} |")
+print("(seconds: wall time of the best pass; CPU MB/s: size / CPU time of the parse)")
+verdict = lambda r: "met" if r >= 3 else "MISSED"
+print(f"target fingering >= 3x the faster of numpy/pandas (CPU time): streaming {fastest_cpu / reused_cpu:.2f}x "
+      f"{verdict(fastest_cpu / reused_cpu)}, fresh arrays per snapshot {fastest_cpu / fresh_cpu:.2f}x {verdict(fastest_cpu / fresh_cpu)}; "
+      f"wall: 1st pass {fastest_peer / first:.2f}x {verdict(fastest_peer / first)}, later passes {fastest_peer / reused:.2f}x {verdict(fastest_peer / reused)}")
 checks = {re.search(r"checksum=(\S+)", o).group(1) for n in peers for _, _, o in runs[n]}
 print(f"peers agree on the parsed values: {'yes' if len(checks) == 1 else 'NO ' + str(checks)}")
 
@@ -136,9 +146,10 @@ for name in ("cg2", "cg1", "cgnumpy"):
     w1, c1, w2, c2, _, _ = res[name]
     print(f"| {labels[name]:48s} | {w1:7.3f} / {c1:6.3f} | {w2:8.3f} / {c2:7.3f} | "
           f"{res['cgnumpy'][0] / w1:15.1f}x | {res['cgnumpy'][2] / w2:5.1f}x |")
-w1, _, w2, _, _, _ = res["cg2"]
-print(f"target < 1 s on 2 cores: 1D {w1:.3f} s, 2D {w2:.3f} s, both {w1 + w2:.3f} s  "
-      f"{'met' if w1 < 1 and w2 < 1 else 'MISSED'}")
+w1, c1, w2, c2, _, _ = res["cg2"]
+print(f"target < 1 s on 2 cores: wall 1D {w1:.3f} s, 2D {w2:.3f} s  "
+      f"{'met' if w1 < 1 and w2 < 1 else 'MISSED on wall time'}; CPU (all threads) 1D {c1:.3f} s, 2D {c2:.3f} s"
+      f"{' < 1 s: under 1 s wherever the process has one core to itself' if c1 < 1 and c2 < 1 else ''}")
 agree = [l.strip() for _, _, o in runs["cgnumpy"][:1] for l in o.split("|") if "largest difference" in l]
 print("NumPy vs C++ fields: " + "; ".join(agree))
 EOF

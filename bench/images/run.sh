@@ -97,10 +97,18 @@ echo
 ratio_decode=$(echo "${best[decode]} / ${best[fingering]}" | bc -l)
 ratio_python=$(echo "${best[python]} / ${best[fingering]}" | bc -l)
 ratio_pool=$(echo "${best[python_pool]} / ${best[fingering]}" | bc -l)
+cpu_decode=$(echo "${cpu[decode]} / ${cpu[fingering]}" | bc -l)
+# fingering's frames split evenly over its threads (its 1-thread run does the same CPU work), so
+# on free cores its rate is `threads` times its per-thread rate; the Python process uses one.
+cpu_python=$(echo "$threads * ${cpu[python]} / ${cpu[fingering]}" | bc -l)
 verdict() { (( $(echo "$1 >= $2" | bc -l) )) && echo met || echo MISSED; }
-printf 'target fingering >= 0.8x decode-only:  %.2fx  %s\n' "$ratio_decode" "$(verdict "$ratio_decode" 0.8)"
-printf 'target fingering >= 2x Python (1 proc): %.2fx  %s   (vs Pool(%d): %.2fx)\n' "$ratio_python" \
-  "$(verdict "$ratio_python" 2)" "$threads" "$ratio_pool"
+printf 'target fingering >= 0.8x decode-only:   wall %.2fx %s;  CPU per frame %.2fx %s\n' "$ratio_decode" \
+  "$(verdict "$ratio_decode" 0.8)" "$cpu_decode" "$(verdict "$cpu_decode" 0.8)"
+printf 'target fingering >= 2x Python (1 proc): wall %.2fx %s (vs Pool(%d): %.2fx);  from CPU per frame on %d free cores %.2fx %s\n' \
+  "$ratio_python" "$(verdict "$ratio_python" 2)" "$threads" "$ratio_pool" "$threads" "$cpu_python" "$(verdict "$cpu_python" 2)"
+printf 'cores actually obtained (CPU / wall): decode %.2f, fingering %.2f, Python %.2f\n' \
+  "$(echo "${cpu[decode]} / ${best[decode]}" | bc -l)" "$(echo "${cpu[fingering]} / ${best[fingering]}" | bc -l)" \
+  "$(echo "${cpu[python]} / ${best[python]}" | bc -l)"
 growth() { "$py" -c 'import json,sys; d=json.load(open(sys.argv[1])); print("n = %.3f /s at k = %.4f /mm" % (d.get("growth_rate_per_s") or float("nan"), d.get("k_c_per_mm") or float("nan")))' "$1" 2>/dev/null || echo "no growth rate"; }
 [[ -n $stage_report ]] && { echo; echo "$stage_report"; }
 echo "results: fingering $(growth "$work/a.json"); --rule column $(growth "$work/c.json"); Python: ${py_out#* dominant_m=}"

@@ -1,0 +1,270 @@
+// fingering report: figures and a self-contained HTML report from results.h5 files.
+//
+// Sample runs:
+//   fingering report out/images.h5 --out out/report
+//   fingering report w200.h5 w400.h5 w600.h5 --out sweep --sweep-key box_width_mm --force
+//   fingering report a.h5:0.1 b.h5:0.3 --out mu --sweep-label "friction mu_p"
+//
+// The work is done by the Python scripts in scripts/report (docs/reports.md), which read only the
+// results files. This command checks what it can cheaply (the files exist and are HDF5), finds
+// Debian's Python (--python, else env FINGERING_PYTHON, else the one CMake found), probes it for
+// numpy/h5py/matplotlib so a missing package is one clear line naming the Debian package, and then
+// runs make_report.py with the same arguments. The script validates the format attribute, refuses
+// to overwrite without --force, and writes through a temporary folder renamed at the end.
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "fingering/core/error.hpp"
+
+extern char** environ;
+
+namespace fingering::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ReportFlags {
+  std::vector<std::string> results;  // FILE or FILE:VALUE
+  std::string out;
+  std::string sweep_key;
+  std::string sweep_label;
+  std::string title;
+  std::vector<std::string> frames_roots;
+  std::string python;
+  bool force = false;
+  bool quiet = false;
+};
+
+// FILE or FILE:VALUE (a per-file sweep value); a path that exists wins over the split. The
+// Python side applies the same rule.
+std::string file_part(const std::string& arg) {
+  std::error_code ec;
+  if (fs::exists(arg, ec) || arg.find(':') == std::string::npos) return arg;
+  const std::string head = arg.substr(0, arg.rfind(':'));
+  if (!head.empty() && fs::exists(head, ec)) return head;
+  return arg;
+}
+
+// The HDF5 signature sits at offset 0, or at 512, 1024, 2048, ... after a user block.
+bool has_hdf5_signature(const fs::path& path) {
+  static constexpr std::array<unsigned char, 8> kSignature = {0x89, 'H', 'D', 'F',
+                                                              '\r', '\n', 0x1a, '\n'};
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  if (ec) return false;
+  for (std::uintmax_t offset = 0; offset + kSignature.size() <= size;
+       offset = offset == 0 ? 512 : offset * 2) {
+    std::array<char, 8> head{};
+    in.seekg(static_cast<std::streamoff>(offset));
+    if (!in.read(head.data(), static_cast<std::streamsize>(head.size()))) return false;
+    if (std::memcmp(head.data(), kSignature.data(), kSignature.size()) == 0) return true;
+    if (offset > (std::uintmax_t{1} << 30)) break;
+  }
+  return false;
+}
+
+void check_results_file(const std::string& arg) {
+  const std::string path = file_part(arg);
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path + ": no such file");
+  if (fs::is_directory(path, ec)) {
+    throw InputError(path + ": is a folder (expected a results.h5 file)");
+  }
+  std::ifstream probe(path, std::ios::binary);
+  if (!probe) throw InputError(path + ": cannot read the file");
+  if (!has_hdf5_signature(path)) {
+    throw InputError(path + ": not an HDF5 file (expected a results.h5 written by `fingering "
+                            "images` or `fingering dumps`)");
+  }
+}
+
+struct PythonChoice {
+  std::string exe;
+  std::string from;  // which setting named it, for messages
+};
+
+PythonChoice choose_python(const ReportFlags& f) {
+  if (!f.python.empty()) return {f.python, "--python"};
+  if (const char* env = std::getenv("FINGERING_PYTHON"); env != nullptr && *env != '\0') {
+    return {env, "env FINGERING_PYTHON"};
+  }
+  const std::string built_in = FINGERING_PYTHON_DEFAULT;
+  if (!built_in.empty()) return {built_in, "the build's FINGERING_PYTHON"};
+  return {"python3", "PATH"};
+}
+
+fs::path scripts_dir() {
+  if (const char* env = std::getenv("FINGERING_REPORT_SCRIPTS_DIR"); env != nullptr && *env) {
+    return env;
+  }
+  return FINGERING_REPORT_SCRIPTS_DIR;
+}
+
+struct ChildResult {
+  int spawn_error = 0;  // errno of a failed start (e.g. ENOENT: no such interpreter)
+  int exit_code = -1;   // exit status, -1 when killed by a signal
+  int signal = 0;
+  std::string output;  // captured stdout (only when asked)
+};
+
+// Runs argv[0] (searched on PATH when it has no slash) without a shell, so no quoting issues.
+ChildResult run_child(const std::vector<std::string>& args, bool capture) {
+  std::vector<std::string> storage = args;
+  std::vector<char*> argv;
+  argv.reserve(storage.size() + 1);
+  for (auto& a : storage) argv.push_back(a.data());
+  argv.push_back(nullptr);
+
+  ChildResult result;
+  std::array<int, 2> pipe_fd = {-1, -1};
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (capture) {
+    if (pipe(pipe_fd.data()) != 0) {
+      posix_spawn_file_actions_destroy(&actions);
+      result.spawn_error = errno;
+      return result;
+    }
+    posix_spawn_file_actions_adddup2(&actions, pipe_fd[1], STDOUT_FILENO);
+    posix_spawn_file_actions_addclose(&actions, pipe_fd[0]);
+    posix_spawn_file_actions_addclose(&actions, pipe_fd[1]);
+  }
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (capture) close(pipe_fd[1]);
+  if (rc != 0) {
+    if (capture) close(pipe_fd[0]);
+    result.spawn_error = rc;
+    return result;
+  }
+  if (capture) {
+    std::array<char, 4096> buffer{};
+    for (;;) {
+      const ssize_t n = read(pipe_fd[0], buffer.data(), buffer.size());
+      if (n > 0) {
+        result.output.append(buffer.data(), static_cast<std::size_t>(n));
+      } else if (n == 0 || errno != EINTR) {
+        break;
+      }
+    }
+    close(pipe_fd[0]);
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) {
+      result.spawn_error = errno;
+      return result;
+    }
+  }
+  if (WIFEXITED(status)) {
+    result.exit_code = WEXITSTATUS(status);
+  } else if (WIFSIGNALED(status)) {
+    result.signal = WTERMSIG(status);
+  }
+  return result;
+}
+
+std::string first_line(const std::string& text) {
+  const auto end = text.find('\n');
+  return end == std::string::npos ? text : text.substr(0, end);
+}
+
+int run_report(const ReportFlags& f) {
+  // 1. Cheap checks first: every input is there and is HDF5.
+  for (const auto& r : f.results) check_results_file(r);
+  const fs::path dir = scripts_dir();
+  const fs::path script = dir / "make_report.py";
+  const fs::path probe = dir / "check_deps.py";
+  std::error_code ec;
+  if (!fs::exists(script, ec) || !fs::exists(probe, ec)) {
+    throw InputError("report scripts not found in " + dir.string() +
+                     " (set FINGERING_REPORT_SCRIPTS_DIR to the toolkit's scripts/report)");
+  }
+  // 2. The interpreter and its packages.
+  const PythonChoice py = choose_python(f);
+  const ChildResult p = run_child({py.exe, probe.string()}, true);
+  if (p.spawn_error != 0) {
+    throw InputError(py.from + ": cannot run Python '" + py.exe + "' (" +
+                     std::strerror(p.spawn_error) +
+                     "); install the Debian package python3, or name an interpreter with "
+                     "--python or env FINGERING_PYTHON");
+  }
+  if (p.exit_code != 0) {
+    const std::string line = first_line(p.output);
+    if (p.exit_code == 3 && !line.empty()) throw InputError(line);
+    throw InputError(py.from + ": '" + py.exe + "' failed the import probe (" +
+                     (p.signal ? "signal " + std::to_string(p.signal)
+                               : "exit " + std::to_string(p.exit_code)) +
+                     (line.empty() ? "" : ": " + line) +
+                     "); it must be a Python 3 with python3-numpy, python3-h5py, "
+                     "python3-matplotlib");
+  }
+  // 3. The report.
+  std::vector<std::string> args = {py.exe, script.string()};
+  args.insert(args.end(), f.results.begin(), f.results.end());
+  args.insert(args.end(), {"--out", f.out});
+  if (!f.sweep_key.empty()) args.insert(args.end(), {"--sweep-key", f.sweep_key});
+  if (!f.sweep_label.empty()) args.insert(args.end(), {"--sweep-label", f.sweep_label});
+  if (!f.title.empty()) args.insert(args.end(), {"--title", f.title});
+  for (const auto& root : f.frames_roots) args.insert(args.end(), {"--frames-root", root});
+  if (f.force) args.emplace_back("--force");
+  if (f.quiet) args.emplace_back("--quiet");
+  std::fflush(stdout);
+  const ChildResult r = run_child(args, false);
+  if (r.spawn_error != 0) {
+    throw InputError(py.from + ": cannot run Python '" + py.exe + "' (" +
+                     std::strerror(r.spawn_error) + ")");
+  }
+  if (r.signal != 0) {
+    std::fprintf(stderr, "fingering: internal error: the report script was killed by signal %d\n",
+                 r.signal);
+    return 1;
+  }
+  return r.exit_code;  // 0 done, 2 bad input (the script printed the line), 1 internal error
+}
+
+}  // namespace
+
+void register_report(CLI::App& app, Runner& run) {
+  CLI::App* cmd = app.add_subcommand(
+      "report", "figures (PNG, SVG) and a self-contained HTML report (+ PDF) from results.h5");
+  auto f = std::make_shared<ReportFlags>();
+  cmd->add_option("results", f->results,
+                  "results.h5 files of `fingering images` / `fingering dumps`; FILE:VALUE gives "
+                  "a file's swept value")
+      ->required();
+  cmd->add_option("--out", f->out, "report folder (index.html, report.pdf, figures/)")->required();
+  cmd->add_option("--sweep-key", f->sweep_key,
+                  "swept parameter: a key of parameters_json, summary_json, the generator's "
+                  "truth.json or an HDF5 attribute (e.g. box_width_mm)");
+  cmd->add_option("--sweep-label", f->sweep_label, "axis label of the swept parameter");
+  cmd->add_option("--title", f->title, "report title");
+  cmd->add_option("--frames-root", f->frames_roots,
+                  "folder for relative frame paths recorded in the files (repeatable)");
+  cmd->add_option("--python", f->python,
+                  "Python 3 with numpy, h5py, matplotlib (default: env FINGERING_PYTHON, else "
+                  "the build's " FINGERING_PYTHON_DEFAULT ")");
+  cmd->add_flag("--force", f->force, "replace an existing report in --out");
+  cmd->add_flag("--quiet", f->quiet, "print only where the report is");
+  cmd->callback([f, &run]() { run = [f]() { return run_report(*f); }; });
+}
+
+}  // namespace fingering::app

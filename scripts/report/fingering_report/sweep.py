@@ -1,0 +1,250 @@
+"""Several results files as a sweep: n(k_c) and λ_c against a swept parameter (Figs. 7, 8a, 10).
+
+The swept value of each file comes from, in order: FILE:VALUE on the command line; the key in the
+file's parameters_json; in its summary_json; in the generator's truth.json beside the analysed
+frames (synthetic runs); an attribute of that name on the root or any group of the file. A key
+may be dotted (geometry.box_width_mm) or a plain name found at any depth.
+"""
+import json
+import os
+
+import h5py
+import numpy as np
+
+import matplotlib.pyplot as plt
+
+from .figures import ModeFit, measured_dispersion, new_figure
+from .formatting import num, pm
+from .results import Missing, _scalar, finite
+
+
+def _find(obj, key):
+    """Dotted path, else the first (shallowest) value with this key at any depth."""
+    if not isinstance(obj, dict):
+        return None
+    cur = obj
+    for part in key.split("."):
+        if isinstance(cur, dict) and part in cur:
+            cur = cur[part]
+        else:
+            cur = None
+            break
+    if cur is not None:
+        return cur
+    level = [obj]
+    while level:
+        nxt = []
+        for d in level:
+            if key in d and d[key] is not None:
+                return d[key]
+            nxt += [v for v in d.values() if isinstance(v, dict)]
+        level = nxt
+    return None
+
+
+def _as_value(v):
+    if isinstance(v, bool):
+        return v
+    if isinstance(v, (int, float)):
+        return float(v)
+    if isinstance(v, str):
+        try:
+            return float(v)
+        except ValueError:
+            return v
+    if isinstance(v, (list, tuple)) and len(v) == 1:
+        return _as_value(v[0])
+    return json.dumps(v)
+
+
+def lookup(r, key):
+    """(value, where it came from) of the swept key for one file, or (None, None)."""
+    v = _find(r.parameters, key)
+    if v is not None:
+        return _as_value(v), "parameters_json"
+    v = _find(r.summary, key)
+    if v is not None:
+        return _as_value(v), "summary_json"
+    for d in r.input_dirs():
+        p = r.resolve(os.path.join(d, "truth.json"), beside=False)
+        if p:
+            try:
+                with open(p, encoding="utf-8") as f:
+                    truth = json.load(f)
+            except (OSError, ValueError):
+                continue
+            v = _find(truth, key)
+            if v is not None:
+                return _as_value(v), f"truth.json beside the frames ({p})"
+    found = []
+
+    def visit(name, obj):
+        if not found and key in obj.attrs:
+            found.append((_scalar(obj.attrs[key]), f"attribute /{name}@{key}"))
+
+    if key in r.file.attrs:
+        return _as_value(_scalar(r.file.attrs[key])), f"root attribute {key}"
+    r.file.visititems(lambda n, o: visit(n, o) if isinstance(o, (h5py.Group, h5py.Dataset)) else None)
+    if found:
+        return _as_value(found[0][0]), found[0][1]
+    return None, None
+
+
+def assign(results, key, overrides):
+    """Sets r.sweep_value / r.sweep_source on every file; returns notes for the report."""
+    notes = []
+    for r, override in zip(results, overrides):
+        if override is not None:
+            r.sweep_value, r.sweep_source = _as_value(override), "command line (FILE:VALUE)"
+        elif key:
+            r.sweep_value, r.sweep_source = lookup(r, key)
+            if r.sweep_value is None:
+                notes.append(f"{r.name}: no '{key}' in parameters_json, summary_json, truth.json "
+                             "or the file's attributes (give it as FILE:VALUE)")
+    return notes
+
+
+def _positions(results):
+    """x positions and tick labels: numbers when every value is one, else categories."""
+    vals = [r.sweep_value for r in results]
+    if vals and all(finite(v) for v in vals):
+        return [float(v) for v in vals], None
+    labels = [str(v) if v is not None else r.name for v, r in zip(vals, results)]
+    return list(range(len(results))), labels
+
+
+def _axis(ax, label, ticks):
+    ax.set_xlabel(label)
+    if ticks is not None:
+        ax.set_xticks(range(len(ticks)))
+        ax.set_xticklabels(ticks, rotation=20, ha="right", fontsize=8)
+
+
+def fig_sweep_kc(results, label):
+    """n(k_c) ± s.e. and λ_c against the swept parameter (Figs. 7, 8a)."""
+    xs, ticks = _positions(results)
+    rows = [(x, r) for x, r in zip(xs, results) if finite(r.s("growth_rate_per_s"))]
+    skipped = [r.name for r in results if not finite(r.s("growth_rate_per_s"))]
+    if not rows:
+        raise Missing("no file of the sweep has a mode that grew")
+    rows.sort(key=lambda p: p[0])
+    x = np.array([p[0] for p in rows])
+    n = np.array([p[1].s("growth_rate_per_s") for p in rows], dtype=float)
+    e = np.array([p[1].s("growth_rate_stderr_per_s") or 0 for p in rows], dtype=float)
+    lam = np.array([p[1].s("lambda_c_mm") for p in rows], dtype=float)
+    fig, axes = new_figure(nrows=2, width=7.5, height=6.2, sharex=True)
+    a, b = axes[0][0], axes[1][0]
+    a.errorbar(x, n, yerr=e, fmt="s-", color="#1f77b4", ms=6, capsize=3, label="n(k_c) ± s.e.")
+    none = [(x, r) for x, r in zip(xs, results) if not finite(r.s("growth_rate_per_s"))]
+    if none:  # files where nothing grew: marked on the axis, so the sweep shows every file
+        for ax in (a, b):
+            ax.plot([p[0] for p in none], [0] * len(none), "x", color="0.4", ms=9, mew=2,
+                    clip_on=False, label="no mode grew")
+        a.legend(fontsize=8, loc="lower right")
+    a.set_ylabel("growth rate n(k_c) (s⁻¹)")
+    a.set_ylim(0, 1.25 * float(np.nanmax(n + e)))
+    a.set_title("(a) growth rate of the characteristic mode", fontsize=10)
+    b.plot(x, lam, "o-", color="#d62728", ms=6, label="λ_c")
+    b.set_ylabel("characteristic wavelength λ_c (mm)")
+    b.set_ylim(0, 1.25 * float(np.nanmax(lam)))
+    b.set_title("(b) characteristic wavelength λ_c = 1/k_c", fontsize=10)
+    _axis(b, label, ticks)
+    fig.suptitle(f"sweep of {len(results)} results files: n(k_c) and λ_c against {label} "
+                 "(cf. Figs. 7, 8a)", fontsize=11)
+    cap = "; ".join(
+        f"{label} = {_v(r)}: n(k_c) = "
+        f"{pm(r.s('growth_rate_per_s'), r.s('growth_rate_stderr_per_s'), 's⁻¹')}, "
+        f"λ_c = {num(r.s('lambda_c_mm'))} mm" for _, r in rows) + "."
+    if skipped:
+        cap += " No mode grew in: " + ", ".join(skipped) + "."
+    return fig, cap
+
+
+def _v(r):
+    v = r.sweep_value
+    return num(v) if finite(v) else (str(v) if v is not None else r.name)
+
+
+def fig_sweep_growth(results, label):
+    """A(k_c, t) of every file with its fit (Fig. 10)."""
+    fig, axes = new_figure(width=8, height=5)
+    ax = axes[0][0]
+    cols = file_colours(len(results))
+    drawn = []
+    xs = _positions(results)[0]
+    for i in sorted(range(len(results)), key=lambda j: xs[j]):  # legend in sweep order
+        r, c = results[i], cols[i]  # one colour per file in every sweep figure
+        ic = r.kc_index()
+        if ic is None or not r.has("spectra/amplitude_mm"):
+            continue
+        A = r.ds("spectra/amplitude_mm")[ic]
+        t = r.ds("spectra/time_s")
+        m = ModeFit(r, ic)
+        ok = np.isfinite(A) & (A > 0)
+        ax.semilogy(t[ok], A[ok], "o", color=c, ms=3,
+                    label=f"{label} = {_v(r)}: k_c = {num(m.k)} mm⁻¹, "
+                          f"n = {pm(m.n, m.n_err, 's⁻¹')}")
+        if all(finite(v) for v in (m.a0, m.n, m.t0, m.t1)):
+            tt = np.linspace(m.t0, m.t1, 100)
+            ax.semilogy(tt, m.a0 * np.exp(m.n * tt), "-", color=c, lw=2)
+        drawn.append(r.name)
+    if not drawn:
+        plt_close(fig)
+        raise Missing("no file of the sweep has a k_c whose growth could be drawn")
+    ax.set_xlabel("time t (s)")
+    ax.set_ylabel("amplitude A(k_c) (mm)")
+    ax.legend(fontsize=7.5, loc="upper left")
+    fig.suptitle(f"sweep: growth of k_c in each file against time, by {label} (cf. Fig. 10)",
+                 fontsize=11)
+    return fig, (f"Markers: A(k_c, t) of each file; lines: its exponential fit over its window. "
+                 f"{len(drawn)} of {len(results)} files had a k_c.")
+
+
+def fig_sweep_dispersion(results, label):
+    """Measured n(k) of every file, with each file's Eq. (8) fit (Fig. 8b)."""
+    fig, axes = new_figure(width=8, height=5)
+    ax = axes[0][0]
+    cols = file_colours(len(results))
+    drawn = 0
+    for c, r in zip(cols, results):
+        try:
+            k, n, e = measured_dispersion(r)
+        except Missing:
+            continue
+        if len(k) == 0:
+            continue
+        ax.errorbar(k, n, yerr=e, fmt="o", color=c, ms=5, capsize=3, label=f"{label} = {_v(r)}")
+        ck = r.ds_opt("theory/curve_k_per_mm")
+        cy = r.ds_opt("theory/curve_eq8_fit_n_per_s")
+        if ck is not None and cy is not None and len(ck) == len(cy):
+            ax.plot(ck, cy, "-", color=c, lw=1, alpha=0.8)
+        drawn += 1
+    if not drawn:
+        plt_close(fig)
+        raise Missing("no file of the sweep has measured n(k)")
+    ax.set_xlabel("wavenumber k (mm⁻¹)")
+    ax.set_ylabel("growth rate n (s⁻¹)")
+    ax.set_ylim(bottom=0)
+    ax.legend(fontsize=8)
+    fig.suptitle(f"sweep: measured dispersion relations by {label} (cf. Fig. 8b)", fontsize=11)
+    return fig, ("Markers: n(k) ± s.e. of the modes that grew in each file; lines: Eq. (8) with "
+                 f"each file's fitted η. {drawn} of {len(results)} files had modes that grew.")
+
+
+def plt_close(fig):
+    plt.close(fig)
+
+
+def file_colours(n):
+    """Distinct colours for the files of a sweep (tab10, then viridis for long sweeps)."""
+    if n <= 10:
+        return [plt.get_cmap("tab10")(i) for i in range(n)]
+    return [plt.get_cmap("viridis")(0.9 * i / (n - 1)) for i in range(n)]
+
+
+def sweep_figures():
+    return [
+        ("sweep_kc", "n(k_c) and λ_c against the swept parameter (Figs. 7, 8a)", fig_sweep_kc),
+        ("sweep_growth", "Growth of k_c across the sweep (Fig. 10)", fig_sweep_growth),
+        ("sweep_dispersion", "Dispersion relations across the sweep (Fig. 8b)", fig_sweep_dispersion),
+    ]

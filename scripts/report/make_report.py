@@ -1,0 +1,89 @@
+#!/usr/bin/python3
+"""Figures and a self-contained HTML report (plus report.pdf) from fingering results.h5 files.
+
+  /usr/bin/python3 scripts/report/make_report.py results.h5 [more.h5 ...] --out DIR
+      [--sweep-key KEY] [--sweep-label TEXT] [--force] [--quiet]
+
+Reads only results.h5 files (docs/formats.md); `fingering report` calls this script. Writes
+DIR/index.html (figures embedded as base64 PNG), DIR/report.pdf, DIR/figures/*.png and *.svg.
+The report is built in a temporary folder beside DIR and renamed at the end, so an error leaves
+nothing half-written. Exit codes: 0 done, 2 bad input (one line on stderr), 1 internal error.
+See docs/reports.md.
+"""
+import argparse
+import os
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+sys.dont_write_bytecode = True  # the scripts run from the source tree: leave no __pycache__ there
+
+import check_deps  # noqa: E402  (standard library only)
+
+PROG = "fingering"
+
+
+def fail(message, code=2):
+    print(f"{PROG}: error: {message}", file=sys.stderr)
+    sys.exit(code)
+
+
+class Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, like the rest of the toolkit
+        fail(f"{message} (see --help)")
+
+
+def parse_args(argv):
+    p = Parser(prog="make_report.py", description=__doc__.split("\n\n")[0],
+               formatter_class=argparse.RawDescriptionHelpFormatter,
+               epilog="Sweeps: with several files, --sweep-key NAME names the swept parameter. "
+                      "It is looked up in each file's parameters_json, then summary_json, then "
+                      "the generator's truth.json beside the frames, then the file's HDF5 "
+                      "attributes; or give it per file as FILE:VALUE.")
+    p.add_argument("results", nargs="+", metavar="RESULTS.h5[:VALUE]",
+                   help="results files written by `fingering images` or `fingering dumps`")
+    p.add_argument("--out", required=True, metavar="DIR", help="report folder (created)")
+    p.add_argument("--sweep-key", metavar="KEY", default=None,
+                   help="metadata key of the swept parameter (dotted or plain name)")
+    p.add_argument("--sweep-label", metavar="TEXT", default=None,
+                   help="axis label of the swept parameter (default: the key)")
+    p.add_argument("--frames-root", metavar="DIR", action="append", default=[],
+                   help="folder against which relative frame paths in /interface/frame_files are "
+                        "resolved (repeatable; default: as recorded, then the folders above the "
+                        "results file)")
+    p.add_argument("--title", default="Fingering report", help="report title")
+    p.add_argument("--force", action="store_true", help="replace an existing report in DIR")
+    p.add_argument("--quiet", action="store_true", help="print only where the report is")
+    p.add_argument("--strict", action="store_true",
+                   help="stop at the first figure that fails (for debugging the scripts)")
+    return p.parse_args(argv)
+
+
+def main(argv=None):
+    args = parse_args(sys.argv[1:] if argv is None else argv)
+    missing = check_deps.missing_packages()
+    if missing:
+        fail(check_deps.message(missing))
+    from fingering_report import build  # needs numpy, h5py, matplotlib
+    from fingering_report.results import InputError
+    try:
+        index = build.make_report(args)
+    except InputError as e:
+        fail(str(e))
+    except KeyboardInterrupt:
+        fail("interrupted; nothing written", 130)
+    print(f"report: {index}")
+    return 0
+
+
+if __name__ == "__main__":
+    try:
+        sys.exit(main())
+    except SystemExit:
+        raise
+    except Exception as e:  # a bug in the scripts: one line, traceback only on request
+        if os.environ.get("FINGERING_REPORT_DEBUG"):
+            raise
+        print(f"{PROG}: internal error: {type(e).__name__}: {e} "
+              "(set FINGERING_REPORT_DEBUG=1 for the traceback)", file=sys.stderr)
+        sys.exit(1)
