@@ -28,3 +28,6 @@ echo "== dumps: data_samples/liggghts (a real LIGGGHTS run of a shaken layered b
   --wall-contacts data_samples/liggghts/wall.vibrated.local \
   --heavy-type 2 --light-type 1 --lambda-c-mm 20 \
   --out out/dumps.h5 --summary out/dumps.json --force
+echo
+echo "== report: figures and a self-contained HTML report of both analyses"
+"$bin" report out/images.h5 out/dumps.h5 --out out/report --force
