@@ -207,9 +207,9 @@ int run_images(const ImagesFlags& f) {
   // 2. Decode and extract in parallel.
   if (folder) {
     const std::size_t n = folder->size();
-    const cv::Mat first = folder->read(0);
-    const imaging::ExtractOptions eo = extract_options(f, first.size());
-    imaging::validate(eo, first.size(), first.depth());
+    // The source has decoded its reference frame already: take size and depth from it.
+    const imaging::ExtractOptions eo = extract_options(f, folder->frame_size());
+    imaging::validate(eo, folder->frame_size(), folder->depth());
     frames.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       // Absolute, so a report made elsewhere can still find the frames.

@@ -77,6 +77,9 @@ int main(int argc, char** argv) {
   } catch (const fingering::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::fprintf(stderr, "error: %s: %s\n", file.c_str(), e.code().message().c_str());
+    return 2;
   }
   return 0;
 }
