@@ -118,20 +118,25 @@ void thickness(const particles::Snapshot& s, const std::vector<std::uint8_t>& he
   }
 }
 
+// Both phases' thickness maps of the rendered region (the shared first step of the renderings).
+void slab_thickness(const particles::Snapshot& s, const std::vector<std::uint8_t>& heavy,
+                    const RenderOptions& o, cv::Mat& th, cv::Mat& tl) {
+  if (!s.has_radius()) {
+    throw InputError(s.source + ": the dump has no radius column, needed to render the slab");
+  }
+  thickness(s, heavy, frame_of(s, o), th, tl);
+}
+
 }  // namespace
 
 cv::Mat render_heavy_mask(const particles::Snapshot& s, const std::vector<std::uint8_t>& heavy,
                           const RenderOptions& o) {
-  if (!s.has_radius()) {
-    throw InputError(s.source + ": the dump has no radius column, needed to render the slab");
-  }
-  const Frame f = frame_of(s, o);
   cv::Mat th, tl;
-  thickness(s, heavy, f, th, tl);
-  cv::Mat mask(f.height, f.width, CV_8U);
-  for (int col = 0; col < f.width; ++col) {
+  slab_thickness(s, heavy, o, th, tl);
+  cv::Mat mask(th.rows, th.cols, CV_8U);
+  for (int col = 0; col < th.cols; ++col) {
     std::uint8_t above = 255;  // the air above the bed counts as heavy
-    for (int row = 0; row < f.height; ++row) {
+    for (int row = 0; row < th.rows; ++row) {
       const float h = th.at<float>(row, col), l = tl.at<float>(row, col);
       std::uint8_t v = above;
       if (h > 0 || l > 0) v = h > l ? 255 : 0;
@@ -144,15 +149,11 @@ cv::Mat render_heavy_mask(const particles::Snapshot& s, const std::vector<std::u
 
 cv::Mat render_grey(const particles::Snapshot& s, const std::vector<std::uint8_t>& heavy,
                     const RenderOptions& o) {
-  if (!s.has_radius()) {
-    throw InputError(s.source + ": the dump has no radius column, needed to render the slab");
-  }
-  const Frame f = frame_of(s, o);
   cv::Mat th, tl;
-  thickness(s, heavy, f, th, tl);
-  cv::Mat grey(f.height, f.width, CV_8U);
-  for (int row = 0; row < f.height; ++row) {
-    for (int col = 0; col < f.width; ++col) {
+  slab_thickness(s, heavy, o, th, tl);
+  cv::Mat grey(th.rows, th.cols, CV_8U);
+  for (int row = 0; row < th.rows; ++row) {
+    for (int col = 0; col < th.cols; ++col) {
       const float h = th.at<float>(row, col), l = tl.at<float>(row, col);
       grey.at<std::uint8_t>(row, col) = (h == 0 && l == 0) ? 0 : (h > l ? 200 : 50);
     }
