@@ -99,7 +99,7 @@ imaging::ExtractOptions extract_options(const ImagesFlags& f, cv::Size frame) {
 }
 
 FrameResult process(imaging::InterfaceExtractor& extract, const cv::Mat& grey,
-                    const std::string& name) {
+                    const std::string& name, bool first) {
   FrameResult r;
   try {
     r.interface = extract(grey);
@@ -107,11 +107,13 @@ FrameResult process(imaging::InterfaceExtractor& extract, const cv::Mat& grey,
     if (r.interface.status == imaging::FrameStatus::kNoInterface) {
       r.error = name + ": no interface found (the frame is all one phase; check --heavy, --roi "
                        "and the threshold)";
-    } else if (10 * r.interface.valid_columns < columns) {
-      // A wrong --heavy or a bad ROI leaves a few columns where highlights touch the top row
-      // (late frames whose fingers leave the ROI lose columns too, but far fewer).
+    } else if (first && 10 * r.interface.valid_columns < columns) {
+      // A wrong --heavy or a bad ROI leaves a few columns where highlights touch the top row.
+      // Checked on the first frame only, where the interface still spans the bed: late frames
+      // whose fingers leave the ROI lose columns legitimately (they are flagged and filled).
       r.error = name + ": an interface in only " + std::to_string(r.interface.valid_columns) +
-                " of " + std::to_string(columns) + " columns (check --heavy, --roi and the threshold)";
+                " of " + std::to_string(columns) +
+                " columns of the first frame (check --heavy, --roi and the threshold)";
     } else {
       r.ok = true;
     }
@@ -222,7 +224,7 @@ int run_images(const ImagesFlags& f) {
       imaging::InterfaceExtractor extract(eo);
       for (std::size_t i = next++; i < n; i = next++) {
         try {
-          frames[i] = process(extract, folder->read(i), names[i]);
+          frames[i] = process(extract, folder->read(i), names[i], i == 0);
         } catch (const InputError& e) {
           frames[i].error = e.what();
         }
@@ -261,7 +263,7 @@ int run_images(const ImagesFlags& f) {
       std::atomic<std::size_t> next{0};
       auto worker = [&](unsigned t) {
         for (std::size_t i = next++; i < mats.size(); i = next++) {
-          frames[base + i] = process(extractors[t], mats[i], names[base + i]);
+          frames[base + i] = process(extractors[t], mats[i], names[base + i], base + i == 0);
           progress.advance();
         }
       };

@@ -161,6 +161,9 @@ class ImagesBadInput(unittest.TestCase):
             self.skipTest("python3-opencv not installed")
         self.assert_fails(self.base(), "frame_0003.png", "no interface")
 
+    def test_wrong_heavy_phase_is_caught_on_the_first_frame(self):
+        self.assert_fails(self.base() + ["--heavy", "dark"], "frame_0000.png", "--heavy")
+
     def test_missing_calibration_and_time_base(self):
         self.assert_fails(["images", self.frames, "--fps", 4, "--out", self.out], "--px-per-mm")
         self.assert_fails(["images", self.frames, "--px-per-mm", 1, "--out", self.out], "--fps")
