@@ -194,7 +194,9 @@ SnapshotResult process(const particles::Snapshot& s, const particles::Contacts* 
     ro.x_hi = box.hi.x();
     ro.z_lo = box.lo.z();
     ro.z_hi = box.hi.z();
-    const cv::Mat mask = phases::render_heavy_mask(s, heavy, ro);
+    // One rendering serves the mask and, for figures, the grey image.
+    const cv::Mat grey = phases::render_grey(s, heavy, ro);
+    const cv::Mat mask = phases::heavy_mask_from_grey(grey);
     imaging::ExtractOptions eo;
     eo.px_per_m = ro.px_per_m;
     eo.wall_px = f.wall_px;
@@ -203,7 +205,7 @@ SnapshotResult process(const particles::Snapshot& s, const particles::Contacts* 
     r.z_m = in.z_m;
     for (auto st : in.state) r.valid.push_back(st == imaging::ColumnState::kOk ? 1 : 0);
     r.box_width_m = in.box_width_m;
-    if (keep_render) r.grey = phases::render_grey(s, heavy, ro);
+    if (keep_render) r.grey = grey;
   }
   double zsum = 0;
   std::size_t zn = 0;

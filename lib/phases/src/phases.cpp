@@ -129,24 +129,6 @@ void slab_thickness(const particles::Snapshot& s, const std::vector<std::uint8_t
 
 }  // namespace
 
-cv::Mat render_heavy_mask(const particles::Snapshot& s, const std::vector<std::uint8_t>& heavy,
-                          const RenderOptions& o) {
-  cv::Mat th, tl;
-  slab_thickness(s, heavy, o, th, tl);
-  cv::Mat mask(th.rows, th.cols, CV_8U);
-  for (int col = 0; col < th.cols; ++col) {
-    std::uint8_t above = 255;  // the air above the bed counts as heavy
-    for (int row = 0; row < th.rows; ++row) {
-      const float h = th.at<float>(row, col), l = tl.at<float>(row, col);
-      std::uint8_t v = above;
-      if (h > 0 || l > 0) v = h > l ? 255 : 0;
-      mask.at<std::uint8_t>(row, col) = v;
-      above = v;
-    }
-  }
-  return mask;
-}
-
 cv::Mat render_grey(const particles::Snapshot& s, const std::vector<std::uint8_t>& heavy,
                     const RenderOptions& o) {
   cv::Mat th, tl;
@@ -159,6 +141,25 @@ cv::Mat render_grey(const particles::Snapshot& s, const std::vector<std::uint8_t
     }
   }
   return grey;
+}
+
+cv::Mat heavy_mask_from_grey(const cv::Mat& grey) {
+  cv::Mat mask(grey.rows, grey.cols, CV_8U);
+  for (int col = 0; col < grey.cols; ++col) {
+    std::uint8_t above = 255;  // the air above the bed counts as heavy
+    for (int row = 0; row < grey.rows; ++row) {
+      const std::uint8_t g = grey.at<std::uint8_t>(row, col);
+      const std::uint8_t v = g == 0 ? above : (g == 200 ? 255 : 0);
+      mask.at<std::uint8_t>(row, col) = v;
+      above = v;
+    }
+  }
+  return mask;
+}
+
+cv::Mat render_heavy_mask(const particles::Snapshot& s, const std::vector<std::uint8_t>& heavy,
+                          const RenderOptions& o) {
+  return heavy_mask_from_grey(render_grey(s, heavy, o));
 }
 
 ParticleInterface particle_interface(const particles::Snapshot& s,

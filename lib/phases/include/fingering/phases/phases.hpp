@@ -50,6 +50,10 @@ cv::Mat render_heavy_mask(const particles::Snapshot& s, const std::vector<std::u
 cv::Mat render_grey(const particles::Snapshot& s, const std::vector<std::uint8_t>& heavy,
                     const RenderOptions& options);
 
+/// The heavy mask of render_heavy_mask() from a render_grey() image, so a caller that needs both
+/// renders the slab once.
+cv::Mat heavy_mask_from_grey(const cv::Mat& grey);
+
 struct ParticleInterface {
   std::vector<double> x_m;       ///< column centres, from x_lo
   std::vector<double> z_m;       ///< height where the heavy fraction falls below 0.5, from z_lo
