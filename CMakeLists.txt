@@ -35,6 +35,8 @@ function(fingering_module_tests module)
   endif()
   add_executable(fingering_${module}_tests ${test_sources})
   target_link_libraries(fingering_${module}_tests PRIVATE fingering::${module} GTest::gtest_main ${ARGN})
+  # EXPECT_INPUT_ERROR and other helpers shared by every module's tests.
+  target_include_directories(fingering_${module}_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_definitions(fingering_${module}_tests PRIVATE
     FINGERING_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FINGERING_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/data_samples")
   fingering_set_warnings(fingering_${module}_tests)

@@ -1,8 +1,7 @@
 # Benchmark programs (see bench/README.md). Built with the project so they stay compilable;
 # never registered with ctest: timings are run by hand through bench/*/run.sh.
 #
-# Defined elsewhere, next to the code they measure:
-#   fingering_coarsegrain_bench           lib/coarsegrain/CMakeLists.txt (bench/coarsegrain_bench.cpp)
+# Defined elsewhere, next to the code it measures:
 #   fingering_particles_bench_parse_dump  lib/particles/CMakeLists.txt (lib/particles/bench/)
 
 # The floor of `fingering images`: decoding the frames and nothing else.
@@ -10,22 +9,17 @@ add_executable(fingering_bench_decode_only images/decode_only.cpp)
 target_link_libraries(fingering_bench_decode_only PRIVATE opencv_core opencv_imgcodecs Threads::Threads)
 fingering_set_warnings(fingering_bench_decode_only)
 
-if(NOT TARGET fingering_coarsegrain_bench AND TARGET fingering::coarsegrain)
-  add_executable(fingering_coarsegrain_bench coarsegrain_bench.cpp)
-  target_link_libraries(fingering_coarsegrain_bench PRIVATE fingering::coarsegrain)
-  fingering_set_warnings(fingering_coarsegrain_bench)
-endif()
+# Coarse-graining against bench/coarsegrain_numpy.py.
+add_executable(fingering_coarsegrain_bench coarsegrain_bench.cpp)
+target_link_libraries(fingering_coarsegrain_bench PRIVATE fingering::coarsegrain)
+fingering_set_warnings(fingering_coarsegrain_bench)
 
 # CPU time per frame of each extraction stage (decode, Otsu, segment, the interface rules).
-if(TARGET fingering::imaging)
-  add_executable(fingering_bench_extract_stages images/extract_stages.cpp)
-  target_link_libraries(fingering_bench_extract_stages PRIVATE fingering::imaging)
-  fingering_set_warnings(fingering_bench_extract_stages)
-endif()
+add_executable(fingering_bench_extract_stages images/extract_stages.cpp)
+target_link_libraries(fingering_bench_extract_stages PRIVATE fingering::imaging)
+fingering_set_warnings(fingering_bench_extract_stages)
 
 # Wall and CPU time per pass of the dump custom reader, fresh arrays per snapshot or reused.
-if(TARGET fingering::particles)
-  add_executable(fingering_bench_parse_cpu dumps/parse_cpu.cpp)
-  target_link_libraries(fingering_bench_parse_cpu PRIVATE fingering::particles)
-  fingering_set_warnings(fingering_bench_parse_cpu)
-endif()
+add_executable(fingering_bench_parse_cpu dumps/parse_cpu.cpp)
+target_link_libraries(fingering_bench_parse_cpu PRIVATE fingering::particles)
+fingering_set_warnings(fingering_bench_parse_cpu)

@@ -1,7 +1,5 @@
 # One library target per module; see docs/architecture.md for who owns what. Order matters:
 # a module comes after the modules it links.
-foreach(module core theory spectral growth imaging particles coarsegrain phases results)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
-    add_subdirectory(${module})
-  endif()
+foreach(module core theory spectral growth imaging particles coarsegrain phases dumps results)
+  add_subdirectory(${module})
 endforeach()

@@ -2,12 +2,10 @@
 # main.cpp through commands.hpp.
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 add_executable(fingering main.cpp analysis_flags.cpp ${command_sources})
-target_link_libraries(fingering PRIVATE fingering::core CLI11::CLI11 nlohmann_json::nlohmann_json)
-foreach(module theory spectral growth imaging particles coarsegrain phases results)
-  if(TARGET fingering::${module})
-    target_link_libraries(fingering PRIVATE fingering::${module})
-  endif()
-endforeach()
+target_link_libraries(fingering PRIVATE
+  fingering::core fingering::theory fingering::spectral fingering::growth fingering::imaging
+  fingering::particles fingering::coarsegrain fingering::phases fingering::dumps fingering::results
+  CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(fingering PRIVATE
   FINGERING_REPORT_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts/report"
   FINGERING_PYTHON_DEFAULT="${FINGERING_PYTHON}")

@@ -1,6 +1,8 @@
 #include "analysis_flags.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <thread>
 #include <cstdio>
 
 #include "fingering/core/atomic_file.hpp"
@@ -123,24 +125,8 @@ void check_outputs(const OutputFlags& f) {
   if (!f.summary.empty()) check_can_write(f.summary, f.force, "--summary");
 }
 
-void write_outputs(const OutputFlags& f, const results::Provenance& provenance,
-                   const InterfaceHistory& history, const growth::InterfaceAnalysis& analysis,
-                   const growth::AnalysisOptions& options,
-                   const std::function<void(const results::Group&, const results::Group&)>& extra,
-                   const nlohmann::json& summary_extra) {
-  nlohmann::json summary = results::analysis_summary(analysis, options);
-  summary.update(summary_extra);
-  {
-    results::H5Writer writer(f.out);
-    const results::Group root = writer.root();
-    results::write_provenance(root, provenance);
-    const results::Group interface = results::write_interface(root, history);
-    results::write_analysis(root, analysis, options);
-    if (extra) extra(root, interface);
-    root.attr("summary_json", summary.dump());
-    writer.commit();
-  }
-  if (!f.summary.empty()) write_text_atomically(f.summary, summary.dump(2) + "\n");
+unsigned resolve_threads(unsigned flag) {
+  return flag > 0 ? flag : std::max(1u, std::thread::hardware_concurrency());
 }
 
 void print_analysis(const growth::InterfaceAnalysis& a, const OutputFlags& f) {

@@ -4,7 +4,6 @@
 // and summary.json the same way for both.
 #include <CLI/CLI.hpp>
 #include <filesystem>
-#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -43,14 +42,8 @@ void add_output_flags(CLI::App& cmd, OutputFlags& f);
 /// Refuses to overwrite existing outputs without --force, before any work is done.
 void check_outputs(const OutputFlags& f);
 
-/// Writes results.h5 (provenance, interface, analysis, then `extra` for front-end groups) and
-/// summary.json (the analysis summary merged with `summary_extra`), each atomically.
-void write_outputs(const OutputFlags& f, const results::Provenance& provenance,
-                   const InterfaceHistory& history, const growth::InterfaceAnalysis& analysis,
-                   const growth::AnalysisOptions& options,
-                   const std::function<void(const results::Group& root,
-                                            const results::Group& interface)>& extra,
-                   const nlohmann::json& summary_extra);
+/// Worker threads for a --threads flag: the value, or every core for 0.
+unsigned resolve_threads(unsigned flag);
 
 /// A short human-readable account of the analysis on stdout (unless quiet).
 void print_analysis(const growth::InterfaceAnalysis& a, const OutputFlags& f);

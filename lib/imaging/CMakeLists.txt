@@ -7,7 +7,8 @@ add_library(fingering_imaging
   src/interface.cpp
   src/runs.cpp
   src/synth.cpp
-  src/synth_write.cpp)
+  src/synth_write.cpp
+  src/history.cpp)
 add_library(fingering::imaging ALIAS fingering_imaging)
 target_include_directories(fingering_imaging
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> PRIVATE src)

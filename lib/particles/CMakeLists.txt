@@ -7,7 +7,8 @@ add_library(fingering_particles
   src/dump_local.cpp
   src/format.cpp
   src/checks.cpp
-  src/hdf5_snapshots.cpp)
+  src/hdf5_snapshots.cpp
+  src/snapshot_source.cpp)
 add_library(fingering::particles ALIAS fingering_particles)
 target_include_directories(fingering_particles
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

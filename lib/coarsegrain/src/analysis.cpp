@@ -124,4 +124,51 @@ BulkSolidFraction solid_fraction_bulk(const Fields& fields, const BulkOptions& o
   return out;
 }
 
+double pressure_at_interface(const Fields& map, const std::vector<double>& x_m,
+                             const std::vector<double>& z_m) {
+  const Grid& g = map.grid;
+  if (!g.axes[0] || !g.axes[2]) {
+    throw InputError("pressure at the interface: needs an x-z map, got grid '" +
+                     to_string(g.axes) + "'");
+  }
+  if (x_m.size() != z_m.size()) {
+    throw InputError("pressure at the interface: " + std::to_string(x_m.size()) +
+                     " column positions for " + std::to_string(z_m.size()) + " heights");
+  }
+  const auto& xc = g.coordinate_m[0];
+  const auto& zc = g.coordinate_m[2];
+  if (xc.size() < 2 || zc.size() < 2 || x_m.empty()) return 0.0;
+  // Cell i with c(i) <= v < c(i+1) and the weight of c(i+1); clamped at both ends.
+  auto locate = [](const Eigen::VectorXd& c, double v, Eigen::Index& i, double& w) {
+    const Eigen::Index n = c.size();
+    if (v <= c(0)) {
+      i = 0;
+      w = 0;
+      return;
+    }
+    if (v >= c(n - 1)) {
+      i = n - 2;
+      w = 1;
+      return;
+    }
+    i = 0;
+    while (i + 1 < n - 1 && c(i + 1) < v) ++i;
+    w = (v - c(i)) / (c(i + 1) - c(i));
+  };
+  auto P = [&](Eigen::Index a, Eigen::Index b) {
+    return map.pressure_pa(
+        static_cast<Eigen::Index>(g.index(static_cast<int>(a), 0, static_cast<int>(b))));
+  };
+  double sum = 0;
+  for (std::size_t j = 0; j < x_m.size(); ++j) {
+    Eigen::Index ix, iz;
+    double wx, wz;
+    locate(xc, x_m[j] + g.region.lo.x(), ix, wx);
+    locate(zc, z_m[j] + g.region.lo.z(), iz, wz);
+    sum += (1 - wx) * (1 - wz) * P(ix, iz) + wx * (1 - wz) * P(ix + 1, iz) +
+           (1 - wx) * wz * P(ix, iz + 1) + wx * wz * P(ix + 1, iz + 1);
+  }
+  return sum / static_cast<double>(x_m.size());
+}
+
 }  // namespace fingering::coarsegrain

@@ -1,4 +1,5 @@
 #include "fingering/coarsegrain/coarse_grain.hpp"
+#include "fingering/particles/id_index.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +8,6 @@
 #include <sstream>
 #include <string>
 #include <thread>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -520,53 +520,25 @@ double window_fraction(const Layout& L, const Grid& g, const Eigen::Vector3d& r0
   return std::max(0.0, s_hi - s_lo);
 }
 
-/// Particle index by id: a dense table when the ids are compact (LIGGGHTS numbers them 1..N),
-/// a hash map otherwise. Throws InputError for a duplicate id.
-class IdIndex {
- public:
-  static constexpr std::size_t npos = static_cast<std::size_t>(-1);
-  IdIndex() = default;
-  IdIndex(const std::vector<std::int64_t>& ids, const std::string& src) {
-    if (ids.empty()) return;
-    const auto [lo, hi] = std::minmax_element(ids.begin(), ids.end());
-    auto duplicate = [&](std::int64_t id) {
-      throw InputError(src + ": particle id " + std::to_string(id) + " appears twice");
-    };
-    if (static_cast<double>(*hi) - static_cast<double>(*lo) < 4.0 * static_cast<double>(ids.size()) + 16.0) {
-      base_ = *lo;
-      dense_.assign(static_cast<std::size_t>(*hi - *lo) + 1, npos);
-      for (std::size_t i = 0; i < ids.size(); ++i) {
-        std::size_t& slot = dense_[static_cast<std::size_t>(ids[i] - base_)];
-        if (slot != npos) duplicate(ids[i]);
-        slot = i;
-      }
-      use_dense_ = true;
-    } else {
-      sparse_.reserve(ids.size() * 2);
-      for (std::size_t i = 0; i < ids.size(); ++i)
-        if (!sparse_.emplace(ids[i], i).second) duplicate(ids[i]);
-    }
-  }
-  std::size_t find(std::int64_t id) const {
-    if (use_dense_) {
-      if (id < base_ || id - base_ >= static_cast<std::int64_t>(dense_.size())) return npos;
-      return dense_[static_cast<std::size_t>(id - base_)];
-    }
-    const auto it = sparse_.find(id);
-    return it == sparse_.end() ? npos : it->second;
-  }
-
- private:
-  bool use_dense_ = false;
-  std::int64_t base_ = 0;
-  std::vector<std::size_t> dense_;
-  std::unordered_map<std::int64_t, std::size_t> sparse_;
+/// Everything the accumulation needs, built and checked from one snapshot and its contacts.
+/// Not movable once filled: layout.g points at fields.grid.
+struct Prepared {
+  KernelParams k;
+  detail::KernelTables tables;
+  Fields fields;  ///< metadata set; arrays filled by finish()
+  Layout layout;
+  double inv_avg = 1.0;  ///< 1 / extent of the averaged axes
+  std::vector<int> types;
+  std::vector<Particle> parts;
+  std::vector<ContactItem> items;
+  bool with_velocity = false;
 };
 
-}  // namespace
-
-Fields coarse_grain(const particles::Snapshot& snap, std::span<const particles::Contacts> contact_sets,
-                    const Options& options) {
+/// Options, grid, layout, particles. `checked`: the snapshot passed particles::validate_snapshot
+/// (equal lengths, finite values, mass and radius > 0), so only what coarse-graining needs beyond
+/// that is checked here.
+void prepare_particles(const particles::Snapshot& snap, const Options& options, bool checked,
+                       Prepared& P) {
   validate_options(options);
   const std::string src = where(snap.source, "snapshot");
   const std::size_t np = snap.size();
@@ -585,87 +557,101 @@ Fields coarse_grain(const particles::Snapshot& snap, std::span<const particles::
   if (snap.mass_kg.size() != np) mismatch("mass", snap.mass_kg.size());
   if (!snap.velocity_m_per_s.empty() && snap.velocity_m_per_s.size() != np)
     mismatch("velocity", snap.velocity_m_per_s.size());
-  const bool with_velocity = snap.has_velocity();
+  P.with_velocity = snap.has_velocity();
 
-  KernelParams k = detail::make_params(options.kernel, options.width_m);
-  Fields out;
+  P.k = detail::make_params(options.kernel, options.width_m);
+  Fields& out = P.fields;
   out.grid = make_grid(options.grid, snap.box);
   const Grid& g = out.grid;
   // On 2D grids the Gaussian's and Lucy's psi_2 (erf, log) and their line integrals (quadrature)
   // come from tables built here (~20 ms): several times faster, agreeing with the closed forms
   // and the quadrature to ~3e-8 of psi_2(0) (tested).
-  detail::KernelTables tables;
-  if (g.dims() == 2) detail::attach_tables(options.kernel, k, tables);
+  if (g.dims() == 2) detail::attach_tables(options.kernel, P.k, P.tables);
   out.kernel = options.kernel;
   out.width_m = options.width_m;
   out.snapshots = 1;
   out.time_s = snap.time_s;
   out.source = snap.source;
-  out.with_velocity = with_velocity;
-  out.with_contacts = !contact_sets.empty();
+  out.with_velocity = P.with_velocity;
 
-  Layout L;
+  Layout& L = P.layout;
   L.g = &g;
   const Eigen::Vector3d box_size = snap.box.size();
-  std::array<bool, 3> periodic{};
-  for (std::size_t a = 0; a < 3; ++a) periodic[a] = options.periodic[a] || snap.box.periodic[a];
   for (std::size_t a = 0; a < 3; ++a) {
     const auto ai = static_cast<Eigen::Index>(a);
+    const bool periodic = options.periodic[a] || snap.box.periodic[a];
     L.n[a] = g.n[a];
     L.lo[a] = g.region.lo[ai];
     L.h[a] = g.spacing_m[a];
     L.grid[a] = g.axes[a];
-    L.period[a] = periodic[a] ? box_size[ai] : 0.0;
-    if (periodic[a] && !(box_size[ai] > 0.0))
+    L.period[a] = periodic ? box_size[ai] : 0.0;
+    if (periodic && !(box_size[ai] > 0.0))
       throw InputError(src + ": periodic along " + kAxisName[a] + " but the box is empty along it");
-    L.wrap[a] = periodic[a] && g.axes[a];
+    L.wrap[a] = periodic && g.axes[a];
     L.any_wrap = L.any_wrap || L.wrap[a];
-    if (L.wrap[a] && 2.0 * k.R > box_size[ai])
-      throw InputError("coarse-graining width: kernel support " + mm(k.R) + " exceeds half the periodic box along " +
+    if (L.wrap[a] && 2.0 * P.k.R > box_size[ai])
+      throw InputError("coarse-graining width: kernel support " + mm(P.k.R) + " exceeds half the periodic box along " +
                        kAxisName[a] + " (" + mm(box_size[ai]) + ")");
   }
   double avg_extent = 1.0;
   for (std::size_t a = 0; a < 3; ++a)
     if (!g.axes[a]) avg_extent *= g.spacing_m[a];
-  const double inv_avg = 1.0 / avg_extent;
+  P.inv_avg = 1.0 / avg_extent;
 
   // Types, in increasing order.
-  std::vector<int> types(snap.type.begin(), snap.type.end());
-  if (snap.type.empty() && np > 0) types.push_back(0);
-  std::sort(types.begin(), types.end());
-  types.erase(std::unique(types.begin(), types.end()), types.end());
+  P.types.assign(snap.type.begin(), snap.type.end());
+  if (snap.type.empty() && np > 0) P.types.push_back(0);
+  std::sort(P.types.begin(), P.types.end());
+  P.types.erase(std::unique(P.types.begin(), P.types.end()), P.types.end());
 
   // Particles counted on this grid: centre inside the window along averaged, non-periodic axes.
-  std::vector<Particle> parts;
-  parts.reserve(np);
+  P.parts.reserve(np);
   for (std::size_t i = 0; i < np; ++i) {
     const Eigen::Vector3d& r = snap.position_m[i];
     const double m = snap.mass_kg[i];
     const double rad = snap.radius_m[i];
-    if (!finite(r) || !std::isfinite(m) || !(m > 0.0) || !std::isfinite(rad) || !(rad > 0.0) ||
-        (with_velocity && !finite(snap.velocity_m_per_s[i])))
+    if (!checked &&
+        (!finite(r) || !std::isfinite(m) || !(m > 0.0) || !std::isfinite(rad) || !(rad > 0.0) ||
+         (P.with_velocity && !finite(snap.velocity_m_per_s[i]))))
       throw InputError(src + ": particle id " + std::to_string(snap.id[i]) +
                        " has a non-finite position or velocity, or a mass or radius that is not > 0");
     bool inside = true;
     for (std::size_t a = 0; a < 3; ++a) {
       const auto ai = static_cast<Eigen::Index>(a);
-      if (!g.axes[a] && !periodic[a] && (r[ai] < g.region.lo[ai] || r[ai] > g.region.hi[ai]))
+      if (!g.axes[a] && L.period[a] == 0.0 && (r[ai] < g.region.lo[ai] || r[ai] > g.region.hi[ai]))
         inside = false;
     }
     if (!inside) continue;
     Particle p;
     p.r = r;
-    p.v = with_velocity ? snap.velocity_m_per_s[i] : Eigen::Vector3d::Zero();
+    p.v = P.with_velocity ? snap.velocity_m_per_s[i] : Eigen::Vector3d::Zero();
     p.m = m;
     p.volume = 4.0 / 3.0 * std::numbers::pi * rad * rad * rad;
     p.type_index = snap.type.empty() ? 0
-                   : static_cast<int>(std::lower_bound(types.begin(), types.end(), snap.type[i]) - types.begin());
-    parts.push_back(p);
+                   : static_cast<int>(std::lower_bound(P.types.begin(), P.types.end(), snap.type[i]) - P.types.begin());
+    P.parts.push_back(p);
   }
+}
 
-  std::vector<ContactItem> items;
-  const IdIndex index = contact_sets.empty() ? IdIndex{} : IdIndex(snap.id, src);
-  for (const particles::Contacts& contacts : contact_sets) {
+/// Contact rows -> branch items. With `matches` (a checked frame: rows already matched to
+/// particles, lengths and finiteness checked) the id look-up is skipped.
+void prepare_contacts(const particles::Snapshot& snap, std::span<const particles::Contacts> contact_sets,
+                      std::span<const particles::ContactMatch> matches, Prepared& P) {
+  const std::string src = where(snap.source, "snapshot");
+  const Layout& L = P.layout;
+  const Grid& g = P.fields.grid;
+  const Eigen::Vector3d box_size = snap.box.size();
+  P.fields.with_contacts = !contact_sets.empty();
+  const bool matched = !matches.empty();
+  particles::IdIndex index;
+  if (!contact_sets.empty() && !matched) {
+    if (const auto dup = index.build(snap.id)) {
+      throw InputError(src + ": particle id " + std::to_string(snap.id[dup->second]) +
+                       " appears twice");
+    }
+  }
+  for (std::size_t set = 0; set < contact_sets.size(); ++set) {
+    const particles::Contacts& contacts = contact_sets[set];
     const std::string csrc = where(contacts.source, "contacts");
     const std::size_t nc = contacts.size();
     if (contacts.id_j.size() != nc || contacts.force_on_i_n.size() != nc)
@@ -679,7 +665,7 @@ Fields coarse_grain(const particles::Snapshot& snap, std::span<const particles::
     if (nc > 0 && contacts.step != snap.step)
       throw InputError(csrc + ": contacts are for step " + std::to_string(contacts.step) +
                        " but the snapshot " + src + " is step " + std::to_string(snap.step));
-    items.reserve(items.size() + nc);
+    P.items.reserve(P.items.size() + nc);
     for (std::size_t c = 0; c < nc; ++c) {
       // "file:line" of the row where the reader recorded it, else "source: contact N".
       auto row = [&] {
@@ -688,15 +674,15 @@ Fields coarse_grain(const particles::Snapshot& snap, std::span<const particles::
         return csrc + ": contact " + std::to_string(c + 1);
       };
       auto find = [&](std::int64_t id) {
-        const std::size_t i = index.find(id);
-        if (i == IdIndex::npos)
+        const std::int64_t i = index.find(id);
+        if (i < 0)
           throw InputError(row() + " names particle id " + std::to_string(id) +
                            ", which is not in the snapshot " + src);
-        return i;
+        return static_cast<std::size_t>(i);
       };
       if (contacts.id_i[c] == particles::Contacts::kWallId)
         throw InputError(row() + ": id_i is the wall id; wall contacts must have the particle as id_i");
-      const std::size_t i = find(contacts.id_i[c]);
+      const std::size_t i = matched ? matches[set].i[c] : find(contacts.id_i[c]);
       const Eigen::Vector3d& f = contacts.force_on_i_n[c];
       if (!finite(f)) throw InputError(row() + " has a non-finite force");
       ContactItem item;
@@ -710,14 +696,15 @@ Fields coarse_grain(const particles::Snapshot& snap, std::span<const particles::
         item.b = cp - item.r0;
         limit = 1.5 * snap.radius_m[i];
       } else {
-        const std::size_t j = find(contacts.id_j[c]);
+        const std::size_t j =
+            matched ? static_cast<std::size_t>(matches[set].j[c]) : find(contacts.id_j[c]);
         item.b = snap.position_m[j] - item.r0;
         limit = 1.5 * (snap.radius_m[i] + snap.radius_m[j]);
       }
       const bool row_periodic = flagged && contacts.periodic[c] != 0;
       for (std::size_t a = 0; a < 3; ++a) {
         const auto ai = static_cast<Eigen::Index>(a);
-        if ((periodic[a] || row_periodic) && box_size[ai] > 0.0)
+        if ((L.period[a] != 0.0 || row_periodic) && box_size[ai] > 0.0)
           item.b[ai] -= box_size[ai] * std::round(item.b[ai] / box_size[ai]);
       }
       if (item.b.norm() > limit)
@@ -728,47 +715,56 @@ Fields coarse_grain(const particles::Snapshot& snap, std::span<const particles::
       const double frac = window_fraction(L, g, item.r0, item.b);
       if (frac <= 0.0) continue;
       item.f = f * frac;
-      items.push_back(item);
+      P.items.push_back(item);
     }
   }
+}
 
-  const std::size_t n = g.size();
+/// The kernel sums over particles and contacts, on the threads' grid slabs.
+Accum accumulate_all(const Prepared& P, const Options& options) {
+  const std::size_t n = P.fields.grid.size();
   const auto ni = static_cast<Eigen::Index>(n);
   Accum acc;
   acc.n = n;
   acc.density = ScalarField::Zero(ni);
   acc.phi = ScalarField::Zero(ni);
-  acc.phi_type.assign(types.size(), ScalarField::Zero(ni));
+  acc.phi_type.assign(P.types.size(), ScalarField::Zero(ni));
   acc.momentum = VectorField::Zero(ni, 3);
   acc.vv = Eigen::Array<double, Eigen::Dynamic, 6>::Zero(ni, 6);
   acc.contact = TensorField::Zero(ni, 9);
 
-  const std::vector<Slab> slabs = make_slabs(L, options.threads, parts, items, k.R);
-  const int dims = g.dims();
+  const std::vector<Slab> slabs = make_slabs(P.layout, options.threads, P.parts, P.items, P.k.R);
+  const int dims = P.fields.grid.dims();
   switch (options.kernel) {
     case KernelType::Heaviside:
-      accumulate_dims<KernelType::Heaviside>(dims, k, L, slabs, parts, items, with_velocity,
+      accumulate_dims<KernelType::Heaviside>(dims, P.k, P.layout, slabs, P.parts, P.items, P.with_velocity,
                                              options.kinetic_reference, acc);
       break;
     case KernelType::Gaussian:
-      accumulate_dims<KernelType::Gaussian>(dims, k, L, slabs, parts, items, with_velocity,
+      accumulate_dims<KernelType::Gaussian>(dims, P.k, P.layout, slabs, P.parts, P.items, P.with_velocity,
                                             options.kinetic_reference, acc);
       break;
     case KernelType::Lucy:
-      accumulate_dims<KernelType::Lucy>(dims, k, L, slabs, parts, items, with_velocity,
+      accumulate_dims<KernelType::Lucy>(dims, P.k, P.layout, slabs, P.parts, P.items, P.with_velocity,
                                         options.kinetic_reference, acc);
       break;
   }
+  return acc;
+}
 
-  // Scale the sums by the averaged extent (in place, moving the buffers into the result) and
-  // derive velocity, stresses and pressure.
+/// Scales the sums by the averaged extent (in place, moving the buffers into the result) and
+/// derives velocity, stresses and pressure.
+Fields finish(Prepared& P, Accum& acc, const Options& options) {
+  Fields out = std::move(P.fields);
+  const double inv_avg = P.inv_avg;
+  const auto ni = static_cast<Eigen::Index>(acc.n);
   out.density_kg_per_m3 = std::move(acc.density);
   out.density_kg_per_m3 *= inv_avg;
   out.solid_fraction = std::move(acc.phi);
   out.solid_fraction *= inv_avg;
-  for (std::size_t t = 0; t < types.size(); ++t) {
+  for (std::size_t t = 0; t < P.types.size(); ++t) {
     acc.phi_type[t] *= inv_avg;
-    out.solid_fraction_by_type[types[t]] = std::move(acc.phi_type[t]);
+    out.solid_fraction_by_type[P.types[t]] = std::move(acc.phi_type[t]);
   }
   out.momentum_kg_per_m2_s = std::move(acc.momentum);
   out.momentum_kg_per_m2_s *= inv_avg;
@@ -780,7 +776,7 @@ Fields coarse_grain(const particles::Snapshot& snap, std::span<const particles::
       if (out.has_mass[i])
         out.velocity_m_per_s(i, a) = out.momentum_kg_per_m2_s(i, a) / out.density_kg_per_m3[i];
   }
-  if (with_velocity) {
+  if (P.with_velocity) {
     const bool field_point = options.kinetic_reference == KineticReference::FieldPoint;
     for (std::size_t c = 0; c < 6; ++c) {
       const int a = kSym[c][0], b = kSym[c][1];
@@ -799,6 +795,28 @@ Fields coarse_grain(const particles::Snapshot& snap, std::span<const particles::
   out.stress_pa = out.kinetic_stress_pa + out.contact_stress_pa;
   out.pressure_pa = (out.stress_pa.col(0) + out.stress_pa.col(4) + out.stress_pa.col(8)) / 3.0;
   return out;
+}
+
+Fields run(const particles::Snapshot& snap, std::span<const particles::Contacts> contacts,
+           std::span<const particles::ContactMatch> matches, bool checked, const Options& options) {
+  Prepared P;
+  prepare_particles(snap, options, checked, P);
+  prepare_contacts(snap, contacts, matches, P);
+  Accum acc = accumulate_all(P, options);
+  return finish(P, acc, options);
+}
+
+}  // namespace
+
+Fields coarse_grain(const particles::Snapshot& snap, std::span<const particles::Contacts> contact_sets,
+                    const Options& options) {
+  return run(snap, contact_sets, {}, false, options);
+}
+
+Fields coarse_grain(const particles::Frame& frame, const Options& options) {
+  FINGERING_ASSERT(frame.matches.size() == frame.contacts.size(),
+                   "a frame's contacts are matched by particles::check_frame");
+  return run(frame.snapshot, frame.contacts, frame.matches, true, options);
 }
 
 }  // namespace fingering::coarsegrain

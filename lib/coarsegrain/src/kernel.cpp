@@ -133,7 +133,7 @@ const GaussLegendre& gauss_legendre() {
 
 }  // namespace detail
 
-std::string_view to_string(KernelType type) {
+std::string to_string(KernelType type) {
   switch (type) {
     case KernelType::Heaviside:
       return "heaviside";

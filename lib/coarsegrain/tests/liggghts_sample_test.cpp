@@ -5,7 +5,6 @@
 // balance exactly.
 #include <gtest/gtest.h>
 
-#if FINGERING_COARSEGRAIN_WITH_READERS
 
 #include <cmath>
 #include <cstdio>
@@ -207,6 +206,3 @@ TEST(LiggghtsSample, TimeAverageOfTheVibratedBed) {
 }  // namespace
 }  // namespace fingering::coarsegrain
 
-#else
-TEST(LiggghtsSample, DISABLED_NeedsTheParticlesReaders) {}
-#endif

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "fingering/testing/input_error.hpp"
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -23,10 +25,10 @@ TEST(Parse, AcceptsNumbersAndRejectsJunkWithTheFlagName) {
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "--eta: expected a finite number, got 'abc'");
   }
-  EXPECT_THROW(parse_double("1.0x", "--eta"), InputError);
-  EXPECT_THROW(parse_double("nan", "--eta"), InputError);
-  EXPECT_THROW(parse_double("inf", "--eta"), InputError);
-  EXPECT_THROW(parse_double("", "--eta"), InputError);
+  EXPECT_INPUT_ERROR(parse_double("1.0x", "--eta"), "--eta: expected a finite number, got '1.0x'");
+  EXPECT_INPUT_ERROR(parse_double("nan", "--eta"), "--eta: expected a finite number, got 'nan'");
+  EXPECT_INPUT_ERROR(parse_double("inf", "--eta"), "--eta: expected a finite number, got 'inf'");
+  EXPECT_INPUT_ERROR(parse_double("", "--eta"), "--eta: expected a finite number, got ''");
 }
 
 TEST(Parse, ListsAndRanges) {
@@ -36,11 +38,11 @@ TEST(Parse, ListsAndRanges) {
   EXPECT_DOUBLE_EQ(r.front(), 0.01);
   EXPECT_DOUBLE_EQ(r.back(), 0.05);
   EXPECT_NEAR(r[2], 0.03, 1e-15);
-  EXPECT_THROW(parse_range("0.05:0.01:5", "--k-range"), InputError);
-  EXPECT_THROW(parse_range("0.01:0.05", "--k-range"), InputError);
-  EXPECT_THROW(parse_range("0.01:0.05:2.5", "--k-range"), InputError);
+  EXPECT_INPUT_ERROR(parse_range("0.05:0.01:5", "--k-range"), "--k-range: expected MIN <= MAX and an integer COUNT >= 1, got '0.05:0.01:5'");
+  EXPECT_INPUT_ERROR(parse_range("0.01:0.05", "--k-range"), "--k-range: expected MIN:MAX:COUNT, got '0.01:0.05'");
+  EXPECT_INPUT_ERROR(parse_range("0.01:0.05:2.5", "--k-range"), "--k-range: expected MIN <= MAX and an integer COUNT >= 1, got '0.01:0.05:2.5'");
   EXPECT_EQ(parse_int_list("1,2,3,4", 4, "--roi"), (std::vector<long>{1, 2, 3, 4}));
-  EXPECT_THROW(parse_int_list("1,2,3", 4, "--roi"), InputError);
+  EXPECT_INPUT_ERROR(parse_int_list("1,2,3", 4, "--roi"), "--roi: expected 4 comma-separated integers, got '1,2,3'");
 }
 
 TEST(NaturalSort, OrdersDigitRunsByValue) {
@@ -68,9 +70,9 @@ TEST(AtomicFile, NothingLeftBehindWithoutCommit) {
   std::string s;
   in >> s;
   EXPECT_EQ(s, "whole");
-  EXPECT_THROW(check_can_write(target, false, "--out"), InputError);
+  EXPECT_INPUT_ERROR(check_can_write(target, false, "--out"), "--out: '" + target.string() + "' exists; pass --force to overwrite it");
   EXPECT_NO_THROW(check_can_write(target, true, "--out"));
-  EXPECT_THROW(check_can_write(dir / "missing" / "x.h5", true, "--out"), InputError);
+  EXPECT_INPUT_ERROR(check_can_write(dir / "missing" / "x.h5", true, "--out"), "--out: folder '" + (dir / "missing").string() + "' does not exist");
   std::filesystem::remove_all(dir);
 }
 

@@ -1,5 +1,7 @@
 // Frame folders, decoding, selection, timestamps and video, on real files written here.
 #include <gtest/gtest.h>
+
+#include "fingering/testing/input_error.hpp"
 #include <unistd.h>
 
 #include <filesystem>
@@ -143,7 +145,7 @@ TEST_F(FolderTest, CorruptFirstFrameDoesNotBlockTheRest) {
   const FolderSource src(dir_);
   EXPECT_EQ(src.frame_size(), cv::Size(20, 10));
   EXPECT_EQ(src.reference().filename(), "frame_1.png");
-  EXPECT_THROW(src.read(0), InputError);
+  EXPECT_INPUT_ERROR(src.read(0), (dir_ / "frame_0.png").string() + ": cannot decode image");
 }
 
 TEST_F(FolderTest, FramesOfDifferentSizesAreAnError) {
@@ -162,7 +164,7 @@ TEST_F(FolderTest, EmptyOrMissingFolderIsAnError) {
   EXPECT_EQ(error_of([&] { FolderSource{dir_}; }),
             dir_.string() + ": no image files (expected .png, .tif, .tiff, .jpg, .jpeg or .bmp)");
   write_text("readme.txt", "x");
-  EXPECT_THROW(FolderSource{dir_}, InputError);
+  EXPECT_INPUT_ERROR(FolderSource{dir_}, dir_.string() + ": no image files (expected .png, .tif, .tiff, .jpg, .jpeg or .bmp)");
   EXPECT_EQ(error_of([&] { FolderSource{dir_ / "missing"}; }),
             (dir_ / "missing").string() + ": no such folder");
   write_text("bad.png", "x");
@@ -174,11 +176,11 @@ TEST_F(FolderTest, EmptyOrMissingFolderIsAnError) {
 TEST_F(FolderTest, ClassifySource) {
   EXPECT_EQ(classify_source(dir_), SourceKind::kFolder);
   const fs::path img = write("one.png", 1);
-  EXPECT_THROW(classify_source(img), InputError);
+  EXPECT_INPUT_ERROR(classify_source(img), (dir_ / "one.png").string() + ": is a single image; pass the folder that holds the frames");
   write_text("movie.avi", "x");
   EXPECT_EQ(classify_source(dir_ / "movie.avi"), SourceKind::kVideo);
-  EXPECT_THROW(classify_source(dir_ / "nothing"), InputError);
-  EXPECT_THROW(VideoReader(dir_ / "movie.avi"), InputError);  // not a video after all
+  EXPECT_INPUT_ERROR(classify_source(dir_ / "nothing"), (dir_ / "nothing").string() + ": no such folder or video file");
+  EXPECT_INPUT_ERROR(VideoReader(dir_ / "movie.avi"), (dir_ / "movie.avi").string() + ": cannot open video (no OpenCV backend reads it)");  // not a video after all
 }
 
 using ClockTest = TempDir;
@@ -223,7 +225,7 @@ TEST_F(ClockTest, CsvErrorsNameFileAndLine) {
   write_text("t.csv", "0.0\nnan\n");
   EXPECT_EQ(error_of([&] { FrameClock::from_csv(csv); }),
             csv + ":2: expected a time in s, got 'nan'");
-  EXPECT_THROW(FrameClock::from_csv(dir_ / "missing.csv"), InputError);
+  EXPECT_INPUT_ERROR(FrameClock::from_csv(dir_ / "missing.csv"), (dir_ / "missing.csv").string() + ": cannot open timestamp file");
 }
 
 using VideoTest = TempDir;

@@ -1,6 +1,8 @@
 // Interface rules on constructed masks and grey images with a known answer per column.
 #include <gtest/gtest.h>
 
+#include "fingering/testing/input_error.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -305,37 +307,35 @@ TEST(Validation, BadOptionsNameWhatIsWrong) {
   ExtractOptions o;
   o.px_per_m = kPx;
   o.roi = {10, 10, 100, 50};
-  EXPECT_THROW(
-      {
+  EXPECT_INPUT_ERROR({
         try {
           extract_interface(img, o);
         } catch (const InputError& e) {
           EXPECT_STREQ(e.what(), "ROI 10,10,100,50 (x,y,w,h px) does not fit the 100x100 px frame");
           throw;
         }
-      },
-      InputError);
+      }, "ROI 10,10,100,50 (x,y,w,h px) does not fit the 100x100 px frame");
   o.roi = {};
   o.wall_px = 50;
-  EXPECT_THROW(extract_interface(img, o), InputError);
+  EXPECT_INPUT_ERROR(extract_interface(img, o), "wall exclusion of 50 px at each side leaves fewer than 2 columns of the 100 px wide ROI");
   o.wall_px = 10;
   o.close_px = 4;
-  EXPECT_THROW(InterfaceExtractor{o}, InputError);
+  EXPECT_INPUT_ERROR(InterfaceExtractor{o}, "closing size: expected an odd size >= 3 px (or 0 for off), got 4");
   o.close_px = 0;
   o.px_per_m = 0.0;
-  EXPECT_THROW(InterfaceExtractor{o}, InputError);
+  EXPECT_INPUT_ERROR(InterfaceExtractor{o}, "pixel scale: expected a positive number of px per length, got 0 px/m");
   o.px_per_m = kPx;
   o.threshold = ThresholdMethod::kFixed;
   o.fixed_level = 300.0;
-  EXPECT_THROW(extract_interface(img, o), InputError);
+  EXPECT_INPUT_ERROR(extract_interface(img, o), "threshold level 300: expected 0 <= level < 255 for 8-bit frames");
   o.threshold = ThresholdMethod::kOtsu;
   o.prefilter = PreFilter::kMedian;
   o.prefilter_px = 7;
   const cv::Mat img16(100, 100, CV_16U, cv::Scalar(0));
-  EXPECT_THROW(extract_interface(img16, o), InputError);
+  EXPECT_INPUT_ERROR(extract_interface(img16, o), "median filter of 7 px: OpenCV filters 16-bit frames with sizes 3 or 5 only");
   EXPECT_NO_THROW(extract_interface(img, o));
   const cv::Mat colour(100, 100, CV_8UC3, cv::Scalar(0, 0, 0));
-  EXPECT_THROW(extract_interface(colour, o), InputError);
+  EXPECT_INPUT_ERROR(extract_interface(colour, o), "frames must be one-channel 8- or 16-bit images");
 }
 
 }  // namespace

@@ -5,7 +5,7 @@
 #include <numeric>
 
 #include "fingering/core/error.hpp"
-#include "id_index.hpp"
+#include "fingering/particles/id_index.hpp"
 
 namespace fingering::particles {
 namespace {
@@ -118,7 +118,7 @@ void validate_snapshot(const Snapshot& s) {
       (s.box.hi.array() < s.box.lo.array()).any()) {
     bad(w, "box must be finite with lo <= hi");
   }
-  detail::IdIndex index;
+  IdIndex index;
   if (const auto dup = index.build(s.id)) {
     bad(w,
         "id " + std::to_string(s.id[dup->second]) + " appears twice (entries " +
@@ -154,7 +154,7 @@ ContactMatch match_contacts(const Contacts& c, const Snapshot& s, bool require_s
                      " do not belong to the snapshot of step " + std::to_string(s.step) + " (" +
                      s.source + ")");
   }
-  detail::IdIndex index;
+  IdIndex index;
   if (const auto dup = index.build(s.id)) {
     bad(s.source, "id " + std::to_string(s.id[dup->second]) + " appears twice");
   }

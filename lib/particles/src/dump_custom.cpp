@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "dump_header.hpp"
-#include "id_index.hpp"
+#include "fingering/particles/id_index.hpp"
 #include "line_reader.hpp"
 
 namespace fingering::particles {
@@ -160,7 +160,7 @@ struct DumpCustomReader::Impl {
   std::size_t count = 0;
   Plan plan;
   bool have_plan = false;
-  detail::IdIndex ids;
+  IdIndex ids;
 
   bool next(Snapshot& s);
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -13,15 +14,15 @@ std::vector<std::uint8_t> classify(const particles::Snapshot& s, const PhaseRule
   const bool by_type = !rule.heavy_types.empty() || !rule.light_types.empty();
   const bool by_radius = rule.radius_threshold_m > 0;
   const bool by_density = rule.density_threshold_kg_m3 > 0;
+  const auto& n = rule.names;
   if (by_type + by_radius + by_density != 1) {
-    throw InputError(
-        "phases: give exactly one of --heavy-type/--light-type, --radius-threshold-mm or "
-        "--density-threshold");
+    throw InputError("phases: give exactly one of " + n.heavy_types + "/" + n.light_types + ", " +
+                     n.radius_threshold + " or " + n.density_threshold);
   }
   std::vector<std::uint8_t> heavy(s.size());
   if (by_type) {
     if (!s.has_type()) {
-      throw InputError(s.source + ": the dump has no 'type' column, needed by --heavy-type");
+      throw InputError(s.source + ": the dump has no 'type' column, needed by " + n.heavy_types);
     }
     for (std::size_t i = 0; i < s.size(); ++i) {
       const int t = s.type[i];
@@ -33,14 +34,14 @@ std::vector<std::uint8_t> classify(const particles::Snapshot& s, const PhaseRule
         throw InputError(s.source + ": particle id " + std::to_string(s.id[i]) + " has type " +
                          std::to_string(t) +
                          (h ? ", listed as both heavy and light"
-                            : ", in neither --heavy-type nor --light-type"));
+                            : ", in neither " + n.heavy_types + " nor " + n.light_types));
       }
       heavy[i] = h ? 1 : 0;
     }
   } else if (by_radius) {
     if (!s.has_radius()) {
-      throw InputError(s.source + ": the dump has no radius or diameter column, needed by "
-                                  "--radius-threshold-mm");
+      throw InputError(s.source + ": the dump has no radius or diameter column, needed by " +
+                       n.radius_threshold);
     }
     for (std::size_t i = 0; i < s.size(); ++i) heavy[i] = s.radius_m[i] < rule.radius_threshold_m;
   } else {
@@ -48,7 +49,7 @@ std::vector<std::uint8_t> classify(const particles::Snapshot& s, const PhaseRule
     if (rho.size() != s.size()) {
       if (!s.has_mass() || !s.has_radius()) {
         throw InputError(s.source + ": the dump has neither density nor mass and radius, "
-                                    "needed by --density-threshold");
+                                    "needed by " + n.density_threshold);
       }
       rho.resize(s.size());
       for (std::size_t i = 0; i < s.size(); ++i) {
@@ -84,7 +85,7 @@ Frame frame_of(const particles::Snapshot& s, const RenderOptions& o) {
   f.height = static_cast<int>(std::lround((f.z_hi - f.z_lo) * o.px_per_m));
   if (f.width < 8 || f.height < 8 || f.width > 20000 || f.height > 20000) {
     throw InputError(s.source + ": rendered image would be " + std::to_string(f.width) + "x" +
-                     std::to_string(f.height) + " px; choose another --render-px-per-mm");
+                     std::to_string(f.height) + " px; choose another " + o.px_per_m_name);
   }
   return f;
 }
@@ -208,6 +209,23 @@ ParticleInterface particle_interface(const particles::Snapshot& s,
     out.valid.push_back(found ? 1 : 0);
   }
   return out;
+}
+
+particles::Box analysis_region(const particles::Snapshot& s) {
+  particles::Box r = s.box;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double rad = s.has_radius() ? s.radius_m[i] : 0.0;
+    lo = lo.cwiseMin(s.position_m[i] - Eigen::Vector3d::Constant(rad));
+    hi = hi.cwiseMax(s.position_m[i] + Eigen::Vector3d::Constant(rad));
+  }
+  for (int a = 0; a < 2; ++a) {
+    if (s.box.periodic[static_cast<std::size_t>(a)] || s.size() == 0) continue;
+    r.lo[a] = std::max(s.box.lo[a], lo[a]);
+    r.hi[a] = std::min(s.box.hi[a], hi[a]);
+  }
+  return r;
 }
 
 }  // namespace fingering::phases

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "fingering/testing/input_error.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <cstdlib>
@@ -61,10 +63,9 @@ TEST(Phases, ClassifyByTypeRadiusAndDensity) {
   for (auto v : by_type) heavy += v;
   EXPECT_GT(heavy, 100u);
   EXPECT_LT(heavy, s.size());
-  EXPECT_THROW(classify(s, {.heavy_types = {2}, .light_types = {}}), InputError);  // type 1 in neither list
-  EXPECT_THROW(classify(s, {}), InputError);
-  EXPECT_THROW(classify(s, {.heavy_types = {2}, .light_types = {1}, .radius_threshold_m = 1}),
-               InputError);
+  EXPECT_INPUT_ERROR(classify(s, {.heavy_types = {2}, .light_types = {}}), "constructed:1: particle id 1 has type 1, in neither heavy types nor light types");  // type 1 in neither list
+  EXPECT_INPUT_ERROR(classify(s, {}), "phases: give exactly one of heavy types/light types, radius threshold or density threshold");
+  EXPECT_INPUT_ERROR(classify(s, {.heavy_types = {2}, .light_types = {1}, .radius_threshold_m = 1}), "phases: give exactly one of heavy types/light types, radius threshold or density threshold");
   try {
     classify(s, {.heavy_types = {2}, .light_types = {3}});
     FAIL();

@@ -1,6 +1,7 @@
 #include "fingering/theory/rheology.hpp"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -71,6 +72,58 @@ double critical_pressure(const Bed& bed, double lambda_c, double Y_c, double mu_
   positive(mu_s, "mu_s", "a friction coefficient > 0");
   // Eq. (18) with τ_y = μ_s P (Eq. 17) solved for P at Y = Y_c.
   return bed.density_difference() * bed.g * lambda_c / (mu_s * Y_c);
+}
+
+YieldSeries yield_series(const Bed& bed, const std::vector<double>& time_s,
+                         const std::vector<double>& pressure_pa, double lambda_c_m,
+                         std::optional<double> onset_s, const YieldOptions& options) {
+  if (time_s.size() != pressure_pa.size()) {
+    throw InputError("yield series: " + std::to_string(time_s.size()) + " times for " +
+                     std::to_string(pressure_pa.size()) + " pressures");
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  YieldSeries y;
+  bool any_pressure = false;
+  for (double p : pressure_pa) any_pressure = any_pressure || !std::isnan(p);
+  if (!any_pressure) {
+    y.note = "no contact forces for any snapshot: no contact stress, no yield parameter";
+  } else if (!(lambda_c_m > 0)) {
+    y.note = "no characteristic wavelength (no mode grew and none was given)";
+  }
+  y.available = any_pressure && lambda_c_m > 0;
+  std::vector<double> ty, yy;  // the snapshots that have Y
+  for (std::size_t i = 0; i < pressure_pa.size(); ++i) {
+    const double p = pressure_pa[i];
+    const double t = std::isnan(p) ? nan : yield_stress(p, options.mu_s);
+    const double v = (!std::isnan(p) && y.available && t > 0) ? yield_parameter(bed, lambda_c_m, t)
+                                                             : nan;
+    y.tau_y_pa.push_back(t);
+    y.yield_parameter.push_back(v);
+    if (std::isfinite(v)) {
+      ty.push_back(time_s[i]);
+      yy.push_back(v);
+    }
+  }
+  if (!y.available) return y;
+  if (!onset_s || yy.empty()) {
+    y.note = "no onset (no mode grew); Y(t) reported against Y_c";
+    return y;
+  }
+  const double ton = *onset_s;
+  double v = yy.front();
+  if (ton >= ty.back()) {
+    v = yy.back();
+  } else if (ton > ty.front()) {
+    std::size_t i = 1;
+    while (ty[i] < ton) ++i;
+    const double w = (ton - ty[i - 1]) / (ty[i] - ty[i - 1]);
+    v = (1 - w) * yy[i - 1] + w * yy[i];
+  }
+  y.yield_at_onset = v;
+  y.note = v >= options.Y_c - options.Y_c_error
+               ? "consistent with Y_c (fingers grow once Y > Y_c)"
+               : "below Y_c - error: growth below the critical value";
+  return y;
 }
 
 }  // namespace fingering::theory

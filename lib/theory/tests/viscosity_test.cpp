@@ -2,6 +2,8 @@
 // the numbers the paper's inputs give.
 #include <gtest/gtest.h>
 
+#include "fingering/testing/input_error.hpp"
+
 #include <cmath>
 #include <numbers>
 
@@ -70,15 +72,15 @@ TEST(Viscosity, CorrelationOfRef26) {
   EXPECT_NEAR(eta, 1.25, 0.005);
   EXPECT_NEAR(eta, 1.8e-5 * std::exp(2.0 - 1.78 * 1.67 + 20.20 * 0.6), 1e-14);
   EXPECT_LT(eta_correlation(3.0, 0.6), eta);  // shear thinning
-  EXPECT_THROW(eta_correlation(-1.0, 0.6), InputError);
-  EXPECT_THROW(eta_correlation(1.0, 0.0), InputError);
+  EXPECT_INPUT_ERROR(eta_correlation(-1.0, 0.6), "shear_rate = -1: expected a finite shear rate >= 0 1/s");
+  EXPECT_INPUT_ERROR(eta_correlation(1.0, 0.0), "phi = 0: expected a solid fraction in (0, 1]");
 }
 
 TEST(Viscosity, BadInput) {
-  EXPECT_THROW(eta_from_lambda_eq12(Bed{}, 0.0), InputError);
-  EXPECT_THROW(eta_from_lambda_eq12(Bed{}, 0.05, -1.0), InputError);
-  EXPECT_THROW(eta_from_kc_eq8(Bed{}, -1.0), InputError);
-  EXPECT_THROW(lambda_from_eta_eq12(with_viscosity(Bed{}, 0.0)), InputError);
+  EXPECT_INPUT_ERROR(eta_from_lambda_eq12(Bed{}, 0.0), "lambda_c = 0: expected a finite value > 0 m");
+  EXPECT_INPUT_ERROR(eta_from_lambda_eq12(Bed{}, 0.05, -1.0), "eta_ratio = -1: expected a finite value > 0");
+  EXPECT_INPUT_ERROR(eta_from_kc_eq8(Bed{}, -1.0), "K_c = -1: expected a finite value > 0 rad/m");
+  EXPECT_INPUT_ERROR(lambda_from_eta_eq12(with_viscosity(Bed{}, 0.0)), "eta_heavy + eta_light = 0: expected a finite value > 0 Pa s");
   try {
     eta_from_lambda_eq12(Bed{}, std::nan(""));
     FAIL();

@@ -117,23 +117,20 @@ def read_frame(path):
 
 
 def _roi(r, width_px, height_px):
-    roi = r.parameters.get("roi") or ""
-    try:
-        x, y, w, h = (int(v) for v in str(roi).split(","))
-        if w > 0 and h > 0:
-            return x, y, w, h
-    except ValueError:
-        pass
+    """The analysed region in px as `fingering images` resolved it (/interface attributes)."""
+    roi = [r.attr("interface", k) for k in ("roi_x_px", "roi_y_px", "roi_width_px", "roi_height_px")]
+    if all(finite(v) for v in roi) and roi[2] > 0 and roi[3] > 0:
+        return tuple(int(v) for v in roi)
     return 0, 0, width_px, height_px
 
 
 def _px_per_mm(r, roi_width_px):
-    ppm = r.parameters.get("px_per_mm")
+    ppm = r.attr("interface", "px_per_mm")
     if finite(ppm) and ppm > 0:
         return float(ppm)
     box = r.attr("interface", "box_width_mm")
-    if finite(box) and box > 0:
-        return roi_width_px / float(box)  # the ROI spans the box wall to wall (--width-mm)
+    if finite(box) and box > 0 and roi_width_px > 0:
+        return roi_width_px / float(box)  # the ROI spans the box wall to wall
     return None
 
 
@@ -170,7 +167,7 @@ def _snapshot_frames(r):
             rx, ry, rw, rh = _roi(r, W, H)
             ppm = _px_per_mm(r, rw)
             if ppm is None:
-                img, why = None, "no calibration (px_per_mm) in parameters_json"
+                img, why = None, "no calibration (px_per_mm) on /interface"
         if img is not None:
             # x from the left wall = left edge of the ROI; z above the bottom edge of the ROI.
             extent = (-rx / ppm, (W - rx) / ppm, (ry + rh - H) / ppm, (ry + rh) / ppm)

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstddef>
+#include <vector>
 
 #include "fingering/coarsegrain/coarse_grain.hpp"
 
@@ -28,6 +29,15 @@ HeightProfile pressure_profile(const Fields& fields);
 /// P at height z_m (Pa), averaged over x (and y), linear between the grid's z points. Throws
 /// InputError when z_m lies outside the first and last z cell centres.
 double pressure_at_height(const Fields& fields, double z_m);
+
+/// Mean over the interface columns of P (Pa) at the interface height, from an x-z map: for each
+/// column x_m[j] (from the region's left face) the pressure at height z_m[j] (above the region's
+/// bottom), bilinear between the map's cell centres and clamped to its edges. Eq. (17) takes
+/// tau_y = mu_s P at the interface. Returns 0 for an empty column list or a map with fewer than
+/// two points along x or z. Throws InputError when the map has no x or no z axis or x and z
+/// differ in length.
+double pressure_at_interface(const Fields& map, const std::vector<double>& x_m,
+                             const std::vector<double>& z_m);
 
 struct BulkOptions {
   /// Distance kept from the region's faces along each grid axis (x, y, z), m: side walls, and the

@@ -36,6 +36,7 @@
 
 #include "fingering/coarsegrain/kernel.hpp"
 #include "fingering/particles/snapshot.hpp"
+#include "fingering/particles/snapshot_source.hpp"
 
 namespace fingering::coarsegrain {
 
@@ -150,6 +151,12 @@ struct Fields {
 /// options.
 Fields coarse_grain(const particles::Snapshot& snapshot, std::span<const particles::Contacts> contacts,
                     const Options& options);
+
+/// A frame checked by its particles::SnapshotSource (particles::check_frame): the snapshot's
+/// arrays and every contact row's particles are not checked again. The coarse-graining checks
+/// (a needed column missing, a wall contact without a contact point, a branch vector longer
+/// than 1.5 (r_i + r_j)) still throw InputError.
+Fields coarse_grain(const particles::Frame& frame, const Options& options);
 
 /// One set of contacts, or none (nullptr).
 inline Fields coarse_grain(const particles::Snapshot& snapshot, const particles::Contacts* contacts,

@@ -22,6 +22,7 @@
 //   Lucy       psi_1 = 105/(8c) (1/10 - a^2/2 + 3a^4/2 - 8a^5/5 + a^6/2), a = |z|/c;
 //              psi_2 from the closed-form y-integral of the polynomial (see kernel.cpp).
 #include <Eigen/Core>
+#include <string>
 #include <string_view>
 
 namespace fingering::coarsegrain {
@@ -29,7 +30,7 @@ namespace fingering::coarsegrain {
 enum class KernelType { Heaviside, Gaussian, Lucy };
 
 /// "heaviside", "gaussian", "lucy".
-std::string_view to_string(KernelType type);
+std::string to_string(KernelType type);
 
 /// Parses a kernel name (the names above, case-sensitive); throws InputError naming `what`
 /// (a flag or file:line) and the accepted names otherwise.

@@ -7,6 +7,7 @@
 //    fraction crosses 0.5.
 // SI units throughout.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -24,11 +25,16 @@ struct PhaseRule {
   std::vector<int> light_types;
   double radius_threshold_m = 0;
   double density_threshold_kg_m3 = 0;
+  /// How messages name the criteria (the CLI passes its flags, e.g. "--heavy-type").
+  struct Names {
+    std::string heavy_types = "heavy types", light_types = "light types";
+    std::string radius_threshold = "radius threshold", density_threshold = "density threshold";
+  } names{};
 };
 
 /// Throws InputError when the rule is ambiguous (none or several criteria), when a particle's
-/// type is in neither list ("<source>: particle id 17 has type 3, neither --heavy-type nor
-/// --light-type"), or when the snapshot lacks the column the rule needs.
+/// type is in neither list ("<source>: particle id 17 has type 3, in neither heavy types nor
+/// light types", with the rule's names), or when the snapshot lacks the column the rule needs.
 /// Returns 1 for heavy, 0 for light, per particle.
 std::vector<std::uint8_t> classify(const particles::Snapshot& s, const PhaseRule& rule);
 
@@ -36,6 +42,8 @@ struct RenderOptions {
   double px_per_m = 2000;  ///< image resolution (2 px/mm)
   /// Region rendered, m; defaults (lo == hi) to the snapshot's box in x and z.
   double x_lo = 0, x_hi = 0, z_lo = 0, z_hi = 0;
+  /// How messages name px_per_m (the CLI passes its flag).
+  std::string px_per_m_name = "render resolution";
 };
 
 /// The slab seen along y: each sphere contributes its chord length through the slab to its phase
@@ -53,6 +61,13 @@ cv::Mat render_grey(const particles::Snapshot& s, const std::vector<std::uint8_t
 /// The heavy mask of render_heavy_mask() from a render_grey() image, so a caller that needs both
 /// renders the slab once.
 cv::Mat heavy_mask_from_grey(const cv::Mat& grey);
+
+/// The region an analysis of this run uses: the snapshot's box, with x (and y) narrowed to where
+/// the particles are unless periodic along it. LIGGGHTS boxes are usually a little larger than
+/// the container (mesh walls must stay inside), and averaging over the empty margins would dilute
+/// phi and sigma and shift the wall modes. Taken from the first snapshot, so every snapshot of a
+/// run is analysed on the same grids. z keeps the box's extent (the bed's free surface moves).
+particles::Box analysis_region(const particles::Snapshot& s);
 
 struct ParticleInterface {
   std::vector<double> x_m;       ///< column centres, from x_lo

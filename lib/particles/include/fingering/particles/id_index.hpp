@@ -1,13 +1,14 @@
 #pragma once
-// Private: particle id -> index in a snapshot. DEM ids are usually 1..N, so a dense table is the
-// common case (one array look-up); sparse ids fall back to a sorted array and binary search.
+// Particle id -> index in a snapshot, for every module that matches rows by id (readers, contact
+// checks, coarse-graining). DEM ids are usually 1..N, so a dense table is the common case (one
+// array look-up); sparse ids fall back to a sorted array and binary search.
 #include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <utility>
 #include <vector>
 
-namespace fingering::particles::detail {
+namespace fingering::particles {
 
 class IdIndex {
  public:
@@ -62,4 +63,4 @@ class IdIndex {
   std::vector<std::pair<std::int64_t, std::size_t>> sorted_;
 };
 
-}  // namespace fingering::particles::detail
+}  // namespace fingering::particles

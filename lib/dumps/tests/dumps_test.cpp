@@ -1,0 +1,117 @@
+// The dump front end's analysis fed from memory, as the generator will feed it: a constructed
+// heavy-over-light bed whose interface carries one growing wall mode of known rate.
+#include "fingering/dumps/dumps.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "fingering/testing/input_error.hpp"
+
+namespace fingering::dumps {
+namespace {
+
+// Particles on a lattice in a 120 x 6 x 60 mm box; those above z = h0 + A(t) cos(2 pi x / L)
+// are heavy (type 2), the others light (type 1). One layer in y.
+particles::Frame bed(std::int64_t step, double t, double amplitude_m) {
+  particles::Frame f;
+  auto& s = f.snapshot;
+  s.step = step;
+  s.time_s = t;
+  s.time_known = true;
+  s.box.lo = Eigen::Vector3d(0, 0, 0);
+  s.box.hi = Eigen::Vector3d(0.12, 0.006, 0.06);
+  const double r = 0.75e-3, d = 2 * r, L = 0.12;
+  std::int64_t id = 1;
+  for (double x = r; x < 0.12; x += d) {
+    const double h = 0.03 + amplitude_m * std::cos(2 * std::numbers::pi * x / (L / 2));
+    for (double z = r; z < 0.06; z += d) {
+      s.id.push_back(id++);
+      s.type.push_back(z > h ? 2 : 1);
+      s.position_m.emplace_back(x, 0.003, z);
+      s.radius_m.push_back(r);
+      const double rho = z > h ? 6000.0 : 2500.0;
+      s.mass_kg.push_back(rho * 4.0 / 3.0 * std::numbers::pi * r * r * r);
+    }
+  }
+  s.columns = {"id", "type", "x", "y", "z", "radius", "mass"};
+  particles::check_frame(f);
+  return f;
+}
+
+class MemorySource final : public particles::SnapshotSource {
+ public:
+  explicit MemorySource(std::vector<particles::Frame> frames) : frames_(std::move(frames)) {}
+  bool next(particles::Frame& f) override {
+    if (i_ == frames_.size()) return false;
+    f = frames_[i_++];
+    return true;
+  }
+  std::vector<std::string> inputs() const override { return {"memory"}; }
+
+ private:
+  std::vector<particles::Frame> frames_;
+  std::size_t i_ = 0;
+};
+
+Options options() {
+  Options o;
+  o.snapshot.rule.heavy_types = {2};
+  o.snapshot.rule.light_types = {1};
+  o.snapshot.render_px_per_m = 4000;
+  o.snapshot.wall_px = 0;
+  o.snapshot.keep_render = true;
+  return o;
+}
+
+TEST(DumpsAnalysis, FindsTheGrowingModeFromAnInMemorySource) {
+  // A(t) = 0.2 mm exp(1.5 t) for 3 s on a plateau of lattice noise: n = 1.5 1/s at k = 2 / L.
+  std::vector<particles::Frame> frames;
+  for (int i = 0; i < 40; ++i) {
+    const double t = 0.1 * i;
+    frames.push_back(bed(1000 * i, t, std::min(0.2e-3 * std::exp(1.5 * t), 10e-3)));
+  }
+  // Out of time order, as shells sort dump.10000 before dump.2000.
+  std::swap(frames[3], frames[7]);
+  MemorySource source(std::move(frames));
+  const Analysis a = analyse(source, options());
+  ASSERT_EQ(a.snapshots.size(), 40u);
+  for (std::size_t i = 1; i < a.snapshots.size(); ++i) {
+    EXPECT_GT(a.snapshots[i].time_s, a.snapshots[i - 1].time_s);
+  }
+  ASSERT_NE(a.growth.growth.kc(), nullptr);
+  EXPECT_NEAR(a.growth.growth.kc()->k_per_m, 2.0 / 0.12, 1e-6);
+  EXPECT_NEAR(a.growth.growth.kc()->n_per_s, 1.5, 0.15);
+  // Only the first, middle and last renders are kept.
+  EXPECT_EQ(a.kept_renders, (std::vector<std::size_t>{0, 20, 39}));
+  for (std::size_t i = 0; i < a.snapshots.size(); ++i) {
+    const bool kept = i == 0 || i == 20 || i == 39;
+    EXPECT_EQ(!a.snapshots[i].grey.empty(), kept) << i;
+  }
+  // No contacts anywhere: no Y, and the reason says so.
+  EXPECT_FALSE(a.yield.available);
+  EXPECT_EQ(a.yield.note, "no contact forces for any snapshot: no contact stress, no yield parameter");
+  EXPECT_TRUE(std::isnan(a.pressure_interface_pa[0]));
+  // A lattice bed is closely packed in x-z: phi of one layer of spheres in a 6 mm slab.
+  EXPECT_GT(a.solid_fraction_mean, 0.0);
+}
+
+TEST(DumpsAnalysis, RejectsRepeatedTimesAndTooFewSnapshots) {
+  {
+    MemorySource one({bed(0, 0.0, 1e-3)});
+    EXPECT_INPUT_ERROR(analyse(one, options()),
+                       "dumps: 1 snapshot(s); the growth analysis needs a time series");
+  }
+  auto a = bed(0, 0.0, 1e-3);
+  auto b = bed(0, 0.0, 1e-3);
+  a.snapshot.source = "a:1";
+  b.snapshot.source = "b:1";
+  MemorySource twice({a, b});
+  EXPECT_INPUT_ERROR(analyse(twice, options()),
+                     "b:1: snapshot time 0.000000 s repeats an earlier one (give the time step, "
+                     "or one copy of each step)");
+}
+
+}  // namespace
+}  // namespace fingering::dumps

@@ -1,0 +1,74 @@
+#pragma once
+// The one way analyses receive particle data: a SnapshotSource hands out Frames — a snapshot and
+// every contact set of the same step — one at a time, whatever the files are (LIGGGHTS text
+// `dump custom` with its `dump local` contact files, or the toolkit's HDF5 snapshot files with
+// their contact groups). The generator feeds the same interface from memory.
+//
+// A source validates each frame once (validate_snapshot, validate_contacts, and every contact
+// row's particles found by id), so the analyses downstream take checked input.
+//
+// **Example**:
+//   SnapshotSourceOptions o;
+//   o.timestep_s = 1e-5;
+//   o.contact_files = {"pair.local"};
+//   auto source = open_snapshots({"dump.txt"}, o);
+//   Frame f;
+//   while (source->next(f)) analyse(f.snapshot, f.contacts);
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fingering/particles/checks.hpp"
+#include "fingering/particles/format.hpp"
+#include "fingering/particles/snapshot.hpp"
+
+namespace fingering::particles {
+
+/// One step: the snapshot and its contact sets (pair rows and wall rows may come as separate
+/// sets, as LIGGGHTS dumps them to separate files). matches[k] finds the particles of
+/// contacts[k]'s rows in the snapshot.
+struct Frame {
+  Snapshot snapshot;
+  std::vector<Contacts> contacts;
+  std::vector<ContactMatch> matches;
+};
+
+/// Checks a frame built in code (as every source does for its own): validate_snapshot(),
+/// validate_contacts() and match_contacts() for each set (same step required). Fills matches.
+void check_frame(Frame& frame);
+
+class SnapshotSource {
+ public:
+  virtual ~SnapshotSource() = default;
+  /// The next frame, checked (check_frame); false at the end.
+  virtual bool next(Frame& frame) = 0;
+  /// Every file read so far or to be read (snapshot files first, then contact files), in order.
+  virtual std::vector<std::string> inputs() const = 0;
+  /// Contact steps that no snapshot had (known once next() returned false): LIGGGHTS dumps
+  /// contacts and particles with separate `dump` commands whose intervals can disagree.
+  virtual std::vector<std::int64_t> unmatched_contact_steps() const { return {}; }
+};
+
+struct SnapshotSourceOptions {
+  /// Format of the snapshot files; nullopt = detect_format() per file.
+  std::optional<ParticleFormat> format;
+  /// DEM time step for text dumps without a time (time = step * dt), s; 0 = unknown.
+  double timestep_s = 0.0;
+  /// `dump local` files of compute pair/gran/local and compute wall/gran/local, with the
+  /// keywords the compute was given (empty: its defaults). Text snapshots only: HDF5 snapshot
+  /// files carry their own contacts.
+  std::vector<std::filesystem::path> contact_files, wall_contact_files;
+  std::string contact_layout, wall_contact_layout;
+};
+
+/// Opens snapshot files of any format. Contact files are read up front and indexed by step
+/// (they are small next to the snapshots); snapshots stream one at a time. Throws InputError for
+/// a file of the wrong kind (a dump local given as a snapshot file), a second contact block for
+/// one step, or contact files given with HDF5 snapshots.
+std::unique_ptr<SnapshotSource> open_snapshots(const std::vector<std::filesystem::path>& paths,
+                                               const SnapshotSourceOptions& options = {});
+
+}  // namespace fingering::particles
