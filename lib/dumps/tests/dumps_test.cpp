@@ -25,7 +25,15 @@ particles::Frame bed(std::int64_t step, double t, double amplitude_m) {
   const double r = 0.75e-3, d = 2 * r, L = 0.12;
   std::int64_t id = 1;
   for (double x = r; x < 0.12; x += d) {
-    const double h = 0.03 + amplitude_m * std::cos(2 * std::numbers::pi * x / (L / 2));
+    // Plus a deterministic jitter of +-1 mm per column and snapshot: the noise plateau a real
+    // bed has (a flat lattice would give modes of exactly zero amplitude).
+    std::uint64_t hash = (static_cast<std::uint64_t>(id) * 6364136223846793005ULL) ^
+                         (static_cast<std::uint64_t>(step) * 1442695040888963407ULL);
+    hash ^= hash >> 29;
+    hash *= 0xbf58476d1ce4e5b9ULL;
+    hash ^= hash >> 32;
+    const double jitter = 1e-3 * (static_cast<double>(hash % 2001) / 1000.0 - 1.0);
+    const double h = 0.03 + amplitude_m * std::cos(2 * std::numbers::pi * x / (L / 2)) + jitter;
     for (double z = r; z < 0.06; z += d) {
       s.id.push_back(id++);
       s.type.push_back(z > h ? 2 : 1);
@@ -62,31 +70,33 @@ Options options() {
   o.snapshot.render_px_per_m = 4000;
   o.snapshot.wall_px = 0;
   o.snapshot.keep_render = true;
+  o.analysis.max_k_per_m = 60;  // the modes a 120 mm bed resolves well (m <= 7)
   return o;
 }
 
 TEST(DumpsAnalysis, FindsTheGrowingModeFromAnInMemorySource) {
-  // A(t) = 0.2 mm exp(1.5 t) for 3 s on a plateau of lattice noise: n = 1.5 1/s at k = 2 / L.
+  // A(t) = 0.3 mm exp(1.2 t) for 3 s, below the lattice's 1.5 mm steps at first (the noise
+  // plateau), 9.7 mm at the end: n = 1.2 1/s at k = 2 / L.
   std::vector<particles::Frame> frames;
-  for (int i = 0; i < 40; ++i) {
+  for (int i = 0; i < 30; ++i) {
     const double t = 0.1 * i;
-    frames.push_back(bed(1000 * i, t, std::min(0.2e-3 * std::exp(1.5 * t), 10e-3)));
+    frames.push_back(bed(1000 * i, t, 0.3e-3 * std::exp(1.2 * t)));
   }
   // Out of time order, as shells sort dump.10000 before dump.2000.
   std::swap(frames[3], frames[7]);
   MemorySource source(std::move(frames));
   const Analysis a = analyse(source, options());
-  ASSERT_EQ(a.snapshots.size(), 40u);
+  ASSERT_EQ(a.snapshots.size(), 30u);
   for (std::size_t i = 1; i < a.snapshots.size(); ++i) {
     EXPECT_GT(a.snapshots[i].time_s, a.snapshots[i - 1].time_s);
   }
   ASSERT_NE(a.growth.growth.kc(), nullptr);
   EXPECT_NEAR(a.growth.growth.kc()->k_per_m, 2.0 / 0.12, 1e-6);
-  EXPECT_NEAR(a.growth.growth.kc()->n_per_s, 1.5, 0.15);
+  EXPECT_NEAR(a.growth.growth.kc()->n_per_s, 1.2, 0.12);
   // Only the first, middle and last renders are kept.
-  EXPECT_EQ(a.kept_renders, (std::vector<std::size_t>{0, 20, 39}));
+  EXPECT_EQ(a.kept_renders, (std::vector<std::size_t>{0, 15, 29}));
   for (std::size_t i = 0; i < a.snapshots.size(); ++i) {
-    const bool kept = i == 0 || i == 20 || i == 39;
+    const bool kept = i == 0 || i == 15 || i == 29;
     EXPECT_EQ(!a.snapshots[i].grey.empty(), kept) << i;
   }
   // No contacts anywhere: no Y, and the reason says so.

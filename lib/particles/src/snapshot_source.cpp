@@ -10,8 +10,8 @@
 
 namespace fingering::particles {
 
-void check_frame(Frame& frame) {
-  validate_snapshot(frame.snapshot);
+void check_frame(Frame& frame, bool snapshot_checked) {
+  if (!snapshot_checked) validate_snapshot(frame.snapshot);
   frame.matches.clear();
   for (const auto& c : frame.contacts) {
     validate_contacts(c);
@@ -60,7 +60,7 @@ class FileSource final : public SnapshotSource {
       frame.contacts.clear();
       const bool got = hdf5_ ? next_hdf5(frame) : next_text(frame);
       if (got) {
-        check_frame(frame);
+        check_frame(frame, /*snapshot_checked=*/true);  // the readers validated the snapshot
         return true;
       }
       hdf5_.reset();

@@ -4,8 +4,8 @@
 // `dump custom` with its `dump local` contact files, or the toolkit's HDF5 snapshot files with
 // their contact groups). The generator feeds the same interface from memory.
 //
-// A source validates each frame once (validate_snapshot, validate_contacts, and every contact
-// row's particles found by id), so the analyses downstream take checked input.
+// A source checks each frame once (the readers' own invariants, validate_contacts, and every
+// contact row's particles found by id), so the analyses downstream take checked input.
 //
 // **Example**:
 //   SnapshotSourceOptions o;
@@ -36,14 +36,15 @@ struct Frame {
   std::vector<ContactMatch> matches;
 };
 
-/// Checks a frame built in code (as every source does for its own): validate_snapshot(),
-/// validate_contacts() and match_contacts() for each set (same step required). Fills matches.
-void check_frame(Frame& frame);
+/// Checks a frame built in code: validate_snapshot() (skipped when `snapshot_checked`: every
+/// reader guarantees those invariants already), then validate_contacts() and match_contacts()
+/// for each contact set (same step required). Fills matches.
+void check_frame(Frame& frame, bool snapshot_checked = false);
 
 class SnapshotSource {
  public:
   virtual ~SnapshotSource() = default;
-  /// The next frame, checked (check_frame); false at the end.
+  /// The next frame, checked (see check_frame); false at the end.
   virtual bool next(Frame& frame) = 0;
   /// Every file read so far or to be read (snapshot files first, then contact files), in order.
   virtual std::vector<std::string> inputs() const = 0;
