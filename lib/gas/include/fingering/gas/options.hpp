@@ -1,0 +1,37 @@
+#pragma once
+// The gas of the CFD-DEM generator as a user configures it: plain values with the paper's
+// defaults (Section 2B) and the checks that turn bad values into one-line InputErrors naming the
+// future config key (docs/gas.md lists the keys gas.* and the fields they map to).
+#include <Eigen/Core>
+
+namespace fingering::gas {
+
+struct GasOptions {
+  bool enabled = true;                       ///< gas.enabled
+  double inlet_velocity_m_per_s = 1.13;      ///< gas.inlet_velocity_m_per_s: superficial, relative
+                                             ///< to the (vibrating) container
+  double cell_size_m = 5e-3;                 ///< gas.cell_size_m: cubic cells
+  double density_kg_per_m3 = 1.2;            ///< gas.density_kg_per_m3 (air)
+  double viscosity_pa_s = 1.8e-5;            ///< gas.viscosity_pa_s (air)
+  double outlet_pressure_pa = 1.2e5;         ///< gas.outlet_pressure_pa: fixed at the top
+  double coupling_interval_s = 5e-4;         ///< gas.coupling_interval_s: one CFD step per interval
+};
+
+/// Largest accepted inlet velocity, m/s. The gas is incompressible (Eq. 3 with constant rho_f),
+/// which needs a Mach number well below 0.3; 50 m/s is Ma 0.15 in air and ~50 times U_mf of the
+/// paper's particles, so anything above is a typo (mm/s given as m/s) rather than a bed.
+inline constexpr double kMaxInletVelocity_m_per_s = 50.0;
+
+/// Checks `options` for a container of `container_extent_m` (width, depth, height), whose
+/// largest particle has diameter `largest_particle_diameter_m`, run with DEM step `dem_dt_s`.
+/// Throws InputError with one line naming the key, the value and what was expected when:
+/// a value is not finite or not positive (density, viscosity, outlet pressure, interval), the
+/// inlet velocity is negative or above kMaxInletVelocity_m_per_s, the cell size does not divide
+/// every container extent, a cell is smaller than the largest particle (the unresolved model
+/// averages over cells holding several particles: the drag law needs a local void fraction, and
+/// a particle larger than its cell would leave that cell with a void fraction below zero), or the
+/// coupling interval is not a whole multiple (>= 1) of the DEM step.
+void validate(const GasOptions& options, const Eigen::Vector3d& container_extent_m,
+              double largest_particle_diameter_m, double dem_dt_s);
+
+}  // namespace fingering::gas
