@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "fingering/gas/grid.hpp"
@@ -41,6 +42,32 @@ TEST(GasFlow, EmptyColumnGivesPlugFlowAndHydrostaticPressure) {
   }
 }
 
+TEST(GasFlow, VibratingContainerFrameFeelsTheFrameAcceleration) {
+  // The grid moves with the container z_c = A sin(2 pi f t); in its frame the inlet blows U
+  // relative to the container and the gas feels g - a_c. Incompressible plug flow adjusts at
+  // once, so after each step dp/dz = rho (g_z - a_c(t)) everywhere, with w = U/eps unchanged.
+  const Grid grid = make_grid({0.01, 0.005, 0.05}, 5e-3, false);
+  SolverOptions opt;
+  opt.walls = WallType::Slip;
+  const CellField eps = CellField::Constant(Eigen::Index(grid.cells()), 0.8);
+  Solver solver(grid, opt, eps);
+  StepInput in;
+  in.dt_s = 5e-4;
+  in.void_fraction = &eps;
+  in.inlet_velocity_m_per_s = 1.13;
+  const double A = 1e-3, f = 10.0, w = 2 * std::numbers::pi * f;
+  for (int s = 1; s <= 200; ++s) {
+    const double t = s * in.dt_s;
+    const double a_c = -A * w * w * std::sin(w * t);
+    in.body_acceleration_m_per_s2 = {0.0, 0.0, -kG - a_c};
+    solver.step(in);
+    if (s < 20) continue;
+    const double dpdz = (test::layer_pressure(solver, 8) - test::layer_pressure(solver, 1)) / (7 * 5e-3);
+    ASSERT_NEAR(dpdz, 1.2 * (-kG - a_c), 1e-6) << "t = " << t;
+    ASSERT_NEAR(solver.face_velocity(2)[Eigen::Index(grid.face(2, 1, 0, 5))], 1.13 / 0.8, 1e-9);
+  }
+}
+
 TEST(GasFlow, PlanePoiseuilleBetweenNoSlipWalls) {
   // Plates at y = 0 and y = D (front/back walls), periodic x, uniform inlet at the bottom. Far
   // from the inlet the flow is fully developed: w(y) = 1.5 U (1 - (2y/D - 1)^2) and
@@ -67,6 +94,7 @@ TEST(GasFlow, PlanePoiseuilleBetweenNoSlipWalls) {
   for (int s = 0; s < steps; ++s) solver.step(in);
   const double dpdz = (test::layer_pressure(solver, 30) - test::layer_pressure(solver, 20)) / (10 * h);
   const double expected = -(12.0 * mu * U / (D * D) + rho * kG);
+  std::printf("Poiseuille: dp/dz %.6f Pa/m, expected %.6f Pa/m (ratio %.5f)\n", dpdz, expected, dpdz / expected);
   EXPECT_NEAR(dpdz / expected, 1.0, 0.01) << "dp/dz " << dpdz << " expected " << expected;
   // Velocity profile at layer 25 against the parabola (2 % of the peak).
   for (int j = 0; j < grid.n[1]; ++j) {
