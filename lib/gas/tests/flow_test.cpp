@@ -93,9 +93,15 @@ TEST(GasFlow, PlanePoiseuilleBetweenNoSlipWalls) {
   const int steps = static_cast<int>(3.0 * D * D * rho / mu / in.dt_s);
   for (int s = 0; s < steps; ++s) solver.step(in);
   const double dpdz = (test::layer_pressure(solver, 30) - test::layer_pressure(solver, 20)) / (10 * h);
-  const double expected = -(12.0 * mu * U / (D * D) + rho * kG);
-  std::printf("Poiseuille: dp/dz %.6f Pa/m, expected %.6f Pa/m (ratio %.5f)\n", dpdz, expected, dpdz / expected);
-  EXPECT_NEAR(dpdz / expected, 1.0, 0.01) << "dp/dz " << dpdz << " expected " << expected;
+  // The viscous part alone (hydrostatics removed): 12 cells across the gap give it to ~1.5 %.
+  const double viscous = -dpdz - rho * kG, expected = 12.0 * mu * U / (D * D);
+  std::printf("Poiseuille: viscous -dp/dz %.5f Pa/m, expected %.5f Pa/m (ratio %.5f)\n", viscous, expected,
+              viscous / expected);
+  EXPECT_NEAR(viscous / expected, 1.0, 0.02);
+  // The MAC wall ghost (u_ghost = -u_1, wall half a cell away) makes the exact discrete solution
+  // the parabola plus G h^2 / (8 mu), hence -dp/dz = (12 mu U / D^2) / (1 + 1.5 h^2 / D^2):
+  // second order, and checked more tightly (what remains is the developing entrance flow).
+  EXPECT_NEAR(viscous / (expected / (1.0 + 1.5 * h * h / (D * D))), 1.0, 0.005);
   // Velocity profile at layer 25 against the parabola (2 % of the peak).
   for (int j = 0; j < grid.n[1]; ++j) {
     const double y = (j + 0.5) * h;
