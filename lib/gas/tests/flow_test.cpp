@@ -183,7 +183,8 @@ TEST(GasFlow, MassIsConservedToRoundOffWithMovingVoidFraction) {
 }
 
 TEST(GasFlow, VeryStrongDragStaysStable) {
-  // K dt / rho ~ 4e3 (ten times the stiffest bed of the paper's particles) in a bed layer whose void fraction jumps from 1 to 0.35 and moves in time:
+  // K dt / rho ~ 4e3 (the paper's densest heavy bed, eps 0.35 at 1.13 m/s, has phi beta ~ 7e3,
+  // K dt / rho ~ 3; this is 1500 times stiffer) in a bed layer whose void fraction jumps from 1 to 0.35 and moves in time:
   // an explicit drag would blow up in one step; the point-implicit one must give the Darcy limit.
   const Grid grid = make_grid({0.02, 0.01, 0.08}, 5e-3, false);
   SolverOptions opt;
