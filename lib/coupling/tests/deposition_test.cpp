@@ -26,12 +26,16 @@ TEST(Deposition, AxisWeightsAreCellIntegralsOfTheKernelMarginal) {
     const Deposition dep(grid, opt);
     const coarsegrain::Kernel kernel(type, 4e-3);
     const double x = 0.0123;  // away from the walls: no images
-    for (const auto& [cell, w] : dep.axis_weights(0, x)) {
+    const AxisWeights aw = dep.axis_weights(0, x);
+    ASSERT_EQ(aw.count, 3);
+    for (int q = 0; q < aw.count; ++q) {
+      const int cell = aw.cell[std::size_t(q)];
+      const double w = aw.weight[std::size_t(q)];
       const double a = cell * 5e-3, b = a + 5e-3;
       const int n = 200000;
       double sum = 0.0;
-      for (int q = 0; q < n; ++q) sum += kernel.reduced(1, std::abs(a + (q + 0.5) * (b - a) / n - x));
-      EXPECT_NEAR(w, sum * (b - a) / n, 1e-8) << "cell " << cell;
+      for (int k = 0; k < n; ++k) sum += kernel.reduced(1, std::abs(a + (k + 0.5) * (b - a) / n - x));
+      EXPECT_NEAR(w, sum * (b - a) / n, 1e-10) << "cell " << cell;
     }
   }
 }

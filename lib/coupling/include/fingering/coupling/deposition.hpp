@@ -8,13 +8,15 @@
 // the tensor product of the 1D marginal psi_1 of a coarse-graining kernel of lib/coarsegrain
 // (coarsegrain::Kernel::reduced(1, .), not a second copy of it), and each cell gets the integral
 // of W over the cell:  w_c = prod_a int_{cell_a} psi_1(t - x_a) dt.
-// Each 1D integral is taken piecewise between the cell faces, the kernel's support ends and the
-// particle's centre, by 4-point Gauss-Legendre: exact for the Heaviside (psi_1 quadratic) and
-// Lucy (psi_1 a polynomial of degree 6 in |t|) kernels. Hence
-//   - the weights of a particle sum to 1 (to round-off): total solid volume is conserved;
-//   - each weight is a continuous function of the particle position (C^1 for Heaviside, C^3 for
-//     Lucy): a particle crossing a face moves its volume across gradually, no jolt. (The "centre"
-//     model jumps by V_p/V_c, CFDEM's "divided" model by V_p/(29 V_c) per marker point.)
+// Each 1D integral is a difference of the kernel's cumulative integral
+// Phi(t) = int_{-R}^{t} psi_1, tabulated once (2048 intervals over the support, each integrated by
+// 4-point Gauss-Legendre, exact for the Heaviside and Lucy polynomials) and interpolated by cubic
+// Hermite with Phi' = psi_1 (error ~1e-12). Hence
+//   - the weights of a particle telescope to Phi(R) - Phi(-R) = 1 exactly (to round-off, however
+//     the table is interpolated): total solid volume is conserved;
+//   - each weight is a continuous, C^1 function of the particle position: a particle crossing a
+//     face moves its volume across gradually, no jolt. (The "centre" model jumps by V_p/V_c,
+//     CFDEM's "divided" model by V_p/(29 V_c) per marker point.)
 // Walls: the part of W beyond a wall, inlet or outlet plane is reflected back into the domain (the
 // mirror image), so nothing is lost; a periodic x wraps around.
 // The kernel is wider than a particle on purpose (default support = one cell): with support
@@ -36,6 +38,14 @@ struct DepositionOptions {
   double width_m = 0.0;
 };
 
+/// 1D weights of one axis: cells (index along the axis) and weights, images folded in.
+struct AxisWeights {
+  static constexpr int kMax = 16;
+  int count = 0;
+  std::array<int, kMax> cell{};
+  std::array<double, kMax> weight{};
+};
+
 struct CellWeight {
   std::size_t cell = 0;
   double weight = 0.0;
@@ -43,8 +53,9 @@ struct CellWeight {
 
 class Deposition {
  public:
-  /// Throws InputError for a negative or non-finite width, or a kernel whose support exceeds
-  /// the domain along a walled axis (one reflection must suffice).
+  /// Throws InputError for a negative or non-finite width, a kernel whose support exceeds the
+  /// domain along a walled axis (one reflection must suffice) or spans more than
+  /// AxisWeights::kMax - 2 cells.
   Deposition(const gas::Grid& grid, const DepositionOptions& options);
 
   const gas::Grid& grid() const { return grid_; }
@@ -55,13 +66,19 @@ class Deposition {
   /// axes and wrapped along a periodic x.
   void weights(const Eigen::Vector3d& x_m, std::vector<CellWeight>& out) const;
 
-  /// 1D weights along `axis` for coordinate x (grid frame): pairs (cell index along the axis,
-  /// weight), images folded in. Exposed for tests.
-  std::vector<std::pair<int, double>> axis_weights(int axis, double x_m) const;
+  /// 1D weights along `axis` for coordinate x (grid frame). Exposed for tests.
+  AxisWeights axis_weights(int axis, double x_m) const;
+
+  /// Phi(t) = int_{-R}^{t} psi_1 (0 below -R, 1 above R), from the table.
+  double cumulative(double t_m) const;
 
  private:
   gas::Grid grid_;
   coarsegrain::Kernel kernel_;
+  double support_m_ = 0.0;
+  double node_spacing_m_ = 0.0;
+  std::vector<double> cdf_;      ///< Phi at the nodes -R + i dt, i = 0..kIntervals
+  std::vector<double> density_;  ///< psi_1 at the nodes
 };
 
 }  // namespace fingering::coupling
