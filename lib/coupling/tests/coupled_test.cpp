@@ -65,6 +65,56 @@ TEST(CoupledGas, PackedBedPressureDropFollowsKochHillAndLiesNearErgun) {
   }
 }
 
+TEST(CoupledGas, BedOfParticlesTwoWayCoupledGivesTheFixedBedBalance) {
+  // The whole chain at once: particles at rest on a lattice -> void fraction -> gas step ->
+  // exchange (Koch-Hill at the sampled slip) -> K_sl -> gas step ... until steady. The lattice
+  // (spacing h/3, d = 1.744 mm: phi = pi d^3 / (6 a^3) = 0.6) repeats with the cells, so the
+  // interior cells get phi = 0.6 exactly. There the steady gas must show
+  // -dp/dz - rho g = phi beta U / eps^2 (beta at slip U/eps), and each particle must feel, per
+  // Eq. (6), f_z = V_p (rho g + G / phi) with G that dynamic gradient: the pressure-gradient
+  // force plus the drag.
+  gas::Grid grid = gas::make_grid({0.01, 0.01, 0.15}, 5e-3, true);  // periodic x
+  const double h = 5e-3, a = h / 3, phi = 0.6;
+  const double d = a * std::cbrt(6.0 * phi / std::numbers::pi), U = 0.5;
+  std::vector<Eigen::Vector3d> x, v;
+  std::vector<double> radius;
+  for (int k = 0; k < 60; ++k)  // z from 25 to 125 mm
+    for (int j = 0; j < 6; ++j)
+      for (int i = 0; i < 6; ++i) {
+        x.emplace_back((i + 0.5) * a, (j + 0.5) * a, 0.025 + (k + 0.5) * a);
+        v.emplace_back(Eigen::Vector3d::Zero());
+        radius.push_back(d / 2);
+      }
+  const ParticleView view{x, v, radius};
+  const Coupler coupler(grid, CouplerOptions{});
+  const VoidFraction vf = coupler.void_fraction(view);
+  const Eigen::Index interior = Eigen::Index(grid.cell(0, 0, 12));
+  EXPECT_NEAR(vf.void_fraction[interior], 1.0 - phi, 1e-12);
+  gas::Solver solver(grid, gas::SolverOptions{}, vf.void_fraction);
+  gas::StepInput in;
+  in.dt_s = 5e-4;
+  in.void_fraction = &vf.void_fraction;
+  in.inlet_velocity_m_per_s = U;
+  solver.set_hydrostatic_pressure(in.body_acceleration_m_per_s2);
+  ParticleForces f;
+  for (int s = 0; s < 60; ++s) {
+    f = coupler.exchange(view, solver.cell_velocity(), solver.pressure_gradient(), vf.void_fraction);
+    in.drag_coefficient = &f.drag_coefficient_kg_per_m3_s;
+    in.explicit_force = &f.explicit_force_n_per_m3;
+    solver.step(in);
+  }
+  f = coupler.exchange(view, solver.cell_velocity(), solver.pressure_gradient(), vf.void_fraction);
+  const double G = -(layer_pressure(solver, 20) - layer_pressure(solver, 10)) / (10 * h) - kRho * kG;
+  const double law = fixed_bed_pressure_gradient(d, 1.0 - phi, U, kRho, kMu);
+  std::printf("two-way bed: -dp/dz - rho g = %.1f Pa/m, phi beta U / eps^2 = %.1f Pa/m\n", G, law);
+  EXPECT_NEAR(G / law, 1.0, 0.005);
+  // A particle in the middle of the bed (z = 75 mm).
+  const std::size_t mid = std::size_t(30 * 36 + 2 * 6 + 3);
+  const double Vp = std::numbers::pi / 6 * d * d * d;
+  EXPECT_NEAR(f.force_n[mid][2] / (Vp * (kRho * kG + G / phi)), 1.0, 0.005);
+  EXPECT_NEAR(f.void_fraction[mid], 1.0 - phi, 1e-9);
+}
+
 // Koch-Hill's dilute branch (phi < 0.4) written out again for the expected terminal velocity.
 double terminal_velocity(double d, double rho_p, double eps) {
   const double phi = 1.0 - eps, nu = kMu / kRho;
