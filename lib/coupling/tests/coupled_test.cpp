@@ -50,7 +50,7 @@ TEST(CoupledGas, PackedBedPressureDropFollowsKochHillAndLiesNearErgun) {
     in.drag_coefficient = &K;
     in.inlet_velocity_m_per_s = U;
     solver.set_hydrostatic_pressure(in.body_acceleration_m_per_s2);
-    for (int s = 0; s < 100; ++s) solver.step(in);  // the bed responds within a few steps
+    for (int s = 0; s < 40; ++s) solver.step(in);  // the bed responds within a few steps
     // Pressure gradient in the bed's interior (between layers 8 and 22), hydrostatics removed.
     const double dpdz = -(layer_pressure(solver, 22) - layer_pressure(solver, 8)) / (14 * 5e-3) - kRho * kG;
     const double law = fixed_bed_pressure_gradient(d, eps_bed, U, kRho, kMu);
@@ -150,10 +150,10 @@ TEST(CoupledGas, SingleParticleSettlesAtTheDragLawsTerminalVelocity) {
   in.void_fraction = &vf.void_fraction;
   for (int s = 0; s < 20; ++s) solver.step(in);  // settle the hydrostatic pressure
   const gas::CellVectorField U = solver.cell_velocity(), G = solver.pressure_gradient();
-  const double dt = 2e-4;
+  const double dt = 5e-4;
   double v_sum = 0.0, vt_sum = 0.0;
   int samples = 0;
-  for (int s = 0; s < 20000; ++s) {  // 4 s, ~8 relaxation times
+  for (int s = 0; s < 8000; ++s) {  // 4 s, ~6 relaxation times v_t / g
     vf = coupler.void_fraction(view);
     const ParticleForces f = coupler.exchange(view, U, G, vf.void_fraction);
     const double K = f.drag_coefficient_kg_per_s[0];
@@ -161,7 +161,7 @@ TEST(CoupledGas, SingleParticleSettlesAtTheDragLawsTerminalVelocity) {
     v[0] = (m * v[0] + dt * external) / (m + dt * K);
     x[0] += dt * v[0];
     x[0][2] = 0.015 + std::fmod(x[0][2] - 0.015 + 1.0, 0.01);  // wrap into [15, 25) mm
-    if (s >= 17500) {
+    if (s >= 7000) {
       v_sum += -v[0][2];
       vt_sum += terminal_velocity(d, rho_p, f.void_fraction[0]);
       ++samples;

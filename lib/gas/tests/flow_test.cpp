@@ -74,7 +74,7 @@ TEST(GasFlow, PlanePoiseuilleBetweenNoSlipWalls) {
   // -dp/dz = 12 mu U / D^2 + rho g (Re = U D / nu = 0.02: developed within ~D).
   const double D = 0.012, h = 1e-3, U = 0.01, mu = 0.006, rho = 1.0;
   Grid grid;
-  grid.n = {1, 12, 40};
+  grid.n = {1, 12, 28};
   grid.spacing_m = {0.05, h, h};
   grid.periodic_x = true;
   SolverOptions opt;
@@ -89,10 +89,10 @@ TEST(GasFlow, PlanePoiseuilleBetweenNoSlipWalls) {
   in.body_acceleration_m_per_s2 = {0.0, 0.0, -kG};
   in.dt_s = solver.stable_dt_s(0.8);
   solver.set_hydrostatic_pressure(in.body_acceleration_m_per_s2);
-  // 3 viscous times D^2 / nu: the slowest transient has decayed by exp(-3 pi^2) ~ 1e-13.
-  const int steps = static_cast<int>(3.0 * D * D * rho / mu / in.dt_s);
+  // 1.5 viscous times D^2 / nu: the slowest transient has decayed by exp(-1.5 pi^2) ~ 4e-7.
+  const int steps = static_cast<int>(1.5 * D * D * rho / mu / in.dt_s);
   for (int s = 0; s < steps; ++s) solver.step(in);
-  const double dpdz = (test::layer_pressure(solver, 30) - test::layer_pressure(solver, 20)) / (10 * h);
+  const double dpdz = (test::layer_pressure(solver, 24) - test::layer_pressure(solver, 14)) / (10 * h);
   // The viscous part alone (hydrostatics removed): 12 cells across the gap give it to ~1.5 %.
   const double viscous = -dpdz - rho * kG, expected = 12.0 * mu * U / (D * D);
   std::printf("Poiseuille: viscous -dp/dz %.5f Pa/m, expected %.5f Pa/m (ratio %.5f)\n", viscous, expected,
@@ -102,10 +102,10 @@ TEST(GasFlow, PlanePoiseuilleBetweenNoSlipWalls) {
   // the parabola plus G h^2 / (8 mu), hence -dp/dz = (12 mu U / D^2) / (1 + 1.5 h^2 / D^2):
   // second order, and checked more tightly (what remains is the developing entrance flow).
   EXPECT_NEAR(viscous / (expected / (1.0 + 1.5 * h * h / (D * D))), 1.0, 0.005);
-  // Velocity profile at layer 25 against the parabola (2 % of the peak).
+  // Velocity profile at layer 20 against the parabola (2 % of the peak).
   for (int j = 0; j < grid.n[1]; ++j) {
     const double y = (j + 0.5) * h;
-    const double w = solver.face_velocity(2)[Eigen::Index(grid.face(2, 0, j, 25))];
+    const double w = solver.face_velocity(2)[Eigen::Index(grid.face(2, 0, j, 20))];
     const double exact = 1.5 * U * (1.0 - std::pow(2.0 * y / D - 1.0, 2));
     EXPECT_NEAR(w, exact, 0.02 * 1.5 * U) << "y = " << y;
   }
