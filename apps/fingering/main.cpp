@@ -8,6 +8,7 @@
 //   fingering report r.h5 d.h5 --out report/
 //
 // Exit codes: 0 success, 2 bad input (flag, file or line named on stderr), 1 internal error.
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -19,6 +20,9 @@
 
 int main(int argc, char** argv) {
   using namespace fingering;
+  // Past a file-size limit (ulimit -f) the kernel's default SIGXFSZ kills us mid-write; ignored,
+  // write() fails with EFBIG instead and the writer reports it in one line (exit 2).
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"fingering: Rayleigh-Taylor-like fingering in binary granular beds", "fingering"};
   app.set_version_flag("--version", kVersion);
   app.require_subcommand(1);

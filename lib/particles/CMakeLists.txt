@@ -13,8 +13,8 @@ target_include_directories(fingering_particles
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE src)
 target_compile_features(fingering_particles PUBLIC cxx_std_20)
-# Eigen is public (Snapshot holds Eigen vectors); HDF5 stays private (h5_handle.hpp).
-target_link_libraries(fingering_particles PUBLIC fingering::core Eigen3::Eigen PRIVATE HDF5::HDF5)
+# Eigen is public (Snapshot holds Eigen vectors); HDF5 stays private (the lib/h5 layer).
+target_link_libraries(fingering_particles PUBLIC fingering::core Eigen3::Eigen PRIVATE fingering::h5)
 fingering_set_warnings(fingering_particles)
 
 fingering_module_tests(particles HDF5::HDF5)

@@ -1,14 +1,79 @@
 #include "fingering/core/atomic_file.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <atomic>
-#include <fstream>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
 #include <system_error>
 
 #include "fingering/core/error.hpp"
 
 namespace fingering {
+namespace {
+
+// ---------------------------------------------------------------- signal-time registry
+// The one piece of global state in core, because a signal handler can reach nothing else: a
+// fixed table of the temporary paths of live AtomicOutputs. The handler may only use
+// async-signal-safe calls (unlink, sigaction, raise), so the table holds plain char arrays and
+// each slot's state is a lock-free atomic: 0 free, 1 being filled or emptied, 2 live.
+constexpr int kSlots = 64;
+constexpr std::size_t kPathMax = 4096;
+struct Slot {
+  std::atomic<int> state{0};
+  char path[kPathMax];
+};
+Slot g_slots[kSlots];
+static_assert(std::atomic<int>::is_always_lock_free);
+
+extern "C" void on_terminating_signal(int sig) {
+  for (auto& s : g_slots) {
+    if (s.state.load(std::memory_order_acquire) == 2) ::unlink(s.path);
+  }
+  // SA_RESETHAND already restored the default action; re-raise so that the exit status says
+  // which signal ended the process (the signal is blocked until this handler returns).
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+int register_temp(const std::filesystem::path& p) {
+  remove_temp_files_on_signal();
+  const std::string& s = p.native();
+  if (s.size() >= kPathMax) return -1;  // not covered; the destructor still removes it
+  for (int k = 0; k < kSlots; ++k) {
+    int expected = 0;
+    if (g_slots[k].state.compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
+      std::memcpy(g_slots[k].path, s.c_str(), s.size() + 1);
+      g_slots[k].state.store(2, std::memory_order_release);
+      return k;
+    }
+  }
+  return -1;  // more than kSlots outputs at once: the extra ones are not covered
+}
+
+void unregister_temp(int slot) {
+  if (slot >= 0) g_slots[slot].state.store(0, std::memory_order_release);
+}
+
+std::string os_error(int err) { return std::strerror(err); }
+
+}  // namespace
+
+void remove_temp_files_on_signal() {
+  static std::atomic<bool> installed{false};
+  if (installed.exchange(true)) return;
+  for (int sig : {SIGINT, SIGTERM}) {
+    struct sigaction old {};
+    if (::sigaction(sig, nullptr, &old) != 0 || old.sa_handler != SIG_DFL) continue;
+    struct sigaction sa {};
+    sa.sa_handler = on_terminating_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESETHAND;
+    ::sigaction(sig, &sa, nullptr);
+  }
+}
 
 void check_can_write(const std::filesystem::path& target, bool force, const std::string& flag) {
   std::error_code ec;
@@ -27,6 +92,7 @@ AtomicOutput::AtomicOutput(std::filesystem::path target) : target_(std::move(tar
   const auto parent = target_.has_parent_path() ? target_.parent_path() : ".";
   temp_ = parent / ("." + target_.filename().string() + ".tmp-" + std::to_string(::getpid()) +
                     "-" + std::to_string(counter.fetch_add(1)));
+  slot_ = register_temp(temp_);
 }
 
 AtomicOutput::~AtomicOutput() {
@@ -34,6 +100,38 @@ AtomicOutput::~AtomicOutput() {
     std::error_code ec;
     std::filesystem::remove(temp_, ec);
   }
+  unregister_temp(slot_);
+}
+
+void AtomicOutput::create() {
+  const int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) throw InputError(target_.string() + ": cannot create (" + os_error(errno) + ")");
+  ::close(fd);
+}
+
+void AtomicOutput::write_all(const void* data, std::size_t size) {
+  const int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) throw InputError(target_.string() + ": cannot create (" + os_error(errno) + ")");
+  const auto* p = static_cast<const char*>(data);
+  std::size_t left = size;
+  int err = 0;
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      err = errno;
+      break;
+    }
+    if (n == 0) {  // no progress and no error: treat as a full disk rather than spin
+      err = ENOSPC;
+      break;
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  // close() can be the first to report a failed write-back (NFS, quotas).
+  if (::close(fd) != 0 && err == 0 && errno != EINTR) err = errno;
+  if (err != 0) throw InputError(target_.string() + ": cannot write (" + os_error(err) + ")");
 }
 
 void AtomicOutput::commit() {
@@ -43,16 +141,13 @@ void AtomicOutput::commit() {
     throw InputError(target_.string() + ": cannot write (" + ec.message() + ")");
   }
   committed_ = true;
+  unregister_temp(slot_);
+  slot_ = -1;
 }
 
 void write_text_atomically(const std::filesystem::path& target, const std::string& text) {
   AtomicOutput out(target);
-  {
-    std::ofstream f(out.temp_path(), std::ios::binary);
-    f << text;
-    f.flush();
-    if (!f) throw InputError(target.string() + ": cannot write");
-  }
+  out.write_all(text.data(), text.size());
   out.commit();
 }
 

@@ -1,7 +1,13 @@
 #pragma once
 // Output files appear whole or not at all: write to a temporary file beside the target, then
 // rename over it (atomic on POSIX within one file system). An AtomicOutput that is destroyed
-// without commit() removes its temporary file, so an error half-way leaves nothing behind.
+// without commit() removes its temporary file, so an error half-way leaves nothing behind; the
+// temporary files of live AtomicOutputs are also removed when SIGINT or SIGTERM ends the process
+// (see remove_temp_files_on_signal below).
+//
+// I/O failures are InputErrors of one line naming the target and the OS error, e.g.
+// "out/r.h5: cannot write (No space left on device)".
+#include <cstddef>
 #include <filesystem>
 #include <string>
 
@@ -20,16 +26,28 @@ class AtomicOutput {
   /// Where to write now (same folder as the target, hidden, unique name).
   const std::filesystem::path& temp_path() const { return temp_; }
   const std::filesystem::path& target() const { return target_; }
+  /// Creates the temporary file now (empty), so that a folder that cannot be written to is
+  /// reported before any work: InputError "<target>: cannot create (<OS error>)".
+  void create();
+  /// Writes `size` bytes as the whole content of the temporary file (created if needed):
+  /// InputError "<target>: cannot write (<OS error>)" on a short or failed write.
+  void write_all(const void* data, std::size_t size);
   /// Renames the temporary file onto the target.
   void commit();
 
  private:
   std::filesystem::path target_;
   std::filesystem::path temp_;
+  int slot_ = -1;  // in the signal-time registry of live temporary files
   bool committed_ = false;
 };
 
 /// Writes `text` to `target` atomically.
 void write_text_atomically(const std::filesystem::path& target, const std::string& text);
+
+/// Installs (once per process; AtomicOutput calls it) handlers for SIGINT and SIGTERM that
+/// unlink the temporary files of every live AtomicOutput and then end the process with the
+/// signal's default action. A signal the process ignores (SIG_IGN) or handles itself stays so.
+void remove_temp_files_on_signal();
 
 }  // namespace fingering

@@ -1,8 +1,13 @@
 #pragma once
-// A small RAII layer over the HDF5 C API for writing results files: groups, numeric datasets
-// (1D and 2D, row-major), string lists, and attributes (units, descriptions). Every dataset that
-// holds a physical quantity gets a "units" attribute. Files are written to a temporary path and
-// renamed on commit() (AtomicOutput), so a failed run leaves no half-written results file.
+// Writing results files: groups, numeric datasets (1D and 2D, row-major), string lists, and
+// attributes (units, descriptions). Every dataset that holds a physical quantity gets a "units"
+// attribute. Built on the toolkit's private HDF5 layer (lib/h5): hdf5.h is not included here.
+//
+// A file is assembled in memory and written to a temporary file beside the target and renamed
+// on commit(), so a failed run leaves no half-written results file (and no temporary file).
+// Every failure is one InputError line naming the file, the object and the reason, e.g.
+//   "out/r.h5: cannot write (No space left on device)"
+//   "out/r.h5: cannot create dataset /interface/z_mm (HDF5: name already exists)"
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -10,32 +15,15 @@
 #include <string>
 #include <vector>
 
-#include "fingering/core/atomic_file.hpp"
+namespace fingering::h5 {
+class Object;
+class OutputFile;
+}  // namespace fingering::h5
 
 namespace fingering::results {
 
-/// Owns one HDF5 identifier and closes it with the right H5*close.
-class H5Id {
- public:
-  enum class Kind { File, Group, Dataset, Dataspace, Attribute, Datatype, PropertyList };
-  H5Id() = default;
-  H5Id(std::int64_t id, Kind kind) : id_(id), kind_(kind) {}
-  H5Id(const H5Id&) = delete;
-  H5Id& operator=(const H5Id&) = delete;
-  H5Id(H5Id&& o) noexcept : id_(o.id_), kind_(o.kind_) { o.id_ = -1; }
-  H5Id& operator=(H5Id&& o) noexcept;
-  ~H5Id();
-  std::int64_t get() const { return id_; }
-  bool valid() const { return id_ >= 0; }
-
- private:
-  std::int64_t id_ = -1;
-  Kind kind_ = Kind::File;
-};
-
 class Group {
  public:
-  explicit Group(H5Id id, std::string path) : id_(std::move(id)), path_(std::move(path)) {}
   Group group(const std::string& name) const;  ///< creates the subgroup
   const std::string& path() const { return path_; }
 
@@ -64,22 +52,25 @@ class Group {
   void attr(const std::string& name, std::int64_t value) const;
 
  private:
-  void describe(std::int64_t dataset, const std::string& units,
-                const std::string& description) const;
-  H5Id id_;
+  friend class H5Writer;
+  explicit Group(std::shared_ptr<const h5::Object> object);
+  std::shared_ptr<const h5::Object> object_;
   std::string path_;
 };
 
-/// A results file being written. Nothing appears at `target` until commit().
+/// A results file being written. Nothing appears at `target` until commit(). The constructor
+/// creates the temporary file, so an unwritable folder is an InputError before any work.
 class H5Writer {
  public:
   explicit H5Writer(const std::filesystem::path& target);
+  H5Writer(const H5Writer&) = delete;
+  H5Writer& operator=(const H5Writer&) = delete;
+  ~H5Writer();
   Group root() const;
-  void commit();  ///< flushes, closes and renames onto the target
+  void commit();  ///< writes the file and renames it onto the target
 
  private:
-  AtomicOutput out_;
-  H5Id file_;
+  std::unique_ptr<h5::OutputFile> file_;
 };
 
 }  // namespace fingering::results
