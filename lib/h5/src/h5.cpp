@@ -255,7 +255,11 @@ std::optional<std::string> Object::read_string_attr(const std::string& name) con
   }
   if (H5Tis_variable_str(type.get()) > 0) {
     Handle mem = checked(H5Tcopy(H5T_C_S1), H5Tclose, *this, what, "");
-    if (H5Tset_size(mem.get(), H5T_VARIABLE) < 0) fail(what);
+    // Same character set as stored (h5py writes UTF-8): HDF5 converts no ASCII <-> UTF-8.
+    if (H5Tset_size(mem.get(), H5T_VARIABLE) < 0 ||
+        H5Tset_cset(mem.get(), H5Tget_cset(type.get())) < 0) {
+      fail(what);
+    }
     char* s = nullptr;
     if (H5Aread(attr.get(), mem.get(), &s) < 0) fail(what);
     std::string out = s != nullptr ? s : "";

@@ -332,6 +332,50 @@ TEST(Hdf5, ReaderRejectsOtherFiles) {
                      {shorter.string() + ":/snapshots/000000/mass", "9 rows, expected 10"});
 }
 
+TEST(Hdf5, ReaderTakesUtf8StringAttributes) {
+  // h5py writes str attributes as variable-length UTF-8; the reader must accept them.
+  ScratchDir dir;
+  const auto path = dir.file("utf8.h5");
+  {
+    const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    const hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, H5T_VARIABLE);
+    H5Tset_cset(t, H5T_CSET_UTF8);
+    const hid_t sp = H5Screate(H5S_SCALAR);
+    const hid_t a = H5Acreate2(f, "format", t, sp, H5P_DEFAULT, H5P_DEFAULT);
+    const char* value = "fingering-particles";
+    H5Awrite(a, t, &value);
+    H5Aclose(a);
+    const int version = 1;
+    const hid_t v = H5Acreate2(f, "format_version", H5T_STD_I32LE, sp, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(v, H5T_NATIVE_INT, &version);
+    H5Aclose(v);
+    H5Gclose(H5Gcreate2(f, "snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    H5Sclose(sp);
+    H5Tclose(t);
+    H5Fclose(f);
+  }
+  EXPECT_EQ(Hdf5SnapshotReader(path).size(), 0u);
+}
+
+TEST(Hdf5, TruncatedFileIsOneLineNamingIt) {
+  ScratchDir dir;
+  const auto whole = dir.file("whole.h5");
+  write_hdf5_snapshots(whole, {make_snapshot(5000, 1, true)});
+  const auto cut = dir.file("cut.h5");
+  std::filesystem::copy_file(whole, cut);
+  std::filesystem::resize_file(cut, std::filesystem::file_size(whole) / 2);
+  try {
+    Hdf5SnapshotReader r(cut);
+    FAIL() << "a truncated file was accepted";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind(cut.string() + ": cannot open HDF5 file (HDF5: truncated file", 0), 0u)
+        << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  }
+}
+
 TEST(Hdf5, LiggghtsSampleSurvivesTheRoundTrip) {
   ScratchDir dir;
   DumpCustomOptions o;
