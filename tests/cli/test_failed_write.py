@@ -6,6 +6,7 @@ HDF5-DIAG and died with SIGSEGV in HDF5's exit-time cleanup."""
 import os
 import resource
 import shutil
+import stat
 import subprocess
 import tempfile
 import unittest
@@ -33,6 +34,20 @@ def dumps_args(out, summary):
 def run(args, preexec_fn=None):
     return subprocess.run([BIN, *map(str, args)], capture_output=True, text=True, timeout=600,
                           preexec_fn=preexec_fn)
+
+
+def others_can_use(path):
+    """True if a user other than the owner can reach `path` (every folder above searchable)
+    and read it, so that the binary and the sample frames work for 'nobody'."""
+    path = os.path.abspath(path)
+    while True:
+        mode = os.stat(path).st_mode
+        if not mode & stat.S_IXOTH or (not stat.S_ISDIR(mode) and not mode & stat.S_IROTH):
+            return False
+        parent = os.path.dirname(path)
+        if parent == path:
+            return True
+        path = parent
 
 
 def limit_file_size(nbytes):
@@ -100,6 +115,8 @@ class FailedWrite(unittest.TestCase):
         os.chmod(folder, 0o555)
         drop = None
         if os.geteuid() == 0:  # root may write anywhere: run as nobody
+            if not (others_can_use(BIN) and others_can_use(FRAMES)):
+                self.skipTest("the binary or the sample frames are not readable by nobody")
             os.chmod(self.tmp, 0o755)
             def drop():
                 os.setgid(65534)
