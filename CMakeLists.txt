@@ -10,9 +10,24 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 option(FINGERING_WERROR "Treat compiler warnings as errors" OFF)
 option(FINGERING_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FINGERING_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+# The fuzz preset: clang, libFuzzer + ASan + UBSan, only the fuzz targets of tests/fuzz and the
+# libraries they read with (scripts/fuzz.sh builds and runs it).
+option(FINGERING_FUZZ "Build only the libFuzzer targets (clang)" OFF)
 
 include(FingeringDependencies)   # every find_package, with the Debian package to install
 include(FingeringWarnings)       # fingering_set_warnings(target)
+
+if(FINGERING_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "fingering: FINGERING_FUZZ needs clang++ (libFuzzer); use the fuzz preset")
+  endif()
+  # Libraries get coverage instrumentation without libFuzzer's main; the targets link it.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  set(FINGERING_BUILD_TESTS OFF)
+  set(FINGERING_MODULES core particles imaging)
+endif()
 
 if(FINGERING_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -42,6 +57,10 @@ function(fingering_module_tests module)
 endfunction()
 
 add_subdirectory(lib)
+if(FINGERING_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(apps/fingering)
 add_subdirectory(bench)  # benchmark programs: built, never run by ctest (bench/README.md)
 if(FINGERING_BUILD_TESTS)

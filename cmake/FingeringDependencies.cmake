@@ -28,6 +28,9 @@ fingering_require(NLopt_FOUND "NLopt" "libnlopt-cxx-dev")
 find_package(OpenCV QUIET COMPONENTS core imgproc imgcodecs videoio)
 fingering_require(OpenCV_FOUND "OpenCV (core, imgproc, imgcodecs, videoio)" "libopencv-dev")
 
+find_package(ZLIB QUIET)  # crc32 for the PNG structure check (lib/imaging)
+fingering_require(ZLIB_FOUND "zlib" "zlib1g-dev")
+
 find_package(HDF5 QUIET COMPONENTS C)
 fingering_require(HDF5_FOUND "HDF5 (C library)" "libhdf5-dev")
 

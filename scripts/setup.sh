@@ -10,14 +10,16 @@ packages=(
   g++ cmake ninja-build pkg-config
   # libraries (find_package / pkg-config in CMakeLists.txt)
   libopencv-dev libfftw3-dev libgsl-dev libnlopt-cxx-dev libhdf5-dev libeigen3-dev
-  libcli11-dev nlohmann-json3-dev libgtest-dev
+  libcli11-dev nlohmann-json3-dev libgtest-dev zlib1g-dev
+  # the fuzz build (scripts/fuzz.sh): clang with libFuzzer and the sanitizer runtimes
+  clang
   # the external DEM engine whose dumps we read and whose decks we export
   liggghts
   # report scripts (run under Debian's /usr/bin/python3)
   python3 python3-matplotlib python3-h5py python3-numpy
 )
 if [[ "${1:-}" == "--bench" ]]; then
-  packages+=(python3-opencv python3-scipy python3-pandas hyperfine)
+  packages+=(python3-opencv python3-scipy python3-pandas hyperfine time bc)
 fi
 
 missing=()

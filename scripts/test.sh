@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up a fresh machine, builds, and runs the whole test suite twice: once in the optimised CI
-# build (warnings are errors) and once under AddressSanitizer + UndefinedBehaviorSanitizer.
+# build (warnings are errors) and once under AddressSanitizer + UndefinedBehaviorSanitizer; then
+# builds the libFuzzer targets (clang) and runs each for 1e5 inputs (scripts/fuzz.sh).
 # This is README's test command; .ci/run runs it verbatim.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,4 +18,9 @@ if [[ "${FINGERING_SKIP_SANITIZERS:-0}" != 1 ]]; then
   cmake --preset ci-asan >/dev/null
   cmake --build --preset ci-asan -j "$jobs"
   ctest --preset ci-asan -j "$jobs"
+fi
+
+if [[ "${FINGERING_SKIP_FUZZ:-0}" != 1 ]]; then
+  echo "== fuzz: libFuzzer + ASan + UBSan, 1e5 inputs per target (scripts/fuzz.sh)"
+  bash scripts/fuzz.sh 100000 300
 fi

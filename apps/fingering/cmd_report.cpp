@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <csignal>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -29,6 +30,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
 
 extern char** environ;
@@ -124,7 +126,42 @@ struct ChildResult {
   std::string output;  // captured stdout (only when asked)
 };
 
+// The running child, for the signal handler (which can reach nothing else; the one piece of
+// process-wide state here, and only while a child runs).
+volatile std::sig_atomic_t g_child_pid = 0;
+
+extern "C" void forward_signal(int sig) {
+  const pid_t pid = static_cast<pid_t>(g_child_pid);
+  if (pid > 0) kill(pid, sig);  // async-signal-safe
+}
+
+// While alive: SIGINT, SIGTERM and SIGHUP sent to `fingering report` go to the Python child,
+// which cleans up its temporary folder and exits 130/143; then we return its exit code. The
+// child runs in its own process group, so Ctrl-C in a terminal reaches it once (through us), not
+// twice. Restores the previous handlers.
+class ForwardSignals {
+ public:
+  ForwardSignals() {
+    struct sigaction sa {};
+    sa.sa_handler = forward_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESTART;
+    for (std::size_t i = 0; i < kSignals.size(); ++i) sigaction(kSignals[i], &sa, &old_[i]);
+  }
+  ForwardSignals(const ForwardSignals&) = delete;
+  ForwardSignals& operator=(const ForwardSignals&) = delete;
+  ~ForwardSignals() {
+    g_child_pid = 0;
+    for (std::size_t i = 0; i < kSignals.size(); ++i) sigaction(kSignals[i], &old_[i], nullptr);
+  }
+
+ private:
+  static constexpr std::array<int, 3> kSignals = {SIGINT, SIGTERM, SIGHUP};
+  std::array<struct sigaction, 3> old_{};
+};
+
 // Runs argv[0] (searched on PATH when it has no slash) without a shell, so no quoting issues.
+// The child is stopped with its parent: see ForwardSignals.
 ChildResult run_child(const std::vector<std::string>& args, bool capture) {
   std::vector<std::string> storage = args;
   std::vector<char*> argv;
@@ -146,9 +183,26 @@ ChildResult run_child(const std::vector<std::string>& args, bool capture) {
     posix_spawn_file_actions_addclose(&actions, pipe_fd[0]);
     posix_spawn_file_actions_addclose(&actions, pipe_fd[1]);
   }
+  // Block the forwarded signals until the handler knows the child's pid (no window in which a
+  // signal would stop us and orphan the child); the child starts with them unblocked.
+  sigset_t forwarded, previous, child_mask;
+  sigemptyset(&forwarded);
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&forwarded, sig);
+  ForwardSignals forward;
+  sigprocmask(SIG_BLOCK, &forwarded, &previous);
+  child_mask = previous;
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) sigdelset(&child_mask, sig);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  posix_spawnattr_setsigmask(&attr, &child_mask);
+  posix_spawnattr_setpgroup(&attr, 0);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETPGROUP);
   pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  const int rc = posix_spawnp(&pid, argv[0], &actions, &attr, argv.data(), environ);
+  posix_spawnattr_destroy(&attr);
   posix_spawn_file_actions_destroy(&actions);
+  if (rc == 0) g_child_pid = static_cast<std::sig_atomic_t>(pid);
+  sigprocmask(SIG_SETMASK, &previous, nullptr);
   if (capture) close(pipe_fd[1]);
   if (rc != 0) {
     if (capture) close(pipe_fd[0]);
@@ -174,6 +228,7 @@ ChildResult run_child(const std::vector<std::string>& args, bool capture) {
       return result;
     }
   }
+  g_child_pid = 0;  // reaped: its pid may be reused
   if (WIFEXITED(status)) {
     result.exit_code = WEXITSTATUS(status);
   } else if (WIFSIGNALED(status)) {
@@ -188,8 +243,14 @@ std::string first_line(const std::string& text) {
 }
 
 int run_report(const ReportFlags& f) {
-  // 1. Cheap checks first: every input is there and is HDF5.
-  for (const auto& r : f.results) check_results_file(r);
+  // 1. Cheap checks first: every input is there and is HDF5, and --out is a folder we can create
+  // that is none of the inputs.
+  std::vector<fs::path> inputs;
+  for (const auto& r : f.results) {
+    check_results_file(r);
+    inputs.emplace_back(file_part(r));
+  }
+  check_distinct_outputs({{"--out", f.out, true}}, inputs);
   const fs::path dir = scripts_dir();
   const fs::path script = dir / "make_report.py";
   const fs::path probe = dir / "check_deps.py";
@@ -238,7 +299,9 @@ int run_report(const ReportFlags& f) {
                  r.signal);
     return 1;
   }
-  return r.exit_code;  // 0 done, 2 bad input (the script printed the line), 1 internal error
+  // 0 done, 2 bad input (the script printed the line), 1 internal error, 130/143 interrupted or
+  // terminated (the script removed its temporary folder and said so).
+  return r.exit_code;
 }
 
 }  // namespace

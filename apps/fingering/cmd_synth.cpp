@@ -9,6 +9,7 @@
 //
 // Steps: 1. parse the flags into SI options (mm and px converted here), check them all;
 // 2. render and write the frames in parallel, then truth.json.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -16,9 +17,11 @@
 #include <random>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <vector>
 
 #include "commands.hpp"
+#include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
 #include "fingering/core/parse.hpp"
 #include "fingering/core/progress.hpp"
@@ -104,8 +107,38 @@ std::string command_line(const SynthFlags& f) {
   return s;
 }
 
+// Bytes one frame in flight holds: the float canvas and the float noise field (4 + 4 per px),
+// the 8/16-bit image and its encoded copy (at most 2 + 2 per px).
+constexpr double kRenderBytesPerPx = 12.0;
+
+// Bounds of the numeric flags (docs/reliability.md lists them with the other commands'):
+// wide enough for any camera and bed, narrow enough to keep out typos that would make frames
+// of 1e-300 px per mm or a million threads.
+void check_ranges(const SynthFlags& f) {
+  require_count_in_range(static_cast<long long>(f.frames), 1, 1000000, "--frames",
+                         "frames of one sequence");
+  require_in_range(f.fps, Range::above(0.0, 1e6), "--fps", "a camera frame rate", "frames/s");
+  require_count_in_range(f.width_px, 16, 20000, "--width-px", "a camera image width");
+  require_count_in_range(f.height_px, 16, 20000, "--height-px", "a camera image height");
+  require_in_range(f.px_per_mm, 0.01, 1e4, "--px-per-mm",
+                   "image scale: 100 mm to 0.1 um per pixel", "px/mm");
+  require_count_in_range(f.wall_px, 0, 10000, "--wall-px", "side-wall strip width");
+  if (f.z0_mm != -1.0) {
+    require_in_range(f.z0_mm, 0.0, 1e6, "--z0-mm", "height above the frame bottom", "mm");
+  }
+  require_count_in_range(f.bit_depth, 8, 16, "--bit-depth", "8 or 16");
+  require_in_range(f.d_heavy_mm, Range::above(0.0, 1e3), "--d-heavy-mm", "a particle diameter",
+                   "mm");
+  require_in_range(f.d_light_mm, Range::above(0.0, 1e3), "--d-light-mm", "a particle diameter",
+                   "mm");
+  require_in_range(f.noise, 0.0, 1e3, "--noise", "a standard deviation in grey levels of 255");
+  require_count_in_range(f.threads, 0, 4096, "--threads", "0 means one per core");
+}
+
 int run_synth(const SynthFlags& f) {
   // 1. Flags -> SI options, all checked before anything is written.
+  check_ranges(f);
+  check_distinct_outputs({{"--out", f.out, true}});
   imaging::SynthOptions o;
   o.frames = f.frames;
   o.fps = f.fps;
@@ -132,6 +165,16 @@ int run_synth(const SynthFlags& f) {
   }
   o.noise_sd = f.noise;
   imaging::validate(o);
+  // Frames render in parallel, one per worker (write_synth_frames: at most 256, one per frame).
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const double in_flight = static_cast<double>(
+      std::min<std::size_t>({f.threads == 0 ? cores : f.threads, o.frames, 256}));
+  require_memory_budget(kRenderBytesPerPx * f.width_px * f.height_px * in_flight,
+                        default_memory_limit_bytes(),
+                        "rendering " + std::to_string(static_cast<long>(in_flight)) + " frames of " +
+                            std::to_string(f.width_px) + "x" + std::to_string(f.height_px) +
+                            " px at once",
+                        "pass fewer --threads or smaller --width-px/--height-px");
 
   imaging::SynthWriteOptions w;
   w.format = f.format;

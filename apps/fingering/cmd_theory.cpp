@@ -10,7 +10,9 @@
 // Every numeric flag is read as text and parsed with fingering::parse_double, so a bad value gives
 // the same one-line message everywhere ("--phi: expected a finite number, got 'x'"); range checks
 // name the flag too. mm and mm⁻¹ are converted to SI right after parsing; the library works in SI.
+#include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -18,6 +20,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
 #include "fingering/core/parse.hpp"
 #include "fingering/core/units.hpp"
@@ -51,36 +54,54 @@ void add_bed_flags(CLI::App* cmd, BedFlags& f) {
   throw InputError(flag + ": expected " + expected + ", got '" + text + "'");
 }
 
-double positive(const std::string& text, const std::string& flag, const std::string& expected) {
-  const double v = parse_double(text, flag);
-  if (!(v > 0)) bad(flag, expected, text);
-  return v;
-}
+// Bounds of the numeric flags (docs/reliability.md lists them). They are wide: they only keep
+// out values no bed, lab or planet has, which would otherwise overflow the formulas (Eq. (12)
+// with --lambda-mm 1e308 gave eta = -nan) or describe a different physics.
+constexpr Range kDensity = Range::above(0.0, 1e5);  // kg/m^3; osmium, the densest solid, is 22,600
+constexpr Range kGravity = Range::above(0.0, 1e4);  // m/s^2; centrifuges reach ~1000 g
+constexpr Range kWavelengthMm = Range::closed(1e-3, 1e6);    // a micrometre to a kilometre
+constexpr Range kWavenumberPerMm = Range::above(0.0, 1e3);   // wavelengths >= 1 um
+constexpr Range kViscosity = Range::closed(0.0, 1e9);        // Pa s; glacier ice ~1e13 is no bed
+constexpr Range kRatio = Range::closed(1e-6, 1e6);
+constexpr Range kSurfaceTension = Range::closed(0.0, 1e3);   // N/m; liquid metals ~1
+constexpr Range kPressure = Range::above(0.0, 1e9);          // Pa; 1 GPa crushes the grains
+constexpr Range kFriction = Range::above(0.0, 10.0);         // granular mu_s is 0.1..1
+constexpr Range kYieldParameter = Range::above(0.0, 1e9);
+constexpr Range kShearRate = Range::closed(0.0, 1e3);        // 1/s; ref. [26] fitted rates ~1/s
 
-double non_negative(const std::string& text, const std::string& flag, const std::string& expected) {
-  const double v = parse_double(text, flag);
-  if (!(v >= 0)) bad(flag, expected, text);
-  return v;
+double number_in(const std::string& text, const std::string& flag, const Range& range,
+                 std::string_view unit, std::string_view reason) {
+  return require_in_range(parse_double(text, flag), range, flag, reason, unit);
 }
 
 double parse_phi(const std::string& text) {
-  const double v = parse_double(text, "--phi");
-  if (!(v > 0 && v <= 1)) bad("--phi", "a solid fraction in (0, 1]", text);
-  return v;
+  return number_in(text, "--phi", Range::above(0.0, 1.0), "", "a bulk solid fraction; 1 for fluids");
 }
 
 theory::Bed parse_bed(const BedFlags& f) {
   theory::Bed b;
-  b.rho_heavy = positive(f.rho_heavy, "--rho-heavy", "a density > 0 kg/m^3");
-  b.rho_light = positive(f.rho_light, "--rho-light", "a density > 0 kg/m^3");
+  b.rho_heavy = number_in(f.rho_heavy, "--rho-heavy", kDensity, "kg/m^3", "a particle density");
+  b.rho_light = number_in(f.rho_light, "--rho-light", kDensity, "kg/m^3", "a particle density");
   b.phi = parse_phi(f.phi);
-  b.g = positive(f.g, "--g", "a gravitational acceleration > 0 m/s^2");
+  b.g = number_in(f.g, "--g", kGravity, "m/s^2", "a gravitational acceleration");
   if (!(b.rho_heavy > b.rho_light)) {
     throw InputError("--rho-heavy " + f.rho_heavy + " <= --rho-light " + f.rho_light +
                      " kg/m^3: stable, no mode grows (the upper layer must be the denser one)");
   }
   b.validate_densities();  // cannot fail after the checks above; keeps the library the authority
   return b;
+}
+
+// Results come from closed forms and root finders; inside the flag bounds they are finite, and
+// this keeps it that way should a bound be widened ("eta_heavy = -nan" must never be printed).
+void require_finite(std::initializer_list<std::pair<const char*, double>> values,
+                    const std::string& inputs) {
+  for (const auto& [name, v] : values) {
+    if (!std::isfinite(v)) {
+      throw InputError(std::string(name) + " is not finite for " + inputs +
+                       " (the inputs are outside the range the formulas hold for)");
+    }
+  }
 }
 
 void bed_json(Json& j, const theory::Bed& b) {
@@ -106,8 +127,10 @@ struct ViscosityFlags : BedFlags {
 
 int run_viscosity(const ViscosityFlags& f) {
   const theory::Bed bed = parse_bed(f);
-  const double lambda_mm = positive(f.lambda_mm, "--lambda-mm", "a wavelength > 0 mm");
-  const double ratio = positive(f.eta_ratio, "--eta-ratio", "a ratio eta_heavy/eta_light > 0");
+  const double lambda_mm = number_in(f.lambda_mm, "--lambda-mm", kWavelengthMm, "mm",
+                                     "the characteristic wavelength of the fingers");
+  const double ratio = number_in(f.eta_ratio, "--eta-ratio", kRatio, "",
+                                 "the viscosity ratio eta_heavy/eta_light");
   const double lambda = units::mm_to_m(lambda_mm);
   const double K_c = 2.0 * units::kPi / lambda;
   const theory::ViscosityPair v12 = theory::eta_from_lambda_eq12(bed, lambda, ratio);
@@ -117,6 +140,10 @@ int run_viscosity(const ViscosityFlags& f) {
   const double n8_12 = theory::growth_rate(theory::Model::Eq8, b12, K_c).n;
   const double n10_12 = theory::growth_rate(theory::Model::Eq10, b12, K_c).n;
   const double n8_8 = theory::growth_rate(theory::Model::Eq8, b8, K_c).n;
+  require_finite({{"eta_heavy", v12.eta_heavy}, {"eta_light", v12.eta_light},
+                  {"eta_heavy (Eq. 8)", v8.eta_heavy}, {"eta_light (Eq. 8)", v8.eta_light},
+                  {"n(k_c)", n8_12}, {"n(k_c) (Eq. 10)", n10_12}, {"n(k_c) (Eq. 8 eta)", n8_8}},
+                 "--lambda-mm " + f.lambda_mm);
   if (f.json) {
     Json j;
     j["lambda_mm"] = lambda_mm;
@@ -178,12 +205,12 @@ int run_dispersion(const DispersionFlags& f) {
     if (!f.eta_heavy.empty() || !f.eta_light.empty()) {
       throw InputError("--eta: give either --eta or --eta-heavy and --eta-light, not both");
     }
-    bed.eta_heavy = bed.eta_light = non_negative(f.eta, "--eta", "a viscosity >= 0 Pa s");
+    bed.eta_heavy = bed.eta_light = number_in(f.eta, "--eta", kViscosity, "Pa s", "a viscosity");
   } else if (!f.eta_heavy.empty() || !f.eta_light.empty()) {
     if (f.eta_heavy.empty()) throw InputError("--eta-heavy: needed together with --eta-light");
     if (f.eta_light.empty()) throw InputError("--eta-light: needed together with --eta-heavy");
-    bed.eta_heavy = non_negative(f.eta_heavy, "--eta-heavy", "a viscosity >= 0 Pa s");
-    bed.eta_light = non_negative(f.eta_light, "--eta-light", "a viscosity >= 0 Pa s");
+    bed.eta_heavy = number_in(f.eta_heavy, "--eta-heavy", kViscosity, "Pa s", "a viscosity");
+    bed.eta_light = number_in(f.eta_light, "--eta-light", kViscosity, "Pa s", "a viscosity");
   } else {
     throw InputError("--eta: the " + name +
                      " model needs a viscosity (--eta, or --eta-heavy and --eta-light)");
@@ -193,8 +220,8 @@ int run_dispersion(const DispersionFlags& f) {
       throw InputError("--surface-tension: the " + name +
                        " model has no surface tension (use chandrasekhar or inviscid)");
     }
-    bed.surface_tension =
-        non_negative(f.surface_tension, "--surface-tension", "a surface tension >= 0 N/m");
+    bed.surface_tension = number_in(f.surface_tension, "--surface-tension", kSurfaceTension,
+                                    "N/m", "an interfacial tension");
   }
   // Wavenumbers, cycles per mm at the edge.
   std::vector<double> k_per_mm;
@@ -215,10 +242,14 @@ int run_dispersion(const DispersionFlags& f) {
     if (!(k > 0)) {
       bad(k_flag, "wavenumbers > 0 mm^-1", k_flag == "--k-per-mm" ? f.k_list : f.k_range);
     }
+    require_in_range(k, kWavenumberPerMm, k_flag, "wavenumbers in cycles per mm", "mm^-1");
   }
   std::vector<double> K;
   for (double k : k_per_mm) K.push_back(units::angular(units::per_mm_to_per_m(k)));
   const std::vector<theory::GrowthRate> rates = theory::growth_rates(model, bed, K);
+  for (const auto& r : rates) {
+    require_finite({{"n(k)", r.n}}, k_flag + " " + (k_flag == "--k-per-mm" ? f.k_list : f.k_range));
+  }
   const theory::FastestMode fm = theory::fastest_mode(model, bed);
   const double k_max_per_mm = units::per_m_to_per_mm(units::cycles(fm.K));
 
@@ -286,15 +317,21 @@ struct YieldFlags : BedFlags {
 
 int run_yield(const YieldFlags& f) {
   const theory::Bed bed = parse_bed(f);
-  const double P = positive(f.pressure_pa, "--pressure-pa", "a pressure > 0 Pa");
-  const double lambda_mm = positive(f.lambda_mm, "--lambda-mm", "a wavelength > 0 mm");
-  const double mu_s = positive(f.mu_s, "--mu-s", "a friction coefficient > 0");
+  const double P = number_in(f.pressure_pa, "--pressure-pa", kPressure, "Pa",
+                             "the granular pressure at the interface");
+  const double lambda_mm = number_in(f.lambda_mm, "--lambda-mm", kWavelengthMm, "mm",
+                                     "the characteristic wavelength of the fingers");
+  const double mu_s = number_in(f.mu_s, "--mu-s", kFriction, "", "a static friction coefficient");
   std::optional<double> Y_c;
-  if (!f.critical.empty()) Y_c = positive(f.critical, "--critical", "a critical yield parameter > 0");
+  if (!f.critical.empty()) {
+    Y_c = number_in(f.critical, "--critical", kYieldParameter, "", "a critical yield parameter");
+  }
   const double lambda = units::mm_to_m(lambda_mm);
   const double tau_y = theory::yield_stress(P, mu_s);                 // Eq. (17)
   const double Y = theory::yield_parameter(bed, lambda, tau_y);        // Eq. (18)
   const double P_c = Y_c ? theory::critical_pressure(bed, lambda, *Y_c, mu_s) : 0.0;
+  require_finite({{"tau_y", tau_y}, {"Y", Y}, {"the critical pressure", P_c}},
+                 "--pressure-pa " + f.pressure_pa + " --lambda-mm " + f.lambda_mm);
   if (f.json) {
     Json j;
     j["pressure_pa"] = P;
@@ -331,10 +368,11 @@ struct CorrelationFlags {
 };
 
 int run_correlation(const CorrelationFlags& f) {
-  const double rate = non_negative(f.shear_rate, "--shear-rate", "a shear rate >= 0 1/s");
+  const double rate = number_in(f.shear_rate, "--shear-rate", kShearRate, "1/s", "a shear rate");
   const double phi = parse_phi(f.phi);
   const theory::ViscosityCorrelation c;
   const double eta = theory::eta_correlation(rate, phi, c);
+  require_finite({{"eta", eta}}, "--shear-rate " + f.shear_rate);
   if (f.json) {
     Json j;
     j["shear_rate_per_s"] = rate;

@@ -24,10 +24,17 @@ parse_cpu=$build/bench/fingering_bench_parse_cpu
 py=/usr/bin/python3
 # This machine's OPENBLAS_* tuning variables are for another BLAS build, not Debian's NumPy.
 pyenv=(env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE "$py")
+# A newcomer's machine: say what is missing and how to get it, instead of failing on it later.
+need() { echo "run.sh: $1" >&2; exit 2; }
+[[ -x /usr/bin/time ]] || need "/usr/bin/time not found (bash scripts/setup.sh --bench installs the Debian package time)"
+command -v bc >/dev/null || need "bc not found (bash scripts/setup.sh --bench installs the Debian package bc)"
+env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE "$py" -c "import numpy, pandas" 2>/dev/null ||
+  need "$py cannot import numpy, pandas (bash scripts/setup.sh --bench installs python3-numpy python3-pandas)"
 for exe in "$parse" "$cg" "$parse_cpu"; do
-  [[ -x $exe ]] || { echo "run.sh: $exe not built (cmake --build $build --target fingering_particles_bench_parse_dump fingering_coarsegrain_bench)" >&2; exit 2; }
+  [[ -x $exe ]] || need "$exe not built; configure and build first (bench/README.md): cmake -S $root -B $build -G Ninja -DCMAKE_BUILD_TYPE=Release -DFINGERING_PYTHON=/usr/bin/python3 && cmake --build $build --target fingering_particles_bench_parse_dump fingering_bench_parse_cpu fingering_coarsegrain_bench"
 done
 
+mkdir -p "$(dirname "$dump")"
 if [[ ! -s $dump ]]; then
   echo "generating $dump (~$mb MB, $snapshots snapshots) ..." >&2
   "${pyenv[@]}" "$root/bench/dumps/make_dump.py" "$dump" --mb "$mb" --snapshots "$snapshots" >&2

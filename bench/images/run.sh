@@ -22,11 +22,19 @@ fingering=$build/apps/fingering/fingering
 decode=$build/bench/fingering_bench_decode_only
 stages=$build/bench/fingering_bench_extract_stages
 py=/usr/bin/python3
+# A newcomer's machine: say what is missing and how to get it, instead of failing on it later.
+need() { echo "run.sh: $1" >&2; exit 2; }
+[[ -x /usr/bin/time ]] || need "/usr/bin/time not found (bash scripts/setup.sh --bench installs the Debian package time)"
+command -v bc >/dev/null || need "bc not found (bash scripts/setup.sh --bench installs the Debian package bc)"
+env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE "$py" -c "import cv2, numpy, scipy" 2>/dev/null ||
+  need "$py cannot import cv2, numpy, scipy (bash scripts/setup.sh --bench installs python3-opencv python3-numpy python3-scipy)"
 for exe in "$fingering" "$decode"; do
-  [[ -x $exe ]] || { echo "run.sh: $exe not built (cmake --build $build --target fingering fingering_bench_decode_only)" >&2; exit 2; }
+  [[ -x $exe ]] || need "$exe not built; configure and build first (bench/README.md): cmake -S $root -B $build -G Ninja -DCMAKE_BUILD_TYPE=Release -DFINGERING_PYTHON=/usr/bin/python3 && cmake --build $build --target fingering fingering_bench_decode_only fingering_bench_extract_stages"
 done
 
-have=$(find "$frames_dir" -maxdepth 1 -name 'frame_*.png' 2>/dev/null | wc -l)
+# A frames folder that does not exist yet holds 0 frames (find would fail under pipefail).
+have=0
+[[ -d $frames_dir ]] && have=$(find "$frames_dir" -maxdepth 1 -name 'frame_*.png' | wc -l)
 if [[ $have -ne $frames ]]; then
   echo "generating $frames frames of 1024x1024 px in $frames_dir ..." >&2
   "$fingering" synth frames --out "$frames_dir" --frames "$frames" --width-px 1024 --height-px 1024 \

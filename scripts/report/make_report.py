@@ -12,6 +12,7 @@ See docs/reports.md.
 """
 import argparse
 import os
+import signal
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -59,7 +60,30 @@ def parse_args(argv):
     return p.parse_args(argv)
 
 
+class Terminated(BaseException):
+    """SIGTERM (e.g. forwarded by `fingering report`): unwinds like Ctrl-C, so the temporary
+    report folder is removed by the `finally` blocks on the way out. A BaseException, like
+    KeyboardInterrupt, so that the figures' `except Exception` does not swallow it."""
+
+
+def on_sigterm(signum, frame):
+    raise Terminated()
+
+
+def os_error_line(e, out):
+    """One line naming the path and the OS error (ENOSPC, EFBIG, EIO, EACCES, ...)."""
+    path = str(e.filename) if e.filename else None
+    reason = e.strerror or str(e)
+    if path is None:
+        return f"{out}: {reason}; nothing written"
+    if ".tmp-" in path:  # inside the temporary report folder: name the report and the file
+        return f"{out}: cannot write the report ({reason}, at {os.path.basename(path)}); " \
+               "nothing written"
+    return f"{path}: {reason}; nothing written"
+
+
 def main(argv=None):
+    signal.signal(signal.SIGTERM, on_sigterm)
     args = parse_args(sys.argv[1:] if argv is None else argv)
     missing = check_deps.missing_packages()
     if missing:
@@ -70,8 +94,12 @@ def main(argv=None):
         index = build.make_report(args)
     except InputError as e:
         fail(str(e))
+    except OSError as e:
+        fail(os_error_line(e, args.out))
     except KeyboardInterrupt:
         fail("interrupted; nothing written", 130)
+    except Terminated:
+        fail("terminated; nothing written", 143)
     print(f"report: {index}")
     return 0
 

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
 #include "kernel_impl.hpp"
 
@@ -19,6 +20,7 @@ namespace fingering::coarsegrain {
 namespace {
 
 constexpr char kAxisName[3] = {'x', 'y', 'z'};
+constexpr double kFieldBytesPerPoint = 48.0 * sizeof(double);  // see make_grid
 
 std::string fmt(double v) {
   std::ostringstream os;
@@ -104,10 +106,17 @@ Grid make_grid(const GridOptions& options, const particles::Box& box) {
     g.coordinate_m[a].resize(cells);
     for (int i = 0; i < cells; ++i) g.coordinate_m[a][i] = lo + (i + 0.5) * g.spacing_m[a];
   }
-  if (static_cast<double>(g.n[0]) * g.n[1] * g.n[2] > 2e8)
-    throw InputError("coarse-graining grid: " + std::to_string(g.n[0]) + " x " +
-                     std::to_string(g.n[1]) + " x " + std::to_string(g.n[2]) +
+  const double points = static_cast<double>(g.n[0]) * g.n[1] * g.n[2];
+  const std::string shape = std::to_string(g.n[0]) + " x " + std::to_string(g.n[1]) + " x " +
+                            std::to_string(g.n[2]);
+  if (points > 2e8)
+    throw InputError("coarse-graining grid: " + shape +
                      " points is more than 2e8; use a coarser spacing");
+  // Fields holds ~48 doubles per point (scalars, per-type fractions, 2 vectors, 4 tensors);
+  // the threads own disjoint slabs of it, so that is all a grid costs.
+  require_memory_budget(points * kFieldBytesPerPoint, default_memory_limit_bytes(),
+                        "coarse-graining grid of " + shape + " points",
+                        "use a coarser grid spacing");
   return g;
 }
 

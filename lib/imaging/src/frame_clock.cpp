@@ -3,6 +3,7 @@
 #include <fstream>
 #include <string>
 
+#include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
 #include "fingering/core/parse.hpp"
 #include "fingering/imaging/frame_source.hpp"
@@ -27,9 +28,9 @@ std::string number_text(double v) {
 }  // namespace
 
 FrameClock FrameClock::from_fps(double fps) {
-  if (!(fps > 0.0) || !std::isfinite(fps)) {
-    throw InputError("--fps: expected a positive finite frame rate, got " + number_text(fps));
-  }
+  // High-speed cameras reach ~1e6 frames/s; beyond that a value is a typo (--fps 1e308 was
+  // accepted and analysed, with every frame at t = 0).
+  require_in_range(fps, Range::above(0.0, 1e6), "--fps", "a camera frame rate", "frames/s");
   FrameClock clock;
   clock.fps_ = fps;
   return clock;

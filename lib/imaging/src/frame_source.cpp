@@ -6,12 +6,17 @@
 #include <fstream>
 #include <system_error>
 
+#include <zlib.h>
+
+#include <mutex>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "fingering/core/error.hpp"
 #include "fingering/core/natural_sort.hpp"
+#include "fingering/core/stderr_capture.hpp"
 
 namespace fingering::imaging {
 namespace {
@@ -46,6 +51,53 @@ void check_selection(const FrameSelection& sel) {
     throw InputError("--stop " + std::to_string(sel.stop) + ": must be greater than --start " +
                      std::to_string(sel.start));
   }
+}
+
+std::uint32_t be32(const std::uint8_t* p) {
+  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
+         std::uint32_t{p[3]};
+}
+
+// libpng reports a truncated or corrupted PNG by printing "libpng error: ..." to stderr before
+// OpenCV returns an empty image, and it decodes in parallel worker threads, where stderr cannot
+// be captured (StderrCapture is process-wide). So walk the chunks first: signature, every
+// chunk's length within the file and its CRC, IHDR first and IEND last. A file that passes has
+// intact bytes, which is what a short copy or a flipped byte breaks. Returns "" or the reason;
+// "" also for content that is no PNG at all (imdecode goes by content, not by the name).
+std::string png_structure_error(const std::vector<std::uint8_t>& b) {
+  static constexpr std::uint8_t kSig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (b.size() < 8 || !std::equal(kSig, kSig + 8, b.begin())) return {};
+  std::size_t at = 8;
+  bool first = true;
+  while (at < b.size()) {
+    if (b.size() - at < 12) return "truncated PNG (a chunk header runs past the end at byte " +
+                                   std::to_string(at) + ")";
+    const std::uint32_t len = be32(&b[at]);
+    const std::string type(reinterpret_cast<const char*>(&b[at + 4]), 4);
+    if (len > b.size() - at - 12) {
+      return "truncated PNG (chunk " + type + " at byte " + std::to_string(at) +
+             " runs past the end of the file)";
+    }
+    const auto crc = static_cast<std::uint32_t>(
+        crc32(crc32(0L, Z_NULL, 0), &b[at + 4], static_cast<uInt>(len + 4)));
+    if (crc != be32(&b[at + 8 + len])) {
+      return "corrupt PNG (CRC error in chunk " + type + " at byte " + std::to_string(at) + ")";
+    }
+    if (first && type != "IHDR") return "corrupt PNG (first chunk is " + type + ", not IHDR)";
+    first = false;
+    if (type == "IEND") return {};
+    at += 12 + len;
+  }
+  return "truncated PNG (no IEND chunk)";
+}
+
+// OpenCV's own log lines (videoio backend probing, "global cap.cpp ... VIDEOIO(FFMPEG) ...")
+// are off: our errors say what failed. OpenCV's logger is process-wide; set it once.
+void silence_opencv_log() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  });
 }
 
 }  // namespace
@@ -107,6 +159,9 @@ cv::Mat decode_frame(const std::filesystem::path& file) {
       if (bytes[i] == 0xFF && bytes[i + 1] == 0xD9) eoi = true;
     }
     if (!eoi) throw InputError(what + " (truncated JPEG)");
+  }
+  if (const std::string bad = png_structure_error(bytes); !bad.empty()) {
+    throw InputError(what + " (" + bad + ")");
   }
   cv::Mat image;
   try {
@@ -201,49 +256,91 @@ struct VideoReader::Impl {
   cv::VideoCapture capture;
 };
 
-VideoReader::VideoReader(const std::filesystem::path& file, const FrameSelection& selection)
-    : impl_(std::make_unique<Impl>()), path_(file), selection_(selection) {
+VideoReader::VideoReader(const std::filesystem::path& file, const FrameSelection& selection,
+                         VideoOptions options)
+    : impl_(std::make_unique<Impl>()), path_(file), selection_(selection), options_(options) {
   check_selection(selection);
+  silence_opencv_log();
   // File backends only, FFmpeg first: CAP_ANY would also try camera backends (gPhoto2 probes
   // USB and leaks in libusb) and image-sequence patterns, each printing errors on failure.
+  // GStreamer is not tried: FFmpeg reads every container it would, and GStreamer prints its
+  // own warnings for every file it cannot play. What FFmpeg prints while probing is captured
+  // and goes into our message.
   bool opened = false;
-  for (const int api : {static_cast<int>(cv::CAP_FFMPEG), static_cast<int>(cv::CAP_GSTREAMER),
-                        static_cast<int>(cv::CAP_OPENCV_MJPEG)}) {
+  std::string chatter;
+  for (const int api : {static_cast<int>(cv::CAP_FFMPEG), static_cast<int>(cv::CAP_OPENCV_MJPEG)}) {
+    StderrCapture quiet;
     try {
       opened = impl_->capture.open(file.string(), api) && impl_->capture.isOpened();
-    } catch (const cv::Exception&) {
+    } catch (const cv::Exception& e) {
       opened = false;
+      if (chatter.empty()) chatter = e.err;
     }
     if (opened) break;
+    if (chatter.empty()) chatter = quiet.text();
   }
   if (!opened) {
-    throw InputError(file.string() + ": cannot open video (no OpenCV backend reads it)");
+    throw InputError(file.string() + ": cannot open video (no OpenCV backend reads it" +
+                     (chatter.empty() ? "" : ": " + chatter) + ")");
   }
+  header_count_ = frame_count_hint();
 }
 
 VideoReader::~VideoReader() = default;
 
 bool VideoReader::next(cv::Mat& grey, std::size_t& index) {
-  // The stream ended: an error only when it ended before the first selected frame.
-  const auto end_of_stream = [&]() {
-    if (position_ == 0) throw InputError(path_.string() + ": cannot decode video frame 0");
+  // The stream ended. An error when it ended before the first selected frame, or before the
+  // frame count the container's header gives (a truncated or corrupt file), unless
+  // options_.allow_short (--skip-bad), which records where it stopped in truncated_at().
+  const auto end_of_stream = [&](const std::string& chatter) {
+    const std::string why = chatter.empty() ? "" : " (" + chatter + ")";
+    if (position_ == 0) {
+      throw InputError(path_.string() + ": cannot decode video frame 0" + why);
+    }
     if (returned_ == 0) {
       throw InputError("--start " + std::to_string(selection_.start) + ": the video '" +
-                       path_.string() + "' has only " + std::to_string(position_) + " frames");
+                       path_.string() + "' has only " + std::to_string(position_) + " frames" +
+                       why);
+    }
+    // FFmpeg derives the count from the duration for some containers, which can round by one.
+    const bool short_of_header = header_count_ > 0 && position_ + 1 < header_count_;
+    if (short_of_header) {
+      if (!options_.allow_short) {
+        throw InputError(path_.string() + ": decoding stopped at frame " +
+                         std::to_string(position_) + " of the " + std::to_string(header_count_) +
+                         " frames the container's header gives (truncated or corrupt video" +
+                         (chatter.empty() ? "" : ": " + chatter) +
+                         "; --skip-bad analyses the " + std::to_string(position_) +
+                         " frames before it)");
+      }
+      truncated_at_ = position_;
     }
     return false;
   };
   while (position_ < selection_.stop) {
     const bool wanted =
         position_ >= selection_.start && (position_ - selection_.start) % selection_.step == 0;
+    cv::Mat frame;
+    bool ok = false;
+    std::string chatter;
+    {
+      // FFmpeg prints decode errors ("[h264 @ ...] ...") itself; only around the decode, so
+      // that warnings of other threads still reach stderr.
+      StderrCapture quiet;
+      try {
+        // grab() skips without converting the frame to BGR.
+        ok = wanted ? impl_->capture.read(frame) && !frame.empty() : impl_->capture.grab();
+      } catch (const cv::Exception& e) {
+        ok = false;
+        chatter = e.err;
+      }
+      if (!ok && chatter.empty()) chatter = quiet.text();
+    }
+    if (!ok) return end_of_stream(chatter);
     if (!wanted) {
-      // grab() skips without converting the frame to BGR.
-      if (!impl_->capture.grab()) return end_of_stream();
       ++position_;
       continue;
     }
-    cv::Mat frame;
-    if (!impl_->capture.read(frame) || frame.empty()) return end_of_stream();
     const std::string what = path_.string() + " frame " + std::to_string(position_);
     cv::Mat g = to_grey(frame, what);
     if (size_.empty()) {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -190,7 +191,13 @@ TEST_F(ClockTest, FpsClock) {
   EXPECT_FALSE(c.uses_timestamps());
   EXPECT_NO_THROW(c.require_frames(123));
   EXPECT_EQ(error_of([] { FrameClock::from_fps(0.0); }),
-            "--fps: expected a positive finite frame rate, got 0");
+            "--fps 0: expected a value in (0, 1e+06] frames/s (a camera frame rate)");
+  // Issue 10: 1e308 was accepted; inf is named with the flag.
+  EXPECT_EQ(error_of([] { FrameClock::from_fps(1e308); }),
+            "--fps 1e+308: expected a value in (0, 1e+06] frames/s (a camera frame rate)");
+  EXPECT_EQ(error_of([] { FrameClock::from_fps(HUGE_VAL); }),
+            "--fps inf: expected a finite value in (0, 1e+06] frames/s (a camera frame rate)");
+  EXPECT_NO_THROW(FrameClock::from_fps(1e6));
 }
 
 TEST_F(ClockTest, CsvWithHeaderAndBlankLines) {
@@ -260,6 +267,117 @@ TEST_F(VideoTest, SequentialReadWithSelection) {
   VideoReader past(file, {.start = 50});
   EXPECT_EQ(error_of([&] { past.next(g, index); }),
             "--start 50: the video '" + file.string() + "' has only 10 frames");
+}
+
+}  // namespace
+}  // namespace fingering::imaging
+
+// ---- issue 10: other libraries stay quiet, short videos are named --------------------------
+
+namespace fingering::imaging {
+namespace {
+
+using QuietTest = TempDir;
+
+// A PNG cut short or with one flipped byte: our line only, libpng says nothing on stderr.
+TEST_F(QuietTest, BrokenPngGivesOurLineAndNoLibpngChatter) {
+  cv::Mat noise(48, 64, CV_8U);
+  cv::randu(noise, 0, 255);
+  std::vector<std::uint8_t> bytes;
+  ASSERT_TRUE(cv::imencode(".png", noise, bytes));
+  const auto put = [&](const std::string& name, const std::vector<std::uint8_t>& b) {
+    std::ofstream(dir_ / name, std::ios::binary)
+        .write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+    return dir_ / name;
+  };
+  std::vector<std::uint8_t> cut(bytes.begin(), bytes.begin() + static_cast<long>(bytes.size() / 2));
+  std::vector<std::uint8_t> flipped = bytes;
+  flipped[flipped.size() / 2] ^= 0x40;  // inside IDAT
+  const fs::path a = put("cut.png", cut);
+  const fs::path b = put("flipped.png", flipped);
+  testing::internal::CaptureStderr();
+  const std::string cut_error = error_of([&] { decode_frame(a); });
+  const std::string flip_error = error_of([&] { decode_frame(b); });
+  const std::string chatter = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(chatter, "");
+  EXPECT_EQ(cut_error.rfind(a.string() + ": cannot decode image (truncated PNG (chunk IDAT", 0), 0u)
+      << cut_error;
+  EXPECT_EQ(flip_error.rfind(b.string() + ": cannot decode image (corrupt PNG (CRC error in chunk IDAT", 0), 0u)
+      << flip_error;
+  // The intact file still decodes, to the same pixels.
+  const cv::Mat back = decode_frame(put("ok.png", bytes));
+  EXPECT_EQ(cv::norm(back, noise, cv::NORM_INF), 0.0);
+}
+
+// A file that is no video: one InputError, nothing from OpenCV, FFmpeg or GStreamer on stderr.
+TEST_F(QuietTest, NonVideoFileGivesOurLineOnly) {
+  write_text("notes.avi", std::string(5000, 'x'));
+  testing::internal::CaptureStderr();
+  const std::string error = error_of([&] { VideoReader r(dir_ / "notes.avi"); });
+  const std::string chatter = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(chatter, "");
+  EXPECT_EQ(error.rfind((dir_ / "notes.avi").string() + ": cannot open video", 0), 0u) << error;
+}
+
+fs::path write_clip(const fs::path& file, int frames) {
+  cv::VideoWriter writer(file.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 20.0,
+                         cv::Size(64, 48), true);
+  if (!writer.isOpened()) return {};
+  cv::Mat noise(48, 64, CV_8UC3);
+  for (int i = 0; i < frames; ++i) {
+    cv::randu(noise, 0, 255);  // incompressible: each frame takes the same share of the file
+    writer.write(noise);
+  }
+  writer.release();
+  return file;
+}
+
+// The issue's case: a video cut to half its bytes decoded 33 of 64 frames and exited 0.
+TEST_F(QuietTest, TruncatedVideoNamesTheFrameWhereDecodingStopped) {
+  const fs::path file = write_clip(dir_ / "clip.avi", 64);
+  if (file.empty()) GTEST_SKIP() << "no MJPG video writer in this OpenCV build";
+  fs::resize_file(file, fs::file_size(file) / 2);
+  cv::Mat g;
+  std::size_t index = 0;
+  std::size_t n = 0;
+  testing::internal::CaptureStderr();
+  VideoReader strict(file);
+  EXPECT_EQ(strict.frame_count_hint(), 64u);
+  std::string error;
+  try {
+    while (strict.next(g, index)) ++n;
+  } catch (const InputError& e) {
+    error = e.what();
+  }
+  VideoReader lenient(file, {}, {.allow_short = true});
+  std::size_t m = 0;
+  while (lenient.next(g, index)) ++m;
+  const std::string chatter = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(chatter, "");
+  // About half the frames decode; both readers stop at the same one, and the error names it.
+  EXPECT_GT(n, 20u);
+  EXPECT_LT(n, 40u);
+  EXPECT_EQ(m, n);
+  EXPECT_EQ(lenient.truncated_at(), n);
+  EXPECT_EQ(lenient.frames_decoded(), n);
+  EXPECT_EQ(error.rfind(file.string() + ": decoding stopped at frame " + std::to_string(n) +
+                            " of the 64 frames the container's header gives",
+                        0),
+            0u)
+      << error;
+}
+
+TEST_F(QuietTest, CompleteVideoIsNotTruncated) {
+  const fs::path file = write_clip(dir_ / "whole.avi", 12);
+  if (file.empty()) GTEST_SKIP() << "no MJPG video writer in this OpenCV build";
+  VideoReader r(file);
+  cv::Mat g;
+  std::size_t index = 0;
+  std::size_t n = 0;
+  while (r.next(g, index)) ++n;
+  EXPECT_EQ(n, 12u);
+  EXPECT_EQ(r.truncated_at(), 0u);
+  EXPECT_EQ(r.frames_decoded(), 12u);
 }
 
 }  // namespace

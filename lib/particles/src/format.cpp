@@ -61,10 +61,16 @@ ParticleFormat detect_format(const std::filesystem::path& path) {
 }
 
 ParticleFormat parse_particle_format(std::string_view name, std::string_view flag) {
-  if (name == "custom" || name == "dump-custom") return ParticleFormat::dump_custom;
-  if (name == "local" || name == "dump-local") return ParticleFormat::dump_local;
+  // The CLI offers the enum's own spellings (dump_custom, dump_local); accept those and the
+  // short and dashed forms.
+  if (name == "custom" || name == "dump-custom" || name == "dump_custom") {
+    return ParticleFormat::dump_custom;
+  }
+  if (name == "local" || name == "dump-local" || name == "dump_local") {
+    return ParticleFormat::dump_local;
+  }
   if (name == "hdf5" || name == "h5") return ParticleFormat::hdf5;
-  throw InputError(std::string(flag) + ": expected custom, local or hdf5, got '" +
+  throw InputError(std::string(flag) + ": expected dump_custom, dump_local or hdf5 (or custom, local), got '" +
                    std::string(name) + "'");
 }
 

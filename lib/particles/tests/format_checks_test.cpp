@@ -50,11 +50,15 @@ TEST(Format, NamesForTheFormatFlag) {
   EXPECT_EQ(parse_particle_format("local", "--format"), ParticleFormat::dump_local);
   EXPECT_EQ(parse_particle_format("hdf5", "--format"), ParticleFormat::hdf5);
   EXPECT_EQ(parse_particle_format("h5", "--format"), ParticleFormat::hdf5);
+  // The spellings `fingering dumps --format` offers (issue 10: it offered dump_custom, which the
+  // parser refused).
+  EXPECT_EQ(parse_particle_format("dump_custom", "--format"), ParticleFormat::dump_custom);
+  EXPECT_EQ(parse_particle_format("dump_local", "--format"), ParticleFormat::dump_local);
   for (auto f : {ParticleFormat::dump_custom, ParticleFormat::dump_local, ParticleFormat::hdf5}) {
     EXPECT_EQ(parse_particle_format(format_name(f), "--format"), f);
   }
   expect_input_error([] { (void)parse_particle_format("vtk", "--format"); },
-                     {"--format", "'vtk'", "custom, local or hdf5"});
+                     {"--format", "'vtk'", "dump_custom, dump_local or hdf5"});
 }
 
 TEST(RequireColumns, NamesTheMissingColumnAndTheAnalysis) {

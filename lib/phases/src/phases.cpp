@@ -2,12 +2,24 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 
+#include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
 
 namespace fingering::phases {
+namespace {
+
+// "40000", "4.2e+10": sizes for messages.
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, v < 1e9 ? "%.0f" : "%.3g", v);
+  return buf;
+}
+
+}  // namespace
 
 std::vector<std::uint8_t> classify(const particles::Snapshot& s, const PhaseRule& rule) {
   const bool by_type = !rule.heavy_types.empty() || !rule.light_types.empty();
@@ -80,12 +92,19 @@ Frame frame_of(const particles::Snapshot& s, const RenderOptions& o) {
   if (!(o.px_per_m > 0) || !(f.x_hi > f.x_lo) || !(f.z_hi > f.z_lo)) {
     throw InputError(s.source + ": cannot render: empty region or resolution");
   }
-  f.width = static_cast<int>(std::lround((f.x_hi - f.x_lo) * o.px_per_m));
-  f.height = static_cast<int>(std::lround((f.z_hi - f.z_lo) * o.px_per_m));
-  if (f.width < 8 || f.height < 8 || f.width > 20000 || f.height > 20000) {
-    throw InputError(s.source + ": rendered image would be " + std::to_string(f.width) + "x" +
-                     std::to_string(f.height) + " px; choose another --render-px-per-mm");
+  // In double first: a typo such as --render-px-per-mm 1e300 must not overflow the int.
+  const double w = std::round((f.x_hi - f.x_lo) * o.px_per_m);
+  const double h = std::round((f.z_hi - f.z_lo) * o.px_per_m);
+  if (!(w >= 8 && h >= 8 && w <= 20000 && h <= 20000)) {
+    throw InputError(s.source + ": rendered image would be " + num(w) + "x" + num(h) +
+                     " px (8..20000 per side); choose another --render-px-per-mm");
   }
+  // Two float thickness images, the grey image and the mask (4 + 4 + 1 + 1 bytes a pixel).
+  require_memory_budget(10.0 * w * h, default_memory_limit_bytes(),
+                        "rendering a " + num(w) + "x" + num(h) + " px image",
+                        "choose a smaller --render-px-per-mm");
+  f.width = static_cast<int>(w);
+  f.height = static_cast<int>(h);
   return f;
 }
 
@@ -172,8 +191,16 @@ ParticleInterface particle_interface(const particles::Snapshot& s,
   if (!s.has_radius()) {
     throw InputError(s.source + ": the dump has no radius column, needed for volumes");
   }
-  const auto nx = static_cast<std::size_t>(std::max(1.0, std::floor((x_hi - x_lo) / dx)));
-  const auto nz = static_cast<std::size_t>(std::max(1.0, std::ceil((z_hi - z_lo) / dz)));
+  // Sizes in double before any allocation: --bin-mm 1e-9 asked for 4e10 x 4e10 bins, which
+  // overflowed the product and ended in std::bad_alloc.
+  const double nx_d = std::max(1.0, std::floor((x_hi - x_lo) / dx));
+  const double nz_d = std::max(1.0, std::ceil((z_hi - z_lo) / dz));
+  require_memory_budget(2.0 * sizeof(double) * nx_d * nz_d, default_memory_limit_bytes(),
+                        "the particle interface grid of " + num(nx_d) + " columns x " +
+                            num(nz_d) + " bins",
+                        "pass a larger --column-mm or --bin-mm");
+  const auto nx = static_cast<std::size_t>(nx_d);
+  const auto nz = static_cast<std::size_t>(nz_d);
   const double cdx = (x_hi - x_lo) / static_cast<double>(nx);
   std::vector<double> vh(nx * nz, 0.0), vl(nx * nz, 0.0);
   for (std::size_t i = 0; i < s.size(); ++i) {

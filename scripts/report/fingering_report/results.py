@@ -14,6 +14,7 @@ import numpy as np
 
 FORMAT = "fingering-results"
 FORMAT_VERSION = 1
+KINDS = ("images", "dumps")  # root attribute `kind` (docs/formats.md)
 
 
 class InputError(Exception):
@@ -90,7 +91,33 @@ def open_results(path):
         found = "no root attribute 'format'" if fmt is None else f"root attribute format = '{fmt}'"
         raise InputError(f"{path}: not a fingering results file ({found}; expected format = "
                          f"'{FORMAT}')")
+    try:
+        check_version_and_kind(path, f.attrs)
+    except InputError:
+        f.close()
+        raise
     return Results(path, f)
+
+
+def check_version_and_kind(path, attrs):
+    """format_version must be an integer this report knows (1..FORMAT_VERSION) and kind one of
+    KINDS; a file that lacks them, or holds something else, would be drawn wrongly without a word."""
+    if "format_version" not in attrs:
+        raise InputError(f"{path}: no root attribute 'format_version' (expected an integer "
+                         f"1..{FORMAT_VERSION})")
+    raw = attrs["format_version"]
+    v = raw[()] if isinstance(raw, np.ndarray) and raw.shape == () else raw
+    if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, np.integer)):
+        raise InputError(f"{path}: root attribute format_version = {_text(v)!r} is not an integer "
+                         f"(expected 1..{FORMAT_VERSION})")
+    if not 1 <= int(v) <= FORMAT_VERSION:
+        newer = " (written by a newer fingering; update the toolkit)" if int(v) > FORMAT_VERSION else ""
+        raise InputError(f"{path}: format_version {int(v)} is unknown (this report reads "
+                         f"1..{FORMAT_VERSION}){newer}")
+    kind = _text(attrs["kind"]) if "kind" in attrs else None
+    if kind not in KINDS:
+        found = "no root attribute 'kind'" if kind is None else f"kind = {kind!r}"
+        raise InputError(f"{path}: {found} is unknown (expected {' or '.join(KINDS)})")
 
 
 class Results:
@@ -106,11 +133,7 @@ class Results:
         self.sweep_source = None
         self.id = None  # short unique id used in figure file names
         self.frames_roots = []  # extra folders for relative frame paths (--frames-root)
-        self.kind = self.root_attr("kind", "unknown")
-        version = self.root_attr("format_version", None)
-        if finite(version) and int(version) > FORMAT_VERSION:
-            self.notes.append(f"format_version {version} is newer than this report knows "
-                              f"({FORMAT_VERSION}); some items may be shown incompletely")
+        self.kind = self.root_attr("kind", "unknown")  # checked by open_results
         self.parameters = self._json_attr("parameters_json")
         self.summary = self._json_attr("summary_json")
         for group in self.expected_groups():

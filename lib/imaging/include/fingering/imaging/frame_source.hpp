@@ -92,13 +92,23 @@ class FolderSource {
   int depth_ = -1;
 };
 
-/// One video file read front to back (cv::VideoCapture, any backend OpenCV has: FFmpeg,
-/// GStreamer, MJPEG). Sequential only: call next() from one thread; decode work can still be
-/// handed to other threads after next() returns.
+struct VideoOptions {
+  /// A stream that ends before the frame count in the container's header (a truncated or
+  /// corrupt file) is an InputError naming the frame where decoding stopped; with allow_short
+  /// (the CLI's --skip-bad) next() just ends there and truncated_at() says where.
+  bool allow_short = false;
+};
+
+/// One video file read front to back (cv::VideoCapture with the FFmpeg backend, else OpenCV's
+/// MJPEG reader; GStreamer is not tried). Sequential only: call next() from one thread; decode
+/// work can still be handed to other threads after next() returns. What FFmpeg prints while
+/// opening or decoding is captured (StderrCapture) and put into the error message instead of
+/// reaching stderr, so next() must not run while other threads write to stderr.
 class VideoReader {
  public:
-  /// Throws InputError "<path>: cannot open video" or for an invalid selection.
-  explicit VideoReader(const std::filesystem::path& file, const FrameSelection& selection = {});
+  /// Throws InputError "<path>: cannot open video (...)" or for an invalid selection.
+  explicit VideoReader(const std::filesystem::path& file, const FrameSelection& selection = {},
+                       VideoOptions options = {});
   ~VideoReader();
   VideoReader(const VideoReader&) = delete;
   VideoReader& operator=(const VideoReader&) = delete;
@@ -106,8 +116,16 @@ class VideoReader {
   /// Reads the next selected frame as grey; false at the end of the selection or of the stream.
   /// `index` is the frame number in the video (from 0). Throws InputError when the stream ends
   /// before the first selected frame ("--start N: the video ... has only M frames"), and
-  /// "<path> frame <n>: frame is WxH px, expected ..." when the size changes mid-stream.
+  /// "<path> frame <n>: frame is WxH px, expected ..." when the size changes mid-stream, and
+  /// "<path>: decoding stopped at frame <n> of the <m> frames the container's header gives
+  /// (...)" for a short stream unless VideoOptions::allow_short.
   bool next(cv::Mat& grey, std::size_t& index);
+
+  /// With allow_short, after next() returned false: the frame number where decoding stopped
+  /// short of the header's count (= the frames decoded), 0 when the stream was complete.
+  std::size_t truncated_at() const { return truncated_at_; }
+  /// Frames read from the stream so far (selected or skipped).
+  std::size_t frames_decoded() const { return position_; }
 
   double fps() const;                    ///< the container's frame rate, 0 when unknown
   std::size_t frame_count_hint() const;  ///< the container's frame count, 0 when unknown (may be inexact)
@@ -118,6 +136,9 @@ class VideoReader {
   std::unique_ptr<Impl> impl_;  // pimpl keeps opencv2/videoio.hpp out of this header
   std::filesystem::path path_;
   FrameSelection selection_;
+  VideoOptions options_;
+  std::size_t header_count_ = 0;  // frame_count_hint() at opening
+  std::size_t truncated_at_ = 0;
   std::size_t position_ = 0;  // frame number of the next frame in the stream
   std::size_t returned_ = 0;  // selected frames handed out so far
   cv::Size size_;
@@ -129,7 +150,8 @@ class VideoReader {
 /// increasing. Errors name "<csv>:<line>".
 class FrameClock {
  public:
-  /// Throws InputError "--fps: expected a positive finite frame rate, got <v>".
+  /// Throws InputError "--fps <v>: expected a value in (0, 1e+06] frames/s (a camera frame
+  /// rate)" for a rate that is not finite, not positive or above a million.
   static FrameClock from_fps(double fps);
   /// Throws InputError "<csv>:<line>: ..." for bad lines, or "<csv>: no timestamps".
   static FrameClock from_csv(const std::filesystem::path& csv);

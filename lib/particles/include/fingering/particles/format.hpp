@@ -13,8 +13,8 @@ enum class ParticleFormat { dump_custom, dump_local, hdf5 };
 /// Throws InputError("<path>: ...") if the file cannot be read or is none of the three.
 ParticleFormat detect_format(const std::filesystem::path& path);
 
-/// "custom" | "local" | "hdf5" (also "dump-custom", "dump-local", "h5"); InputError naming
-/// `flag` otherwise.
+/// "dump_custom" | "dump_local" | "hdf5" (what the CLI's --format offers; also "custom", "local",
+/// "dump-custom", "dump-local", "h5"); InputError naming `flag` otherwise.
 ParticleFormat parse_particle_format(std::string_view name, std::string_view flag);
 
 /// "custom", "local" or "hdf5".
