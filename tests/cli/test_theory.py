@@ -161,15 +161,22 @@ class BadInput(unittest.TestCase):
 
     def test_messages(self):
         self.check(["viscosity", "--lambda-mm", "abc"], "--lambda-mm", "expected a finite number")
-        self.check(["viscosity", "--lambda-mm", "-5"], "--lambda-mm", "> 0 mm")
+        self.check(["viscosity", "--lambda-mm", "-5"], "--lambda-mm", "in [0.001, 1e+06] mm")
+        # Issue 10: 1e308 printed "eta_heavy = -nan"; now a bound with its reason.
+        self.check(["viscosity", "--lambda-mm", "1e308"], "--lambda-mm 1e+308",
+                   "expected a value in [0.001, 1e+06] mm (the characteristic wavelength")
+        self.check(["viscosity", "--lambda-mm", "66.7", "--g", "1e5"], "--g 100000",
+                   "(0, 10000] m/s^2")
+        self.check(["yield", "--pressure-pa", "1e300", "--lambda-mm", "66.7"], "--pressure-pa",
+                   "(0, 1e+09] Pa")
         self.check(["viscosity", "--lambda-mm", "66.7", "--phi", "1.5"], "--phi", "(0, 1]")
         self.check(["viscosity", "--lambda-mm", "66.7", "--phi", "0"], "--phi", "(0, 1]")
         self.check(["viscosity", "--lambda-mm", "66.7", "--rho-light", "-2500"], "--rho-light",
-                   "> 0")
+                   "(0, 100000] kg/m^3")
         self.check(["viscosity", "--lambda-mm", "66.7", "--rho-heavy", "2500"], "--rho-heavy",
                    "stable, no mode grows")
         self.check(["viscosity"], "--lambda-mm", "required")
-        self.check(["dispersion", "--eta", "-1", "--k-per-mm", "0.01"], "--eta", ">= 0")
+        self.check(["dispersion", "--eta", "-1", "--k-per-mm", "0.01"], "--eta", "[0, 1e+09] Pa s")
         self.check(["dispersion", "--eta-heavy", "1", "--eta-light", "x", "--k-per-mm", "0.01"],
                    "--eta-light", "expected a finite number")
         self.check(["dispersion", "--k-per-mm", "0.01"], "--eta", "needs a viscosity")
@@ -184,10 +191,11 @@ class BadInput(unittest.TestCase):
                    "--eta", "no viscosity")
         self.check(["dispersion", "--eta", "1", "--rho-heavy", "2000", "--k-per-mm", "0.01"],
                    "--rho-heavy", "stable")
-        self.check(["yield", "--pressure-pa", "0", "--lambda-mm", "66.7"], "--pressure-pa", "> 0")
+        self.check(["yield", "--pressure-pa", "0", "--lambda-mm", "66.7"], "--pressure-pa",
+                   "(0, 1e+09] Pa")
         self.check(["yield", "--pressure-pa", "100", "--lambda-mm", "66.7", "--critical", "-1"],
-                   "--critical", "> 0")
-        self.check(["correlation", "--shear-rate", "-1"], "--shear-rate", ">= 0")
+                   "--critical", "(0, 1e+09]")
+        self.check(["correlation", "--shear-rate", "-1"], "--shear-rate", "[0, 1000] 1/s")
         self.check(["correlation", "--shear-rate", "1", "--phi", "2"], "--phi", "(0, 1]")
 
 
