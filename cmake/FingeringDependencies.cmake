@@ -31,6 +31,9 @@ fingering_require(OpenCV_FOUND "OpenCV (core, imgproc, imgcodecs, videoio)" "lib
 find_package(ZLIB QUIET)  # crc32 for the PNG structure check (lib/imaging)
 fingering_require(ZLIB_FOUND "zlib" "zlib1g-dev")
 
+find_package(JPEG QUIET)  # libjpeg(-turbo) with our error manager (lib/imaging jpeg_decode)
+fingering_require(JPEG_FOUND "libjpeg" "libjpeg-dev")
+
 find_package(HDF5 QUIET COMPONENTS C)
 fingering_require(HDF5_FOUND "HDF5 (C library)" "libhdf5-dev")
 

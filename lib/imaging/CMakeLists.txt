@@ -2,6 +2,7 @@
 # synthetic frame generator used by tests and by `fingering synth frames`.
 add_library(fingering_imaging
   src/frame_source.cpp
+  src/jpeg_decode.cpp
   src/frame_clock.cpp
   src/segment.cpp
   src/interface.cpp
@@ -16,6 +17,6 @@ target_compile_features(fingering_imaging PUBLIC cxx_std_20)
 target_link_libraries(fingering_imaging
   PUBLIC fingering::core opencv_core
   PRIVATE opencv_imgproc opencv_imgcodecs opencv_videoio nlohmann_json::nlohmann_json Threads::Threads
-          ZLIB::ZLIB)
+          ZLIB::ZLIB JPEG::JPEG)
 fingering_set_warnings(fingering_imaging)
 fingering_module_tests(imaging opencv_imgproc opencv_imgcodecs opencv_videoio nlohmann_json::nlohmann_json)

@@ -29,6 +29,11 @@ SCALE = float(os.environ.get("FINGERING_SWEEP_SCALE", "1"))
 SEED = int(os.environ.get("FINGERING_SWEEP_SEED", "10"))
 
 
+def read_bytes(path):
+    with open(path, "rb") as f:
+        return f.read()
+
+
 def count(n):
     return max(1, int(round(n * SCALE)))
 
@@ -150,7 +155,7 @@ class Sweep(unittest.TestCase):
 
     # -- dumps: the settled snapshot and its contacts, one file mutated per run
     def test_dumps(self):
-        base = {n: open(os.path.join(SAMPLES, "liggghts", n), "rb").read()
+        base = {n: read_bytes(os.path.join(SAMPLES, "liggghts", n))
                 for n in ("dump.settled.txt", "pair.settled.local", "wall.settled.local")}
         out, summary = os.path.join(self.tmp, "d.h5"), os.path.join(self.tmp, "d.json")
         for k in range(count(30)):
@@ -188,7 +193,7 @@ class Sweep(unittest.TestCase):
             for s in source:
                 shutil.copy(s, folder)
             victim = os.path.join(folder, os.path.basename(self.rng.choice(source)))
-            data = open(victim, "rb").read()
+            data = read_bytes(victim)
             op = self.rng.choice([truncate, flip_bytes, zero_block])
             with open(victim, "wb") as f:
                 f.write(op(self.rng, data))
@@ -200,11 +205,11 @@ class Sweep(unittest.TestCase):
 
     # -- videos: the 64 sample frames as an MJPEG AVI, mutated (the short AVI)
     def test_videos(self):
-        jpegs = [open(f, "rb").read()
+        jpegs = [read_bytes(f)
                  for f in sorted(glob.glob(os.path.join(SAMPLES, "frames", "frame_*.jpg")))]
         whole = os.path.join(self.tmp, "whole.avi")
         write_avi(whole, jpegs, 408, 240, 10)
-        data = open(whole, "rb").read()
+        data = read_bytes(whole)
         movi = data.find(b"movi")
         video = os.path.join(self.tmp, "v.avi")
         out, summary = os.path.join(self.tmp, "v.h5"), os.path.join(self.tmp, "v.json")

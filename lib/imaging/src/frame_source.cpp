@@ -17,6 +17,7 @@
 #include "fingering/core/error.hpp"
 #include "fingering/core/natural_sort.hpp"
 #include "fingering/core/stderr_capture.hpp"
+#include "jpeg_decode.hpp"
 
 namespace fingering::imaging {
 namespace {
@@ -164,10 +165,19 @@ cv::Mat decode_frame(const std::filesystem::path& file) {
     throw InputError(what + " (" + bad + ")");
   }
   cv::Mat image;
-  try {
-    image = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception&) {
-    image.release();  // some codecs throw on truncated data instead of returning empty
+  if (bytes.size() >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF) {
+    // JPEG content: libjpeg with our error manager (jpeg_decode.hpp), so its warnings about
+    // corrupt data fail this frame instead of reaching stderr.
+    std::string problem;
+    image = detail::decode_jpeg(bytes, problem);
+    if (!problem.empty()) throw InputError(what + " (corrupt JPEG: " + problem + ")");
+  }
+  if (image.empty()) {
+    try {
+      image = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
+    } catch (const cv::Exception&) {
+      image.release();  // some codecs throw on truncated data instead of returning empty
+    }
   }
   if (image.empty()) throw InputError(what);
   return to_grey(image, file.string());

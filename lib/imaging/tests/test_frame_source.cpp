@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -307,6 +308,36 @@ TEST_F(QuietTest, BrokenPngGivesOurLineAndNoLibpngChatter) {
   // The intact file still decodes, to the same pixels.
   const cv::Mat back = decode_frame(put("ok.png", bytes));
   EXPECT_EQ(cv::norm(back, noise, cv::NORM_INF), 0.0);
+}
+
+// A JPEG whose scan stops early (cut, then the end-of-image marker put back): libjpeg only
+// warns ("Corrupt JPEG data: premature end of data segment")
+// and OpenCV's decoder printed that and returned made-up pixels; now the frame fails with
+// libjpeg's words in our line, and nothing reaches stderr. Intact JPEGs decode as OpenCV does.
+TEST_F(QuietTest, CorruptJpegFailsWithLibjpegWordsInOurLine) {
+  for (const int channels : {1, 3}) {
+    cv::Mat noise(48, 64, channels == 1 ? CV_8UC1 : CV_8UC3);
+    cv::randu(noise, 0, 255);
+    std::vector<std::uint8_t> bytes;
+    ASSERT_TRUE(cv::imencode(".jpg", noise, bytes));
+    const fs::path ok = dir_ / "ok.jpg";
+    std::ofstream(ok, std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    cv::Mat expected = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
+    if (expected.channels() == 3) cv::cvtColor(expected, expected, cv::COLOR_BGR2GRAY);
+    EXPECT_EQ(cv::norm(decode_frame(ok), expected, cv::NORM_INF), 0.0) << channels;
+
+    std::vector<std::uint8_t> zeroed(bytes.begin(), bytes.begin() + static_cast<long>(bytes.size() / 2));
+    zeroed.push_back(0xFF);
+    zeroed.push_back(0xD9);
+    const fs::path bad = dir_ / "zeroed.jpg";
+    std::ofstream(bad, std::ios::binary)
+        .write(reinterpret_cast<const char*>(zeroed.data()), static_cast<std::streamsize>(zeroed.size()));
+    testing::internal::CaptureStderr();
+    const std::string error = error_of([&] { decode_frame(bad); });
+    EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+    EXPECT_EQ(error.rfind(bad.string() + ": cannot decode image (corrupt JPEG: ", 0), 0u) << error;
+  }
 }
 
 // A file that is no video: one InputError, nothing from OpenCV, FFmpeg or GStreamer on stderr.
