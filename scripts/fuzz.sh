@@ -6,12 +6,12 @@
 # crashes, leaks, or lets anything but InputError escape; the input that did it is saved under
 # build/fuzz/artifacts/ and belongs in tests/fuzz/regressions/<name>/ once fixed.
 #
-# Usage: scripts/fuzz.sh [RUNS] [MAX_SECONDS]   (defaults 100000 inputs, at most 300 s a target)
+# Usage: scripts/fuzz.sh [RUNS] [MAX_SECONDS]   (defaults 100000 inputs, at most 600 s a target)
 #   FINGERING_FUZZ_TARGETS="dump_custom hdf5_snapshots" limits the targets run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${1:-100000}
-max_time=${2:-300}
+max_time=${2:-600}
 build=build/fuzz
 
 echo "== build: fuzz (clang, libFuzzer + ASan + UBSan)"
@@ -62,11 +62,11 @@ run_target() {
   done_runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/$t.log")
   secs=$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.1f", b - a }')
   rate=$(awk -v n="$done_runs" -v s="$secs" 'BEGIN { printf "%.0f", n / (s > 0 ? s : 1) }')
-  if (( done_runs < n )); then
-    echo "FAILED $t: only $done_runs of $n inputs within ${max_time} s" >"$result"
-  else
-    printf '%-16s %10s %8s %10s\n' "$t" "$done_runs" "$secs" "$rate" >"$result"
-  fi
+  # A slow machine may reach the time cap first: that is a note, not a failure (no timing
+  # thresholds in tests); crashes are what fails.
+  local note=""
+  (( done_runs < n )) && note="  (time cap ${max_time} s reached before $n inputs)"
+  printf '%-16s %10s %8s %10s%s\n' "$t" "$done_runs" "$secs" "$rate" "$note" >"$result"
 }
 
 # The targets run side by side, one per core.

@@ -27,7 +27,7 @@ def main():
     tmp = tempfile.mkdtemp(prefix="fingering_reliability_")
     os.chdir(tmp)
     frames = os.path.join(SAMPLES, "frames")
-    dump = os.path.join(SAMPLES, "liggghts", "dump.settled.txt")
+    dump = os.path.join(SAMPLES, "liggghts", "dump.vibrated.txt")  # a time series
     img = ["--px-per-mm", "2", "--fps", "10", "--roi", "4,0,400,240", "--max-k-per-mm", "0.05"]
 
     def sh(cmd):
@@ -143,7 +143,8 @@ def main():
     ]
     print("| issue item | command | exit | stderr (lines: text) | status |")
     print("| --- | --- | ---: | --- | --- |")
-    for item, cmd, owner in cases:
+    for n, (item, cmd, owner) in enumerate(cases):
+        cmd = cmd.replace("x.h5", f"out{n}.h5")  # each case its own output
         if cmd.startswith("("):
             print(f"| {item} | {cmd} | | | pending: {owner} |")
             continue

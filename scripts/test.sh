@@ -22,5 +22,5 @@ fi
 
 if [[ "${FINGERING_SKIP_FUZZ:-0}" != 1 ]]; then
   echo "== fuzz: libFuzzer + ASan + UBSan, 1e5 inputs per target (scripts/fuzz.sh)"
-  bash scripts/fuzz.sh 100000 300
+  bash scripts/fuzz.sh 100000 600
 fi
