@@ -123,14 +123,17 @@ struct ChildResult {
   int spawn_error = 0;  // errno of a failed start (e.g. ENOENT: no such interpreter)
   int exit_code = -1;   // exit status, -1 when killed by a signal
   int signal = 0;
+  int forwarded = 0;   // a SIGINT/SIGTERM/SIGHUP we received and passed on while it ran
   std::string output;  // captured stdout (only when asked)
 };
 
 // The running child, for the signal handler (which can reach nothing else; the one piece of
 // process-wide state here, and only while a child runs).
 volatile std::sig_atomic_t g_child_pid = 0;
+volatile std::sig_atomic_t g_forwarded = 0;  // the last signal passed on, 0 for none
 
 extern "C" void forward_signal(int sig) {
+  g_forwarded = sig;
   const pid_t pid = static_cast<pid_t>(g_child_pid);
   if (pid > 0) kill(pid, sig);  // async-signal-safe
 }
@@ -142,6 +145,7 @@ extern "C" void forward_signal(int sig) {
 class ForwardSignals {
  public:
   ForwardSignals() {
+    g_forwarded = 0;
     struct sigaction sa {};
     sa.sa_handler = forward_signal;
     sigemptyset(&sa.sa_mask);
@@ -229,6 +233,7 @@ ChildResult run_child(const std::vector<std::string>& args, bool capture) {
     }
   }
   g_child_pid = 0;  // reaped: its pid may be reused
+  result.forwarded = static_cast<int>(g_forwarded);
   if (WIFEXITED(status)) {
     result.exit_code = WEXITSTATUS(status);
   } else if (WIFSIGNALED(status)) {
@@ -262,6 +267,10 @@ int run_report(const ReportFlags& f) {
   // 2. The interpreter and its packages.
   const PythonChoice py = choose_python(f);
   const ChildResult p = run_child({py.exe, probe.string()}, true);
+  if (p.forwarded != 0) {
+    std::fprintf(stderr, "fingering: error: interrupted (signal %d); nothing written\n", p.forwarded);
+    return 128 + p.forwarded;
+  }
   if (p.spawn_error != 0) {
     throw InputError(py.from + ": cannot run Python '" + py.exe + "' (" +
                      std::strerror(p.spawn_error) +
@@ -293,6 +302,11 @@ int run_report(const ReportFlags& f) {
   if (r.spawn_error != 0) {
     throw InputError(py.from + ": cannot run Python '" + py.exe + "' (" +
                      std::strerror(r.spawn_error) + ")");
+  }
+  if (r.signal != 0 && r.forwarded != 0) {
+    // Stopped by the signal we passed on before Python could handle it (e.g. at start-up).
+    std::fprintf(stderr, "fingering: error: interrupted (signal %d); nothing written\n", r.forwarded);
+    return 128 + r.forwarded;
   }
   if (r.signal != 0) {
     std::fprintf(stderr, "fingering: internal error: the report script was killed by signal %d\n",

@@ -14,6 +14,7 @@ import argparse
 import os
 import signal
 import sys
+import warnings
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
@@ -66,8 +67,28 @@ class Terminated(BaseException):
     KeyboardInterrupt, so that the figures' `except Exception` does not swallow it."""
 
 
-def on_sigterm(signum, frame):
-    raise Terminated()
+def on_signal(signum, frame):
+    build = sys.modules.get("fingering_report.build")
+    if build is not None:
+        build.STOP["signal"] = signum  # checked again before the commit
+    warnings.simplefilter("ignore")  # an import cut short warns on its way out
+    raise Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
+
+
+def stopped(e):
+    """One line and 143 (SIGTERM) or 130 (SIGINT). The signal that stopped us wins over the
+    exception seen: a swallowed Terminated ends as the commit's KeyboardInterrupt."""
+    build = sys.modules.get("fingering_report.build")
+    signum = build.STOP["signal"] if build is not None else 0
+    if signum == signal.SIGTERM or (not signum and isinstance(e, Terminated)):
+        fail("terminated; nothing written", 143)
+    fail("interrupted; nothing written", 130)
+
+
+def quiet_unraisable(info):
+    """A stop that lands in a finalizer is 'ignored' there: say nothing (STOP still holds)."""
+    if not isinstance(info.exc_value, (Terminated, KeyboardInterrupt)):
+        sys.__unraisablehook__(info)
 
 
 def os_error_line(e, out):
@@ -83,7 +104,9 @@ def os_error_line(e, out):
 
 
 def main(argv=None):
-    signal.signal(signal.SIGTERM, on_sigterm)
+    signal.signal(signal.SIGTERM, on_signal)
+    signal.signal(signal.SIGINT, on_signal)
+    sys.unraisablehook = quiet_unraisable
     args = parse_args(sys.argv[1:] if argv is None else argv)
     missing = check_deps.missing_packages()
     if missing:
@@ -96,10 +119,8 @@ def main(argv=None):
         fail(str(e))
     except OSError as e:
         fail(os_error_line(e, args.out))
-    except KeyboardInterrupt:
-        fail("interrupted; nothing written", 130)
-    except Terminated:
-        fail("terminated; nothing written", 143)
+    except (KeyboardInterrupt, Terminated) as e:
+        stopped(e)
     print(f"report: {index}")
     return 0
 
@@ -109,6 +130,8 @@ if __name__ == "__main__":
         sys.exit(main())
     except SystemExit:
         raise
+    except (KeyboardInterrupt, Terminated) as e:  # before the report started (importing numpy)
+        stopped(e)
     except Exception as e:  # a bug in the scripts: one line, traceback only on request
         if os.environ.get("FINGERING_REPORT_DEBUG"):
             raise

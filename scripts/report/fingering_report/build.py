@@ -48,8 +48,16 @@ def check_out(out, force):
     return out
 
 
+# Set by make_report.py's SIGTERM/SIGINT handler. The exception the handler raises can be
+# swallowed when the signal lands inside a finalizer or an import ("Exception ignored in ..."),
+# so the commit checks this too: a stopped report is never renamed into place.
+STOP = {"signal": 0}
+
+
 def commit(tmp, out):
     """Renames the finished temporary folder onto `out` (replacing an old report)."""
+    if STOP["signal"]:
+        raise KeyboardInterrupt()
     umask = os.umask(0)
     os.umask(umask)
     os.chmod(tmp, 0o777 & ~umask)
