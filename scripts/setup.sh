@@ -13,6 +13,8 @@ packages=(
   libcli11-dev nlohmann-json3-dev libgtest-dev zlib1g-dev libjpeg-dev
   # the fuzz build (scripts/fuzz.sh): clang with libFuzzer and the sanitizer runtimes
   clang
+  # pgrep, for the test that no report child outlives its parent
+  procps
   # the external DEM engine whose dumps we read and whose decks we export
   liggghts
   # report scripts (run under Debian's /usr/bin/python3)
