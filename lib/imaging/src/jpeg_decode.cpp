@@ -2,6 +2,7 @@
 
 #include <csetjmp>
 #include <cstdio>
+#include <type_traits>
 
 // jpeglib.h needs FILE and size_t declared first.
 #include <jpeglib.h>
@@ -9,28 +10,25 @@
 namespace fingering::imaging::detail {
 namespace {
 
+// Standard layout (C members only), so the jpeg_error_mgr* libjpeg hands back converts to it.
 struct ErrorManager {
   jpeg_error_mgr pub;  // first: libjpeg passes &pub, which we cast back
   std::jmp_buf jump;
-  std::string text;
+  char text[JMSG_LENGTH_MAX];  // the first error or warning, "" when none
 };
+
+static_assert(std::is_standard_layout_v<ErrorManager>);
 
 void on_error(j_common_ptr cinfo) {
   auto* err = reinterpret_cast<ErrorManager*>(cinfo->err);
-  char buf[JMSG_LENGTH_MAX];
-  (*cinfo->err->format_message)(cinfo, buf);
-  err->text = buf;
+  (*cinfo->err->format_message)(cinfo, err->text);
   std::longjmp(err->jump, 1);
 }
 
 // level < 0: a warning (corrupt data that libjpeg papers over); >= 0: trace messages.
 void on_message(j_common_ptr cinfo, int level) {
   auto* err = reinterpret_cast<ErrorManager*>(cinfo->err);
-  if (level < 0 && err->text.empty()) {
-    char buf[JMSG_LENGTH_MAX];
-    (*cinfo->err->format_message)(cinfo, buf);
-    err->text = buf;
-  }
+  if (level < 0 && err->text[0] == '\0') (*cinfo->err->format_message)(cinfo, err->text);
 }
 
 void no_output(j_common_ptr) {}
@@ -72,7 +70,7 @@ int decode_into(const std::vector<std::uint8_t>& bytes, ErrorManager& err,
   }
   jpeg_finish_decompress(&cinfo);
   jpeg_destroy_decompress(&cinfo);
-  return err.text.empty() ? 1 : 0;  // a warning: the pixels are partly made up
+  return err.text[0] == '\0' ? 1 : 0;  // a warning: the pixels are partly made up
 }
 
 }  // namespace
@@ -85,7 +83,7 @@ cv::Mat decode_jpeg(const std::vector<std::uint8_t>& bytes, std::string& problem
   const int got = decode_into(bytes, err, pixels, width, height, channels);
   if (got < 0) return cv::Mat();
   if (got == 0) {
-    problem = err.text.empty() ? "corrupt JPEG" : err.text;
+    problem = err.text[0] == '\0' ? "corrupt JPEG" : err.text;
     return cv::Mat();
   }
   return cv::Mat(height, width, channels == 1 ? CV_8UC1 : CV_8UC3, pixels.data()).clone();
