@@ -67,10 +67,15 @@ class Terminated(BaseException):
     KeyboardInterrupt, so that the figures' `except Exception` does not swallow it."""
 
 
+SIGNAL = [0]  # the SIGTERM/SIGINT received, 0 for none
+
+
 def on_signal(signum, frame):
+    SIGNAL[0] = signum
     build = sys.modules.get("fingering_report.build")
-    if build is not None:
-        build.STOP["signal"] = signum  # checked again before the commit
+    stop = getattr(build, "STOP", None)  # None while build is still being imported
+    if stop is not None:
+        stop["signal"] = signum  # checked again before the commit
     warnings.simplefilter("ignore")  # an import cut short warns on its way out
     raise Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
 
@@ -78,8 +83,7 @@ def on_signal(signum, frame):
 def stopped(e):
     """One line and 143 (SIGTERM) or 130 (SIGINT). The signal that stopped us wins over the
     exception seen: a swallowed Terminated ends as the commit's KeyboardInterrupt."""
-    build = sys.modules.get("fingering_report.build")
-    signum = build.STOP["signal"] if build is not None else 0
+    signum = SIGNAL[0]
     if signum == signal.SIGTERM or (not signum and isinstance(e, Terminated)):
         fail("terminated; nothing written", 143)
     fail("interrupted; nothing written", 130)
@@ -113,6 +117,7 @@ def main(argv=None):
         fail(check_deps.message(missing))
     from fingering_report import build  # needs numpy, h5py, matplotlib
     from fingering_report.results import InputError
+    build.STOP["signal"] = SIGNAL[0]  # a signal swallowed during the imports still counts
     try:
         index = build.make_report(args)
     except InputError as e:

@@ -93,7 +93,7 @@ class ReportHardening(unittest.TestCase):
 
     def test_signals_stop_the_child_and_leave_nothing(self):
         for sig, code in ((signal.SIGTERM, 143), (signal.SIGINT, 130)):
-            for delay in (0.5, 4.0):  # in the dependency probe or Python start-up; in the report
+            for delay in (0.5, 2.0, 4.0):  # the probe, Python start-up and imports, the report
                 out = os.path.join(self.tmp, f"rep_sig{sig}_{delay}")
                 proc = subprocess.Popen([BIN, "report", self.good, "--out", out, "--quiet"],
                                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
