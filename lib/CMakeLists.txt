@@ -1,5 +1,10 @@
 # One library target per module; see docs/architecture.md for who owns what. Order matters:
 # a module comes after the modules it links.
-foreach(module core h5 theory spectral growth imaging particles coarsegrain gas coupling phases dumps results)
+# FINGERING_MODULES (set by the fuzz build) limits the list to the modules a build needs.
+if(NOT DEFINED FINGERING_MODULES)
+  set(FINGERING_MODULES
+    core h5 theory spectral growth imaging particles coarsegrain gas coupling phases dumps results)
+endif()
+foreach(module ${FINGERING_MODULES})
   add_subdirectory(${module})
 endforeach()

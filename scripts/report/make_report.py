@@ -12,7 +12,9 @@ See docs/reports.md.
 """
 import argparse
 import os
+import signal
 import sys
+import warnings
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
@@ -59,19 +61,71 @@ def parse_args(argv):
     return p.parse_args(argv)
 
 
+class Terminated(BaseException):
+    """SIGTERM (e.g. forwarded by `fingering report`): unwinds like Ctrl-C, so the temporary
+    report folder is removed by the `finally` blocks on the way out. A BaseException, like
+    KeyboardInterrupt, so that the figures' `except Exception` does not swallow it."""
+
+
+SIGNAL = [0]  # the SIGTERM/SIGINT received, 0 for none
+
+
+def on_signal(signum, frame):
+    SIGNAL[0] = signum
+    build = sys.modules.get("fingering_report.build")
+    stop = getattr(build, "STOP", None)  # None while build is still being imported
+    if stop is not None:
+        stop["signal"] = signum  # checked again before the commit
+    warnings.simplefilter("ignore")  # an import cut short warns on its way out
+    raise Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
+
+
+def stopped(e):
+    """One line and 143 (SIGTERM) or 130 (SIGINT). The signal that stopped us wins over the
+    exception seen: a swallowed Terminated ends as the commit's KeyboardInterrupt."""
+    signum = SIGNAL[0]
+    if signum == signal.SIGTERM or (not signum and isinstance(e, Terminated)):
+        fail("terminated; nothing written", 143)
+    fail("interrupted; nothing written", 130)
+
+
+def quiet_unraisable(info):
+    """A stop that lands in a finalizer is 'ignored' there: say nothing (STOP still holds)."""
+    if not isinstance(info.exc_value, (Terminated, KeyboardInterrupt)):
+        sys.__unraisablehook__(info)
+
+
+def os_error_line(e, out):
+    """One line naming the path and the OS error (ENOSPC, EFBIG, EIO, EACCES, ...)."""
+    path = str(e.filename) if e.filename else None
+    reason = e.strerror or str(e)
+    if path is None:
+        return f"{out}: {reason}; nothing written"
+    if ".tmp-" in path:  # inside the temporary report folder: name the report and the file
+        return f"{out}: cannot write the report ({reason}, at {os.path.basename(path)}); " \
+               "nothing written"
+    return f"{path}: {reason}; nothing written"
+
+
 def main(argv=None):
+    signal.signal(signal.SIGTERM, on_signal)
+    signal.signal(signal.SIGINT, on_signal)
+    sys.unraisablehook = quiet_unraisable
     args = parse_args(sys.argv[1:] if argv is None else argv)
     missing = check_deps.missing_packages()
     if missing:
         fail(check_deps.message(missing))
     from fingering_report import build  # needs numpy, h5py, matplotlib
     from fingering_report.results import InputError
+    build.STOP["signal"] = SIGNAL[0]  # a signal swallowed during the imports still counts
     try:
         index = build.make_report(args)
     except InputError as e:
         fail(str(e))
-    except KeyboardInterrupt:
-        fail("interrupted; nothing written", 130)
+    except OSError as e:
+        fail(os_error_line(e, args.out))
+    except (KeyboardInterrupt, Terminated) as e:
+        stopped(e)
     print(f"report: {index}")
     return 0
 
@@ -81,6 +135,8 @@ if __name__ == "__main__":
         sys.exit(main())
     except SystemExit:
         raise
+    except (KeyboardInterrupt, Terminated) as e:  # before the report started (importing numpy)
+        stopped(e)
     except Exception as e:  # a bug in the scripts: one line, traceback only on request
         if os.environ.get("FINGERING_REPORT_DEBUG"):
             raise
