@@ -11,9 +11,10 @@ namespace fingering::app {
 
 void add_analysis_flags(CLI::App& cmd, AnalysisFlags& f) {
   cmd.add_option("--basis", f.basis,
-                 "spectrum basis: box (box modes k = m/L_box by least squares on the analysed "
-                 "columns) or fft (plain FFT of the analysed window)")
-      ->check(CLI::IsMember({"box", "fft"}))
+                 "spectrum basis: auto (wall unless x is periodic), wall (side-wall cosine modes "
+                 "k = m/(2 L_box)), box (periodic modes k = m/L_box), both by least squares on "
+                 "the analysed columns, or fft (plain FFT of the analysed window)")
+      ->check(CLI::IsMember({"auto", "wall", "box", "fft"}))
       ->capture_default_str();
   cmd.add_option("--window", f.window, "window for --basis fft: none or hann")
       ->check(CLI::IsMember({"none", "hann"}))
@@ -50,10 +51,13 @@ growth::AnalysisOptions analysis_options(const AnalysisFlags& f) {
     }
   };
   growth::AnalysisOptions o;
-  o.spectrum.basis = f.basis == "fft" ? spectral::Basis::WindowFft : spectral::Basis::BoxModes;
+  o.auto_basis = f.basis == "auto";
+  o.spectrum.basis = f.basis == "fft"   ? spectral::Basis::WindowFft
+                     : f.basis == "box" ? spectral::Basis::BoxModes
+                                        : spectral::Basis::WallModes;
   o.spectrum.window = f.window == "hann" ? spectral::Window::Hann : spectral::Window::None;
   if (f.window == "hann" && f.basis != "fft") {
-    throw InputError("--window hann: only with --basis fft (the box basis needs no window)");
+    throw InputError("--window hann: only with --basis fft (the mode bases need no window)");
   }
   if (f.max_mode < 0) throw InputError("--max-mode: expected 0 or a positive mode number");
   o.spectrum.max_mode = f.max_mode;
@@ -157,7 +161,7 @@ void print_analysis(const growth::InterfaceAnalysis& a, const OutputFlags& f) {
   std::printf("n(k_c)                 %.4g +- %.2g 1/s on [%.3g, %.3g] s (%zu samples)\n",
               kc->n_per_s, kc->n_stderr_per_s, kc->window_start_s, kc->window_end_s,
               kc->window_points);
-  std::printf("onset                  %.4g s\n", kc->onset_s);
+  std::printf("onset                  %.4g +- %.2g s\n", kc->onset_s, kc->onset_stderr_s);
   std::printf("dominant mode constant %s (k_c largest in %.0f%% of its window)\n",
               a.growth.dominant_constant ? "yes" : "no", 100 * a.growth.dominant_is_kc_fraction);
   std::printf("modes that grew        %zu\n", a.dispersion.size());
@@ -165,13 +169,20 @@ void print_analysis(const growth::InterfaceAnalysis& a, const OutputFlags& f) {
     std::printf("  k %.5g 1/mm  n %.4g +- %.2g 1/s\n", p.k_per_m * 1e-3, p.n_per_s,
                 p.n_stderr_per_s);
   }
-  std::printf("eta from lambda_c      %.4g Pa s (Eq. 12; Eq. 8 chi2/dof %.3g)\n",
-              a.theory.eta_from_lambda_pa_s, a.theory.at_eta_from_lambda.chi2_reduced);
+  if (a.growth.dominant_disagrees) {
+    std::printf("warning                the largest-amplitude mode is k = %.5g 1/mm, not k_c\n",
+                a.growth.modes[*a.growth.dominant_in_window_index].k_per_m * 1e-3);
+  }
+  std::printf("eta from lambda_c      %.4g +- %.2g Pa s (Eq. 12; Eq. 8 chi2/dof %.3g)\n",
+              a.theory.eta_from_lambda_pa_s, a.theory.eta_from_lambda_stderr_pa_s,
+              a.theory.at_eta_from_lambda.chi2_reduced);
   if (a.theory.fitted.ok) {
-    std::printf("eta fitted to n(k)     %.4g Pa s (Eq. 8; chi2/dof %.3g)%s%s\n",
-                a.theory.fitted.eta_light_pa_s, a.theory.fitted.chi2_reduced,
+    std::printf("eta fitted to n(k)     %.4g +- %.2g Pa s (Eq. 8; chi2/dof %.3g)%s%s\n",
+                a.theory.fitted.eta_light_pa_s, a.theory.fitted.eta_stderr_pa_s,
+                a.theory.fitted.chi2_reduced,
                 a.theory.fitted.note.empty() ? "" : "  note: ", a.theory.fitted.note.c_str());
   }
+  if (!a.theory.puzzle.empty()) std::printf("puzzle                 %s\n", a.theory.puzzle.c_str());
 }
 
 }  // namespace fingering::app

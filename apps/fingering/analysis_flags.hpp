@@ -15,7 +15,7 @@
 namespace fingering::app {
 
 struct AnalysisFlags {
-  std::string basis = "box";    // box | fft
+  std::string basis = "auto";   // auto | wall | box | fft
   std::string window = "none";  // none | hann (fft only)
   int max_mode = 0;
   double max_k_per_mm = 0;

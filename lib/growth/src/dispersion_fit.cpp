@@ -50,7 +50,9 @@ EtaFit evaluate_eq8(const std::vector<DispersionPoint>& pts, const theory::Bed& 
     f.residual_per_s.push_back(p.n_per_s - model);
   }
   f.chi2 = chi2_at(pts, bed, eta_light, ratio, min_rel);
-  f.chi2_reduced = pts.size() > 1 ? f.chi2 / static_cast<double>(pts.size() - 1) : 0.0;
+  // Nothing is fitted here: every point is a degree of freedom.
+  f.dof = pts.size();
+  f.chi2_reduced = f.dof > 0 ? f.chi2 / static_cast<double>(f.dof) : 0.0;
   return f;
 }
 
@@ -97,6 +99,20 @@ EtaFit fit_eta_eq8(const std::vector<DispersionPoint>& pts, const theory::Bed& b
     x[0] = best_x;
   }
   EtaFit f = evaluate_eq8(pts, bed, std::pow(10.0, x[0]), o.eta_ratio, o.min_relative_error);
+  f.dof = pts.size() - 1;  // one parameter fitted
+  f.chi2_reduced = f.dof > 0 ? f.chi2 / static_cast<double>(f.dof) : 0.0;
+  {
+    // Curvature of chi2 in u = ln(eta) by a central difference: var(u) = 2 / chi2''.
+    const double u = x[0] * std::log(10.0), h = 1e-3;
+    auto chi2_u = [&](double uu) {
+      return chi2_at(pts, bed, std::exp(uu), o.eta_ratio, o.min_relative_error);
+    };
+    const double curv = (chi2_u(u + h) - 2 * chi2_u(u) + chi2_u(u - h)) / (h * h);
+    if (curv > 0) {
+      const double scale = std::max(1.0, f.dof > 0 ? f.chi2_reduced : 1.0);
+      f.eta_stderr_pa_s = f.eta_light_pa_s * std::sqrt(2.0 / curv * scale);
+    }
+  }
   if (x[0] <= lo + 1e-6 || x[0] >= hi - 1e-6) {
     f.note = "fitted viscosity is at the search bound " +
              std::to_string(std::pow(10.0, x[0])) + " Pa s: Eq. (8) cannot match these rates";

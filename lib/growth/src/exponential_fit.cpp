@@ -1,14 +1,12 @@
 #include "fingering/growth/exponential_fit.hpp"
 
-#include <gsl/gsl_blas.h>
-#include <gsl/gsl_errno.h>
-#include <gsl/gsl_multifit_nlinear.h>
-#include <gsl/gsl_vector.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "fingering/core/error.hpp"
@@ -53,91 +51,238 @@ Line fit_line(std::span<const double> x, std::span<const double> y) {
   return l;
 }
 
-struct FitData {
+// Generalised least squares of Y_i = A_i^2 - p2_sub against f_i = exp(2c + 2n t_i), parameters
+// (c, n) = (ln A0, n) (fit_mode, step 4). Noise model: var(Y_i) = s^2 (f_i + q) with q = P2 / 2
+// (additive noise on the mode's coefficient: Y - f = 2 S eps + eps^2 - P2), and the standardised
+// residuals an AR(1) process in time with correlation rho per reference step dt, i.e.
+// corr(e_i, e_j) = rho^{|t_i - t_j| / dt}. Whitened exactly (Prais-Winsten for uneven spacing),
+// solved by Gauss-Newton with the variance weights refreshed each step (IRLS).
+struct Gls {
+  bool ok = false;
+  double c = 0, n = 0;
+  double var_c = 0, var_n = 0, cov_cn = 0;
+  double rho = 0;
+  double n_err_white = 0;
+};
+
+struct GlsInput {
   std::span<const double> t;
   std::span<const double> a;
+  double p2_sub = 0;  // subtracted noise power (0: plain fit)
+  double q = 0;       // variance floor P2 / 2
+  double dt = 1;      // reference step for rho
 };
 
-// Residuals r_i = A0 exp(n t_i) - A_i with parameters p = (ln A0, n).
-int residual_f(const gsl_vector* p, void* data, gsl_vector* f) {
-  const auto* d = static_cast<const FitData*>(data);
-  const double c = gsl_vector_get(p, 0), n = gsl_vector_get(p, 1);
-  for (std::size_t i = 0; i < d->t.size(); ++i) {
-    gsl_vector_set(f, i, std::exp(c + n * d->t[i]) - d->a[i]);
+// One GLS fit at fixed rho, starting from (c, n). Returns false when it cannot proceed.
+bool gls_at(const GlsInput& in, double rho, double& c, double& n, double& s2,
+            double cov[3], std::vector<double>* std_resid, double* reml = nullptr) {
+  const std::size_t N = in.t.size();
+  std::vector<double> e(N), j0(N), j1(N);
+  auto whiten = [&](std::vector<double>& v) {
+    double prev = v[0];
+    for (std::size_t i = 1; i < N; ++i) {
+      const double phi = rho > 0 ? std::pow(rho, (in.t[i] - in.t[i - 1]) / in.dt) : 0.0;
+      const double cur = v[i];
+      v[i] = (cur - phi * prev) / std::sqrt(1.0 - phi * phi);
+      prev = cur;
+    }
+  };
+  auto evaluate = [&](double cc, double nn) {
+    double sse = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+      const double f = std::exp(2 * cc + 2 * nn * in.t[i]);
+      const double d = std::sqrt(f + in.q);
+      const double y = in.a[i] * in.a[i] - in.p2_sub;
+      e[i] = (y - f) / d;
+      j0[i] = 2 * f / d;
+      j1[i] = 2 * in.t[i] * f / d;
+    }
+    if (std_resid) *std_resid = e;
+    whiten(e);
+    whiten(j0);
+    whiten(j1);
+    for (double v : e) sse += v * v;
+    return sse;
+  };
+  double sse = evaluate(c, n);
+  for (int iter = 0; iter < 100; ++iter) {
+    double a00 = 0, a01 = 0, a11 = 0, b0 = 0, b1 = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+      a00 += j0[i] * j0[i];
+      a01 += j0[i] * j1[i];
+      a11 += j1[i] * j1[i];
+      b0 += j0[i] * e[i];
+      b1 += j1[i] * e[i];
+    }
+    const double det = a00 * a11 - a01 * a01;
+    if (!(det > 0) || !std::isfinite(det)) return false;
+    const double dc = (a11 * b0 - a01 * b1) / det, dn = (a00 * b1 - a01 * b0) / det;
+    double step = 1.0, trial = 0;
+    for (int h = 0; h < 30; ++h, step *= 0.5) {
+      trial = evaluate(c + step * dc, n + step * dn);
+      if (std::isfinite(trial) && trial <= sse * (1 + 1e-12)) break;
+    }
+    if (!std::isfinite(trial)) return false;
+    c += step * dc;
+    n += step * dn;
+    const bool done = std::abs(step * dn) < 1e-11 * (1 + std::abs(n)) &&
+                      std::abs(step * dc) < 1e-11 * (1 + std::abs(c));
+    sse = trial;
+    if (done) break;
   }
-  return GSL_SUCCESS;
+  sse = evaluate(c, n);
+  double a00 = 0, a01 = 0, a11 = 0;
+  for (std::size_t i = 0; i < N; ++i) {
+    a00 += j0[i] * j0[i];
+    a01 += j0[i] * j1[i];
+    a11 += j1[i] * j1[i];
+  }
+  const double det = a00 * a11 - a01 * a01;
+  if (!(det > 0)) return false;
+  s2 = sse / static_cast<double>(N - 2);
+  if (reml) {
+    // Restricted log-likelihood of rho (up to a constant): the whitening's log-determinant,
+    // the residual variance on N - 2 degrees of freedom, and the parameters' information.
+    double logdet = 0;
+    for (std::size_t i = 1; i < N; ++i) {
+      const double phi = rho > 0 ? std::pow(rho, (in.t[i] - in.t[i - 1]) / in.dt) : 0.0;
+      logdet += std::log(1.0 - phi * phi);
+    }
+    *reml = -0.5 * (static_cast<double>(N - 2) * std::log(s2) + logdet + std::log(det));
+  }
+  cov[0] = s2 * a11 / det;   // var c
+  cov[1] = -s2 * a01 / det;  // cov c n
+  cov[2] = s2 * a00 / det;   // var n
+  return std::isfinite(c) && std::isfinite(n);
 }
 
-int residual_df(const gsl_vector* p, void* data, gsl_matrix* J) {
-  const auto* d = static_cast<const FitData*>(data);
-  const double c = gsl_vector_get(p, 0), n = gsl_vector_get(p, 1);
-  for (std::size_t i = 0; i < d->t.size(); ++i) {
-    const double model = std::exp(c + n * d->t[i]);
-    gsl_matrix_set(J, i, 0, model);
-    gsl_matrix_set(J, i, 1, d->t[i] * model);
+// Lag-one autocorrelation by index (the frames are near-evenly spaced; dt is their median step).
+double lag1(const std::vector<double>& e) {
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    den += e[i] * e[i];
+    if (i > 0) num += e[i] * e[i - 1];
   }
-  return GSL_SUCCESS;
+  return den > 0 ? num / den : 0.0;
 }
 
-struct ExpFit {
-  bool converged = false;
-  double c = 0, n = 0, c_err = 0, n_err = 0;
-};
-
-// Nonlinear least squares of A = exp(c + n t) on linear amplitudes, as the paper fits
-// "an exponential function" to A(t).
-ExpFit fit_exponential(std::span<const double> t, std::span<const double> a, double c0,
-                       double n0) {
-  ExpFit out;
-  const std::size_t N = t.size();
-  FitData data{t, a};
-  gsl_multifit_nlinear_fdf fdf;
-  fdf.f = residual_f;
-  fdf.df = residual_df;
-  fdf.fvv = nullptr;
-  fdf.n = N;
-  fdf.p = 2;
-  fdf.params = &data;
-  gsl_multifit_nlinear_parameters params = gsl_multifit_nlinear_default_parameters();
-  gsl_multifit_nlinear_workspace* w =
-      gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &params, N, 2);
-  FINGERING_ASSERT(w != nullptr, "gsl_multifit_nlinear_alloc");
-  double x0[2] = {c0, n0};
-  gsl_vector_view x = gsl_vector_view_array(x0, 2);
-  gsl_multifit_nlinear_init(&x.vector, &fdf, w);
-  int info = 0;
-  const int status = gsl_multifit_nlinear_driver(200, 1e-12, 1e-12, 1e-12, nullptr, nullptr,
-                                                 &info, w);
-  const gsl_vector* p = gsl_multifit_nlinear_position(w);
-  out.c = gsl_vector_get(p, 0);
-  out.n = gsl_vector_get(p, 1);
-  out.converged = (status == GSL_SUCCESS) && std::isfinite(out.c) && std::isfinite(out.n);
-  if (out.converged && N > 2) {
-    gsl_matrix* covar = gsl_matrix_alloc(2, 2);
-    gsl_matrix* J = gsl_multifit_nlinear_jac(w);
-    gsl_multifit_nlinear_covar(J, 0.0, covar);
-    double chisq = 0;
-    gsl_blas_ddot(gsl_multifit_nlinear_residual(w), gsl_multifit_nlinear_residual(w), &chisq);
-    const double s2 = chisq / static_cast<double>(N - 2);
-    out.c_err = std::sqrt(std::max(0.0, gsl_matrix_get(covar, 0, 0) * s2));
-    out.n_err = std::sqrt(std::max(0.0, gsl_matrix_get(covar, 1, 1) * s2));
-    gsl_matrix_free(covar);
+Gls fit_gls(const GlsInput& in, double max_rho, std::optional<double> fixed_rho = std::nullopt,
+            std::optional<std::pair<double, double>> start = std::nullopt,
+            double min_rho = 0.0) {
+  Gls g;
+  const std::size_t N = in.t.size();
+  if (N < 3) return g;
+  double c = 0, n = 0;
+  if (start) {
+    c = start->first;
+    n = start->second;
+  } else {
+    // Log-linear start on the points with Y > 0.
+    std::vector<double> tt, ly;
+    for (std::size_t i = 0; i < N; ++i) {
+      const double y = in.a[i] * in.a[i] - in.p2_sub;
+      if (y > 0) {
+        tt.push_back(in.t[i]);
+        ly.push_back(0.5 * std::log(y));
+      }
+    }
+    if (tt.size() < 3) return g;
+    const Line l = fit_line(tt, ly);
+    c = l.intercept;
+    n = l.slope;
   }
-  gsl_multifit_nlinear_free(w);
-  return out;
+  double s2 = 0, cov[3] = {0, 0, 0};
+  std::vector<double> resid;
+  double rho = 0.0;
+  if (!gls_at(in, rho, c, n, s2, cov, &resid)) return g;
+  // White-noise errors (rho = 0), reported beside the calibrated ones.
+  g.n_err_white = std::sqrt(std::max(0.0, cov[2]));
+  if (fixed_rho) {
+    rho = *fixed_rho;
+    if (rho > 0 && !gls_at(in, rho, c, n, s2, cov, &resid)) return g;
+  } else {
+    // Iterate rho with the fit. The lag-one autocorrelation of regression residuals is biased
+    // low by about (1 + 4 rho) / N for a short series (trend and level are fitted); corrected
+    // here and kept in [min_rho, max_rho]: a negative estimate is noise, not anti-correlation,
+    // and min_rho is the estimate from the noise-only samples.
+    rho = std::min(min_rho, max_rho);
+    if (rho > 0 && !gls_at(in, rho, c, n, s2, cov, &resid)) return g;
+    for (int it = 0; it < 6; ++it) {
+      const double r = lag1(resid);
+      const double next = std::clamp(
+          std::max(r + (1.0 + 4.0 * r) / static_cast<double>(N), min_rho), 0.0, max_rho);
+      if (std::abs(next - rho) < 1e-3) break;
+      rho = next;
+      if (!gls_at(in, rho, c, n, s2, cov, &resid)) return g;
+    }
+  }
+  g.ok = true;
+  g.c = c;
+  g.n = n;
+  g.var_c = std::max(0.0, cov[0]);
+  g.cov_cn = cov[1];
+  g.var_n = std::max(0.0, cov[2]);
+  g.rho = rho;
+  return g;
+}
+
+double median_step(std::span<const double> t) {
+  std::vector<double> d;
+  for (std::size_t i = 1; i < t.size(); ++i) d.push_back(t[i] - t[i - 1]);
+  if (d.empty()) return 1.0;
+  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+  return d[d.size() / 2];
 }
 
 }  // namespace
 
+double pooled_noise_correlation(std::span<const double> t,
+                                const std::vector<std::span<const double>>& series,
+                                const std::vector<std::size_t>& ends, double max_correlation) {
+  double num = 0, den = 0, segments = 0, samples = 0;
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const std::size_t b = std::min(ends[k], series[k].size());
+    if (b < 8) continue;
+    std::vector<double> sq(b);
+    for (std::size_t i = 0; i < b; ++i) sq[i] = series[k][i] * series[k][i];
+    const Line trend = fit_line(t.subspan(0, b), sq);
+    std::vector<double> d(b);
+    for (std::size_t i = 0; i < b; ++i) d[i] = sq[i] - (trend.intercept + trend.slope * t[i]);
+    double var = 0;
+    for (double v : d) var += v * v;
+    if (!(var > 0)) continue;
+    // Weighted by each segment's noise power: the loud modes are those whose noise matters for a
+    // growing mode's fit (a mode with only the white pixel-level noise says little about it).
+    for (std::size_t i = 1; i < b; ++i) num += d[i] * d[i - 1];
+    den += var;
+    segments += 1;
+    samples += static_cast<double>(b);
+  }
+  if (segments == 0) return 0.0;
+  const double r2 = num / den;
+  const double mean_len = samples / segments;
+  // Bias of a lag-one estimate after removing a line from a series of length b: about
+  // (1 + 3 r) / b, r the correlation being estimated.
+  const double corrected = std::clamp(r2 + (1.0 + 3.0 * r2) / mean_len, 0.0, 1.0);
+  return std::min(std::sqrt(corrected), max_correlation);
+}
+
+const char* fit_method_description() {
+  return "GLS fit of A^2 - P2 = A0^2 exp(2 n t) with var proportional to A0^2 exp(2 n t) + P2/2 "
+         "and AR(1) noise in time (lag-one correlation estimated from the residuals); s.e. from "
+         "the GLS covariance plus the propagated plateau error (docs/theory.md)";
+}
+
 ModeFit fit_mode(std::span<const double> t, std::span<const double> a, double k_per_m,
-                 const FitOptions& o) {
+                 const FitOptions& o, std::optional<double> linear_end_s,
+                 std::optional<double> noise_correlation) {
   FINGERING_ASSERT(t.size() == a.size(), "time and amplitude series differ in length");
   FINGERING_ASSERT(k_per_m > 0, "wavenumber must be positive");
   ModeFit fit;
   fit.k_per_m = k_per_m;
   const std::size_t N = t.size();
-  const std::size_t min_pts = std::max<std::size_t>(o.min_points, 3);
-  const std::size_t min_plateau = std::max<std::size_t>(o.min_plateau_points, 1);
+  const std::size_t min_pts = std::max<std::size_t>(o.min_points, 4);
+  const std::size_t min_plateau = std::max<std::size_t>(o.min_plateau_points, 2);
   if (N < min_plateau + min_pts) {
     fit.status = ModeStatus::TooFewPoints;
     fit.note = "only " + std::to_string(N) + " samples; need at least " +
@@ -145,7 +290,7 @@ ModeFit fit_mode(std::span<const double> t, std::span<const double> a, double k_
     return fit;
   }
 
-  // 1. Cut at the first sample with A >= 0.4 lambda.
+  // 1. Cut at the first sample with A >= 0.4 lambda, or at the end of the linear regime.
   const double limit = o.max_amplitude_per_wavelength / k_per_m;
   std::size_t end = N;
   for (std::size_t i = 0; i < N; ++i) {
@@ -154,7 +299,7 @@ ModeFit fit_mode(std::span<const double> t, std::span<const double> a, double k_
       fit.reached_nonlinear = true;
       break;
     }
-    if (o.linear_end_s && t[i] >= *o.linear_end_s) {
+    if (linear_end_s && t[i] >= *linear_end_s) {
       end = i;
       break;
     }
@@ -167,15 +312,23 @@ ModeFit fit_mode(std::span<const double> t, std::span<const double> a, double k_
   std::size_t best_b = 0;
   double best_sse = std::numeric_limits<double>::infinity();
   if (end >= min_plateau + min_pts) {
-    // O(N^2) over breakpoints: N is the number of frames (hundreds), cheap beside decoding.
+    // Prefix sums over [0, b) and suffix sums over [b, end): O(1) per breakpoint.
+    std::vector<double> s1(end + 1, 0), s2(end + 1, 0), st(end + 1, 0), stt(end + 1, 0),
+        sty(end + 1, 0);
+    for (std::size_t i = 0; i < end; ++i) {
+      s1[i + 1] = s1[i] + loga[i];
+      s2[i + 1] = s2[i] + loga[i] * loga[i];
+      st[i + 1] = st[i] + t[i];
+      stt[i + 1] = stt[i] + t[i] * t[i];
+      sty[i + 1] = sty[i] + t[i] * loga[i];
+    }
     for (std::size_t b = min_plateau; b + min_pts <= end; ++b) {
-      double mean = 0;
-      for (std::size_t i = 0; i < b; ++i) mean += loga[i];
-      mean /= static_cast<double>(b);
-      double sse = 0;
-      for (std::size_t i = 0; i < b; ++i) sse += (loga[i] - mean) * (loga[i] - mean);
-      const Line l = fit_line(t.subspan(b, end - b), std::span<const double>(loga).subspan(b));
-      sse += l.sse;
+      const auto nb = static_cast<double>(b), nl = static_cast<double>(end - b);
+      double sse = s2[b] - s1[b] * s1[b] / nb;
+      const double sy = s1[end] - s1[b], syy = s2[end] - s2[b], sx = st[end] - st[b],
+                   sxx = stt[end] - stt[b], sxy = sty[end] - sty[b];
+      const double vxx = sxx - sx * sx / nl, vxy = sxy - sx * sy / nl, vyy = syy - sy * sy / nl;
+      sse += vxx > 0 ? vyy - vxy * vxy / vxx : vyy;
       if (sse < best_sse) {
         best_sse = sse;
         best_b = b;
@@ -186,10 +339,48 @@ ModeFit fit_mode(std::span<const double> t, std::span<const double> a, double k_
     // Too little left below 0.4 lambda for a plateau and a growth phase.
     best_b = std::min<std::size_t>(min_plateau, N);
   }
-  double plateau = 0;
-  for (std::size_t i = 0; i < best_b; ++i) plateau += a[i];
-  plateau /= static_cast<double>(best_b);
+  // Plateau level P (mean A) and noise power P2 (mean A^2), with standard errors that allow for
+  // correlated noise: the effective number of samples is b (1 - r) / (1 + r), r the lag-one
+  // correlation of A^2 over the plateau.
+  double plateau = 0, p2 = 0;
+  std::vector<double> sq(best_b);
+  for (std::size_t i = 0; i < best_b; ++i) {
+    plateau += a[i];
+    sq[i] = a[i] * a[i];
+    p2 += sq[i];
+  }
+  const auto bd = static_cast<double>(best_b);
+  plateau /= bd;
+  p2 /= bd;
+  double var_a = 0, var_sq = 0;
+  std::vector<double> dev(best_b);
+  for (std::size_t i = 0; i < best_b; ++i) {
+    var_a += (a[i] - plateau) * (a[i] - plateau);
+    var_sq += (sq[i] - p2) * (sq[i] - p2);
+    dev[i] = sq[i] - p2;
+  }
+  var_a /= std::max(1.0, bd - 1);
+  var_sq /= std::max(1.0, bd - 1);
+  const double r_plateau = std::clamp(lag1(dev), 0.0, o.max_correlation);
+  // The noise's own time correlation, seen before the growth: for Gaussian noise the lag-one
+  // correlation of A^2 is rho^2. A^2 is detrended by a line first (the growing mode adds a rising
+  // trend near the end of the plateau) and corrected for the short-series bias (1 + 3 r) / b.
+  // The window's residuals alone estimate rho poorly (the GLS weights sit on its last few
+  // e-folds); the fit uses the larger of the two.
+  double rho_plateau = 0;
+  if (best_b >= 8) {
+    const Line trend = fit_line(t.subspan(0, best_b), sq);
+    std::vector<double> d(best_b);
+    for (std::size_t i = 0; i < best_b; ++i) d[i] = sq[i] - (trend.intercept + trend.slope * t[i]);
+    const double r2 = lag1(d);
+    rho_plateau = std::sqrt(std::clamp(r2 + (1.0 + 3.0 * r2) / bd, 0.0, 1.0));
+    rho_plateau = std::min(rho_plateau, o.max_correlation);
+  }
+  if (noise_correlation) rho_plateau = std::max(rho_plateau, std::min(*noise_correlation, o.max_correlation));
+  const double b_eff = std::max(1.0, bd * (1 - r_plateau) / (1 + r_plateau));
+  const double p2_err = std::sqrt(var_sq / b_eff);
   fit.plateau_m = plateau;
+  fit.plateau_stderr_m = std::sqrt(var_a / b_eff);
   fit.plateau_end_s = t[std::min(best_b, N - 1)];
 
   double max_a = 0;
@@ -201,9 +392,15 @@ ModeFit fit_mode(std::span<const double> t, std::span<const double> a, double k_
     return fit;
   }
 
-  // 3. Fit window.
-  std::size_t w0 = end, w1 = end;  // [w0, w1)
-  if (o.window_start_s || o.window_end_s) {
+  // 3. Fit window [w0, w1).
+  auto window_from = [&](double factor, std::size_t last) {
+    std::size_t i = last;
+    while (i > best_b && a[i - 1] > factor * plateau) --i;
+    return i;
+  };
+  std::size_t w0 = end, w1 = end;
+  const bool user_window = o.window_start_s || o.window_end_s;
+  if (user_window) {
     const double ts = o.window_start_s.value_or(t.front());
     const double te = o.window_end_s.value_or(t.back());
     w0 = N;
@@ -216,10 +413,7 @@ ModeFit fit_mode(std::span<const double> t, std::span<const double> a, double k_
     }
     if (w0 >= w1) w0 = w1 = 0;
   } else {
-    const double threshold = o.onset_factor * plateau;
-    std::size_t i = end;
-    while (i > best_b && a[i - 1] > threshold) --i;
-    w0 = i;
+    w0 = window_from(o.onset_factor, end);
     w1 = end;
   }
   const std::size_t count = w1 > w0 ? w1 - w0 : 0;
@@ -233,47 +427,91 @@ ModeFit fit_mode(std::span<const double> t, std::span<const double> a, double k_
     }
     return fit;
   }
-  const auto tw = t.subspan(w0, count);
-  std::vector<double> corrected(a.begin() + static_cast<std::ptrdiff_t>(w0),
-                                a.begin() + static_cast<std::ptrdiff_t>(w0 + count));
-  if (o.subtract_plateau) {
-    for (double& v : corrected) v = std::sqrt(std::max(v * v - plateau * plateau, 0.0));
-  }
-  const std::span<const double> aw(corrected);
 
-  // 4. Log-linear start, then nonlinear least squares on A.
-  std::vector<double> lw(count);
-  for (std::size_t i = 0; i < count; ++i) lw[i] = std::log(std::max(aw[i], floor_a));
-  const Line start = fit_line(tw, lw);
-  const ExpFit e = fit_exponential(tw, aw, start.intercept, start.slope);
-  if (!e.converged || !(e.n > 0)) {
+  // 4. GLS fit with AR(1) noise.
+  auto input = [&](std::size_t lo, std::size_t hi, double p2_sub) {
+    GlsInput in;
+    in.t = t.subspan(lo, hi - lo);
+    in.a = a.subspan(lo, hi - lo);
+    in.p2_sub = o.subtract_plateau ? p2_sub : 0.0;
+    in.q = 0.5 * p2;
+    in.dt = median_step(t.subspan(lo, hi - lo));
+    return in;
+  };
+  const Gls e = fit_gls(input(w0, w1, p2), o.max_correlation, std::nullopt, std::nullopt,
+                        rho_plateau);
+  if (!e.ok || !(e.n > 0)) {
     fit.status = ModeStatus::NoGrowth;
-    fit.note = e.converged ? "fitted rate is not positive" : "exponential fit did not converge";
+    fit.note = e.ok ? "fitted rate is not positive" : "exponential fit did not converge";
     return fit;
   }
+  // The plateau's noise power is itself an estimate: refit with P2 +- its standard error (at
+  // the same rho) and propagate the change.
+  double n_plateau_err = 0;
+  if (o.subtract_plateau && p2_err > 0) {
+    const auto from = std::make_pair(e.c, e.n);
+    const Gls hi = fit_gls(input(w0, w1, p2 + p2_err), o.max_correlation, e.rho, from);
+    const Gls lo = fit_gls(input(w0, w1, std::max(0.0, p2 - p2_err)), o.max_correlation, e.rho,
+                           from);
+    if (hi.ok && lo.ok) n_plateau_err = 0.5 * std::abs(hi.n - lo.n);
+  }
+  // Alternative admissible windows, reported as a diagnostic of the window choice.
+  double spread = 0;
+  if (!user_window) {
+    const std::size_t alt[3][2] = {{window_from(o.onset_factor * 1.5, end), end},
+                                   {window_from(o.onset_factor / 1.5, end), end},
+                                   {w0, end - 1}};
+    for (const auto& w : alt) {
+      if (w[1] <= w[0] || w[1] - w[0] < min_pts) continue;
+      const Gls g = fit_gls(input(w[0], w[1], p2), o.max_correlation, e.rho,
+                            std::make_pair(e.c, e.n));
+      if (g.ok) spread = std::max(spread, std::abs(g.n - e.n));
+    }
+  }
+  const auto tw = t.subspan(w0, count);
   fit.status = ModeStatus::Grew;
   fit.n_per_s = e.n;
-  fit.n_stderr_per_s = e.n_err;
+  fit.n_stderr_plateau_per_s = n_plateau_err;
+  // The window choice: the spread over the alternative admissible windows, added in
+  // quadrature (docs/theory.md: with time-correlated noise the fit on one window understates
+  // how much the rate moves with the window, and the correlation estimate is biased low).
+  fit.n_stderr_per_s =
+      std::sqrt(e.var_n + n_plateau_err * n_plateau_err + spread * spread);
+  fit.n_stderr_white_per_s = e.n_err_white;
+  fit.noise_correlation = e.rho;
+  fit.window_spread_per_s = spread;
   fit.a0_m = std::exp(e.c);
-  fit.a0_stderr_m = fit.a0_m * e.c_err;
+  fit.a0_stderr_m = fit.a0_m * std::sqrt(e.var_c);
   fit.window_start_s = tw.front();
   fit.window_end_s = tw.back();
   fit.window_points = count;
-  // 5. Onset: the plateau line meets the exponential.
+  fit.efolds = e.n * (tw.back() - tw.front());
+  // 5. Onset: the plateau line meets the exponential; delta-method error from (c, n) and ln P.
   fit.onset_s = (std::log(plateau) - e.c) / e.n;
-  double rms = 0;
-  for (std::size_t i = 0; i < count; ++i) {
-    const double r = lw[i] - (e.c + e.n * tw[i]);
-    rms += r * r;
+  {
+    const double ton = fit.onset_s;
+    const double var_lnp = std::pow(fit.plateau_stderr_m / plateau, 2);
+    const double var_n = fit.n_stderr_per_s * fit.n_stderr_per_s;
+    const double v = (e.var_c + ton * ton * var_n + 2 * ton * e.cov_cn + var_lnp) / (e.n * e.n);
+    fit.onset_stderr_s = std::sqrt(std::max(0.0, v));
   }
-  fit.rms_log_residual = std::sqrt(rms / static_cast<double>(count));
-  const double efolds = e.n * (tw.back() - tw.front());
-  if (e.n < o.min_significance * e.n_err || efolds < o.min_efolds) {
+  double rms = 0;
+  std::size_t used = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const double y = tw.size() ? a[w0 + i] * a[w0 + i] - (o.subtract_plateau ? p2 : 0.0) : 0.0;
+    if (!(y > 0)) continue;
+    const double r = 0.5 * std::log(y) - (e.c + e.n * tw[i]);
+    rms += r * r;
+    ++used;
+  }
+  fit.rms_log_residual = used ? std::sqrt(rms / static_cast<double>(used)) : 0.0;
+  if (e.n < o.min_significance * fit.n_stderr_per_s || fit.efolds < o.min_efolds) {
     fit.status = ModeStatus::NoGrowth;
-    char buf[160];
+    char buf[200];
     std::snprintf(buf, sizeof buf,
-                  "rate %.3g +- %.2g 1/s over %.2g e-folds is not a clear exponential growth",
-                  e.n, e.n_err, efolds);
+                  "rate %.3g +- %.2g 1/s over %.2g e-folds is not a clear exponential growth "
+                  "(need %.3g s.e. and %.3g e-folds)",
+                  e.n, fit.n_stderr_per_s, fit.efolds, o.min_significance, o.min_efolds);
     fit.note = buf;
   }
   return fit;

@@ -27,6 +27,7 @@ InterfaceHistory make_history(const std::vector<TrueMode>& modes, double p, doub
                               std::size_t frames = 200, double dt = 0.04) {
   InterfaceHistory h;
   h.box_width_m = 0.2;
+  h.periodic_x = true;  // box modes with phases: the periodic basis
   for (int i = 10; i < 990; ++i) h.x_m.push_back((i + 0.5) * 0.2 / 1000);
   std::mt19937_64 rng(42);
   std::normal_distribution<double> g(0.0, noise_m);
@@ -103,6 +104,7 @@ TEST(InterfaceAnalysis, PlainWindowFftFallsIntoTheLeakageTrap) {
   AnalysisOptions box, fft;
   box.max_k_per_m = fft.max_k_per_m = 10 / 0.2;
   fft.spectrum.basis = spectral::Basis::WindowFft;
+  fft.auto_basis = false;
   const auto a_box = analyse_interfaces(h, box);
   const auto a_fft = analyse_interfaces(h, fft);
   std::size_t grew_box = 0, grew_fft = 0;

@@ -7,7 +7,6 @@
 
 #include "fingering/core/units.hpp"
 #include "fingering/core/version.hpp"
-#include "fingering/theory/dispersion.hpp"
 
 namespace fingering::results {
 namespace {
@@ -83,8 +82,10 @@ void write_analysis(const Group& root, const growth::InterfaceAnalysis& a,
   {
     Group g = root.group("spectra");
     g.attr("basis", a.spectrum_description);
+    g.attr("basis_name", std::string(spectral::to_string(a.basis)));
     g.attr("amplitude", std::string("cosine amplitude 2|Z_m|/N of Eq. (7), mean removed"));
-    g.write("k_per_mm", scaled(sp.k_per_m, 1e-3), "1/mm", "wavenumber k = m / L (cycles per mm)");
+    g.write("k_per_mm", scaled(sp.k_per_m, 1e-3), "1/mm",
+            "wavenumber k = m / L (box) or m / (2 L) (wall modes), cycles per mm");
     g.write("time_s", sp.time_s, "s");
     std::vector<double> amp;
     amp.reserve(M * T);
@@ -103,8 +104,13 @@ void write_analysis(const Group& root, const growth::InterfaceAnalysis& a,
     g.attr("onset_factor", o.onset_factor);
     g.attr("min_growth_factor", o.min_growth_factor);
     g.attr("plateau_correction", static_cast<std::int64_t>(o.subtract_plateau));
+    g.attr("min_points", static_cast<std::int64_t>(o.min_points));
+    g.attr("min_significance", o.min_significance);
+    g.attr("min_efolds", o.min_efolds);
+    g.attr("error_method", std::string(growth::fit_method_description()));
     g.attr("missing_values", std::string("NaN where status != 'grew'"));
     std::vector<double> k, n, ne, a0, t0, t1, plateau, onset, rms;
+    std::vector<double> ne_white, ne_plateau, rho, spread, onset_e, efolds, plateau_e;
     std::vector<std::int64_t> pts;
     std::vector<std::string> status, note;
     for (const auto& f : a.growth.modes) {
@@ -117,6 +123,13 @@ void write_analysis(const Group& root, const growth::InterfaceAnalysis& a,
       t1.push_back(grew ? f.window_end_s : kNaN);
       onset.push_back(grew ? f.onset_s : kNaN);
       rms.push_back(grew ? f.rms_log_residual : kNaN);
+      ne_white.push_back(grew ? f.n_stderr_white_per_s : kNaN);
+      ne_plateau.push_back(grew ? f.n_stderr_plateau_per_s : kNaN);
+      rho.push_back(grew ? f.noise_correlation : kNaN);
+      spread.push_back(grew ? f.window_spread_per_s : kNaN);
+      onset_e.push_back(grew ? f.onset_stderr_s : kNaN);
+      efolds.push_back(grew ? f.efolds : kNaN);
+      plateau_e.push_back(f.plateau_stderr_m * 1e3);
       plateau.push_back(f.plateau_m * 1e3);
       pts.push_back(static_cast<std::int64_t>(f.window_points));
       status.push_back(growth::to_string(f.status));
@@ -133,6 +146,16 @@ void write_analysis(const Group& root, const growth::InterfaceAnalysis& a,
     g.write("plateau_mm", plateau, "mm", "noise plateau level P");
     g.write("onset_s", onset, "s", "ln(P / A0) / n");
     g.write("rms_log_residual", rms, "1");
+    g.write("growth_rate_stderr_white_per_s", ne_white, "1/s",
+            "the s.e. white noise would give (no time correlation), for comparison");
+    g.write("growth_rate_stderr_plateau_per_s", ne_plateau, "1/s",
+            "part of the s.e. propagated from the plateau estimate");
+    g.write("noise_correlation", rho, "1", "lag-one AR(1) correlation of the fit residuals");
+    g.write("window_spread_per_s", spread, "1/s",
+            "max |n' - n| over alternative fit windows (diagnostic)");
+    g.write("onset_stderr_s", onset_e, "s");
+    g.write("efolds", efolds, "1", "n (t1 - t0) over the fit window");
+    g.write("plateau_stderr_mm", plateau_e, "mm");
     g.write("window_points", pts);
     std::vector<std::int64_t> dom(a.growth.dominant_index.begin(), a.growth.dominant_index.end());
     g.write("dominant_mode_index", dom, "index into k_per_mm of the largest mode, per time");
@@ -140,11 +163,20 @@ void write_analysis(const Group& root, const growth::InterfaceAnalysis& a,
                                          : std::int64_t{-1});
     g.attr("dominant_constant", static_cast<std::int64_t>(a.growth.dominant_constant));
     g.attr("dominant_is_kc_fraction", a.growth.dominant_is_kc_fraction);
+    g.attr("dominant_in_window_index",
+           a.growth.dominant_in_window_index
+               ? static_cast<std::int64_t>(*a.growth.dominant_in_window_index)
+               : std::int64_t{-1});
+    g.attr("dominant_disagrees", static_cast<std::int64_t>(a.growth.dominant_disagrees));
     if (a.growth.linear_end_s) {
       g.attr("linear_end_s", *a.growth.linear_end_s);
-      g.attr("linear_end_mode_k_per_mm",
-             a.growth.modes[*a.growth.nonlinear_mode_index].k_per_m * 1e-3);
+      g.attr("linear_end_reason", a.growth.linear_end_reason);
+      if (a.growth.nonlinear_mode_index) {
+        g.attr("linear_end_mode_k_per_mm",
+               a.growth.modes[*a.growth.nonlinear_mode_index].k_per_m * 1e-3);
+      }
     }
+    if (a.edge_end_s) g.attr("edge_end_s", *a.edge_end_s);
   }
   {
     Group g = root.group("theory");
@@ -177,27 +209,19 @@ void write_analysis(const Group& root, const growth::InterfaceAnalysis& a,
     g.write("eq8_lambda_n_per_s", th.at_eta_from_lambda.model_n_per_s, "1/s",
             "Eq. (8), eta from Eq. (12)");
     g.write("eq8_lambda_residual_per_s", th.at_eta_from_lambda.residual_per_s, "1/s");
-    // Smooth theory curves over the measured range (and a little beyond) for figures.
-    const double kmin = 0.5 * sp.k_per_m.front(), kmax = 1.5 * sp.k_per_m.back();
-    constexpr std::size_t kCurve = 200;
-    std::vector<double> ck(kCurve), K(kCurve);
-    for (std::size_t i = 0; i < kCurve; ++i) {
-      ck[i] = kmin * std::pow(kmax / kmin, static_cast<double>(i) / (kCurve - 1));
-      K[i] = 2 * units::kPi * ck[i];
-    }
-    g.write("curve_k_per_mm", scaled(ck, 1e-3), "1/mm");
-    auto curve = [&](theory::Model m, double eta) {
-      const theory::Bed b = theory::with_viscosities(bed, options.eta_fit.eta_ratio * eta, eta);
-      std::vector<double> n;
-      for (const auto& r : theory::growth_rates(m, b, K)) n.push_back(r.n);
-      return n;
-    };
-    g.write("curve_eq8_fit_n_per_s", curve(theory::Model::Eq8, th.fitted.eta_light_pa_s), "1/s");
-    g.write("curve_eq8_lambda_n_per_s", curve(theory::Model::Eq8, th.eta_from_lambda_pa_s),
-            "1/s");
-    g.write("curve_chandrasekhar_fit_n_per_s",
-            curve(theory::Model::Chandrasekhar, th.fitted.eta_light_pa_s), "1/s");
-    g.write("curve_inviscid_n_per_s", curve(theory::Model::Inviscid, 0.0), "1/s");
+    g.attr("eta_from_lambda_stderr_pa_s", th.eta_from_lambda_stderr_pa_s);
+    g.attr("eta_fit_stderr_pa_s", th.fitted.eta_stderr_pa_s);
+    g.attr("eq8_n_at_kc_eta_from_lambda_per_s", th.eq8_n_at_kc_eta_from_lambda_per_s);
+    g.attr("eq8_peak_at_kc_eta_pa_s", th.eq8_peak_at_kc_eta_pa_s);
+    g.attr("eq8_peak_at_kc_n_max_per_s", th.eq8_peak_at_kc_n_max_per_s);
+    g.attr("g_eff_to_match_m_s2", th.g_eff_to_match_m_s2);
+    g.attr("puzzle", th.puzzle);
+    // Smooth theory curves, computed by the analysis (lib/growth); stored as they are.
+    g.write("curve_k_per_mm", scaled(th.curve_k_per_m, 1e-3), "1/mm");
+    g.write("curve_eq8_fit_n_per_s", th.curve_eq8_fit_n_per_s, "1/s");
+    g.write("curve_eq8_lambda_n_per_s", th.curve_eq8_lambda_n_per_s, "1/s");
+    g.write("curve_chandrasekhar_fit_n_per_s", th.curve_chandrasekhar_fit_n_per_s, "1/s");
+    g.write("curve_inviscid_n_per_s", th.curve_inviscid_n_per_s, "1/s");
   }
 }
 
@@ -214,11 +238,34 @@ nlohmann::json analysis_summary(const growth::InterfaceAnalysis& a,
   j["fit_window_s"] = kc ? nlohmann::json::array({kc->window_start_s, kc->window_end_s})
                          : nlohmann::json(nullptr);
   j["onset_s"] = number_or_null(kc, kc ? kc->onset_s : 0);
+  j["onset_stderr_s"] = number_or_null(kc, kc ? kc->onset_stderr_s : 0);
+  j["fit_points"] = kc ? nlohmann::json(kc->window_points) : nlohmann::json(nullptr);
+  j["efolds"] = number_or_null(kc, kc ? kc->efolds : 0);
+  j["noise_correlation"] = number_or_null(kc, kc ? kc->noise_correlation : 0);
   j["plateau_mm"] = number_or_null(kc, kc ? kc->plateau_m * 1e3 : 0);
+  j["error_method"] = growth::fit_method_description();
+  j["spectrum_basis_name"] = spectral::to_string(a.basis);
   j["dominant_mode_constant"] = a.growth.dominant_constant;
+  j["dominant_disagrees"] = a.growth.dominant_disagrees;
+  j["dominant_k_per_mm"] =
+      a.growth.dominant_in_window_index
+          ? nlohmann::json(a.growth.modes[*a.growth.dominant_in_window_index].k_per_m * 1e-3)
+          : nlohmann::json(nullptr);
   j["linear_regime_end_s"] =
       a.growth.linear_end_s ? nlohmann::json(*a.growth.linear_end_s) : nlohmann::json(nullptr);
+  j["linear_regime_end_reason"] =
+      a.growth.linear_end_s ? nlohmann::json(a.growth.linear_end_reason) : nlohmann::json(nullptr);
   j["dominant_is_kc_fraction"] = a.growth.dominant_is_kc_fraction;
+  nlohmann::json neighbours = nlohmann::json::array();
+  for (std::size_t i : a.growth.kc_neighbours()) {
+    const auto& f = a.growth.modes[i];
+    const bool grew = f.status == ModeStatus::Grew;
+    neighbours.push_back({{"k_per_mm", f.k_per_m * 1e-3},
+                          {"status", growth::to_string(f.status)},
+                          {"growth_rate_per_s", number_or_null(grew, f.n_per_s)},
+                          {"growth_rate_stderr_per_s", number_or_null(grew, f.n_stderr_per_s)}});
+  }
+  j["k_c_neighbours"] = neighbours;
   nlohmann::json modes = nlohmann::json::array();
   for (const auto& f : a.growth.modes) {
     if (f.status != ModeStatus::Grew) continue;
@@ -226,28 +273,33 @@ nlohmann::json analysis_summary(const growth::InterfaceAnalysis& a,
                      {"growth_rate_per_s", f.n_per_s},
                      {"growth_rate_stderr_per_s", f.n_stderr_per_s},
                      {"onset_s", f.onset_s},
+                     {"onset_stderr_s", f.onset_stderr_s},
                      {"fit_window_s", {f.window_start_s, f.window_end_s}}});
   }
   j["modes"] = modes;
   const auto& th = a.theory;
   j["eta_from_lambda_pa_s"] = number_or_null(th.available, th.eta_from_lambda_pa_s);
+  j["eta_from_lambda_stderr_pa_s"] = number_or_null(th.available, th.eta_from_lambda_stderr_pa_s);
   j["eta_from_dispersion_fit_pa_s"] =
       number_or_null(th.available && th.fitted.ok, th.fitted.eta_light_pa_s);
+  j["eta_from_dispersion_fit_stderr_pa_s"] =
+      number_or_null(th.available && th.fitted.ok, th.fitted.eta_stderr_pa_s);
   j["eta_ratio"] = options.eta_fit.eta_ratio;
   j["eta_fit_chi2_reduced"] = number_or_null(th.available && th.fitted.ok, th.fitted.chi2_reduced);
   j["eta_from_lambda_chi2_reduced"] =
       number_or_null(th.available, th.at_eta_from_lambda.chi2_reduced);
   if (th.available && kc) {
-    j["eq8_n_at_k_c_with_eta_from_lambda_per_s"] =
-        theory::growth_rate(theory::Model::Eq8,
-                            theory::with_viscosities(options.bed,
-                                                     options.eta_fit.eta_ratio *
-                                                         th.eta_from_lambda_pa_s,
-                                                     th.eta_from_lambda_pa_s),
-                            2 * units::kPi * kc->k_per_m)
-            .n;
+    j["eq8_n_at_k_c_with_eta_from_lambda_per_s"] = th.eq8_n_at_kc_eta_from_lambda_per_s;
+    j["eq8_n_max_with_peak_at_k_c_per_s"] = th.eq8_peak_at_kc_n_max_per_s;
+    j["eq8_eta_with_peak_at_k_c_pa_s"] = th.eq8_peak_at_kc_eta_pa_s;
+    j["g_eff_to_match_measured_m_s2"] = th.g_eff_to_match_m_s2;
   }
-  j["note"] = th.available ? th.fitted.note : th.note;
+  std::string note = th.available ? th.puzzle : th.note;
+  if (th.available && !th.fitted.note.empty()) note += "; " + th.fitted.note;
+  if (a.growth.dominant_disagrees) {
+    note += "; the largest-amplitude mode over k_c's window is not k_c (dominant_k_per_mm)";
+  }
+  j["note"] = note;
   return j;
 }
 

@@ -49,6 +49,17 @@ Eigen::MatrixXd box_design(const std::vector<double>& x, double width, int modes
   return design;
 }
 
+// Side-wall modes: cos(m pi x / L), m = 1..M, plus the mean (dz/dx = 0 at both walls).
+Eigen::MatrixXd wall_design(const std::vector<double>& x, double width, int modes) {
+  Eigen::MatrixXd design(static_cast<Eigen::Index>(x.size()), modes + 1);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const auto r = static_cast<Eigen::Index>(i);
+    design(r, 0) = 1.0;
+    for (int m = 1; m <= modes; ++m) design(r, m) = std::cos(std::numbers::pi * m * x[i] / width);
+  }
+  return design;
+}
+
 double condition(const Eigen::MatrixXd& design) {
   const Eigen::BDCSVD<Eigen::MatrixXd> svd(design);
   const auto& sv = svd.singularValues();
@@ -68,6 +79,18 @@ bool covers_box_evenly(const std::vector<double>& x, double width) {
 
 }  // namespace
 
+const char* to_string(Basis b) {
+  switch (b) {
+    case Basis::WallModes:
+      return "wall";
+    case Basis::BoxModes:
+      return "box";
+    case Basis::WindowFft:
+      return "fft";
+  }
+  return "?";
+}
+
 struct SpectrumAnalyzer::Impl {
   std::vector<double> x;
   double box_width = 0;
@@ -82,6 +105,7 @@ struct SpectrumAnalyzer::Impl {
   std::vector<double> window;  // empty = none
   double coherent_gain = 1.0;
   // least-squares path: coefficients = projector * z; rows 0 = mean, 2m-1 = cos m, 2m = sin m
+  // (wall modes: row m = cos(m pi x / L))
   Eigen::MatrixXd projector;
 
   ~Impl() {
@@ -133,28 +157,38 @@ SpectrumAnalyzer::SpectrumAnalyzer(std::vector<double> x_m, double box_width_m,
     }
   } else {
     s.reference_length = box_width_m;
-    s.use_fft = covers_box_evenly(s.x, box_width_m);
-    const int ceiling = std::max(1, std::min(100, (n_int - 1) / 4));
+    const bool wall = options.basis == Basis::WallModes;
+    // The same highest wavenumber for both bases: wall mode 2M is box mode M.
+    const int ceiling = wall ? std::max(1, std::min(200, (n_int - 1) / 2))
+                             : std::max(1, std::min(100, (n_int - 1) / 4));
+    const int per_mode = wall ? 1 : 2;
+    auto design_for = [&](int modes) {
+      return wall ? wall_design(s.x, box_width_m, modes) : box_design(s.x, box_width_m, modes);
+    };
+    s.use_fft = !wall && covers_box_evenly(s.x, box_width_m);
     s.modes = options.max_mode > 0 ? options.max_mode : ceiling;
     if (s.use_fft) {
       s.modes = std::min(s.modes, n_int / 2);
     } else if (options.max_mode == 0) {
       // The condition number grows with M; bisect for the largest acceptable M.
       int lo = 1, hi = ceiling;
-      if (condition(box_design(s.x, box_width_m, hi)) > options.max_condition) {
+      if (condition(design_for(hi)) > options.max_condition) {
         while (hi - lo > 1) {
           const int mid = (lo + hi) / 2;
-          (condition(box_design(s.x, box_width_m, mid)) <= options.max_condition ? lo : hi) = mid;
+          (condition(design_for(mid)) <= options.max_condition ? lo : hi) = mid;
         }
         s.modes = lo;
       }
-    } else if (2 * s.modes + 1 > n_int) {
+    } else if (per_mode * s.modes + 1 > n_int) {
       throw InputError("spectrum: --max-mode " + std::to_string(s.modes) + " needs at least " +
-                       std::to_string(2 * s.modes + 1) + " samples, have " + std::to_string(n));
+                       std::to_string(per_mode * s.modes + 1) + " samples, have " +
+                       std::to_string(n));
     }
   }
   s.k.resize(static_cast<std::size_t>(s.modes));
-  for (int m = 1; m <= s.modes; ++m) s.k[static_cast<std::size_t>(m - 1)] = m / s.reference_length;
+  const double per_length =
+      options.basis == Basis::WallModes ? 1.0 / (2.0 * s.reference_length) : 1.0 / s.reference_length;
+  for (int m = 1; m <= s.modes; ++m) s.k[static_cast<std::size_t>(m - 1)] = m * per_length;
 
   if (s.use_fft) {
     auto in = fftw_buffer<double>(n);
@@ -166,13 +200,15 @@ SpectrumAnalyzer::SpectrumAnalyzer(std::vector<double> x_m, double box_width_m,
     // Design matrix of the box modes at the analysed positions; its pseudo-inverse (via a
     // Householder QR, well conditioned for M <= (N-1)/4 and a few cropped columns) maps a
     // profile to the mode coefficients with one matrix-vector product per frame.
-    const Eigen::Index cols = 2 * s.modes + 1;
-    const Eigen::MatrixXd design = box_design(s.x, box_width_m, s.modes);
+    const bool wall = options.basis == Basis::WallModes;
+    const Eigen::Index cols = (wall ? 1 : 2) * s.modes + 1;
+    const Eigen::MatrixXd design = wall ? wall_design(s.x, box_width_m, s.modes)
+                                        : box_design(s.x, box_width_m, s.modes);
     s.cond = condition(design);
     Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(design);
     if (qr.rank() < cols) {
       throw InputError("spectrum: the analysed samples cannot resolve " +
-                       std::to_string(s.modes) + " box modes; lower --max-mode");
+                       std::to_string(s.modes) + " modes; lower --max-mode");
     }
     s.projector = qr.solve(Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(n),
                                                      static_cast<Eigen::Index>(n)));
@@ -194,6 +230,11 @@ std::string SpectrumAnalyzer::description() const {
   if (s.options.basis == Basis::WindowFft) {
     return std::string("FFT of the analysed window (") + n + " samples" +
            (s.window.empty() ? "" : ", Hann window") + ")";
+  }
+  if (s.options.basis == Basis::WallModes) {
+    return "wall modes cos(m pi x / L_box), k = m / (2 L_box), by least squares on " + n +
+           " samples (condition " + std::to_string(s.cond).substr(0, 4) + "), " +
+           std::to_string(s.modes) + " modes";
   }
   return "box modes k = m / L_box" +
          std::string(s.use_fft ? " by FFT (samples cover the box evenly, " + n + " samples)"
@@ -237,6 +278,14 @@ Spectrum SpectrumAnalyzer::analyse(std::span<const double> z_m) const {
   const Eigen::Map<const Eigen::VectorXd> z(z_m.data(), static_cast<Eigen::Index>(n));
   const Eigen::VectorXd c = s.projector * z;
   out.mean_m = c(0);
+  if (s.options.basis == Basis::WallModes) {
+    for (int m = 1; m <= s.modes; ++m) {
+      const double a = std::abs(c(m));
+      out.amplitude_m[static_cast<std::size_t>(m - 1)] = a;
+      out.raw_abs_m[static_cast<std::size_t>(m - 1)] = 0.5 * nd * a;
+    }
+    return out;
+  }
   for (int m = 1; m <= s.modes; ++m) {
     const double a = std::hypot(c(2 * m - 1), c(2 * m));
     out.amplitude_m[static_cast<std::size_t>(m - 1)] = a;

@@ -42,7 +42,7 @@ TEST(Spectrum, FullBoxEqualsDirectEq7) {
   const int n = 256;
   const auto x = centres(n, L);
   const auto z = profile(x, L, {{3, 0.004, 0.3}, {5, 0.001, -1.0}});
-  SpectrumAnalyzer an(x, L);
+  SpectrumAnalyzer an(x, L, {.basis = Basis::BoxModes});
   const auto s = an.analyse(z);
   ASSERT_GE(s.amplitude_m.size(), 6u);
   EXPECT_NEAR(s.k_per_m[2], 3 / L, 1e-9);
@@ -66,7 +66,7 @@ TEST(Spectrum, BoxModesOnCroppedSamplesAvoidLeakage) {
   const double L = 0.2;
   const auto x = centres(1000, L, 10);
   const auto z = profile(x, L, {{3, 0.01, 0.7}, {7, 0.0005, 2.0}});
-  SpectrumAnalyzer box(x, L);
+  SpectrumAnalyzer box(x, L, {.basis = Basis::BoxModes});
   const auto s = box.analyse(z);
   EXPECT_NEAR(s.amplitude_m[2], 0.01, 1e-10);
   EXPECT_NEAR(s.amplitude_m[6], 0.0005, 1e-10);
@@ -94,11 +94,38 @@ TEST(Spectrum, HannWindowRecoversBinCentredAmplitude) {
   EXPECT_LT(s.amplitude_m[20], 1e-6);
 }
 
+TEST(Spectrum, WallModesRecoverOddCosineModesThatTheBoxBasisSmears) {
+  // A bed between side walls: z = 0.1 + 4 mm cos(5 pi x / L) + 1 mm cos(2 pi x / L), sampled on
+  // a cropped window (10 of 400 columns cut at each wall). Wall mode 5 (k = 5 / (2L)) has no
+  // period that fits the box: the box basis spreads it over many modes, the wall basis does not.
+  const double L = 0.2;
+  const auto x = centres(400, L, 10);
+  std::vector<double> z(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    z[i] = 0.1 + 0.004 * std::cos(5 * kPi * x[i] / L) + 0.001 * std::cos(2 * kPi * x[i] / L);
+  }
+  SpectrumAnalyzer wall(x, L, {.basis = Basis::WallModes});
+  const auto w = wall.analyse(z);
+  ASSERT_GE(w.amplitude_m.size(), 8u);
+  EXPECT_NEAR(w.k_per_m[4], 5 / (2 * L), 1e-9);
+  EXPECT_NEAR(w.amplitude_m[4], 0.004, 1e-12);
+  EXPECT_NEAR(w.amplitude_m[1], 0.001, 1e-12);
+  EXPECT_NEAR(w.mean_m, 0.1, 1e-12);
+  for (std::size_t m = 0; m < w.amplitude_m.size(); ++m) {
+    if (m != 4 && m != 1) EXPECT_LT(w.amplitude_m[m], 1e-12) << m;
+  }
+  SpectrumAnalyzer box(x, L, {.basis = Basis::BoxModes});
+  const auto b = box.analyse(z);
+  std::size_t leaked = 0;
+  for (double a : b.amplitude_m) leaked += a > 2e-4;
+  EXPECT_GE(leaked, 4u);  // the odd wall mode shows up in many box modes
+}
+
 TEST(Spectrum, SameAnswerFromManyThreads) {
   const double L = 0.2;
   const auto x = centres(600, L, 10);
   const auto z = profile(x, L, {{2, 0.003, 0.1}, {4, 0.002, 0.2}});
-  SpectrumAnalyzer an(x, L);
+  SpectrumAnalyzer an(x, L, {.basis = Basis::BoxModes});
   const auto ref = an.analyse(z);
   std::vector<std::thread> threads;
   std::vector<int> ok(4, 0);
@@ -119,7 +146,7 @@ TEST(Spectrum, RejectsUnusableSamples) {
   std::swap(x[3], x[4]);
   EXPECT_THROW(SpectrumAnalyzer(x, 0.2), InputError);
   EXPECT_THROW(SpectrumAnalyzer(centres(100, 0.2), -1.0), InputError);
-  EXPECT_THROW(SpectrumAnalyzer(centres(100, 0.2, 5), 0.2, {.max_mode = 60}), InputError);
+  EXPECT_THROW(SpectrumAnalyzer(centres(100, 0.2, 5), 0.2, {.basis = Basis::BoxModes, .max_mode = 60}), InputError);
 }
 
 }  // namespace
@@ -133,7 +160,7 @@ TEST(Spectrum, AutomaticModeCountKeepsTheLeastSquaresWellConditioned) {
   // modes the condition number is ~1000: noise in z(x) is amplified into every mode.
   const double L = 0.2;
   const auto x = centres(800, L, 10);
-  SpectrumAnalyzer an(x, L);
+  SpectrumAnalyzer an(x, L, {.basis = Basis::BoxModes});
   EXPECT_LE(an.condition_number(), 5.0);
   EXPECT_GE(an.max_mode(), 20);  // k up to 0.1 mm^-1, the paper's range
   // Independent white noise of 0.4 mm: every mode's amplitude stays at the noise level expected
@@ -152,7 +179,7 @@ TEST(Spectrum, AutomaticModeCountKeepsTheLeastSquaresWellConditioned) {
   const double expected = 4e-4 * std::sqrt(kPi / static_cast<double>(x.size()));
   EXPECT_LT(mean_amp, 1.5 * expected);
   EXPECT_GT(mean_amp, 0.7 * expected);
-  SpectrumAnalyzer all(x, L, {.max_mode = 100});
+  SpectrumAnalyzer all(x, L, {.basis = Basis::BoxModes, .max_mode = 100});
   EXPECT_GT(all.condition_number(), 100.0);
 }
 

@@ -3,6 +3,7 @@
 // η to the measured growth rates with Eq. (8) (NLopt), and invert Eq. (12) from the measured
 // characteristic wavelength; both are reported with the residuals so a user sees whether theory and
 // data agree (paper-notes: with the paper's numbers they do not, and the toolkit must show it).
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -34,14 +35,20 @@ struct EtaFit {
   std::string note;               ///< why not ok, or a warning (e.g. at a bound)
   double eta_heavy_pa_s = 0;
   double eta_light_pa_s = 0;
+  double eta_stderr_pa_s = 0;     ///< fitted only: standard error of eta_light (see fit_eta_eq8)
   double chi2 = 0;                ///< sum of squared normalised residuals
-  double chi2_reduced = 0;        ///< chi2 / (points - 1), 0 for one point
+  /// chi2 / dof: dof = points for a given eta (evaluate_eq8: nothing is fitted), points - 1 for
+  /// the fitted eta (0 when dof is 0).
+  double chi2_reduced = 0;
+  std::size_t dof = 0;
   std::vector<double> model_n_per_s;   ///< Eq. (8) at each measured k with the fitted η
   std::vector<double> residual_per_s;  ///< measured - model
 };
 
 /// Weighted least squares of Eq. (8) to the points over log η (a scan, then NLopt BOBYQA).
-/// `bed` supplies densities, φ and g; its viscosities are ignored.
+/// `bed` supplies densities, φ and g; its viscosities are ignored. Standard error of η from the
+/// curvature of χ² in ln η (Δχ² = 1), scaled by sqrt(χ²/dof) when that exceeds 1 (the points
+/// scatter more than their errors say, e.g. because Eq. 8 does not describe them).
 EtaFit fit_eta_eq8(const std::vector<DispersionPoint>& points, const theory::Bed& bed,
                    const EtaFitOptions& options = {});
 

@@ -1,24 +1,28 @@
 #pragma once
-// Growth of one mode: plateau, exponential fit window, A = A0 exp(n t), onset (paper Sec. 3,
-// Fig. 5 and Fig. 12).
+// Growth of one mode: plateau, exponential fit window, A = A0 exp(n t), onset, and standard errors
+// that cover the truth (paper Sec. 3, Fig. 5 and Fig. 12; method and calibration in
+// docs/theory.md "Growth rates and their errors" and docs/calibration.md).
 //
 // The method, for the amplitude series A(t) of one wavenumber k:
 //  1. Exponential growth is only expected while A < 0.4 lambda = 0.4 / k (Taylor's criterion as
-//     used by the paper); the series is cut at the first time A reaches it.
+//     used by the paper) and before the interface as a whole leaves the linear regime (the
+//     `linear_end_s` argument, from analyse_growth); the series is cut at the first such time.
 //  2. The noise plateau and the start of growth are found by a hinge fit to ln A: a constant
 //     over [t_0, t_b) and a straight line over [t_b, t_end), with t_b chosen to minimise the
 //     total squared residual. The plateau level P is the mean of A before t_b (the paper's
-//     "horizontal line fitted to the initial period").
+//     "horizontal line fitted to the initial period"); the noise power P2 is the mean of A^2.
 //  3. The fit window starts where A has grown out of the plateau: the first time from which A
 //     stays above onset_factor * P; it ends at the cut of step 1. Both ends can be overridden.
-//  4. A = A0 exp(n t) is fitted on the window by nonlinear least squares (GSL multifit_nlinear,
-//     Levenberg-Marquardt, parameters ln A0 and n, started from the log-linear regression);
-//     standard errors from the covariance scaled by the residual variance chi^2 / (N - 2).
-//     By default the plateau is first removed in quadrature, A_c = sqrt(A^2 - P^2): the
-//     measurement noise of a mode is incoherent with the growing mode, so their powers add, and
-//     a pure exponential fitted to A itself is biased low when the window spans few e-folds
-//     (6-8 % for 2 e-folds). subtract_plateau = false gives the paper's plain fit.
-//  5. Onset: intersection of the plateau line with the fit, t_on = ln(P / A0) / n.
+//  4. The fit: Y = A^2 - P2 (the noise of a mode is incoherent with the growing mode, so their
+//     powers add and E[Y] = (A0 e^{nt})^2 exactly; subtract_plateau = false fits A^2 itself, the
+//     paper's plain fit) against exp(2 ln A0 + 2 n t) by generalised least squares: additive noise
+//     on the mode coefficient gives var(Y) proportional to (A0 e^{nt})^2 + P2/2, and the noise is
+//     correlated in time as an AR(1) process (continuous-time, so uneven frame spacing is fine)
+//     whose lag-one correlation is estimated from the standardised residuals (bias-corrected
+//     for the window length) and iterated with the fit. Standard errors come from the GLS
+//     covariance scaled by the whitened residual variance, plus the propagated error of P2.
+//  5. Onset: intersection of the plateau line with the fit, t_on = ln(P / A0) / n, with its
+//     standard error from the covariance of (ln A0, n) and the error of ln P.
 // A mode whose amplitude never exceeds min_growth_factor * P, or whose fitted rate is not
 // significant (n < min_significance standard errors) or spans less than min_efolds e-folds over
 // its window, is reported as NoGrowth (harmonics and noise that cross the plateau late and
@@ -28,6 +32,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace fingering::growth {
 
@@ -35,21 +40,25 @@ struct FitOptions {
   double max_amplitude_per_wavelength = 0.4;  ///< window ends before A >= this * lambda
   double onset_factor = 2.0;       ///< window starts once A stays above onset_factor * plateau
   double min_growth_factor = 3.0;  ///< max A / plateau needed to call it growth
-  std::size_t min_points = 5;      ///< fewest samples in the fit window
-  double min_significance = 3.0;   ///< n must exceed this many standard errors
-  double min_efolds = 1.0;         ///< n (t1 - t0) over the window must reach this
-  bool subtract_plateau = true;    ///< fit sqrt(A^2 - P^2) instead of A (see step 4)
+  /// Fewest samples in the fit window. Eight: with fewer, the AR(1) correlation and the residual
+  /// variance cannot both be estimated and a short burst of noise passes as growth (issue 9's
+  /// spurious k_c came from a 5-point window).
+  std::size_t min_points = 8;
+  double min_significance = 3.0;   ///< n must exceed this many (calibrated) standard errors
+  /// n (t1 - t0) over the window must reach this (the amplitude grows e-fold over the window).
+  double min_efolds = 1.0;
+  bool subtract_plateau = true;    ///< fit A^2 - P2 instead of A^2 (see step 4)
   std::size_t min_plateau_points = 3;
-  /// End of the linear regime for the whole interface (set by analyse_growth: the first time any
-  /// mode reaches max_amplitude_per_wavelength of its wavelength; after that, mode coupling
-  /// makes harmonics grow). Samples after it are not fitted.
-  std::optional<double> linear_end_s;
+  double max_correlation = 0.98;   ///< cap on the estimated lag-one correlation of the noise
   std::optional<double> window_start_s;  ///< user override of the fit window
   std::optional<double> window_end_s;
 };
 
 enum class ModeStatus { Grew, NoGrowth, TooFewPoints };
 const char* to_string(ModeStatus s);
+
+/// The error model, for files: "GLS on A^2 - P2, AR(1) noise, + plateau error".
+const char* fit_method_description();
 
 /// Fit of one mode. Numbers other than k, plateau and status are meaningful only when
 /// status == Grew (they are 0 otherwise; files write them as missing).
@@ -58,21 +67,41 @@ struct ModeFit {
   ModeStatus status = ModeStatus::NoGrowth;
   std::string note;              ///< why NoGrowth / TooFewPoints, or empty
   double n_per_s = 0;            ///< growth rate n
-  double n_stderr_per_s = 0;
+  double n_stderr_per_s = 0;     ///< calibrated: sqrt(statistical^2 + plateau^2)
+  double n_stderr_white_per_s = 0;    ///< what white noise would give (rho = 0), for comparison
+  double n_stderr_plateau_per_s = 0;  ///< the part propagated from the plateau estimate
+  double noise_correlation = 0;  ///< lag-one correlation of the noise used (per median frame step)
+  double window_spread_per_s = 0;  ///< max |n' - n| over the alternative windows (onset factor
+                                   ///< x 1.5 and / 1.5, end one frame earlier); a diagnostic
   double a0_m = 0;               ///< A0 in A = A0 exp(n t), m
   double a0_stderr_m = 0;
   double window_start_s = 0;     ///< fit window [t0, t1]
   double window_end_s = 0;
   std::size_t window_points = 0;
+  double efolds = 0;             ///< n (t1 - t0)
   double plateau_m = 0;          ///< plateau level P, m
+  double plateau_stderr_m = 0;
   double plateau_end_s = 0;      ///< end of the plateau from the hinge fit
   double onset_s = 0;            ///< ln(P / A0) / n
-  double rms_log_residual = 0;   ///< rms of ln(A / fit) on the window (goodness of fit)
+  double onset_stderr_s = 0;
+  double rms_log_residual = 0;   ///< rms of ln(A_c / fit) on the window (goodness of fit)
   bool reached_nonlinear = false;  ///< A reached max_amplitude_per_wavelength * lambda
 };
 
-/// Fits one mode. times strictly increasing; amplitude_m >= 0, same length.
+/// Fits one mode. times strictly increasing; amplitude_m >= 0, same length. Samples at or after
+/// linear_end_s (the end of the whole interface's linear regime) are not used. noise_correlation:
+/// a lower bound for the AR(1) correlation per median frame step, e.g. pooled over all modes by
+/// analyse_growth (one mode's own series is too short to estimate a correlation near 1).
 ModeFit fit_mode(std::span<const double> time_s, std::span<const double> amplitude_m,
-                 double k_per_m, const FitOptions& options = {});
+                 double k_per_m, const FitOptions& options = {},
+                 std::optional<double> linear_end_s = std::nullopt,
+                 std::optional<double> noise_correlation = std::nullopt);
+
+/// Lag-one correlation of the noise per median frame step, pooled over noise-only segments
+/// (series[i] over [0, ends[i])): A^2 detrended by a line per segment; for Gaussian noise its
+/// lag-one correlation is rho^2. Returns 0 when the segments are too short.
+double pooled_noise_correlation(std::span<const double> time_s,
+                                const std::vector<std::span<const double>>& series,
+                                const std::vector<std::size_t>& ends, double max_correlation);
 
 }  // namespace fingering::growth

@@ -15,7 +15,16 @@
 namespace fingering::growth {
 
 struct AnalysisOptions {
+  /// spectrum.basis is used as given unless auto_basis: then wall modes when the bed is bounded
+  /// by side walls (InterfaceHistory::periodic_x false: images always), box modes for a periodic
+  /// x (docs/theory.md, "Mode basis").
   spectral::SpectrumOptions spectrum;
+  bool auto_basis = true;
+  /// The linear regime also ends at the first frame where the interface comes within this
+  /// fraction of its initial distance to the bottom (z = 0) or to the top of the region (known
+  /// once a column reads "no heavy", z = top), or leaves it (more columns without an interface
+  /// than in the first frame).
+  double edge_margin_fraction = 0.1;
   FitOptions fit;
   EtaFitOptions eta_fit;
   theory::Bed bed;  ///< densities, φ, g for the theory comparison (viscosities unused)
@@ -28,8 +37,25 @@ struct TheoryComparison {
   std::string note;
   double lambda_c_m = 0;       ///< 1 / k_c
   double eta_from_lambda_pa_s = 0;  ///< Eq. (12) inverse, η_H = ratio η_L: η_L reported
+  /// Its standard error from λ_c's resolution: λ_c is one of a discrete set of modes, so k_c is
+  /// known to ±Δk/2 (Δk the mode spacing), taken as uniform: σ_k = Δk/√12; Eq. (12) gives
+  /// η ∝ λ^{3/2}.
+  double eta_from_lambda_stderr_pa_s = 0;
   EtaFit at_eta_from_lambda;   ///< Eq. (8) with that η at the measured k, residuals
   EtaFit fitted;               ///< Eq. (8) fitted to n(k)
+  /// The paper's puzzle in numbers (docs/theory.md): Eq. (8) at k_c with the Eq. (12) η; the η
+  /// that puts Eq. (8)'s fastest mode at k_c and the n_max it then gives (Eq. 8's n_max at a
+  /// given K_max does not depend on η or φ); the gravity that would make that n_max the measured
+  /// n(k_c), g (n_measured / n_max)^2 (n_max scales as sqrt(g) at fixed K_max).
+  double eq8_n_at_kc_eta_from_lambda_per_s = 0;
+  double eq8_peak_at_kc_eta_pa_s = 0;
+  double eq8_peak_at_kc_n_max_per_s = 0;
+  double g_eff_to_match_m_s2 = 0;
+  std::string puzzle;          ///< the above in one plain sentence
+  /// Smooth curves over the measured k range (and a little beyond) for figures.
+  std::vector<double> curve_k_per_m;
+  std::vector<double> curve_eq8_fit_n_per_s, curve_eq8_lambda_n_per_s,
+      curve_chandrasekhar_fit_n_per_s, curve_inviscid_n_per_s;
 };
 
 struct InterfaceAnalysis {
@@ -37,6 +63,9 @@ struct InterfaceAnalysis {
   std::vector<double> mean_height_m;  ///< per time
   std::vector<std::size_t> filled_columns;  ///< per time, invalid columns interpolated
   std::string spectrum_description;
+  spectral::Basis basis = spectral::Basis::WallModes;  ///< the basis used (auto resolved)
+  /// First time the interface nears or leaves the region's top or bottom (empty: never).
+  std::optional<double> edge_end_s;
   GrowthAnalysis growth;
   std::vector<DispersionPoint> dispersion;
   TheoryComparison theory;
