@@ -46,6 +46,9 @@ struct SynthFlags {
   double d_heavy_mm = 1.16;
   double d_light_mm = 1.70;
   double noise = 6.0;
+  double fluct_mm = 0.0;
+  double fluct_tau_s = 0.0;
+  int fluct_modes = 20;
   unsigned threads = 0;
   bool force = false;
   bool quiet = false;
@@ -76,7 +79,13 @@ std::vector<imaging::SynthMode> parse_modes(const std::string& text, std::uint64
       throw InputError(what + ": expected m:n:A0_mm:plateau_mm[:phase_rad], got '" + entry + "'");
     }
     imaging::SynthMode m;
-    m.m = parse_double(parts[0], what + " (m)");
+    // "w5": side-wall mode cos(5 pi x / L), k = 5 / (2L).
+    std::string mtext = parts[0];
+    if (!mtext.empty() && (mtext[0] == 'w' || mtext[0] == 'W')) {
+      m.wall = true;
+      mtext = mtext.substr(1);
+    }
+    m.m = parse_double(mtext, what + " (m)");
     m.n_per_s = parse_double(parts[1], what + " (n)");
     m.a0_m = units::mm_to_m(parse_double(parts[2], what + " (A0_mm)"));
     m.plateau_m = units::mm_to_m(parse_double(parts[3], what + " (plateau_mm)"));
@@ -101,6 +110,10 @@ std::string command_line(const SynthFlags& f) {
   if (!f.modes.empty()) s += " --modes \"" + f.modes + "\"";
   if (f.overhang) s += " --overhang";
   if (f.z0_mm >= 0) s += " --z0-mm " + std::to_string(f.z0_mm);
+  if (f.fluct_mm > 0) {
+    s += " --fluct-mm " + std::to_string(f.fluct_mm) + " --fluct-tau-s " +
+         std::to_string(f.fluct_tau_s) + " --fluct-modes " + std::to_string(f.fluct_modes);
+  }
   return s;
 }
 
@@ -131,6 +144,9 @@ int run_synth(const SynthFlags& f) {
     throw InputError("--noise: expected a grey-level standard deviation >= 0");
   }
   o.noise_sd = f.noise;
+  o.fluct_rms_m = units::mm_to_m(f.fluct_mm);
+  o.fluct_tau_s = f.fluct_tau_s;
+  o.fluct_modes = f.fluct_modes;
   imaging::validate(o);
 
   imaging::SynthWriteOptions w;
@@ -185,8 +201,17 @@ void register_synth(CLI::App& app, Runner& run) {
   cmd->add_option("--z0-mm", f->z0_mm, "mean interface height above the frame bottom, mm "
                                        "(default: mid-height)");
   cmd->add_option("--modes", f->modes,
-                  "m:n:A0_mm:plateau_mm[:phase_rad],... (m may be non-integer; default: modes "
+                  "m:n:A0_mm:plateau_mm[:phase_rad],... (m may be non-integer; prefix w for a "
+                  "side-wall mode cos(m pi x/L), e.g. w5:1.5:0.004:0.5; default: modes "
                   "2..6 with an Eq. (10)-shaped n(k), n = 1.7/s at mode 3, onsets 3.0-3.6 s)");
+  cmd->add_option("--fluct-mm", f->fluct_mm,
+                  "rms of AR(1) interface fluctuations in wall modes 1..J, mm (0: none)")
+      ->capture_default_str();
+  cmd->add_option("--fluct-tau-s", f->fluct_tau_s,
+                  "correlation time of the fluctuations, s (0: white in time)")
+      ->capture_default_str();
+  cmd->add_option("--fluct-modes", f->fluct_modes, "J: wall modes carrying the fluctuations")
+      ->capture_default_str();
   cmd->add_option("--seed", f->seed, "random seed (grains, noise, phases)")->capture_default_str();
   cmd->add_option("--bit-depth", f->bit_depth, "8 or 16")->capture_default_str();
   cmd->add_flag("--overhang", f->overhang, "mushroom cap on the deepest heavy finger");

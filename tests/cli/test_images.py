@@ -23,6 +23,89 @@ def run(*args, check=True):
     return p
 
 
+def synth_and_analyse(tmp, name, modes, *synth_extra, images_extra=()):
+    """200 frames of 408 x 240 px at 2 px/mm and 25 fps (issue 9's set-up), then `images`."""
+    frames = os.path.join(tmp, name)
+    run("synth", "frames", "--out", frames, "--frames", 200, "--fps", 25, "--width-px", 408,
+        "--height-px", 240, "--px-per-mm", 2, "--modes", modes, *synth_extra, "--quiet")
+    summary = os.path.join(tmp, name + ".json")
+    run("images", frames, "--px-per-mm", 2, "--fps", 25, "--roi", "4,0,400,240", *images_extra,
+        "--out", os.path.join(tmp, name + ".h5"), "--summary", summary, "--quiet")
+    with open(summary) as f:
+        s = json.load(f)
+    with open(os.path.join(frames, "truth.json")) as f:
+        truth = json.load(f)
+    return s, truth
+
+
+class Issue9Reproducers(unittest.TestCase):
+    """The three reproducers of issue 9, with the right answers."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="fingering_issue9_")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def truth_of(self, truth, k):
+        for m in truth["modes"]:
+            if abs(m["k_per_mm"] - k) < 1e-9:
+                return m["n_per_s"]
+        return None
+
+    def test_spurious_kc_is_gone(self):
+        # Was: k_c = 0.045 1/mm, n = 10.4 +- 2.2 from a 5-point window, eta = 0.38 Pa s, and
+        # dominant_mode_constant true. Box modes with phases: the periodic basis.
+        s, truth = synth_and_analyse(
+            self.tmp, "spurious", "2:1.62:0.00385:0.5,3:1.7:0.00305:0.5,4:1.65:0.00354:0.5,"
+            "5:1.54:0.00494:0.5", "--seed", 11, "--noise", 15, images_extra=("--basis", "box"))
+        self.assertAlmostEqual(s["k_c_per_mm"], 0.015, places=9)
+        self.assertLess(abs(s["growth_rate_per_s"] - 1.7), 3 * s["growth_rate_stderr_per_s"])
+        self.assertGreaterEqual(s["fit_points"], 8)
+        self.assertFalse(s["dominant_disagrees"])
+        self.assertEqual(s["spectrum_basis_name"], "box")
+        # The interface reaches the region's edge before 0.4 lambda: the regime ends there.
+        self.assertEqual(s["linear_regime_end_reason"],
+                         "the interface nears the top or bottom of the region")
+        self.assertEqual([n["k_per_mm"] for n in s["k_c_neighbours"]], [0.01, 0.02])
+        for m in s["modes"]:
+            self.assertLess(m["growth_rate_per_s"], 2.0)
+            self.assertIsNotNone(self.truth_of(truth, m["k_per_mm"]), m)
+
+    def test_odd_wall_mode_does_not_leak(self):
+        # Was: with an odd wall mode present all 14 box modes "grew" at ~2.0 1/s and k_c came out
+        # 0.065 1/mm. Wall mode 5 (k = 0.0125 1/mm) at 2.0 1/s, box mode 3 = wall mode 6 at 1.7.
+        s, truth = synth_and_analyse(self.tmp, "wall5", "3:1.7:0.003:0.3:0,w5:2.0:0.002:0.3",
+                                     "--seed", 3)
+        self.assertEqual(s["spectrum_basis_name"], "wall")
+        self.assertAlmostEqual(s["k_c_per_mm"], 0.0125, places=9)
+        self.assertLess(abs(s["growth_rate_per_s"] - 2.0), 3 * s["growth_rate_stderr_per_s"])
+        self.assertEqual(sorted(round(m["k_per_mm"], 6) for m in s["modes"]), [0.0125, 0.015])
+        for m in s["modes"]:
+            n = self.truth_of(truth, m["k_per_mm"])
+            self.assertLess(abs(m["growth_rate_per_s"] - n), 3 * m["growth_rate_stderr_per_s"])
+
+    def test_error_bars_cover_with_correlated_fluctuations(self):
+        # Was: truth within +-2 s.e. in 36 % of fits under AR(1) interface fluctuations. One run
+        # here (the coverage statistics are the calibration ctest's job): wall modes 4, 6, 7 and
+        # 0.3 mm rms AR(1) fluctuations with tau = 0.4 s; every fitted rate within 3 s.e.
+        s, truth = synth_and_analyse(
+            self.tmp, "ar1", "w4:1.5:0.004:0.3,w6:1.7:0.003:0.3,w7:1.6:0.003:0.3", "--seed", 5,
+            "--fluct-mm", 0.3, "--fluct-tau-s", 0.4)
+        self.assertAlmostEqual(s["k_c_per_mm"], 6 / 400, places=9)
+        self.assertIn("AR(1)", s["error_method"])
+        self.assertGreater(s["onset_stderr_s"], 0)
+        fitted = 0
+        for m in s["modes"]:
+            n = self.truth_of(truth, m["k_per_mm"])
+            self.assertIsNotNone(n, m)
+            self.assertLess(abs(m["growth_rate_per_s"] - n), 3 * m["growth_rate_stderr_per_s"], m)
+            fitted += 1
+        self.assertGreaterEqual(fitted, 2)
+
+
 class ImagesEndToEnd(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -39,8 +122,10 @@ class ImagesEndToEnd(unittest.TestCase):
             cls.truth = json.load(f)
         cls.out = os.path.join(cls.tmp, "r.h5")
         cls.summary = os.path.join(cls.tmp, "s.json")
+        # The modes are box modes with random phases (sin and cos parts): --basis box.
         cls.result = run("images", cls.frames, "--px-per-mm", 2, "--fps", 16, "--roi", "4,0,400,240",
-                         "--max-k-per-mm", 0.05, "--out", cls.out, "--summary", cls.summary)
+                         "--max-k-per-mm", 0.05, "--basis", "box", "--out", cls.out,
+                         "--summary", cls.summary)
         with open(cls.summary) as f:
             cls.s = json.load(f)
 

@@ -117,6 +117,15 @@ void validate(const SynthOptions& o) {
   if (!(o.noise_sd >= 0.0) || !(o.highlights_per_mpx >= 0.0) || o.highlight_radius_px < 0) {
     throw InputError("noise and highlights must be >= 0");
   }
+  if (!(o.fluct_rms_m >= 0.0) || !std::isfinite(o.fluct_rms_m)) {
+    throw InputError("--fluct-mm: expected an rms >= 0 mm");
+  }
+  if (!(o.fluct_tau_s >= 0.0) || !std::isfinite(o.fluct_tau_s)) {
+    throw InputError("--fluct-tau-s: expected a correlation time >= 0 s");
+  }
+  if (o.fluct_modes < 1 || o.fluct_modes > 10000) {
+    throw InputError("--fluct-modes: expected 1..10000, got " + std::to_string(o.fluct_modes));
+  }
   if (o.modes.empty()) throw InputError("--modes: expected at least one mode");
   for (std::size_t i = 0; i < o.modes.size(); ++i) {
     const SynthMode& m = o.modes[i];
@@ -152,16 +161,51 @@ double frame_time_s(const SynthOptions& o, std::size_t frame) {
   return static_cast<double>(frame) / o.fps;
 }
 
-double model_z_m(const SynthOptions& o, double x_m, double t_s) {
+std::vector<double> fluctuation_m(const SynthOptions& o, std::size_t frame) {
+  std::vector<double> xi;
+  if (!(o.fluct_rms_m > 0.0) || o.fluct_modes < 1) return xi;
+  // A stream of its own (not the per-frame pixel streams): the process is sequential in frames,
+  // replayed from frame 0 (J x frames draws, negligible beside rendering).
+  std::seed_seq seq{static_cast<std::uint32_t>(o.seed), static_cast<std::uint32_t>(o.seed >> 32),
+                    0xf1c7u};
+  std::mt19937_64 rng(seq);
+  std::normal_distribution<double> g(0.0, 1.0);
+  // A cosine of amplitude c has variance c^2 / 2 over x: split the variance over J modes.
+  const double sd = o.fluct_rms_m * std::sqrt(2.0 / o.fluct_modes);
+  const double rho = o.fluct_tau_s > 0.0 ? std::exp(-1.0 / (o.fps * o.fluct_tau_s)) : 0.0;
+  const double innov = std::sqrt(1.0 - rho * rho);
+  xi.resize(static_cast<std::size_t>(o.fluct_modes));
+  for (double& v : xi) v = sd * g(rng);  // stationary start
+  for (std::size_t f = 1; f <= frame; ++f) {
+    for (double& v : xi) v = rho * v + innov * sd * g(rng);
+  }
+  return xi;
+}
+
+namespace {
+
+std::size_t nearest_frame(const SynthOptions& o, double t_s) {
+  return static_cast<std::size_t>(std::max(0L, std::lround(t_s * o.fps)));
+}
+
+double z_with(const SynthOptions& o, double x_m, double t_s, const std::vector<double>& xi) {
   const double L = box_width_m(o);
   double z = mean_height_m(o);
   for (const SynthMode& m : o.modes) {
-    z += m.amplitude_m(t_s) * std::cos(kTwoPi * m.m * x_m / L + m.phase_rad);
+    if (m.wall) {
+      z += m.amplitude_m(t_s) * std::cos(std::numbers::pi * m.m * x_m / L) *
+           (std::cos(m.phase_rad) < 0.0 ? -1.0 : 1.0);
+    } else {
+      z += m.amplitude_m(t_s) * std::cos(kTwoPi * m.m * x_m / L + m.phase_rad);
+    }
+  }
+  for (std::size_t j = 0; j < xi.size(); ++j) {
+    z += xi[j] * std::cos(std::numbers::pi * static_cast<double>(j + 1) * x_m / L);
   }
   return z;
 }
 
-SynthCap overhang_cap(const SynthOptions& o, double t_s) {
+SynthCap cap_with(const SynthOptions& o, double t_s, const std::vector<double>& xi) {
   SynthCap cap;
   if (!o.overhang) return cap;
   const int cols = o.width_px - 2 * o.wall_px;
@@ -169,7 +213,7 @@ SynthCap overhang_cap(const SynthOptions& o, double t_s) {
   double best_x = 0.0;
   for (int c = 0; c < cols; ++c) {
     const double x = (c + 0.5) / o.px_per_m;
-    const double z = model_z_m(o, x, t_s);
+    const double z = z_with(o, x, t_s, xi);
     if (c == 0 || z < best_z) {
       best_z = z;
       best_x = x;
@@ -185,6 +229,16 @@ SynthCap overhang_cap(const SynthOptions& o, double t_s) {
   return cap;
 }
 
+}  // namespace
+
+double model_z_m(const SynthOptions& o, double x_m, double t_s) {
+  return z_with(o, x_m, t_s, fluctuation_m(o, nearest_frame(o, t_s)));
+}
+
+SynthCap overhang_cap(const SynthOptions& o, double t_s) {
+  return cap_with(o, t_s, fluctuation_m(o, nearest_frame(o, t_s)));
+}
+
 bool is_heavy_at(const SynthOptions& o, const SynthCap& cap, double x_m, double z_m,
                  double t_s) {
   if (z_m > model_z_m(o, x_m, t_s)) return true;
@@ -195,13 +249,14 @@ bool is_heavy_at(const SynthOptions& o, const SynthCap& cap, double x_m, double 
 
 SynthTruth truth_columns(const SynthOptions& o, std::size_t frame, int wall_exclusion_px) {
   const double t = frame_time_s(o, frame);
-  const SynthCap cap = overhang_cap(o, t);
+  const std::vector<double> xi = fluctuation_m(o, frame);
+  const SynthCap cap = cap_with(o, t, xi);
   const int cols = o.width_px - 2 * o.wall_px;
   const double h_m = o.height_px / o.px_per_m;
   SynthTruth truth;
   for (int c = wall_exclusion_px; c < cols - wall_exclusion_px; ++c) {
     const double x = (c + 0.5) / o.px_per_m;
-    double z = model_z_m(o, x, t);
+    double z = z_with(o, x, t, xi);
     double deepest = z;
     bool overhang = false;
     double bottom = 0.0;
@@ -232,13 +287,14 @@ cv::Mat render_frame(const SynthOptions& o, std::size_t frame) {
   const int cols = W - 2 * wall;
   const double ppm = o.px_per_m;
   std::mt19937_64 rng = frame_rng(o.seed, frame);
-  const SynthCap cap = overhang_cap(o, t);
+  const std::vector<double> xi = fluctuation_m(o, frame);
+  const SynthCap cap = cap_with(o, t, xi);
 
   // Model height (px above the bottom edge) at every interior column centre; disc centres
   // between columns interpolate linearly (the model varies on the scale of the box, not px).
   std::vector<double> zcol(static_cast<std::size_t>(cols));
   for (int c = 0; c < cols; ++c) {
-    zcol[static_cast<std::size_t>(c)] = model_z_m(o, (c + 0.5) / ppm, t) * ppm;
+    zcol[static_cast<std::size_t>(c)] = z_with(o, (c + 0.5) / ppm, t, xi) * ppm;
   }
   const auto z_px_at = [&](double x_px) {  // x_px from the left wall, continuous
     const double u = std::clamp(x_px - 0.5, 0.0, static_cast<double>(cols - 1));

@@ -155,7 +155,8 @@ std::string truth_json(const SynthOptions& o, const SynthWriteOptions& w) {
     if (m.n_per_s > o.modes[dominant].n_per_s) dominant = i;
     modes.push_back({{"m", m.m},
                      {"k_per_mm", m.k_per_m(L) / mm},
-                     {"wavelength_mm", L / m.m * mm},
+                     {"wavelength_mm", 1.0 / m.k_per_m(L) * mm},
+                     {"wall", m.wall},
                      {"n_per_s", m.n_per_s},
                      {"A0_mm", m.a0_m * mm},
                      {"plateau_mm", m.plateau_m * mm},
@@ -172,6 +173,9 @@ std::string truth_json(const SynthOptions& o, const SynthWriteOptions& w) {
   j["file_format"] = w.format;
   j["seed"] = o.seed;
   j["fps"] = o.fps;
+  j["fluctuations"] = {{"rms_mm", o.fluct_rms_m * mm},
+                       {"tau_s", o.fluct_tau_s},
+                       {"wall_modes", o.fluct_modes}};
   j["frame_count"] = o.frames;
   json frames = json::array();
   for (std::size_t f = 0; f < o.frames; ++f) {

@@ -120,6 +120,60 @@ TEST(SynthModel, TruthIsTheCosineSumAtColumnCentres) {
   }
 }
 
+TEST(SynthModel, WallModeHasZeroSlopeAtTheWallsAndHalfTheBoxWavenumber) {
+  SynthOptions o;
+  SynthMode m;
+  m.m = 5;
+  m.wall = true;
+  m.plateau_m = 1e-3;
+  m.a0_m = 1e-9;
+  o.modes = {m};
+  const double L = box_width_m(o);
+  EXPECT_DOUBLE_EQ(m.k_per_m(L), 5 / (2 * L));
+  const double h = 1e-7;
+  for (double x : {0.0 + h, L - h}) {
+    const double slope = (model_z_m(o, x + h, 0) - model_z_m(o, x - h, 0)) / (2 * h);
+    EXPECT_NEAR(slope, 0.0, 1e-3) << x;
+  }
+  // cos(5 pi x / L): +a at the left wall, -a at the right (odd m).
+  EXPECT_NEAR(model_z_m(o, 0, 0) - mean_height_m(o), 1e-3, 1e-9);
+  EXPECT_NEAR(model_z_m(o, L, 0) - mean_height_m(o), -1e-3, 1e-9);
+}
+
+TEST(SynthModel, FluctuationsAreAr1WithTheRequestedRmsAndCorrelation) {
+  SynthOptions o;
+  o.fps = 25;
+  o.frames = 2000;
+  o.fluct_rms_m = 3e-4;
+  o.fluct_tau_s = 0.4;
+  o.fluct_modes = 4;
+  const auto last = fluctuation_m(o, 1999);
+  ASSERT_EQ(last.size(), 4u);
+  // Replay the series of coefficient 0 (fluctuation_m replays from frame 0; a few hundred frames
+  // are enough for the statistics).
+  std::vector<double> x;
+  for (std::size_t f = 0; f < 600; ++f) x.push_back(fluctuation_m(o, f)[0]);
+  double mean = 0, var = 0, cov = 0;
+  for (double v : x) mean += v;
+  mean /= static_cast<double>(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    var += (x[i] - mean) * (x[i] - mean);
+    if (i > 0) cov += (x[i] - mean) * (x[i - 1] - mean);
+  }
+  const double sd_expected = 3e-4 * std::sqrt(2.0 / 4);
+  EXPECT_NEAR(std::sqrt(var / static_cast<double>(x.size())), sd_expected, 0.3 * sd_expected);
+  EXPECT_NEAR(cov / var, std::exp(-1.0 / (25 * 0.4)), 0.06);
+  o.fluct_tau_s = 0;
+  std::vector<double> w;
+  for (std::size_t f = 0; f < 400; ++f) w.push_back(fluctuation_m(o, f)[1]);
+  double c = 0, v = 0;
+  for (std::size_t i = 1; i < w.size(); ++i) {
+    c += w[i] * w[i - 1];
+    v += w[i] * w[i];
+  }
+  EXPECT_NEAR(c / v, 0.0, 0.15);
+}
+
 TEST(SynthRender, DeterministicPerFrameAndSeed) {
   const SynthOptions o = small_options();
   const cv::Mat a = render_frame(o, 30);

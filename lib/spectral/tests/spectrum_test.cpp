@@ -112,7 +112,9 @@ TEST(Spectrum, WallModesRecoverOddCosineModesThatTheBoxBasisSmears) {
   EXPECT_NEAR(w.amplitude_m[1], 0.001, 1e-12);
   EXPECT_NEAR(w.mean_m, 0.1, 1e-12);
   for (std::size_t m = 0; m < w.amplitude_m.size(); ++m) {
-    if (m != 4 && m != 1) EXPECT_LT(w.amplitude_m[m], 1e-12) << m;
+    if (m != 4 && m != 1) {
+      EXPECT_LT(w.amplitude_m[m], 1e-12) << m;
+    }
   }
   SpectrumAnalyzer box(x, L, {.basis = Basis::BoxModes});
   const auto b = box.analyse(z);

@@ -9,7 +9,12 @@
 // sits on a noise plateau p_m and then grows exponentially; the plateau and the exponential meet
 // at the onset t_on = ln(p_m / A0_m) / n_m (the paper's onset construction, Section 3 / Fig. 12).
 // Mode numbers m need not be integers (modes that do not fit the analysed window: the spectral
-// leakage trap of docs/paper-notes.md). Rates differ per mode.
+// leakage trap of docs/paper-notes.md). Rates differ per mode. A side-wall mode (`wall`) is
+// a_m(t) s_m cos(pi m x / L) instead, s_m = sign of cos(phi_m): zero slope at both walls, k = m/(2L);
+// odd m have no period that fits the box.
+// Optional fluctuations: sum_{j=1..J} xi_j(t) cos(pi j x / L), each xi_j an AR(1) process in
+// frames with correlation exp(-dt / tau) (white for tau = 0), all together `fluct_rms_m` rms
+// over x, drawn from the seed (a granular interface's own time-correlated jitter).
 //
 // Frame layout: `wall_px` columns of near-black wall at both sides inside the frame; the box
 // interior (ROI x = wall_px, y = 0, w = width_px - 2 wall_px, h = height_px) holds the particles:
@@ -40,10 +45,13 @@ struct SynthMode {
   double a0_m = 1e-6;        ///< A0_m: amplitude of the exponential branch at t = 0
   double plateau_m = 1e-4;   ///< p_m: the noise plateau
   double phase_rad = 0.0;    ///< phi_m
+  bool wall = false;         ///< side-wall mode cos(pi m x / L) (k = m / (2L)), see above
 
   double amplitude_m(double t_s) const;  ///< a_m(t)
   double onset_s() const;                ///< ln(p_m / A0_m) / n_m
-  double k_per_m(double box_width_m) const { return m / box_width_m; }  ///< cycles per m
+  double k_per_m(double box_width_m) const {  ///< cycles per m
+    return wall ? m / (2.0 * box_width_m) : m / box_width_m;
+  }
 };
 
 /// Modes 2..6 with an Eq. (10)-shaped n(k) peaking at mode `m_c` with n(k_c) = n_c:
@@ -67,6 +75,10 @@ struct SynthOptions {
 
   std::size_t frames = 150;
   double fps = 25.0;
+
+  double fluct_rms_m = 0.0;   ///< rms over x of the AR(1) fluctuations (0: none)
+  double fluct_tau_s = 0.0;   ///< their correlation time (0: white in time)
+  int fluct_modes = 20;       ///< wall modes j = 1..J that carry them
 
   double d_heavy_m = 1.16e-3;  ///< the paper's simulation particles
   double d_light_m = 1.70e-3;
@@ -97,7 +109,10 @@ double mean_height_m(const SynthOptions& o);  ///< z0 (mid-height when z0_m < 0)
 Roi interior_roi(const SynthOptions& o);      ///< {wall_px, 0, width_px - 2 wall_px, height_px}
 double frame_time_s(const SynthOptions& o, std::size_t frame);  ///< frame / fps
 
-/// The smooth model z(x, t) (no cap), x from the left wall.
+/// The fluctuation coefficients xi_j (j = 1..J) at a frame (empty when fluct_rms_m is 0).
+std::vector<double> fluctuation_m(const SynthOptions& o, std::size_t frame);
+
+/// The smooth model z(x, t) (no cap), x from the left wall; fluctuations of the frame nearest t.
 double model_z_m(const SynthOptions& o, double x_m, double t_s);
 
 /// The mushroom cap: an ellipse of heavy centred on the tip (x, z) of the deepest heavy finger
