@@ -97,7 +97,10 @@ GrowthAnalysis analyse_growth(const AmplitudeHistory& h, const FitOptions& optio
   for (std::size_t m = 0; m < out.modes.size(); ++m) {
     const auto& f = out.modes[m];
     if (f.status != ModeStatus::Grew) continue;
-    if (!out.kc_index || f.n_per_s > out.modes[*out.kc_index].n_per_s) out.kc_index = m;
+    // Ranked by the lower end of n +- 2 s.e.: a rate known only roughly (a short or noisy
+    // window, leakage from a neighbour) does not win by its noise.
+    auto lower = [](const ModeFit& x) { return x.n_per_s - 2.0 * x.n_stderr_per_s; };
+    if (!out.kc_index || lower(f) > lower(out.modes[*out.kc_index])) out.kc_index = m;
   }
   out.dominant_index.resize(T, 0);
   for (std::size_t t = 0; t < T; ++t) {

@@ -6,7 +6,7 @@
 //
 // k_c is the fastest of the modes with status Grew, i.e. whose rate exceeds min_significance
 // calibrated standard errors over a window of at least min_points samples and min_efolds
-// e-foldings (FitOptions). The linear regime of the whole interface ends at the first of: any
+// e-foldings (FitOptions), ranked by n - 2 s.e. (the fastest with confidence). The linear regime of the whole interface ends at the first of: any
 // mode reaching max_amplitude_per_wavelength of its wavelength (mode coupling then feeds
 // harmonics), and `edge_end_s` (from the interface: it nears the top or bottom of the region).
 #include <cstddef>
