@@ -224,6 +224,10 @@ def file_section(r, figs):
     out.append(html_table(prov, cls="text"))
     for n in r.notes:
         out.append(f'<div class="note">{esc(r.name)}: {esc(n)}</div>')
+    # The paper's puzzle (docs/theory.md): Eq. (8) cannot give the measured rate for any eta.
+    puzzle = r.summary.get("note") if isinstance(r.summary, dict) else None
+    if puzzle:
+        out.append(f'<div class="note puzzle"><b>Theory vs measurement:</b> {esc(puzzle)}</div>')
     out.append("<h3>Numbers (summary)</h3>")
     out.append(html_table(numbers.summary_rows(r)))
     out.append(modes_table(r))

@@ -68,6 +68,15 @@ def summary_rows(r):
          + chi2(s.get("eta_fit_chi2_reduced"))),
         ("Eq. (8) n(k_c) with η from Eq. (12)",
          with_unit(s.get("eq8_n_at_k_c_with_eta_from_lambda_per_s"), "s⁻¹")),
+        ("onset standard error", with_unit(s.get("onset_stderr_s"), "s")),
+        ("standard errors of η (Eq. 12 / Eq. 8 fit)",
+         with_unit(s.get("eta_from_lambda_stderr_pa_s"), "Pa·s") + " / "
+         + with_unit(s.get("eta_from_dispersion_fit_stderr_pa_s"), "Pa·s")),
+        ("Eq. (8) n_max with its peak at k_c (every η and φ)",
+         with_unit(s.get("eq8_n_max_with_peak_at_k_c_per_s"), "s⁻¹")),
+        ("gravity for which Eq. (8) gives the measured n(k_c)",
+         with_unit(s.get("g_eff_to_match_measured_m_s2"), "m/s²")),
+        ("largest-amplitude mode differs from k_c", yes_no(s.get("dominant_disagrees"))),
         ("one mode stays dominant", yes_no(s.get("dominant_mode_constant"))
          + (f" (k_c largest in {num(100 * s['dominant_is_kc_fraction'], 3)} % of its window)"
             if finite(s.get("dominant_is_kc_fraction")) else "")),
