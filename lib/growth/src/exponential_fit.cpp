@@ -166,6 +166,65 @@ double lag1(const std::vector<double>& e) {
   return den > 0 ? num / den : 0.0;
 }
 
+// Expected lag-one autocorrelation (ratio of expectations) of an AR(1) series with correlation
+// `rho` and N samples after a straight line is removed by least squares:
+//   E[r] ~ tr(M L M R) / tr(M R),
+// M = I - Q Q^T the residual projector (Q orthonormal basis of {1, i}), L the symmetric lag-one
+// matrix (1/2 on both off-diagonals), R_ij = rho^|i-j|. O(N) via the AR recursion for R q. For
+// a correlation time comparable to the series this is far from the first-order rho - (1 + 3 rho)/N,
+// which is why the estimates below invert it exactly instead.
+double expected_lag1(double rho, std::size_t N) {
+  const auto n = static_cast<double>(N);
+  std::vector<double> q0(N, 1.0 / std::sqrt(n)), q1(N);
+  double mean = 0.5 * (n - 1), norm = 0;
+  for (std::size_t i = 0; i < N; ++i) {
+    q1[i] = static_cast<double>(i) - mean;
+    norm += q1[i] * q1[i];
+  }
+  for (double& v : q1) v /= std::sqrt(norm);
+  auto Rmul = [&](const std::vector<double>& q) {
+    std::vector<double> f(N), b(N), out(N);
+    for (std::size_t i = 0; i < N; ++i) f[i] = q[i] + (i ? rho * f[i - 1] : 0.0);
+    for (std::size_t i = N; i-- > 0;) b[i] = q[i] + (i + 1 < N ? rho * b[i + 1] : 0.0);
+    for (std::size_t i = 0; i < N; ++i) out[i] = f[i] + b[i] - q[i];
+    return out;
+  };
+  auto Lmul = [&](const std::vector<double>& q) {
+    std::vector<double> out(N, 0.0);
+    for (std::size_t i = 0; i < N; ++i) {
+      if (i > 0) out[i] += 0.5 * q[i - 1];
+      if (i + 1 < N) out[i] += 0.5 * q[i + 1];
+    }
+    return out;
+  };
+  auto dot = [&](const std::vector<double>& a, const std::vector<double>& b) {
+    double d = 0;
+    for (std::size_t i = 0; i < N; ++i) d += a[i] * b[i];
+    return d;
+  };
+  const std::vector<double>* Q[2] = {&q0, &q1};
+  std::vector<double> RQ[2] = {Rmul(q0), Rmul(q1)}, LQ[2] = {Lmul(q0), Lmul(q1)};
+  double tr_mr = n, tr_mlmr = (n - 1) * rho;
+  for (int a = 0; a < 2; ++a) {
+    tr_mr -= dot(*Q[a], RQ[a]);
+    tr_mlmr -= 2 * dot(LQ[a], RQ[a]);  // tr(P L R) + tr(L P R)
+    for (int b = 0; b < 2; ++b) tr_mlmr += dot(*Q[a], LQ[b]) * dot(*Q[b], RQ[a]);
+  }
+  return tr_mr > 0 ? tr_mlmr / tr_mr : 0.0;
+}
+
+// The AR(1) correlation whose expected lag-one estimate (line removed, N samples) is r.
+double unbiased_lag1(double r, std::size_t N, double max_rho) {
+  if (N < 4 || !(r > expected_lag1(0.0, N))) return 0.0;
+  if (r >= expected_lag1(max_rho, N)) return max_rho;
+  double lo = 0.0, hi = max_rho;
+  for (int it = 0; it < 40; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (expected_lag1(mid, N) < r ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 Gls fit_gls(const GlsInput& in, double max_rho, std::optional<double> fixed_rho = std::nullopt,
             std::optional<std::pair<double, double>> start = std::nullopt,
             double min_rho = 0.0) {
@@ -209,8 +268,8 @@ Gls fit_gls(const GlsInput& in, double max_rho, std::optional<double> fixed_rho 
     if (rho > 0 && !gls_at(in, rho, c, n, s2, cov, &resid)) return g;
     for (int it = 0; it < 6; ++it) {
       const double r = lag1(resid);
-      const double next = std::clamp(
-          std::max(r + (1.0 + 4.0 * r) / static_cast<double>(N), min_rho), 0.0, max_rho);
+      const double next =
+          std::clamp(std::max(unbiased_lag1(r, N, max_rho), min_rho), 0.0, max_rho);
       if (std::abs(next - rho) < 1e-3) break;
       rho = next;
       if (!gls_at(in, rho, c, n, s2, cov, &resid)) return g;
@@ -260,11 +319,11 @@ double pooled_noise_correlation(std::span<const double> t,
   }
   if (segments == 0) return 0.0;
   const double r2 = num / den;
-  const double mean_len = samples / segments;
-  // Bias of a lag-one estimate after removing a line from a series of length b: about
-  // (1 + 3 r) / b, r the correlation being estimated.
-  const double corrected = std::clamp(r2 + (1.0 + 3.0 * r2) / mean_len, 0.0, 1.0);
-  return std::min(std::sqrt(corrected), max_correlation);
+  const auto mean_len = static_cast<std::size_t>(std::lround(samples / segments));
+  // The bias of a lag-one estimate after removing a line, inverted exactly for the mean
+  // segment length (A^2 has correlation rho^2 per step).
+  const double cap2 = max_correlation * max_correlation;
+  return std::min(std::sqrt(unbiased_lag1(r2, mean_len, cap2)), max_correlation);
 }
 
 const char* fit_method_description() {
@@ -373,8 +432,9 @@ ModeFit fit_mode(std::span<const double> t, std::span<const double> a, double k_
     std::vector<double> d(best_b);
     for (std::size_t i = 0; i < best_b; ++i) d[i] = sq[i] - (trend.intercept + trend.slope * t[i]);
     const double r2 = lag1(d);
-    rho_plateau = std::sqrt(std::clamp(r2 + (1.0 + 3.0 * r2) / bd, 0.0, 1.0));
-    rho_plateau = std::min(rho_plateau, o.max_correlation);
+    // A^2 has correlation rho^2 per step: invert for rho^2, then take the root.
+    const double cap2 = o.max_correlation * o.max_correlation;
+    rho_plateau = std::min(std::sqrt(unbiased_lag1(r2, best_b, cap2)), o.max_correlation);
   }
   if (noise_correlation) rho_plateau = std::max(rho_plateau, std::min(*noise_correlation, o.max_correlation));
   const double b_eff = std::max(1.0, bd * (1 - r_plateau) / (1 + r_plateau));
