@@ -87,6 +87,24 @@ class SynthFramesTest(unittest.TestCase):
         self.assertIn(flag, lines[0])
         self.assertTrue(lines[0].startswith("fingering: error: "), lines[0])
 
+    def test_wall_modes_and_correlated_fluctuations(self):
+        r = self.synth("--seed", "2", "--modes", "w5:1.5:0.004:0.3,3:1.7:0.003:0.3",
+                       "--fluct-mm", "0.3", "--fluct-tau-s", "0.4", "--fluct-modes", "10")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(self.out, "truth.json")) as f:
+            truth = json.load(f)
+        wall, box = truth["modes"]
+        # A wall mode cos(5 pi x / L) has k = 5 / (2 L); a box mode k = m / L (L = 100 mm).
+        self.assertTrue(wall["wall"])
+        self.assertAlmostEqual(wall["k_per_mm"], 5 / 200.0)
+        self.assertAlmostEqual(wall["wavelength_mm"], 40.0)
+        self.assertFalse(box["wall"])
+        self.assertAlmostEqual(box["k_per_mm"], 3 / 100.0)
+        self.assertEqual(truth["fluctuations"], {"rms_mm": 0.3, "tau_s": 0.4, "wall_modes": 10})
+        self.assert_bad(self.synth("--fluct-mm", "-1", "--force"), "--fluct-mm")
+        self.assert_bad(self.synth("--fluct-tau-s", "-0.5", "--force"), "--fluct-tau-s")
+        self.assert_bad(self.synth("--fluct-modes", "0", "--force"), "--fluct-modes")
+
     def test_writes_frames_and_truth(self):
         r = self.synth("--seed", "7")
         self.assertEqual(r.returncode, 0, r.stderr)
