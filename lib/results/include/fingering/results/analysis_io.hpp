@@ -26,7 +26,8 @@ struct Provenance {
 void write_provenance(const Group& root, const Provenance& p);
 /// /interface: x_mm, time_s, z_mm (T x N), valid (T x N).
 Group write_interface(const Group& root, const InterfaceHistory& h);
-/// /spectra, /growth and /theory from the shared analysis.
+/// /spectra, /growth and /theory from the shared analysis. Only stores: every number, including
+/// the theory curves, is computed by the analysis (lib/growth).
 void write_analysis(const Group& root, const growth::InterfaceAnalysis& a,
                     const growth::AnalysisOptions& options);
 
