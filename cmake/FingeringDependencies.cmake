@@ -37,6 +37,12 @@ fingering_require(CLI11_FOUND "CLI11" "libcli11-dev")
 find_package(nlohmann_json 3 QUIET CONFIG)
 fingering_require(nlohmann_json_FOUND "nlohmann_json" "nlohmann-json3-dev")
 
+find_package(tomlplusplus 3 QUIET CONFIG)
+fingering_require(tomlplusplus_FOUND "toml++" "libtomlplusplus-dev")
+
+find_package(OpenMP QUIET COMPONENTS CXX)
+fingering_require(OpenMP_CXX_FOUND "OpenMP (C++)" "g++ (libgomp)")
+
 find_package(Threads REQUIRED)
 
 if(FINGERING_BUILD_TESTS)

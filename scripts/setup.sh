@@ -10,7 +10,7 @@ packages=(
   g++ cmake ninja-build pkg-config
   # libraries (find_package / pkg-config in CMakeLists.txt)
   libopencv-dev libfftw3-dev libgsl-dev libnlopt-cxx-dev libhdf5-dev libeigen3-dev
-  libcli11-dev nlohmann-json3-dev libgtest-dev
+  libcli11-dev nlohmann-json3-dev libgtest-dev libtomlplusplus-dev
   # the external DEM engine whose dumps we read and whose decks we export
   liggghts
   # report scripts (run under Debian's /usr/bin/python3)

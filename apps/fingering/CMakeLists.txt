@@ -3,7 +3,7 @@
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 add_executable(fingering main.cpp analysis_flags.cpp ${command_sources})
 target_link_libraries(fingering PRIVATE fingering::core CLI11::CLI11 nlohmann_json::nlohmann_json)
-foreach(module theory spectral growth imaging particles coarsegrain phases results)
+foreach(module theory spectral growth imaging particles coarsegrain phases results dem)
   if(TARGET fingering::${module})
     target_link_libraries(fingering PRIVATE fingering::${module})
   endif()

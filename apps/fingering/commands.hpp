@@ -17,5 +17,6 @@ void register_images(CLI::App& app, Runner& run, const std::vector<std::string>&
 void register_dumps(CLI::App& app, Runner& run, const std::vector<std::string>& argv);
 void register_synth(CLI::App& app, Runner& run);
 void register_report(CLI::App& app, Runner& run);
+void register_simulate(CLI::App& app, Runner& run);
 
 }  // namespace fingering::app

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   app::register_images(app, run, args);
   app::register_dumps(app, run, args);
   app::register_report(app, run);
+  app::register_simulate(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

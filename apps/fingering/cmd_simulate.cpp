@@ -1,0 +1,108 @@
+// fingering simulate: the toolkit's DEM engine (lib/dem, docs/generator.md) on the paper's
+// shaken binary bed. Writes a run folder that `fingering dumps` reads as it is.
+//
+//   fingering simulate --preset small --out runs/small
+//   fingering simulate --config run.toml --set contact.friction=0.1 --out runs/mu01
+//   fingering simulate --initial settled.txt --set duration_s=0.02 --out runs/x
+//   fingering simulate --resume runs/small
+//   fingering simulate --preset paper --export-liggghts decks/paper
+//   fingering simulate --print-config --preset paper
+//
+// Steps: 1. the config: preset, then --config, then each --set (later wins), checked;
+// 2. one action: print, export, resume or a fresh run.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "fingering/core/error.hpp"
+#include "fingering/dem/config.hpp"
+#include "fingering/dem/liggghts_export.hpp"
+#include "fingering/dem/run.hpp"
+
+namespace fingering::app {
+namespace {
+
+struct SimulateFlags {
+  std::string preset;
+  std::filesystem::path config;
+  std::vector<std::string> sets;
+  std::filesystem::path out;
+  std::filesystem::path initial;
+  std::filesystem::path resume;
+  std::filesystem::path export_dir;
+  bool print_config = false;
+  bool force = false;
+  bool quiet = false;
+};
+
+dem::Config build_config(const SimulateFlags& f) {
+  dem::Config c = dem::preset_config(f.preset.empty() ? "small" : f.preset);
+  if (!f.config.empty()) dem::load_toml_file(c, f.config);
+  for (const std::string& s : f.sets) dem::apply_set(c, s);
+  dem::validate(c);
+  return c;
+}
+
+int run_simulate(const SimulateFlags& f) {
+  dem::RunOptions opt;
+  opt.force = f.force;
+  opt.quiet = f.quiet;
+  if (!f.resume.empty()) {
+    if (!f.out.empty() || !f.initial.empty() || !f.export_dir.empty() || f.print_config)
+      throw InputError("--resume: takes no --out, --initial, --export-liggghts or --print-config");
+    std::optional<dem::Config> check;
+    if (!f.preset.empty() || !f.config.empty() || !f.sets.empty()) check = build_config(f);
+    const dem::RunSummary s = dem::run_resume(f.resume, check, opt);
+    if (!f.quiet)
+      std::fprintf(stderr, "simulate: resumed %s to step %lld (%zu particles)\n", f.resume.c_str(),
+                   static_cast<long long>(s.steps), s.particles);
+    return 0;
+  }
+  dem::Config c = build_config(f);
+  if (f.print_config) {
+    std::fputs(dem::describe(c).c_str(), stdout);
+    return 0;
+  }
+  if (!f.export_dir.empty()) {
+    dem::export_liggghts(c, f.export_dir, f.initial.empty() ? std::nullopt
+                                                             : std::optional(f.initial), f.force);
+    if (!f.quiet) std::fprintf(stderr, "simulate: LIGGGHTS deck written to %s\n", f.export_dir.c_str());
+    if (f.out.empty()) return 0;
+  }
+  if (f.out.empty()) throw InputError("--out: an output folder is required (or --print-config, --export-liggghts, --resume)");
+  opt.out_dir = f.out;
+  if (!f.initial.empty()) opt.initial = f.initial;
+  const dem::RunSummary s = dem::run_fresh(c, opt);
+  if (!f.quiet)
+    std::fprintf(stderr, "simulate: %zu particles, %lld steps of %.3g s, %zu snapshots, %.3g particle-steps/s -> %s\n",
+                 s.particles, static_cast<long long>(s.steps), s.dt, s.snapshots,
+                 s.particle_steps_per_s, f.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void register_simulate(CLI::App& app, Runner& run) {
+  auto flags = std::make_shared<SimulateFlags>();
+  CLI::App* sub = app.add_subcommand("simulate", "DEM simulation of the shaken binary bed (docs/generator.md)");
+  sub->add_option("--preset", flags->preset, "small (reduced bed) or paper (Section 2B)")
+      ->check(CLI::IsMember({"small", "paper"}));
+  sub->add_option("--config", flags->config, "TOML configuration (keys: --print-config)")->check(CLI::ExistingFile);
+  sub->add_option("--set", flags->sets, "key=value override (repeatable), e.g. contact.friction=0.1");
+  sub->add_option("--out", flags->out, "run folder to write");
+  sub->add_option("--initial", flags->initial, "initial particles: LIGGGHTS dump custom or toolkit HDF5")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--resume", flags->resume, "continue the run in this folder from its checkpoint")
+      ->check(CLI::ExistingDirectory);
+  sub->add_option("--export-liggghts", flags->export_dir, "write a LIGGGHTS 3.8 deck of the set-up here");
+  sub->add_flag("--print-config", flags->print_config, "print every key: value, unit, meaning");
+  sub->add_flag("--force", flags->force, "overwrite an existing folder; accept dt above the stability limit");
+  sub->add_flag("--quiet", flags->quiet, "no progress line");
+  sub->callback([flags, &run] { run = [flags] { return run_simulate(*flags); }; });
+}
+
+}  // namespace fingering::app

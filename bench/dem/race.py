@@ -1,0 +1,122 @@
+#!/usr/bin/python3
+"""DEM race: `fingering simulate` against Debian's LIGGGHTS 3.8 on the same vibrated, settled
+binary bed (~20,000 particles, 100 x 10 mm, two 20 mm layers), same contact model
+(hertz tangential history), dt 1e-5 s, skin 0.2 mm, A = 1 mm, f = 10 Hz.
+
+  /usr/bin/python3 bench/dem/race.py --bin build/release/apps/fingering/fingering [--steps 2000]
+
+1. settles the bed once with fingering (cached in --work), 2. runs the vibrated bed from that
+state with fingering on 1 and 2 threads and LIGGGHTS (exported deck, same initial particles) on
+1 and 2 MPI ranks, interleaved, best of --repeats, 3. prints particle-steps/s and the ratios,
+and the paper preset's particle count with its projected wall time for 5 s simulated."""
+import argparse
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+
+BED = """
+duration_s = {duration}
+dt_s = 1e-5
+snapshot_interval_s = {duration}
+checkpoint_interval_s = 100.0
+log_interval_s = {duration}
+seed = 1
+threads = {threads}
+skin_m = 2e-4
+[container]
+width_m = 0.1
+depth_m = 0.01
+height_m = 0.1
+[vibration]
+amplitude_m = 0.001
+frequency_hz = 10.0
+[light]
+layer_height_m = 0.02
+[heavy]
+layer_height_m = 0.02
+[insertion]
+settle_time_s = {settle}
+[output]
+compression_level = 0
+"""
+
+
+def sh(cmd, **kw):
+    p = subprocess.run(cmd, capture_output=True, text=True, **kw)
+    if p.returncode != 0:
+        sys.exit(f"failed: {' '.join(cmd)}\n{p.stderr[-3000:]}")
+    return p
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--bin", required=True)
+    ap.add_argument("--work", default="/tmp/fingering_dem_race")
+    ap.add_argument("--steps", type=int, default=2000)
+    ap.add_argument("--repeats", type=int, default=2)
+    ap.add_argument("--settle", type=float, default=0.25)
+    a = ap.parse_args()
+    os.makedirs(a.work, exist_ok=True)
+    settled = os.path.join(a.work, "settled", "particles.h5")
+    if not os.path.exists(settled):
+        cfg = os.path.join(a.work, "settle.toml")
+        with open(cfg, "w") as f:
+            f.write(BED.format(duration=1e-5, threads=2, settle=a.settle))
+        t0 = time.time()
+        sh([a.bin, "simulate", "--config", cfg, "--out", os.path.join(a.work, "settled"), "--force", "--quiet"])
+        print(f"settled the bed in {time.time() - t0:.0f} s", flush=True)
+    duration = a.steps * 1e-5
+    results = {}
+    for rep in range(a.repeats):
+        for threads in (1, 2):
+            cfg = os.path.join(a.work, f"run{threads}.toml")
+            with open(cfg, "w") as f:
+                f.write(BED.format(duration=duration, threads=threads, settle=a.settle))
+            out = os.path.join(a.work, f"fingering{threads}")
+            p = sh([a.bin, "simulate", "--config", cfg, "--initial", settled, "--out", out, "--force"])
+            m = re.search(r"(\d+) particles, (\d+) steps.* ([0-9.e+]+) particle-steps/s", p.stderr)
+            n, rate = int(m.group(1)), float(m.group(3))
+            results.setdefault(f"fingering {threads} thread(s)", []).append(rate)
+        deck = os.path.join(a.work, "deck")
+        cfg = os.path.join(a.work, "run1.toml")
+        sh([a.bin, "simulate", "--config", cfg, "--initial", settled, "--export-liggghts", deck, "--force", "--quiet"])
+        for ranks in (1, 2):
+            cmd = ["liggghts", "-in", "in.fingering", "-screen", "/dev/null", "-log", f"log.{ranks}"]
+            if ranks > 1:
+                cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks)] + cmd
+            sh(cmd, cwd=deck)
+            log = open(os.path.join(deck, f"log.{ranks}")).read()
+            loops = re.findall(r"Loop time of ([0-9.e+]+) on (\d+) procs for (\d+) steps with (\d+) atoms", log)
+            t, _, s, natoms = loops[-1]
+            results.setdefault(f"LIGGGHTS {ranks} rank(s)", []).append(int(natoms) * int(s) / float(t))
+    best = {k: max(v) for k, v in results.items()}
+    print(f"\nparticles: {n}, steps per run: {a.steps}, best of {a.repeats}")
+    print("| code | particle-steps/s |\n| --- | --- |")
+    for k, v in best.items():
+        print(f"| {k} | {v:.3g} |")
+    f1, f2 = best["fingering 1 thread(s)"], best["fingering 2 thread(s)"]
+    l1, l2 = best["LIGGGHTS 1 rank(s)"], best["LIGGGHTS 2 rank(s)"]
+    print(f"\nper core: fingering/LIGGGHTS = {f1 / l1:.2f} (1 core), {f2 / l2:.2f} (2 cores)")
+    print(f"2-thread speed-up: fingering {f2 / f1:.2f}, LIGGGHTS {l2 / l1:.2f}")
+    p = sh([a.bin, "simulate", "--print-config", "--preset", "paper"])
+    # Particle count of the paper preset: the same formula as lib/dem insertion.cpp layer_count.
+    import math
+    vals = dict(re.findall(r"^(\S+) = (\S+)", p.stdout, re.M))
+    g = lambda k: float(vals[k])
+    total = 0
+    for sp in ("light", "heavy"):
+        r = g(f"{sp}.diameter_m") / 2
+        s = g(f"{sp}.size_spread")
+        v = 4 / 3 * math.pi * r ** 3 * (1 + s * s)
+        total += round(g(f"{sp}.layer_height_m") * g("container.width_m") * g("container.depth_m")
+                       * g("insertion.packing_fraction") / v)
+    steps5 = 5.0 / g("dt_s")
+    print(f"\npaper preset: {total} particles; 5 s = {steps5:.0f} steps; projected wall time at the "
+          f"2-thread rate: {total * steps5 / f2 / 3600:.1f} h")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,22 @@
+# dem: the particle engine of `fingering simulate` (Hertz-Mindlin DEM as LIGGGHTS 3.8's
+# `hertz tangential history`), its configuration, checkpoints and run driver. docs/generator.md.
+add_library(fingering_dem
+  src/state.cpp
+  src/contact_law.cpp
+  src/walls.cpp
+  src/neighbor.cpp
+  src/insertion.cpp
+  src/engine.cpp
+  src/config.cpp
+  src/checkpoint.cpp
+  src/run.cpp
+  src/liggghts_export.cpp)
+add_library(fingering::dem ALIAS fingering_dem)
+target_include_directories(fingering_dem PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_compile_features(fingering_dem PUBLIC cxx_std_20)
+target_link_libraries(fingering_dem
+  PUBLIC fingering::core fingering::particles
+  PRIVATE OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus)
+fingering_set_warnings(fingering_dem)
+
+fingering_module_tests(dem OpenMP::OpenMP_CXX)

@@ -1,0 +1,109 @@
+#pragma once
+// The DEM engine: particles (ParticleState), the container (walls.hpp), neighbour lists with
+// contact history (neighbor.hpp), the contact law (contact_law.hpp) and velocity Verlet
+// (integrator.hpp). step() advances one time step; record steps also keep every contact's force
+// for output (snapshot(), contacts()) and the diagnostics.
+//
+// Determinism: every loop over particles is independent per particle except the force sum.
+// Pair forces go into one buffer per thread (static schedule over particles), summed in thread
+// order; so results are identical for the same thread count, and differ between thread counts
+// only by the rounding of that sum.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "fingering/dem/contact_law.hpp"
+#include "fingering/dem/neighbor.hpp"
+#include "fingering/dem/state.hpp"
+#include "fingering/dem/walls.hpp"
+#include "fingering/particles/snapshot.hpp"
+
+namespace fingering::dem {
+
+struct SpeciesInfo {
+  int type = 1;  ///< LIGGGHTS atom type written to snapshots
+  double density = 2500.0;
+  Material material;
+};
+
+struct EngineParams {
+  ContainerGeometry container;
+  std::vector<SpeciesInfo> species;
+  Material wall_material;
+  double restitution = 0.3, friction = 0.3, rolling_friction = 0.0;
+  double wall_restitution = 0.3, wall_friction = 0.3, wall_rolling_friction = 0.0;
+  double gravity = 9.81;  ///< magnitude, along -z
+  double dt = 1e-5;
+  double skin = 2e-4;
+  int threads = 1;
+};
+
+struct Diagnostics {
+  double kinetic_energy = 0.0;     ///< translational + rotational, J
+  std::size_t contacts = 0;        ///< pair contacts (overlap > 0)
+  std::size_t wall_contacts = 0;
+  double max_overlap = 0.0;        ///< m
+  std::array<std::array<double, 3>, kWallCount> wall_force{};  ///< force ON each wall, N
+};
+
+class Engine {
+ public:
+  Engine(EngineParams params, ParticleState state);
+
+  /// Builds the lists and evaluates the forces at the current state without advancing the
+  /// contact history (as LIGGGHTS' setup), so that the first step has F(t0).
+  void prime();
+  /// One velocity-Verlet step. record: keep contact forces and diagnostics of this step.
+  void step(bool record = false);
+
+  double time() const { return static_cast<double>(step_) * params_.dt; }
+  std::int64_t step_count() const { return step_; }
+  void set_step(std::int64_t s) { step_ = s; }
+  /// Replaces the container (e.g. switches vibration on after settling).
+  void set_container(const ContainerGeometry& g);
+
+  const EngineParams& params() const { return params_; }
+  ParticleState& state() { return s_; }
+  const ParticleState& state() const { return s_; }
+  NeighborList& lists() { return lists_; }
+  const NeighborList& lists() const { return lists_; }
+  const Container& container() const { return box_; }
+
+  /// Diagnostics of the last record step (kinetic energy: of the current state).
+  Diagnostics diagnostics() const;
+  /// Elastic energy of the normal springs plus gravitational potential energy, J (tests).
+  double potential_energy() const;
+  double kinetic_energy() const;
+  /// The current state (record step required for contacts).
+  particles::Snapshot snapshot() const;
+  particles::Contacts contacts() const;
+  /// Bytes held by the engine (state, lists, buffers).
+  std::size_t bytes() const;
+
+ private:
+  template <bool Record, bool Kick>
+  void compute_forces();
+  /// Threads pay off only above a few thousand particles (a parallel region costs
+  /// microseconds, much more on a loaded machine).
+  bool parallel() const { return threads_ > 1 && s_.size() >= 2000; }
+
+  EngineParams params_;
+  Container box_;
+  ParticleState s_;
+  NeighborList lists_;
+  std::vector<PairConstants> pair_table_;  ///< species x species
+  std::vector<PairConstants> wall_table_;  ///< per species
+  std::int64_t step_ = 0;
+  int threads_ = 1;
+  std::vector<std::vector<double>> buf_;   ///< per thread: 6 per particle (force, torque)
+  // Record-step outputs.
+  bool recorded_ = false;
+  std::vector<double> pair_force_, wall_force_entry_;
+  std::vector<std::uint8_t> pair_periodic_;
+  std::vector<std::array<double, 3 * kWallCount + 1>> thread_walls_;  // + max overlap
+  std::vector<std::array<std::size_t, 2>> thread_counts_;
+  Diagnostics diag_;
+};
+
+}  // namespace fingering::dem

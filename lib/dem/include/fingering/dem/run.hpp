@@ -1,0 +1,56 @@
+#pragma once
+// The run driver of `fingering simulate`: builds the engine from a Config, makes the initial
+// state (poured and settled layers, or an --initial file), steps it, and writes the run folder:
+//   DIR/config.toml     effective configuration
+//   DIR/particles.h5    snapshots with pair and wall contacts (particles::Hdf5SnapshotWriter)
+//   DIR/particles.xdmf  ParaView/VisIt description of particles.h5
+//   DIR/log.csv         time, energies, contacts, overlap, wall forces, particle-steps/s
+//   DIR/checkpoint.bin  last checkpoint (for --resume)
+// While running, snapshots go to DIR/.parts/part_NNNNNN.h5 (one per checkpoint interval,
+// committed with each checkpoint); the last step merges them into particles.h5.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "fingering/dem/config.hpp"
+#include "fingering/dem/engine.hpp"
+
+namespace fingering::dem {
+
+struct RunOptions {
+  std::filesystem::path out_dir;
+  std::optional<std::filesystem::path> initial;
+  bool force = false;   ///< overwrite an existing run folder; accept dt above the limit
+  bool quiet = false;
+  /// Stop (as if killed) after this many steps of the vibrated run; 0: never (tests).
+  std::int64_t stop_after_steps = 0;
+};
+
+struct RunSummary {
+  std::size_t particles = 0;
+  std::int64_t steps = 0;
+  double dt = 0.0;
+  double particle_steps_per_s = 0.0;
+  std::size_t snapshots = 0;
+};
+
+/// Engine parameters for a config and time step.
+EngineParams engine_params(const Config& c, double dt);
+/// Largest stable time step the engine accepts without --force: 0.3 x the Rayleigh time of the
+/// smallest particle (LIGGGHTS' check/timestep/gran rule of thumb).
+double stable_dt_limit(const Config& c, const ParticleState& s);
+/// The initial state from the seed: light layer poured and settled, heavy layer poured on top
+/// and settled (vibration off). Returns the engine at t = 0, ready to step.
+Engine prepare_poured(const Config& c, double dt, bool quiet);
+/// Particles of an --initial file (first snapshot of a dump custom or HDF5 file). Sets the
+/// container from the file's box where the config did not set it.
+ParticleState read_initial(const std::filesystem::path& path, Config& c);
+
+RunSummary run_fresh(Config c, const RunOptions& options);
+/// Continues DIR from its checkpoint. `check`: a config given beside --resume, which must equal
+/// the stored one.
+RunSummary run_resume(const std::filesystem::path& dir, const std::optional<Config>& check,
+                      const RunOptions& options);
+
+}  // namespace fingering::dem

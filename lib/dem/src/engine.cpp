@@ -1,0 +1,453 @@
+#include "fingering/dem/engine.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "fingering/core/error.hpp"
+#include "fingering/dem/integrator.hpp"
+
+namespace fingering::dem {
+
+Engine::Engine(EngineParams params, ParticleState state)
+    : params_(std::move(params)), box_(params_.container), s_(std::move(state)) {
+  FINGERING_ASSERT(!params_.species.empty(), "no species");
+  for (std::size_t i = 0; i < s_.size(); ++i)
+    FINGERING_ASSERT(s_.species[i] < params_.species.size(), "species index out of range");
+  const std::size_t ns = params_.species.size();
+  pair_table_.resize(ns * ns);
+  wall_table_.resize(ns);
+  for (std::size_t a = 0; a < ns; ++a) {
+    for (std::size_t b = 0; b < ns; ++b) {
+      pair_table_[a * ns + b] =
+          make_pair_constants(params_.species[a].material, params_.species[b].material,
+                              params_.restitution, params_.friction, params_.rolling_friction);
+    }
+    wall_table_[a] = make_pair_constants(params_.species[a].material, params_.wall_material,
+                                         params_.wall_restitution, params_.wall_friction,
+                                         params_.wall_rolling_friction);
+  }
+  threads_ = std::max(1, params_.threads);
+  buf_.resize(static_cast<std::size_t>(threads_));
+  thread_walls_.resize(static_cast<std::size_t>(threads_));
+  thread_counts_.resize(static_cast<std::size_t>(threads_));
+}
+
+void Engine::set_container(const ContainerGeometry& g) {
+  params_.container = g;
+  box_ = Container(g);
+  lists_.ref_x.clear();  // forces a rebuild (wall set or motion may differ)
+}
+
+std::size_t Engine::bytes() const {
+  std::size_t b = lists_.bytes();
+  b += s_.size() * (19 * sizeof(double) + sizeof(std::int64_t) + 1);
+  for (const auto& v : buf_) b += v.capacity() * sizeof(double);
+  b += pair_force_.capacity() * sizeof(double) + wall_force_entry_.capacity() * sizeof(double);
+  b += pair_periodic_.capacity();
+  return b;
+}
+
+void Engine::prime() {
+  lists_.build(s_, box_, time(), params_.skin, parallel() ? threads_ : 1);
+  // LIGGGHTS evaluates the setup forces without advancing the springs.
+  const std::vector<double> pair_keep = lists_.pair_shear, wall_keep = lists_.wall_shear;
+  compute_forces<true, false>();
+  lists_.pair_shear = pair_keep;
+  lists_.wall_shear = wall_keep;
+}
+
+void Engine::step(bool record) {
+  const std::size_t n = s_.size();
+  const double dt = params_.dt;
+  const bool refs = lists_.ref_x.size() == n;
+  const double* rx = lists_.ref_x.data();
+  const double* ry = lists_.ref_y.data();
+  const double* rz = lists_.ref_z.data();
+  double max_d2 = 0.0;
+  // First half-step fused with the largest displacement since the last list build.
+#pragma omp parallel for num_threads(threads_) if (parallel()) schedule(static) reduction(max : max_d2)
+  for (std::size_t i = 0; i < n; ++i) {
+    verlet_first_half(s_, i, dt);
+    if (refs) {
+      const double dx = s_.x[i] - rx[i], dy = s_.y[i] - ry[i], dz = s_.z[i] - rz[i];
+      max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
+    }
+  }
+  ++step_;
+  const double t = time();
+  const double d = std::sqrt(max_d2);
+  const double wall = std::fabs(box_.offset(t) - lists_.ref_offset);
+  if (!refs || 2.0 * d > params_.skin || d + wall > params_.skin)
+    lists_.build(s_, box_, t, params_.skin, parallel() ? threads_ : 1);
+  if (record) {
+    compute_forces<true, true>();
+  } else {
+    compute_forces<false, true>();
+  }
+}
+
+template <bool Record, bool Kick>
+void Engine::compute_forces() {
+  const std::size_t n = s_.size();
+  const std::size_t ns = params_.species.size();
+  const double dt = params_.dt;
+  const double t = time();
+  const ContainerGeometry& g = box_.geometry();
+  const bool px = g.periodic_x;
+  const double width = g.width, half = 0.5 * g.width;
+  const double wall_vz = box_.velocity(t);
+  double wall_pos[kWallCount] = {0, 0, 0, 0, 0, 0};
+  for (int w : box_.walls()) wall_pos[w] = box_.position(w, t);
+  Plane planes[kWallCount];
+  for (int w = 0; w < kWallCount; ++w) planes[w] = box_.plane(w);
+
+  const std::size_t* poff = lists_.pair_offset.data();
+  const std::uint32_t* pj = lists_.pair_j.data();
+  double* pshear = lists_.pair_shear.data();
+  const std::size_t* woff = lists_.wall_offset.data();
+  const std::uint8_t* wid = lists_.wall_id.data();
+  double* wshear = lists_.wall_shear.data();
+  if constexpr (Record) {
+    pair_force_.assign(3 * lists_.pairs(), 0.0);
+    pair_periodic_.assign(lists_.pairs(), 0);
+    wall_force_entry_.assign(3 * lists_.wall_id.size(), 0.0);
+  }
+  const double* X = s_.x.data();
+  const double* Y = s_.y.data();
+  const double* Z = s_.z.data();
+  const double* VX = s_.vx.data();
+  const double* VY = s_.vy.data();
+  const double* VZ = s_.vz.data();
+  const double* WX = s_.wx.data();
+  const double* WY = s_.wy.data();
+  const double* WZ = s_.wz.data();
+  const double* R = s_.radius.data();
+  const double* M = s_.mass.data();
+  const std::uint8_t* SP = s_.species.data();
+  const PairConstants* ptab = pair_table_.data();
+  const PairConstants* wtab = wall_table_.data();
+
+#pragma omp parallel num_threads(threads_) if (parallel())
+  {
+    const auto tid = static_cast<std::size_t>(omp_get_thread_num());
+    std::vector<double>& bv = buf_[tid];
+    if (bv.size() != 6 * n) bv.resize(6 * n);
+    std::fill(bv.begin(), bv.end(), 0.0);
+    double* B = bv.data();
+    std::array<double, 3 * kWallCount + 1> walls_acc{};
+    std::size_t n_contacts = 0, n_wall_contacts = 0;
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double xi = X[i], yi = Y[i], zi = Z[i];
+      const double vxi = VX[i], vyi = VY[i], vzi = VZ[i];
+      const double wxi = WX[i], wyi = WY[i], wzi = WZ[i];
+      const double ri = R[i], mi = M[i];
+      const PairConstants* prow = ptab + SP[i] * ns;
+      double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
+      for (std::size_t k = poff[i]; k < poff[i + 1]; ++k) {
+        const std::uint32_t j = pj[k];
+        double dx = xi - X[j];
+        bool wrapped = false;
+        if (px) {
+          if (dx > half) {
+            dx -= width;
+            wrapped = true;
+          } else if (dx < -half) {
+            dx += width;
+            wrapped = true;
+          }
+        }
+        const double dy = yi - Y[j], dz = zi - Z[j];
+        const double rsq = dx * dx + dy * dy + dz * dz;
+        const double rj = R[j];
+        const double radsum = ri + rj;
+        double* sh = pshear + 3 * k;
+        if (rsq >= radsum * radsum) {
+          sh[0] = sh[1] = sh[2] = 0.0;  // contact lost: history gone (LIGGGHTS surfacesClose)
+          continue;
+        }
+        const double r = std::sqrt(rsq);
+        const double rinv = 1.0 / r;
+        const double nx = dx * rinv, ny = dy * rinv, nz = dz * rinv;
+        const double delta = radsum - r;
+        const double ci = ri - 0.5 * delta, cj = rj - 0.5 * delta;
+        const double mj = M[j];
+        const PairConstants& pc = prow[SP[j]];
+        const ContactForce cf = hertz_mindlin(
+            pc, nx, ny, nz, delta, vxi - VX[j], vyi - VY[j], vzi - VZ[j], ci * wxi + cj * WX[j],
+            ci * wyi + cj * WY[j], ci * wzi + cj * WZ[j], ri * rj / radsum, mi * mj / (mi + mj), sh,
+            dt);
+        double tix = -ci * cf.torx, tiy = -ci * cf.tory, tiz = -ci * cf.torz;
+        double tjx = -cj * cf.torx, tjy = -cj * cf.tory, tjz = -cj * cf.torz;
+        if (pc.rolling > 0.0) {
+          double rt[3];
+          rolling_torque(pc.rolling, cf.kn, delta, ri * rj / radsum, nx, ny, nz, wxi - WX[j],
+                         wyi - WY[j], wzi - WZ[j], rt);
+          tix -= rt[0];
+          tiy -= rt[1];
+          tiz -= rt[2];
+          tjx += rt[0];
+          tjy += rt[1];
+          tjz += rt[2];
+        }
+        fxi += cf.fx;
+        fyi += cf.fy;
+        fzi += cf.fz;
+        txi += tix;
+        tyi += tiy;
+        tzi += tiz;
+        double* bj = B + 6 * j;
+        bj[0] -= cf.fx;
+        bj[1] -= cf.fy;
+        bj[2] -= cf.fz;
+        bj[3] += tjx;
+        bj[4] += tjy;
+        bj[5] += tjz;
+        if constexpr (Record) {
+          pair_force_[3 * k] = cf.fx;
+          pair_force_[3 * k + 1] = cf.fy;
+          pair_force_[3 * k + 2] = cf.fz;
+          pair_periodic_[k] = wrapped ? 1 : 0;
+          ++n_contacts;
+          walls_acc[3 * kWallCount] = std::max(walls_acc[3 * kWallCount], delta);
+        }
+      }
+      for (std::size_t k = woff[i]; k < woff[i + 1]; ++k) {
+        const int w = wid[k];
+        const Plane& p = planes[w];
+        const double pos = p.axis == 0 ? xi : (p.axis == 1 ? yi : zi);
+        const double dist = p.sign * (pos - wall_pos[w]);
+        double* sh = wshear + 3 * k;
+        if (dist >= ri) {
+          sh[0] = sh[1] = sh[2] = 0.0;
+          continue;
+        }
+        const double delta = ri - dist;
+        const double nx = p.axis == 0 ? p.sign : 0.0;
+        const double ny = p.axis == 1 ? p.sign : 0.0;
+        const double nz = p.axis == 2 ? p.sign : 0.0;
+        const double ci = ri - 0.5 * delta;
+        const PairConstants& pc = wtab[SP[i]];
+        const ContactForce cf = hertz_mindlin(pc, nx, ny, nz, delta, vxi, vyi, vzi - wall_vz,
+                                               ci * wxi, ci * wyi, ci * wzi, ri, mi, sh, dt);
+        double tix = -ci * cf.torx, tiy = -ci * cf.tory, tiz = -ci * cf.torz;
+        if (pc.rolling > 0.0) {
+          double rt[3];
+          rolling_torque(pc.rolling, cf.kn, delta, ci, nx, ny, nz, wxi, wyi, wzi, rt);
+          tix -= rt[0];
+          tiy -= rt[1];
+          tiz -= rt[2];
+        }
+        fxi += cf.fx;
+        fyi += cf.fy;
+        fzi += cf.fz;
+        txi += tix;
+        tyi += tiy;
+        tzi += tiz;
+        if constexpr (Record) {
+          wall_force_entry_[3 * k] = cf.fx;
+          wall_force_entry_[3 * k + 1] = cf.fy;
+          wall_force_entry_[3 * k + 2] = cf.fz;
+          walls_acc[3 * static_cast<std::size_t>(w)] -= cf.fx;
+          walls_acc[3 * static_cast<std::size_t>(w) + 1] -= cf.fy;
+          walls_acc[3 * static_cast<std::size_t>(w) + 2] -= cf.fz;
+          walls_acc[3 * kWallCount] = std::max(walls_acc[3 * kWallCount], delta);
+          ++n_wall_contacts;
+        }
+      }
+      double* bi = B + 6 * i;
+      bi[0] += fxi;
+      bi[1] += fyi;
+      bi[2] += fzi;
+      bi[3] += txi;
+      bi[4] += tyi;
+      bi[5] += tzi;
+    }
+    if constexpr (Record) {
+      thread_walls_[tid] = walls_acc;
+      thread_counts_[tid] = {n_contacts, n_wall_contacts};
+    }
+    // Sum the thread buffers in thread order (deterministic for a given thread count).
+    const double g_acc = params_.gravity;
+    const int nt = omp_get_num_threads();
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      double f[6] = {0, 0, 0, 0, 0, 0};
+      for (int q = 0; q < nt; ++q) {
+        const double* b = buf_[static_cast<std::size_t>(q)].data() + 6 * i;
+        for (int c = 0; c < 6; ++c) f[c] += b[c];
+      }
+      s_.fx[i] = f[0];
+      s_.fy[i] = f[1];
+      s_.fz[i] = f[2] - M[i] * g_acc;
+      s_.tx[i] = f[3];
+      s_.ty[i] = f[4];
+      s_.tz[i] = f[5];
+      if constexpr (Kick) verlet_second_half(s_, i, dt);
+    }
+  }
+  if constexpr (Record) {
+    recorded_ = true;
+    diag_ = Diagnostics{};
+    for (std::size_t q = 0; q < thread_walls_.size(); ++q) {
+      for (int w = 0; w < kWallCount; ++w)
+        for (int c = 0; c < 3; ++c)
+          diag_.wall_force[static_cast<std::size_t>(w)][static_cast<std::size_t>(c)] +=
+              thread_walls_[q][static_cast<std::size_t>(3 * w + c)];
+      diag_.max_overlap = std::max(diag_.max_overlap, thread_walls_[q][3 * kWallCount]);
+      diag_.contacts += thread_counts_[q][0];
+      diag_.wall_contacts += thread_counts_[q][1];
+      thread_walls_[q] = {};
+      thread_counts_[q] = {0, 0};
+    }
+  }
+}
+
+template void Engine::compute_forces<true, false>();
+template void Engine::compute_forces<true, true>();
+template void Engine::compute_forces<false, true>();
+
+double Engine::kinetic_energy() const {
+  double ke = 0.0;
+  for (std::size_t i = 0; i < s_.size(); ++i) {
+    const double v2 = s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i] + s_.vz[i] * s_.vz[i];
+    const double w2 = s_.wx[i] * s_.wx[i] + s_.wy[i] * s_.wy[i] + s_.wz[i] * s_.wz[i];
+    ke += 0.5 * s_.mass[i] * v2 + 0.5 * w2 / s_.inv_inertia[i];
+  }
+  return ke;
+}
+
+Diagnostics Engine::diagnostics() const {
+  Diagnostics d = diag_;
+  d.kinetic_energy = kinetic_energy();
+  return d;
+}
+
+double Engine::potential_energy() const {
+  // U = (8/15) E* sqrt(R*) delta^(5/2) per contact (integral of k_n delta), plus m g z.
+  const ContainerGeometry& g = box_.geometry();
+  const std::size_t ns = params_.species.size();
+  const double t = time();
+  double u = 0.0;
+  for (std::size_t i = 0; i < s_.size(); ++i) {
+    u += s_.mass[i] * params_.gravity * s_.z[i];
+    for (std::size_t k = lists_.pair_offset[i]; k < lists_.pair_offset[i + 1]; ++k) {
+      const std::uint32_t j = lists_.pair_j[k];
+      double dx = s_.x[i] - s_.x[j];
+      if (g.periodic_x) dx -= g.width * std::round(dx / g.width);
+      const double dy = s_.y[i] - s_.y[j], dz = s_.z[i] - s_.z[j];
+      const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double delta = s_.radius[i] + s_.radius[j] - r;
+      if (delta <= 0.0) continue;
+      const double reff = s_.radius[i] * s_.radius[j] / (s_.radius[i] + s_.radius[j]);
+      const double es = pair_table_[s_.species[i] * ns + s_.species[j]].e_star;
+      u += 8.0 / 15.0 * es * std::sqrt(reff) * std::pow(delta, 2.5);
+    }
+    for (std::size_t k = lists_.wall_offset[i]; k < lists_.wall_offset[i + 1]; ++k) {
+      const int w = lists_.wall_id[k];
+      const Plane& p = box_.plane(w);
+      const double pos = p.axis == 0 ? s_.x[i] : (p.axis == 1 ? s_.y[i] : s_.z[i]);
+      const double delta = s_.radius[i] - p.sign * (pos - box_.position(w, t));
+      if (delta <= 0.0) continue;
+      u += 8.0 / 15.0 * wall_table_[s_.species[i]].e_star * std::sqrt(s_.radius[i]) *
+           std::pow(delta, 2.5);
+    }
+  }
+  return u;
+}
+
+particles::Snapshot Engine::snapshot() const {
+  particles::Snapshot out;
+  const std::size_t n = s_.size();
+  const ContainerGeometry& g = box_.geometry();
+  const double off = box_.offset(time());
+  out.step = step_;
+  out.time_s = time();
+  out.time_known = true;
+  out.box.lo = Eigen::Vector3d(g.x0, g.y0, g.z0 + off);
+  out.box.hi = Eigen::Vector3d(g.x0 + g.width, g.y0 + g.depth, g.z0 + g.height + off);
+  out.box.periodic = {g.periodic_x, false, false};
+  out.source = "fingering simulate, step " + std::to_string(step_);
+  out.id = s_.id;
+  out.type.resize(n);
+  out.position_m.resize(n);
+  out.velocity_m_per_s.resize(n);
+  out.omega_rad_per_s.resize(n);
+  out.force_n.resize(n);
+  out.radius_m = s_.radius;
+  out.mass_kg = s_.mass;
+  out.density_kg_per_m3.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    out.type[i] = params_.species[s_.species[i]].type;
+    out.position_m[i] = Eigen::Vector3d(s_.x[i], s_.y[i], s_.z[i]);
+    out.velocity_m_per_s[i] = Eigen::Vector3d(s_.vx[i], s_.vy[i], s_.vz[i]);
+    out.omega_rad_per_s[i] = Eigen::Vector3d(s_.wx[i], s_.wy[i], s_.wz[i]);
+    out.force_n[i] = Eigen::Vector3d(s_.fx[i], s_.fy[i], s_.fz[i]);
+    out.density_kg_per_m3[i] =
+        s_.mass[i] / (4.0 / 3.0 * std::numbers::pi * s_.radius[i] * s_.radius[i] * s_.radius[i]);
+  }
+  out.columns = {"id", "type", "x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz",
+                 "radius", "mass", "density", "omegax", "omegay", "omegaz"};
+  return out;
+}
+
+particles::Contacts Engine::contacts() const {
+  FINGERING_ASSERT(recorded_ && pair_force_.size() == 3 * lists_.pairs(),
+                   "contacts() needs a record step with the current lists");
+  particles::Contacts c;
+  c.step = step_;
+  c.source = "fingering simulate, step " + std::to_string(step_);
+  const ContainerGeometry& g = box_.geometry();
+  const double t = time();
+  const double off = box_.offset(t);
+  c.box.lo = Eigen::Vector3d(g.x0, g.y0, g.z0 + off);
+  c.box.hi = Eigen::Vector3d(g.x0 + g.width, g.y0 + g.depth, g.z0 + g.height + off);
+  c.box.periodic = {g.periodic_x, false, false};
+  auto add = [&](std::int64_t a, std::int64_t b, const Eigen::Vector3d& f, const Eigen::Vector3d& cp,
+                 const Eigen::Vector3d& pi, const Eigen::Vector3d& pjv, std::uint8_t per, int mesh) {
+    c.id_i.push_back(a);
+    c.id_j.push_back(b);
+    c.force_on_i_n.push_back(f);
+    c.contact_point_m.push_back(cp);
+    c.position_i_m.push_back(pi);
+    c.position_j_m.push_back(pjv);
+    c.periodic.push_back(per);
+    c.wall_mesh_id.push_back(mesh);
+  };
+  for (std::size_t i = 0; i < s_.size(); ++i) {
+    const Eigen::Vector3d xi(s_.x[i], s_.y[i], s_.z[i]);
+    for (std::size_t k = lists_.pair_offset[i]; k < lists_.pair_offset[i + 1]; ++k) {
+      const std::uint32_t j = lists_.pair_j[k];
+      Eigen::Vector3d d = xi - Eigen::Vector3d(s_.x[j], s_.y[j], s_.z[j]);
+      if (pair_periodic_[k]) d.x() -= g.width * std::round(d.x() / g.width);
+      const double r = d.norm();
+      const double delta = s_.radius[i] + s_.radius[j] - r;
+      if (delta <= 0.0) continue;
+      const Eigen::Vector3d nrm = d / r;
+      add(s_.id[i], s_.id[j],
+          Eigen::Vector3d(pair_force_[3 * k], pair_force_[3 * k + 1], pair_force_[3 * k + 2]),
+          xi - (s_.radius[i] - 0.5 * delta) * nrm, xi, Eigen::Vector3d(s_.x[j], s_.y[j], s_.z[j]),
+          pair_periodic_[k], -1);
+    }
+    for (std::size_t k = lists_.wall_offset[i]; k < lists_.wall_offset[i + 1]; ++k) {
+      const int w = lists_.wall_id[k];
+      const Plane& p = box_.plane(w);
+      const double pos = p.axis == 0 ? s_.x[i] : (p.axis == 1 ? s_.y[i] : s_.z[i]);
+      const double dist = p.sign * (pos - box_.position(w, t));
+      if (dist >= s_.radius[i]) continue;
+      Eigen::Vector3d cp = xi;
+      cp[p.axis] = box_.position(w, t);
+      add(s_.id[i], particles::Contacts::kWallId,
+          Eigen::Vector3d(wall_force_entry_[3 * k], wall_force_entry_[3 * k + 1],
+                          wall_force_entry_[3 * k + 2]),
+          cp, xi, cp, 0, w);
+    }
+  }
+  return c;
+}
+
+}  // namespace fingering::dem

@@ -1,0 +1,35 @@
+#include "fingering/dem/state.hpp"
+
+namespace fingering::dem {
+
+void ParticleState::resize(std::size_t n) {
+  id.resize(n);
+  species.resize(n);
+  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius,
+                  &mass, &inv_mass, &inv_inertia})
+    v->resize(n, 0.0);
+}
+
+void ParticleState::push(std::int64_t pid, std::uint8_t sp, double px, double py, double pz,
+                         double r, double m) {
+  const std::size_t n = size();
+  resize(n + 1);
+  id[n] = pid;
+  species[n] = sp;
+  x[n] = px;
+  y[n] = py;
+  z[n] = pz;
+  radius[n] = r;
+  mass[n] = m;
+  inv_mass[n] = 1.0 / m;
+  inv_inertia[n] = 1.0 / (0.4 * m * r * r);
+}
+
+void ParticleState::update_derived() {
+  for (std::size_t i = 0; i < size(); ++i) {
+    inv_mass[i] = 1.0 / mass[i];
+    inv_inertia[i] = 1.0 / (0.4 * mass[i] * radius[i] * radius[i]);
+  }
+}
+
+}  // namespace fingering::dem

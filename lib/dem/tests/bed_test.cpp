@@ -1,0 +1,175 @@
+// Validation on many-particle systems: energy conservation of frictionless elastic spheres,
+// a settled bed whose weight the walls carry, neighbour lists against brute force, determinism
+// and checkpoint restore.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+#include "fingering/core/error.hpp"
+#include "fingering/dem/checkpoint.hpp"
+#include "fingering/dem/engine.hpp"
+#include "fingering/dem/insertion.hpp"
+#include "test_helpers.hpp"
+
+namespace fingering::dem {
+namespace {
+
+using testing::sphere_mass;
+
+TEST(Energy, FrictionlessElasticSpheresConserveEnergy) {
+  // 27 spheres with random velocities in a closed 6 mm box, no gravity, e = 1, mu = 0.
+  EngineParams p = testing::free_space_params(1.0, 0.0, 0.0);
+  p.container.width = p.container.depth = p.container.height = 0.006;
+  const double r = 0.58e-3, m = sphere_mass(r, 6000.0);
+  p.dt = 0.02 * rayleigh_time(r, 6000.0, p.wall_material);
+  ParticleState s;
+  std::mt19937_64 rng(7);
+  int id = 1;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) {
+        s.push(id++, 0, 0.001 + 0.002 * i, 0.001 + 0.002 * j, 0.001 + 0.002 * k, r, m);
+        const std::size_t n = s.size() - 1;
+        s.vx[n] = 0.2 * (2 * uniform01(rng) - 1);
+        s.vy[n] = 0.2 * (2 * uniform01(rng) - 1);
+        s.vz[n] = 0.2 * (2 * uniform01(rng) - 1);
+      }
+  Engine e(p, s);
+  e.prime();
+  const double e0 = e.kinetic_energy() + e.potential_energy();
+  double worst = 0.0;
+  std::size_t collisions_seen = 0;
+  for (int k = 1; k <= 100000; ++k) {
+    const bool rec = k % 100 == 0;
+    e.step(rec);
+    if (rec) {
+      worst = std::max(worst, std::fabs(e.kinetic_energy() + e.potential_energy() - e0) / e0);
+      const Diagnostics d = e.diagnostics();
+      collisions_seen += d.contacts + d.wall_contacts;
+    }
+  }
+  EXPECT_GT(collisions_seen, 10u);  // the test exercises contacts
+  EXPECT_LT(worst, 1e-4);
+}
+
+// A bed of ~250 heavy beads poured into a 6 x 6 mm box and settled.
+Engine settled_bed(int threads, std::uint64_t seed, std::int64_t steps) {
+  EngineParams p = testing::free_space_params(0.3, 0.3, 1e-5);
+  p.container.width = 0.008;
+  p.container.depth = 0.006;
+  p.container.height = 0.05;
+  p.container.lid = false;
+  p.gravity = 9.81;
+  p.threads = threads;
+  ParticleState s;
+  std::mt19937_64 rng(seed);
+  LayerSpec spec{0, 0.58e-3, 0.1, 6000.0, 0.004, 0.6};
+  pour_layer(s, spec, p.container, 0.0, rng);
+  Engine e(p, s);
+  e.prime();
+  for (std::int64_t k = 0; k < steps; ++k) e.step();
+  return e;
+}
+
+TEST(SettledBed, WallsCarryTheWeight) {
+  Engine e = settled_bed(2, 3, 25000);
+  double weight = 0.0;
+  for (double m : e.state().mass) weight += m * 9.81;
+  ASSERT_GT(e.state().size(), 100u);
+  double fz = 0.0;
+  const int samples = 2000;
+  for (int k = 0; k < samples; ++k) {
+    e.step(true);
+    const Diagnostics d = e.diagnostics();
+    for (const auto& w : d.wall_force) fz += w[2];
+  }
+  fz /= samples;
+  // The walls are pushed down with the bed's weight (bottom, plus friction on the side walls).
+  EXPECT_NEAR(-fz, weight, 0.01 * weight);
+  EXPECT_LT(e.kinetic_energy(), 1e-3 * weight * 0.004);  // at rest: KE << m g h
+}
+
+TEST(NeighborList, FindsEveryContactFoundByBruteForce) {
+  for (bool periodic : {false, true}) {
+    ContainerGeometry g;
+    g.width = 0.01;
+    g.depth = 0.004;
+    g.height = 0.01;
+    g.periodic_x = periodic;
+    Container c(g);
+    ParticleState s;
+    std::mt19937_64 rng(11);
+    for (int i = 0; i < 400; ++i) {
+      const double r = 0.0004 * (1 + 0.2 * uniform01(rng));
+      s.push(i + 1, 0, g.width * uniform01(rng), g.depth * uniform01(rng), g.height * uniform01(rng), r, 1e-6);
+    }
+    const double skin = 1e-4;
+    NeighborList l;
+    l.build(s, c, 0.0, skin);
+    std::size_t brute = 0, listed = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      for (std::size_t j = i + 1; j < s.size(); ++j) {
+        double dx = s.x[i] - s.x[j];
+        if (periodic) dx -= g.width * std::round(dx / g.width);
+        const double d = std::sqrt(dx * dx + (s.y[i] - s.y[j]) * (s.y[i] - s.y[j]) + (s.z[i] - s.z[j]) * (s.z[i] - s.z[j]));
+        if (d < s.radius[i] + s.radius[j] + skin) {
+          ++brute;
+          const auto b = l.pair_j.begin() + static_cast<std::ptrdiff_t>(l.pair_offset[i]);
+          const auto end = l.pair_j.begin() + static_cast<std::ptrdiff_t>(l.pair_offset[i + 1]);
+          EXPECT_TRUE(std::binary_search(b, end, static_cast<std::uint32_t>(j))) << i << " " << j;
+        }
+      }
+    }
+    listed = l.pairs();
+    EXPECT_EQ(listed, brute) << "periodic " << periodic;
+    EXPECT_GT(brute, 100u);
+  }
+}
+
+bool same_state(const ParticleState& a, const ParticleState& b) {
+  return a.x == b.x && a.y == b.y && a.z == b.z && a.vx == b.vx && a.vy == b.vy && a.vz == b.vz &&
+         a.wx == b.wx && a.wy == b.wy && a.wz == b.wz && a.fx == b.fx && a.fz == b.fz;
+}
+
+TEST(Determinism, SameSeedAndThreadsGiveIdenticalStates) {
+  const Engine a = settled_bed(2, 5, 3000);
+  const Engine b = settled_bed(2, 5, 3000);
+  EXPECT_TRUE(same_state(a.state(), b.state()));
+  const Engine c = settled_bed(2, 6, 3000);
+  EXPECT_FALSE(same_state(a.state(), c.state()));
+}
+
+TEST(Checkpoint, RestoredRunIsBitIdentical) {
+  Engine a = settled_bed(2, 9, 2000);
+  const auto path = std::filesystem::temp_directory_path() / "fingering_dem_ckpt_test.bin";
+  CheckpointInfo info;
+  info.dt = 1e-5;
+  info.log_rows = "row\n";
+  save_checkpoint(path, a, info);
+  for (int k = 0; k < 1500; ++k) a.step(k % 100 == 0);
+  Engine b(a.params(), ParticleState{});
+  const CheckpointInfo back = load_checkpoint(path, b);
+  EXPECT_EQ(back.log_rows, "row\n");
+  EXPECT_EQ(b.step_count(), 2000);
+  for (int k = 0; k < 1500; ++k) b.step(k % 100 == 0);
+  EXPECT_TRUE(same_state(a.state(), b.state()));
+  // A flipped byte is caught by the checksum.
+  {
+    std::FILE* f = std::fopen(path.c_str(), "r+b");
+    ASSERT_NE(f, nullptr);
+    std::fseek(f, 200, SEEK_SET);
+    const int c = std::fgetc(f);
+    std::fseek(f, 200, SEEK_SET);
+    std::fputc(c ^ 0x5a, f);
+    std::fclose(f);
+  }
+  Engine c(a.params(), ParticleState{});
+  EXPECT_THROW(load_checkpoint(path, c), InputError);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace fingering::dem

@@ -1,0 +1,64 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <functional>
+
+#include "fingering/core/error.hpp"
+#include "fingering/dem/config.hpp"
+
+namespace fingering::dem {
+namespace {
+
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, RequiredKeysExist) {
+  const auto keys = known_keys();
+  for (const char* k : {"duration_s", "dt_s", "snapshot_interval_s", "checkpoint_interval_s", "seed", "threads",
+                        "gravity_m_per_s2", "container.width_m", "container.depth_m", "container.height_m",
+                        "vibration.amplitude_m", "vibration.frequency_hz", "contact.youngs_modulus_pa",
+                        "contact.poisson_ratio", "contact.restitution", "contact.friction", "contact.rolling_friction"})
+    EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
+}
+
+TEST(Config, UnknownKeyNamesTheClosest) {
+  Config c;
+  const std::string m = message_of([&] { load_toml_text(c, "[contact]\nfricton = 0.2\n", "run.toml"); });
+  EXPECT_NE(m.find("run.toml:2"), std::string::npos) << m;
+  EXPECT_NE(m.find("contact.fricton"), std::string::npos) << m;
+  EXPECT_NE(m.find("contact.friction"), std::string::npos) << m;
+  const std::string s = message_of([&] { apply_set(c, "vibration.amplitud_m=0.001"); });
+  EXPECT_NE(s.find("vibration.amplitude_m"), std::string::npos) << s;
+}
+
+TEST(Config, TypesAndRangesAreChecked) {
+  Config c;
+  EXPECT_NE(message_of([&] { load_toml_text(c, "seed = \"x\"\n", "a.toml"); }).find("seed"), std::string::npos);
+  EXPECT_NE(message_of([&] { apply_set(c, "container.width_m=-0.1"); }).find("container.width_m"), std::string::npos);
+  EXPECT_NE(message_of([&] { apply_set(c, "contact.restitution=1.5"); }).find("outside"), std::string::npos);
+  apply_set(c, "contact.friction=0.1");
+  EXPECT_EQ(c.contact_friction, 0.1);
+  load_toml_text(c, "duration_s = 2\n[vibration]\nfrequency_hz = 25.0\n", "b.toml");
+  EXPECT_EQ(c.duration_s, 2.0);
+  EXPECT_EQ(c.vibration_frequency_hz, 25.0);
+}
+
+TEST(Config, EffectiveTomlRoundTrips) {
+  Config a = preset_config("paper");
+  apply_set(a, "contact.friction=0.123456789012345");
+  Config b = preset_config("small");
+  load_toml_text(b, to_toml(a), "config.toml");
+  EXPECT_EQ(to_toml(a), to_toml(b));
+  EXPECT_EQ(b.container_width_m, 0.2);
+  EXPECT_EQ(b.light.diameter_m, 1.70e-3);
+  EXPECT_EQ(b.heavy.density_kg_per_m3, 6000.0);
+}
+
+}  // namespace
+}  // namespace fingering::dem

@@ -1,0 +1,216 @@
+"""End-to-end tests of `fingering simulate`: a tiny poured bed run to the end, the same run
+killed (SIGKILL, a real process) after its first checkpoint and resumed, which must give
+bit-identical snapshots; `fingering dumps` on the result; bad input; and an exported LIGGGHTS
+deck run by Debian's liggghts (skipped when it is not installed)."""
+import os
+import shutil
+import signal
+import subprocess
+import tempfile
+import time
+import unittest
+
+import h5py
+import numpy as np
+
+BIN = os.environ["FINGERING_BIN"]
+
+# A bed of a few hundred particles: seconds per run.
+TINY = """
+duration_s = 0.03
+dt_s = 1e-5
+snapshot_interval_s = 0.005
+checkpoint_interval_s = 0.005
+log_interval_s = 0.001
+seed = 4
+threads = 2
+[container]
+width_m = 0.012
+depth_m = 0.005
+height_m = 0.04
+[vibration]
+amplitude_m = 0.0005
+frequency_hz = 25.0
+[light]
+layer_height_m = 0.003
+[heavy]
+layer_height_m = 0.003
+[insertion]
+settle_time_s = 0.04
+"""
+
+
+def run(*args, check=True, timeout=600):
+    p = subprocess.run([BIN, *map(str, args)], capture_output=True, text=True, timeout=timeout)
+    if check and p.returncode != 0:
+        raise AssertionError(f"{args} failed ({p.returncode}): {p.stderr}")
+    return p
+
+
+def snapshots(path):
+    """Every dataset of every snapshot, as numpy arrays keyed by their HDF5 path."""
+    out = {}
+    with h5py.File(path, "r") as f:
+        def visit(name, obj):
+            if isinstance(obj, h5py.Dataset):
+                out[name] = obj[()]
+        f["snapshots"].visititems(visit)
+    return out
+
+
+class Simulate(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="fingering_simulate_")
+        cls.cfg = os.path.join(cls.tmp, "tiny.toml")
+        with open(cls.cfg, "w") as f:
+            f.write(TINY)
+        cls.full = os.path.join(cls.tmp, "full")
+        run("simulate", "--config", cls.cfg, "--out", cls.full, "--quiet")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_run_folder(self):
+        for name in ["particles.h5", "config.toml", "log.csv", "particles.xdmf", "checkpoint.bin"]:
+            self.assertTrue(os.path.exists(os.path.join(self.full, name)), name)
+        self.assertFalse(os.path.exists(os.path.join(self.full, ".parts")))
+        with h5py.File(os.path.join(self.full, "particles.h5"), "r") as f:
+            snaps = f["snapshots"]
+            self.assertEqual(len(snaps), 7)  # t = 0, 0.005, ..., 0.03
+            s = snaps["000006"]
+            self.assertAlmostEqual(s.attrs["time_s"], 0.03, places=9)
+            n = len(s["id"])
+            self.assertGreater(n, 200)
+            types = set(s["type"][()].tolist())
+            self.assertEqual(types, {1, 2})
+            ids_j = s["contacts/id_j"][()]
+            self.assertGreater((ids_j == -1).sum(), 10)  # wall contacts
+            self.assertGreater((ids_j > 0).sum(), n)     # pair contacts
+            # Newton's third law per particle: contact forces plus gravity give the total force.
+            f_total = s["force"][()]
+            mass = s["mass"][()]
+            ids = s["id"][()]
+            index = {int(i): k for k, i in enumerate(ids)}
+            acc = np.zeros_like(f_total)
+            acc[:, 2] -= mass * 9.81
+            for i, j, fc in zip(s["contacts/id_i"][()], ids_j, s["contacts/force"][()]):
+                acc[index[int(i)]] += fc
+                if j != -1:
+                    acc[index[int(j)]] -= fc
+            np.testing.assert_allclose(acc, f_total, rtol=1e-9, atol=1e-12 * np.abs(f_total).max())
+        with open(os.path.join(self.full, "log.csv")) as f:
+            rows = f.read().splitlines()
+        self.assertTrue(rows[0].startswith("time_s,kinetic_energy_j,contacts"))
+        self.assertEqual(len(rows), 1 + 31)
+        with open(os.path.join(self.full, "particles.xdmf")) as f:
+            self.assertIn("particles.h5:/snapshots/000006/position", f.read())
+
+    def test_kill_and_resume_is_bit_identical(self):
+        part = os.path.join(self.tmp, "killed")
+        p = subprocess.Popen([BIN, "simulate", "--config", self.cfg, "--out", part, "--quiet"],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        ckpt = os.path.join(part, "checkpoint.bin")
+        deadline = time.time() + 300
+        seen = None
+        # Wait for the second checkpoint (the first is the settled state), then kill.
+        while time.time() < deadline and p.poll() is None:
+            if os.path.exists(ckpt):
+                m = os.path.getmtime(ckpt)
+                if seen is None:
+                    seen = m
+                elif m != seen:
+                    break
+            time.sleep(0.01)
+        self.assertIsNone(p.poll(), "the run ended before it could be killed")
+        p.send_signal(signal.SIGKILL)
+        p.wait()
+        self.assertFalse(os.path.exists(os.path.join(part, "particles.h5")))
+        run("simulate", "--resume", part, "--quiet")
+        a = snapshots(os.path.join(self.full, "particles.h5"))
+        b = snapshots(os.path.join(part, "particles.h5"))
+        self.assertEqual(sorted(a), sorted(b))
+        for k in a:
+            self.assertTrue(np.array_equal(a[k], b[k]), k)
+        # Resuming a finished run, or with another config, is refused.
+        self.assertEqual(run("simulate", "--resume", part, check=False).returncode, 2)
+
+    def test_dumps_reads_the_run(self):
+        out = os.path.join(self.tmp, "r.h5")
+        p = run("dumps", os.path.join(self.full, "particles.h5"), "--heavy-type", 2, "--light-type", 1,
+                "--out", out, "--quiet", check=False)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertTrue(os.path.exists(out))
+
+    def test_bad_input(self):
+        p = run("simulate", "--config", self.cfg, "--out", self.full, check=False)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("exists", p.stderr)
+        p = run("simulate", "--set", "contact.fricton=0.1", "--out", os.path.join(self.tmp, "x"), check=False)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("contact.friction", p.stderr)
+        self.assertEqual(len(p.stderr.strip().splitlines()), 1)
+        self.assertFalse(os.path.exists(os.path.join(self.tmp, "x")))
+        p = run("simulate", "--set", "dt_s=1e-4", "--out", os.path.join(self.tmp, "y"), check=False)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("stability", p.stderr)
+        # A corrupt checkpoint, and a resume with another config.
+        bad = os.path.join(self.tmp, "corrupt")
+        shutil.copytree(self.full, bad)
+        os.remove(os.path.join(bad, "particles.h5"))
+        with open(os.path.join(bad, "checkpoint.bin"), "r+b") as f:
+            f.seek(300)
+            c = f.read(1)
+            f.seek(300)
+            f.write(bytes([c[0] ^ 0xFF]))
+        p = run("simulate", "--resume", bad, check=False)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("corrupt", p.stderr)
+        p = run("simulate", "--resume", bad, "--config", self.cfg, "--set", "contact.friction=0.1", check=False)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("differs", p.stderr)
+
+    def test_print_config(self):
+        p = run("simulate", "--print-config", "--preset", "paper")
+        self.assertIn("container.width_m = 0.2  [m]", p.stdout)
+        self.assertIn("heavy.diameter_m = 0.00116  [m]", p.stdout)
+
+    def test_initial_from_own_snapshot(self):
+        out = os.path.join(self.tmp, "from_initial")
+        run("simulate", "--initial", os.path.join(self.full, "particles.h5"), "--set", "duration_s=0.002",
+            "--set", "snapshot_interval_s=0.001", "--out", out, "--quiet")
+        with h5py.File(os.path.join(out, "particles.h5"), "r") as f:
+            self.assertEqual(len(f["snapshots"]), 3)
+
+
+@unittest.skipIf(shutil.which("liggghts") is None, "liggghts is not installed")
+class ExportLiggghts(unittest.TestCase):
+    def test_exported_deck_runs_and_its_dumps_read_back(self):
+        tmp = tempfile.mkdtemp(prefix="fingering_export_")
+        try:
+            cfg = os.path.join(tmp, "tiny.toml")
+            with open(cfg, "w") as f:
+                f.write(TINY.replace("settle_time_s = 0.04", "settle_time_s = 0.001")
+                        .replace("duration_s = 0.03", "duration_s = 0.002")
+                        .replace("snapshot_interval_s = 0.005", "snapshot_interval_s = 0.001"))
+            deck = os.path.join(tmp, "deck")
+            run("simulate", "--config", cfg, "--export-liggghts", deck, "--quiet")
+            p = subprocess.run(["liggghts", "-in", "in.fingering", "-screen", "/dev/null", "-log", "log.liggghts"],
+                               cwd=deck, capture_output=True, text=True, timeout=600)
+            self.assertEqual(p.returncode, 0, p.stderr[-2000:])
+            dumps = sorted(x for x in os.listdir(deck) if x.startswith("dump.") and x.endswith(".txt"))
+            self.assertGreaterEqual(len(dumps), 2)
+            out = os.path.join(tmp, "d.h5")
+            last = dumps[-1].split(".")[1]
+            p = run("dumps", os.path.join(deck, dumps[-1]), "--dt", "1e-5",
+                    "--contacts", os.path.join(deck, f"pair.{last}.local"), "--contact-layout", "pos id force",
+                    "--wall-contacts", os.path.join(deck, f"wall.{last}.local"),
+                    "--heavy-type", 2, "--light-type", 1, "--out", out, "--quiet", check=False)
+            self.assertEqual(p.returncode, 0, p.stderr)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    unittest.main()
