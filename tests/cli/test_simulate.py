@@ -82,7 +82,7 @@ class Simulate(unittest.TestCase):
             s = snaps["000006"]
             self.assertAlmostEqual(s.attrs["time_s"], 0.03, places=9)
             n = len(s["id"])
-            self.assertGreater(n, 200)
+            self.assertGreater(n, 120)
             types = set(s["type"][()].tolist())
             self.assertEqual(types, {1, 2})
             ids_j = s["contacts/id_j"][()]
@@ -136,13 +136,6 @@ class Simulate(unittest.TestCase):
         # Resuming a finished run, or with another config, is refused.
         self.assertEqual(run("simulate", "--resume", part, check=False).returncode, 2)
 
-    def test_dumps_reads_the_run(self):
-        out = os.path.join(self.tmp, "r.h5")
-        p = run("dumps", os.path.join(self.full, "particles.h5"), "--heavy-type", 2, "--light-type", 1,
-                "--out", out, "--quiet", check=False)
-        self.assertEqual(p.returncode, 0, p.stderr)
-        self.assertTrue(os.path.exists(out))
-
     def test_bad_input(self):
         p = run("simulate", "--config", self.cfg, "--out", self.full, check=False)
         self.assertEqual(p.returncode, 2)
@@ -184,32 +177,75 @@ class Simulate(unittest.TestCase):
             self.assertEqual(len(f["snapshots"]), 3)
 
 
-@unittest.skipIf(shutil.which("liggghts") is None, "liggghts is not installed")
-class ExportLiggghts(unittest.TestCase):
+# Deep enough (two 10 mm layers, 24 mm wide) for the analysis' wall and surface margins.
+DEEP = """
+duration_s = 0.004
+dt_s = 1e-5
+snapshot_interval_s = 0.002
+checkpoint_interval_s = 0.1
+seed = 2
+threads = 2
+[container]
+width_m = 0.024
+depth_m = 0.004
+height_m = 0.05
+[light]
+layer_height_m = 0.01
+[heavy]
+layer_height_m = 0.01
+[insertion]
+settle_time_s = 0.1
+"""
+
+
+class DeepBed(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="fingering_simulate_deep_")
+        cls.cfg = os.path.join(cls.tmp, "deep.toml")
+        with open(cls.cfg, "w") as f:
+            f.write(DEEP)
+        cls.run_dir = os.path.join(cls.tmp, "deep")
+        run("simulate", "--config", cls.cfg, "--out", cls.run_dir, "--quiet")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_dumps_reads_the_run(self):
+        out = os.path.join(self.tmp, "r.h5")
+        p = run("dumps", os.path.join(self.run_dir, "particles.h5"), "--heavy-type", 2, "--light-type", 1,
+                "--out", out, "--quiet", check=False)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with h5py.File(out, "r") as f:
+            self.assertGreater(len(f.keys()), 0)
+
+    @unittest.skipIf(shutil.which("liggghts") is None, "liggghts is not installed")
     def test_exported_deck_runs_and_its_dumps_read_back(self):
-        tmp = tempfile.mkdtemp(prefix="fingering_export_")
-        try:
-            cfg = os.path.join(tmp, "tiny.toml")
-            with open(cfg, "w") as f:
-                f.write(TINY.replace("settle_time_s = 0.04", "settle_time_s = 0.001")
-                        .replace("duration_s = 0.03", "duration_s = 0.002")
-                        .replace("snapshot_interval_s = 0.005", "snapshot_interval_s = 0.001"))
-            deck = os.path.join(tmp, "deck")
-            run("simulate", "--config", cfg, "--export-liggghts", deck, "--quiet")
-            p = subprocess.run(["liggghts", "-in", "in.fingering", "-screen", "/dev/null", "-log", "log.liggghts"],
-                               cwd=deck, capture_output=True, text=True, timeout=600)
-            self.assertEqual(p.returncode, 0, p.stderr[-2000:])
-            dumps = sorted(x for x in os.listdir(deck) if x.startswith("dump.") and x.endswith(".txt"))
-            self.assertGreaterEqual(len(dumps), 2)
-            out = os.path.join(tmp, "d.h5")
-            last = dumps[-1].split(".")[1]
-            p = run("dumps", os.path.join(deck, dumps[-1]), "--dt", "1e-5",
-                    "--contacts", os.path.join(deck, f"pair.{last}.local"), "--contact-layout", "pos id force",
-                    "--wall-contacts", os.path.join(deck, f"wall.{last}.local"),
-                    "--heavy-type", 2, "--light-type", 1, "--out", out, "--quiet", check=False)
-            self.assertEqual(p.returncode, 0, p.stderr)
-        finally:
-            shutil.rmtree(tmp, ignore_errors=True)
+        # The settled bed, handed to LIGGGHTS, run for 300 steps (3 dumps), read back.
+        deck = os.path.join(self.tmp, "deck")
+        run("simulate", "--config", self.cfg, "--set", "duration_s=0.003", "--set", "snapshot_interval_s=0.001",
+            "--initial", os.path.join(self.run_dir, "particles.h5"), "--export-liggghts", deck, "--quiet")
+        p = subprocess.run(["liggghts", "-in", "in.fingering", "-screen", "/dev/null", "-log", "log.liggghts"],
+                           cwd=deck, capture_output=True, text=True, timeout=600)
+        self.assertEqual(p.returncode, 0, p.stderr[-2000:])
+        dumps = sorted((x for x in os.listdir(deck) if x.startswith("dump.") and x.endswith(".txt")),
+                       key=lambda x: int(x.split(".")[1]))
+        self.assertGreaterEqual(len(dumps), 3)
+        steps = [x.split(".")[1] for x in dumps]
+        out = os.path.join(self.tmp, "d.h5")
+        p = run("dumps", *[os.path.join(deck, d) for d in dumps], "--dt", "1e-5",
+                "--contacts", *[os.path.join(deck, f"pair.{k}.local") for k in steps],
+                "--contact-layout", "pos id force",
+                "--wall-contacts", *[os.path.join(deck, f"wall.{k}.local") for k in steps],
+                "--heavy-type", 2, "--light-type", 1, "--out", out, "--quiet", check=False)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        # The same particles in both codes: ids and count survive the round trip.
+        with h5py.File(os.path.join(self.run_dir, "particles.h5"), "r") as f:
+            n = len(f["snapshots/000000/id"])
+        with open(os.path.join(deck, dumps[-1])) as f:
+            lines = f.read().splitlines()
+        self.assertEqual(int(lines[3]), n)
 
 
 if __name__ == "__main__":

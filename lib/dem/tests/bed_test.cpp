@@ -64,6 +64,7 @@ Engine settled_bed(int threads, std::uint64_t seed, std::int64_t steps) {
   p.container.lid = false;
   p.gravity = 9.81;
   p.threads = threads;
+  p.min_parallel_particles = 0;  // exercise the threaded force sum on this small bed
   ParticleState s;
   std::mt19937_64 rng(seed);
   LayerSpec spec{0, 0.58e-3, 0.1, 6000.0, 0.004, 0.6};

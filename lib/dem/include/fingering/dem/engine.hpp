@@ -37,6 +37,9 @@ struct EngineParams {
   double dt = 1e-5;
   double skin = 2e-4;
   int threads = 1;
+  /// Below this many particles the loops run serially (a parallel region costs microseconds,
+  /// far more on a loaded machine); the choice is fixed per run, so determinism holds.
+  std::size_t min_parallel_particles = 2000;
 };
 
 struct Diagnostics {
@@ -84,9 +87,7 @@ class Engine {
  private:
   template <bool Record, bool Kick>
   void compute_forces();
-  /// Threads pay off only above a few thousand particles (a parallel region costs
-  /// microseconds, much more on a loaded machine).
-  bool parallel() const { return threads_ > 1 && s_.size() >= 2000; }
+  bool parallel() const { return threads_ > 1 && s_.size() >= params_.min_parallel_particles; }
 
   EngineParams params_;
   Container box_;
