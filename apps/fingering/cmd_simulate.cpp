@@ -78,9 +78,10 @@ int run_simulate(const SimulateFlags& f) {
   if (!f.initial.empty()) opt.initial = f.initial;
   const dem::RunSummary s = dem::run_fresh(c, opt);
   if (!f.quiet)
-    std::fprintf(stderr, "simulate: %zu particles, %lld steps of %.3g s, %zu snapshots, %.3g particle-steps/s -> %s\n",
+    std::fprintf(stderr, "simulate: %zu particles, %lld steps of %.3g s, %zu snapshots, %.3g particle-steps/s, "
+                 "%.0f B/particle -> %s\n",
                  s.particles, static_cast<long long>(s.steps), s.dt, s.snapshots,
-                 s.particle_steps_per_s, f.out.c_str());
+                 s.particle_steps_per_s, s.bytes_per_particle, f.out.c_str());
   return 0;
 }
 

@@ -23,7 +23,7 @@ struct Writer {
   template <class T>
   void vec(const std::vector<T>& v) {
     pod(static_cast<std::uint64_t>(v.size()));
-    buf.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    if (!v.empty()) buf.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
   void str(const std::string& s) {
     pod(static_cast<std::uint64_t>(s.size()));
@@ -51,7 +51,7 @@ struct Reader {
     const auto n = pod<std::uint64_t>();
     if (n > (buf.size() - pos) / sizeof(T)) throw InputError(where + ": checkpoint is truncated");
     v.resize(n);
-    std::memcpy(v.data(), buf.data() + pos, n * sizeof(T));
+    if (n > 0) std::memcpy(v.data(), buf.data() + pos, n * sizeof(T));
     pos += n * sizeof(T);
   }
   std::string str() {

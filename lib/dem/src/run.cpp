@@ -252,6 +252,7 @@ RunSummary drive(Engine& e, const Config& c, const fs::path& dir, CheckpointInfo
   sum.steps = e.step_count();
   sum.dt = dt;
   sum.snapshots = times.size();
+  sum.bytes_per_particle = n > 0 ? static_cast<double>(e.bytes()) / static_cast<double>(n) : 0.0;
   sum.particle_steps_per_s = wall > 0 ? static_cast<double>(e.step_count() - first) * static_cast<double>(n) / wall : 0.0;
   return sum;
 }

@@ -19,7 +19,7 @@ namespace {
 
 using testing::sphere_mass;
 
-TEST(Energy, FrictionlessElasticSpheresConserveEnergy) {
+TEST(DemEnergy, FrictionlessElasticSpheresConserveEnergy) {
   // 27 spheres with random velocities in a closed 6 mm box, no gravity, e = 1, mu = 0.
   EngineParams p = testing::free_space_params(1.0, 0.0, 0.0);
   p.container.width = p.container.depth = p.container.height = 0.006;
@@ -93,7 +93,7 @@ TEST(SettledBed, WallsCarryTheWeight) {
   EXPECT_LT(e.kinetic_energy(), 1e-3 * weight * 0.004);  // at rest: KE << m g h
 }
 
-TEST(NeighborList, FindsEveryContactFoundByBruteForce) {
+TEST(DemNeighborList, FindsEveryContactFoundByBruteForce) {
   for (bool periodic : {false, true}) {
     ContainerGeometry g;
     g.width = 0.01;
@@ -135,7 +135,7 @@ bool same_state(const ParticleState& a, const ParticleState& b) {
          a.wx == b.wx && a.wy == b.wy && a.wz == b.wz && a.fx == b.fx && a.fz == b.fz;
 }
 
-TEST(Determinism, SameSeedAndThreadsGiveIdenticalStates) {
+TEST(DemDeterminism, SameSeedAndThreadsGiveIdenticalStates) {
   const Engine a = settled_bed(2, 5, 3000);
   const Engine b = settled_bed(2, 5, 3000);
   EXPECT_TRUE(same_state(a.state(), b.state()));
@@ -143,7 +143,7 @@ TEST(Determinism, SameSeedAndThreadsGiveIdenticalStates) {
   EXPECT_FALSE(same_state(a.state(), c.state()));
 }
 
-TEST(Checkpoint, RestoredRunIsBitIdentical) {
+TEST(DemCheckpoint, RestoredRunIsBitIdentical) {
   Engine a = settled_bed(2, 9, 2000);
   const auto path = std::filesystem::temp_directory_path() / "fingering_dem_ckpt_test.bin";
   CheckpointInfo info;

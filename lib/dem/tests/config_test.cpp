@@ -18,7 +18,7 @@ std::string message_of(const std::function<void()>& f) {
   return "";
 }
 
-TEST(Config, RequiredKeysExist) {
+TEST(DemConfig, RequiredKeysExist) {
   const auto keys = known_keys();
   for (const char* k : {"duration_s", "dt_s", "snapshot_interval_s", "checkpoint_interval_s", "seed", "threads",
                         "gravity_m_per_s2", "container.width_m", "container.depth_m", "container.height_m",
@@ -27,7 +27,7 @@ TEST(Config, RequiredKeysExist) {
     EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
 }
 
-TEST(Config, UnknownKeyNamesTheClosest) {
+TEST(DemConfig, UnknownKeyNamesTheClosest) {
   Config c;
   const std::string m = message_of([&] { load_toml_text(c, "[contact]\nfricton = 0.2\n", "run.toml"); });
   EXPECT_NE(m.find("run.toml:2"), std::string::npos) << m;
@@ -37,7 +37,7 @@ TEST(Config, UnknownKeyNamesTheClosest) {
   EXPECT_NE(s.find("vibration.amplitude_m"), std::string::npos) << s;
 }
 
-TEST(Config, TypesAndRangesAreChecked) {
+TEST(DemConfig, TypesAndRangesAreChecked) {
   Config c;
   EXPECT_NE(message_of([&] { load_toml_text(c, "seed = \"x\"\n", "a.toml"); }).find("seed"), std::string::npos);
   EXPECT_NE(message_of([&] { apply_set(c, "container.width_m=-0.1"); }).find("container.width_m"), std::string::npos);
@@ -49,7 +49,7 @@ TEST(Config, TypesAndRangesAreChecked) {
   EXPECT_EQ(c.vibration_frequency_hz, 25.0);
 }
 
-TEST(Config, EffectiveTomlRoundTrips) {
+TEST(DemConfig, EffectiveTomlRoundTrips) {
   Config a = preset_config("paper");
   apply_set(a, "contact.friction=0.123456789012345");
   Config b = preset_config("small");

@@ -33,6 +33,7 @@ struct RunSummary {
   double dt = 0.0;
   double particle_steps_per_s = 0.0;
   std::size_t snapshots = 0;
+  double bytes_per_particle = 0.0;  ///< engine memory (state, lists, buffers) at the end
 };
 
 /// Engine parameters for a config and time step.
