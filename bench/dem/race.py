@@ -27,16 +27,16 @@ seed = 1
 threads = {threads}
 skin_m = 2e-4
 [container]
-width_m = 0.1
+width_m = {width}
 depth_m = 0.01
 height_m = 0.1
 [vibration]
 amplitude_m = 0.001
 frequency_hz = 10.0
 [light]
-layer_height_m = 0.02
+layer_height_m = {layer}
 [heavy]
-layer_height_m = 0.02
+layer_height_m = {layer}
 [insertion]
 settle_time_s = {settle}
 [output]
@@ -58,13 +58,17 @@ def main():
     ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--repeats", type=int, default=2)
     ap.add_argument("--settle", type=float, default=0.25)
+    ap.add_argument("--width-mm", type=float, default=100.0, help="container width (100: ~20,000 particles)")
+    ap.add_argument("--layer-mm", type=float, default=20.0, help="height of each settled layer")
     a = ap.parse_args()
+    os.makedirs(a.work, exist_ok=True)
+    a.work = os.path.join(a.work, f"w{a.width_mm:g}_l{a.layer_mm:g}")
     os.makedirs(a.work, exist_ok=True)
     settled = os.path.join(a.work, "settled", "particles.h5")
     if not os.path.exists(settled):
         cfg = os.path.join(a.work, "settle.toml")
         with open(cfg, "w") as f:
-            f.write(BED.format(duration=1e-5, threads=2, settle=a.settle))
+            f.write(BED.format(duration=1e-5, threads=2, settle=a.settle, width=a.width_mm / 1e3, layer=a.layer_mm / 1e3))
         t0 = time.time()
         sh([a.bin, "simulate", "--config", cfg, "--out", os.path.join(a.work, "settled"), "--force", "--quiet"])
         print(f"settled the bed in {time.time() - t0:.0f} s", flush=True)
@@ -74,7 +78,7 @@ def main():
         for threads in (1, 2):
             cfg = os.path.join(a.work, f"run{threads}.toml")
             with open(cfg, "w") as f:
-                f.write(BED.format(duration=duration, threads=threads, settle=a.settle))
+                f.write(BED.format(duration=duration, threads=threads, settle=a.settle, width=a.width_mm / 1e3, layer=a.layer_mm / 1e3))
             out = os.path.join(a.work, f"fingering{threads}")
             p = sh([a.bin, "simulate", "--config", cfg, "--initial", settled, "--out", out, "--force"])
             m = re.search(r"(\d+) particles, (\d+) steps.* ([0-9.e+]+) particle-steps/s", p.stderr)
