@@ -11,6 +11,7 @@ packages=(
   # libraries (find_package / pkg-config in CMakeLists.txt)
   libopencv-dev libfftw3-dev libgsl-dev libnlopt-cxx-dev libhdf5-dev libeigen3-dev
   libcli11-dev nlohmann-json3-dev libgtest-dev zlib1g-dev libjpeg-dev
+  libtomlplusplus-dev
   # the fuzz build (scripts/fuzz.sh): clang with libFuzzer and the sanitizer runtimes
   clang
   # pgrep, for the test that no report child outlives its parent
