@@ -18,7 +18,9 @@ eta=$("$bin" theory viscosity --lambda-mm 66.7 --json | /usr/bin/python3 -c 'imp
 "$bin" theory dispersion --model eq8 --eta "$eta" --k-range-per-mm 0.005:0.1:20
 echo
 echo "== images: data_samples/frames (synthetic, truth in data_samples/frames/truth.json)"
-"$bin" images data_samples/frames --px-per-mm 2 --fps 10 --roi 4,0,400,240 --max-k-per-mm 0.05 \
+# The sample's modes are box modes k = m/L with random phases (made before the side-wall basis
+# existed), so it is analysed in the box basis; real beds between walls get --basis auto (wall).
+"$bin" images data_samples/frames --px-per-mm 2 --fps 10 --roi 4,0,400,240 --max-k-per-mm 0.05 --basis box \
   --out out/images.h5 --summary out/images.json --force --quiet
 /usr/bin/python3 -c 'import json; s=json.load(open("out/images.json")); print("k_c %.4g 1/mm, n(k_c) %.3f +- %.3f 1/s, onset %.2f s, eta %.3g Pa s (Eq. 12) / %.3g Pa s (fit)" % (s["k_c_per_mm"], s["growth_rate_per_s"], s["growth_rate_stderr_per_s"], s["onset_s"], s["eta_from_lambda_pa_s"], s["eta_from_dispersion_fit_pa_s"]))'
 echo

@@ -14,6 +14,8 @@ packages=(
   libtomlplusplus-dev
   # the fuzz build (scripts/fuzz.sh): clang with libFuzzer and the sanitizer runtimes
   clang
+  # the format check of scripts/test.sh (.clang-format)
+  clang-format
   # pgrep, for the test that no report child outlives its parent
   procps
   # the external DEM engine whose dumps we read and whose decks we export

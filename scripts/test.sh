@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Sets up a fresh machine, builds, and runs the whole test suite twice: once in the optimised CI
+# Sets up a fresh machine, checks the C++ formatting (.clang-format), builds, and runs the whole
+# test suite twice: once in the optimised CI
 # build (warnings are errors) and once under AddressSanitizer + UndefinedBehaviorSanitizer; then
 # builds the libFuzzer targets (clang) and runs each for 1e5 inputs (scripts/fuzz.sh).
 # This is README's test command; .ci/run runs it verbatim.
@@ -7,6 +8,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 jobs=$(nproc)
+
+echo "== format: clang-format --dry-run --Werror on every tracked C++ file"
+git ls-files -z '*.cpp' '*.hpp' | xargs -0 clang-format --dry-run --Werror
 
 echo "== build and test: ci (RelWithDebInfo, -Werror)"
 cmake --preset ci >/dev/null

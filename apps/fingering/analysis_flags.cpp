@@ -2,17 +2,20 @@
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
 #include <cstdio>
+#include <thread>
 
 #include "fingering/core/atomic_file.hpp"
+#include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
 #include "fingering/core/parse.hpp"
+#include "fingering/core/units.hpp"
 
 namespace fingering::app {
 
 void add_analysis_flags(CLI::App& cmd, AnalysisFlags& f) {
-  cmd.add_option("--basis", f.basis,
+  cmd.add_option("--basis",
+                 f.basis,
                  "spectrum basis: auto (wall unless x is periodic), wall (side-wall cosine modes "
                  "k = m/(2 L_box)), box (periodic modes k = m/L_box), both by least squares on "
                  "the analysed columns, or fft (plain FFT of the analysed window)")
@@ -22,23 +25,30 @@ void add_analysis_flags(CLI::App& cmd, AnalysisFlags& f) {
       ->check(CLI::IsMember({"none", "hann"}))
       ->capture_default_str();
   cmd.add_option("--max-mode", f.max_mode, "highest mode number analysed (0 = automatic)");
-  cmd.add_option("--max-k-per-mm", f.max_k_per_mm,
-                 "fit and report only modes with k <= this, 1/mm (0 = all)");
-  cmd.add_option("--fit-window", f.fit_window,
+  cmd.add_option(
+      "--max-k-per-mm", f.max_k_per_mm, "fit and report only modes with k <= this, 1/mm (0 = all)");
+  cmd.add_option("--fit-window",
+                 f.fit_window,
                  "T0:T1 in s: fit every mode on this window instead of choosing it automatically");
-  cmd.add_option("--onset-factor", f.onset_factor,
+  cmd.add_option("--onset-factor",
+                 f.onset_factor,
                  "the automatic fit window starts once A stays above this times the plateau")
       ->capture_default_str();
-  cmd.add_option("--min-growth-factor", f.min_growth_factor,
+  cmd.add_option("--min-growth-factor",
+                 f.min_growth_factor,
                  "a mode grew if max A exceeds this times its plateau")
       ->capture_default_str();
-  cmd.add_option("--max-amplitude-per-lambda", f.max_amplitude_per_lambda,
+  cmd.add_option("--max-amplitude-per-lambda",
+                 f.max_amplitude_per_lambda,
                  "fit only while A < this times the wavelength (paper: 0.4)")
       ->capture_default_str();
-  cmd.add_flag("--no-plateau-correction", f.no_plateau_correction,
+  cmd.add_flag("--no-plateau-correction",
+               f.no_plateau_correction,
                "fit A itself (the paper's plain fit) instead of sqrt(A^2 - plateau^2)");
-  cmd.add_option("--rho-heavy", f.rho_heavy, "heavy particle density, kg/m^3")->capture_default_str();
-  cmd.add_option("--rho-light", f.rho_light, "light particle density, kg/m^3")->capture_default_str();
+  cmd.add_option("--rho-heavy", f.rho_heavy, "heavy particle density, kg/m^3")
+      ->capture_default_str();
+  cmd.add_option("--rho-light", f.rho_light, "light particle density, kg/m^3")
+      ->capture_default_str();
   cmd.add_option("--phi", f.phi, "bulk solid fraction")->capture_default_str();
   cmd.add_option("--g", f.g, "gravitational acceleration, m/s^2")->capture_default_str();
   cmd.add_option("--eta-ratio", f.eta_ratio, "eta_heavy / eta_light held fixed in the fits")
@@ -46,27 +56,34 @@ void add_analysis_flags(CLI::App& cmd, AnalysisFlags& f) {
 }
 
 growth::AnalysisOptions analysis_options(const AnalysisFlags& f) {
-  auto positive = [](double v, const char* flag) {
-    if (!std::isfinite(v) || !(v > 0)) {
-      throw InputError(std::string(flag) + ": expected a positive number, got " +
-                       std::to_string(v));
-    }
-  };
+  // Bounds with their reasons (docs/reliability.md).
+  require_count_in_range(f.max_mode, 0, 10000, "--max-mode", "0 = automatic");
+  require_in_range(f.max_k_per_mm, 0, 1e3, "--max-k-per-mm", "0 = all modes", "1/mm");
+  require_in_range(f.onset_factor, Range::above(0, 1e3), "--onset-factor", "times the plateau");
+  require_in_range(
+      f.min_growth_factor, Range::above(0, 1e6), "--min-growth-factor", "times the plateau");
+  require_in_range(f.max_amplitude_per_lambda,
+                   Range::above(0, 10),
+                   "--max-amplitude-per-lambda",
+                   "the paper uses 0.4");
+  require_in_range(
+      f.rho_heavy, Range::above(0, 1e5), "--rho-heavy", "a particle density", "kg/m^3");
+  require_in_range(
+      f.rho_light, Range::above(0, 1e5), "--rho-light", "a particle density", "kg/m^3");
+  require_in_range(f.phi, Range::above(0, 1), "--phi", "a solid fraction");
+  require_in_range(f.g, Range::above(0, 1e4), "--g", "a gravitational acceleration", "m/s^2");
+  require_in_range(f.eta_ratio, 1e-6, 1e6, "--eta-ratio", "a viscosity ratio");
   growth::AnalysisOptions o;
   o.auto_basis = f.basis == "auto";
-  o.spectrum.basis = f.basis == "fft"   ? spectral::Basis::WindowFft
-                     : f.basis == "box" ? spectral::Basis::BoxModes
-                                        : spectral::Basis::WallModes;
-  o.spectrum.window = f.window == "hann" ? spectral::Window::Hann : spectral::Window::None;
+  o.spectrum.basis = f.basis == "fft"   ? spectral::Basis::kWindowFft
+                     : f.basis == "box" ? spectral::Basis::kBoxModes
+                                        : spectral::Basis::kWallModes;
+  o.spectrum.window = f.window == "hann" ? spectral::Window::kHann : spectral::Window::kNone;
   if (f.window == "hann" && f.basis != "fft") {
     throw InputError("--window hann: only with --basis fft (the mode bases need no window)");
   }
-  if (f.max_mode < 0) throw InputError("--max-mode: expected 0 or a positive mode number");
   o.spectrum.max_mode = f.max_mode;
-  if (f.max_k_per_mm < 0 || !std::isfinite(f.max_k_per_mm)) {
-    throw InputError("--max-k-per-mm: expected 0 or a positive wavenumber");
-  }
-  o.max_k_per_m = f.max_k_per_mm * 1e3;
+  o.max_k_per_m = units::per_mm_to_per_m(f.max_k_per_mm);
   if (!f.fit_window.empty()) {
     const auto colon = f.fit_window.find(':');
     if (colon == std::string::npos) {
@@ -78,10 +95,6 @@ growth::AnalysisOptions analysis_options(const AnalysisFlags& f) {
     o.fit.window_start_s = t0;
     o.fit.window_end_s = t1;
   }
-  positive(f.onset_factor, "--onset-factor");
-  positive(f.min_growth_factor, "--min-growth-factor");
-  positive(f.max_amplitude_per_lambda, "--max-amplitude-per-lambda");
-  positive(f.eta_ratio, "--eta-ratio");
   o.fit.onset_factor = f.onset_factor;
   o.fit.min_growth_factor = f.min_growth_factor;
   o.fit.max_amplitude_per_wavelength = f.max_amplitude_per_lambda;
@@ -124,9 +137,15 @@ void add_output_flags(CLI::App& cmd, OutputFlags& f) {
   cmd.add_flag("--quiet", f.quiet, "no progress bar and no report on stdout");
 }
 
-void check_outputs(const OutputFlags& f) {
+void check_outputs(const OutputFlags& f,
+                   const std::vector<std::filesystem::path>& inputs,
+                   const std::vector<OutputPath>& more) {
   check_can_write(f.out, f.force, "--out");
   if (!f.summary.empty()) check_can_write(f.summary, f.force, "--summary");
+  std::vector<OutputPath> outputs = {{"--out", f.out, false}};
+  if (!f.summary.empty()) outputs.push_back({"--summary", f.summary, false});
+  outputs.insert(outputs.end(), more.begin(), more.end());
+  check_distinct_outputs(outputs, inputs);
 }
 
 unsigned resolve_threads(unsigned flag) {
@@ -142,31 +161,39 @@ void print_analysis(const growth::InterfaceAnalysis& a, const OutputFlags& f) {
     std::printf("result                 no mode grew (%s)\n", a.theory.note.c_str());
     return;
   }
-  std::printf("k_c                    %.5g 1/mm (lambda_c %.4g mm)\n", kc->k_per_m * 1e-3,
+  std::printf("k_c                    %.5g 1/mm (lambda_c %.4g mm)\n",
+              kc->k_per_m * 1e-3,
               1e3 / kc->k_per_m);
   std::printf("n(k_c)                 %.4g +- %.2g 1/s on [%.3g, %.3g] s (%zu samples)\n",
-              kc->n_per_s, kc->n_stderr_per_s, kc->window_start_s, kc->window_end_s,
+              kc->n_per_s,
+              kc->n_stderr_per_s,
+              kc->window_start_s,
+              kc->window_end_s,
               kc->window_points);
   std::printf("onset                  %.4g +- %.2g s\n", kc->onset_s, kc->onset_stderr_s);
   std::printf("dominant mode constant %s (k_c largest in %.0f%% of its window)\n",
-              a.growth.dominant_constant ? "yes" : "no", 100 * a.growth.dominant_is_kc_fraction);
+              a.growth.dominant_constant ? "yes" : "no",
+              100 * a.growth.dominant_is_kc_fraction);
   std::printf("modes that grew        %zu\n", a.dispersion.size());
   for (const auto& p : a.dispersion) {
-    std::printf("  k %.5g 1/mm  n %.4g +- %.2g 1/s\n", p.k_per_m * 1e-3, p.n_per_s,
-                p.n_stderr_per_s);
+    std::printf(
+        "  k %.5g 1/mm  n %.4g +- %.2g 1/s\n", p.k_per_m * 1e-3, p.n_per_s, p.n_stderr_per_s);
   }
   if (a.growth.dominant_disagrees) {
     std::printf("warning                the largest-amplitude mode is k = %.5g 1/mm, not k_c\n",
                 a.growth.modes[*a.growth.dominant_in_window_index].k_per_m * 1e-3);
   }
   std::printf("eta from lambda_c      %.4g +- %.2g Pa s (Eq. 12; Eq. 8 chi2/dof %.3g)\n",
-              a.theory.eta_from_lambda_pa_s, a.theory.eta_from_lambda_stderr_pa_s,
+              a.theory.eta_from_lambda_pa_s,
+              a.theory.eta_from_lambda_stderr_pa_s,
               a.theory.at_eta_from_lambda.chi2_reduced);
   if (a.theory.fitted.ok) {
     std::printf("eta fitted to n(k)     %.4g +- %.2g Pa s (Eq. 8; chi2/dof %.3g)%s%s\n",
-                a.theory.fitted.eta_light_pa_s, a.theory.fitted.eta_stderr_pa_s,
+                a.theory.fitted.eta_light_pa_s,
+                a.theory.fitted.eta_stderr_pa_s,
                 a.theory.fitted.chi2_reduced,
-                a.theory.fitted.note.empty() ? "" : "  note: ", a.theory.fitted.note.c_str());
+                a.theory.fitted.note.empty() ? "" : "  note: ",
+                a.theory.fitted.note.c_str());
   }
   if (!a.theory.puzzle.empty()) std::printf("puzzle                 %s\n", a.theory.puzzle.c_str());
 }

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "fingering/core/checks.hpp"
 #include "fingering/growth/interface_analysis.hpp"
 #include "fingering/results/analysis_io.hpp"
 
@@ -18,7 +19,7 @@ struct AnalysisFlags {
   std::string window = "none";  // none | hann (fft only)
   int max_mode = 0;
   double max_k_per_mm = 0;
-  std::string fit_window;       // "T0:T1" in s, empty = automatic
+  std::string fit_window;  // "T0:T1" in s, empty = automatic
   double onset_factor = 2.0;
   double min_growth_factor = 3.0;
   double max_amplitude_per_lambda = 0.4;
@@ -39,8 +40,11 @@ struct OutputFlags {
 };
 
 void add_output_flags(CLI::App& cmd, OutputFlags& f);
-/// Refuses to overwrite existing outputs without --force, before any work is done.
-void check_outputs(const OutputFlags& f);
+/// Before any work: refuses to overwrite existing outputs without --force, and refuses outputs
+/// that coincide with each other (`more`: e.g. --csv-dir) or with an input, or cannot be created.
+void check_outputs(const OutputFlags& f,
+                   const std::vector<std::filesystem::path>& inputs,
+                   const std::vector<OutputPath>& more = {});
 
 /// Worker threads for a --threads flag: the value, or every core for 0.
 unsigned resolve_threads(unsigned flag);

@@ -14,6 +14,7 @@
 
 #include "analysis_flags.hpp"
 #include "commands.hpp"
+#include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
 #include "fingering/core/parse.hpp"
 #include "fingering/core/progress.hpp"
@@ -45,18 +46,46 @@ struct ImagesFlags {
   imaging::InterfaceRule rule = imaging::InterfaceRule::kAttached;
   unsigned threads = 0;
   bool skip_bad = false;
+  bool px_given = false, width_given = false, fps_given = false;
   std::filesystem::path csv_dir;
   AnalysisFlags analysis;
   OutputFlags output;
   std::vector<std::string> argv;
 };
 
+// Bounds with their reasons (docs/reliability.md); the calibration flags, whose 0 means "not
+// given", only when given (so that "--px-per-mm 0" is out of range, not "required").
+void check_ranges(const ImagesFlags& f) {
+  if (f.px_given)
+    require_in_range(f.px_per_mm, 0.01, 1e4, "--px-per-mm", "100 mm to 0.1 um per pixel", "px/mm");
+  if (f.width_given)
+    require_in_range(
+        f.width_mm, Range::above(0, 1e5), "--width-mm", "a bed up to 100 m wide", "mm");
+  if (f.fps_given)
+    require_in_range(
+        f.fps, Range::above(0, 1e6), "--fps", "high-speed cameras reach ~1e6", "frames/s");
+  require_count_in_range(
+      static_cast<long long>(f.step), 1, 1000000000, "--step", "every n-th frame");
+  require_count_in_range(f.wall_px, 0, 10000, "--wall-px", "at most the frame width");
+  require_in_range(f.level, 0, 65535, "--level", "a grey level of 8- or 16-bit frames");
+  require_count_in_range(
+      f.adaptive_block, 3, 2001, "--adaptive-block", "OpenCV's adaptive threshold");
+  require_in_range(f.adaptive_offset, -65535, 65535, "--adaptive-offset", "grey levels");
+  require_count_in_range(f.prefilter_px, 1, 255, "--prefilter-px", "a smoothing kernel");
+  require_count_in_range(f.open_px, 0, 1000, "--open-px", "a morphology kernel");
+  require_count_in_range(f.close_px, 0, 1000, "--close-px", "a morphology kernel");
+  require_count_in_range(f.threads, 0, 1024, "--threads", "0 = one per core");
+}
+
 imaging::HistoryOptions history_options(const ImagesFlags& f) {
+  check_ranges(f);
   imaging::HistoryOptions h;
   imaging::ExtractOptions& o = h.extract;
   if (!f.roi.empty()) {
     const auto v = parse_int_list(f.roi, 4, "--roi");
-    o.roi = {static_cast<int>(v[0]), static_cast<int>(v[1]), static_cast<int>(v[2]),
+    o.roi = {static_cast<int>(v[0]),
+             static_cast<int>(v[1]),
+             static_cast<int>(v[2]),
              static_cast<int>(v[3])};
   }
   o.px_per_m = units::per_mm_to_per_m(f.px_per_mm);
@@ -92,13 +121,15 @@ nlohmann::json parameters(const ImagesFlags& f, std::size_t skipped) {
             {"roi", f.roi},
             {"wall_px", f.wall_px},
             {"heavy", f.heavy == imaging::HeavyPhase::kDark ? "dark" : "bright"},
-            {"threshold", f.threshold == imaging::ThresholdMethod::kFixed      ? "fixed"
-                          : f.threshold == imaging::ThresholdMethod::kAdaptive ? "adaptive"
-                                                                               : "otsu"},
+            {"threshold",
+             f.threshold == imaging::ThresholdMethod::kFixed      ? "fixed"
+             : f.threshold == imaging::ThresholdMethod::kAdaptive ? "adaptive"
+                                                                  : "otsu"},
             {"level", f.level},
-            {"prefilter", f.prefilter == imaging::PreFilter::kMedian     ? "median"
-                          : f.prefilter == imaging::PreFilter::kGaussian ? "gaussian"
-                                                                         : "none"},
+            {"prefilter",
+             f.prefilter == imaging::PreFilter::kMedian     ? "median"
+             : f.prefilter == imaging::PreFilter::kGaussian ? "gaussian"
+                                                            : "none"},
             {"open_px", f.open_px},
             {"close_px", f.close_px},
             {"rule", f.rule == imaging::InterfaceRule::kColumn ? "column" : "attached"},
@@ -108,7 +139,11 @@ nlohmann::json parameters(const ImagesFlags& f, std::size_t skipped) {
 
 int run_images(const ImagesFlags& f) {
   // 1. Flags and outputs first.
-  check_outputs(f.output);
+  std::vector<OutputPath> more;
+  if (!f.csv_dir.empty()) more.push_back({"--csv-dir", f.csv_dir, true});
+  std::vector<std::filesystem::path> inputs = {f.input};
+  if (!f.timestamps.empty()) inputs.push_back(f.timestamps);
+  check_outputs(f.output, inputs, more);
   if (!f.csv_dir.empty() && std::filesystem::exists(f.csv_dir / "interface_z_mm.csv") &&
       !f.output.force) {
     throw InputError("--csv-dir: '" + f.csv_dir.string() +
@@ -116,7 +151,7 @@ int run_images(const ImagesFlags& f) {
   }
   const growth::AnalysisOptions analysis = analysis_options(f.analysis);
   const imaging::HistoryOptions ho = history_options(f);
-  if (f.fps > 0 && !f.timestamps.empty()) {
+  if (f.fps_given && !f.timestamps.empty()) {
     throw InputError("--fps and --timestamps: give one time base, not both");
   }
   if (f.step == 0) throw InputError("--step: expected a positive integer");
@@ -131,13 +166,14 @@ int run_images(const ImagesFlags& f) {
   if (imaging::classify_source(f.input) == imaging::SourceKind::kFolder) {
     folder.emplace(f.input, sel);
   } else {
-    video.emplace(f.input, sel);
+    // A video shorter than its header says is an error, unless --skip-bad (then a warning).
+    video.emplace(f.input, sel, imaging::VideoOptions{.allow_short = f.skip_bad});
   }
   std::optional<imaging::FrameClock> clock;
   if (!f.timestamps.empty()) {
     clock = imaging::FrameClock::from_csv(f.timestamps);
     if (folder) clock->require_frames(folder->total());
-  } else if (f.fps > 0) {
+  } else if (f.fps_given) {
     clock = imaging::FrameClock::from_fps(f.fps);
   } else if (video && video->fps() > 0) {
     clock = imaging::FrameClock::from_fps(video->fps());
@@ -146,12 +182,25 @@ int run_images(const ImagesFlags& f) {
   }
   // Frames are processed in parallel here; OpenCV's own pool would only oversubscribe the cores.
   cv::setNumThreads(1);
-  Progress progress("frames", folder ? folder->size() : video->frame_count_hint(),
+  Progress progress("frames",
+                    folder ? folder->size() : video->frame_count_hint(),
                     Progress::terminal_enabled(f.output.quiet));
   imaging::ExtractedHistory e = folder ? imaging::extract_history(*folder, *clock, ho, &progress)
                                        : imaging::extract_history(*video, *clock, ho, &progress);
   for (const auto& w : e.warnings) {
     std::fprintf(stderr, "fingering: warning: %s; frame skipped\n", w.c_str());
+  }
+  nlohmann::json extra = {{"input", f.input.string()}};
+  if (video && video->truncated_at() > 0) {
+    std::fprintf(
+        stderr,
+        "fingering: warning: %s: decoding stopped at frame %zu (the header promised more); "
+        "%zu frames analysed\n",
+        f.input.c_str(),
+        video->truncated_at(),
+        video->frames_decoded());
+    extra["video_truncated_at_frame"] = video->truncated_at();
+    extra["video_frames_decoded"] = video->frames_decoded();
   }
 
   // 3. The shared analysis.
@@ -163,8 +212,7 @@ int run_images(const ImagesFlags& f) {
   prov.command_line = f.argv;
   prov.inputs = e.frame_files;
   prov.parameters = parameters(f, e.skipped);
-  results::write_images({f.output.out, f.output.summary}, prov, e, a, analysis,
-                        {{"input", f.input.string()}});
+  results::write_images({f.output.out, f.output.summary}, prov, e, a, analysis, extra);
   if (!f.csv_dir.empty()) results::write_csv_exports(f.csv_dir, e.history, a, "--csv-dir");
 
   // 5. The account.
@@ -189,11 +237,10 @@ void register_images(CLI::App& app, Runner& run, const std::vector<std::string>&
   cmd->add_option("input", f->input, "folder of frames (PNG, TIFF, JPEG, BMP) or a video file")
       ->required();
   cmd->add_option("--px-per-mm", f->px_per_mm, "calibration, pixels per mm");
-  cmd->add_option("--width-mm", f->width_mm,
-                  "or: physical wall-to-wall width of the region, mm");
+  cmd->add_option("--width-mm", f->width_mm, "or: physical wall-to-wall width of the region, mm");
   cmd->add_option("--fps", f->fps, "frame rate, frames per second");
-  cmd->add_option("--timestamps", f->timestamps,
-                  "or: CSV with one time in s per frame of the folder");
+  cmd->add_option(
+      "--timestamps", f->timestamps, "or: CSV with one time in s per frame of the folder");
   cmd->add_option("--start", f->start, "first frame index (natural order)");
   cmd->add_option("--stop", f->stop, "stop before this frame index");
   cmd->add_option("--step", f->step, "use every n-th frame");
@@ -227,7 +274,8 @@ void register_images(CLI::App& app, Runner& run, const std::vector<std::string>&
   cmd->add_option("--prefilter-px", f->prefilter_px, "odd pre-filter kernel size, px");
   cmd->add_option("--open-px", f->open_px, "morphological opening size, px (0 = off)");
   cmd->add_option("--close-px", f->close_px, "morphological closing size, px (0 = off)");
-  cmd->add_option("--rule", f->rule,
+  cmd->add_option("--rule",
+                  f->rule,
                   "interface rule: attached (boundary of the heavy region attached to the top; "
                   "ignores specks) or column (the paper's first heavy->light change)")
       ->transform(CLI::CheckedTransformer(
@@ -241,8 +289,11 @@ void register_images(CLI::App& app, Runner& run, const std::vector<std::string>&
   cmd->add_option("--csv-dir", f->csv_dir, "also export z(x,t) and A(k,t) as CSV here");
   add_analysis_flags(*cmd, f->analysis);
   add_output_flags(*cmd, f->output);
-  cmd->callback([f, &run, argv] {
+  cmd->callback([f, &run, argv, cmd] {
     f->argv = argv;
+    f->px_given = cmd->count("--px-per-mm") > 0;
+    f->width_given = cmd->count("--width-mm") > 0;
+    f->fps_given = cmd->count("--fps") > 0;
     run = [f] { return run_images(*f); };
   });
 }

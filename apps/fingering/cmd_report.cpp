@@ -16,11 +16,11 @@
 #include <unistd.h>
 
 #include <array>
-#include <csignal>
 #include <cerrno>
+#include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -64,8 +64,8 @@ std::string file_part(const std::string& arg) {
 
 // The HDF5 signature sits at offset 0, or at 512, 1024, 2048, ... after a user block.
 bool has_hdf5_signature(const fs::path& path) {
-  static constexpr std::array<unsigned char, 8> kSignature = {0x89, 'H', 'D', 'F',
-                                                              '\r', '\n', 0x1a, '\n'};
+  static constexpr std::array<unsigned char, 8> kSignature = {
+      0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
   std::ifstream in(path, std::ios::binary);
   if (!in) return false;
   std::error_code ec;
@@ -92,8 +92,9 @@ void check_results_file(const std::string& arg) {
   std::ifstream probe(path, std::ios::binary);
   if (!probe) throw InputError(path + ": cannot read the file");
   if (!has_hdf5_signature(path)) {
-    throw InputError(path + ": not an HDF5 file (expected a results.h5 written by `fingering "
-                            "images` or `fingering dumps`)");
+    throw InputError(path +
+                     ": not an HDF5 file (expected a results.h5 written by `fingering "
+                     "images` or `fingering dumps`)");
   }
 }
 
@@ -132,10 +133,14 @@ struct ChildResult {
 volatile std::sig_atomic_t g_child_pid = 0;
 volatile std::sig_atomic_t g_forwarded = 0;  // the last signal passed on, 0 for none
 
+// The child always gets SIGTERM, whatever we received: Python's default SIGTERM ends it
+// silently, while a SIGINT that lands before the script installed its handlers (during
+// start-up imports) would print a KeyboardInterrupt traceback. The exit code still follows the
+// signal we received (128 + it).
 extern "C" void forward_signal(int sig) {
   g_forwarded = sig;
   const pid_t pid = static_cast<pid_t>(g_child_pid);
-  if (pid > 0) kill(pid, sig);  // async-signal-safe
+  if (pid > 0) kill(pid, SIGTERM);  // async-signal-safe
 }
 
 // While alive: SIGINT, SIGTERM and SIGHUP sent to `fingering report` go to the Python child,
@@ -268,7 +273,8 @@ int run_report(const ReportFlags& f) {
   const PythonChoice py = choose_python(f);
   const ChildResult p = run_child({py.exe, probe.string()}, true);
   if (p.forwarded != 0) {
-    std::fprintf(stderr, "fingering: error: interrupted (signal %d); nothing written\n", p.forwarded);
+    std::fprintf(
+        stderr, "fingering: error: interrupted (signal %d); nothing written\n", p.forwarded);
     return 128 + p.forwarded;
   }
   if (p.spawn_error != 0) {
@@ -280,12 +286,12 @@ int run_report(const ReportFlags& f) {
   if (p.exit_code != 0) {
     const std::string line = first_line(p.output);
     if (p.exit_code == 3 && !line.empty()) throw InputError(line);
-    throw InputError(py.from + ": '" + py.exe + "' failed the import probe (" +
-                     (p.signal ? "signal " + std::to_string(p.signal)
-                               : "exit " + std::to_string(p.exit_code)) +
-                     (line.empty() ? "" : ": " + line) +
-                     "); it must be a Python 3 with python3-numpy, python3-h5py, "
-                     "python3-matplotlib");
+    throw InputError(
+        py.from + ": '" + py.exe + "' failed the import probe (" +
+        (p.signal ? "signal " + std::to_string(p.signal) : "exit " + std::to_string(p.exit_code)) +
+        (line.empty() ? "" : ": " + line) +
+        "); it must be a Python 3 with python3-numpy, python3-h5py, "
+        "python3-matplotlib");
   }
   // 3. The report.
   std::vector<std::string> args = {py.exe, script.string()};
@@ -305,16 +311,18 @@ int run_report(const ReportFlags& f) {
   }
   if (r.signal != 0 && r.forwarded != 0) {
     // Stopped by the signal we passed on before Python could handle it (e.g. at start-up).
-    std::fprintf(stderr, "fingering: error: interrupted (signal %d); nothing written\n", r.forwarded);
+    std::fprintf(
+        stderr, "fingering: error: interrupted (signal %d); nothing written\n", r.forwarded);
     return 128 + r.forwarded;
   }
   if (r.signal != 0) {
-    std::fprintf(stderr, "fingering: internal error: the report script was killed by signal %d\n",
-                 r.signal);
+    std::fprintf(
+        stderr, "fingering: internal error: the report script was killed by signal %d\n", r.signal);
     return 1;
   }
   // 0 done, 2 bad input (the script printed the line), 1 internal error, 130/143 interrupted or
   // terminated (the script removed its temporary folder and said so).
+  if (r.forwarded != 0 && (r.exit_code == 130 || r.exit_code == 143)) return 128 + r.forwarded;
   return r.exit_code;
 }
 
@@ -324,19 +332,23 @@ void register_report(CLI::App& app, Runner& run) {
   CLI::App* cmd = app.add_subcommand(
       "report", "figures (PNG, SVG) and a self-contained HTML report (+ PDF) from results.h5");
   auto f = std::make_shared<ReportFlags>();
-  cmd->add_option("results", f->results,
+  cmd->add_option("results",
+                  f->results,
                   "results.h5 files of `fingering images` / `fingering dumps`; FILE:VALUE gives "
                   "a file's swept value")
       ->required();
   cmd->add_option("--out", f->out, "report folder (index.html, report.pdf, figures/)")->required();
-  cmd->add_option("--sweep-key", f->sweep_key,
+  cmd->add_option("--sweep-key",
+                  f->sweep_key,
                   "swept parameter: a key of parameters_json, summary_json, the generator's "
                   "truth.json or an HDF5 attribute (e.g. box_width_mm)");
   cmd->add_option("--sweep-label", f->sweep_label, "axis label of the swept parameter");
   cmd->add_option("--title", f->title, "report title");
-  cmd->add_option("--frames-root", f->frames_roots,
+  cmd->add_option("--frames-root",
+                  f->frames_roots,
                   "folder for relative frame paths recorded in the files (repeatable)");
-  cmd->add_option("--python", f->python,
+  cmd->add_option("--python",
+                  f->python,
                   "Python 3 with numpy, h5py, matplotlib (default: env FINGERING_PYTHON, else "
                   "the build's " FINGERING_PYTHON_DEFAULT ")");
   cmd->add_flag("--force", f->force, "replace an existing report in --out");

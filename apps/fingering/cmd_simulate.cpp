@@ -58,8 +58,11 @@ int run_simulate(const SimulateFlags& f) {
     if (!f.preset.empty() || !f.config.empty() || !f.sets.empty()) check = build_config(f);
     const dem::RunSummary s = dem::run_resume(f.resume, check, opt);
     if (!f.quiet)
-      std::fprintf(stderr, "simulate: resumed %s to step %lld (%zu particles)\n", f.resume.c_str(),
-                   static_cast<long long>(s.steps), s.particles);
+      std::fprintf(stderr,
+                   "simulate: resumed %s to step %lld (%zu particles)\n",
+                   f.resume.c_str(),
+                   static_cast<long long>(s.steps),
+                   s.particles);
     return 0;
   }
   dem::Config c = build_config(f);
@@ -68,20 +71,30 @@ int run_simulate(const SimulateFlags& f) {
     return 0;
   }
   if (!f.export_dir.empty()) {
-    dem::export_liggghts(c, f.export_dir, f.initial.empty() ? std::nullopt
-                                                             : std::optional(f.initial), f.force);
-    if (!f.quiet) std::fprintf(stderr, "simulate: LIGGGHTS deck written to %s\n", f.export_dir.c_str());
+    dem::export_liggghts(
+        c, f.export_dir, f.initial.empty() ? std::nullopt : std::optional(f.initial), f.force);
+    if (!f.quiet)
+      std::fprintf(stderr, "simulate: LIGGGHTS deck written to %s\n", f.export_dir.c_str());
     if (f.out.empty()) return 0;
   }
-  if (f.out.empty()) throw InputError("--out: an output folder is required (or --print-config, --export-liggghts, --resume)");
+  if (f.out.empty())
+    throw InputError(
+        "--out: an output folder is required (or --print-config, --export-liggghts, --resume)");
   opt.out_dir = f.out;
   if (!f.initial.empty()) opt.initial = f.initial;
   const dem::RunSummary s = dem::run_fresh(c, opt);
   if (!f.quiet)
-    std::fprintf(stderr, "simulate: %zu particles, %lld steps of %.3g s, %zu snapshots, %.3g particle-steps/s, "
-                 "%.0f B/particle -> %s\n",
-                 s.particles, static_cast<long long>(s.steps), s.dt, s.snapshots,
-                 s.particle_steps_per_s, s.bytes_per_particle, f.out.c_str());
+    std::fprintf(
+        stderr,
+        "simulate: %zu particles, %lld steps of %.3g s, %zu snapshots, %.3g particle-steps/s, "
+        "%.0f B/particle -> %s\n",
+        s.particles,
+        static_cast<long long>(s.steps),
+        s.dt,
+        s.snapshots,
+        s.particle_steps_per_s,
+        s.bytes_per_particle,
+        f.out.c_str());
   return 0;
 }
 
@@ -89,19 +102,25 @@ int run_simulate(const SimulateFlags& f) {
 
 void register_simulate(CLI::App& app, Runner& run) {
   auto flags = std::make_shared<SimulateFlags>();
-  CLI::App* sub = app.add_subcommand("simulate", "DEM simulation of the shaken binary bed (docs/generator.md)");
+  CLI::App* sub =
+      app.add_subcommand("simulate", "DEM simulation of the shaken binary bed (docs/generator.md)");
   sub->add_option("--preset", flags->preset, "small (reduced bed) or paper (Section 2B)")
       ->check(CLI::IsMember({"small", "paper"}));
-  sub->add_option("--config", flags->config, "TOML configuration (keys: --print-config)")->check(CLI::ExistingFile);
-  sub->add_option("--set", flags->sets, "key=value override (repeatable), e.g. contact.friction=0.1");
+  sub->add_option("--config", flags->config, "TOML configuration (keys: --print-config)")
+      ->check(CLI::ExistingFile);
+  sub->add_option(
+      "--set", flags->sets, "key=value override (repeatable), e.g. contact.friction=0.1");
   sub->add_option("--out", flags->out, "run folder to write");
-  sub->add_option("--initial", flags->initial, "initial particles: LIGGGHTS dump custom or toolkit HDF5")
+  sub->add_option(
+         "--initial", flags->initial, "initial particles: LIGGGHTS dump custom or toolkit HDF5")
       ->check(CLI::ExistingFile);
   sub->add_option("--resume", flags->resume, "continue the run in this folder from its checkpoint")
       ->check(CLI::ExistingDirectory);
-  sub->add_option("--export-liggghts", flags->export_dir, "write a LIGGGHTS 3.8 deck of the set-up here");
+  sub->add_option(
+      "--export-liggghts", flags->export_dir, "write a LIGGGHTS 3.8 deck of the set-up here");
   sub->add_flag("--print-config", flags->print_config, "print every key: value, unit, meaning");
-  sub->add_flag("--force", flags->force, "overwrite an existing folder; accept dt above the stability limit");
+  sub->add_flag(
+      "--force", flags->force, "overwrite an existing folder; accept dt above the stability limit");
   sub->add_flag("--quiet", flags->quiet, "no progress line");
   sub->callback([flags, &run] { run = [flags] { return run_simulate(*flags); }; });
 }

@@ -103,11 +103,20 @@ std::vector<imaging::SynthMode> parse_modes(const std::string& text, std::uint64
 
 std::string command_line(const SynthFlags& f) {
   char buf[512];
-  std::snprintf(buf, sizeof buf,
+  std::snprintf(buf,
+                sizeof buf,
                 "fingering synth frames --out %s --frames %zu --fps %g --width-px %d --height-px "
                 "%d --px-per-mm %g --wall-px %d --seed %llu --bit-depth %d --format %s --heavy %s",
-                f.out.string().c_str(), f.frames, f.fps, f.width_px, f.height_px, f.px_per_mm,
-                f.wall_px, static_cast<unsigned long long>(f.seed), f.bit_depth, f.format.c_str(),
+                f.out.string().c_str(),
+                f.frames,
+                f.fps,
+                f.width_px,
+                f.height_px,
+                f.px_per_mm,
+                f.wall_px,
+                static_cast<unsigned long long>(f.seed),
+                f.bit_depth,
+                f.format.c_str(),
                 f.heavy.c_str());
   std::string s = buf;
   if (!f.modes.empty()) s += " --modes \"" + f.modes + "\"";
@@ -128,22 +137,22 @@ constexpr double kRenderBytesPerPx = 12.0;
 // wide enough for any camera and bed, narrow enough to keep out typos that would make frames
 // of 1e-300 px per mm or a million threads.
 void check_ranges(const SynthFlags& f) {
-  require_count_in_range(static_cast<long long>(f.frames), 1, 1000000, "--frames",
-                         "frames of one sequence");
+  require_count_in_range(
+      static_cast<long long>(f.frames), 1, 1000000, "--frames", "frames of one sequence");
   require_in_range(f.fps, Range::above(0.0, 1e6), "--fps", "a camera frame rate", "frames/s");
   require_count_in_range(f.width_px, 16, 20000, "--width-px", "a camera image width");
   require_count_in_range(f.height_px, 16, 20000, "--height-px", "a camera image height");
-  require_in_range(f.px_per_mm, 0.01, 1e4, "--px-per-mm",
-                   "image scale: 100 mm to 0.1 um per pixel", "px/mm");
+  require_in_range(
+      f.px_per_mm, 0.01, 1e4, "--px-per-mm", "image scale: 100 mm to 0.1 um per pixel", "px/mm");
   require_count_in_range(f.wall_px, 0, 10000, "--wall-px", "side-wall strip width");
   if (f.z0_mm != -1.0) {
     require_in_range(f.z0_mm, 0.0, 1e6, "--z0-mm", "height above the frame bottom", "mm");
   }
   require_count_in_range(f.bit_depth, 8, 16, "--bit-depth", "8 or 16");
-  require_in_range(f.d_heavy_mm, Range::above(0.0, 1e3), "--d-heavy-mm", "a particle diameter",
-                   "mm");
-  require_in_range(f.d_light_mm, Range::above(0.0, 1e3), "--d-light-mm", "a particle diameter",
-                   "mm");
+  require_in_range(
+      f.d_heavy_mm, Range::above(0.0, 1e3), "--d-heavy-mm", "a particle diameter", "mm");
+  require_in_range(
+      f.d_light_mm, Range::above(0.0, 1e3), "--d-light-mm", "a particle diameter", "mm");
   require_in_range(f.noise, 0.0, 1e3, "--noise", "a standard deviation in grey levels of 255");
   require_count_in_range(f.threads, 0, 4096, "--threads", "0 means one per core");
 }
@@ -187,9 +196,9 @@ int run_synth(const SynthFlags& f) {
       std::min<std::size_t>({f.threads == 0 ? cores : f.threads, o.frames, 256}));
   require_memory_budget(kRenderBytesPerPx * f.width_px * f.height_px * in_flight,
                         default_memory_limit_bytes(),
-                        "rendering " + std::to_string(static_cast<long>(in_flight)) + " frames of " +
-                            std::to_string(f.width_px) + "x" + std::to_string(f.height_px) +
-                            " px at once",
+                        "rendering " + std::to_string(static_cast<long>(in_flight)) +
+                            " frames of " + std::to_string(f.width_px) + "x" +
+                            std::to_string(f.height_px) + " px at once",
                         "pass fewer --threads or smaller --width-px/--height-px");
 
   imaging::SynthWriteOptions w;
@@ -211,14 +220,29 @@ int run_synth(const SynthFlags& f) {
     const imaging::SynthMode& d = o.modes[dominant];
     const double L = imaging::box_width_m(o);
     const imaging::Roi roi = imaging::interior_roi(o);
-    std::printf("wrote %zu frames (%dx%d px, %d-bit %s) and truth.json to %s\n", o.frames,
-                o.width_px, o.height_px, o.bit_depth, f.format.c_str(), f.out.string().c_str());
-    std::printf("box %.6g mm wall to wall; fastest mode m = %g: k = %.6g mm^-1, n = %.6g s^-1, "
-                "onset %.4g s\n",
-                units::m_to_mm(L), d.m, units::per_m_to_per_mm(d.k_per_m(L)), d.n_per_s,
-                d.onset_s());
+    std::printf("wrote %zu frames (%dx%d px, %d-bit %s) and truth.json to %s\n",
+                o.frames,
+                o.width_px,
+                o.height_px,
+                o.bit_depth,
+                f.format.c_str(),
+                f.out.string().c_str());
+    std::printf(
+        "box %.6g mm wall to wall; fastest mode m = %g: k = %.6g mm^-1, n = %.6g s^-1, "
+        "onset %.4g s\n",
+        units::m_to_mm(L),
+        d.m,
+        units::per_m_to_per_mm(d.k_per_m(L)),
+        d.n_per_s,
+        d.onset_s());
     std::printf("analyse with: fingering images %s --px-per-mm %g --fps %g --roi %d,%d,%d,%d\n",
-                f.out.string().c_str(), f.px_per_mm, f.fps, roi.x, roi.y, roi.width, roi.height);
+                f.out.string().c_str(),
+                f.px_per_mm,
+                f.fps,
+                roi.x,
+                roi.y,
+                roi.width,
+                roi.height);
   }
   return 0;
 }
@@ -241,16 +265,21 @@ void register_synth(CLI::App& app, Runner& run) {
   cmd->add_option("--px-per-mm", f->px_per_mm, "pixels per mm")->capture_default_str();
   cmd->add_option("--wall-px", f->wall_px, "dark side-wall strip at each side, px")
       ->capture_default_str();
-  cmd->add_option("--z0-mm", f->z0_mm, "mean interface height above the frame bottom, mm "
-                                       "(default: mid-height)");
-  cmd->add_option("--modes", f->modes,
+  cmd->add_option("--z0-mm",
+                  f->z0_mm,
+                  "mean interface height above the frame bottom, mm "
+                  "(default: mid-height)");
+  cmd->add_option("--modes",
+                  f->modes,
                   "m:n:A0_mm:plateau_mm[:phase_rad],... (m may be non-integer; prefix w for a "
                   "side-wall mode cos(m pi x/L), e.g. w5:1.5:0.004:0.5; default: modes "
                   "2..6 with an Eq. (10)-shaped n(k), n = 1.7/s at mode 3, onsets 3.0-3.6 s)");
-  cmd->add_option("--fluct-mm", f->fluct_mm,
+  cmd->add_option("--fluct-mm",
+                  f->fluct_mm,
                   "rms of AR(1) interface fluctuations in wall modes 1..J, mm (0: none)")
       ->capture_default_str();
-  cmd->add_option("--fluct-tau-s", f->fluct_tau_s,
+  cmd->add_option("--fluct-tau-s",
+                  f->fluct_tau_s,
                   "correlation time of the fluctuations, s (0: white in time)")
       ->capture_default_str();
   cmd->add_option("--fluct-modes", f->fluct_modes, "J: wall modes carrying the fluctuations")
@@ -267,7 +296,8 @@ void register_synth(CLI::App& app, Runner& run) {
   cmd->add_option("--noise", f->noise, "Gaussian pixel noise, grey levels of 255")
       ->capture_default_str();
   cmd->add_option("--threads", f->threads, "worker threads (0: all cores)")->capture_default_str();
-  cmd->add_flag("--force", f->force, "write into a non-empty folder (replaces frame_* and truth.json)");
+  cmd->add_flag(
+      "--force", f->force, "write into a non-empty folder (replaces frame_* and truth.json)");
   cmd->add_flag("--quiet", f->quiet, "no progress bar, no summary");
   cmd->callback([f, &run]() { run = [f]() { return run_synth(*f); }; });
 }

@@ -45,12 +45,15 @@ void add_bed_flags(CLI::App* cmd, BedFlags& f) {
       ->capture_default_str();
   cmd->add_option("--rho-light", f.rho_light, "particle density of the light (lower) layer, kg/m^3")
       ->capture_default_str();
-  cmd->add_option("--phi", f.phi, "bulk solid fraction, in (0, 1] (1: fluids)")->capture_default_str();
+  cmd->add_option("--phi", f.phi, "bulk solid fraction, in (0, 1] (1: fluids)")
+      ->capture_default_str();
   cmd->add_option("--g", f.g, "gravitational acceleration, m/s^2")->capture_default_str();
   cmd->add_flag("--json", f.json, "print one JSON object instead of a table");
 }
 
-[[noreturn]] void bad(const std::string& flag, const std::string& expected, const std::string& text) {
+[[noreturn]] void bad(const std::string& flag,
+                      const std::string& expected,
+                      const std::string& text) {
   throw InputError(flag + ": expected " + expected + ", got '" + text + "'");
 }
 
@@ -59,23 +62,27 @@ void add_bed_flags(CLI::App* cmd, BedFlags& f) {
 // with --lambda-mm 1e308 gave eta = -nan) or describe a different physics.
 constexpr Range kDensity = Range::above(0.0, 1e5);  // kg/m^3; osmium, the densest solid, is 22,600
 constexpr Range kGravity = Range::above(0.0, 1e4);  // m/s^2; centrifuges reach ~1000 g
-constexpr Range kWavelengthMm = Range::closed(1e-3, 1e6);    // a micrometre to a kilometre
-constexpr Range kWavenumberPerMm = Range::above(0.0, 1e3);   // wavelengths >= 1 um
-constexpr Range kViscosity = Range::closed(0.0, 1e9);        // Pa s; glacier ice ~1e13 is no bed
+constexpr Range kWavelengthMm = Range::closed(1e-3, 1e6);   // a micrometre to a kilometre
+constexpr Range kWavenumberPerMm = Range::above(0.0, 1e3);  // wavelengths >= 1 um
+constexpr Range kViscosity = Range::closed(0.0, 1e9);       // Pa s; glacier ice ~1e13 is no bed
 constexpr Range kRatio = Range::closed(1e-6, 1e6);
-constexpr Range kSurfaceTension = Range::closed(0.0, 1e3);   // N/m; liquid metals ~1
-constexpr Range kPressure = Range::above(0.0, 1e9);          // Pa; 1 GPa crushes the grains
-constexpr Range kFriction = Range::above(0.0, 10.0);         // granular mu_s is 0.1..1
+constexpr Range kSurfaceTension = Range::closed(0.0, 1e3);  // N/m; liquid metals ~1
+constexpr Range kPressure = Range::above(0.0, 1e9);         // Pa; 1 GPa crushes the grains
+constexpr Range kFriction = Range::above(0.0, 10.0);        // granular mu_s is 0.1..1
 constexpr Range kYieldParameter = Range::above(0.0, 1e9);
-constexpr Range kShearRate = Range::closed(0.0, 1e3);        // 1/s; ref. [26] fitted rates ~1/s
+constexpr Range kShearRate = Range::closed(0.0, 1e3);  // 1/s; ref. [26] fitted rates ~1/s
 
-double number_in(const std::string& text, const std::string& flag, const Range& range,
-                 std::string_view unit, std::string_view reason) {
+double number_in(const std::string& text,
+                 const std::string& flag,
+                 const Range& range,
+                 std::string_view unit,
+                 std::string_view reason) {
   return require_in_range(parse_double(text, flag), range, flag, reason, unit);
 }
 
 double parse_phi(const std::string& text) {
-  return number_in(text, "--phi", Range::above(0.0, 1.0), "", "a bulk solid fraction; 1 for fluids");
+  return number_in(
+      text, "--phi", Range::above(0.0, 1.0), "", "a bulk solid fraction; 1 for fluids");
 }
 
 theory::Bed parse_bed(const BedFlags& f) {
@@ -112,8 +119,12 @@ void bed_json(Json& j, const theory::Bed& b) {
 }
 
 void print_bed(const theory::Bed& b) {
-  std::printf("  bed: rho_H = %g kg/m^3, rho_L = %g kg/m^3, phi = %g, g = %g m/s^2 (densities x phi)\n",
-              b.rho_heavy, b.rho_light, b.phi, b.g);
+  std::printf(
+      "  bed: rho_H = %g kg/m^3, rho_L = %g kg/m^3, phi = %g, g = %g m/s^2 (densities x phi)\n",
+      b.rho_heavy,
+      b.rho_light,
+      b.phi,
+      b.g);
 }
 
 void print_json(const Json& j) { std::printf("%s\n", j.dump(2).c_str()); }
@@ -127,22 +138,29 @@ struct ViscosityFlags : BedFlags {
 
 int run_viscosity(const ViscosityFlags& f) {
   const theory::Bed bed = parse_bed(f);
-  const double lambda_mm = number_in(f.lambda_mm, "--lambda-mm", kWavelengthMm, "mm",
+  const double lambda_mm = number_in(f.lambda_mm,
+                                     "--lambda-mm",
+                                     kWavelengthMm,
+                                     "mm",
                                      "the characteristic wavelength of the fingers");
-  const double ratio = number_in(f.eta_ratio, "--eta-ratio", kRatio, "",
-                                 "the viscosity ratio eta_heavy/eta_light");
+  const double ratio =
+      number_in(f.eta_ratio, "--eta-ratio", kRatio, "", "the viscosity ratio eta_heavy/eta_light");
   const double lambda = units::mm_to_m(lambda_mm);
   const double K_c = 2.0 * units::kPi / lambda;
   const theory::ViscosityPair v12 = theory::eta_from_lambda_eq12(bed, lambda, ratio);
   const theory::ViscosityPair v8 = theory::eta_from_kc_eq8(bed, K_c, ratio);
   const theory::Bed b12 = theory::with_viscosities(bed, v12.eta_heavy, v12.eta_light);
   const theory::Bed b8 = theory::with_viscosities(bed, v8.eta_heavy, v8.eta_light);
-  const double n8_12 = theory::growth_rate(theory::Model::Eq8, b12, K_c).n;
-  const double n10_12 = theory::growth_rate(theory::Model::Eq10, b12, K_c).n;
-  const double n8_8 = theory::growth_rate(theory::Model::Eq8, b8, K_c).n;
-  require_finite({{"eta_heavy", v12.eta_heavy}, {"eta_light", v12.eta_light},
-                  {"eta_heavy (Eq. 8)", v8.eta_heavy}, {"eta_light (Eq. 8)", v8.eta_light},
-                  {"n(k_c)", n8_12}, {"n(k_c) (Eq. 10)", n10_12}, {"n(k_c) (Eq. 8 eta)", n8_8}},
+  const double n8_12 = theory::growth_rate(theory::Model::kEq8, b12, K_c).n;
+  const double n10_12 = theory::growth_rate(theory::Model::kEq10, b12, K_c).n;
+  const double n8_8 = theory::growth_rate(theory::Model::kEq8, b8, K_c).n;
+  require_finite({{"eta_heavy", v12.eta_heavy},
+                  {"eta_light", v12.eta_light},
+                  {"eta_heavy (Eq. 8)", v8.eta_heavy},
+                  {"eta_light (Eq. 8)", v8.eta_light},
+                  {"n(k_c)", n8_12},
+                  {"n(k_c) (Eq. 10)", n10_12},
+                  {"n(k_c) (Eq. 8 eta)", n8_8}},
                  "--lambda-mm " + f.lambda_mm);
   if (f.json) {
     Json j;
@@ -159,19 +177,28 @@ int run_viscosity(const ViscosityFlags& f) {
     j["n_eq8_at_kc_per_s"] = n8_12;
     j["n_eq10_at_kc_per_s"] = n10_12;
     j["n_eq8_at_kc_eta_eq8_per_s"] = n8_8;
-    j["note"] = "eta_pa_s: Eq. (12) inverse; eta_eq8_pa_s: eta for which Eq. (8)'s fastest mode is "
-                "k_c; *_pa_s without heavy/light is the mean (eta_H + eta_L)/2; n_*: growth rates "
-                "at k_c with the Eq. (12) viscosity (last: with the Eq. (8) one)";
+    j["note"] =
+        "eta_pa_s: Eq. (12) inverse; eta_eq8_pa_s: eta for which Eq. (8)'s fastest mode is "
+        "k_c; *_pa_s without heavy/light is the mean (eta_H + eta_L)/2; n_*: growth rates "
+        "at k_c with the Eq. (12) viscosity (last: with the Eq. (8) one)";
     print_json(j);
     return 0;
   }
   std::printf("fingering theory viscosity: lambda_c = %g mm (k_c = %g mm^-1), eta_H/eta_L = %g\n",
-              lambda_mm, 1.0 / lambda_mm, ratio);
+              lambda_mm,
+              1.0 / lambda_mm,
+              ratio);
   print_bed(bed);
-  std::printf("  %-44s %10.4g Pa s  (eta_H %.4g, eta_L %.4g)\n", "eta from Eq. (12) inverse", v12.mean(),
-              v12.eta_heavy, v12.eta_light);
-  std::printf("  %-44s %10.4g Pa s  (eta_H %.4g, eta_L %.4g)\n", "eta with Eq. (8) fastest mode at k_c",
-              v8.mean(), v8.eta_heavy, v8.eta_light);
+  std::printf("  %-44s %10.4g Pa s  (eta_H %.4g, eta_L %.4g)\n",
+              "eta from Eq. (12) inverse",
+              v12.mean(),
+              v12.eta_heavy,
+              v12.eta_light);
+  std::printf("  %-44s %10.4g Pa s  (eta_H %.4g, eta_L %.4g)\n",
+              "eta with Eq. (8) fastest mode at k_c",
+              v8.mean(),
+              v8.eta_heavy,
+              v8.eta_light);
   std::printf("  %-44s %10.4g 1/s\n", "n(k_c), Eq. (8),  eta from Eq. (12)", n8_12);
   std::printf("  %-44s %10.4g 1/s\n", "n(k_c), Eq. (10), eta from Eq. (12)", n10_12);
   std::printf("  %-44s %10.4g 1/s\n", "n(k_c), Eq. (8),  eta from Eq. (8) maximum", n8_8);
@@ -195,8 +222,9 @@ int run_dispersion(const DispersionFlags& f) {
   const bool any_eta = !f.eta.empty() || !f.eta_heavy.empty() || !f.eta_light.empty();
   if (!theory::model_has_viscosity(model)) {
     if (any_eta) {
-      throw InputError(std::string(!f.eta.empty() ? "--eta" : !f.eta_heavy.empty() ? "--eta-heavy"
-                                                                                   : "--eta-light") +
+      throw InputError(std::string(!f.eta.empty()         ? "--eta"
+                                   : !f.eta_heavy.empty() ? "--eta-heavy"
+                                                          : "--eta-light") +
                        ": the inviscid model has no viscosity (leave out --eta, --eta-heavy, "
                        "--eta-light)");
     }
@@ -220,8 +248,8 @@ int run_dispersion(const DispersionFlags& f) {
       throw InputError("--surface-tension: the " + name +
                        " model has no surface tension (use chandrasekhar or inviscid)");
     }
-    bed.surface_tension = number_in(f.surface_tension, "--surface-tension", kSurfaceTension,
-                                    "N/m", "an interfacial tension");
+    bed.surface_tension = number_in(
+        f.surface_tension, "--surface-tension", kSurfaceTension, "N/m", "an interfacial tension");
   }
   // Wavenumbers, cycles per mm at the edge.
   std::vector<double> k_per_mm;
@@ -235,8 +263,9 @@ int run_dispersion(const DispersionFlags& f) {
     k_flag = "--k-range-per-mm";
     k_per_mm = parse_range(f.k_range, k_flag);
   } else {
-    throw InputError("--k-per-mm: give the wavenumbers (--k-per-mm K1,K2,... or --k-range-per-mm "
-                     "MIN:MAX:COUNT, in mm^-1)");
+    throw InputError(
+        "--k-per-mm: give the wavenumbers (--k-per-mm K1,K2,... or --k-range-per-mm "
+        "MIN:MAX:COUNT, in mm^-1)");
   }
   for (double k : k_per_mm) {
     if (!(k > 0)) {
@@ -295,12 +324,16 @@ int run_dispersion(const DispersionFlags& f) {
   print_bed(bed);
   std::printf("  %14s  %14s  %s\n", "k (1/mm)", "n (1/s)", "status");
   for (std::size_t i = 0; i < K.size(); ++i) {
-    std::printf("  %14.6g  %14.6g  %s\n", k_per_mm[i], rates[i].n,
+    std::printf("  %14.6g  %14.6g  %s\n",
+                k_per_mm[i],
+                rates[i].n,
                 std::string(theory::status_name(rates[i].status)).c_str());
   }
   if (fm.found()) {
     std::printf("  fastest mode: k_max = %.6g 1/mm (lambda = %.6g mm), n_max = %.6g 1/s\n",
-                k_max_per_mm, 1.0 / k_max_per_mm, fm.n);
+                k_max_per_mm,
+                1.0 / k_max_per_mm,
+                fm.n);
   } else {
     std::printf("  fastest mode: none (%s)\n", fm.note.c_str());
   }
@@ -317,9 +350,12 @@ struct YieldFlags : BedFlags {
 
 int run_yield(const YieldFlags& f) {
   const theory::Bed bed = parse_bed(f);
-  const double P = number_in(f.pressure_pa, "--pressure-pa", kPressure, "Pa",
-                             "the granular pressure at the interface");
-  const double lambda_mm = number_in(f.lambda_mm, "--lambda-mm", kWavelengthMm, "mm",
+  const double P = number_in(
+      f.pressure_pa, "--pressure-pa", kPressure, "Pa", "the granular pressure at the interface");
+  const double lambda_mm = number_in(f.lambda_mm,
+                                     "--lambda-mm",
+                                     kWavelengthMm,
+                                     "mm",
                                      "the characteristic wavelength of the fingers");
   const double mu_s = number_in(f.mu_s, "--mu-s", kFriction, "", "a static friction coefficient");
   std::optional<double> Y_c;
@@ -327,8 +363,8 @@ int run_yield(const YieldFlags& f) {
     Y_c = number_in(f.critical, "--critical", kYieldParameter, "", "a critical yield parameter");
   }
   const double lambda = units::mm_to_m(lambda_mm);
-  const double tau_y = theory::yield_stress(P, mu_s);                 // Eq. (17)
-  const double Y = theory::yield_parameter(bed, lambda, tau_y);        // Eq. (18)
+  const double tau_y = theory::yield_stress(P, mu_s);            // Eq. (17)
+  const double Y = theory::yield_parameter(bed, lambda, tau_y);  // Eq. (18)
   const double P_c = Y_c ? theory::critical_pressure(bed, lambda, *Y_c, mu_s) : 0.0;
   require_finite({{"tau_y", tau_y}, {"Y", Y}, {"the critical pressure", P_c}},
                  "--pressure-pa " + f.pressure_pa + " --lambda-mm " + f.lambda_mm);
@@ -348,13 +384,17 @@ int run_yield(const YieldFlags& f) {
     print_json(j);
     return 0;
   }
-  std::printf("fingering theory yield: P = %g Pa, lambda_c = %g mm, mu_s = %g\n", P, lambda_mm, mu_s);
+  std::printf(
+      "fingering theory yield: P = %g Pa, lambda_c = %g mm, mu_s = %g\n", P, lambda_mm, mu_s);
   print_bed(bed);
   std::printf("  %-36s %12.6g Pa\n", "yield stress tau_y = mu_s P (17)", tau_y);
   std::printf("  %-36s %12.6g\n", "yield parameter Y (18)", Y);
   if (Y_c) {
     std::printf("  %-36s %12.6g Pa  (Y = %g there; fingering expected: %s)\n",
-                "critical pressure", P_c, *Y_c, Y > *Y_c ? "yes, Y > Y_c" : "no, Y <= Y_c");
+                "critical pressure",
+                P_c,
+                *Y_c,
+                Y > *Y_c ? "yes, Y > Y_c" : "no, Y <= Y_c");
   }
   return 0;
 }
@@ -385,7 +425,8 @@ int run_correlation(const CorrelationFlags& f) {
     print_json(j);
     return 0;
   }
-  std::printf("fingering theory correlation (ref. [26]): eta = eta_air exp(k0 + k1 rate + k2 phi)\n");
+  std::printf(
+      "fingering theory correlation (ref. [26]): eta = eta_air exp(k0 + k1 rate + k2 phi)\n");
   std::printf("  eta_air = %g Pa s, k0 = %g, k1 = %g s, k2 = %g\n", c.eta_air, c.k0, c.k1, c.k2);
   std::printf("  shear rate %g 1/s, phi %g: eta = %.6g Pa s\n", rate, phi, eta);
   return 0;
@@ -417,7 +458,8 @@ void register_theory(CLI::App& app, Runner& run) {
     cmd->add_option("--eta", f->eta, "viscosity of both layers, Pa s");
     cmd->add_option("--eta-heavy", f->eta_heavy, "viscosity of the heavy (upper) layer, Pa s");
     cmd->add_option("--eta-light", f->eta_light, "viscosity of the light (lower) layer, Pa s");
-    cmd->add_option("--surface-tension", f->surface_tension,
+    cmd->add_option("--surface-tension",
+                    f->surface_tension,
                     "interfacial tension, N/m (chandrasekhar and inviscid only)");
     cmd->add_option("--k-per-mm", f->k_list, "wavenumbers k (cycles per mm), K1,K2,...");
     cmd->add_option("--k-range-per-mm", f->k_range, "wavenumbers MIN:MAX:COUNT, cycles per mm");
@@ -426,12 +468,16 @@ void register_theory(CLI::App& app, Runner& run) {
   }
   {
     auto f = std::make_shared<YieldFlags>();
-    CLI::App* cmd = theory->add_subcommand("yield", "yield stress (Eq. 17) and yield parameter Y (Eq. 18)");
-    cmd->add_option("--pressure-pa", f->pressure_pa, "granular pressure at the interface, Pa")->required();
+    CLI::App* cmd =
+        theory->add_subcommand("yield", "yield stress (Eq. 17) and yield parameter Y (Eq. 18)");
+    cmd->add_option("--pressure-pa", f->pressure_pa, "granular pressure at the interface, Pa")
+        ->required();
     cmd->add_option("--lambda-mm", f->lambda_mm, "characteristic wavelength, mm")->required();
     cmd->add_option("--mu-s", f->mu_s, "static friction coefficient mu_s")->capture_default_str();
-    cmd->add_option("--critical", f->critical,
-                    "critical yield parameter Y_c: also print the pressure where Y = Y_c (paper: 15.7)");
+    cmd->add_option(
+        "--critical",
+        f->critical,
+        "critical yield parameter Y_c: also print the pressure where Y = Y_c (paper: 15.7)");
     add_bed_flags(cmd, *f);
     cmd->callback([f, &run] { run = [f] { return run_yield(*f); }; });
   }
@@ -439,7 +485,8 @@ void register_theory(CLI::App& app, Runner& run) {
     auto f = std::make_shared<CorrelationFlags>();
     CLI::App* cmd = theory->add_subcommand(
         "correlation", "viscosity correlation of ref. [26]: eta_air exp(k0 + k1 rate + k2 phi)");
-    cmd->add_option("--shear-rate", f->shear_rate, "shear rate, 1/s (paper: n(k_c) = 1.67)")->required();
+    cmd->add_option("--shear-rate", f->shear_rate, "shear rate, 1/s (paper: n(k_c) = 1.67)")
+        ->required();
     cmd->add_option("--phi", f->phi, "solid fraction, in (0, 1]")->capture_default_str();
     cmd->add_flag("--json", f->json, "print one JSON object instead of a table");
     cmd->callback([f, &run] { run = [f] { return run_correlation(*f); }; });

@@ -65,14 +65,23 @@ int main(int argc, char** argv) {
           while (reader.next(reused)) atoms += reused.size();
         }
         const double c = cpu_s() - c0;
-        const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+        const double w =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
         if (c < best_cpu) {
           best_cpu = c;
           best_wall = w;
         }
       }
-      std::printf("parse_cpu mode=%s passes=%d mb=%.1f wall_s=%.3f cpu_s=%.3f cpu_mb_per_s=%.1f atoms=%zu\n",
-                  fresh ? "fresh" : "reused", passes, mb, best_wall, best_cpu, mb / best_cpu, atoms);
+      std::printf(
+          "parse_cpu mode=%s passes=%d mb=%.1f wall_s=%.3f cpu_s=%.3f cpu_mb_per_s=%.1f "
+          "atoms=%zu\n",
+          fresh ? "fresh" : "reused",
+          passes,
+          mb,
+          best_wall,
+          best_cpu,
+          mb / best_cpu,
+          atoms);
     }
   } catch (const fingering::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -15,19 +15,19 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 namespace {
 
 bool is_image(const std::filesystem::path& p) {
   std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) {
+    return static_cast<char>(std::tolower(c));
+  });
   return ext == ".png" || ext == ".tif" || ext == ".tiff" || ext == ".jpg" || ext == ".jpeg" ||
          ext == ".bmp";
 }
@@ -98,8 +98,13 @@ int main(int argc, char** argv) {
   }
   unsigned long long bytes = 0;
   for (const auto& f : files) bytes += std::filesystem::file_size(f, ec);
-  std::printf("decode_only frames=%zu threads=%u seconds=%.3f fps=%.1f megapixels=%.1f bytes=%llu\n",
-              files.size(), threads, seconds, static_cast<double>(files.size()) / seconds,
-              static_cast<double>(pixels.load()) / 1e6, bytes);
+  std::printf(
+      "decode_only frames=%zu threads=%u seconds=%.3f fps=%.1f megapixels=%.1f bytes=%llu\n",
+      files.size(),
+      threads,
+      seconds,
+      static_cast<double>(files.size()) / seconds,
+      static_cast<double>(pixels.load()) / 1e6,
+      bytes);
   return 0;
 }

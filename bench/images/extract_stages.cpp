@@ -18,10 +18,9 @@
 #include <ctime>
 #include <filesystem>
 #include <functional>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "fingering/core/error.hpp"
 #include "fingering/imaging/frame_source.hpp"
@@ -104,15 +103,24 @@ int main(int argc, char** argv) {
       double ms;
     };
     const std::vector<Row> rows = {
-        {"decode", ms_per_call(n, [&](std::size_t i) { sink += im::decode_frame(files[i]).at<std::uint8_t>(0, 0); })},
+        {"decode",
+         ms_per_call(
+             n, [&](std::size_t i) { sink += im::decode_frame(files[i]).at<std::uint8_t>(0, 0); })},
         {"otsu", ms_per_call(n, [&](std::size_t i) { sink += im::otsu_threshold(grey[i](kept)); })},
-        {"segment", ms_per_call(n, [&](std::size_t i) { sink += im::segment(grey[i](kept), attached).threshold; })},
-        {"extract column", ms_per_call(n, [&](std::size_t i) { sink += ex_column(grey[i]).z_m[0]; })},
-        {"extract attached/0", ms_per_call(n, [&](std::size_t i) { sink += ex_no_opening(grey[i]).z_m[0]; })},
-        {"extract attached", ms_per_call(n, [&](std::size_t i) { sink += ex_attached(grey[i]).z_m[0]; })},
+        {"segment",
+         ms_per_call(
+             n, [&](std::size_t i) { sink += im::segment(grey[i](kept), attached).threshold; })},
+        {"extract column",
+         ms_per_call(n, [&](std::size_t i) { sink += ex_column(grey[i]).z_m[0]; })},
+        {"extract attached/0",
+         ms_per_call(n, [&](std::size_t i) { sink += ex_no_opening(grey[i]).z_m[0]; })},
+        {"extract attached",
+         ms_per_call(n, [&](std::size_t i) { sink += ex_attached(grey[i]).z_m[0]; })},
     };
-    std::printf("stages: %zu frames of %dx%d px, one thread, CPU ms per frame (best of 3)\n", n,
-                grey[0].cols, grey[0].rows);
+    std::printf("stages: %zu frames of %dx%d px, one thread, CPU ms per frame (best of 3)\n",
+                n,
+                grey[0].cols,
+                grey[0].rows);
     for (const auto& row : rows) std::printf("  %-20s %7.3f ms\n", row.name, row.ms);
     std::printf("(checksum %g)\n", sink);
   } catch (const fingering::InputError& e) {

@@ -124,7 +124,9 @@ class FailedWrite(unittest.TestCase):
         out = os.path.join(folder, "images.h5")
         p = run(images_args(out, os.path.join(folder, "images.json")), preexec_fn=drop)
         self.assertEqual(p.returncode, 2, p.stderr)
-        self.assertEqual(p.stderr, f"fingering: error: {out}: cannot create (Permission denied)\n")
+        # Refused before any work by the output checks (check_distinct_outputs), with one line.
+        self.assertEqual(p.stderr,
+                         f"fingering: error: --out '{out}': folder '{folder}' is not writable\n")
         self.assertEqual(os.listdir(folder), [])
 
     def test_impossible_out(self):

@@ -10,7 +10,8 @@
 
 namespace {
 
-void read_all(const std::filesystem::path& path, const fingering::particles::ContactLayout& layout) {
+void read_all(const std::filesystem::path& path,
+              const fingering::particles::ContactLayout& layout) {
   try {
     fingering::particles::DumpLocalOptions options;
     options.layout = layout;
@@ -29,8 +30,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using fingering::particles::ContactKind;
   using fingering::particles::ContactLayout;
   static fingering::fuzz::ScratchFile scratch("dump.local");
-  static const ContactLayout pair = ContactLayout::from_keywords("pos id force", ContactKind::pair);
-  static const ContactLayout wall = ContactLayout::from_keywords("", ContactKind::wall);
+  static const ContactLayout pair =
+      ContactLayout::from_keywords("pos id force", ContactKind::kPair);
+  static const ContactLayout wall = ContactLayout::from_keywords("", ContactKind::kWall);
   const auto& path = scratch.write(data, size);
   read_all(path, pair);
   read_all(path, wall);

@@ -26,7 +26,14 @@
 namespace {
 
 double any_double(FuzzedDataProvider& in) {
-  static const double kSpecial[] = {0.0, -0.0, 1e-3, 0.04, -1.0, 1e308, -1e308, 5e-324,
+  static const double kSpecial[] = {0.0,
+                                    -0.0,
+                                    1e-3,
+                                    0.04,
+                                    -1.0,
+                                    1e308,
+                                    -1e308,
+                                    5e-324,
                                     std::numeric_limits<double>::quiet_NaN(),
                                     std::numeric_limits<double>::infinity(),
                                     -std::numeric_limits<double>::infinity()};
@@ -35,7 +42,12 @@ double any_double(FuzzedDataProvider& in) {
 }
 
 std::int64_t any_int(FuzzedDataProvider& in) {
-  static const std::int64_t kSpecial[] = {0, 1, 2, -1, 7, 1000000,
+  static const std::int64_t kSpecial[] = {0,
+                                          1,
+                                          2,
+                                          -1,
+                                          7,
+                                          1000000,
                                           std::numeric_limits<std::int64_t>::max(),
                                           std::numeric_limits<std::int64_t>::min(),
                                           std::numeric_limits<std::int32_t>::max()};
@@ -104,8 +116,13 @@ void string_attribute(hid_t obj, const char* name, FuzzedDataProvider& in, const
 }
 
 // Dataset `name` of usually (rows) or (rows x cols); sometimes absent, another shape or type.
-void dataset(hid_t group, const char* name, FuzzedDataProvider& in, hsize_t rows, hsize_t cols,
-             bool integer, bool required) {
+void dataset(hid_t group,
+             const char* name,
+             FuzzedDataProvider& in,
+             hsize_t rows,
+             hsize_t cols,
+             bool integer,
+             bool required) {
   if (!required && in.ConsumeBool()) return;
   if (in.ConsumeIntegralInRange(0, 9) == 0) rows = in.ConsumeIntegralInRange<hsize_t>(0, 9);
   if (in.ConsumeIntegralInRange(0, 9) == 0) cols = in.ConsumeIntegralInRange<hsize_t>(1, 4);
@@ -148,10 +165,11 @@ void write_file(const char* path, FuzzedDataProvider& in) {
   attribute(f, "snapshot_count", in, 1, true);
   if (in.ConsumeIntegralInRange(0, 9) != 0) {
     const hid_t scalar = H5Screate(H5S_SCALAR);
-    const hid_t snaps = in.ConsumeIntegralInRange(0, 19) == 0  // a dataset, not a group
-                            ? H5Dcreate2(f, "snapshots", H5T_STD_I32LE, scalar, H5P_DEFAULT,
-                                         H5P_DEFAULT, H5P_DEFAULT)
-                            : H5Gcreate2(f, "snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const hid_t snaps =
+        in.ConsumeIntegralInRange(0, 19) == 0  // a dataset, not a group
+            ? H5Dcreate2(
+                  f, "snapshots", H5T_STD_I32LE, scalar, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)
+            : H5Gcreate2(f, "snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     H5Sclose(scalar);
     const int count = in.ConsumeIntegralInRange(0, 3);
     for (int s = 0; s < count && H5Iget_type(snaps) == H5I_GROUP; ++s) {

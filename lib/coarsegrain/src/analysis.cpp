@@ -38,20 +38,24 @@ HeightProfile profile_z(const Grid& grid, const ScalarField& field) {
   for (int iz = 0; iz < grid.n[2]; ++iz) {
     double sum = 0.0;
     for (int iy = 0; iy < grid.n[1]; ++iy)
-      for (int ix = 0; ix < grid.n[0]; ++ix) sum += field[static_cast<Eigen::Index>(grid.index(ix, iy, iz))];
+      for (int ix = 0; ix < grid.n[0]; ++ix)
+        sum += field[static_cast<Eigen::Index>(grid.index(ix, iy, iz))];
     p.value[iz] = sum / per_layer;
   }
   return p;
 }
 
-HeightProfile pressure_profile(const Fields& fields) { return profile_z(fields.grid, fields.pressure_pa); }
+HeightProfile pressure_profile(const Fields& fields) {
+  return profile_z(fields.grid, fields.pressure_pa);
+}
 
 double pressure_at_height(const Fields& fields, double z_m) {
   const HeightProfile p = pressure_profile(fields);
   const Eigen::Index n = p.z_m.size();
   if (!std::isfinite(z_m) || z_m < p.z_m[0] || z_m > p.z_m[n - 1])
-    throw InputError("pressure at height: z = " + mm(z_m) + " is outside the coarse-graining grid (" +
-                     mm(p.z_m[0]) + " to " + mm(p.z_m[n - 1]) + ")");
+    throw InputError("pressure at height: z = " + mm(z_m) +
+                     " is outside the coarse-graining grid (" + mm(p.z_m[0]) + " to " +
+                     mm(p.z_m[n - 1]) + ")");
   if (n == 1) return p.value[0];
   const double h = fields.grid.spacing_m[2];
   const double f = std::clamp((z_m - p.z_m[0]) / h, 0.0, static_cast<double>(n - 1));
@@ -81,7 +85,8 @@ BulkSolidFraction solid_fraction_bulk(const Fields& fields, const BulkOptions& o
     if (phi_z.value[i] >= level && level > 0.0) {
       if (i < nz - 1) {
         const double a = phi_z.value[i], b = phi_z.value[i + 1];
-        out.free_surface_m = phi_z.z_m[i] + (a - level) / (a - b) * (phi_z.z_m[i + 1] - phi_z.z_m[i]);
+        out.free_surface_m =
+            phi_z.z_m[i] + (a - level) / (a - b) * (phi_z.z_m[i + 1] - phi_z.z_m[i]);
       }
       break;
     }
@@ -97,7 +102,8 @@ BulkSolidFraction solid_fraction_bulk(const Fields& fields, const BulkOptions& o
     for (int iy = 0; iy < g.n[1]; ++iy) {
       if (g.axes[1]) {
         const double y = g.coordinate_m[1][iy];
-        if (y < g.region.lo[1] + options.wall_margin_m[1] || y > g.region.hi[1] - options.wall_margin_m[1])
+        if (y < g.region.lo[1] + options.wall_margin_m[1] ||
+            y > g.region.hi[1] - options.wall_margin_m[1])
           continue;
       }
       for (int ix = 0; ix < g.n[0]; ++ix) {
@@ -124,12 +130,13 @@ BulkSolidFraction solid_fraction_bulk(const Fields& fields, const BulkOptions& o
   return out;
 }
 
-double pressure_at_interface(const Fields& map, const std::vector<double>& x_m,
+double pressure_at_interface(const Fields& map,
+                             const std::vector<double>& x_m,
                              const std::vector<double>& z_m) {
   const Grid& g = map.grid;
   if (!g.axes[0] || !g.axes[2]) {
-    throw InputError("pressure at the interface: needs an x-z map, got grid '" +
-                     to_string(g.axes) + "'");
+    throw InputError("pressure at the interface: needs an x-z map, got grid '" + to_string(g.axes) +
+                     "'");
   }
   if (x_m.size() != z_m.size()) {
     throw InputError("pressure at the interface: " + std::to_string(x_m.size()) +

@@ -25,10 +25,12 @@ void TimeAverage::add(const Fields& f) {
   }
   const std::string what = f.source.empty() ? std::string("snapshot") : f.source;
   if (!(f.grid == sum_.grid))
-    throw InputError(what + ": its coarse-graining grid (region or cells) differs from the first "
-                            "snapshot's (the box changed between dumps? set the region explicitly)");
+    throw InputError(what +
+                     ": its coarse-graining grid (region or cells) differs from the first "
+                     "snapshot's (the box changed between dumps? set the region explicitly)");
   if (f.kernel != sum_.kernel || f.width_m != sum_.width_m)
-    throw InputError(what + ": coarse-grained with another kernel or width than the first snapshot");
+    throw InputError(what +
+                     ": coarse-grained with another kernel or width than the first snapshot");
   const double w = f.snapshots == 0 ? 1.0 : static_cast<double>(f.snapshots);
   sum_.density_kg_per_m3 += w * f.density_kg_per_m3;
   sum_.solid_fraction += w * f.solid_fraction;
@@ -76,11 +78,14 @@ Fields coarse_grain_average(std::span<const particles::Snapshot> snapshots,
                             const Options& options) {
   if (!contacts.empty() && contacts.size() != snapshots.size())
     throw InputError("time average: " + std::to_string(contacts.size()) + " contact sets for " +
-                     std::to_string(snapshots.size()) + " snapshots (expected one per snapshot or none)");
+                     std::to_string(snapshots.size()) +
+                     " snapshots (expected one per snapshot or none)");
   TimeAverage avg;
   for (std::size_t i = 0; i < snapshots.size(); ++i)
-    avg.add(contacts.empty() ? coarse_grain(snapshots[i], nullptr, options)
-                             : coarse_grain(snapshots[i], std::span<const particles::Contacts>(contacts[i]), options));
+    avg.add(contacts.empty()
+                ? coarse_grain(snapshots[i], nullptr, options)
+                : coarse_grain(
+                      snapshots[i], std::span<const particles::Contacts>(contacts[i]), options));
   return avg.result();
 }
 

@@ -1,5 +1,4 @@
 #include "fingering/coarsegrain/coarse_grain.hpp"
-#include "fingering/particles/id_index.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +12,7 @@
 
 #include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
+#include "fingering/particles/id_index.hpp"
 #include "kernel_impl.hpp"
 
 namespace fingering::coarsegrain {
@@ -44,9 +44,10 @@ AxisMask parse_axes(std::string_view text, std::string_view what) {
   for (char ch : text) {
     const int a = ch == 'x' ? 0 : ch == 'y' ? 1 : ch == 'z' ? 2 : -1;
     if (a < 0 || a <= last)
-      throw InputError(std::string(what) +
-                       ": expected grid axes as x, y, z in that order (z, xz, xyz, ...) or o, got '" +
-                       std::string(text) + "'");
+      throw InputError(
+          std::string(what) +
+          ": expected grid axes as x, y, z in that order (z, xz, xyz, ...) or o, got '" +
+          std::string(text) + "'");
     axes[static_cast<std::size_t>(a)] = true;
     last = a;
   }
@@ -107,14 +108,15 @@ Grid make_grid(const GridOptions& options, const particles::Box& box) {
     for (int i = 0; i < cells; ++i) g.coordinate_m[a][i] = lo + (i + 0.5) * g.spacing_m[a];
   }
   const double points = static_cast<double>(g.n[0]) * g.n[1] * g.n[2];
-  const std::string shape = std::to_string(g.n[0]) + " x " + std::to_string(g.n[1]) + " x " +
-                            std::to_string(g.n[2]);
+  const std::string shape =
+      std::to_string(g.n[0]) + " x " + std::to_string(g.n[1]) + " x " + std::to_string(g.n[2]);
   if (points > 2e8)
     throw InputError("coarse-graining grid: " + shape +
                      " points is more than 2e8; use a coarser spacing");
   // Fields holds ~48 doubles per point (scalars, per-type fractions, 2 vectors, 4 tensors);
   // the threads own disjoint slabs of it, so that is all a grid costs.
-  require_memory_budget(points * kFieldBytesPerPoint, default_memory_limit_bytes(),
+  require_memory_budget(points * kFieldBytesPerPoint,
+                        default_memory_limit_bytes(),
                         "coarse-graining grid of " + shape + " points",
                         "use a coarser grid spacing");
   return g;
@@ -130,9 +132,9 @@ struct Layout {
   std::array<double, 3> lo{};
   std::array<double, 3> h{};
   std::array<bool, 3> grid{};
-  std::array<bool, 3> wrap{};     ///< periodic grid axis: kernels wrap around
+  std::array<bool, 3> wrap{};  ///< periodic grid axis: kernels wrap around
   bool any_wrap = false;
-  std::array<double, 3> period{}; ///< box size
+  std::array<double, 3> period{};  ///< box size
   const Grid* g = nullptr;
 
   /// Points along axis a whose coordinate lies within [xmin - R, xmax + R]; i0 > i1 if none.
@@ -170,15 +172,19 @@ struct Accum {
   ScalarField phi;
   std::vector<ScalarField> phi_type;
   VectorField momentum;
-  Eigen::Array<double, Eigen::Dynamic, 6> vv;   ///< sum m v v psi (FieldPoint) or m v'v' psi
+  Eigen::Array<double, Eigen::Dynamic, 6> vv;  ///< sum m v v psi (FieldPoint) or m v'v' psi
   TensorField contact;
 };
 
-constexpr std::array<std::array<int, 2>, 6> kSym = {{{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}}};
+constexpr std::array<std::array<int, 2>, 6> kSym = {
+    {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}}};
 
 /// Shifts by whole periods along wrapping grid axes that bring [xmin - R, xmax + R] onto the grid.
-void image_shifts(const Layout& L, const Eigen::Vector3d& xmin, const Eigen::Vector3d& xmax,
-                  double R, std::vector<Eigen::Vector3d>& out) {
+void image_shifts(const Layout& L,
+                  const Eigen::Vector3d& xmin,
+                  const Eigen::Vector3d& xmax,
+                  double R,
+                  std::vector<Eigen::Vector3d>& out) {
   out.clear();
   if (!L.any_wrap) {  // the common case: no periodic grid axis, one image (clipping comes later)
     out.emplace_back(Eigen::Vector3d::Zero());
@@ -276,7 +282,8 @@ class Worker {
         auto& pa = d2_[a];
         pa.resize(static_cast<std::size_t>(i1[a] - i0[a] + 1));
         for (int i = i0[a]; i <= i1[a]; ++i)
-          pa[static_cast<std::size_t>(i - i0[a])] = L_.grid[a] ? L_.coord(a, i) - q[static_cast<Eigen::Index>(a)] : 0.0;
+          pa[static_cast<std::size_t>(i - i0[a])] =
+              L_.grid[a] ? L_.coord(a, i) - q[static_cast<Eigen::Index>(a)] : 0.0;
       }
       const double ex = seg.dir[0], ey = seg.dir[1], ez = seg.dir[2];
       for (int iz = i0[2]; iz <= i1[2]; ++iz) {
@@ -288,7 +295,8 @@ class Worker {
           const std::size_t base = L_.g->index(0, iy, iz);
           const double* px = d2_[0].data() - i0[0];
           for (int ix = i0[0]; ix <= i1[0]; ++ix) {
-            const double v = detail::segment_value<K, D>(k_, seg, p2_yz + px[ix] * px[ix], t_yz + px[ix] * ex);
+            const double v =
+                detail::segment_value<K, D>(k_, seg, p2_yz + px[ix] * px[ix], t_yz + px[ix] * ex);
             if (v != 0.0) f(base + static_cast<std::size_t>(ix), v);
           }
         }
@@ -340,8 +348,11 @@ void run_slabs(const std::vector<Slab>& slabs, Fn&& fn) {
 
 /// Splits the grid along its longest grid axis into up to `threads` slabs of similar work, from a
 /// histogram of how many items touch each index along that axis.
-std::vector<Slab> make_slabs(const Layout& L, int threads, const std::vector<Particle>& particles,
-                             const std::vector<ContactItem>& contacts, double R) {
+std::vector<Slab> make_slabs(const Layout& L,
+                             int threads,
+                             const std::vector<Particle>& particles,
+                             const std::vector<ContactItem>& contacts,
+                             double R) {
   Slab whole;
   std::size_t axis = 3;
   for (std::size_t a = 0; a < 3; ++a)
@@ -398,7 +409,9 @@ std::vector<Slab> make_slabs(const Layout& L, int threads, const std::vector<Par
 
 /// Multilinear interpolation of the CG velocity (momentum and density interpolated separately,
 /// so empty neighbours do not pull it to zero) at r; v_self when no grid point sees any mass.
-Eigen::Vector3d velocity_at(const Layout& L, const Accum& acc, const Eigen::Vector3d& r,
+Eigen::Vector3d velocity_at(const Layout& L,
+                            const Accum& acc,
+                            const Eigen::Vector3d& r,
                             const Eigen::Vector3d& v_self) {
   std::array<int, 3> i0{};
   std::array<double, 3> t{};
@@ -416,21 +429,28 @@ Eigen::Vector3d velocity_at(const Layout& L, const Accum& acc, const Eigen::Vect
   for (int cz = 0; cz < two[2]; ++cz)
     for (int cy = 0; cy < two[1]; ++cy)
       for (int cx = 0; cx < two[0]; ++cx) {
-        const double w = (cx ? t[0] : 1.0 - t[0]) * (cy ? t[1] : 1.0 - t[1]) * (cz ? t[2] : 1.0 - t[2]);
+        const double w =
+            (cx ? t[0] : 1.0 - t[0]) * (cy ? t[1] : 1.0 - t[1]) * (cz ? t[2] : 1.0 - t[2]);
         if (w == 0.0) continue;
         const std::size_t idx = L.g->index(i0[0] + cx, i0[1] + cy, i0[2] + cz);
         rho += w * acc.density[static_cast<Eigen::Index>(idx)];
-        for (Eigen::Index a = 0; a < 3; ++a) j[a] += w * acc.momentum(static_cast<Eigen::Index>(idx), a);
+        for (Eigen::Index a = 0; a < 3; ++a)
+          j[a] += w * acc.momentum(static_cast<Eigen::Index>(idx), a);
       }
   if (!(rho > 0.0)) return v_self;
   return j / rho;
 }
 
 template <KernelType K, int D>
-void accumulate(const KernelParams& k, const Layout& L, const std::vector<Slab>& slabs,
-                const std::vector<Particle>& particles, const std::vector<ContactItem>& contacts,
-                bool with_velocity, KineticReference reference, Accum& acc) {
-  const bool field_point = reference == KineticReference::FieldPoint;
+void accumulate(const KernelParams& k,
+                const Layout& L,
+                const std::vector<Slab>& slabs,
+                const std::vector<Particle>& particles,
+                const std::vector<ContactItem>& contacts,
+                bool with_velocity,
+                KineticReference reference,
+                Accum& acc) {
+  const bool field_point = reference == KineticReference::kFieldPoint;
   // Pass 1: density, solid fractions, momentum (and sum m v v psi for the field-point reference).
   run_slabs(slabs, [&](const Slab& slab) {
     Worker<K, D> worker(k, L, slab);
@@ -461,11 +481,11 @@ void accumulate(const KernelParams& k, const Layout& L, const std::vector<Slab>&
       for (const Particle& p : particles) {
         const Eigen::Vector3d vp = p.v - velocity_at(L, acc, p.r, p.v);
         std::array<double, 6> mvv{};
-        for (std::size_t c = 0; c < 6; ++c)
-          mvv[c] = p.m * vp[kSym[c][0]] * vp[kSym[c][1]];
+        for (std::size_t c = 0; c < 6; ++c) mvv[c] = p.m * vp[kSym[c][0]] * vp[kSym[c][1]];
         worker.for_points(p.r, [&](std::size_t i, double psi) {
           const auto ii = static_cast<Eigen::Index>(i);
-          for (Eigen::Index c = 0; c < 6; ++c) acc.vv(ii, c) += mvv[static_cast<std::size_t>(c)] * psi;
+          for (Eigen::Index c = 0; c < 6; ++c)
+            acc.vv(ii, c) += mvv[static_cast<std::size_t>(c)] * psi;
         });
       }
     }
@@ -473,19 +493,27 @@ void accumulate(const KernelParams& k, const Layout& L, const std::vector<Slab>&
       // sigma_c = - f ⊗ b int psi (compression positive: a repulsive f is antiparallel to b).
       std::array<double, 9> t{};
       for (Eigen::Index a = 0; a < 3; ++a)
-        for (Eigen::Index b = 0; b < 3; ++b) t[static_cast<std::size_t>(3 * a + b)] = -c.f[a] * c.b[b];
+        for (Eigen::Index b = 0; b < 3; ++b)
+          t[static_cast<std::size_t>(3 * a + b)] = -c.f[a] * c.b[b];
       worker.for_segment(c.r0, c.b, [&](std::size_t i, double s) {
         const auto ii = static_cast<Eigen::Index>(i);
-        for (Eigen::Index e = 0; e < 9; ++e) acc.contact(ii, e) += t[static_cast<std::size_t>(e)] * s;
+        for (Eigen::Index e = 0; e < 9; ++e)
+          acc.contact(ii, e) += t[static_cast<std::size_t>(e)] * s;
       });
     }
   });
 }
 
 template <KernelType K>
-void accumulate_dims(int dims, const KernelParams& k, const Layout& L, const std::vector<Slab>& slabs,
-                     const std::vector<Particle>& particles, const std::vector<ContactItem>& contacts,
-                     bool with_velocity, KineticReference reference, Accum& acc) {
+void accumulate_dims(int dims,
+                     const KernelParams& k,
+                     const Layout& L,
+                     const std::vector<Slab>& slabs,
+                     const std::vector<Particle>& particles,
+                     const std::vector<ContactItem>& contacts,
+                     bool with_velocity,
+                     KineticReference reference,
+                     Accum& acc) {
   switch (dims) {
     case 0:
       return accumulate<K, 0>(k, L, slabs, particles, contacts, with_velocity, reference, acc);
@@ -500,7 +528,8 @@ void accumulate_dims(int dims, const KernelParams& k, const Layout& L, const std
 
 void validate_options(const Options& o) {
   if (o.threads < 1 || o.threads > 1024)
-    throw InputError("coarse-graining threads: expected 1 to 1024, got " + std::to_string(o.threads));
+    throw InputError("coarse-graining threads: expected 1 to 1024, got " +
+                     std::to_string(o.threads));
   if (!std::isfinite(o.width_m) || o.width_m <= 0.0)
     throw InputError("coarse-graining width: expected a finite width > 0 m, got " + fmt(o.width_m));
 }
@@ -509,7 +538,9 @@ bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
 /// Fraction of the segment r0 + s b, s in [0, 1], inside the region along the averaged,
 /// non-periodic axes (the window a reduced grid averages over).
-double window_fraction(const Layout& L, const Grid& g, const Eigen::Vector3d& r0,
+double window_fraction(const Layout& L,
+                       const Grid& g,
+                       const Eigen::Vector3d& r0,
                        const Eigen::Vector3d& b) {
   double s_lo = 0.0, s_hi = 1.0;
   for (std::size_t a = 0; a < 3; ++a) {
@@ -546,7 +577,9 @@ struct Prepared {
 /// Options, grid, layout, particles. `checked`: the snapshot passed particles::validate_snapshot
 /// (equal lengths, finite values, mass and radius > 0), so only what coarse-graining needs beyond
 /// that is checked here.
-void prepare_particles(const particles::Snapshot& snap, const Options& options, bool checked,
+void prepare_particles(const particles::Snapshot& snap,
+                       const Options& options,
+                       bool checked,
                        Prepared& P) {
   validate_options(options);
   const std::string src = where(snap.source, "snapshot");
@@ -559,9 +592,11 @@ void prepare_particles(const particles::Snapshot& snap, const Options& options, 
   if (!snap.type.empty() && snap.type.size() != np) mismatch("type", snap.type.size());
   if (snap.position_m.size() != np) mismatch("position", snap.position_m.size());
   if (np > 0 && snap.radius_m.empty())
-    throw InputError(src + ": the snapshot has no radius (or diameter) column, needed for the solid fraction");
+    throw InputError(
+        src + ": the snapshot has no radius (or diameter) column, needed for the solid fraction");
   if (np > 0 && snap.mass_kg.empty())
-    throw InputError(src + ": the snapshot has no mass (or density) column, needed for the density");
+    throw InputError(src +
+                     ": the snapshot has no mass (or density) column, needed for the density");
   if (snap.radius_m.size() != np) mismatch("radius", snap.radius_m.size());
   if (snap.mass_kg.size() != np) mismatch("mass", snap.mass_kg.size());
   if (!snap.velocity_m_per_s.empty() && snap.velocity_m_per_s.size() != np)
@@ -599,8 +634,9 @@ void prepare_particles(const particles::Snapshot& snap, const Options& options, 
     L.wrap[a] = periodic && g.axes[a];
     L.any_wrap = L.any_wrap || L.wrap[a];
     if (L.wrap[a] && 2.0 * P.k.R > box_size[ai])
-      throw InputError("coarse-graining width: kernel support " + mm(P.k.R) + " exceeds half the periodic box along " +
-                       kAxisName[a] + " (" + mm(box_size[ai]) + ")");
+      throw InputError("coarse-graining width: kernel support " + mm(P.k.R) +
+                       " exceeds half the periodic box along " + kAxisName[a] + " (" +
+                       mm(box_size[ai]) + ")");
   }
   double avg_extent = 1.0;
   for (std::size_t a = 0; a < 3; ++a)
@@ -619,11 +655,11 @@ void prepare_particles(const particles::Snapshot& snap, const Options& options, 
     const Eigen::Vector3d& r = snap.position_m[i];
     const double m = snap.mass_kg[i];
     const double rad = snap.radius_m[i];
-    if (!checked &&
-        (!finite(r) || !std::isfinite(m) || !(m > 0.0) || !std::isfinite(rad) || !(rad > 0.0) ||
-         (P.with_velocity && !finite(snap.velocity_m_per_s[i]))))
-      throw InputError(src + ": particle id " + std::to_string(snap.id[i]) +
-                       " has a non-finite position or velocity, or a mass or radius that is not > 0");
+    if (!checked && (!finite(r) || !std::isfinite(m) || !(m > 0.0) || !std::isfinite(rad) ||
+                     !(rad > 0.0) || (P.with_velocity && !finite(snap.velocity_m_per_s[i]))))
+      throw InputError(
+          src + ": particle id " + std::to_string(snap.id[i]) +
+          " has a non-finite position or velocity, or a mass or radius that is not > 0");
     bool inside = true;
     for (std::size_t a = 0; a < 3; ++a) {
       const auto ai = static_cast<Eigen::Index>(a);
@@ -636,16 +672,21 @@ void prepare_particles(const particles::Snapshot& snap, const Options& options, 
     p.v = P.with_velocity ? snap.velocity_m_per_s[i] : Eigen::Vector3d::Zero();
     p.m = m;
     p.volume = 4.0 / 3.0 * std::numbers::pi * rad * rad * rad;
-    p.type_index = snap.type.empty() ? 0
-                   : static_cast<int>(std::lower_bound(P.types.begin(), P.types.end(), snap.type[i]) - P.types.begin());
+    p.type_index =
+        snap.type.empty()
+            ? 0
+            : static_cast<int>(std::lower_bound(P.types.begin(), P.types.end(), snap.type[i]) -
+                               P.types.begin());
     P.parts.push_back(p);
   }
 }
 
 /// Contact rows -> branch items. With `matches` (a checked frame: rows already matched to
 /// particles, lengths and finiteness checked) the id look-up is skipped.
-void prepare_contacts(const particles::Snapshot& snap, std::span<const particles::Contacts> contact_sets,
-                      std::span<const particles::ContactMatch> matches, Prepared& P) {
+void prepare_contacts(const particles::Snapshot& snap,
+                      std::span<const particles::Contacts> contact_sets,
+                      std::span<const particles::ContactMatch> matches,
+                      Prepared& P) {
   const std::string src = where(snap.source, "snapshot");
   const Layout& L = P.layout;
   const Grid& g = P.fields.grid;
@@ -668,8 +709,9 @@ void prepare_contacts(const particles::Snapshot& snap, std::span<const particles
                        ", id_j " + std::to_string(contacts.id_j.size()) + ", force " +
                        std::to_string(contacts.force_on_i_n.size()) + ")");
     if (!contacts.contact_point_m.empty() && contacts.contact_point_m.size() != nc)
-      throw InputError(csrc + ": contact_point has " + std::to_string(contacts.contact_point_m.size()) +
-                       " entries for " + std::to_string(nc) + " contacts (expected one per row or none)");
+      throw InputError(csrc + ": contact_point has " +
+                       std::to_string(contacts.contact_point_m.size()) + " entries for " +
+                       std::to_string(nc) + " contacts (expected one per row or none)");
     const bool flagged = contacts.periodic.size() == nc;
     if (nc > 0 && contacts.step != snap.step)
       throw InputError(csrc + ": contacts are for step " + std::to_string(contacts.step) +
@@ -679,7 +721,8 @@ void prepare_contacts(const particles::Snapshot& snap, std::span<const particles
       // "file:line" of the row where the reader recorded it, else "source: contact N".
       auto row = [&] {
         if (contacts.first_row_line > 0 && !contacts.path.empty())
-          return contacts.path + ":" + std::to_string(contacts.first_row_line + static_cast<std::int64_t>(c));
+          return contacts.path + ":" +
+                 std::to_string(contacts.first_row_line + static_cast<std::int64_t>(c));
         return csrc + ": contact " + std::to_string(c + 1);
       };
       auto find = [&](std::int64_t id) {
@@ -690,7 +733,8 @@ void prepare_contacts(const particles::Snapshot& snap, std::span<const particles
         return static_cast<std::size_t>(i);
       };
       if (contacts.id_i[c] == particles::Contacts::kWallId)
-        throw InputError(row() + ": id_i is the wall id; wall contacts must have the particle as id_i");
+        throw InputError(row() +
+                         ": id_i is the wall id; wall contacts must have the particle as id_i");
       const std::size_t i = matched ? matches[set].i[c] : find(contacts.id_i[c]);
       const Eigen::Vector3d& f = contacts.force_on_i_n[c];
       if (!finite(f)) throw InputError(row() + " has a non-finite force");
@@ -745,17 +789,38 @@ Accum accumulate_all(const Prepared& P, const Options& options) {
   const std::vector<Slab> slabs = make_slabs(P.layout, options.threads, P.parts, P.items, P.k.R);
   const int dims = P.fields.grid.dims();
   switch (options.kernel) {
-    case KernelType::Heaviside:
-      accumulate_dims<KernelType::Heaviside>(dims, P.k, P.layout, slabs, P.parts, P.items, P.with_velocity,
-                                             options.kinetic_reference, acc);
+    case KernelType::kHeaviside:
+      accumulate_dims<KernelType::kHeaviside>(dims,
+                                              P.k,
+                                              P.layout,
+                                              slabs,
+                                              P.parts,
+                                              P.items,
+                                              P.with_velocity,
+                                              options.kinetic_reference,
+                                              acc);
       break;
-    case KernelType::Gaussian:
-      accumulate_dims<KernelType::Gaussian>(dims, P.k, P.layout, slabs, P.parts, P.items, P.with_velocity,
-                                            options.kinetic_reference, acc);
+    case KernelType::kGaussian:
+      accumulate_dims<KernelType::kGaussian>(dims,
+                                             P.k,
+                                             P.layout,
+                                             slabs,
+                                             P.parts,
+                                             P.items,
+                                             P.with_velocity,
+                                             options.kinetic_reference,
+                                             acc);
       break;
-    case KernelType::Lucy:
-      accumulate_dims<KernelType::Lucy>(dims, P.k, P.layout, slabs, P.parts, P.items, P.with_velocity,
-                                        options.kinetic_reference, acc);
+    case KernelType::kLucy:
+      accumulate_dims<KernelType::kLucy>(dims,
+                                         P.k,
+                                         P.layout,
+                                         slabs,
+                                         P.parts,
+                                         P.items,
+                                         P.with_velocity,
+                                         options.kinetic_reference,
+                                         acc);
       break;
   }
   return acc;
@@ -786,13 +851,14 @@ Fields finish(Prepared& P, Accum& acc, const Options& options) {
         out.velocity_m_per_s(i, a) = out.momentum_kg_per_m2_s(i, a) / out.density_kg_per_m3[i];
   }
   if (P.with_velocity) {
-    const bool field_point = options.kinetic_reference == KineticReference::FieldPoint;
+    const bool field_point = options.kinetic_reference == KineticReference::kFieldPoint;
     for (std::size_t c = 0; c < 6; ++c) {
       const int a = kSym[c][0], b = kSym[c][1];
       for (Eigen::Index i = 0; i < ni; ++i) {
         double v = acc.vv(i, static_cast<Eigen::Index>(c)) * inv_avg;
         if (field_point && out.has_mass[i])
-          v -= out.momentum_kg_per_m2_s(i, a) * out.momentum_kg_per_m2_s(i, b) / out.density_kg_per_m3[i];
+          v -= out.momentum_kg_per_m2_s(i, a) * out.momentum_kg_per_m2_s(i, b) /
+               out.density_kg_per_m3[i];
         out.kinetic_stress_pa(i, component(a, b)) = v;
         out.kinetic_stress_pa(i, component(b, a)) = v;
       }
@@ -806,8 +872,11 @@ Fields finish(Prepared& P, Accum& acc, const Options& options) {
   return out;
 }
 
-Fields run(const particles::Snapshot& snap, std::span<const particles::Contacts> contacts,
-           std::span<const particles::ContactMatch> matches, bool checked, const Options& options) {
+Fields run(const particles::Snapshot& snap,
+           std::span<const particles::Contacts> contacts,
+           std::span<const particles::ContactMatch> matches,
+           bool checked,
+           const Options& options) {
   Prepared P;
   prepare_particles(snap, options, checked, P);
   prepare_contacts(snap, contacts, matches, P);
@@ -817,7 +886,8 @@ Fields run(const particles::Snapshot& snap, std::span<const particles::Contacts>
 
 }  // namespace
 
-Fields coarse_grain(const particles::Snapshot& snap, std::span<const particles::Contacts> contact_sets,
+Fields coarse_grain(const particles::Snapshot& snap,
+                    std::span<const particles::Contacts> contact_sets,
                     const Options& options) {
   return run(snap, contact_sets, {}, false, options);
 }

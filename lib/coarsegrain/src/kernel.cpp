@@ -17,11 +17,11 @@ KernelParams make_params(KernelType type, double w) {
   k.w = w;
   k.inv_2w2 = 1.0 / (2.0 * w * w);
   switch (type) {
-    case KernelType::Heaviside:
+    case KernelType::kHeaviside:
       k.R = w;
       k.norm = 3.0 / (4.0 * kPi * w * w * w);
       break;
-    case KernelType::Gaussian:
+    case KernelType::kGaussian:
       // Renormalised for the cut-off at 3w: int_0^{3w} 4 pi r^2 exp(-r^2/2w^2) dr
       //   = 4 pi w^3 (sqrt(pi/2) erf(3/sqrt 2) - 3 exp(-9/2)).
       k.R = 3.0 * w;
@@ -29,7 +29,7 @@ KernelParams make_params(KernelType type, double w) {
                       (std::sqrt(kPi / 2.0) * std::erf(3.0 / std::numbers::sqrt2) -
                        3.0 * kExpMinusNineHalves));
       break;
-    case KernelType::Lucy:
+    case KernelType::kLucy:
       k.R = w;
       k.norm = 105.0 / (16.0 * kPi * w * w * w);
       break;
@@ -38,14 +38,14 @@ KernelParams make_params(KernelType type, double w) {
   return k;
 }
 
-constexpr std::array<double, 4> kGauss4X = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
-                                             0.8611363115940526};
-constexpr std::array<double, 4> kGauss4W = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
-                                             0.3478548451374538};
+constexpr std::array<double, 4> kGauss4X = {
+    -0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
+constexpr std::array<double, 4> kGauss4W = {
+    0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
 
 template <KernelType K>
 static void fill_tables(const KernelParams& k, KernelTables& t) {
-  constexpr bool gaussian = K == KernelType::Gaussian;
+  constexpr bool gaussian = K == KernelType::kGaussian;
   const double inv_2w2 = gaussian ? k.inv_2w2 : 0.0;
   t.reduced.R = k.R;
   t.reduced.R2 = k.R2;
@@ -53,8 +53,10 @@ static void fill_tables(const KernelParams& k, KernelTables& t) {
   t.reduced.value.resize(ReducedTable::kNodes);
   for (int i = 0; i < ReducedTable::kNodes; ++i) {
     const double c = static_cast<double>(i) / (ReducedTable::kNodes - 1);
-    const double rho2 = std::min(gaussian ? k.R2 * (1.0 - c * c) : k.R2 * c * c, k.R2 * (1.0 - 1e-15));
-    t.reduced.value[static_cast<std::size_t>(i)] = reduced_exact<K, 2>(k, rho2) * std::exp(rho2 * inv_2w2);
+    const double rho2 =
+        std::min(gaussian ? k.R2 * (1.0 - c * c) : k.R2 * c * c, k.R2 * (1.0 - 1e-15));
+    t.reduced.value[static_cast<std::size_t>(i)] =
+        reduced_exact<K, 2>(k, rho2) * std::exp(rho2 * inv_2w2);
   }
   t.line.R = k.R;
   t.line.inv_2w2 = inv_2w2;
@@ -89,13 +91,13 @@ static void fill_tables(const KernelParams& k, KernelTables& t) {
 
 void attach_tables(KernelType type, KernelParams& k, KernelTables& tables) {
   switch (type) {
-    case KernelType::Heaviside:
+    case KernelType::kHeaviside:
       return;  // closed forms are cheaper than any table
-    case KernelType::Gaussian:
-      fill_tables<KernelType::Gaussian>(k, tables);
+    case KernelType::kGaussian:
+      fill_tables<KernelType::kGaussian>(k, tables);
       break;
-    case KernelType::Lucy:
-      fill_tables<KernelType::Lucy>(k, tables);
+    case KernelType::kLucy:
+      fill_tables<KernelType::kLucy>(k, tables);
       break;
   }
   k.reduced2 = &tables.reduced;
@@ -135,21 +137,22 @@ const GaussLegendre& gauss_legendre() {
 
 std::string to_string(KernelType type) {
   switch (type) {
-    case KernelType::Heaviside:
+    case KernelType::kHeaviside:
       return "heaviside";
-    case KernelType::Gaussian:
+    case KernelType::kGaussian:
       return "gaussian";
-    case KernelType::Lucy:
+    case KernelType::kLucy:
       return "lucy";
   }
   return "unknown";
 }
 
 KernelType parse_kernel(std::string_view text, std::string_view what) {
-  if (text == "heaviside") return KernelType::Heaviside;
-  if (text == "gaussian") return KernelType::Gaussian;
-  if (text == "lucy") return KernelType::Lucy;
-  throw InputError(std::string(what) + ": expected a kernel name (heaviside, gaussian or lucy), got '" +
+  if (text == "heaviside") return KernelType::kHeaviside;
+  if (text == "gaussian") return KernelType::kGaussian;
+  if (text == "lucy") return KernelType::kLucy;
+  throw InputError(std::string(what) +
+                   ": expected a kernel name (heaviside, gaussian or lucy), got '" +
                    std::string(text) + "'");
 }
 
@@ -180,7 +183,9 @@ double reduced_dispatch(const detail::KernelParams& k, int dims, double rho2) {
 }
 
 template <KernelType K>
-double segment_dispatch(const detail::KernelParams& k, int dims, const Eigen::Vector3d& p,
+double segment_dispatch(const detail::KernelParams& k,
+                        int dims,
+                        const Eigen::Vector3d& p,
                         const Eigen::Vector3d& b) {
   const detail::Segment seg = detail::make_segment(k, b);
   switch (dims) {
@@ -204,12 +209,12 @@ double Kernel::reduced(int dims, double rho_m) const {
   const detail::KernelParams k = detail::make_params(type_, width_m_);
   const double rho2 = rho_m * rho_m;
   switch (type_) {
-    case KernelType::Heaviside:
-      return reduced_dispatch<KernelType::Heaviside>(k, dims, rho2);
-    case KernelType::Gaussian:
-      return reduced_dispatch<KernelType::Gaussian>(k, dims, rho2);
-    case KernelType::Lucy:
-      return reduced_dispatch<KernelType::Lucy>(k, dims, rho2);
+    case KernelType::kHeaviside:
+      return reduced_dispatch<KernelType::kHeaviside>(k, dims, rho2);
+    case KernelType::kGaussian:
+      return reduced_dispatch<KernelType::kGaussian>(k, dims, rho2);
+    case KernelType::kLucy:
+      return reduced_dispatch<KernelType::kLucy>(k, dims, rho2);
   }
   return 0.0;
 }
@@ -217,12 +222,12 @@ double Kernel::reduced(int dims, double rho_m) const {
 double Kernel::segment(int dims, const Eigen::Vector3d& p_m, const Eigen::Vector3d& b_m) const {
   const detail::KernelParams k = detail::make_params(type_, width_m_);
   switch (type_) {
-    case KernelType::Heaviside:
-      return segment_dispatch<KernelType::Heaviside>(k, dims, p_m, b_m);
-    case KernelType::Gaussian:
-      return segment_dispatch<KernelType::Gaussian>(k, dims, p_m, b_m);
-    case KernelType::Lucy:
-      return segment_dispatch<KernelType::Lucy>(k, dims, p_m, b_m);
+    case KernelType::kHeaviside:
+      return segment_dispatch<KernelType::kHeaviside>(k, dims, p_m, b_m);
+    case KernelType::kGaussian:
+      return segment_dispatch<KernelType::kGaussian>(k, dims, p_m, b_m);
+    case KernelType::kLucy:
+      return segment_dispatch<KernelType::kLucy>(k, dims, p_m, b_m);
   }
   return 0.0;
 }

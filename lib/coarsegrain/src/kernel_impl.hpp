@@ -50,11 +50,11 @@ inline double reduced_exact(const KernelParams& k, double rho2) {
     return 1.0;
   } else {
     if (rho2 >= k.R2) return 0.0;
-    if constexpr (K == KernelType::Heaviside) {
+    if constexpr (K == KernelType::kHeaviside) {
       if constexpr (D == 3) return k.norm;
       if constexpr (D == 2) return 2.0 * k.norm * std::sqrt(k.R2 - rho2);
       if constexpr (D == 1) return kPi * k.norm * (k.R2 - rho2);
-    } else if constexpr (K == KernelType::Gaussian) {
+    } else if constexpr (K == KernelType::kGaussian) {
       const double g = std::exp(-rho2 * k.inv_2w2);
       if constexpr (D == 3) return k.norm * g;
       if constexpr (D == 2)
@@ -158,13 +158,15 @@ struct LineTable {
     double sum = 0.0;
     for (int a = 0; a < 4; ++a) {
       const double* row = value.data() + static_cast<std::size_t>(bi + a) * kSigma + bj;
-      sum += wi[static_cast<std::size_t>(a)] * (wj[0] * row[0] + wj[1] * row[1] + wj[2] * row[2] + wj[3] * row[3]);
+      sum += wi[static_cast<std::size_t>(a)] *
+             (wj[0] * row[0] + wj[1] * row[1] + wj[2] * row[2] + wj[3] * row[3]);
     }
     return x < 0.0 ? -sum : sum;
   }
 };
 
-/// The tables for one kernel; attach_tables() fills them (Gaussian, Lucy) and points k at them. `tables` must outlive every use of k.
+/// The tables for one kernel; attach_tables() fills them (Gaussian, Lucy) and points k at them.
+/// `tables` must outlive every use of k.
 struct KernelTables {
   ReducedTable reduced;
   LineTable line;
@@ -174,7 +176,7 @@ void attach_tables(KernelType type, KernelParams& k, KernelTables& tables);
 /// psi_D, from the table where one is attached.
 template <KernelType K, int D>
 inline double reduced(const KernelParams& k, double rho2) {
-  if constexpr (D == 2 && K != KernelType::Heaviside) {
+  if constexpr (D == 2 && K != KernelType::kHeaviside) {
     if (k.reduced2 != nullptr) return rho2 >= k.R2 ? 0.0 : k.reduced2->at(rho2);
   }
   return reduced_exact<K, D>(k, rho2);
@@ -216,13 +218,14 @@ inline double lucy_q(double u, double c) {
 /// int_{ua}^{ub} psi_D(sqrt(d2 + u^2)) du, where [ua, ub] already lies inside the support:
 /// d2 + u^2 <= R^2 (d2 = 0 for D = 1).
 template <KernelType K, int D>
-inline double line_integral(const KernelParams& k, double d2, double ua, double ub, bool short_segment) {
+inline double line_integral(
+    const KernelParams& k, double d2, double ua, double ub, bool short_segment) {
   if constexpr (D == 0) {
     (void)k;
     (void)d2;
     (void)short_segment;
     return ub - ua;
-  } else if constexpr (K == KernelType::Heaviside) {
+  } else if constexpr (K == KernelType::kHeaviside) {
     if constexpr (D == 3) return k.norm * (ub - ua);
     if constexpr (D == 2) {
       const double h2 = std::max(k.R2 - d2, 0.0);
@@ -241,7 +244,7 @@ inline double line_integral(const KernelParams& k, double d2, double ua, double 
       auto F = [&](double u) { return h2 * u - u * u * u / 3.0; };
       return kPi * k.norm * (F(ub) - F(ua));
     }
-  } else if constexpr (K == KernelType::Gaussian) {
+  } else if constexpr (K == KernelType::kGaussian) {
     const double s = 1.0 / (std::numbers::sqrt2 * k.w);
     const double erf_part = k.w * std::sqrt(kPi / 2.0) * (std::erf(ub * s) - std::erf(ua * s));
     if constexpr (D == 3) return k.norm * std::exp(-d2 * k.inv_2w2) * erf_part;
@@ -261,7 +264,8 @@ inline double line_integral(const KernelParams& k, double d2, double ua, double 
       return quadrature([&](double u) { return reduced_exact<K, 2>(k, d2 + u * u); }, ua, ub, h);
     }
   } else {  // Lucy
-    if constexpr (D == 1) return 2.0 * kPi * k.R2 * k.norm * k.R * (lucy_q(ub, k.R) - lucy_q(ua, k.R));
+    if constexpr (D == 1)
+      return 2.0 * kPi * k.R2 * k.norm * k.R * (lucy_q(ub, k.R) - lucy_q(ua, k.R));
     if constexpr (D == 2) {
       const double h = std::sqrt(std::max(k.R2 - d2, 0.0));
       if (h <= 0.0) return 0.0;
@@ -297,7 +301,7 @@ inline double line_integral(const KernelParams& k, double d2, double ua, double 
 struct Segment {
   double length = 0.0;  ///< |b| in the kept dimensions, m
   Eigen::Vector3d dir = Eigen::Vector3d::Zero();
-  bool point = true;    ///< segment too short to resolve: use the point value at r_i
+  bool point = true;  ///< segment too short to resolve: use the point value at r_i
 };
 
 inline Segment make_segment(const KernelParams& k, const Eigen::Vector3d& b) {

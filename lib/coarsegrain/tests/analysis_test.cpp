@@ -1,11 +1,12 @@
 // Bulk solid fraction, pressure profile and pressure at a height.
+#include "fingering/coarsegrain/analysis.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 #include <string>
 
-#include "fingering/coarsegrain/analysis.hpp"
 #include "fingering/core/error.hpp"
 #include "test_util.hpp"
 
@@ -19,7 +20,7 @@ TEST(Analysis, BulkSolidFractionOfAPartlyFilledBox) {
   particles::Snapshot s = test::simple_cubic(40, 6, 30, d, 2500.0);
   s.box.hi[2] = 60 * d;
   Options o;
-  o.kernel = KernelType::Lucy;
+  o.kernel = KernelType::kLucy;
   o.width_m = 2.5 * d;
   o.grid.axes = {true, false, true};
   o.grid.spacing_m = {0.5 * d, 0.0, 0.25 * d};
@@ -56,7 +57,8 @@ TEST(Analysis, ProfilesNeedAZAxis) {
     pressure_profile(f);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "height profile: needs a grid with a z axis (z, xz, yz or xyz), got 'x'");
+    EXPECT_STREQ(e.what(),
+                 "height profile: needs a grid with a z axis (z, xz, yz or xyz), got 'x'");
   }
   EXPECT_THROW(solid_fraction_bulk(f), InputError);
 }
@@ -70,7 +72,8 @@ TEST(Analysis, PressureAtHeightInterpolatesAndAverages) {
   Fields f = coarse_grain(s, nullptr, o);
   for (int iz = 0; iz < 8; ++iz)
     for (int ix = 0; ix < 4; ++ix)
-      f.pressure_pa[static_cast<Eigen::Index>(f.grid.index(ix, 0, iz))] = 100.0 + 10.0 * ix + 1000.0 * f.grid.coordinate_m[2][iz];
+      f.pressure_pa[static_cast<Eigen::Index>(f.grid.index(ix, 0, iz))] =
+          100.0 + 10.0 * ix + 1000.0 * f.grid.coordinate_m[2][iz];
   const HeightProfile p = pressure_profile(f);
   ASSERT_EQ(p.z_m.size(), 8);
   EXPECT_NEAR(p.value[3], 115.0 + 1000.0 * p.z_m[3], 1e-12);
@@ -79,7 +82,9 @@ TEST(Analysis, PressureAtHeightInterpolatesAndAverages) {
     pressure_at_height(f, 4e-3);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "pressure at height: z = 4 mm is outside the coarse-graining grid (0.25 mm to 3.75 mm)");
+    EXPECT_STREQ(
+        e.what(),
+        "pressure at height: z = 4 mm is outside the coarse-graining grid (0.25 mm to 3.75 mm)");
   }
 }
 

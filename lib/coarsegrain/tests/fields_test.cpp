@@ -16,9 +16,11 @@ namespace {
 using test::add_particle;
 using test::sphere_volume;
 
-const KernelType kAll[] = {KernelType::Heaviside, KernelType::Gaussian, KernelType::Lucy};
+const KernelType kAll[] = {KernelType::kHeaviside, KernelType::kGaussian, KernelType::kLucy};
 
-std::string kname(const ::testing::TestParamInfo<KernelType>& info) { return std::string(to_string(info.param)); }
+std::string kname(const ::testing::TestParamInfo<KernelType>& info) {
+  return std::string(to_string(info.param));
+}
 
 class FieldsByKernel : public ::testing::TestWithParam<KernelType> {};
 
@@ -30,8 +32,10 @@ particles::Snapshot random_cloud(int n, unsigned seed) {
   s.box.hi = Eigen::Vector3d(20e-3, 10e-3, 30e-3);
   std::mt19937 rng(seed);
   // The widest kernel below reaches 4.5 mm: it stays inside the box.
-  std::uniform_real_distribution<double> x(6e-3, 14e-3), y(4.6e-3, 5.4e-3), z(6e-3, 24e-3), m(1e-6, 3e-6);
-  for (int i = 0; i < n; ++i) add_particle(s, 1 + i % 2, Eigen::Vector3d(x(rng), y(rng), z(rng)), 0.5e-3, m(rng));
+  std::uniform_real_distribution<double> x(6e-3, 14e-3), y(4.6e-3, 5.4e-3), z(6e-3, 24e-3),
+      m(1e-6, 3e-6);
+  for (int i = 0; i < n; ++i)
+    add_particle(s, 1 + i % 2, Eigen::Vector3d(x(rng), y(rng), z(rng)), 0.5e-3, m(rng));
   return s;
 }
 
@@ -49,15 +53,19 @@ TEST_P(FieldsByKernel, MassIsConservedOnEveryGrid) {
     const double mass = f.density_kg_per_m3.sum() * f.grid.cell_volume_m3();
     // Point sampling converges like the spacing where a kernel jumps (Heaviside; the cut Gaussian
     // in 3D), like its square where the kernel is smooth.
-    const double tol = GetParam() == KernelType::Heaviside ? 2e-3 : GetParam() == KernelType::Gaussian ? 3e-5 : 3e-6;
+    const double tol = GetParam() == KernelType::kHeaviside  ? 2e-3
+                       : GetParam() == KernelType::kGaussian ? 3e-5
+                                                             : 3e-6;
     EXPECT_NEAR(mass / total, 1.0, tol) << axes;
     // Solid volume likewise.
     double volume = 0.0;
     for (double r : s.radius_m) volume += sphere_volume(r);
     EXPECT_NEAR(f.solid_fraction.sum() * f.grid.cell_volume_m3() / volume, 1.0, tol) << axes;
     // Species add up.
-    EXPECT_TRUE(((f.solid_fraction_by_type.at(1) + f.solid_fraction_by_type.at(2)) - f.solid_fraction)
-                    .abs().maxCoeff() <= 1e-12 * f.solid_fraction.maxCoeff());
+    EXPECT_TRUE(
+        ((f.solid_fraction_by_type.at(1) + f.solid_fraction_by_type.at(2)) - f.solid_fraction)
+            .abs()
+            .maxCoeff() <= 1e-12 * f.solid_fraction.maxCoeff());
   }
 }
 
@@ -67,12 +75,12 @@ TEST_P(FieldsByKernel, SimpleCubicPackingHasPiOverSixInTheInterior) {
   Options o;
   o.kernel = GetParam();
   // Widths of 1.5 (Gaussian: sigma) to 3.2 diameters, on a grid whose points are off the sites.
-  const bool heaviside = GetParam() == KernelType::Heaviside;
-  o.width_m = GetParam() == KernelType::Gaussian ? 1.5 * d : 3.2 * d;
+  const bool heaviside = GetParam() == KernelType::kHeaviside;
+  o.width_m = GetParam() == KernelType::kGaussian ? 1.5 * d : 3.2 * d;
   o.grid.axes = {true, true, true};
   o.grid.cells = {15, 15, 15};
   const Fields f = coarse_grain(s, nullptr, o);
-  const double support = GetParam() == KernelType::Gaussian ? 4.5 * d : 3.2 * d;
+  const double support = GetParam() == KernelType::kGaussian ? 4.5 * d : 3.2 * d;
   // A Heaviside sphere counts lattice sites: its value jumps by one particle (1/137 of the
   // count at w = 3.2 d) whenever a site crosses its surface, so single points scatter by several
   // percent about pi/6 while their mean converges; smooth kernels average the lattice out.
@@ -82,16 +90,19 @@ TEST_P(FieldsByKernel, SimpleCubicPackingHasPiOverSixInTheInterior) {
   for (int iz = 0; iz < 15; ++iz)
     for (int iy = 0; iy < 15; ++iy)
       for (int ix = 0; ix < 15; ++ix) {
-        const Eigen::Vector3d r(f.grid.coordinate_m[0][ix], f.grid.coordinate_m[1][iy], f.grid.coordinate_m[2][iz]);
+        const Eigen::Vector3d r(
+            f.grid.coordinate_m[0][ix], f.grid.coordinate_m[1][iy], f.grid.coordinate_m[2][iz]);
         if ((r.array() < support).any() || (r.array() > 16 * d - support).any()) continue;
         const auto i = static_cast<Eigen::Index>(f.grid.index(ix, iy, iz));
-        EXPECT_NEAR(f.solid_fraction[i], std::numbers::pi / 6.0, tol_point * std::numbers::pi / 6.0);
+        EXPECT_NEAR(
+            f.solid_fraction[i], std::numbers::pi / 6.0, tol_point * std::numbers::pi / 6.0);
         EXPECT_NEAR(f.density_kg_per_m3[i] / f.solid_fraction[i], 2500.0, 1e-9);
         sum += f.solid_fraction[i];
         ++checked;
       }
   ASSERT_GT(checked, 100);
-  EXPECT_NEAR(sum / checked, std::numbers::pi / 6.0, (heaviside ? 0.02 : 0.01) * std::numbers::pi / 6.0);
+  EXPECT_NEAR(
+      sum / checked, std::numbers::pi / 6.0, (heaviside ? 0.02 : 0.01) * std::numbers::pi / 6.0);
   // The 1D profile averages over x-y and sees the layers only through the kernel in z.
   o.grid.axes = {false, false, true};
   o.grid.cells = {1, 1, 64};
@@ -116,7 +127,7 @@ TEST(Fields, RandomBinaryPackingGivesItsKnownSolidFractionEverywhere) {
   const particles::Snapshot s = test::random_periodic(box, n1, r1, n2, r2, 2500.0, 11);
   const double phi1 = n1 * sphere_volume(r1) / vol, phi2 = n2 * sphere_volume(r2) / vol;
   Options o;
-  o.kernel = KernelType::Gaussian;
+  o.kernel = KernelType::kGaussian;
   o.width_m = 1.5e-3;
   o.periodic = {true, true, true};
   o.grid.axes = {false, false, true};
@@ -140,11 +151,12 @@ TEST(Fields, PeriodicGridAxesWrapTheKernel) {
   s.box.hi = Eigen::Vector3d(10e-3, 10e-3, 10e-3);
   add_particle(s, 1, Eigen::Vector3d(0.2e-3, 5e-3, 9.9e-3), 0.5e-3, 2e-6);
   Options o;
-  o.kernel = KernelType::Lucy;
+  o.kernel = KernelType::kLucy;
   o.width_m = 2e-3;
   o.grid.axes = {true, false, true};
   o.grid.cells = {50, 1, 50};
-  const double open_mass = coarse_grain(s, nullptr, o).density_kg_per_m3.sum() * 0.2e-3 * 0.2e-3 * 10e-3;
+  const double open_mass =
+      coarse_grain(s, nullptr, o).density_kg_per_m3.sum() * 0.2e-3 * 0.2e-3 * 10e-3;
   EXPECT_LT(open_mass, 0.5 * 2e-6);  // most of the kernel sticks out of a corner
   o.periodic = {true, false, true};
   const Fields f = coarse_grain(s, nullptr, o);
@@ -159,7 +171,7 @@ TEST(Fields, AveragedAxesCountParticlesInsideTheRegionOnly) {
   add_particle(s, 1, Eigen::Vector3d(2e-3, 5e-3, 5e-3), 0.5e-3, 1e-6);
   add_particle(s, 1, Eigen::Vector3d(8e-3, 5e-3, 5e-3), 0.5e-3, 1e-6);
   Options o;
-  o.kernel = KernelType::Gaussian;
+  o.kernel = KernelType::kGaussian;
   o.width_m = 1e-3;
   o.grid.cells = {1, 1, 100};
   const Fields all = coarse_grain(s, nullptr, o);
@@ -169,7 +181,9 @@ TEST(Fields, AveragedAxesCountParticlesInsideTheRegionOnly) {
   o.grid.region = half;
   const Fields left = coarse_grain(s, nullptr, o);
   EXPECT_NEAR(left.density_kg_per_m3.sum() * left.grid.cell_volume_m3(), 1e-6, 1e-4 * 1e-6);
-  EXPECT_NEAR(left.density_kg_per_m3.maxCoeff(), all.density_kg_per_m3.maxCoeff(), 1e-9 * all.density_kg_per_m3.maxCoeff());
+  EXPECT_NEAR(left.density_kg_per_m3.maxCoeff(),
+              all.density_kg_per_m3.maxCoeff(),
+              1e-9 * all.density_kg_per_m3.maxCoeff());
 }
 
 /// Simple cubic bed moving with drift U plus a fluctuation +-a per component in a pattern whose
@@ -180,8 +194,10 @@ particles::Snapshot drifting_lattice(const Eigen::Vector3d& U, double a) {
   for (int iz = 0; iz < 12; ++iz)
     for (int iy = 0; iy < n; ++iy)
       for (int ix = 0; ix < n; ++ix) {
-        const double sx = ix % 2 ? -1.0 : 1.0, sy = iy % 2 ? -1.0 : 1.0, sz = (ix + iy) % 2 ? -1.0 : 1.0;
-        s.velocity_m_per_s[static_cast<std::size_t>(test::sc_id(n, n, ix, iy, iz) - 1)] = U + a * Eigen::Vector3d(sx, sy, sz);
+        const double sx = ix % 2 ? -1.0 : 1.0, sy = iy % 2 ? -1.0 : 1.0,
+                     sz = (ix + iy) % 2 ? -1.0 : 1.0;
+        s.velocity_m_per_s[static_cast<std::size_t>(test::sc_id(n, n, ix, iy, iz) - 1)] =
+            U + a * Eigen::Vector3d(sx, sy, sz);
       }
   return s;
 }
@@ -190,7 +206,7 @@ TEST(Fields, KineticStressOfAKnownFluctuation) {
   const Eigen::Vector3d U(0.3, -0.1, 0.05);
   const double a = 0.02;
   const particles::Snapshot s = drifting_lattice(U, a);
-  for (KineticReference ref : {KineticReference::Particle, KineticReference::FieldPoint}) {
+  for (KineticReference ref : {KineticReference::kParticle, KineticReference::kFieldPoint}) {
     for (KernelType kt : kAll) {
       Options o;
       o.kernel = kt;
@@ -219,9 +235,10 @@ TEST(Fields, KineticStressOfRandomFluctuationsIn3D) {
   std::mt19937 rng(5);
   const Eigen::Vector3d sd(0.01, 0.02, 0.03), U(1.0, 0.0, -0.5);
   std::normal_distribution<double> g(0.0, 1.0);
-  for (auto& v : s.velocity_m_per_s) v = U + Eigen::Vector3d(sd[0] * g(rng), sd[1] * g(rng), sd[2] * g(rng));
+  for (auto& v : s.velocity_m_per_s)
+    v = U + Eigen::Vector3d(sd[0] * g(rng), sd[1] * g(rng), sd[2] * g(rng));
   Options o;
-  o.kernel = KernelType::Lucy;
+  o.kernel = KernelType::kLucy;
   o.width_m = 6e-3;  // ~ 450 particles per kernel: sampling error ~ 7 % of s^2
   o.grid.axes = {true, true, true};
   o.grid.cells = {3, 3, 3};
@@ -240,21 +257,24 @@ TEST(Fields, ShearIsNotAFluctuationAboutTheLocalVelocity) {
   // stress vanishes; about the velocity at the field point it picks up rho g^2 <(z_i - z)^2>_psi.
   particles::Snapshot s = test::simple_cubic(6, 6, 40, 1e-3, 2500.0);
   const double gdot = 50.0;
-  for (std::size_t i = 0; i < s.size(); ++i) s.velocity_m_per_s[i] = Eigen::Vector3d(gdot * s.position_m[i][2], 0, 0);
+  for (std::size_t i = 0; i < s.size(); ++i)
+    s.velocity_m_per_s[i] = Eigen::Vector3d(gdot * s.position_m[i][2], 0, 0);
   Options o;
-  o.kernel = KernelType::Gaussian;
+  o.kernel = KernelType::kGaussian;
   o.width_m = 2e-3;
   o.grid.cells = {1, 1, 160};
-  o.kinetic_reference = KineticReference::FieldPoint;
+  o.kinetic_reference = KineticReference::kFieldPoint;
   const Fields at_field = coarse_grain(s, nullptr, o);
-  o.kinetic_reference = KineticReference::Particle;
+  o.kinetic_reference = KineticReference::kParticle;
   const Fields at_particle = coarse_grain(s, nullptr, o);
   const Eigen::Index mid = 80;
   const double rho = at_field.density_kg_per_m3[mid];
   // Variance of a unit-sigma Gaussian cut at 3 sigma, sampled on layers 1 mm apart: ~ w^2.
   EXPECT_NEAR(at_field.kinetic_stress_pa(mid, 0) / (rho * gdot * gdot * 4e-6), 1.0, 0.15);
-  EXPECT_LT(std::abs(at_particle.kinetic_stress_pa(mid, 0)), 1e-3 * at_field.kinetic_stress_pa(mid, 0));
-  EXPECT_NEAR(at_particle.velocity_m_per_s(mid, 0), gdot * at_particle.grid.coordinate_m[2][mid], 1e-4);
+  EXPECT_LT(std::abs(at_particle.kinetic_stress_pa(mid, 0)),
+            1e-3 * at_field.kinetic_stress_pa(mid, 0));
+  EXPECT_NEAR(
+      at_particle.velocity_m_per_s(mid, 0), gdot * at_particle.grid.coordinate_m[2][mid], 1e-4);
 }
 
 TEST(Fields, WithoutVelocitiesThereIsNoKineticPart) {
@@ -294,7 +314,7 @@ TEST(Fields, ResultsDoNotDependOnTheThreadCount) {
     c.force_on_i_n.push_back(Eigen::Vector3d(g(rng), g(rng), g(rng)));
   }
   Options o;
-  o.kernel = KernelType::Lucy;
+  o.kernel = KernelType::kLucy;
   o.width_m = 1.1e-3;
   o.grid.axes = {true, false, true};
   o.grid.cells = {37, 1, 53};
@@ -319,7 +339,7 @@ TEST(Fields, TimeAverageIsTheMeanOfTheFields) {
   a.time_s = 1.0;
   b.time_s = 2.0;
   Options o;
-  o.kernel = KernelType::Gaussian;
+  o.kernel = KernelType::kGaussian;
   o.width_m = 1e-3;
   o.grid.cells = {1, 1, 40};
   const Fields fa = coarse_grain(a, nullptr, o), fb = coarse_grain(b, nullptr, o);
@@ -327,9 +347,12 @@ TEST(Fields, TimeAverageIsTheMeanOfTheFields) {
   const Fields avg = coarse_grain_average(both, {}, o);
   EXPECT_EQ(avg.snapshots, 2u);
   EXPECT_DOUBLE_EQ(avg.time_s, 1.5);
-  EXPECT_TRUE(((avg.density_kg_per_m3 - 0.5 * (fa.density_kg_per_m3 + fb.density_kg_per_m3)).abs() < 1e-9).all());
+  EXPECT_TRUE(
+      ((avg.density_kg_per_m3 - 0.5 * (fa.density_kg_per_m3 + fb.density_kg_per_m3)).abs() < 1e-9)
+          .all());
   const Eigen::Index i = 20;
-  const Eigen::Vector3d j = 0.5 * (fa.momentum_kg_per_m2_s.row(i) + fb.momentum_kg_per_m2_s.row(i)).transpose();
+  const Eigen::Vector3d j =
+      0.5 * (fa.momentum_kg_per_m2_s.row(i) + fb.momentum_kg_per_m2_s.row(i)).transpose();
   EXPECT_NEAR(avg.velocity_m_per_s(i, 0), j[0] / avg.density_kg_per_m3[i], 1e-12);
   EXPECT_NEAR(avg.velocity_m_per_s(i, 2), j[2] / avg.density_kg_per_m3[i], 1e-12);
   // A box that moved between dumps gives another grid: refused unless the region is fixed.
@@ -364,7 +387,9 @@ TEST(Fields, GridOptions) {
     parse_axes("zx", "--grid");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "--grid: expected grid axes as x, y, z in that order (z, xz, xyz, ...) or o, got 'zx'");
+    EXPECT_STREQ(
+        e.what(),
+        "--grid: expected grid axes as x, y, z in that order (z, xz, xyz, ...) or o, got 'zx'");
   }
   go.cells = {0, 1, 1};
   go.spacing_m = {0, 0, 0};
@@ -380,7 +405,9 @@ TEST(Fields, BadSnapshotsNameTheirSource) {
     coarse_grain(s, nullptr, Options{});
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "dump.100.txt:1: particle id 4 has a non-finite position or velocity, or a mass or radius that is not > 0");
+    EXPECT_STREQ(e.what(),
+                 "dump.100.txt:1: particle id 4 has a non-finite position or velocity, or a mass "
+                 "or radius that is not > 0");
   }
   s = test::simple_cubic(2, 2, 2, 1e-3, 2500.0);
   s.source = "dump.100.txt:1";

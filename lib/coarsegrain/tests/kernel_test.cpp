@@ -1,4 +1,6 @@
 // Kernel normalisation, marginals and segment integrals against independent numerical integration.
+#include "fingering/coarsegrain/kernel.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -6,14 +8,13 @@
 #include <random>
 #include <string>
 
-#include "fingering/coarsegrain/kernel.hpp"
 #include "fingering/core/error.hpp"
 
 namespace fingering::coarsegrain {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-const KernelType kAll[] = {KernelType::Heaviside, KernelType::Gaussian, KernelType::Lucy};
+const KernelType kAll[] = {KernelType::kHeaviside, KernelType::kGaussian, KernelType::kLucy};
 
 /// Composite midpoint rule of f on [a, b] with n cells (robust for the Heaviside jumps).
 template <class F>
@@ -30,7 +31,8 @@ TEST_P(KernelByType, ThreeDimensionalKernelHasUnitIntegral) {
   const Kernel k(GetParam(), 1.3e-3);
   const double R = k.support_m();
   // Radial integral 4 pi r^2 psi(r) dr.
-  const double radial = midpoint([&](double r) { return 4.0 * kPi * r * r * k.value(r); }, 0.0, R, 200000);
+  const double radial =
+      midpoint([&](double r) { return 4.0 * kPi * r * r * k.value(r); }, 0.0, R, 200000);
   EXPECT_NEAR(radial, 1.0, 1e-6);
   // Independent of the radial form: a Cartesian sum over a cube around the centre.
   const int n = 120;
@@ -42,8 +44,10 @@ TEST_P(KernelByType, ThreeDimensionalKernelHasUnitIntegral) {
         const double x = -R + (i + 0.5) * h, y = -R + (j + 0.5) * h, z = -R + (l + 0.5) * h;
         sum += k.value(std::sqrt(x * x + y * y + z * z));
       }
-    // Heaviside and the cut Gaussian jump at the support: the sum converges only like h there.
-  const double tol = GetParam() == KernelType::Heaviside ? 3e-3 : GetParam() == KernelType::Gaussian ? 1e-4 : 1e-5;
+  // Heaviside and the cut Gaussian jump at the support: the sum converges only like h there.
+  const double tol = GetParam() == KernelType::kHeaviside  ? 3e-3
+                     : GetParam() == KernelType::kGaussian ? 1e-4
+                                                           : 1e-5;
   EXPECT_NEAR(sum * h * h * h, 1.0, tol);
   EXPECT_EQ(k.value(R * 1.0001), 0.0);
 }
@@ -52,7 +56,8 @@ TEST_P(KernelByType, MarginalsHaveUnitIntegral) {
   const Kernel k(GetParam(), 0.8e-3);
   const double R = k.support_m();
   const double one_d = midpoint([&](double z) { return k.reduced(1, z); }, -R, R, 200000);
-  const double two_d = midpoint([&](double rho) { return 2.0 * kPi * rho * k.reduced(2, rho); }, 0.0, R, 200000);
+  const double two_d =
+      midpoint([&](double rho) { return 2.0 * kPi * rho * k.reduced(2, rho); }, 0.0, R, 200000);
   EXPECT_NEAR(one_d, 1.0, 1e-7);
   EXPECT_NEAR(two_d, 1.0, 1e-6);
   EXPECT_EQ(k.reduced(0, 5.0), 1.0);
@@ -66,10 +71,14 @@ TEST_P(KernelByType, MarginalsAreTheKernelIntegratedOverTheAveragedAxes) {
   for (double z : {0.0, 0.1 * R, 0.37 * R, 0.71 * R, 0.93 * R}) {
     // psi_1(z) = int int psi dx dy = int_0^R 2 pi rho psi(sqrt(rho^2 + z^2)) d rho
     const double num1 = midpoint(
-        [&](double rho) { return 2.0 * kPi * rho * k.value(std::sqrt(rho * rho + z * z)); }, 0.0, R, 400000);
+        [&](double rho) { return 2.0 * kPi * rho * k.value(std::sqrt(rho * rho + z * z)); },
+        0.0,
+        R,
+        400000);
     EXPECT_NEAR(k.reduced(1, z), num1, 2e-5 * k.reduced(1, 0.0)) << "z = " << z;
     // psi_2(rho) = int psi(sqrt(rho^2 + y^2)) dy
-    const double num2 = midpoint([&](double y) { return k.value(std::sqrt(y * y + z * z)); }, -R, R, 400000);
+    const double num2 =
+        midpoint([&](double y) { return k.value(std::sqrt(y * y + z * z)); }, -R, R, 400000);
     EXPECT_NEAR(k.reduced(2, z), num2, 2e-5 * k.reduced(2, 0.0)) << "rho = " << z;
   }
 }
@@ -82,8 +91,10 @@ TEST_P(KernelByType, SegmentIntegralMatchesBruteForce) {
   for (int dims = 1; dims <= 3; ++dims) {
     // In 3D the Heaviside and the cut Gaussian (by exp(-9/2) psi(0) at 3w) jump at the support,
     // where the midpoint reference converges only like 1/n; their marginals are continuous.
-    const double tol = dims < 3 ? 1e-7 : GetParam() == KernelType::Heaviside ? 1e-4
-                                      : GetParam() == KernelType::Gaussian ? 2e-6 : 1e-7;
+    const double tol = dims < 3                               ? 1e-7
+                       : GetParam() == KernelType::kHeaviside ? 1e-4
+                       : GetParam() == KernelType::kGaussian  ? 2e-6
+                                                              : 1e-7;
     for (int trial = 0; trial < 25; ++trial) {
       Eigen::Vector3d p = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();
       for (int a = 3 - dims; a < 3; ++a) {  // kept axes: z; y, z; x, y, z
@@ -91,8 +102,10 @@ TEST_P(KernelByType, SegmentIntegralMatchesBruteForce) {
         b[a] = 1.5 * R * u(rng);
       }
       const double exact = k.segment(dims, p, b);
-      const double brute = midpoint([&](double s) { return k.reduced(dims, (p - s * b).norm()); }, 0.0, 1.0, 50000);
-      EXPECT_NEAR(exact, brute, tol * k.reduced(dims, 0.0)) << "dims " << dims << " trial " << trial;
+      const double brute =
+          midpoint([&](double s) { return k.reduced(dims, (p - s * b).norm()); }, 0.0, 1.0, 50000);
+      EXPECT_NEAR(exact, brute, tol * k.reduced(dims, 0.0))
+          << "dims " << dims << " trial " << trial;
     }
   }
 }
@@ -101,34 +114,38 @@ TEST_P(KernelByType, VeryShortSegmentIsThePointValue) {
   const Kernel k(GetParam(), 1e-3);
   const Eigen::Vector3d p(0.2e-3, -0.1e-3, 0.3e-3);
   EXPECT_DOUBLE_EQ(k.segment(3, p, Eigen::Vector3d::Zero()), k.value(p.norm()));
-  EXPECT_NEAR(k.segment(3, p, Eigen::Vector3d(1e-12, 0, 0)), k.value(p.norm()), 1e-9 * k.value(0.0));
+  EXPECT_NEAR(
+      k.segment(3, p, Eigen::Vector3d(1e-12, 0, 0)), k.value(p.norm()), 1e-9 * k.value(0.0));
 }
 
-std::string kname(const ::testing::TestParamInfo<KernelType>& p) { return std::string(to_string(p.param)); }
+std::string kname(const ::testing::TestParamInfo<KernelType>& p) {
+  return std::string(to_string(p.param));
+}
 INSTANTIATE_TEST_SUITE_P(Kernels, KernelByType, ::testing::ValuesIn(kAll), kname);
 
 TEST(Kernel, ConventionsAtTheCentre) {
   const double w = 2e-3;
-  EXPECT_DOUBLE_EQ(Kernel(KernelType::Heaviside, w).value(0.5 * w), 3.0 / (4.0 * kPi * w * w * w));
-  EXPECT_DOUBLE_EQ(Kernel(KernelType::Lucy, w).value(0.0), 105.0 / (16.0 * kPi * w * w * w));
+  EXPECT_DOUBLE_EQ(Kernel(KernelType::kHeaviside, w).value(0.5 * w), 3.0 / (4.0 * kPi * w * w * w));
+  EXPECT_DOUBLE_EQ(Kernel(KernelType::kLucy, w).value(0.0), 105.0 / (16.0 * kPi * w * w * w));
   // Gaussian: unit-variance shape; the cut-off renormalisation is a 2.9 % increase over the
   // untruncated 1/(2 pi w^2)^{3/2}.
   const double full = 1.0 / std::pow(2.0 * kPi * w * w, 1.5);
-  EXPECT_NEAR(Kernel(KernelType::Gaussian, w).value(0.0) / full, 1.0 / 0.97070911, 1e-6);
-  EXPECT_DOUBLE_EQ(Kernel(KernelType::Gaussian, w).support_m(), 3.0 * w);
-  EXPECT_DOUBLE_EQ(Kernel(KernelType::Lucy, w).support_m(), w);
+  EXPECT_NEAR(Kernel(KernelType::kGaussian, w).value(0.0) / full, 1.0 / 0.97070911, 1e-6);
+  EXPECT_DOUBLE_EQ(Kernel(KernelType::kGaussian, w).support_m(), 3.0 * w);
+  EXPECT_DOUBLE_EQ(Kernel(KernelType::kLucy, w).support_m(), w);
 }
 
 TEST(Kernel, BadInputNamesWhatWasExpected) {
-  EXPECT_EQ(parse_kernel("lucy", "--kernel"), KernelType::Lucy);
+  EXPECT_EQ(parse_kernel("lucy", "--kernel"), KernelType::kLucy);
   try {
     parse_kernel("box", "--kernel");
     FAIL() << "no throw";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "--kernel: expected a kernel name (heaviside, gaussian or lucy), got 'box'");
+    EXPECT_STREQ(e.what(),
+                 "--kernel: expected a kernel name (heaviside, gaussian or lucy), got 'box'");
   }
-  EXPECT_THROW(Kernel(KernelType::Gaussian, 0.0), InputError);
-  EXPECT_THROW(Kernel(KernelType::Gaussian, std::nan("")), InputError);
+  EXPECT_THROW(Kernel(KernelType::kGaussian, 0.0), InputError);
+  EXPECT_THROW(Kernel(KernelType::kGaussian, std::nan("")), InputError);
 }
 
 }  // namespace

@@ -5,7 +5,6 @@
 // balance exactly.
 #include <gtest/gtest.h>
 
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -36,7 +35,7 @@ Sample load_settled() {
   pair.layout = particles::ContactLayout::from_keywords("pos id force");
   s.contacts.push_back(particles::read_dump_local(kDir / "pair.settled.local", pair).at(0));
   particles::DumpLocalOptions wall;
-  wall.layout = particles::ContactLayout::from_keywords("", particles::ContactKind::wall);
+  wall.layout = particles::ContactLayout::from_keywords("", particles::ContactKind::kWall);
   s.contacts.push_back(particles::read_dump_local(kDir / "wall.settled.local", wall).at(0));
   return s;
 }
@@ -84,7 +83,7 @@ class LiggghtsSampleByKernel : public ::testing::TestWithParam<KernelType> {};
 
 TEST_P(LiggghtsSampleByKernel, VerticalStressCarriesTheWeightLessTheSideWalls) {
   const Sample s = load_settled();
-  const double w = GetParam() == KernelType::Gaussian ? 1.0e-3 : 2.0e-3;
+  const double w = GetParam() == KernelType::kGaussian ? 1.0e-3 : 2.0e-3;
   const Options o = profile_options(GetParam(), w);
   const Fields f = coarse_grain(s.snap, s.contacts, o);
   ASSERT_TRUE(f.with_contacts);
@@ -102,8 +101,13 @@ TEST_P(LiggghtsSampleByKernel, VerticalStressCarriesTheWeightLessTheSideWalls) {
   }
   // The bed is settled: floor plus side walls hold its weight.
   EXPECT_NEAR((floor_z + side_z) / weight, 1.0, 0.01);
-  std::printf("[ sample ] weight %.4g N, floor %.4g N, side walls %.4g N (%.1f %%), bed top %.2f mm\n",
-              weight, floor_z, side_z, 100.0 * side_z / weight, zmax * 1e3);
+  std::printf(
+      "[ sample ] weight %.4g N, floor %.4g N, side walls %.4g N (%.1f %%), bed top %.2f mm\n",
+      weight,
+      floor_z,
+      side_z,
+      100.0 * side_z / weight,
+      zmax * 1e3);
 
   // Contact force on each particle from the rows themselves (pairs: +f on i, -f on j).
   std::vector<double> fcz(s.snap.size(), 0.0);
@@ -112,7 +116,8 @@ TEST_P(LiggghtsSampleByKernel, VerticalStressCarriesTheWeightLessTheSideWalls) {
   for (const particles::Contacts& c : s.contacts)
     for (std::size_t r = 0; r < c.size(); ++r) {
       fcz[index.at(c.id_i[r])] += c.force_on_i_n[r][2];
-      if (c.id_j[r] != particles::Contacts::kWallId) fcz[index.at(c.id_j[r])] -= c.force_on_i_n[r][2];
+      if (c.id_j[r] != particles::Contacts::kWallId)
+        fcz[index.at(c.id_j[r])] -= c.force_on_i_n[r][2];
     }
 
   double worst_exact = 0.0, worst_balance = 0.0, worst_hydro_low = 0.0;
@@ -151,35 +156,48 @@ TEST_P(LiggghtsSampleByKernel, VerticalStressCarriesTheWeightLessTheSideWalls) {
     ++checked;
   }
   EXPECT_GT(checked, 40);
-  std::printf("[ sample ] %s w = %.1f mm: max |szz - exact| %.2e, |szz - (weight - side walls)| %.2e, "
-              "szz below the weight above by up to %.1f %% of it\n",
-              std::string(to_string(GetParam())).c_str(), w * 1e3, worst_exact, worst_balance,
-              100.0 * worst_hydro_low);
+  std::printf(
+      "[ sample ] %s w = %.1f mm: max |szz - exact| %.2e, |szz - (weight - side walls)| %.2e, "
+      "szz below the weight above by up to %.1f %% of it\n",
+      std::string(to_string(GetParam())).c_str(),
+      w * 1e3,
+      worst_exact,
+      worst_balance,
+      100.0 * worst_hydro_low);
   // The kinetic part of a settled bed is negligible.
   EXPECT_LT(f.kinetic_stress_pa.abs().maxCoeff(), 1e-6 * f.contact_stress_pa.abs().maxCoeff());
 }
 
-INSTANTIATE_TEST_SUITE_P(Kernels, LiggghtsSampleByKernel,
-                         ::testing::Values(KernelType::Heaviside, KernelType::Gaussian, KernelType::Lucy),
-                         [](const ::testing::TestParamInfo<KernelType>& p) { return std::string(to_string(p.param)); });
+INSTANTIATE_TEST_SUITE_P(
+    Kernels,
+    LiggghtsSampleByKernel,
+    ::testing::Values(KernelType::kHeaviside, KernelType::kGaussian, KernelType::kLucy),
+    [](const ::testing::TestParamInfo<KernelType>& p) { return std::string(to_string(p.param)); });
 
 TEST(LiggghtsSample, BulkSolidFractionAndLayers) {
   const Sample s = load_settled();
-  Options o = profile_options(KernelType::Heaviside, 2e-3);
+  Options o = profile_options(KernelType::kHeaviside, 2e-3);
   const Fields f = coarse_grain(s.snap, nullptr, o);
   BulkOptions b;
   b.wall_margin_m = {5e-3, 0.0, 3e-3};  // a 1D profile: only the floor margin applies
   b.surface_margin_m = 3e-3;
   const BulkSolidFraction bulk = solid_fraction_bulk(f, b);
-  std::printf("[ sample ] bulk solid fraction %.4f +- %.4f over z %.1f..%.1f mm, free surface %.2f mm\n",
-              bulk.mean, bulk.stddev, bulk.z_lo_m * 1e3, bulk.z_hi_m * 1e3, bulk.free_surface_m * 1e3);
+  std::printf(
+      "[ sample ] bulk solid fraction %.4f +- %.4f over z %.1f..%.1f mm, free surface %.2f mm\n",
+      bulk.mean,
+      bulk.stddev,
+      bulk.z_lo_m * 1e3,
+      bulk.z_hi_m * 1e3,
+      bulk.free_surface_m * 1e3);
   // A poured, settled polydisperse bed: random loose to random close packing.
   EXPECT_GT(bulk.mean, 0.55);
   EXPECT_LT(bulk.mean, 0.64);
   // Heavy (type 2) on top of light (type 1).
   const HeightProfile light = profile_z(f.grid, f.solid_fraction_by_type.at(1));
   const HeightProfile heavy = profile_z(f.grid, f.solid_fraction_by_type.at(2));
-  const auto at = [&](const HeightProfile& p, double z) { return p.value[static_cast<Eigen::Index>(z / 0.25e-3)]; };
+  const auto at = [&](const HeightProfile& p, double z) {
+    return p.value[static_cast<Eigen::Index>(z / 0.25e-3)];
+  };
   EXPECT_GT(at(light, 5e-3), 0.5);
   EXPECT_LT(at(heavy, 5e-3), 0.02);
   EXPECT_GT(at(heavy, 18e-3), 0.5);
@@ -187,16 +205,19 @@ TEST(LiggghtsSample, BulkSolidFractionAndLayers) {
 }
 
 TEST(LiggghtsSample, TimeAverageOfTheVibratedBed) {
-  const std::vector<particles::Snapshot> snaps = particles::read_dump_custom(kDir / "dump.vibrated.txt");
+  const std::vector<particles::Snapshot> snaps =
+      particles::read_dump_custom(kDir / "dump.vibrated.txt");
   ASSERT_GE(snaps.size(), 2u);
-  Options o = profile_options(KernelType::Lucy, 2e-3);
+  Options o = profile_options(KernelType::kLucy, 2e-3);
   o.grid.region->lo[2] = -1e-3;  // the floor moves by +-0.5 mm
   const Fields avg = coarse_grain_average(snaps, {}, o);
   EXPECT_EQ(avg.snapshots, snaps.size());
   TimeAverage manual;
   for (const auto& s : snaps) manual.add(coarse_grain(s, nullptr, o));
   const Fields m = manual.result();
-  EXPECT_TRUE(((avg.density_kg_per_m3 - m.density_kg_per_m3).abs() <= 1e-9 * m.density_kg_per_m3.maxCoeff()).all());
+  EXPECT_TRUE(
+      ((avg.density_kg_per_m3 - m.density_kg_per_m3).abs() <= 1e-9 * m.density_kg_per_m3.maxCoeff())
+          .all());
   // The shaken bed has velocity fluctuations: a positive kinetic pressure inside it.
   const Eigen::Index mid = static_cast<Eigen::Index>(avg.grid.n[2] / 4);
   EXPECT_GT(avg.kinetic_stress_pa(mid, component(2, 2)), 0.0);
@@ -205,4 +226,3 @@ TEST(LiggghtsSample, TimeAverageOfTheVibratedBed) {
 
 }  // namespace
 }  // namespace fingering::coarsegrain
-

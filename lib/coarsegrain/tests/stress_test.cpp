@@ -15,15 +15,18 @@ namespace {
 
 using test::add_particle;
 
-const KernelType kAll[] = {KernelType::Heaviside, KernelType::Gaussian, KernelType::Lucy};
-std::string kname(const ::testing::TestParamInfo<KernelType>& info) { return std::string(to_string(info.param)); }
+const KernelType kAll[] = {KernelType::kHeaviside, KernelType::kGaussian, KernelType::kLucy};
+std::string kname(const ::testing::TestParamInfo<KernelType>& info) {
+  return std::string(to_string(info.param));
+}
 class StressByKernel : public ::testing::TestWithParam<KernelType> {};
 
 /// Sum over the grid of the contact stress times the cell volume: int sigma_c dV.
 Eigen::Matrix3d integrated(const Fields& f) {
   Eigen::Matrix3d m;
   for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) m(a, b) = f.contact_stress_pa.col(component(a, b)).sum() * f.grid.cell_volume_m3();
+    for (int b = 0; b < 3; ++b)
+      m(a, b) = f.contact_stress_pa.col(component(a, b)).sum() * f.grid.cell_volume_m3();
   return m;
 }
 
@@ -31,7 +34,8 @@ TEST_P(StressByKernel, OneContactStraddlingCellsIntegratesToMinusForceTimesBranc
   particles::Snapshot s;
   s.source = "pair";
   s.box.hi = Eigen::Vector3d(12e-3, 12e-3, 12e-3);
-  const Eigen::Vector3d ri(5.1e-3, 6.3e-3, 5.7e-3), rj = ri + Eigen::Vector3d(0.9e-3, -0.5e-3, 1.1e-3);
+  const Eigen::Vector3d ri(5.1e-3, 6.3e-3, 5.7e-3),
+      rj = ri + Eigen::Vector3d(0.9e-3, -0.5e-3, 1.1e-3);
   add_particle(s, 1, ri, 0.8e-3, 1e-6);
   add_particle(s, 1, rj, 0.8e-3, 1e-6);
   particles::Contacts c;
@@ -50,7 +54,7 @@ TEST_P(StressByKernel, OneContactStraddlingCellsIntegratesToMinusForceTimesBranc
     o.width_m = 1.0e-3;
     o.grid.axes = parse_axes(axes, "test");
     o.grid.spacing_m = {0.1e-3, 0.1e-3, 0.1e-3};  // the branch crosses ~10 cells per axis
-    particles::Box region;  // room for the kernels around the pair
+    particles::Box region;                        // room for the kernels around the pair
     region.lo = Eigen::Vector3d(1.5e-3, 2e-3, 2e-3);
     region.hi = Eigen::Vector3d(9.5e-3, 10e-3, 10.5e-3);
     o.grid.region = region;
@@ -58,12 +62,18 @@ TEST_P(StressByKernel, OneContactStraddlingCellsIntegratesToMinusForceTimesBranc
     ASSERT_TRUE(fl.with_contacts);
     // Point sampling converges like the spacing where the kernel jumps (Heaviside everywhere, the
     // cut Gaussian in 3D), much faster otherwise.
-    const bool jump = GetParam() == KernelType::Gaussian && std::string(axes) == "xyz";
-    const double tol = GetParam() == KernelType::Heaviside ? 4e-3 : jump ? 1e-4 : 1e-6;
-    EXPECT_LT((integrated(fl) - expected).norm(), tol * expected.norm()) << axes << "\n" << integrated(fl);
+    const bool jump = GetParam() == KernelType::kGaussian && std::string(axes) == "xyz";
+    const double tol = GetParam() == KernelType::kHeaviside ? 4e-3 : jump ? 1e-4 : 1e-6;
+    EXPECT_LT((integrated(fl) - expected).norm(), tol * expected.norm()) << axes << "\n"
+                                                                         << integrated(fl);
     // The total stress includes it, and P = tr / 3.
-    const Eigen::Index peak = [&] { Eigen::Index i; fl.contact_stress_pa.col(0).maxCoeff(&i); return i; }();
-    EXPECT_DOUBLE_EQ(fl.pressure_pa[peak], (fl.stress_pa(peak, 0) + fl.stress_pa(peak, 4) + fl.stress_pa(peak, 8)) / 3.0);
+    const Eigen::Index peak = [&] {
+      Eigen::Index i;
+      fl.contact_stress_pa.col(0).maxCoeff(&i);
+      return i;
+    }();
+    EXPECT_DOUBLE_EQ(fl.pressure_pa[peak],
+                     (fl.stress_pa(peak, 0) + fl.stress_pa(peak, 4) + fl.stress_pa(peak, 8)) / 3.0);
   }
 }
 
@@ -106,7 +116,8 @@ TEST_P(StressByKernel, WallContactBranchRunsToTheContactPoint) {
   c.id_j = {particles::Contacts::kWallId};
   c.force_on_i_n = {Eigen::Vector3d(0.0, 0.2, 1.5)};
   c.contact_point_m = {Eigen::Vector3d(5e-3, 5e-3, 3.4e-3)};
-  const Eigen::Matrix3d expected = -c.force_on_i_n[0] * (c.contact_point_m[0] - s.position_m[0]).transpose();
+  const Eigen::Matrix3d expected =
+      -c.force_on_i_n[0] * (c.contact_point_m[0] - s.position_m[0]).transpose();
   Options o;
   o.kernel = GetParam();
   o.width_m = 1e-3;
@@ -117,7 +128,9 @@ TEST_P(StressByKernel, WallContactBranchRunsToTheContactPoint) {
   region.hi = Eigen::Vector3d(8.5e-3, 8.5e-3, 7.5e-3);
   o.grid.region = region;
   const Fields f = coarse_grain(s, &c, o);
-  const double tol = GetParam() == KernelType::Heaviside ? 5e-3 : GetParam() == KernelType::Gaussian ? 1e-4 : 1e-6;
+  const double tol = GetParam() == KernelType::kHeaviside  ? 5e-3
+                     : GetParam() == KernelType::kGaussian ? 1e-4
+                                                           : 1e-6;
   EXPECT_LT((integrated(f) - expected).norm(), tol * expected.norm()) << integrated(f);
   EXPECT_GT(expected(2, 2), 0.0);  // a floor pushing up on a particle is compression
 }
@@ -168,7 +181,7 @@ TEST_P(StressByKernel, BedAtRestCarriesTheWeightAbove) {
   Options o;
   o.kernel = GetParam();
   o.width_m = 1.5 * d;
-  const double support = GetParam() == KernelType::Gaussian ? 3.0 * o.width_m : o.width_m;
+  const double support = GetParam() == KernelType::kGaussian ? 3.0 * o.width_m : o.width_m;
   // Away from the floor and the free surface by more than the kernel's reach.
   auto deep_enough = [&](double z) { return z > support + d && z < bed.height - support - 2 * d; };
   auto check = [&](double szz, double sxx, double p, double z, const std::string& what) {
@@ -186,7 +199,11 @@ TEST_P(StressByKernel, BedAtRestCarriesTheWeightAbove) {
   for (Eigen::Index i = 0; i < f1.grid.n[2]; ++i) {
     const double z = f1.grid.coordinate_m[2][i];
     if (!deep_enough(z)) continue;
-    check(f1.stress_pa(i, component(2, 2)), f1.stress_pa(i, component(0, 0)), f1.pressure_pa[i], z, "z");
+    check(f1.stress_pa(i, component(2, 2)),
+          f1.stress_pa(i, component(0, 0)),
+          f1.pressure_pa[i],
+          z,
+          "z");
     ++checked;
   }
   EXPECT_GT(checked, 100);
@@ -207,14 +224,19 @@ TEST_P(StressByKernel, BedAtRestCarriesTheWeightAbove) {
       const double x = f2.grid.coordinate_m[0][ix];
       if (x < support || x > nx * d - support) continue;
       const auto i = static_cast<Eigen::Index>(f2.grid.index(ix, 0, iz));
-      check(f2.stress_pa(i, component(2, 2)), f2.stress_pa(i, component(0, 0)), f2.pressure_pa[i], z, "xz");
+      check(f2.stress_pa(i, component(2, 2)),
+            f2.stress_pa(i, component(0, 0)),
+            f2.pressure_pa[i],
+            z,
+            "xz");
       ++checked;
     }
   }
   EXPECT_GT(checked, 1000);
   // Near a side wall the 2D field is lower than the 1D average (the kernel reaches past the wall).
   const auto wall = static_cast<Eigen::Index>(f2.grid.index(0, 0, f2.grid.n[2] / 4));
-  EXPECT_LT(f2.stress_pa(wall, component(2, 2)), 0.9 * f1.stress_pa(f2.grid.n[2] / 4, component(2, 2)));
+  EXPECT_LT(f2.stress_pa(wall, component(2, 2)),
+            0.9 * f1.stress_pa(f2.grid.n[2] / 4, component(2, 2)));
 }
 
 TEST(Stress, BadContactsNameTheirRow) {
@@ -235,12 +257,15 @@ TEST(Stress, BadContactsNameTheirRow) {
     }
     return std::string("no error");
   };
-  EXPECT_EQ(message(c), "pairs.txt:1: contact 1 names particle id 7, which is not in the snapshot dump.txt:1");
+  EXPECT_EQ(message(c),
+            "pairs.txt:1: contact 1 names particle id 7, which is not in the snapshot dump.txt:1");
   c.id_j = {particles::Contacts::kWallId};
-  EXPECT_EQ(message(c), "pairs.txt:1: contact 1 is a wall contact but the contacts have no contact points");
+  EXPECT_EQ(message(c),
+            "pairs.txt:1: contact 1 is a wall contact but the contacts have no contact points");
   c.id_j = {2};
   c.step = 200;
-  EXPECT_EQ(message(c), "pairs.txt:1: contacts are for step 200 but the snapshot dump.txt:1 is step 100");
+  EXPECT_EQ(message(c),
+            "pairs.txt:1: contacts are for step 200 but the snapshot dump.txt:1 is step 100");
   c.step = 100;
   c.force_on_i_n = {Eigen::Vector3d(std::nan(""), 0, 0)};
   EXPECT_EQ(message(c), "pairs.txt:1: contact 1 has a non-finite force");
@@ -250,11 +275,12 @@ TEST(Stress, BadContactsNameTheirRow) {
   s.position_m[1][0] = 1.999e-3;
   s.position_m[0][0] = 0.001e-3;
   EXPECT_EQ(message(c),
-            "pairs.txt:1: contact 1 (ids 1, 2) has a branch vector of 1.998 mm, more than 1.5 x the radii (1.5 mm); "
+            "pairs.txt:1: contact 1 (ids 1, 2) has a branch vector of 1.998 mm, more than 1.5 x "
+            "the radii (1.5 mm); "
             "a contact across a periodic face? set Options::periodic");
   Options periodic;
   periodic.periodic = {true, false, false};
-  periodic.kernel = KernelType::Gaussian;
+  periodic.kernel = KernelType::kGaussian;
   periodic.width_m = 0.3e-3;
   periodic.grid.cells = {1, 1, 100};
   particles::Box region = s.box;  // z room for the whole kernel
@@ -263,7 +289,8 @@ TEST(Stress, BadContactsNameTheirRow) {
   periodic.grid.region = region;
   EXPECT_EQ(message(c, periodic), "no error");
   const Fields f = coarse_grain(s, &c, periodic);
-  // Minimum image: branch (-0.002 mm, 0, 0), force (1, 0, 0) on i: sigma_xx integrates to +2e-6 N m.
+  // Minimum image: branch (-0.002 mm, 0, 0), force (1, 0, 0) on i: sigma_xx integrates to +2e-6 N
+  // m.
   EXPECT_NEAR(f.contact_stress_pa.col(0).sum() * f.grid.cell_volume_m3(), 2e-6, 1e-3 * 2e-6);
 }
 

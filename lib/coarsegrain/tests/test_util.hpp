@@ -19,7 +19,11 @@ using particles::Snapshot;
 
 inline double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
 
-inline void add_particle(Snapshot& s, int type, const Eigen::Vector3d& r, double radius, double mass,
+inline void add_particle(Snapshot& s,
+                         int type,
+                         const Eigen::Vector3d& r,
+                         double radius,
+                         double mass,
                          const Eigen::Vector3d& v = Eigen::Vector3d::Zero()) {
   s.id.push_back(static_cast<std::int64_t>(s.id.size()) + 1);
   s.type.push_back(type);
@@ -40,17 +44,20 @@ inline Snapshot simple_cubic(int nx, int ny, int nz, double d, double rho_p) {
   for (int iz = 0; iz < nz; ++iz)
     for (int iy = 0; iy < ny; ++iy)
       for (int ix = 0; ix < nx; ++ix)
-        add_particle(s, 1, Eigen::Vector3d((ix + 0.5) * d, (iy + 0.5) * d, (iz + 0.5) * d), d / 2, m);
+        add_particle(
+            s, 1, Eigen::Vector3d((ix + 0.5) * d, (iy + 0.5) * d, (iz + 0.5) * d), d / 2, m);
   return s;
 }
 
-inline std::int64_t sc_id(int nx, int ny, int ix, int iy, int iz) { return 1 + ix + nx * (iy + ny * iz); }
+inline std::int64_t sc_id(int nx, int ny, int ix, int iy, int iz) {
+  return 1 + ix + nx * (iy + ny * iz);
+}
 
 /// Non-overlapping random placement (random sequential addition) of two species in a periodic
 /// box; returns the snapshot. Known total solid fraction: sum V_i / box volume. Overlaps are
 /// checked against the 27 neighbouring cells of a grid of cells at least one large diameter wide.
-inline Snapshot random_periodic(const Box& box, int n1, double r1, int n2, double r2, double rho_p,
-                                unsigned seed) {
+inline Snapshot random_periodic(
+    const Box& box, int n1, double r1, int n2, double r2, double rho_p, unsigned seed) {
   Snapshot s;
   s.source = "random_periodic";
   s.box = box;
@@ -67,13 +74,15 @@ inline Snapshot random_periodic(const Box& box, int n1, double r1, int n2, doubl
   auto wrap = [&](int i, int a) { return ((i % nc[a]) + nc[a]) % nc[a]; };
   auto place = [&](int count, double r, int type) {
     for (int placed = 0; placed < count;) {
-      const Eigen::Vector3d p(box.lo[0] + u(rng) * L[0], box.lo[1] + u(rng) * L[1], box.lo[2] + u(rng) * L[2]);
+      const Eigen::Vector3d p(
+          box.lo[0] + u(rng) * L[0], box.lo[1] + u(rng) * L[1], box.lo[2] + u(rng) * L[2]);
       const int cx = cell_of(p, 0), cy = cell_of(p, 1), cz = cell_of(p, 2);
       bool ok = true;
       for (int dz = -1; dz <= 1 && ok; ++dz)
         for (int dy = -1; dy <= 1 && ok; ++dy)
           for (int dx = -1; dx <= 1 && ok; ++dx) {
-            const auto& cell = cells[static_cast<std::size_t>(wrap(cx + dx, 0) + nc[0] * (wrap(cy + dy, 1) + nc[1] * wrap(cz + dz, 2)))];
+            const auto& cell = cells[static_cast<std::size_t>(
+                wrap(cx + dx, 0) + nc[0] * (wrap(cy + dy, 1) + nc[1] * wrap(cz + dz, 2)))];
             for (std::size_t j : cell) {
               Eigen::Vector3d dlt = s.position_m[j] - p;
               for (int a = 0; a < 3; ++a) dlt[a] -= L[a] * std::round(dlt[a] / L[a]);

@@ -78,8 +78,7 @@ void remove_temp_files_on_signal() {
 void check_can_write(const std::filesystem::path& target, bool force, const std::string& flag) {
   std::error_code ec;
   if (std::filesystem::exists(target, ec) && !force) {
-    throw InputError(flag + ": '" + target.string() +
-                     "' exists; pass --force to overwrite it");
+    throw InputError(flag + ": '" + target.string() + "' exists; pass --force to overwrite it");
   }
   const auto parent = target.has_parent_path() ? target.parent_path() : ".";
   if (!std::filesystem::is_directory(parent, ec)) {
@@ -90,8 +89,8 @@ void check_can_write(const std::filesystem::path& target, bool force, const std:
 AtomicOutput::AtomicOutput(std::filesystem::path target) : target_(std::move(target)) {
   static std::atomic<unsigned> counter{0};
   const auto parent = target_.has_parent_path() ? target_.parent_path() : ".";
-  temp_ = parent / ("." + target_.filename().string() + ".tmp-" + std::to_string(::getpid()) +
-                    "-" + std::to_string(counter.fetch_add(1)));
+  temp_ = parent / ("." + target_.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
+                    std::to_string(counter.fetch_add(1)));
   slot_ = register_temp(temp_);
 }
 

@@ -46,8 +46,11 @@ std::string Range::text() const {
   return std::string(lo_open ? "(" : "[") + number(lo) + ", " + number(hi) + (hi_open ? ")" : "]");
 }
 
-double require_in_range(double value, const Range& range, std::string_view flag,
-                        std::string_view reason, std::string_view unit) {
+double require_in_range(double value,
+                        const Range& range,
+                        std::string_view flag,
+                        std::string_view reason,
+                        std::string_view unit) {
   if (range.contains(value)) return value;
   std::string msg = std::string(flag) + " " + number(value) + ": expected ";
   msg += std::isfinite(value) ? "a value" : "a finite value";
@@ -57,13 +60,17 @@ double require_in_range(double value, const Range& range, std::string_view flag,
   throw InputError(msg);
 }
 
-double require_in_range(double value, double lo, double hi, std::string_view flag,
-                        std::string_view reason, std::string_view unit) {
+double require_in_range(double value,
+                        double lo,
+                        double hi,
+                        std::string_view flag,
+                        std::string_view reason,
+                        std::string_view unit) {
   return require_in_range(value, Range::closed(lo, hi), flag, reason, unit);
 }
 
-long long require_count_in_range(long long value, long long lo, long long hi,
-                                 std::string_view flag, std::string_view reason) {
+long long require_count_in_range(
+    long long value, long long lo, long long hi, std::string_view flag, std::string_view reason) {
   if (value >= lo && value <= hi) return value;
   std::string msg = std::string(flag) + " " + std::to_string(value) + ": expected an integer in [" +
                     std::to_string(lo) + ", " + std::to_string(hi) + "]";
@@ -101,7 +108,9 @@ std::string byte_text(double bytes) {
   return buf;
 }
 
-void require_memory_budget(double bytes_needed, std::uint64_t limit_bytes, std::string_view what,
+void require_memory_budget(double bytes_needed,
+                           std::uint64_t limit_bytes,
+                           std::string_view what,
                            std::string_view hint) {
   if (std::isfinite(bytes_needed) && bytes_needed <= static_cast<double>(limit_bytes)) return;
   std::string msg = std::string(what) + " would need " + byte_text(bytes_needed) +

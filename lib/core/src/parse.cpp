@@ -64,8 +64,8 @@ std::vector<double> parse_range(std::string_view text, std::string_view what) {
   const auto count = static_cast<std::size_t>(count_d);
   std::vector<double> values(count);
   for (std::size_t i = 0; i < count; ++i) {
-    values[i] = count == 1 ? lo : lo + (hi - lo) * static_cast<double>(i) /
-                                           static_cast<double>(count - 1);
+    values[i] =
+        count == 1 ? lo : lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(count - 1);
   }
   return values;
 }

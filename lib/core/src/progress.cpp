@@ -47,8 +47,14 @@ void Progress::draw(bool final_line) {
              : kWidth;
   std::string bar(static_cast<std::size_t>(std::min(filled, kWidth)), '#');
   bar.resize(kWidth, '.');
-  std::fprintf(stderr, "\r%s [%s] %zu/%zu  %.1f/s  ETA %.1f s   ", label_.c_str(), bar.c_str(),
-               done, total_, rate, eta);
+  std::fprintf(stderr,
+               "\r%s [%s] %zu/%zu  %.1f/s  ETA %.1f s   ",
+               label_.c_str(),
+               bar.c_str(),
+               done,
+               total_,
+               rate,
+               eta);
   if (final_line) std::fputc('\n', stderr);
   std::fflush(stderr);
 }

@@ -1,5 +1,7 @@
 // AtomicOutput: failures are one line with the OS error, and SIGINT/SIGTERM during a write
 // removes the temporary file (a real child process is signalled while its output is open).
+#include "fingering/core/atomic_file.hpp"
+
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,7 +14,6 @@
 #include <string>
 #include <vector>
 
-#include "fingering/core/atomic_file.hpp"
 #include "fingering/core/error.hpp"
 
 namespace fingering {
@@ -87,7 +88,8 @@ TEST(AtomicFile, FailuresNameTheTargetAndTheOsError) {
     write_text_atomically(missing, "x");
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), missing.string() + ": cannot create (No such file or directory)");
+    EXPECT_EQ(std::string(e.what()),
+              missing.string() + ": cannot create (No such file or directory)");
   }
   const auto target = dir.path / "x.txt";
   write_text_atomically(target, "whole");

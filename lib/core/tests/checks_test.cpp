@@ -1,5 +1,7 @@
 // Range checks, memory budget, output-path collisions (fingering/core/checks.hpp) and the
 // stderr capture, each against messages and file-system states built here.
+#include "fingering/core/checks.hpp"
+
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -11,7 +13,6 @@
 #include <limits>
 #include <string>
 
-#include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
 #include "fingering/core/stderr_capture.hpp"
 
@@ -38,13 +39,16 @@ TEST(RequireInRange, AcceptsTheRangeAndItsClosedEnds) {
 }
 
 TEST(RequireInRange, NamesTheFlagTheValueTheRangeAndTheReason) {
-  EXPECT_EQ(error_of([] { require_in_range(0.0, Range::above(0.0, 1e4), "--px-per-mm",
-                                           "image scale of the camera", "px/mm"); }),
+  EXPECT_EQ(error_of([] {
+              require_in_range(
+                  0.0, Range::above(0.0, 1e4), "--px-per-mm", "image scale of the camera", "px/mm");
+            }),
             "--px-per-mm 0: expected a value in (0, 10000] px/mm (image scale of the camera)");
   EXPECT_EQ(error_of([] { require_in_range(1e-300, Range::closed(0.01, 1e4), "--px-per-mm", ""); }),
             "--px-per-mm 1e-300: expected a value in [0.01, 10000]");
-  EXPECT_EQ(error_of([] { require_in_range(1e308, Range::above(0.0, 1e6), "--fps", "a frame rate",
-                                           "frames/s"); }),
+  EXPECT_EQ(error_of([] {
+              require_in_range(1e308, Range::above(0.0, 1e6), "--fps", "a frame rate", "frames/s");
+            }),
             "--fps 1e+308: expected a value in (0, 1e+06] frames/s (a frame rate)");
 }
 
@@ -77,8 +81,12 @@ TEST(MemoryBudget, DefaultLimitIsHalfThePhysicalMemoryAtMost8GiB) {
 
 TEST(MemoryBudget, SaysWhatItWouldNeedAndTheLimit) {
   EXPECT_NO_THROW(require_memory_budget(1024.0, 2048, "grid"));
-  EXPECT_EQ(error_of([] { require_memory_budget(3.0 * 1024 * 1024 * 1024, std::uint64_t{1} << 30,
-                                                "--bin-mm 1e-06: the 2-D grid", "pass a larger --bin-mm"); }),
+  EXPECT_EQ(error_of([] {
+              require_memory_budget(3.0 * 1024 * 1024 * 1024,
+                                    std::uint64_t{1} << 30,
+                                    "--bin-mm 1e-06: the 2-D grid",
+                                    "pass a larger --bin-mm");
+            }),
             "--bin-mm 1e-06: the 2-D grid would need 3 GiB, more than the memory limit of 1 GiB "
             "(min(8 GiB, half the physical memory)); pass a larger --bin-mm");
   // Sizes are computed in double, so that 1e-9 mm bins cannot overflow before the check.
@@ -121,13 +129,17 @@ TEST_F(OutputsTest, SamePathUnderTwoFlagsIsRefused) {
   fs::create_directories(dir_ / "sub");
   const fs::path a = dir_ / "x.h5";
   const fs::path b = dir_ / "sub" / ".." / "x.h5";
-  EXPECT_EQ(error_of([&] { check_distinct_outputs({{"--out", a}, {"--summary", b}}); }),
+  EXPECT_EQ(error_of([&] {
+              check_distinct_outputs({{"--out", a}, {"--summary", b}});
+            }),
             "--summary '" + b.string() + "': same path as --out '" + a.string() +
                 "' (each output needs its own path)");
   // Relative and absolute.
   const fs::path cwd = fs::current_path();
   fs::current_path(dir_);
-  const std::string rel = error_of([&] { check_distinct_outputs({{"--out", "x.h5"}, {"--summary", a}}); });
+  const std::string rel = error_of([&] {
+    check_distinct_outputs({{"--out", "x.h5"}, {"--summary", a}});
+  });
   fs::current_path(cwd);
   EXPECT_NE(rel.find("same path as --out 'x.h5'"), std::string::npos) << rel;
 }
@@ -135,22 +147,31 @@ TEST_F(OutputsTest, SamePathUnderTwoFlagsIsRefused) {
 TEST_F(OutputsTest, AnOutputThatIsAnInputIsRefused) {
   const fs::path in = dir_ / "dump.txt";
   std::ofstream(in) << "x";
-  EXPECT_EQ(error_of([&] { check_distinct_outputs({{"--out", in}}, {in}); }),
+  EXPECT_EQ(error_of([&] {
+              check_distinct_outputs({{"--out", in}}, {in});
+            }),
             "--out '" + in.string() + "': is also an input (writing it would replace the input)");
 }
 
 TEST_F(OutputsTest, FoldersAndFilesMustFitWhatTheFlagWrites) {
   fs::create_directories(dir_ / "existing");
   std::ofstream(dir_ / "file.txt") << "x";
-  EXPECT_EQ(error_of([&] { check_distinct_outputs({{"--out", dir_ / "existing"}}); }),
+  EXPECT_EQ(error_of([&] {
+              check_distinct_outputs({{"--out", dir_ / "existing"}});
+            }),
             "--out '" + (dir_ / "existing").string() + "': is a folder, expected a file name");
-  EXPECT_EQ(error_of([&] { check_distinct_outputs({{"--csv-dir", dir_ / "file.txt", true}}); }),
+  EXPECT_EQ(error_of([&] {
+              check_distinct_outputs({{"--csv-dir", dir_ / "file.txt", true}});
+            }),
             "--csv-dir '" + (dir_ / "file.txt").string() + "': exists and is not a folder");
   // A folder below a file cannot be created.
-  const std::string below =
-      error_of([&] { check_distinct_outputs({{"--csv-dir", dir_ / "file.txt" / "csv", true}}); });
+  const std::string below = error_of([&] {
+    check_distinct_outputs({{"--csv-dir", dir_ / "file.txt" / "csv", true}});
+  });
   EXPECT_NE(below.find("cannot create the folder"), std::string::npos) << below;
-  EXPECT_EQ(error_of([&] { check_distinct_outputs({{"--out", dir_ / "missing" / "r.h5"}}); }),
+  EXPECT_EQ(error_of([&] {
+              check_distinct_outputs({{"--out", dir_ / "missing" / "r.h5"}});
+            }),
             "--out '" + (dir_ / "missing" / "r.h5").string() + "': folder '" +
                 (dir_ / "missing").string() + "' does not exist");
 }
@@ -159,10 +180,13 @@ TEST_F(OutputsTest, UnwritableFoldersAreRefused) {
   if (::geteuid() == 0) GTEST_SKIP() << "root may write anywhere";
   fs::create_directories(dir_ / "ro");
   fs::permissions(dir_ / "ro", fs::perms::owner_read | fs::perms::owner_exec);
-  EXPECT_NE(error_of([&] { check_distinct_outputs({{"--out", dir_ / "ro" / "r.h5"}}); }).find("not writable"),
+  EXPECT_NE(error_of([&] {
+              check_distinct_outputs({{"--out", dir_ / "ro" / "r.h5"}});
+            }).find("not writable"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { check_distinct_outputs({{"--csv-dir", dir_ / "ro" / "csv", true}}); })
-                .find("not writable"),
+  EXPECT_NE(error_of([&] {
+              check_distinct_outputs({{"--csv-dir", dir_ / "ro" / "csv", true}});
+            }).find("not writable"),
             std::string::npos);
   fs::permissions(dir_ / "ro", fs::perms::owner_all);
 }

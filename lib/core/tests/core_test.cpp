@@ -1,7 +1,5 @@
 #include <gtest/gtest.h>
 
-#include "fingering/testing/input_error.hpp"
-
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +9,7 @@
 #include "fingering/core/error.hpp"
 #include "fingering/core/natural_sort.hpp"
 #include "fingering/core/parse.hpp"
+#include "fingering/testing/input_error.hpp"
 
 namespace fingering {
 namespace {
@@ -38,20 +37,28 @@ TEST(Parse, ListsAndRanges) {
   EXPECT_DOUBLE_EQ(r.front(), 0.01);
   EXPECT_DOUBLE_EQ(r.back(), 0.05);
   EXPECT_NEAR(r[2], 0.03, 1e-15);
-  EXPECT_INPUT_ERROR(parse_range("0.05:0.01:5", "--k-range"), "--k-range: expected MIN <= MAX and an integer COUNT >= 1, got '0.05:0.01:5'");
-  EXPECT_INPUT_ERROR(parse_range("0.01:0.05", "--k-range"), "--k-range: expected MIN:MAX:COUNT, got '0.01:0.05'");
-  EXPECT_INPUT_ERROR(parse_range("0.01:0.05:2.5", "--k-range"), "--k-range: expected MIN <= MAX and an integer COUNT >= 1, got '0.01:0.05:2.5'");
+  EXPECT_INPUT_ERROR(parse_range("0.05:0.01:5", "--k-range"),
+                     "--k-range: expected MIN <= MAX and an integer COUNT >= 1, got '0.05:0.01:5'");
+  EXPECT_INPUT_ERROR(parse_range("0.01:0.05", "--k-range"),
+                     "--k-range: expected MIN:MAX:COUNT, got '0.01:0.05'");
+  EXPECT_INPUT_ERROR(
+      parse_range("0.01:0.05:2.5", "--k-range"),
+      "--k-range: expected MIN <= MAX and an integer COUNT >= 1, got '0.01:0.05:2.5'");
   EXPECT_EQ(parse_int_list("1,2,3,4", 4, "--roi"), (std::vector<long>{1, 2, 3, 4}));
-  EXPECT_INPUT_ERROR(parse_int_list("1,2,3", 4, "--roi"), "--roi: expected 4 comma-separated integers, got '1,2,3'");
+  EXPECT_INPUT_ERROR(parse_int_list("1,2,3", 4, "--roi"),
+                     "--roi: expected 4 comma-separated integers, got '1,2,3'");
 }
 
 TEST(NaturalSort, OrdersDigitRunsByValue) {
-  std::vector<std::string> names = {"frame_10.png", "frame_2.png", "frame_1.png", "frame_02.png",
-                                    "frame_100.png", "a.png"};
-  std::sort(names.begin(), names.end(),
-            [](const std::string& a, const std::string& b) { return natural_less(a, b); });
-  EXPECT_EQ(names, (std::vector<std::string>{"a.png", "frame_1.png", "frame_02.png",
-                                             "frame_2.png", "frame_10.png", "frame_100.png"}));
+  std::vector<std::string> names = {
+      "frame_10.png", "frame_2.png", "frame_1.png", "frame_02.png", "frame_100.png", "a.png"};
+  std::sort(names.begin(), names.end(), [](const std::string& a, const std::string& b) {
+    return natural_less(a, b);
+  });
+  EXPECT_EQ(
+      names,
+      (std::vector<std::string>{
+          "a.png", "frame_1.png", "frame_02.png", "frame_2.png", "frame_10.png", "frame_100.png"}));
 }
 
 TEST(AtomicFile, NothingLeftBehindWithoutCommit) {
@@ -70,9 +77,11 @@ TEST(AtomicFile, NothingLeftBehindWithoutCommit) {
   std::string s;
   in >> s;
   EXPECT_EQ(s, "whole");
-  EXPECT_INPUT_ERROR(check_can_write(target, false, "--out"), "--out: '" + target.string() + "' exists; pass --force to overwrite it");
+  EXPECT_INPUT_ERROR(check_can_write(target, false, "--out"),
+                     "--out: '" + target.string() + "' exists; pass --force to overwrite it");
   EXPECT_NO_THROW(check_can_write(target, true, "--out"));
-  EXPECT_INPUT_ERROR(check_can_write(dir / "missing" / "x.h5", true, "--out"), "--out: folder '" + (dir / "missing").string() + "' does not exist");
+  EXPECT_INPUT_ERROR(check_can_write(dir / "missing" / "x.h5", true, "--out"),
+                     "--out: folder '" + (dir / "missing").string() + "' does not exist");
   std::filesystem::remove_all(dir);
 }
 

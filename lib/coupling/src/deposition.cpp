@@ -13,7 +13,8 @@ namespace {
 coarsegrain::Kernel make_kernel(const gas::Grid& grid, const DepositionOptions& options) {
   if (!std::isfinite(options.width_m) || options.width_m < 0.0) {
     std::ostringstream msg;
-    msg << "void-fraction kernel width = " << options.width_m << " m: expected a finite width >= 0 (0: one cell)";
+    msg << "void-fraction kernel width = " << options.width_m
+        << " m: expected a finite width >= 0 (0: one cell)";
     throw InputError(msg.str());
   }
   const double w = options.width_m > 0.0 ? options.width_m : grid.spacing_m.maxCoeff();
@@ -21,10 +22,10 @@ coarsegrain::Kernel make_kernel(const gas::Grid& grid, const DepositionOptions& 
 }
 
 // 4-point Gauss-Legendre on [-1, 1]: exact for polynomials up to degree 7.
-constexpr std::array<double, 4> kX = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
-                                      0.8611363115940526};
-constexpr std::array<double, 4> kW = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
-                                      0.3478548451374538};
+constexpr std::array<double, 4> kX = {
+    -0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
+constexpr std::array<double, 4> kW = {
+    0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
 // Even, so that t = 0 (where |t| makes psi_1 non-polynomial) is a node.
 constexpr int kIntervals = 2048;
 
@@ -37,14 +38,16 @@ Deposition::Deposition(const gas::Grid& grid, const DepositionOptions& options)
     const double L = grid.n[std::size_t(a)] * grid.spacing_m[a];
     if (!grid.periodic(a) && support_m_ > L) {
       std::ostringstream msg;
-      msg << "void-fraction kernel support " << support_m_ << " m exceeds the gas domain (" << L << " m along axis "
+      msg << "void-fraction kernel support " << support_m_ << " m exceeds the gas domain (" << L
+          << " m along axis "
           << "xyz"[a] << "); expected a kernel no wider than the container";
       throw InputError(msg.str());
     }
     if (2.0 * support_m_ / grid.spacing_m[a] + 2.0 > AxisWeights::kMax) {
       std::ostringstream msg;
-      msg << "void-fraction kernel support " << support_m_ << " m spans more than " << AxisWeights::kMax - 2
-          << " cells of " << grid.spacing_m[a] << " m; expected a narrower kernel";
+      msg << "void-fraction kernel support " << support_m_ << " m spans more than "
+          << AxisWeights::kMax - 2 << " cells of " << grid.spacing_m[a]
+          << " m; expected a narrower kernel";
       throw InputError(msg.str());
     }
   }
@@ -57,7 +60,8 @@ Deposition::Deposition(const gas::Grid& grid, const DepositionOptions& options)
     const double a = -support_m_ + i * node_spacing_m_;
     const double half = 0.5 * node_spacing_m_, mid = a + half;
     double piece = 0.0;
-    for (std::size_t q = 0; q < 4; ++q) piece += kW[q] * half * kernel_.reduced(1, std::abs(mid + half * kX[q]));
+    for (std::size_t q = 0; q < 4; ++q)
+      piece += kW[q] * half * kernel_.reduced(1, std::abs(mid + half * kX[q]));
     cdf_[std::size_t(i) + 1] = cdf_[std::size_t(i)] + piece;
   }
   // Exact for polynomial kernels up to round-off; the Gaussian's quadrature is not exact, so the
@@ -123,13 +127,15 @@ AxisWeights Deposition::axis_weights(int axis, double x) const {
 
 void Deposition::weights(const Eigen::Vector3d& x, std::vector<CellWeight>& out) const {
   out.clear();
-  const AxisWeights wx = axis_weights(0, x[0]), wy = axis_weights(1, x[1]), wz = axis_weights(2, x[2]);
+  const AxisWeights wx = axis_weights(0, x[0]), wy = axis_weights(1, x[1]),
+                    wz = axis_weights(2, x[2]);
   for (int c = 0; c < wz.count; ++c)
     for (int b = 0; b < wy.count; ++b) {
       const double fyz = wz.weight[std::size_t(c)] * wy.weight[std::size_t(b)];
       for (int a = 0; a < wx.count; ++a)
-        out.push_back({grid_.cell(wx.cell[std::size_t(a)], wy.cell[std::size_t(b)], wz.cell[std::size_t(c)]),
-                       fyz * wx.weight[std::size_t(a)]});
+        out.push_back(
+            {grid_.cell(wx.cell[std::size_t(a)], wy.cell[std::size_t(b)], wz.cell[std::size_t(c)]),
+             fyz * wx.weight[std::size_t(a)]});
     }
 }
 

@@ -31,7 +31,7 @@ KochHill koch_hill(double d, double eps, double slip, double rho, double mu, Dra
   k.beta = 18.0 * nu * rho / (d * d) * eps * k.F;
   const double volume = std::numbers::pi / 6.0 * d * d * d;
   k.coefficient = volume * k.beta;
-  if (model == DragModel::B) k.coefficient /= eps;
+  if (model == DragModel::kB) k.coefficient /= eps;
   return k;
 }
 
@@ -45,8 +45,10 @@ double ergun_pressure_gradient(double d, double eps, double U, double rho, doubl
   return 150.0 * mu * U * phi * phi / (e3 * d * d) + 1.75 * rho * U * U * phi / (e3 * d);
 }
 
-double minimum_fluidisation_velocity(double d, double rho_p, double eps, double rho, double mu, double g) {
-  FINGERING_ASSERT(rho_p > rho && g > 0.0, "fluidisation needs particles heavier than the gas and g > 0");
+double minimum_fluidisation_velocity(
+    double d, double rho_p, double eps, double rho, double mu, double g) {
+  FINGERING_ASSERT(rho_p > rho && g > 0.0,
+                   "fluidisation needs particles heavier than the gas and g > 0");
   const double weight = (1.0 - eps) * (rho_p - rho) * g;  // buoyant weight per bed volume, Pa/m
   auto excess = [&](double U) { return fixed_bed_pressure_gradient(d, eps, U, rho, mu) - weight; };
   double lo = 0.0, hi = 1e-3;
@@ -62,7 +64,8 @@ double minimum_fluidisation_velocity(double d, double rho_p, double eps, double 
   return 0.5 * (lo + hi);
 }
 
-double wen_yu_minimum_fluidisation_velocity(double d, double rho_p, double rho, double mu, double g) {
+double wen_yu_minimum_fluidisation_velocity(
+    double d, double rho_p, double rho, double mu, double g) {
   const double ar = d * d * d * rho * (rho_p - rho) * g / (mu * mu);
   const double re = std::sqrt(33.7 * 33.7 + 0.0408 * ar) - 33.7;
   return re * mu / (rho * d);

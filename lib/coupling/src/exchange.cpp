@@ -13,7 +13,8 @@ Coupler::Coupler(const gas::Grid& grid, const CouplerOptions& options)
     : options_(options), deposition_(grid, options.deposition) {
   if (!(options.min_void_fraction > 0.0 && options.min_void_fraction < 1.0)) {
     std::ostringstream msg;
-    msg << "minimum void fraction = " << options.min_void_fraction << ": expected a value in (0, 1)";
+    msg << "minimum void fraction = " << options.min_void_fraction
+        << ": expected a value in (0, 1)";
     throw InputError(msg.str());
   }
   if (!(options.fluid_density_kg_per_m3 > 0.0) || !(options.fluid_viscosity_pa_s > 0.0))
@@ -24,8 +25,8 @@ void Coupler::check(const ParticleView& p) const {
   const std::size_t n = p.position_m.size();
   if (p.radius_m.size() != n || (!p.velocity_m_per_s.empty() && p.velocity_m_per_s.size() != n)) {
     std::ostringstream msg;
-    msg << "coupling: " << n << " positions but " << p.radius_m.size() << " radii and " << p.velocity_m_per_s.size()
-        << " velocities; expected one of each per particle";
+    msg << "coupling: " << n << " positions but " << p.radius_m.size() << " radii and "
+        << p.velocity_m_per_s.size() << " velocities; expected one of each per particle";
     throw InputError(msg.str());
   }
   for (std::size_t i = 0; i < n; ++i) {
@@ -50,12 +51,15 @@ VoidFraction Coupler::void_fraction(const ParticleView& p) const {
     deposition_.weights(p.position_m[i], w);
     for (const CellWeight& cw : w) out.solid_volume_m3[Eigen::Index(cw.cell)] += cw.weight * volume;
   }
-  out.void_fraction = (1.0 - out.solid_volume_m3 / g.cell_volume_m3()).max(options_.min_void_fraction);
+  out.void_fraction =
+      (1.0 - out.solid_volume_m3 / g.cell_volume_m3()).max(options_.min_void_fraction);
   return out;
 }
 
-ParticleForces Coupler::exchange(const ParticleView& p, const gas::CellVectorField& u_gas,
-                                 const gas::CellVectorField& grad_p, const gas::CellField& eps_field) const {
+ParticleForces Coupler::exchange(const ParticleView& p,
+                                 const gas::CellVectorField& u_gas,
+                                 const gas::CellVectorField& grad_p,
+                                 const gas::CellField& eps_field) const {
   check(p);
   const gas::Grid& g = deposition_.grid();
   const Eigen::Index N = Eigen::Index(g.cells());
@@ -83,11 +87,16 @@ ParticleForces Coupler::exchange(const ParticleView& p, const gas::CellVectorFie
       eps += cw.weight * eps_field[c];
     }
     eps = std::clamp(eps, options_.min_void_fraction, 1.0);
-    const Eigen::Vector3d v = p.velocity_m_per_s.empty() ? Eigen::Vector3d::Zero() : p.velocity_m_per_s[i];
+    const Eigen::Vector3d v =
+        p.velocity_m_per_s.empty() ? Eigen::Vector3d::Zero() : p.velocity_m_per_s[i];
     const double r = p.radius_m[i];
     const double volume = 4.0 / 3.0 * std::numbers::pi * r * r * r;
-    const KochHill kh = koch_hill(2.0 * r, eps, (uf - v).norm(), options_.fluid_density_kg_per_m3,
-                                  options_.fluid_viscosity_pa_s, options_.model);
+    const KochHill kh = koch_hill(2.0 * r,
+                                  eps,
+                                  (uf - v).norm(),
+                                  options_.fluid_density_kg_per_m3,
+                                  options_.fluid_viscosity_pa_s,
+                                  options_.model);
     const double K = kh.coefficient;
     out.drag_coefficient_kg_per_s[i] = K;
     out.gas_velocity_m_per_s[i] = uf;

@@ -52,11 +52,16 @@ TEST(CoupledGas, PackedBedPressureDropFollowsKochHillAndLiesNearErgun) {
     solver.set_hydrostatic_pressure(in.body_acceleration_m_per_s2);
     for (int s = 0; s < 40; ++s) solver.step(in);  // the bed responds within a few steps
     // Pressure gradient in the bed's interior (between layers 8 and 22), hydrostatics removed.
-    const double dpdz = -(layer_pressure(solver, 22) - layer_pressure(solver, 8)) / (14 * 5e-3) - kRho * kG;
+    const double dpdz =
+        -(layer_pressure(solver, 22) - layer_pressure(solver, 8)) / (14 * 5e-3) - kRho * kG;
     const double law = fixed_bed_pressure_gradient(d, eps_bed, U, kRho, kMu);
     const double ergun = ergun_pressure_gradient(d, eps_bed, U, kRho, kMu);
-    std::printf("U = %.2f m/s: gas solver %.1f Pa/m, phi beta U / eps^2 = %.1f Pa/m, Ergun %.1f Pa/m\n", U, dpdz,
-                law, ergun);
+    std::printf(
+        "U = %.2f m/s: gas solver %.1f Pa/m, phi beta U / eps^2 = %.1f Pa/m, Ergun %.1f Pa/m\n",
+        U,
+        dpdz,
+        law,
+        ergun);
     EXPECT_NEAR(dpdz / law, 1.0, 0.01) << "U = " << U;
     if (U == 0.5) {
       EXPECT_NEAR(dpdz, 5.50e3, 50.0);
@@ -98,13 +103,15 @@ TEST(CoupledGas, BedOfParticlesTwoWayCoupledGivesTheFixedBedBalance) {
   solver.set_hydrostatic_pressure(in.body_acceleration_m_per_s2);
   ParticleForces f;
   for (int s = 0; s < 60; ++s) {
-    f = coupler.exchange(view, solver.cell_velocity(), solver.pressure_gradient(), vf.void_fraction);
+    f = coupler.exchange(
+        view, solver.cell_velocity(), solver.pressure_gradient(), vf.void_fraction);
     in.drag_coefficient = &f.drag_coefficient_kg_per_m3_s;
     in.explicit_force = &f.explicit_force_n_per_m3;
     solver.step(in);
   }
   f = coupler.exchange(view, solver.cell_velocity(), solver.pressure_gradient(), vf.void_fraction);
-  const double G = -(layer_pressure(solver, 20) - layer_pressure(solver, 10)) / (10 * h) - kRho * kG;
+  const double G =
+      -(layer_pressure(solver, 20) - layer_pressure(solver, 10)) / (10 * h) - kRho * kG;
   const double law = fixed_bed_pressure_gradient(d, 1.0 - phi, U, kRho, kMu);
   std::printf("two-way bed: -dp/dz - rho g = %.1f Pa/m, phi beta U / eps^2 = %.1f Pa/m\n", G, law);
   EXPECT_NEAR(G / law, 1.0, 0.005);
@@ -138,7 +145,8 @@ TEST(CoupledGas, SingleParticleSettlesAtTheDragLawsTerminalVelocity) {
   // wrapped over two cells so that it keeps crossing faces. Semi-implicit Euler on v.
   const gas::Grid grid = gas::make_grid({0.02, 0.01, 0.04}, 5e-3, false);
   gas::Solver solver(grid, gas::SolverOptions{}, gas::CellField::Ones(Eigen::Index(grid.cells())));
-  const double d = 1.7e-3, rho_p = 2500.0, r = d / 2, V = std::numbers::pi / 6 * d * d * d, m = rho_p * V;
+  const double d = 1.7e-3, rho_p = 2500.0, r = d / 2, V = std::numbers::pi / 6 * d * d * d,
+               m = rho_p * V;
   CouplerOptions copt;
   const Coupler coupler(grid, copt);
   std::vector<Eigen::Vector3d> x{Eigen::Vector3d(0.0101, 0.0049, 0.02)}, v{Eigen::Vector3d::Zero()};
@@ -157,7 +165,8 @@ TEST(CoupledGas, SingleParticleSettlesAtTheDragLawsTerminalVelocity) {
     vf = coupler.void_fraction(view);
     const ParticleForces f = coupler.exchange(view, U, G, vf.void_fraction);
     const double K = f.drag_coefficient_kg_per_s[0];
-    const Eigen::Vector3d external = m * Eigen::Vector3d(0, 0, -kG) + f.pressure_force_n[0] + K * f.gas_velocity_m_per_s[0];
+    const Eigen::Vector3d external =
+        m * Eigen::Vector3d(0, 0, -kG) + f.pressure_force_n[0] + K * f.gas_velocity_m_per_s[0];
     v[0] = (m * v[0] + dt * external) / (m + dt * K);
     x[0] += dt * v[0];
     x[0][2] = 0.015 + std::fmod(x[0][2] - 0.015 + 1.0, 0.01);  // wrap into [15, 25) mm

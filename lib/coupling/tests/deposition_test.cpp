@@ -1,6 +1,8 @@
 // Void fraction from particles: the solid volume is conserved to round-off wherever the particles
 // are (walls, periodic x), the cell weights are continuous in the particle position, and they are
 // the cell integrals of the coarse-graining kernel's marginal (checked by brute-force quadrature).
+#include "fingering/coupling/deposition.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,16 +11,17 @@
 #include <vector>
 
 #include "fingering/core/error.hpp"
-#include "fingering/coupling/deposition.hpp"
 #include "fingering/coupling/exchange.hpp"
 
 namespace fingering::coupling {
 namespace {
 
-gas::Grid test_grid(bool periodic_x) { return gas::make_grid({0.04, 0.01, 0.05}, 5e-3, periodic_x); }  // 8 x 2 x 10
+gas::Grid test_grid(bool periodic_x) {
+  return gas::make_grid({0.04, 0.01, 0.05}, 5e-3, periodic_x);
+}  // 8 x 2 x 10
 
 TEST(Deposition, AxisWeightsAreCellIntegralsOfTheKernelMarginal) {
-  for (auto type : {coarsegrain::KernelType::Heaviside, coarsegrain::KernelType::Lucy}) {
+  for (auto type : {coarsegrain::KernelType::kHeaviside, coarsegrain::KernelType::kLucy}) {
     const gas::Grid grid = test_grid(false);
     DepositionOptions opt;
     opt.kernel = type;
@@ -34,7 +37,8 @@ TEST(Deposition, AxisWeightsAreCellIntegralsOfTheKernelMarginal) {
       const double a = cell * 5e-3, b = a + 5e-3;
       const int n = 200000;
       double sum = 0.0;
-      for (int k = 0; k < n; ++k) sum += kernel.reduced(1, std::abs(a + (k + 0.5) * (b - a) / n - x));
+      for (int k = 0; k < n; ++k)
+        sum += kernel.reduced(1, std::abs(a + (k + 0.5) * (b - a) / n - x));
       EXPECT_NEAR(w, sum * (b - a) / n, 1e-10) << "cell " << cell;
     }
   }
@@ -43,7 +47,7 @@ TEST(Deposition, AxisWeightsAreCellIntegralsOfTheKernelMarginal) {
 TEST(Deposition, NarrowHeavisideAtACellCentreStaysInItsCell) {
   const gas::Grid grid = test_grid(false);
   DepositionOptions opt;
-  opt.kernel = coarsegrain::KernelType::Heaviside;
+  opt.kernel = coarsegrain::KernelType::kHeaviside;
   opt.width_m = 1e-3;
   const Deposition dep(grid, opt);
   std::vector<CellWeight> w;
@@ -59,7 +63,8 @@ TEST(Deposition, SolidVolumeIsConservedEverywhere) {
     CouplerOptions opt;
     const Coupler coupler(grid, opt);
     std::mt19937 rng(12);
-    std::uniform_real_distribution<double> ux(0.0, 0.04), uy(0.0, 0.01), uz(0.0, 0.05), ur(0.5e-3, 0.95e-3);
+    std::uniform_real_distribution<double> ux(0.0, 0.04), uy(0.0, 0.01), uz(0.0, 0.05),
+        ur(0.5e-3, 0.95e-3);
     std::vector<Eigen::Vector3d> x;
     std::vector<double> r;
     double total = 0.0;
@@ -103,7 +108,8 @@ TEST(Deposition, FieldIsContinuousAsAParticleCrossesFaces) {
     }
     worst_sum = std::max(worst_sum, std::abs(sum - 1.0));
     if (s > 0)
-      for (std::size_t i = 0; i < now.size(); ++i) worst_jump = std::max(worst_jump, std::abs(now[i] - prev[i]));
+      for (std::size_t i = 0; i < now.size(); ++i)
+        worst_jump = std::max(worst_jump, std::abs(now[i] - prev[i]));
     std::swap(prev, now);
   }
   const double per_step = (b - a).norm() / steps;
@@ -120,7 +126,9 @@ TEST(Deposition, RejectsAKernelWiderThanTheContainer) {
     Deposition dep(grid, opt);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("exceeds the gas domain (0.01 m along axis y)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("exceeds the gas domain (0.01 m along axis y)"),
+              std::string::npos)
+        << e.what();
   }
 }
 
@@ -137,7 +145,8 @@ TEST(Exchange, MomentumGivenToTheGasEqualsTheDragOnTheParticles) {
   std::vector<double> r;
   for (int i = 0; i < 200; ++i) {
     r.push_back(0.6e-3 + 0.3e-3 * u01(rng));
-    x.emplace_back(0.04 * u01(rng), r.back() + (0.01 - 2 * r.back()) * u01(rng), 0.01 + 0.02 * u01(rng));
+    x.emplace_back(
+        0.04 * u01(rng), r.back() + (0.01 - 2 * r.back()) * u01(rng), 0.01 + 0.02 * u01(rng));
     v.emplace_back(0.1 * (u01(rng) - 0.5), 0.1 * (u01(rng) - 0.5), 0.3 * (u01(rng) - 0.5));
   }
   const ParticleView view{x, v, r};
@@ -158,7 +167,8 @@ TEST(Exchange, MomentumGivenToTheGasEqualsTheDragOnTheParticles) {
   const double Vc = grid.cell_volume_m3();
   Eigen::Vector3d lost_by_gas = Eigen::Vector3d::Zero();
   for (Eigen::Index c = 0; c < Eigen::Index(grid.cells()); ++c)
-    lost_by_gas += Vc * (f.drag_coefficient_kg_per_m3_s[c] * u0 - f.explicit_force_n_per_m3.row(c).matrix().transpose());
+    lost_by_gas += Vc * (f.drag_coefficient_kg_per_m3_s[c] * u0 -
+                         f.explicit_force_n_per_m3.row(c).matrix().transpose());
   EXPECT_NEAR((lost_by_gas - drag_on_particles).norm(), 0.0, 1e-12 * drag_on_particles.norm());
 }
 

@@ -1,11 +1,11 @@
 // Koch-Hill drag against the worked numbers of docs (reference-formulas.md), its two branches
 // against each other, the fixed bed against Ergun, and U_mf of the paper's two species.
+#include "fingering/coupling/drag.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
-
-#include "fingering/coupling/drag.hpp"
 
 namespace fingering::coupling {
 namespace {
@@ -21,7 +21,8 @@ TEST(KochHill, WorkedNumbersOfThePapersLightParticles) {
   EXPECT_NEAR(k.F, 65.4, 0.05);
   // beta by hand: 18 nu rho eps F / d^2.
   EXPECT_NEAR(k.beta, 18.0 * 1.5e-5 * 1.2 * 0.4 * k.F / (1.7e-3 * 1.7e-3), 1e-9 * k.beta);
-  EXPECT_NEAR(k.coefficient, std::acos(-1.0) / 6.0 * std::pow(1.7e-3, 3) * k.beta, 1e-12 * k.coefficient);
+  EXPECT_NEAR(
+      k.coefficient, std::acos(-1.0) / 6.0 * std::pow(1.7e-3, 3) * k.beta, 1e-12 * k.coefficient);
   const double dp = fixed_bed_pressure_gradient(1.7e-3, 0.4, 0.5, kRho, kMu);
   EXPECT_NEAR(dp, 5.50e3, 10.0);
   const double ergun = ergun_pressure_gradient(1.7e-3, 0.4, 0.5, kRho, kMu);
@@ -45,8 +46,8 @@ TEST(KochHill, DiluteLimitIsStokesAndModelBDividesByEps) {
   const KochHill k = koch_hill(1e-3, 1.0, 0.0, kRho, kMu);
   EXPECT_NEAR(k.F, 1.0, 1e-6);
   EXPECT_NEAR(k.coefficient, 3.0 * std::acos(-1.0) * kMu * 1e-3, 1e-6 * k.coefficient);
-  const KochHill a = koch_hill(1e-3, 0.5, 0.3, kRho, kMu, DragModel::A);
-  const KochHill b = koch_hill(1e-3, 0.5, 0.3, kRho, kMu, DragModel::B);
+  const KochHill a = koch_hill(1e-3, 0.5, 0.3, kRho, kMu, DragModel::kA);
+  const KochHill b = koch_hill(1e-3, 0.5, 0.3, kRho, kMu, DragModel::kB);
   EXPECT_NEAR(b.coefficient, a.coefficient / 0.5, 1e-12 * b.coefficient);
 }
 
@@ -55,14 +56,20 @@ TEST(KochHill, MinimumFluidisationOfThePapersSpecies) {
   const double heavy = minimum_fluidisation_velocity(1.16e-3, 6000.0, 0.4, kRho, kMu);
   const double light_wy = wen_yu_minimum_fluidisation_velocity(1.70e-3, 2500.0, kRho, kMu);
   const double heavy_wy = wen_yu_minimum_fluidisation_velocity(1.16e-3, 6000.0, kRho, kMu);
-  std::printf("U_mf Koch-Hill (eps 0.4): light %.4f m/s, heavy %.4f m/s; Wen-Yu: light %.4f, heavy %.4f\n", light,
-              heavy, light_wy, heavy_wy);
+  std::printf(
+      "U_mf Koch-Hill (eps 0.4): light %.4f m/s, heavy %.4f m/s; Wen-Yu: light %.4f, heavy %.4f\n",
+      light,
+      heavy,
+      light_wy,
+      heavy_wy);
   EXPECT_NEAR(light, 0.96, 0.005);
   EXPECT_NEAR(heavy, 1.18, 0.005);
   EXPECT_NEAR(light_wy, 0.93, 0.005);
   EXPECT_NEAR(heavy_wy, 1.15, 0.005);
   // At U_mf the fixed-bed pressure gradient carries the buoyant weight.
-  EXPECT_NEAR(fixed_bed_pressure_gradient(1.70e-3, 0.4, light, kRho, kMu), 0.6 * (2500.0 - kRho) * 9.81, 1e-6);
+  EXPECT_NEAR(fixed_bed_pressure_gradient(1.70e-3, 0.4, light, kRho, kMu),
+              0.6 * (2500.0 - kRho) * 9.81,
+              1e-6);
   // The paper's U = 1.13 m/s lies between them.
   EXPECT_LT(light, 1.13);
   EXPECT_GT(heavy, 1.13);

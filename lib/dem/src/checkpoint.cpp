@@ -103,7 +103,8 @@ std::uint64_t fnv1a64(const void* data, std::size_t size, std::uint64_t h) {
   return h;
 }
 
-void save_checkpoint(const std::filesystem::path& path, const Engine& engine,
+void save_checkpoint(const std::filesystem::path& path,
+                     const Engine& engine,
                      const CheckpointInfo& info) {
   Writer w;
   w.buf.append(kMagic, sizeof kMagic);
@@ -118,8 +119,24 @@ void save_checkpoint(const std::filesystem::path& path, const Engine& engine,
   w.pod(engine.step_count());
   w.vec(s.id);
   w.vec(s.species);
-  for (const auto* v : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz, &s.fx, &s.fy,
-                        &s.fz, &s.tx, &s.ty, &s.tz, &s.radius, &s.mass, &s.inv_mass,
+  for (const auto* v : {&s.x,
+                        &s.y,
+                        &s.z,
+                        &s.vx,
+                        &s.vy,
+                        &s.vz,
+                        &s.wx,
+                        &s.wy,
+                        &s.wz,
+                        &s.fx,
+                        &s.fy,
+                        &s.fz,
+                        &s.tx,
+                        &s.ty,
+                        &s.tz,
+                        &s.radius,
+                        &s.mass,
+                        &s.inv_mass,
                         &s.inv_inertia})
     w.vec(*v);
   const NeighborList& l = engine.lists();
@@ -163,8 +180,25 @@ CheckpointInfo load_checkpoint(const std::filesystem::path& path, Engine& engine
   engine.set_step(r.pod<std::int64_t>());
   r.vec(s.id);
   r.vec(s.species);
-  for (auto* v : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz, &s.fx, &s.fy, &s.fz,
-                  &s.tx, &s.ty, &s.tz, &s.radius, &s.mass, &s.inv_mass, &s.inv_inertia}) {
+  for (auto* v : {&s.x,
+                  &s.y,
+                  &s.z,
+                  &s.vx,
+                  &s.vy,
+                  &s.vz,
+                  &s.wx,
+                  &s.wy,
+                  &s.wz,
+                  &s.fx,
+                  &s.fy,
+                  &s.fz,
+                  &s.tx,
+                  &s.ty,
+                  &s.tz,
+                  &s.radius,
+                  &s.mass,
+                  &s.inv_mass,
+                  &s.inv_inertia}) {
     r.vec(*v);
     if (v->size() != n) throw InputError(path.string() + ": checkpoint arrays differ in length");
   }
@@ -185,10 +219,11 @@ CheckpointInfo load_checkpoint(const std::filesystem::path& path, Engine& engine
   r.vec(l.ref_z);
   l.ref_offset = r.pod<double>();
   l.builds = r.pod<std::int64_t>();
-  const bool ok = l.pair_offset.size() == n + 1 && l.wall_offset.size() == n + 1 &&
-                  l.pair_offset.back() == l.pair_j.size() && l.pair_shear.size() == 3 * l.pair_j.size() &&
-                  l.wall_offset.back() == l.wall_id.size() && l.wall_shear.size() == 3 * l.wall_id.size() &&
-                  l.ref_x.size() == n && r.pos == buf.size();
+  const bool ok =
+      l.pair_offset.size() == n + 1 && l.wall_offset.size() == n + 1 &&
+      l.pair_offset.back() == l.pair_j.size() && l.pair_shear.size() == 3 * l.pair_j.size() &&
+      l.wall_offset.back() == l.wall_id.size() && l.wall_shear.size() == 3 * l.wall_id.size() &&
+      l.ref_x.size() == n && r.pos == buf.size();
   if (!ok) throw InputError(path.string() + ": checkpoint lists are inconsistent");
   for (std::uint32_t j : l.pair_j)
     if (j >= n) throw InputError(path.string() + ": checkpoint lists are inconsistent");

@@ -32,49 +32,136 @@ using Ref = std::variant<double*, std::int64_t*, int*, bool*>;
 
 template <class F>
 void for_each_field(Config& c, F&& f) {
-  f(FieldInfo{"duration_s", "s", "simulated time after the initial state (vibration on)", 0, kInf, true}, Ref{&c.duration_s});
-  f(FieldInfo{"dt_s", "s", "time step; 0: Rayleigh time of the smallest particle x dt_safety", 0, kInf}, Ref{&c.dt_s});
-  f(FieldInfo{"dt_safety", "1", "fraction of the Rayleigh time used when dt_s = 0", 0, 1, true}, Ref{&c.dt_safety});
-  f(FieldInfo{"snapshot_interval_s", "s", "time between snapshots in particles.h5", 0, kInf, true}, Ref{&c.snapshot_interval_s});
-  f(FieldInfo{"checkpoint_interval_s", "s", "time between checkpoints (for --resume)", 0, kInf, true}, Ref{&c.checkpoint_interval_s});
-  f(FieldInfo{"log_interval_s", "s", "time between rows of log.csv", 0, kInf, true}, Ref{&c.log_interval_s});
-  f(FieldInfo{"seed", "1", "seed of the initial state (sizes, positions)", 0, 9.0e18}, Ref{&c.seed});
-  f(FieldInfo{"threads", "1", "OpenMP threads (results are bit-identical for the same count)", 1, 1024}, Ref{&c.threads});
-  f(FieldInfo{"gravity_m_per_s2", "m/s^2", "gravitational acceleration (magnitude, along -z)", 0, kInf}, Ref{&c.gravity_m_per_s2});
+  f(FieldInfo{"duration_s",
+              "s",
+              "simulated time after the initial state (vibration on)",
+              0,
+              kInf,
+              true},
+    Ref{&c.duration_s});
+  f(
+      FieldInfo{
+          "dt_s", "s", "time step; 0: Rayleigh time of the smallest particle x dt_safety", 0, kInf},
+      Ref{&c.dt_s});
+  f(FieldInfo{"dt_safety", "1", "fraction of the Rayleigh time used when dt_s = 0", 0, 1, true},
+    Ref{&c.dt_safety});
+  f(FieldInfo{"snapshot_interval_s", "s", "time between snapshots in particles.h5", 0, kInf, true},
+    Ref{&c.snapshot_interval_s});
+  f(
+      FieldInfo{
+          "checkpoint_interval_s", "s", "time between checkpoints (for --resume)", 0, kInf, true},
+      Ref{&c.checkpoint_interval_s});
+  f(FieldInfo{"log_interval_s", "s", "time between rows of log.csv", 0, kInf, true},
+    Ref{&c.log_interval_s});
+  f(FieldInfo{"seed", "1", "seed of the initial state (sizes, positions)", 0, 9.0e18},
+    Ref{&c.seed});
+  f(
+      FieldInfo{
+          "threads", "1", "OpenMP threads (results are bit-identical for the same count)", 1, 1024},
+      Ref{&c.threads});
+  f(
+      FieldInfo{
+          "gravity_m_per_s2", "m/s^2", "gravitational acceleration (magnitude, along -z)", 0, kInf},
+      Ref{&c.gravity_m_per_s2});
   f(FieldInfo{"skin_m", "m", "neighbour-list skin", 0, kInf, true}, Ref{&c.skin_m});
-  f(FieldInfo{"container.width_m", "m", "inner size along x", 0, kInf, true}, Ref{&c.container_width_m});
-  f(FieldInfo{"container.depth_m", "m", "inner size along y (front to back)", 0, kInf, true}, Ref{&c.container_depth_m});
-  f(FieldInfo{"container.height_m", "m", "inner height (lid position when lid = true)", 0, kInf, true}, Ref{&c.container_height_m});
-  f(FieldInfo{"container.x0_m", "m", "x of the left wall (with --initial: the file's box unless set)"}, Ref{&c.container_x0_m});
+  f(FieldInfo{"container.width_m", "m", "inner size along x", 0, kInf, true},
+    Ref{&c.container_width_m});
+  f(FieldInfo{"container.depth_m", "m", "inner size along y (front to back)", 0, kInf, true},
+    Ref{&c.container_depth_m});
+  f(
+      FieldInfo{
+          "container.height_m", "m", "inner height (lid position when lid = true)", 0, kInf, true},
+      Ref{&c.container_height_m});
+  f(
+      FieldInfo{
+          "container.x0_m", "m", "x of the left wall (with --initial: the file's box unless set)"},
+      Ref{&c.container_x0_m});
   f(FieldInfo{"container.y0_m", "m", "y of the front wall"}, Ref{&c.container_y0_m});
   f(FieldInfo{"container.z0_m", "m", "z of the bottom at rest"}, Ref{&c.container_z0_m});
-  f(FieldInfo{"container.periodic_x", "bool", "periodic along x (no side walls)"}, Ref{&c.container_periodic_x});
+  f(FieldInfo{"container.periodic_x", "bool", "periodic along x (no side walls)"},
+    Ref{&c.container_periodic_x});
   f(FieldInfo{"container.lid", "bool", "a lid at z0 + height"}, Ref{&c.container_lid});
-  f(FieldInfo{"vibration.amplitude_m", "m", "container motion z(t) = A sin(2 pi f t)", 0, kInf}, Ref{&c.vibration_amplitude_m});
-  f(FieldInfo{"vibration.frequency_hz", "Hz", "vibration frequency f", 0, kInf}, Ref{&c.vibration_frequency_hz});
-  f(FieldInfo{"contact.youngs_modulus_pa", "Pa", "Young's modulus of the particles", 0, kInf, true}, Ref{&c.contact_youngs_modulus_pa});
-  f(FieldInfo{"contact.poisson_ratio", "1", "Poisson ratio of the particles", -1, 0.5, true}, Ref{&c.contact_poisson_ratio});
-  f(FieldInfo{"contact.restitution", "1", "particle-particle coefficient of restitution", 0, 1, true}, Ref{&c.contact_restitution});
-  f(FieldInfo{"contact.friction", "1", "particle-particle Coulomb friction mu_p", 0, kInf}, Ref{&c.contact_friction});
-  f(FieldInfo{"contact.rolling_friction", "1", "particle-particle rolling friction (LIGGGHTS cdt), 0: off", 0, kInf}, Ref{&c.contact_rolling_friction});
-  f(FieldInfo{"wall.youngs_modulus_pa", "Pa", "Young's modulus of the walls", 0, kInf, true}, Ref{&c.wall_youngs_modulus_pa});
-  f(FieldInfo{"wall.poisson_ratio", "1", "Poisson ratio of the walls", -1, 0.5, true}, Ref{&c.wall_poisson_ratio});
-  f(FieldInfo{"wall.restitution", "1", "particle-wall coefficient of restitution", 0, 1, true}, Ref{&c.wall_restitution});
-  f(FieldInfo{"wall.friction", "1", "particle-wall Coulomb friction", 0, kInf}, Ref{&c.wall_friction});
-  f(FieldInfo{"wall.rolling_friction", "1", "particle-wall rolling friction (cdt), 0: off", 0, kInf}, Ref{&c.wall_rolling_friction});
-  for (auto [name, sp] : {std::pair<const char*, SpeciesConfig*>{"light", &c.light}, {"heavy", &c.heavy}}) {
+  f(FieldInfo{"vibration.amplitude_m", "m", "container motion z(t) = A sin(2 pi f t)", 0, kInf},
+    Ref{&c.vibration_amplitude_m});
+  f(FieldInfo{"vibration.frequency_hz", "Hz", "vibration frequency f", 0, kInf},
+    Ref{&c.vibration_frequency_hz});
+  f(FieldInfo{"contact.youngs_modulus_pa", "Pa", "Young's modulus of the particles", 0, kInf, true},
+    Ref{&c.contact_youngs_modulus_pa});
+  f(FieldInfo{"contact.poisson_ratio", "1", "Poisson ratio of the particles", -1, 0.5, true},
+    Ref{&c.contact_poisson_ratio});
+  f(
+      FieldInfo{
+          "contact.restitution", "1", "particle-particle coefficient of restitution", 0, 1, true},
+      Ref{&c.contact_restitution});
+  f(FieldInfo{"contact.friction", "1", "particle-particle Coulomb friction mu_p", 0, kInf},
+    Ref{&c.contact_friction});
+  f(FieldInfo{"contact.rolling_friction",
+              "1",
+              "particle-particle rolling friction (LIGGGHTS cdt), 0: off",
+              0,
+              kInf},
+    Ref{&c.contact_rolling_friction});
+  f(FieldInfo{"wall.youngs_modulus_pa", "Pa", "Young's modulus of the walls", 0, kInf, true},
+    Ref{&c.wall_youngs_modulus_pa});
+  f(FieldInfo{"wall.poisson_ratio", "1", "Poisson ratio of the walls", -1, 0.5, true},
+    Ref{&c.wall_poisson_ratio});
+  f(FieldInfo{"wall.restitution", "1", "particle-wall coefficient of restitution", 0, 1, true},
+    Ref{&c.wall_restitution});
+  f(FieldInfo{"wall.friction", "1", "particle-wall Coulomb friction", 0, kInf},
+    Ref{&c.wall_friction});
+  f(
+      FieldInfo{
+          "wall.rolling_friction", "1", "particle-wall rolling friction (cdt), 0: off", 0, kInf},
+      Ref{&c.wall_rolling_friction});
+  for (auto [name, sp] :
+       {std::pair<const char*, SpeciesConfig*>{"light", &c.light}, {"heavy", &c.heavy}}) {
     const bool light = std::string(name) == "light";
-    f(FieldInfo{light ? "light.type" : "heavy.type", "1", "atom type written to the snapshots", 1, 255}, Ref{&sp->type});
-    f(FieldInfo{light ? "light.diameter_m" : "heavy.diameter_m", "m", "mean diameter", 0, kInf, true}, Ref{&sp->diameter_m});
-    f(FieldInfo{light ? "light.size_spread" : "heavy.size_spread", "1", "radii uniform in d/2 (1 +- spread)", 0, 0.5}, Ref{&sp->size_spread});
-    f(FieldInfo{light ? "light.density_kg_per_m3" : "heavy.density_kg_per_m3", "kg/m^3", "particle density", 0, kInf, true}, Ref{&sp->density_kg_per_m3});
-    f(FieldInfo{light ? "light.layer_height_m" : "heavy.layer_height_m", "m",
-                light ? "settled height of the bottom (light) layer; 0: none" : "settled height of the top (heavy) layer; 0: none", 0, kInf}, Ref{&sp->layer_height_m});
+    f(
+        FieldInfo{
+            light ? "light.type" : "heavy.type", "1", "atom type written to the snapshots", 1, 255},
+        Ref{&sp->type});
+    f(
+        FieldInfo{
+            light ? "light.diameter_m" : "heavy.diameter_m", "m", "mean diameter", 0, kInf, true},
+        Ref{&sp->diameter_m});
+    f(FieldInfo{light ? "light.size_spread" : "heavy.size_spread",
+                "1",
+                "radii uniform in d/2 (1 +- spread)",
+                0,
+                0.5},
+      Ref{&sp->size_spread});
+    f(FieldInfo{light ? "light.density_kg_per_m3" : "heavy.density_kg_per_m3",
+                "kg/m^3",
+                "particle density",
+                0,
+                kInf,
+                true},
+      Ref{&sp->density_kg_per_m3});
+    f(FieldInfo{light ? "light.layer_height_m" : "heavy.layer_height_m",
+                "m",
+                light ? "settled height of the bottom (light) layer; 0: none"
+                      : "settled height of the top (heavy) layer; 0: none",
+                0,
+                kInf},
+      Ref{&sp->layer_height_m});
   }
-  f(FieldInfo{"insertion.packing_fraction", "1", "solid fraction assumed to count the particles of a layer", 0, 0.74, true}, Ref{&c.insertion_packing_fraction});
-  f(FieldInfo{"insertion.settle_time_s", "s", "settling time after pouring each layer", 0, kInf}, Ref{&c.insertion_settle_time_s});
-  f(FieldInfo{"insertion.max_overlap_fraction", "1", "largest overlap / smaller radius accepted in an --initial file", 0, 1}, Ref{&c.insertion_max_overlap_fraction});
-  f(FieldInfo{"output.compression_level", "1", "gzip level of particles.h5 (0..9)", 0, 9}, Ref{&c.output_compression_level});
+  f(FieldInfo{"insertion.packing_fraction",
+              "1",
+              "solid fraction assumed to count the particles of a layer",
+              0,
+              0.74,
+              true},
+    Ref{&c.insertion_packing_fraction});
+  f(FieldInfo{"insertion.settle_time_s", "s", "settling time after pouring each layer", 0, kInf},
+    Ref{&c.insertion_settle_time_s});
+  f(FieldInfo{"insertion.max_overlap_fraction",
+              "1",
+              "largest overlap / smaller radius accepted in an --initial file",
+              0,
+              1},
+    Ref{&c.insertion_max_overlap_fraction});
+  f(FieldInfo{"output.compression_level", "1", "gzip level of particles.h5 (0..9)", 0, 9},
+    Ref{&c.output_compression_level});
 }
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
@@ -83,7 +170,8 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   for (std::size_t i = 1; i <= a.size(); ++i) {
     cur[0] = i;
     for (std::size_t j = 1; j <= b.size(); ++j) {
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0u : 1u)});
+      cur[j] =
+          std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0u : 1u)});
     }
     std::swap(prev, cur);
   }
@@ -102,9 +190,12 @@ std::string value_text(const Ref& ref) {
   return std::visit(
       [](auto* p) -> std::string {
         using T = std::remove_pointer_t<decltype(p)>;
-        if constexpr (std::is_same_v<T, double>) return format_double(*p);
-        else if constexpr (std::is_same_v<T, bool>) return *p ? "true" : "false";
-        else return std::to_string(*p);
+        if constexpr (std::is_same_v<T, double>)
+          return format_double(*p);
+        else if constexpr (std::is_same_v<T, bool>)
+          return *p ? "true" : "false";
+        else
+          return std::to_string(*p);
       },
       ref);
 }
@@ -132,10 +223,14 @@ bool find_field(Config& c, const std::string& key, FieldInfo& info, Ref& ref) {
 }
 
 [[noreturn]] void unknown_key(const std::string& where, const std::string& key) {
-  throw InputError(where + ": unknown key '" + key + "' (closest known key: '" + closest_key(key) + "')");
+  throw InputError(where + ": unknown key '" + key + "' (closest known key: '" + closest_key(key) +
+                   "')");
 }
 
-void set_from_node(Config& c, const std::string& key, const toml::node& node, const std::string& where) {
+void set_from_node(Config& c,
+                   const std::string& key,
+                   const toml::node& node,
+                   const std::string& where) {
   FieldInfo info{};
   Ref ref;
   if (!find_field(c, key, info, ref)) unknown_key(where, key);
@@ -144,9 +239,12 @@ void set_from_node(Config& c, const std::string& key, const toml::node& node, co
         using T = std::remove_pointer_t<decltype(p)>;
         if constexpr (std::is_same_v<T, double>) {
           double v = 0.0;
-          if (auto d = node.value_exact<double>()) v = *d;
-          else if (auto n = node.value_exact<std::int64_t>()) v = static_cast<double>(*n);
-          else throw InputError(where + ": " + key + " must be a number (" + info.unit + ")");
+          if (auto d = node.value_exact<double>())
+            v = *d;
+          else if (auto n = node.value_exact<std::int64_t>())
+            v = static_cast<double>(*n);
+          else
+            throw InputError(where + ": " + key + " must be a number (" + info.unit + ")");
           check_range(info, v, where);
           *p = v;
         } else if constexpr (std::is_same_v<T, bool>) {
@@ -283,9 +381,12 @@ void apply_set(Config& c, const std::string& assignment) {
           check_range(info, v, "--set");
           *p = v;
         } else if constexpr (std::is_same_v<T, bool>) {
-          if (value == "true") *p = true;
-          else if (value == "false") *p = false;
-          else throw InputError(where + ": " + key + " must be true or false");
+          if (value == "true")
+            *p = true;
+          else if (value == "false")
+            *p = false;
+          else
+            throw InputError(where + ": " + key + " must be true or false");
         } else {
           std::int64_t v = 0;
           const auto r = std::from_chars(value.data(), value.data() + value.size(), v);
@@ -301,13 +402,14 @@ void apply_set(Config& c, const std::string& assignment) {
 
 void validate(const Config& c) {
   if (c.light.type == c.heavy.type)
-    throw InputError("light.type and heavy.type must differ (both " + std::to_string(c.light.type) + ")");
+    throw InputError("light.type and heavy.type must differ (both " + std::to_string(c.light.type) +
+                     ")");
   const double dmax = std::max(c.light.diameter_m * (1 + c.light.size_spread),
                                c.heavy.diameter_m * (1 + c.heavy.size_spread));
   if (c.container_width_m < 2 * dmax || c.container_depth_m < dmax)
-    throw InputError("container.width_m / container.depth_m: the container must be wider than the particles");
-  if (c.snapshot_interval_s < c.dt_s)
-    throw InputError("snapshot_interval_s must be at least dt_s");
+    throw InputError(
+        "container.width_m / container.depth_m: the container must be wider than the particles");
+  if (c.snapshot_interval_s < c.dt_s) throw InputError("snapshot_interval_s must be at least dt_s");
 }
 
 std::string to_toml(const Config& in) {

@@ -5,8 +5,8 @@
 
 namespace fingering::dem {
 
-PairConstants make_pair_constants(const Material& a, const Material& b, double restitution,
-                                  double friction, double rolling) {
+PairConstants make_pair_constants(
+    const Material& a, const Material& b, double restitution, double friction, double rolling) {
   PairConstants pc;
   const double ea = a.youngs_modulus_pa, eb = b.youngs_modulus_pa;
   const double na = a.poisson_ratio, nb = b.poisson_ratio;

@@ -22,12 +22,16 @@ Engine::Engine(EngineParams params, ParticleState state)
   wall_table_.resize(ns);
   for (std::size_t a = 0; a < ns; ++a) {
     for (std::size_t b = 0; b < ns; ++b) {
-      pair_table_[a * ns + b] =
-          make_pair_constants(params_.species[a].material, params_.species[b].material,
-                              params_.restitution, params_.friction, params_.rolling_friction);
+      pair_table_[a * ns + b] = make_pair_constants(params_.species[a].material,
+                                                    params_.species[b].material,
+                                                    params_.restitution,
+                                                    params_.friction,
+                                                    params_.rolling_friction);
     }
-    wall_table_[a] = make_pair_constants(params_.species[a].material, params_.wall_material,
-                                         params_.wall_restitution, params_.wall_friction,
+    wall_table_[a] = make_pair_constants(params_.species[a].material,
+                                         params_.wall_material,
+                                         params_.wall_restitution,
+                                         params_.wall_friction,
                                          params_.wall_rolling_friction);
   }
   threads_ = std::max(1, params_.threads);
@@ -69,7 +73,9 @@ void Engine::step(bool record) {
   const double* rz = lists_.ref_z.data();
   double max_d2 = 0.0;
   // First half-step fused with the largest displacement since the last list build.
-#pragma omp parallel for num_threads(threads_) if (parallel()) schedule(static) reduction(max : max_d2)
+#pragma omp parallel for num_threads(threads_) if (parallel()) schedule(static) \
+    reduction(max                                                               \
+              : max_d2)
   for (std::size_t i = 0; i < n; ++i) {
     verlet_first_half(s_, i, dt);
     if (refs) {
@@ -177,16 +183,36 @@ void Engine::compute_forces() {
         const double ci = ri - 0.5 * delta, cj = rj - 0.5 * delta;
         const double mj = M[j];
         const PairConstants& pc = prow[SP[j]];
-        const ContactForce cf = hertz_mindlin(
-            pc, nx, ny, nz, delta, vxi - VX[j], vyi - VY[j], vzi - VZ[j], ci * wxi + cj * WX[j],
-            ci * wyi + cj * WY[j], ci * wzi + cj * WZ[j], ri * rj / radsum, mi * mj / (mi + mj), sh,
-            dt);
+        const ContactForce cf = hertz_mindlin(pc,
+                                              nx,
+                                              ny,
+                                              nz,
+                                              delta,
+                                              vxi - VX[j],
+                                              vyi - VY[j],
+                                              vzi - VZ[j],
+                                              ci * wxi + cj * WX[j],
+                                              ci * wyi + cj * WY[j],
+                                              ci * wzi + cj * WZ[j],
+                                              ri * rj / radsum,
+                                              mi * mj / (mi + mj),
+                                              sh,
+                                              dt);
         double tix = -ci * cf.torx, tiy = -ci * cf.tory, tiz = -ci * cf.torz;
         double tjx = -cj * cf.torx, tjy = -cj * cf.tory, tjz = -cj * cf.torz;
         if (pc.rolling > 0.0) {
           double rt[3];
-          rolling_torque(pc.rolling, cf.kn, delta, ri * rj / radsum, nx, ny, nz, wxi - WX[j],
-                         wyi - WY[j], wzi - WZ[j], rt);
+          rolling_torque(pc.rolling,
+                         cf.kn,
+                         delta,
+                         ri * rj / radsum,
+                         nx,
+                         ny,
+                         nz,
+                         wxi - WX[j],
+                         wyi - WY[j],
+                         wzi - WZ[j],
+                         rt);
           tix -= rt[0];
           tiy -= rt[1];
           tiz -= rt[2];
@@ -232,8 +258,21 @@ void Engine::compute_forces() {
         const double nz = p.axis == 2 ? p.sign : 0.0;
         const double ci = ri - 0.5 * delta;
         const PairConstants& pc = wtab[SP[i]];
-        const ContactForce cf = hertz_mindlin(pc, nx, ny, nz, delta, vxi, vyi, vzi - wall_vz,
-                                               ci * wxi, ci * wyi, ci * wzi, ri, mi, sh, dt);
+        const ContactForce cf = hertz_mindlin(pc,
+                                              nx,
+                                              ny,
+                                              nz,
+                                              delta,
+                                              vxi,
+                                              vyi,
+                                              vzi - wall_vz,
+                                              ci * wxi,
+                                              ci * wyi,
+                                              ci * wzi,
+                                              ri,
+                                              mi,
+                                              sh,
+                                              dt);
         double tix = -ci * cf.torx, tiy = -ci * cf.tory, tiz = -ci * cf.torz;
         if (pc.rolling > 0.0) {
           double rt[3];
@@ -390,8 +429,23 @@ particles::Snapshot Engine::snapshot() const {
     out.density_kg_per_m3[i] =
         s_.mass[i] / (4.0 / 3.0 * std::numbers::pi * s_.radius[i] * s_.radius[i] * s_.radius[i]);
   }
-  out.columns = {"id", "type", "x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz",
-                 "radius", "mass", "density", "omegax", "omegay", "omegaz"};
+  out.columns = {"id",
+                 "type",
+                 "x",
+                 "y",
+                 "z",
+                 "vx",
+                 "vy",
+                 "vz",
+                 "fx",
+                 "fy",
+                 "fz",
+                 "radius",
+                 "mass",
+                 "density",
+                 "omegax",
+                 "omegay",
+                 "omegaz"};
   return out;
 }
 
@@ -407,8 +461,14 @@ particles::Contacts Engine::contacts() const {
   c.box.lo = Eigen::Vector3d(g.x0, g.y0, g.z0 + off);
   c.box.hi = Eigen::Vector3d(g.x0 + g.width, g.y0 + g.depth, g.z0 + g.height + off);
   c.box.periodic = {g.periodic_x, false, false};
-  auto add = [&](std::int64_t a, std::int64_t b, const Eigen::Vector3d& f, const Eigen::Vector3d& cp,
-                 const Eigen::Vector3d& pi, const Eigen::Vector3d& pjv, std::uint8_t per, int mesh) {
+  auto add = [&](std::int64_t a,
+                 std::int64_t b,
+                 const Eigen::Vector3d& f,
+                 const Eigen::Vector3d& cp,
+                 const Eigen::Vector3d& pi,
+                 const Eigen::Vector3d& pjv,
+                 std::uint8_t per,
+                 int mesh) {
     c.id_i.push_back(a);
     c.id_j.push_back(b);
     c.force_on_i_n.push_back(f);
@@ -428,10 +488,14 @@ particles::Contacts Engine::contacts() const {
       const double delta = s_.radius[i] + s_.radius[j] - r;
       if (delta <= 0.0) continue;
       const Eigen::Vector3d nrm = d / r;
-      add(s_.id[i], s_.id[j],
+      add(s_.id[i],
+          s_.id[j],
           Eigen::Vector3d(pair_force_[3 * k], pair_force_[3 * k + 1], pair_force_[3 * k + 2]),
-          xi - (s_.radius[i] - 0.5 * delta) * nrm, xi, Eigen::Vector3d(s_.x[j], s_.y[j], s_.z[j]),
-          pair_periodic_[k], -1);
+          xi - (s_.radius[i] - 0.5 * delta) * nrm,
+          xi,
+          Eigen::Vector3d(s_.x[j], s_.y[j], s_.z[j]),
+          pair_periodic_[k],
+          -1);
     }
     for (std::size_t k = lists_.wall_offset[i]; k < lists_.wall_offset[i + 1]; ++k) {
       const int w = lists_.wall_id[k];
@@ -441,10 +505,15 @@ particles::Contacts Engine::contacts() const {
       if (dist >= s_.radius[i]) continue;
       Eigen::Vector3d cp = xi;
       cp[p.axis] = box_.position(w, t);
-      add(s_.id[i], particles::Contacts::kWallId,
-          Eigen::Vector3d(wall_force_entry_[3 * k], wall_force_entry_[3 * k + 1],
-                          wall_force_entry_[3 * k + 2]),
-          cp, xi, cp, 0, w);
+      add(s_.id[i],
+          particles::Contacts::kWallId,
+          Eigen::Vector3d(
+              wall_force_entry_[3 * k], wall_force_entry_[3 * k + 1], wall_force_entry_[3 * k + 2]),
+          cp,
+          xi,
+          cp,
+          0,
+          w);
     }
   }
   return c;

@@ -16,8 +16,11 @@ std::size_t layer_count(const LayerSpec& spec, const ContainerGeometry& g) {
       std::llround(spec.layer_height * g.width * g.depth * spec.packing_fraction / v));
 }
 
-std::size_t pour_layer(ParticleState& s, const LayerSpec& spec, const ContainerGeometry& g,
-                       double z_start, std::mt19937_64& rng) {
+std::size_t pour_layer(ParticleState& s,
+                       const LayerSpec& spec,
+                       const ContainerGeometry& g,
+                       double z_start,
+                       std::mt19937_64& rng) {
   const std::size_t count = layer_count(spec, g);
   if (count == 0) return 0;
   const double rmax = spec.radius * (1.0 + spec.spread);
@@ -30,7 +33,8 @@ std::size_t pour_layer(ParticleState& s, const LayerSpec& spec, const ContainerG
   const auto nx = static_cast<std::size_t>(std::floor((xhi - xlo) / pitch)) + 1;
   const auto ny = static_cast<std::size_t>(std::max(0.0, std::floor((yhi - ylo) / pitch))) + 1;
   if (xhi < xlo || yhi < ylo)
-    throw InputError("container: too narrow for particles of diameter " + std::to_string(2 * rmax) + " m");
+    throw InputError("container: too narrow for particles of diameter " + std::to_string(2 * rmax) +
+                     " m");
   const double sx = nx > 1 ? (xhi - xlo) / static_cast<double>(nx - 1) : 0.0;
   const double sy = ny > 1 ? (yhi - ylo) / static_cast<double>(ny - 1) : 0.0;
   std::int64_t next_id = 1;

@@ -36,7 +36,9 @@ std::string stl(const Quad& q) {
   for (const auto& t : tri) {
     s << "facet normal " << num(q.normal[0]) << " " << num(q.normal[1]) << " " << num(q.normal[2])
       << "\n  outer loop\n";
-    for (int v : t) s << "    vertex " << num(q.p[v][0]) << " " << num(q.p[v][1]) << " " << num(q.p[v][2]) << "\n";
+    for (int v : t)
+      s << "    vertex " << num(q.p[v][0]) << " " << num(q.p[v][1]) << " " << num(q.p[v][2])
+        << "\n";
     s << "  endloop\nendfacet\n";
   }
   s << "endsolid " << q.name << "\n";
@@ -51,10 +53,14 @@ std::string matrix3(double pp, double pw) {
 
 }  // namespace
 
-void export_liggghts(Config c, const fs::path& dir, const std::optional<fs::path>& initial, bool force) {
+void export_liggghts(Config c,
+                     const fs::path& dir,
+                     const std::optional<fs::path>& initial,
+                     bool force) {
   validate(c);
   if (!((c.light.type == 1 && c.heavy.type == 2) || (c.light.type == 2 && c.heavy.type == 1)))
-    throw InputError("--export-liggghts: light.type and heavy.type must be 1 and 2 (the walls are type 3)");
+    throw InputError(
+        "--export-liggghts: light.type and heavy.type must be 1 and 2 (the walls are type 3)");
   std::optional<ParticleState> parts;
   if (initial) parts = read_initial(*initial, c);
   if (fs::exists(dir) && !force)
@@ -74,71 +80,114 @@ void export_liggghts(Config c, const fs::path& dir, const std::optional<fs::path
   // Walls (mesh planes), slightly larger than the container so corners stay closed.
   std::vector<Quad> walls;
   const double zl = z0 - A - m, zh = ztop - m;
-  walls.push_back({"wall_bottom", {{x0 - m, y0 - m, z0}, {x0 + W + m, y0 - m, z0}, {x0 + W + m, y0 + D + m, z0}, {x0 - m, y0 + D + m, z0}}, {0, 0, 1}});
+  walls.push_back({"wall_bottom",
+                   {{x0 - m, y0 - m, z0},
+                    {x0 + W + m, y0 - m, z0},
+                    {x0 + W + m, y0 + D + m, z0},
+                    {x0 - m, y0 + D + m, z0}},
+                   {0, 0, 1}});
   if (c.container_lid)
-    walls.push_back({"wall_lid", {{x0 - m, y0 - m, z0 + H}, {x0 + W + m, y0 - m, z0 + H}, {x0 + W + m, y0 + D + m, z0 + H}, {x0 - m, y0 + D + m, z0 + H}}, {0, 0, -1}});
+    walls.push_back({"wall_lid",
+                     {{x0 - m, y0 - m, z0 + H},
+                      {x0 + W + m, y0 - m, z0 + H},
+                      {x0 + W + m, y0 + D + m, z0 + H},
+                      {x0 - m, y0 + D + m, z0 + H}},
+                     {0, 0, -1}});
   if (!c.container_periodic_x) {
-    walls.push_back({"wall_x_lo", {{x0, y0 - m, zl}, {x0, y0 + D + m, zl}, {x0, y0 + D + m, zh}, {x0, y0 - m, zh}}, {1, 0, 0}});
-    walls.push_back({"wall_x_hi", {{x0 + W, y0 - m, zl}, {x0 + W, y0 + D + m, zl}, {x0 + W, y0 + D + m, zh}, {x0 + W, y0 - m, zh}}, {-1, 0, 0}});
+    walls.push_back(
+        {"wall_x_lo",
+         {{x0, y0 - m, zl}, {x0, y0 + D + m, zl}, {x0, y0 + D + m, zh}, {x0, y0 - m, zh}},
+         {1, 0, 0}});
+    walls.push_back({"wall_x_hi",
+                     {{x0 + W, y0 - m, zl},
+                      {x0 + W, y0 + D + m, zl},
+                      {x0 + W, y0 + D + m, zh},
+                      {x0 + W, y0 - m, zh}},
+                     {-1, 0, 0}});
   }
-  walls.push_back({"wall_y_lo", {{x0 - m, y0, zl}, {x0 + W + m, y0, zl}, {x0 + W + m, y0, zh}, {x0 - m, y0, zh}}, {0, 1, 0}});
-  walls.push_back({"wall_y_hi", {{x0 - m, y0 + D, zl}, {x0 + W + m, y0 + D, zl}, {x0 + W + m, y0 + D, zh}, {x0 - m, y0 + D, zh}}, {0, -1, 0}});
+  walls.push_back({"wall_y_lo",
+                   {{x0 - m, y0, zl}, {x0 + W + m, y0, zl}, {x0 + W + m, y0, zh}, {x0 - m, y0, zh}},
+                   {0, 1, 0}});
+  walls.push_back({"wall_y_hi",
+                   {{x0 - m, y0 + D, zl},
+                    {x0 + W + m, y0 + D, zl},
+                    {x0 + W + m, y0 + D, zh},
+                    {x0 - m, y0 + D, zh}},
+                   {0, -1, 0}});
   for (const Quad& q : walls) write_text_atomically(dir / (q.name + ".stl"), stl(q));
 
   const bool rolling = c.contact_rolling_friction > 0 || c.wall_rolling_friction > 0;
-  const std::string model = std::string("model hertz tangential history") + (rolling ? " rolling_friction cdt" : "");
+  const std::string model =
+      std::string("model hertz tangential history") + (rolling ? " rolling_friction cdt" : "");
   std::ostringstream in;
-  in << "# LIGGGHTS-PUBLIC 3.8 deck exported by `fingering simulate --export-liggghts` (preset " << c.preset << ")\n"
-     << "# Run: liggghts -in in.fingering -screen /dev/null   (or: mpirun -np P liggghts -in in.fingering ...)\n"
-     << "# Same contact model, walls, vibration and time step as the toolkit's engine (docs/generator.md).\n\n"
+  in << "# LIGGGHTS-PUBLIC 3.8 deck exported by `fingering simulate --export-liggghts` (preset "
+     << c.preset << ")\n"
+     << "# Run: liggghts -in in.fingering -screen /dev/null   (or: mpirun -np P liggghts -in "
+        "in.fingering ...)\n"
+     << "# Same contact model, walls, vibration and time step as the toolkit's engine "
+        "(docs/generator.md).\n\n"
      << "atom_style      granular\natom_modify     map array\n"
      << "boundary        " << (c.container_periodic_x ? "p" : "f") << " f f\n"
      << "newton          off\ncommunicate     single vel yes\nunits           si\n\n";
-  const double bx0 = c.container_periodic_x ? x0 : x0 - m, bx1 = c.container_periodic_x ? x0 + W : x0 + W + m;
+  const double bx0 = c.container_periodic_x ? x0 : x0 - m,
+               bx1 = c.container_periodic_x ? x0 + W : x0 + W + m;
   if (parts) {
     std::ostringstream data;
-    data << "fingering simulate --export-liggghts: initial particles\n\n" << parts->size() << " atoms\n3 atom types\n\n"
-         << num(bx0) << " " << num(bx1) << " xlo xhi\n" << num(y0 - m) << " " << num(y0 + D + m) << " ylo yhi\n"
+    data << "fingering simulate --export-liggghts: initial particles\n\n"
+         << parts->size() << " atoms\n3 atom types\n\n"
+         << num(bx0) << " " << num(bx1) << " xlo xhi\n"
+         << num(y0 - m) << " " << num(y0 + D + m) << " ylo yhi\n"
          << num(z0 - A - m) << " " << num(ztop) << " zlo zhi\n\nAtoms\n\n";
     for (std::size_t i = 0; i < parts->size(); ++i) {
       const double r = parts->radius[i];
       const double rho = parts->mass[i] / (4.0 / 3.0 * std::numbers::pi * r * r * r);
       const int type = parts->species[i] == 0 ? c.light.type : c.heavy.type;
-      data << parts->id[i] << " " << type << " " << num(2 * r) << " " << num(rho) << " " << num(parts->x[i]) << " "
-           << num(parts->y[i]) << " " << num(parts->z[i]) << "\n";
+      data << parts->id[i] << " " << type << " " << num(2 * r) << " " << num(rho) << " "
+           << num(parts->x[i]) << " " << num(parts->y[i]) << " " << num(parts->z[i]) << "\n";
     }
     data << "\nVelocities\n\n";
     for (std::size_t i = 0; i < parts->size(); ++i)
-      data << parts->id[i] << " " << num(parts->vx[i]) << " " << num(parts->vy[i]) << " " << num(parts->vz[i]) << " "
-           << num(parts->wx[i]) << " " << num(parts->wy[i]) << " " << num(parts->wz[i]) << "\n";
+      data << parts->id[i] << " " << num(parts->vx[i]) << " " << num(parts->vy[i]) << " "
+           << num(parts->vz[i]) << " " << num(parts->wx[i]) << " " << num(parts->wy[i]) << " "
+           << num(parts->wz[i]) << "\n";
     write_text_atomically(dir / "data.particles", data.str());
     in << "read_data       data.particles\n";
   } else {
-    in << "region          domain block " << num(bx0) << " " << num(bx1) << " " << num(y0 - m) << " " << num(y0 + D + m)
-       << " " << num(z0 - A - m) << " " << num(ztop) << " units box\ncreate_box      3 domain\n";
+    in << "region          domain block " << num(bx0) << " " << num(bx1) << " " << num(y0 - m)
+       << " " << num(y0 + D + m) << " " << num(z0 - A - m) << " " << num(ztop)
+       << " units box\ncreate_box      3 domain\n";
   }
   in << "neighbor        " << num(c.skin_m) << " bin\nneigh_modify    delay 0\n\n"
      << "# Materials: types 1, 2 particles, type 3 the walls\n"
-     << "fix             m1 all property/global youngsModulus peratomtype " << num(c.contact_youngs_modulus_pa) << " "
-     << num(c.contact_youngs_modulus_pa) << " " << num(c.wall_youngs_modulus_pa) << "\n"
-     << "fix             m2 all property/global poissonsRatio peratomtype " << num(c.contact_poisson_ratio) << " "
-     << num(c.contact_poisson_ratio) << " " << num(c.wall_poisson_ratio) << "\n"
-     << "fix             m3 all property/global coefficientRestitution peratomtypepair " << matrix3(c.contact_restitution, c.wall_restitution) << "\n"
-     << "fix             m4 all property/global coefficientFriction peratomtypepair " << matrix3(c.contact_friction, c.wall_friction) << "\n";
+     << "fix             m1 all property/global youngsModulus peratomtype "
+     << num(c.contact_youngs_modulus_pa) << " " << num(c.contact_youngs_modulus_pa) << " "
+     << num(c.wall_youngs_modulus_pa) << "\n"
+     << "fix             m2 all property/global poissonsRatio peratomtype "
+     << num(c.contact_poisson_ratio) << " " << num(c.contact_poisson_ratio) << " "
+     << num(c.wall_poisson_ratio) << "\n"
+     << "fix             m3 all property/global coefficientRestitution peratomtypepair "
+     << matrix3(c.contact_restitution, c.wall_restitution) << "\n"
+     << "fix             m4 all property/global coefficientFriction peratomtypepair "
+     << matrix3(c.contact_friction, c.wall_friction) << "\n";
   if (rolling)
     in << "fix             m5 all property/global coefficientRollingFriction peratomtypepair "
        << matrix3(c.contact_rolling_friction, c.wall_rolling_friction) << "\n";
-  in << "\npair_style      gran " << model << "\npair_coeff      * *\ntimestep        " << num(dt) << "\n\n";
+  in << "\npair_style      gran " << model << "\npair_coeff      * *\ntimestep        " << num(dt)
+     << "\n\n";
   std::string names;
   for (const Quad& q : walls) {
-    in << "fix             " << q.name << " all mesh/surface/planar file " << q.name << ".stl type 3\n";
+    in << "fix             " << q.name << " all mesh/surface/planar file " << q.name
+       << ".stl type 3\n";
     names += " " + q.name;
   }
-  in << "fix             walls all wall/gran " << model << " mesh n_meshes " << walls.size() << " meshes" << names << "\n"
+  in << "fix             walls all wall/gran " << model << " mesh n_meshes " << walls.size()
+     << " meshes" << names << "\n"
      << "fix             integr all nve/sphere\n"
      << "fix             grav all gravity " << num(c.gravity_m_per_s2) << " vector 0.0 0.0 -1.0\n\n"
-     << "compute         cpp all pair/gran/local pos id force\ncompute         cwd all wall/gran/local\n"
-     << "compute         rke all erotate/sphere\nthermo_style    custom step atoms ke c_rke cpu\nthermo          1000\n"
+     << "compute         cpp all pair/gran/local pos id force\ncompute         cwd all "
+        "wall/gran/local\n"
+     << "compute         rke all erotate/sphere\nthermo_style    custom step atoms ke c_rke "
+        "cpu\nthermo          1000\n"
      << "thermo_modify   lost ignore norm no\n\n";
   const auto settle = static_cast<long long>(std::llround(c.insertion_settle_time_s / dt));
   if (!parts) {
@@ -160,22 +209,31 @@ void export_liggghts(Config c, const fs::path& dir, const std::optional<fs::path
       ContainerGeometry g;
       g.width = W;
       g.depth = D;
-      const std::size_t n = layer_count(LayerSpec{0, 0.5 * s.diameter_m, s.size_spread, s.density_kg_per_m3,
-                                                   s.layer_height_m, c.insertion_packing_fraction}, g);
+      const std::size_t n = layer_count(LayerSpec{0,
+                                                  0.5 * s.diameter_m,
+                                                  s.size_spread,
+                                                  s.density_kg_per_m3,
+                                                  s.layer_height_m,
+                                                  c.insertion_packing_fraction},
+                                        g);
       const double r = 0.5 * s.diameter_m;
       const double radii[3] = {r * (1 - s.size_spread), r, r * (1 + s.size_spread)};
       for (int k = 0; k < 3; ++k)
-        in << "fix             pt" << tag << k << " all particletemplate/sphere " << next_seed() << " atom_type " << s.type
-           << " density constant " << num(s.density_kg_per_m3) << " radius constant " << num(radii[k]) << "\n";
-      in << "fix             pd" << tag << " all particledistribution/discrete/numberbased " << next_seed() << " 3 pt" << tag
-         << "0 0.25 pt" << tag << "1 0.5 pt" << tag << "2 0.25\n";
+        in << "fix             pt" << tag << k << " all particletemplate/sphere " << next_seed()
+           << " atom_type " << s.type << " density constant " << num(s.density_kg_per_m3)
+           << " radius constant " << num(radii[k]) << "\n";
+      in << "fix             pd" << tag << " all particledistribution/discrete/numberbased "
+         << next_seed() << " 3 pt" << tag << "0 0.25 pt" << tag << "1 0.5 pt" << tag << "2 0.25\n";
       const double rm = radii[2];
       const double z_lo = zstart + (sp == 0 ? 0.0 : 0.1 * s.layer_height_m);
-      in << "region          ins" << tag << " block " << num(x0 + rm) << " " << num(x0 + W - rm) << " " << num(y0 + rm) << " "
-         << num(y0 + D - rm) << " " << num(z_lo + rm) << " " << num(z_lo + 3.0 * s.layer_height_m) << " units box\n"
-         << "fix             ins" << tag << " all insert/pack seed " << next_seed() << " distributiontemplate pd" << tag
-         << " maxattempt 500 insert_every once overlapcheck yes all_in yes vel constant 0. 0. 0. region ins" << tag
-         << " particles_in_region " << n << "\n"
+      in << "region          ins" << tag << " block " << num(x0 + rm) << " " << num(x0 + W - rm)
+         << " " << num(y0 + rm) << " " << num(y0 + D - rm) << " " << num(z_lo + rm) << " "
+         << num(z_lo + 3.0 * s.layer_height_m) << " units box\n"
+         << "fix             ins" << tag << " all insert/pack seed " << next_seed()
+         << " distributiontemplate pd" << tag
+         << " maxattempt 500 insert_every once overlapcheck yes all_in yes vel constant 0. 0. 0. "
+            "region ins"
+         << tag << " particles_in_region " << n << "\n"
          << "run             " << settle << "\nunfix           ins" << tag << "\n\n";
       zstart += s.layer_height_m;
     }
@@ -183,11 +241,12 @@ void export_liggghts(Config c, const fs::path& dir, const std::optional<fs::path
   const double period = c.vibration_frequency_hz > 0 ? 1.0 / c.vibration_frequency_hz : 1.0;
   const auto every = std::max<long long>(1, std::llround(c.snapshot_interval_s / dt));
   const auto steps = static_cast<long long>(std::llround(c.duration_s / dt));
-  in << "# Vibration z(t) = A sin(2 pi f t) of every wall, and the dumps `fingering dumps` reads.\n";
+  in << "# Vibration z(t) = A sin(2 pi f t) of every wall, and the dumps `fingering dumps` "
+        "reads.\n";
   if (A > 0 && c.vibration_frequency_hz > 0)
     for (const Quad& q : walls)
-      in << "fix             mv_" << q.name << " all move/mesh mesh " << q.name << " wiggle amplitude 0. 0. " << num(A)
-         << " period " << num(period) << "\n";
+      in << "fix             mv_" << q.name << " all move/mesh mesh " << q.name
+         << " wiggle amplitude 0. 0. " << num(A) << " period " << num(period) << "\n";
   in << "dump            dpart all custom " << every
      << " dump.*.txt id type x y z vx vy vz fx fy fz radius mass omegax omegay omegaz\n"
      << "dump            dpair all local " << every << " pair.*.local";

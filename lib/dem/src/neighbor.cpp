@@ -29,7 +29,8 @@ std::size_t NeighborList::bytes() const {
 void NeighborList::bin(const ParticleState& s, const Container& c, double cell) {
   const std::size_t n = s.size();
   const ContainerGeometry& g = c.geometry();
-  double lo[3] = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+  double lo[3] = {std::numeric_limits<double>::max(),
+                  std::numeric_limits<double>::max(),
                   std::numeric_limits<double>::max()};
   double hi[3] = {-lo[0], -lo[1], -lo[2]};
   for (std::size_t i = 0; i < n; ++i) {
@@ -45,7 +46,8 @@ void NeighborList::bin(const ParticleState& s, const Container& c, double cell) 
   // neighbouring cells).
   const double margin = 2.0 * cell;
   const double clo[3] = {g.x0 - margin, g.y0 - margin, g.z0 - std::fabs(g.amplitude) - margin};
-  const double chi[3] = {g.x0 + g.width + margin, g.y0 + g.depth + margin,
+  const double chi[3] = {g.x0 + g.width + margin,
+                         g.y0 + g.depth + margin,
                          g.z0 + 4.0 * g.height + std::fabs(g.amplitude) + margin};
   cell_ = cell;
   for (int a = 0; a < 3; ++a) {
@@ -58,8 +60,9 @@ void NeighborList::bin(const ParticleState& s, const Container& c, double cell) 
     lo_[0] = g.x0;
     n_[0] = static_cast<int>(std::floor(g.width / cell));
     if (n_[0] < 3) {
-      throw InputError("container.width_m: a periodic container must be at least 3 cut-offs wide (" +
-                       std::to_string(3.0 * cell) + " m)");
+      throw InputError(
+          "container.width_m: a periodic container must be at least 3 cut-offs wide (" +
+          std::to_string(3.0 * cell) + " m)");
     }
     cell_ = cell;  // x cells are width / n_[0] >= cell wide
   }
@@ -81,11 +84,13 @@ void NeighborList::bin(const ParticleState& s, const Container& c, double cell) 
   // Counting sort; particles in a cell stay in index order (deterministic).
   std::vector<std::uint32_t>& fill = pair_count_;  // reused as a cursor
   fill.assign(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) cell_items_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < n; ++i)
+    cell_items_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
 }
 
 template <bool Fill>
-void NeighborList::scan(const ParticleState& s, const Container& c, double t, double skin, int threads) {
+void NeighborList::scan(
+    const ParticleState& s, const Container& c, double t, double skin, int threads) {
   const std::size_t n = s.size();
   const ContainerGeometry& g = c.geometry();
   const bool px = g.periodic_x;
@@ -98,7 +103,8 @@ void NeighborList::scan(const ParticleState& s, const Container& c, double t, do
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t k = cell_of_[i];
     const int ix = static_cast<int>(k % static_cast<std::uint32_t>(nx));
-    const int iy = static_cast<int>((k / static_cast<std::uint32_t>(nx)) % static_cast<std::uint32_t>(ny));
+    const int iy =
+        static_cast<int>((k / static_cast<std::uint32_t>(nx)) % static_cast<std::uint32_t>(ny));
     const int iz = static_cast<int>(k / static_cast<std::uint32_t>(nx * ny));
     const double xi = s.x[i], yi = s.y[i], zi = s.z[i], ri = s.radius[i];
     std::uint32_t count = 0;
@@ -122,8 +128,10 @@ void NeighborList::scan(const ParticleState& s, const Container& c, double t, do
             if (j <= i) continue;
             double dx = xi - s.x[j];
             if (px) {
-              if (dx > half) dx -= width;
-              else if (dx < -half) dx += width;
+              if (dx > half)
+                dx -= width;
+              else if (dx < -half)
+                dx += width;
             }
             const double dy2 = yi - s.y[j], dz2 = zi - s.z[j];
             const double cut = ri + s.radius[j] + skin;

@@ -1,6 +1,5 @@
 #include "fingering/dem/run.hpp"
 
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -61,10 +60,21 @@ const char* kLogHeader =
 std::string log_row(const Engine& e, double rate) {
   const Diagnostics d = e.diagnostics();
   char buf[512];
-  std::snprintf(buf, sizeof buf, "%.9g,%.9g,%zu,%zu,%.6g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.4g\n",
-                e.time(), d.kinetic_energy, d.contacts, d.wall_contacts, d.max_overlap,
-                d.wall_force[4][2], d.wall_force[5][2], d.wall_force[0][0], d.wall_force[1][0],
-                d.wall_force[2][1], d.wall_force[3][1], rate);
+  std::snprintf(buf,
+                sizeof buf,
+                "%.9g,%.9g,%zu,%zu,%.6g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.4g\n",
+                e.time(),
+                d.kinetic_energy,
+                d.contacts,
+                d.wall_contacts,
+                d.max_overlap,
+                d.wall_force[4][2],
+                d.wall_force[5][2],
+                d.wall_force[0][0],
+                d.wall_force[1][0],
+                d.wall_force[2][1],
+                d.wall_force[3][1],
+                rate);
   return buf;
 }
 
@@ -107,7 +117,10 @@ std::string xdmf_text(const std::vector<double>& times, std::size_t n) {
   std::ostringstream x;
   x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
        "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  auto item = [&](const char* path_in_group, std::size_t k, const char* dims, const char* type,
+  auto item = [&](const char* path_in_group,
+                  std::size_t k,
+                  const char* dims,
+                  const char* type,
                   int precision) {
     char g[64];
     std::snprintf(g, sizeof g, "/snapshots/%06zu/", k);
@@ -130,9 +143,12 @@ std::string xdmf_text(const std::vector<double>& times, std::size_t n) {
       bool vec;
       const char* type;
       int precision;
-    } attrs[] = {{"velocity", "Vector", true, "Float", 8}, {"omega", "Vector", true, "Float", 8},
-                 {"force", "Vector", true, "Float", 8},    {"radius", "Scalar", false, "Float", 8},
-                 {"type", "Scalar", false, "Int", 4},      {"id", "Scalar", false, "Int", 8}};
+    } attrs[] = {{"velocity", "Vector", true, "Float", 8},
+                 {"omega", "Vector", true, "Float", 8},
+                 {"force", "Vector", true, "Float", 8},
+                 {"radius", "Scalar", false, "Float", 8},
+                 {"type", "Scalar", false, "Int", 4},
+                 {"id", "Scalar", false, "Int", 8}};
     for (const auto& a : attrs) {
       x << "    <Attribute Name=\"" << a.name << "\" AttributeType=\"" << a.kind
         << "\" Center=\"Node\">\n";
@@ -146,8 +162,12 @@ std::string xdmf_text(const std::vector<double>& times, std::size_t n) {
 }
 
 /// Steps the engine to the end of the run, writing snapshots, log rows and checkpoints.
-RunSummary drive(Engine& e, const Config& c, const fs::path& dir, CheckpointInfo info,
-                 const RunOptions& opt, bool initial_snapshot) {
+RunSummary drive(Engine& e,
+                 const Config& c,
+                 const fs::path& dir,
+                 CheckpointInfo info,
+                 const RunOptions& opt,
+                 bool initial_snapshot) {
   const double dt = info.dt;
   const std::int64_t total = std::llround(c.duration_s / dt);
   const std::int64_t snap_every = every(c.snapshot_interval_s, dt);
@@ -162,7 +182,8 @@ RunSummary drive(Engine& e, const Config& c, const fs::path& dir, CheckpointInfo
   const std::size_t n = e.state().size();
   auto write_snapshot = [&] {
     if (!writer) {
-      writer = std::make_unique<particles::Hdf5SnapshotWriter>(parts / part_name(info.part_count + 1), wopt);
+      writer = std::make_unique<particles::Hdf5SnapshotWriter>(
+          parts / part_name(info.part_count + 1), wopt);
     }
     const particles::Snapshot s = e.snapshot();
     const particles::Contacts k = e.contacts();
@@ -174,7 +195,9 @@ RunSummary drive(Engine& e, const Config& c, const fs::path& dir, CheckpointInfo
   auto rate_now = [&] {
     const auto now = std::chrono::steady_clock::now();
     const double sec = std::chrono::duration<double>(now - clock).count();
-    const double r = sec > 0 ? static_cast<double>(e.step_count() - clock_step) * static_cast<double>(n) / sec : 0.0;
+    const double r =
+        sec > 0 ? static_cast<double>(e.step_count() - clock_step) * static_cast<double>(n) / sec
+                : 0.0;
     clock = now;
     clock_step = e.step_count();
     return r;
@@ -196,7 +219,8 @@ RunSummary drive(Engine& e, const Config& c, const fs::path& dir, CheckpointInfo
     write_snapshot();
     checkpoint();
   }
-  Progress progress("simulate steps", static_cast<std::size_t>(total - e.step_count()),
+  Progress progress("simulate steps",
+                    static_cast<std::size_t>(total - e.step_count()),
                     Progress::terminal_enabled(opt.quiet));
   const auto t_start = std::chrono::steady_clock::now();
   const std::int64_t first = e.step_count();
@@ -220,7 +244,8 @@ RunSummary drive(Engine& e, const Config& c, const fs::path& dir, CheckpointInfo
     }
   }
   progress.finish();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   if (writer) {
     writer->commit();
     writer.reset();
@@ -253,7 +278,8 @@ RunSummary drive(Engine& e, const Config& c, const fs::path& dir, CheckpointInfo
   sum.dt = dt;
   sum.snapshots = times.size();
   sum.bytes_per_particle = n > 0 ? static_cast<double>(e.bytes()) / static_cast<double>(n) : 0.0;
-  sum.particle_steps_per_s = wall > 0 ? static_cast<double>(e.step_count() - first) * static_cast<double>(n) / wall : 0.0;
+  sum.particle_steps_per_s =
+      wall > 0 ? static_cast<double>(e.step_count() - first) * static_cast<double>(n) / wall : 0.0;
   return sum;
 }
 
@@ -261,13 +287,16 @@ void prepare_dir(const fs::path& dir, bool force) {
   if (dir.empty()) throw InputError("--out: an output folder is required");
   if (fs::exists(dir)) {
     if (!force) throw InputError("--out " + dir.string() + ": exists (pass --force to overwrite)");
-    if (!fs::is_directory(dir)) throw InputError("--out " + dir.string() + ": exists and is not a folder");
-    for (const char* name : {"particles.h5", "particles.xdmf", "log.csv", "checkpoint.bin", "config.toml", ".parts"})
+    if (!fs::is_directory(dir))
+      throw InputError("--out " + dir.string() + ": exists and is not a folder");
+    for (const char* name :
+         {"particles.h5", "particles.xdmf", "log.csv", "checkpoint.bin", "config.toml", ".parts"})
       fs::remove_all(dir / name);
   }
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw InputError("--out " + dir.string() + ": cannot create the folder (" + ec.message() + ")");
+  if (ec)
+    throw InputError("--out " + dir.string() + ": cannot create the folder (" + ec.message() + ")");
   const fs::path probe = dir / ".write_probe";
   std::ofstream f(probe);
   if (!f) throw InputError("--out " + dir.string() + ": folder is not writable");
@@ -287,8 +316,10 @@ double rayleigh_min(const Config& c, const ParticleState* s) {
   }
   for (const SpeciesConfig* sp : {&c.light, &c.heavy}) {
     if (sp->layer_height_m <= 0) continue;
-    t = std::min(t, rayleigh_time(0.5 * sp->diameter_m * (1 - sp->size_spread), sp->density_kg_per_m3,
-                                  p.species[0].material));
+    t = std::min(t,
+                 rayleigh_time(0.5 * sp->diameter_m * (1 - sp->size_spread),
+                               sp->density_kg_per_m3,
+                               p.species[0].material));
   }
   return t;
 }
@@ -298,10 +329,12 @@ double choose_dt(const Config& c, const ParticleState* s, bool force) {
   if (c.dt_s == 0.0) return c.dt_safety * tr;
   if (c.dt_s > 0.3 * tr && !force) {
     char buf[256];
-    std::snprintf(buf, sizeof buf,
+    std::snprintf(buf,
+                  sizeof buf,
                   "dt_s = %g s is above the stability limit 0.3 x Rayleigh time = %g s of the "
                   "smallest particle (pass --force to run anyway, or dt_s = 0 for automatic)",
-                  c.dt_s, 0.3 * tr);
+                  c.dt_s,
+                  0.3 * tr);
     throw InputError(buf);
   }
   return c.dt_s;
@@ -329,7 +362,9 @@ EngineParams engine_params(const Config& c, double dt) {
   return p;
 }
 
-double stable_dt_limit(const Config& c, const ParticleState& s) { return 0.3 * rayleigh_min(c, &s); }
+double stable_dt_limit(const Config& c, const ParticleState& s) {
+  return 0.3 * rayleigh_min(c, &s);
+}
 
 Engine prepare_poured(const Config& c, double dt, bool quiet) {
   EngineParams still = engine_params(c, dt);
@@ -342,8 +377,12 @@ Engine prepare_poured(const Config& c, double dt, bool quiet) {
   for (std::uint8_t sp = 0; sp < 2; ++sp) {
     const SpeciesConfig& cfg = *layers[sp];
     if (cfg.layer_height_m <= 0.0) continue;
-    LayerSpec spec{sp, 0.5 * cfg.diameter_m, cfg.size_spread, cfg.density_kg_per_m3,
-                   cfg.layer_height_m, c.insertion_packing_fraction};
+    LayerSpec spec{sp,
+                   0.5 * cfg.diameter_m,
+                   cfg.size_spread,
+                   cfg.density_kg_per_m3,
+                   cfg.layer_height_m,
+                   c.insertion_packing_fraction};
     double z_start = c.container_z0_m;
     if (e) {
       s = e->state();
@@ -353,14 +392,16 @@ Engine prepare_poured(const Config& c, double dt, bool quiet) {
     e = std::make_unique<Engine>(still, s);
     e->prime();
     Progress progress(sp == 0 ? "settling light layer" : "settling heavy layer",
-                      static_cast<std::size_t>(settle), Progress::terminal_enabled(quiet));
+                      static_cast<std::size_t>(settle),
+                      Progress::terminal_enabled(quiet));
     for (std::int64_t k = 0; k < settle; ++k) {
       e->step(false);
       progress.advance();
     }
     progress.finish();
   }
-  if (!e) throw InputError("light.layer_height_m, heavy.layer_height_m: both are 0, nothing to simulate");
+  if (!e)
+    throw InputError("light.layer_height_m, heavy.layer_height_m: both are 0, nothing to simulate");
   e->set_container(geometry(c, true));
   e->set_step(0);
   e->prime();
@@ -370,15 +411,17 @@ Engine prepare_poured(const Config& c, double dt, bool quiet) {
 ParticleState read_initial(const fs::path& path, Config& c) {
   particles::Snapshot snap;
   const particles::ParticleFormat f = particles::detect_format(path);
-  if (f == particles::ParticleFormat::hdf5) {
+  if (f == particles::ParticleFormat::kHdf5) {
     particles::Hdf5SnapshotReader in(path);
     if (in.size() == 0) throw InputError(path.string() + ": no snapshots");
     snap = in.read(0);
-  } else if (f == particles::ParticleFormat::dump_custom) {
+  } else if (f == particles::ParticleFormat::kDumpCustom) {
     particles::DumpCustomReader in(path);
     if (!in.next(snap)) throw InputError(path.string() + ": no snapshots");
   } else {
-    throw InputError(path.string() + ": a dump local holds contacts, not particles (expected a dump custom or HDF5 snapshot file)");
+    throw InputError(path.string() +
+                     ": a dump local holds contacts, not particles (expected a dump custom or HDF5 "
+                     "snapshot file)");
   }
   const std::string w = snap.source.empty() ? path.string() : snap.source;
   if (!snap.has_type()) throw InputError(w + ": the particles have no type column");
@@ -394,27 +437,36 @@ ParticleState read_initial(const fs::path& path, Config& c) {
   set_if_free("container.width_m", c.container_width_m, snap.box.hi.x() - snap.box.lo.x());
   set_if_free("container.depth_m", c.container_depth_m, snap.box.hi.y() - snap.box.lo.y());
   set_if_free("container.height_m", c.container_height_m, snap.box.hi.z() - snap.box.lo.z());
-  if (!c.explicitly_set.count("container.periodic_x")) c.container_periodic_x = snap.box.periodic[0];
+  if (!c.explicitly_set.count("container.periodic_x"))
+    c.container_periodic_x = snap.box.periodic[0];
   if (!(c.container_width_m > 0) || !(c.container_depth_m > 0) || !(c.container_height_m > 0))
     throw InputError(w + ": the box is empty; set container.width_m, depth_m and height_m");
   ParticleState s;
   for (std::size_t i = 0; i < snap.size(); ++i) {
     std::uint8_t sp = 0;
-    if (snap.type[i] == c.light.type) sp = 0;
-    else if (snap.type[i] == c.heavy.type) sp = 1;
+    if (snap.type[i] == c.light.type)
+      sp = 0;
+    else if (snap.type[i] == c.heavy.type)
+      sp = 1;
     else
-      throw InputError(w + ": particle " + std::to_string(snap.id[i]) + " has type " + std::to_string(snap.type[i]) +
-                       ", expected light.type " + std::to_string(c.light.type) + " or heavy.type " +
+      throw InputError(w + ": particle " + std::to_string(snap.id[i]) + " has type " +
+                       std::to_string(snap.type[i]) + ", expected light.type " +
+                       std::to_string(c.light.type) + " or heavy.type " +
                        std::to_string(c.heavy.type));
     const double r = snap.radius_m[i];
-    const double m = snap.has_mass() ? snap.mass_kg[i] : snap.density_kg_per_m3[i] * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    const double m = snap.has_mass()
+                         ? snap.mass_kg[i]
+                         : snap.density_kg_per_m3[i] * 4.0 / 3.0 * std::numbers::pi * r * r * r;
     const Eigen::Vector3d& p = snap.position_m[i];
-    const bool inside = p.x() >= c.container_x0_m - (c.container_periodic_x ? 1e300 : 0.0) &&
-                        p.x() <= c.container_x0_m + c.container_width_m + (c.container_periodic_x ? 1e300 : 0.0) &&
-                        p.y() >= c.container_y0_m && p.y() <= c.container_y0_m + c.container_depth_m &&
-                        p.z() >= c.container_z0_m && (!c.container_lid || p.z() <= c.container_z0_m + c.container_height_m);
+    const bool inside =
+        p.x() >= c.container_x0_m - (c.container_periodic_x ? 1e300 : 0.0) &&
+        p.x() <= c.container_x0_m + c.container_width_m + (c.container_periodic_x ? 1e300 : 0.0) &&
+        p.y() >= c.container_y0_m && p.y() <= c.container_y0_m + c.container_depth_m &&
+        p.z() >= c.container_z0_m &&
+        (!c.container_lid || p.z() <= c.container_z0_m + c.container_height_m);
     if (!inside)
-      throw InputError(w + ": particle " + std::to_string(snap.id[i]) + " lies outside the container");
+      throw InputError(w + ": particle " + std::to_string(snap.id[i]) +
+                       " lies outside the container");
     s.push(snap.id[i], sp, p.x(), p.y(), p.z(), r, m);
     if (snap.has_velocity()) {
       s.vx[i] = snap.velocity_m_per_s[i].x();
@@ -459,10 +511,15 @@ RunSummary run_fresh(Config c, const RunOptions& opt) {
   return drive(e, c, opt.out_dir, info, opt, true);
 }
 
-RunSummary run_resume(const fs::path& dir, const std::optional<Config>& check, const RunOptions& opt) {
+RunSummary run_resume(const fs::path& dir,
+                      const std::optional<Config>& check,
+                      const RunOptions& opt) {
   const fs::path cfg_path = dir / "config.toml";
-  if (!fs::exists(cfg_path)) throw InputError("--resume " + dir.string() + ": no config.toml (not a simulate run folder)");
-  if (fs::exists(dir / "particles.h5")) throw InputError("--resume " + dir.string() + ": the run is already complete (particles.h5 exists)");
+  if (!fs::exists(cfg_path))
+    throw InputError("--resume " + dir.string() + ": no config.toml (not a simulate run folder)");
+  if (fs::exists(dir / "particles.h5"))
+    throw InputError("--resume " + dir.string() +
+                     ": the run is already complete (particles.h5 exists)");
   Config c;
   load_toml_file(c, cfg_path);
   if (check) {
@@ -470,13 +527,15 @@ RunSummary run_resume(const fs::path& dir, const std::optional<Config>& check, c
     std::string la, lb;
     while (std::getline(a, la) && std::getline(b, lb)) {
       if (la != lb) {
-        throw InputError("--resume " + dir.string() + ": the given config differs from " + cfg_path.string() +
-                         " (" + la.substr(0, la.find("  [")) + " vs " + lb.substr(0, lb.find("  [")) + ")");
+        throw InputError("--resume " + dir.string() + ": the given config differs from " +
+                         cfg_path.string() + " (" + la.substr(0, la.find("  [")) + " vs " +
+                         lb.substr(0, lb.find("  [")) + ")");
       }
     }
   }
   const fs::path ck = dir / "checkpoint.bin";
-  if (!fs::exists(ck)) throw InputError("--resume " + dir.string() + ": no checkpoint.bin to resume from");
+  if (!fs::exists(ck))
+    throw InputError("--resume " + dir.string() + ": no checkpoint.bin to resume from");
   const CheckpointInfo head = peek_checkpoint(ck, nullptr);
   if (head.config_hash != config_hash(c))
     throw InputError(ck.string() + ": made with another config than " + cfg_path.string());
@@ -496,7 +555,8 @@ RunSummary run_resume(const fs::path& dir, const std::optional<Config>& check, c
   }
   for (std::int64_t k = 1; k <= info.part_count; ++k)
     if (!fs::exists(parts / part_name(k)))
-      throw InputError("--resume " + dir.string() + ": snapshot part " + part_name(k) + " is missing");
+      throw InputError("--resume " + dir.string() + ": snapshot part " + part_name(k) +
+                       " is missing");
   return drive(e, c, dir, info, opt, false);
 }
 

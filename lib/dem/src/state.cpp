@@ -5,13 +5,30 @@ namespace fingering::dem {
 void ParticleState::resize(std::size_t n) {
   id.resize(n);
   species.resize(n);
-  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius,
-                  &mass, &inv_mass, &inv_inertia})
+  for (auto* v : {&x,
+                  &y,
+                  &z,
+                  &vx,
+                  &vy,
+                  &vz,
+                  &wx,
+                  &wy,
+                  &wz,
+                  &fx,
+                  &fy,
+                  &fz,
+                  &tx,
+                  &ty,
+                  &tz,
+                  &radius,
+                  &mass,
+                  &inv_mass,
+                  &inv_inertia})
     v->resize(n, 0.0);
 }
 
-void ParticleState::push(std::int64_t pid, std::uint8_t sp, double px, double py, double pz,
-                         double r, double m) {
+void ParticleState::push(
+    std::int64_t pid, std::uint8_t sp, double px, double py, double pz, double r, double m) {
   const std::size_t n = size();
   resize(n + 1);
   id[n] = pid;

@@ -105,7 +105,13 @@ TEST(DemNeighborList, FindsEveryContactFoundByBruteForce) {
     std::mt19937_64 rng(11);
     for (int i = 0; i < 400; ++i) {
       const double r = 0.0004 * (1 + 0.2 * uniform01(rng));
-      s.push(i + 1, 0, g.width * uniform01(rng), g.depth * uniform01(rng), g.height * uniform01(rng), r, 1e-6);
+      s.push(i + 1,
+             0,
+             g.width * uniform01(rng),
+             g.depth * uniform01(rng),
+             g.height * uniform01(rng),
+             r,
+             1e-6);
     }
     const double skin = 1e-4;
     NeighborList l;
@@ -115,7 +121,8 @@ TEST(DemNeighborList, FindsEveryContactFoundByBruteForce) {
       for (std::size_t j = i + 1; j < s.size(); ++j) {
         double dx = s.x[i] - s.x[j];
         if (periodic) dx -= g.width * std::round(dx / g.width);
-        const double d = std::sqrt(dx * dx + (s.y[i] - s.y[j]) * (s.y[i] - s.y[j]) + (s.z[i] - s.z[j]) * (s.z[i] - s.z[j]));
+        const double d = std::sqrt(dx * dx + (s.y[i] - s.y[j]) * (s.y[i] - s.y[j]) +
+                                   (s.z[i] - s.z[j]) * (s.z[i] - s.z[j]));
         if (d < s.radius[i] + s.radius[j] + skin) {
           ++brute;
           const auto b = l.pair_j.begin() + static_cast<std::ptrdiff_t>(l.pair_offset[i]);

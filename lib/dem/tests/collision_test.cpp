@@ -93,8 +93,10 @@ Oblique oblique(double e, double mu, double vn0, double vt0) {
   bool touched = false;
   for (int k = 0; k < 40000; ++k) {
     eng.step();
-    if (st.z[0] < r) touched = true;
-    else if (touched) break;
+    if (st.z[0] < r)
+      touched = true;
+    else if (touched)
+      break;
   }
   EXPECT_TRUE(touched);
   return {st.vx[0], st.vz[0], st.wy[0]};

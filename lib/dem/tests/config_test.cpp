@@ -1,10 +1,11 @@
+#include "fingering/dem/config.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <functional>
 
 #include "fingering/core/error.hpp"
-#include "fingering/dem/config.hpp"
 
 namespace fingering::dem {
 namespace {
@@ -20,16 +21,30 @@ std::string message_of(const std::function<void()>& f) {
 
 TEST(DemConfig, RequiredKeysExist) {
   const auto keys = known_keys();
-  for (const char* k : {"duration_s", "dt_s", "snapshot_interval_s", "checkpoint_interval_s", "seed", "threads",
-                        "gravity_m_per_s2", "container.width_m", "container.depth_m", "container.height_m",
-                        "vibration.amplitude_m", "vibration.frequency_hz", "contact.youngs_modulus_pa",
-                        "contact.poisson_ratio", "contact.restitution", "contact.friction", "contact.rolling_friction"})
+  for (const char* k : {"duration_s",
+                        "dt_s",
+                        "snapshot_interval_s",
+                        "checkpoint_interval_s",
+                        "seed",
+                        "threads",
+                        "gravity_m_per_s2",
+                        "container.width_m",
+                        "container.depth_m",
+                        "container.height_m",
+                        "vibration.amplitude_m",
+                        "vibration.frequency_hz",
+                        "contact.youngs_modulus_pa",
+                        "contact.poisson_ratio",
+                        "contact.restitution",
+                        "contact.friction",
+                        "contact.rolling_friction"})
     EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
 }
 
 TEST(DemConfig, UnknownKeyNamesTheClosest) {
   Config c;
-  const std::string m = message_of([&] { load_toml_text(c, "[contact]\nfricton = 0.2\n", "run.toml"); });
+  const std::string m =
+      message_of([&] { load_toml_text(c, "[contact]\nfricton = 0.2\n", "run.toml"); });
   EXPECT_NE(m.find("run.toml:2"), std::string::npos) << m;
   EXPECT_NE(m.find("contact.fricton"), std::string::npos) << m;
   EXPECT_NE(m.find("contact.friction"), std::string::npos) << m;
@@ -39,9 +54,12 @@ TEST(DemConfig, UnknownKeyNamesTheClosest) {
 
 TEST(DemConfig, TypesAndRangesAreChecked) {
   Config c;
-  EXPECT_NE(message_of([&] { load_toml_text(c, "seed = \"x\"\n", "a.toml"); }).find("seed"), std::string::npos);
-  EXPECT_NE(message_of([&] { apply_set(c, "container.width_m=-0.1"); }).find("container.width_m"), std::string::npos);
-  EXPECT_NE(message_of([&] { apply_set(c, "contact.restitution=1.5"); }).find("outside"), std::string::npos);
+  EXPECT_NE(message_of([&] { load_toml_text(c, "seed = \"x\"\n", "a.toml"); }).find("seed"),
+            std::string::npos);
+  EXPECT_NE(message_of([&] { apply_set(c, "container.width_m=-0.1"); }).find("container.width_m"),
+            std::string::npos);
+  EXPECT_NE(message_of([&] { apply_set(c, "contact.restitution=1.5"); }).find("outside"),
+            std::string::npos);
   apply_set(c, "contact.friction=0.1");
   EXPECT_EQ(c.contact_friction, 0.1);
   load_toml_text(c, "duration_s = 2\n[vibration]\nfrequency_hz = 25.0\n", "b.toml");

@@ -8,7 +8,9 @@
 
 namespace fingering::dem::testing {
 
-inline double sphere_mass(double r, double rho) { return rho * 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+inline double sphere_mass(double r, double rho) {
+  return rho * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+}
 
 /// Parameters for one species (type 1) of the paper's heavy beads, walls of the same material,
 /// no gravity, a 0.1 m box with no vibration.

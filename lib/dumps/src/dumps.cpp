@@ -19,7 +19,8 @@ int cells_along(double extent_m, double cell_m, int at_least) {
 
 }  // namespace
 
-SnapshotAnalysis analyse_snapshot(const particles::Frame& frame, const particles::Box& region,
+SnapshotAnalysis analyse_snapshot(const particles::Frame& frame,
+                                  const particles::Box& region,
                                   const SnapshotOptions& o) {
   const particles::Snapshot& s = frame.snapshot;
   particles::require_columns(s, {"x", "y", "z", "radius"}, "phases and coarse-graining");
@@ -30,8 +31,8 @@ SnapshotAnalysis analyse_snapshot(const particles::Frame& frame, const particles
   const auto heavy = phases::classify(s, o.rule);
   const auto& box = region;
   if (o.interface == InterfaceMethod::kParticles) {
-    const auto pi = phases::particle_interface(s, heavy, o.column_m, o.bin_m, box.lo.x(),
-                                               box.hi.x(), box.lo.z(), box.hi.z());
+    const auto pi = phases::particle_interface(
+        s, heavy, o.column_m, o.bin_m, box.lo.x(), box.hi.x(), box.lo.z(), box.hi.z());
     r.x_m = pi.x_m;
     r.z_m = pi.z_m;
     r.valid = pi.valid;
@@ -66,8 +67,9 @@ SnapshotAnalysis analyse_snapshot(const particles::Frame& frame, const particles
     }
   }
   if (zn == 0) {
-    throw InputError(s.source + ": no interface between heavy and light particles (check which "
-                                "types are heavy and which light)");
+    throw InputError(s.source +
+                     ": no interface between heavy and light particles (check which "
+                     "types are heavy and which light)");
   }
   r.interface_height_m = zsum / static_cast<double>(zn);
 
@@ -96,8 +98,24 @@ Analysis analyse(particles::SnapshotSource& source, const Options& options, Prog
   std::optional<particles::Box> region;
   SnapshotOptions so = options.snapshot;
   particles::Frame frame;
+  double first_time = std::numeric_limits<double>::infinity();
   while (source.next(frame)) {
     if (!region) region = phases::analysis_region(frame.snapshot);
+    if (frame.snapshot.time_s < first_time) {
+      // The phases at the start, for the swapped-types check.
+      first_time = frame.snapshot.time_s;
+      const auto heavy = phases::classify(frame.snapshot, so.rule);
+      double zh = 0, zl = 0;
+      std::size_t nh = 0, nl = 0;
+      for (std::size_t i = 0; i < heavy.size(); ++i) {
+        (heavy[i] ? zh : zl) += frame.snapshot.position_m[i].z();
+        ++(heavy[i] ? nh : nl);
+      }
+      a.heavy_mean_z_at_start_m = nh ? zh / static_cast<double>(nh) : 0;
+      a.light_mean_z_at_start_m = nl ? zl / static_cast<double>(nl) : 0;
+      a.heavy_below_light_at_start =
+          nh && nl && a.heavy_mean_z_at_start_m < a.light_mean_z_at_start_m;
+    }
     a.snapshots.push_back(analyse_snapshot(frame, *region, so));
     if (progress) progress->advance();
   }
@@ -109,8 +127,8 @@ Analysis analyse(particles::SnapshotSource& source, const Options& options, Prog
                      " snapshot(s); the growth analysis needs a time series");
   }
   // Shells sort dump.10000 before dump.2000: order by time.
-  std::stable_sort(rs.begin(), rs.end(),
-                   [](const auto& x, const auto& y) { return x.time_s < y.time_s; });
+  std::stable_sort(
+      rs.begin(), rs.end(), [](const auto& x, const auto& y) { return x.time_s < y.time_s; });
   for (std::size_t i = 1; i < rs.size(); ++i) {
     if (!(rs[i].time_s > rs[i - 1].time_s)) {
       throw InputError(rs[i].source + ": snapshot time " + std::to_string(rs[i].time_s) +
@@ -137,6 +155,8 @@ Analysis analyse(particles::SnapshotSource& source, const Options& options, Prog
   InterfaceHistory& h = a.history;
   h.x_m = rs[0].x_m;
   h.box_width_m = rs[0].box_width_m;
+  // Periodic in x: the box modes; between side walls: the wall modes (growth's automatic basis).
+  h.periodic_x = region->periodic[0];
   for (const auto& r : rs) {
     h.time_s.push_back(r.time_s);
     h.z_m.insert(h.z_m.end(), r.z_m.begin(), r.z_m.end());
@@ -161,8 +181,8 @@ Analysis analyse(particles::SnapshotSource& source, const Options& options, Prog
   a.solid_fraction_mean = sf / static_cast<double>(S);
   std::optional<double> onset;
   if (const auto* kc = a.growth.growth.kc()) onset = kc->onset_s;
-  a.yield = theory::yield_series(options.analysis.bed, h.time_s, a.pressure_interface_pa,
-                                 a.lambda_c_m, onset, options.yield);
+  a.yield = theory::yield_series(
+      options.analysis.bed, h.time_s, a.pressure_interface_pa, a.lambda_c_m, onset, options.yield);
 
   if (options.time_average) {
     // Mass-weighted velocity, pressure from the mean stress: for steady or statistically

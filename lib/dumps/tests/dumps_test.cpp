@@ -101,7 +101,8 @@ TEST(DumpsAnalysis, FindsTheGrowingModeFromAnInMemorySource) {
   }
   // No contacts anywhere: no Y, and the reason says so.
   EXPECT_FALSE(a.yield.available);
-  EXPECT_EQ(a.yield.note, "no contact forces for any snapshot: no contact stress, no yield parameter");
+  EXPECT_EQ(a.yield.note,
+            "no contact forces for any snapshot: no contact stress, no yield parameter");
   EXPECT_TRUE(std::isnan(a.pressure_interface_pa[0]));
   // A lattice bed is closely packed in x-z: phi of one layer of spheres in a 6 mm slab.
   EXPECT_GT(a.solid_fraction_mean, 0.0);

@@ -21,25 +21,30 @@ void require_positive(double value, const char* key, const char* unit) {
 
 }  // namespace
 
-void validate(const GasOptions& options, const Eigen::Vector3d& container_extent_m,
-              double largest_particle_diameter_m, double dem_dt_s) {
+void validate(const GasOptions& options,
+              const Eigen::Vector3d& container_extent_m,
+              double largest_particle_diameter_m,
+              double dem_dt_s) {
   require_positive(options.density_kg_per_m3, "gas.density_kg_per_m3", "kg/m^3");
   require_positive(options.viscosity_pa_s, "gas.viscosity_pa_s", "Pa s");
   require_positive(options.outlet_pressure_pa, "gas.outlet_pressure_pa", "Pa (absolute)");
   const double u = options.inlet_velocity_m_per_s;
   if (!std::isfinite(u) || u < 0.0 || u > kMaxInletVelocity_m_per_s) {
     std::ostringstream msg;
-    msg << "gas.inlet_velocity_m_per_s = " << u << ": expected an upward superficial velocity in [0, "
-        << kMaxInletVelocity_m_per_s << "] m/s (the gas is incompressible, Mach << 1)";
+    msg << "gas.inlet_velocity_m_per_s = " << u
+        << ": expected an upward superficial velocity in [0, " << kMaxInletVelocity_m_per_s
+        << "] m/s (the gas is incompressible, Mach << 1)";
     throw InputError(msg.str());
   }
   // Throws for a cell size that is not positive or does not divide the container.
   (void)make_grid(container_extent_m, options.cell_size_m, false);
-  if (std::isfinite(largest_particle_diameter_m) && options.cell_size_m < largest_particle_diameter_m) {
+  if (std::isfinite(largest_particle_diameter_m) &&
+      options.cell_size_m < largest_particle_diameter_m) {
     std::ostringstream msg;
-    msg << "gas.cell_size_m = " << options.cell_size_m << " m is smaller than the largest particle ("
-        << largest_particle_diameter_m
-        << " m); expected cells larger than particles: the unresolved CFD-DEM model averages the gas over "
+    msg << "gas.cell_size_m = " << options.cell_size_m
+        << " m is smaller than the largest particle (" << largest_particle_diameter_m
+        << " m); expected cells larger than particles: the unresolved CFD-DEM model averages the "
+           "gas over "
            "cells holding several particles (the drag law needs a local void fraction)";
     throw InputError(msg.str());
   }
@@ -49,8 +54,9 @@ void validate(const GasOptions& options, const Eigen::Vector3d& container_extent
   const double steps = std::round(ratio);
   if (steps < 1.0 || std::abs(ratio - steps) > 1e-9 * steps) {
     std::ostringstream msg;
-    msg << "gas.coupling_interval_s = " << options.coupling_interval_s << " s is not a whole multiple of dt_s = "
-        << dem_dt_s << " s (" << ratio << " steps); expected an interval of a whole number >= 1 of DEM steps";
+    msg << "gas.coupling_interval_s = " << options.coupling_interval_s
+        << " s is not a whole multiple of dt_s = " << dem_dt_s << " s (" << ratio
+        << " steps); expected an interval of a whole number >= 1 of DEM steps";
     throw InputError(msg.str());
   }
 }

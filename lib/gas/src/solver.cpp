@@ -17,7 +17,8 @@ using Index3 = std::array<int, 3>;
 void check_size(Eigen::Index rows, std::size_t expected, const char* what) {
   if (static_cast<std::size_t>(rows) != expected) {
     std::ostringstream msg;
-    msg << "gas solver: " << what << " has " << rows << " values, expected one per cell (" << expected << ")";
+    msg << "gas solver: " << what << " has " << rows << " values, expected one per cell ("
+        << expected << ")";
     throw InputError(msg.str());
   }
 }
@@ -27,7 +28,8 @@ void check_void_fraction(const CellField& eps, std::size_t cells) {
   for (Eigen::Index c = 0; c < eps.size(); ++c) {
     if (!(eps[c] > 0.0 && eps[c] <= 1.0)) {
       std::ostringstream msg;
-      msg << "gas solver: void fraction " << eps[c] << " in cell " << c << ", expected a value in (0, 1]";
+      msg << "gas solver: void fraction " << eps[c] << " in cell " << c
+          << ", expected a value in (0, 1]";
       throw InputError(msg.str());
     }
   }
@@ -47,25 +49,28 @@ Solver::Solver(const Grid& grid, const SolverOptions& options, const CellField& 
   }
   check_void_fraction(void_fraction, grid.cells());
   p_ = CellField::Constant(static_cast<Eigen::Index>(grid.cells()), options.outlet_pressure_pa);
-  for (int a = 0; a < 3; ++a) u_[std::size_t(a)] = Eigen::ArrayXd::Zero(static_cast<Eigen::Index>(grid.faces(a)));
+  for (int a = 0; a < 3; ++a)
+    u_[std::size_t(a)] = Eigen::ArrayXd::Zero(static_cast<Eigen::Index>(grid.faces(a)));
 }
 
 Solver::FaceKind Solver::face_kind(int axis, int i) const {
-  if (grid_.periodic(axis)) return FaceKind::Interior;
+  if (grid_.periodic(axis)) return FaceKind::kInterior;
   const int n = grid_.n[std::size_t(axis)];
   if (axis == 2) {
-    if (i == 0) return FaceKind::Inlet;
-    if (i == n) return FaceKind::Outlet;
-    return FaceKind::Interior;
+    if (i == 0) return FaceKind::kInlet;
+    if (i == n) return FaceKind::kOutlet;
+    return FaceKind::kInterior;
   }
-  return (i == 0 || i == n) ? FaceKind::Wall : FaceKind::Interior;
+  return (i == 0 || i == n) ? FaceKind::kWall : FaceKind::kInterior;
 }
 
 StepReport Solver::step(const StepInput& in) {
   const Grid& g = grid_;
   const std::size_t N = g.cells();
-  if (!(in.dt_s > 0.0) || !std::isfinite(in.dt_s)) throw InputError("gas solver: expected a finite dt > 0 s");
-  if (in.void_fraction == nullptr) throw InputError("gas solver: the step needs a void fraction field");
+  if (!(in.dt_s > 0.0) || !std::isfinite(in.dt_s))
+    throw InputError("gas solver: expected a finite dt > 0 s");
+  if (in.void_fraction == nullptr)
+    throw InputError("gas solver: the step needs a void fraction field");
   const CellField& eps1 = *in.void_fraction;
   check_void_fraction(eps1, N);
   const CellField zeros = CellField::Zero(static_cast<Eigen::Index>(N));
@@ -118,11 +123,13 @@ StepReport Solver::step(const StepInput& in) {
     mflux[std::size_t(d)].resize(static_cast<Eigen::Index>(g.faces(d)));
     const double A = g.face_area_m2(d);
     for_faces(d, [&](const Index3& f, std::size_t fi) {
-      mflux[std::size_t(d)][Eigen::Index(fi)] = rho * A * face_mean(eps_, face_cells(d, f)) * u_[std::size_t(d)][Eigen::Index(fi)];
+      mflux[std::size_t(d)][Eigen::Index(fi)] =
+          rho * A * face_mean(eps_, face_cells(d, f)) * u_[std::size_t(d)][Eigen::Index(fi)];
     });
   }
 
-  // 1. Predictor: u_hat = [eps rho/dt u - conv + visc + eps rho g + f - eps grad p_old] / (eps rho/dt + K).
+  // 1. Predictor: u_hat = [eps rho/dt u - conv + visc + eps rho g + f - eps grad p_old] / (eps
+  // rho/dt + K).
   std::array<Eigen::ArrayXd, 3> uhat, coef, epsf;
   for (int d = 0; d < 3; ++d) {
     const std::size_t du = std::size_t(d);
@@ -137,11 +144,11 @@ StepReport Solver::step(const StepInput& in) {
       const double ef = face_mean(eps1, fc);
       epsf[du][fe] = ef;
       const FaceKind kind = face_kind(d, f[du]);
-      if (kind == FaceKind::Wall) {
+      if (kind == FaceKind::kWall) {
         uhat[du][fe] = 0.0;
         return;
       }
-      if (kind == FaceKind::Inlet) {
+      if (kind == FaceKind::kInlet) {
         uhat[du][fe] = in.inlet_velocity_m_per_s / ef;  // superficial -> interstitial
         return;
       }
@@ -170,7 +177,8 @@ StepReport Solver::step(const StepInput& in) {
             int count = 0;
             for (long c : {fc.c0, fc.c1}) {
               if (c < 0) continue;
-              Index3 ci{int(c % g.n[0]), int((c / g.n[0]) % g.n[1]), int(c / (long(g.n[0]) * g.n[1]))};
+              Index3 ci{
+                  int(c % g.n[0]), int((c / g.n[0]) % g.n[1]), int(c / (long(g.n[0]) * g.n[1]))};
               if (s > 0) ci[eu] += 1;
               if (g.periodic(e)) ci[eu] %= g.n[eu];
               sum += mflux[eu][Eigen::Index(g.face(e, ci[0], ci[1], ci[2]))];
@@ -184,7 +192,7 @@ StepReport Solver::step(const StepInput& in) {
             if (outside && !g.periodic(e)) {
               // Ghost value: mirror for no-slip walls and the inlet (no tangential gas velocity at
               // the distributor), copy for slip walls and the outlet (zero gradient).
-              const bool mirror = e == 2 ? s < 0 : options_.walls == WallType::NoSlip;
+              const bool mirror = e == 2 ? s < 0 : options_.walls == WallType::kNoSlip;
               unb = mirror ? -uf : uf;
             } else {
               const std::size_t nbi = g.face(d, nb[0], nb[1], nb[2]);
@@ -197,15 +205,15 @@ StepReport Solver::step(const StepInput& in) {
         }
       }
       double grad_p;
-      if (kind == FaceKind::Outlet)
+      if (kind == FaceKind::kOutlet)
         grad_p = (p_out - p_[fc.c0]) / (0.5 * g.spacing_m[d]);
       else
         grad_p = (p_[fc.c1] - p_[fc.c0]) / g.spacing_m[d];
       const double Kf = face_mean(K, fc);
       const double Sf = face_mean(S.col(d), fc);
       const double a = ef * rho / dt + Kf;
-      const double rhs = ef * rho / dt * uf + (visc - conv) / V + ef * rho * in.body_acceleration_m_per_s2[d] + Sf -
-                         ef * grad_p;
+      const double rhs = ef * rho / dt * uf + (visc - conv) / V +
+                         ef * rho * in.body_acceleration_m_per_s2[d] + Sf - ef * grad_p;
       uhat[du][fe] = rhs / a;
       coef[du][fe] = ef / a;
     });
@@ -226,14 +234,15 @@ StepReport Solver::step(const StepInput& in) {
       if (fc.c0 >= 0) rhs[fc.c0] -= flux;
       if (fc.c1 >= 0) rhs[fc.c1] += flux;
       const FaceKind kind = face_kind(d, f[du]);
-      if (kind == FaceKind::Interior) {
+      if (kind == FaceKind::kInterior) {
         const double C = A * epsf[du][fe] * coef[du][fe] / g.spacing_m[d];
         triplets.emplace_back(fc.c0, fc.c0, C);
         triplets.emplace_back(fc.c1, fc.c1, C);
         triplets.emplace_back(fc.c0, fc.c1, -C);
         triplets.emplace_back(fc.c1, fc.c0, -C);
-      } else if (kind == FaceKind::Outlet) {
-        triplets.emplace_back(fc.c0, fc.c0, A * epsf[du][fe] * coef[du][fe] / (0.5 * g.spacing_m[d]));
+      } else if (kind == FaceKind::kOutlet) {
+        triplets.emplace_back(
+            fc.c0, fc.c0, A * epsf[du][fe] * coef[du][fe] / (0.5 * g.spacing_m[d]));
       }
     });
   }
@@ -263,13 +272,13 @@ StepReport Solver::step(const StepInput& in) {
       const FaceCells fc = face_cells(d, f);
       const FaceKind kind = face_kind(d, f[du]);
       double u = uhat[du][fe];
-      if (kind == FaceKind::Interior)
+      if (kind == FaceKind::kInterior)
         u -= coef[du][fe] * (phi[fc.c1] - phi[fc.c0]) / g.spacing_m[d];
-      else if (kind == FaceKind::Outlet)
+      else if (kind == FaceKind::kOutlet)
         u -= coef[du][fe] * (0.0 - phi[fc.c0]) / (0.5 * g.spacing_m[d]);
       u_[du][fe] = u;
-      if (kind == FaceKind::Inlet) report.inflow_kg_per_s += rho * A * epsf[du][fe] * u;
-      if (kind == FaceKind::Outlet) report.outflow_kg_per_s += rho * A * epsf[du][fe] * u;
+      if (kind == FaceKind::kInlet) report.inflow_kg_per_s += rho * A * epsf[du][fe] * u;
+      if (kind == FaceKind::kOutlet) report.outflow_kg_per_s += rho * A * epsf[du][fe] * u;
       report.courant = std::max(report.courant, std::abs(u) * dt / g.spacing_m[d]);
     });
   }
@@ -351,7 +360,9 @@ CellVectorField Solver::pressure_gradient() const {
   return out;
 }
 
-double Solver::gas_mass_kg() const { return options_.density_kg_per_m3 * grid_.cell_volume_m3() * eps_.sum(); }
+double Solver::gas_mass_kg() const {
+  return options_.density_kg_per_m3 * grid_.cell_volume_m3() * eps_.sum();
+}
 
 double Solver::stable_dt_s(double safety) const {
   const double nu = options_.viscosity_pa_s / options_.density_kg_per_m3;
@@ -369,8 +380,9 @@ void Solver::set_hydrostatic_pressure(const Eigen::Vector3d& body_acceleration_m
     for (int j = 0; j < grid_.n[1]; ++j)
       for (int i = 0; i < grid_.n[0]; ++i)
         p_[Eigen::Index(grid_.cell(i, j, k))] =
-            options_.outlet_pressure_pa +
-            options_.density_kg_per_m3 * body_acceleration_m_per_s2[2] * (grid_.cell_centre(i, j, k)[2] - top);
+            options_.outlet_pressure_pa + options_.density_kg_per_m3 *
+                                              body_acceleration_m_per_s2[2] *
+                                              (grid_.cell_centre(i, j, k)[2] - top);
 }
 
 }  // namespace fingering::gas

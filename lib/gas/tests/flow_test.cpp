@@ -21,7 +21,7 @@ TEST(GasFlow, EmptyColumnGivesPlugFlowAndHydrostaticPressure) {
   const Grid grid = make_grid({0.02, 0.005, 0.1}, 5e-3, false);  // 4 x 1 x 20 cells
   for (double eps : {1.0, 0.5}) {
     SolverOptions opt;
-    opt.walls = WallType::Slip;
+    opt.walls = WallType::kSlip;
     const CellField void_fraction = CellField::Constant(Eigen::Index(grid.cells()), eps);
     Solver solver(grid, opt, void_fraction);
     StepInput in;
@@ -37,7 +37,8 @@ TEST(GasFlow, EmptyColumnGivesPlugFlowAndHydrostaticPressure) {
     // p = p_out + rho g (top - z): uniform flow has no viscous stress, so only hydrostatics.
     for (int k = 0; k < grid.n[2]; ++k) {
       const double z = grid.cell_centre(0, 0, k)[2];
-      EXPECT_NEAR(test::layer_pressure(solver, k), 1.2e5 + 1.2 * kG * (0.1 - z), 1e-7) << "layer " << k;
+      EXPECT_NEAR(test::layer_pressure(solver, k), 1.2e5 + 1.2 * kG * (0.1 - z), 1e-7)
+          << "layer " << k;
     }
   }
 }
@@ -48,7 +49,7 @@ TEST(GasFlow, VibratingContainerFrameFeelsTheFrameAcceleration) {
   // once, so after each step dp/dz = rho (g_z - a_c(t)) everywhere, with w = U/eps unchanged.
   const Grid grid = make_grid({0.01, 0.005, 0.05}, 5e-3, false);
   SolverOptions opt;
-  opt.walls = WallType::Slip;
+  opt.walls = WallType::kSlip;
   const CellField eps = CellField::Constant(Eigen::Index(grid.cells()), 0.8);
   Solver solver(grid, opt, eps);
   StepInput in;
@@ -62,7 +63,8 @@ TEST(GasFlow, VibratingContainerFrameFeelsTheFrameAcceleration) {
     in.body_acceleration_m_per_s2 = {0.0, 0.0, -kG - a_c};
     solver.step(in);
     if (s < 20) continue;
-    const double dpdz = (test::layer_pressure(solver, 8) - test::layer_pressure(solver, 1)) / (7 * 5e-3);
+    const double dpdz =
+        (test::layer_pressure(solver, 8) - test::layer_pressure(solver, 1)) / (7 * 5e-3);
     ASSERT_NEAR(dpdz, 1.2 * (-kG - a_c), 1e-6) << "t = " << t;
     ASSERT_NEAR(solver.face_velocity(2)[Eigen::Index(grid.face(2, 1, 0, 5))], 1.13 / 0.8, 1e-9);
   }
@@ -92,10 +94,13 @@ TEST(GasFlow, PlanePoiseuilleBetweenNoSlipWalls) {
   // 1.5 viscous times D^2 / nu: the slowest transient has decayed by exp(-1.5 pi^2) ~ 4e-7.
   const int steps = static_cast<int>(1.5 * D * D * rho / mu / in.dt_s);
   for (int s = 0; s < steps; ++s) solver.step(in);
-  const double dpdz = (test::layer_pressure(solver, 24) - test::layer_pressure(solver, 14)) / (10 * h);
+  const double dpdz =
+      (test::layer_pressure(solver, 24) - test::layer_pressure(solver, 14)) / (10 * h);
   // The viscous part alone (hydrostatics removed): 12 cells across the gap give it to ~1.5 %.
   const double viscous = -dpdz - rho * kG, expected = 12.0 * mu * U / (D * D);
-  std::printf("Poiseuille: viscous -dp/dz %.5f Pa/m, expected %.5f Pa/m (ratio %.5f)\n", viscous, expected,
+  std::printf("Poiseuille: viscous -dp/dz %.5f Pa/m, expected %.5f Pa/m (ratio %.5f)\n",
+              viscous,
+              expected,
               viscous / expected);
   EXPECT_NEAR(viscous / expected, 1.0, 0.02);
   // The MAC wall ghost (u_ghost = -u_1, wall half a cell away) makes the exact discrete solution
@@ -116,7 +121,7 @@ TEST(GasFlow, DarcyLayerPressureDropIsExact) {
   // so eps dp/dz = -K U/eps - eps rho g, i.e. -dp/dz = K U / eps^2 + rho g inside the layer.
   const Grid grid = make_grid({0.02, 0.01, 0.1}, 5e-3, false);
   SolverOptions opt;
-  opt.walls = WallType::Slip;
+  opt.walls = WallType::kSlip;
   CellField eps = CellField::Ones(Eigen::Index(grid.cells()));
   CellField K = CellField::Zero(Eigen::Index(grid.cells()));
   const double K_bed = 2932.0 * 0.6;  // phi beta of the reference bed, kg/(m^3 s)
@@ -133,7 +138,8 @@ TEST(GasFlow, DarcyLayerPressureDropIsExact) {
   in.drag_coefficient = &K;
   in.inlet_velocity_m_per_s = 0.5;
   test::run_to_steady(solver, in, 1e-10, 2000);
-  const double dpdz = (test::layer_pressure(solver, 12) - test::layer_pressure(solver, 6)) / (6 * 5e-3);
+  const double dpdz =
+      (test::layer_pressure(solver, 12) - test::layer_pressure(solver, 6)) / (6 * 5e-3);
   EXPECT_NEAR(-dpdz, K_bed * 0.5 / (0.4 * 0.4) + 1.2 * kG, 1e-6 * K_bed);
 }
 
@@ -150,12 +156,16 @@ TEST(GasFlow, MassIsConservedToRoundOffWithMovingVoidFraction) {
           const Eigen::Vector3d c = grid.cell_centre(i, j, k);
           eps[Eigen::Index(grid.cell(i, j, k))] =
               0.6 + 0.1 * std::sin(7.0 * t) +
-              0.2 * std::sin(2 * std::numbers::pi * (c[2] / 0.05 - 3.0 * t)) * std::cos(c[0] / 0.03 * 3.0 + 5 * t);
+              0.2 * std::sin(2 * std::numbers::pi * (c[2] / 0.05 - 3.0 * t)) *
+                  std::cos(c[0] / 0.03 * 3.0 + 5 * t);
         }
     return eps;
   };
   // A bed-like drag coefficient that follows the solid fraction (Koch-Hill-sized, ~5e3).
-  auto drag = [&](const CellField& eps) { CellField K = 2e4 * (1.0 - eps); return K; };
+  auto drag = [&](const CellField& eps) {
+    CellField K = 2e4 * (1.0 - eps);
+    return K;
+  };
   Solver solver(grid, opt, field(0.0));
   const double dt = 2e-3;
   double mass_change = 0.0, net_flux = 0.0;
@@ -184,8 +194,9 @@ TEST(GasFlow, MassIsConservedToRoundOffWithMovingVoidFraction) {
 
 TEST(GasFlow, VeryStrongDragStaysStable) {
   // K dt / rho ~ 4e3 (the paper's densest heavy bed, eps 0.35 at 1.13 m/s, has phi beta ~ 7e3,
-  // K dt / rho ~ 3; this is 1500 times stiffer) in a bed layer whose void fraction jumps from 1 to 0.35 and moves in time:
-  // an explicit drag would blow up in one step; the point-implicit one must give the Darcy limit.
+  // K dt / rho ~ 3; this is 1500 times stiffer) in a bed layer whose void fraction jumps from 1 to
+  // 0.35 and moves in time: an explicit drag would blow up in one step; the point-implicit one must
+  // give the Darcy limit.
   const Grid grid = make_grid({0.02, 0.01, 0.08}, 5e-3, false);
   SolverOptions opt;
   const double K_bed = 1e7, dt = 5e-4;
@@ -217,7 +228,8 @@ TEST(GasFlow, VeryStrongDragStaysStable) {
   // Inside the bed the gas moves at U/eps and the pressure drop is K U / eps^2 (+ rho g).
   const double w = solver.face_velocity(2)[Eigen::Index(grid.face(2, 1, 1, 5))];
   EXPECT_NEAR(w, 1.13 / 0.35, 1e-6);
-  const double dpdz = (test::layer_pressure(solver, 6) - test::layer_pressure(solver, 3)) / (3 * 5e-3);
+  const double dpdz =
+      (test::layer_pressure(solver, 6) - test::layer_pressure(solver, 3)) / (3 * 5e-3);
   EXPECT_NEAR(-dpdz / (K_bed * 1.13 / (0.35 * 0.35)), 1.0, 1e-6);
   EXPECT_GT(K_bed * dt / opt.density_kg_per_m3, 1e3);
 }

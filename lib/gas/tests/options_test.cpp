@@ -1,4 +1,6 @@
 // The paper's defaults and the one-line errors for bad gas settings.
+#include "fingering/gas/options.hpp"
+
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -6,14 +8,15 @@
 
 #include "fingering/core/error.hpp"
 #include "fingering/gas/grid.hpp"
-#include "fingering/gas/options.hpp"
 
 namespace fingering::gas {
 namespace {
 
 const Eigen::Vector3d kPaperBox{0.2, 0.01, 0.2};
 
-std::string error_of(const GasOptions& o, double d_max = 1.7e-3 * 1.1, double dt = 1e-5,
+std::string error_of(const GasOptions& o,
+                     double d_max = 1.7e-3 * 1.1,
+                     double dt = 1e-5,
                      const Eigen::Vector3d& box = kPaperBox) {
   try {
     validate(o, box, d_max, dt);
@@ -42,9 +45,12 @@ TEST(GasOptions, CellSizeMustDivideTheContainer) {
   GasOptions o;
   o.cell_size_m = 3e-3;  // 0.01 / 0.003 = 3.33
   const std::string e = error_of(o);
-  EXPECT_NE(e.find("gas.cell_size_m = 0.003 m does not divide container.width_m = 0.2 m"), std::string::npos) << e;
+  EXPECT_NE(e.find("gas.cell_size_m = 0.003 m does not divide container.width_m = 0.2 m"),
+            std::string::npos)
+      << e;
   o.cell_size_m = -1.0;
-  EXPECT_NE(error_of(o).find("gas.cell_size_m = -1: expected a finite cell size > 0 m"), std::string::npos);
+  EXPECT_NE(error_of(o).find("gas.cell_size_m = -1: expected a finite cell size > 0 m"),
+            std::string::npos);
   EXPECT_EQ(error_of(o).find('\n'), std::string::npos);
 }
 
@@ -52,7 +58,8 @@ TEST(GasOptions, CellMustBeLargerThanTheLargestParticle) {
   GasOptions o;
   o.cell_size_m = 1e-3;
   const std::string e = error_of(o, 1.87e-3);
-  EXPECT_NE(e.find("gas.cell_size_m = 0.001 m is smaller than the largest particle (0.00187 m)"), std::string::npos)
+  EXPECT_NE(e.find("gas.cell_size_m = 0.001 m is smaller than the largest particle (0.00187 m)"),
+            std::string::npos)
       << e;
   EXPECT_NE(e.find("unresolved"), std::string::npos);
   EXPECT_EQ(e.find('\n'), std::string::npos);
@@ -61,7 +68,8 @@ TEST(GasOptions, CellMustBeLargerThanTheLargestParticle) {
 TEST(GasOptions, InletVelocityMustBeUpwardAndPlausible) {
   GasOptions o;
   o.inlet_velocity_m_per_s = -0.1;
-  EXPECT_NE(error_of(o).find("gas.inlet_velocity_m_per_s = -0.1: expected an upward superficial velocity in [0, 50] m/s"),
+  EXPECT_NE(error_of(o).find("gas.inlet_velocity_m_per_s = -0.1: expected an upward superficial "
+                             "velocity in [0, 50] m/s"),
             std::string::npos);
   o.inlet_velocity_m_per_s = 1130.0;  // mm/s typed as m/s
   EXPECT_NE(error_of(o).find("gas.inlet_velocity_m_per_s = 1130"), std::string::npos);
@@ -73,7 +81,8 @@ TEST(GasOptions, CouplingIntervalMustBeAMultipleOfDt) {
   GasOptions o;
   o.coupling_interval_s = 5.5e-5;
   const std::string e = error_of(o, 1.87e-3, 1e-5);
-  EXPECT_NE(e.find("gas.coupling_interval_s = 5.5e-05 s is not a whole multiple of dt_s = 1e-05 s"), std::string::npos)
+  EXPECT_NE(e.find("gas.coupling_interval_s = 5.5e-05 s is not a whole multiple of dt_s = 1e-05 s"),
+            std::string::npos)
       << e;
   o.coupling_interval_s = 5e-6;  // shorter than one DEM step
   EXPECT_NE(error_of(o, 1.87e-3, 1e-5).find("not a whole multiple"), std::string::npos);
@@ -84,7 +93,8 @@ TEST(GasOptions, CouplingIntervalMustBeAMultipleOfDt) {
 TEST(GasOptions, PhysicalConstantsMustBePositive) {
   GasOptions o;
   o.density_kg_per_m3 = 0.0;
-  EXPECT_NE(error_of(o).find("gas.density_kg_per_m3 = 0: expected a finite value > 0 kg/m^3"), std::string::npos);
+  EXPECT_NE(error_of(o).find("gas.density_kg_per_m3 = 0: expected a finite value > 0 kg/m^3"),
+            std::string::npos);
   o = GasOptions{};
   o.viscosity_pa_s = -1e-5;
   EXPECT_NE(error_of(o).find("gas.viscosity_pa_s = -1e-05"), std::string::npos);

@@ -12,11 +12,14 @@ namespace {
 
 double eq8_rate(const theory::Bed& bed, double eta_light, double ratio, double k_per_m) {
   const theory::Bed b = theory::with_viscosities(bed, ratio * eta_light, eta_light);
-  return theory::growth_rate(theory::Model::Eq8, b, 2.0 * std::numbers::pi * k_per_m).n;
+  return theory::growth_rate(theory::Model::kEq8, b, 2.0 * std::numbers::pi * k_per_m).n;
 }
 
-double chi2_at(const std::vector<DispersionPoint>& pts, const theory::Bed& bed, double eta_light,
-               double ratio, double min_rel) {
+double chi2_at(const std::vector<DispersionPoint>& pts,
+               const theory::Bed& bed,
+               double eta_light,
+               double ratio,
+               double min_rel) {
   double chi2 = 0;
   for (const auto& p : pts) {
     const double sigma = std::max(p.n_stderr_per_s, min_rel * std::abs(p.n_per_s) + 1e-12);
@@ -31,15 +34,18 @@ double chi2_at(const std::vector<DispersionPoint>& pts, const theory::Bed& bed, 
 std::vector<DispersionPoint> dispersion_data(const GrowthAnalysis& analysis) {
   std::vector<DispersionPoint> pts;
   for (const auto& m : analysis.modes) {
-    if (m.status == ModeStatus::Grew) pts.push_back({m.k_per_m, m.n_per_s, m.n_stderr_per_s});
+    if (m.status == ModeStatus::kGrew) pts.push_back({m.k_per_m, m.n_per_s, m.n_stderr_per_s});
   }
-  std::sort(pts.begin(), pts.end(),
-            [](const auto& a, const auto& b) { return a.k_per_m < b.k_per_m; });
+  std::sort(
+      pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.k_per_m < b.k_per_m; });
   return pts;
 }
 
-EtaFit evaluate_eq8(const std::vector<DispersionPoint>& pts, const theory::Bed& bed,
-                    double eta_light, double ratio, double min_rel) {
+EtaFit evaluate_eq8(const std::vector<DispersionPoint>& pts,
+                    const theory::Bed& bed,
+                    double eta_light,
+                    double ratio,
+                    double min_rel) {
   EtaFit f;
   f.ok = true;
   f.eta_light_pa_s = eta_light;
@@ -56,7 +62,8 @@ EtaFit evaluate_eq8(const std::vector<DispersionPoint>& pts, const theory::Bed& 
   return f;
 }
 
-EtaFit fit_eta_eq8(const std::vector<DispersionPoint>& pts, const theory::Bed& bed,
+EtaFit fit_eta_eq8(const std::vector<DispersionPoint>& pts,
+                   const theory::Bed& bed,
                    const EtaFitOptions& o) {
   EtaFit none;
   if (pts.empty()) {
@@ -114,8 +121,8 @@ EtaFit fit_eta_eq8(const std::vector<DispersionPoint>& pts, const theory::Bed& b
     }
   }
   if (x[0] <= lo + 1e-6 || x[0] >= hi - 1e-6) {
-    f.note = "fitted viscosity is at the search bound " +
-             std::to_string(std::pow(10.0, x[0])) + " Pa s: Eq. (8) cannot match these rates";
+    f.note = "fitted viscosity is at the search bound " + std::to_string(std::pow(10.0, x[0])) +
+             " Pa s: Eq. (8) cannot match these rates";
   }
   return f;
 }

@@ -1,6 +1,5 @@
 #include "fingering/growth/exponential_fit.hpp"
 
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,11 +14,11 @@ namespace fingering::growth {
 
 const char* to_string(ModeStatus s) {
   switch (s) {
-    case ModeStatus::Grew:
+    case ModeStatus::kGrew:
       return "grew";
-    case ModeStatus::NoGrowth:
+    case ModeStatus::kNoGrowth:
       return "no growth";
-    case ModeStatus::TooFewPoints:
+    case ModeStatus::kTooFewPoints:
       return "too few points";
   }
   return "?";
@@ -74,8 +73,14 @@ struct GlsInput {
 };
 
 // One GLS fit at fixed rho, starting from (c, n). Returns false when it cannot proceed.
-bool gls_at(const GlsInput& in, double rho, double& c, double& n, double& s2,
-            double cov[3], std::vector<double>* std_resid, double* reml = nullptr) {
+bool gls_at(const GlsInput& in,
+            double rho,
+            double& c,
+            double& n,
+            double& s2,
+            double cov[3],
+            std::vector<double>* std_resid,
+            double* reml = nullptr) {
   const std::size_t N = in.t.size();
   std::vector<double> e(N), j0(N), j1(N);
   auto whiten = [&](std::vector<double>& v) {
@@ -225,7 +230,9 @@ double unbiased_lag1(double r, std::size_t N, double max_rho) {
   return 0.5 * (lo + hi);
 }
 
-Gls fit_gls(const GlsInput& in, double max_rho, std::optional<double> fixed_rho = std::nullopt,
+Gls fit_gls(const GlsInput& in,
+            double max_rho,
+            std::optional<double> fixed_rho = std::nullopt,
             std::optional<std::pair<double, double>> start = std::nullopt,
             double min_rho = 0.0) {
   Gls g;
@@ -268,8 +275,7 @@ Gls fit_gls(const GlsInput& in, double max_rho, std::optional<double> fixed_rho 
     if (rho > 0 && !gls_at(in, rho, c, n, s2, cov, &resid)) return g;
     for (int it = 0; it < 6; ++it) {
       const double r = lag1(resid);
-      const double next =
-          std::clamp(std::max(unbiased_lag1(r, N, max_rho), min_rho), 0.0, max_rho);
+      const double next = std::clamp(std::max(unbiased_lag1(r, N, max_rho), min_rho), 0.0, max_rho);
       if (std::abs(next - rho) < 1e-3) break;
       rho = next;
       if (!gls_at(in, rho, c, n, s2, cov, &resid)) return g;
@@ -297,7 +303,8 @@ double median_step(std::span<const double> t) {
 
 double pooled_noise_correlation(std::span<const double> t,
                                 const std::vector<std::span<const double>>& series,
-                                const std::vector<std::size_t>& ends, double max_correlation) {
+                                const std::vector<std::size_t>& ends,
+                                double max_correlation) {
   double num = 0, den = 0, segments = 0, samples = 0;
   for (std::size_t k = 0; k < series.size(); ++k) {
     const std::size_t b = std::min(ends[k], series[k].size());
@@ -332,8 +339,11 @@ const char* fit_method_description() {
          "the GLS covariance plus the propagated plateau error (docs/theory.md)";
 }
 
-ModeFit fit_mode(std::span<const double> t, std::span<const double> a, double k_per_m,
-                 const FitOptions& o, std::optional<double> linear_end_s,
+ModeFit fit_mode(std::span<const double> t,
+                 std::span<const double> a,
+                 double k_per_m,
+                 const FitOptions& o,
+                 std::optional<double> linear_end_s,
                  std::optional<double> noise_correlation) {
   FINGERING_ASSERT(t.size() == a.size(), "time and amplitude series differ in length");
   FINGERING_ASSERT(k_per_m > 0, "wavenumber must be positive");
@@ -343,7 +353,7 @@ ModeFit fit_mode(std::span<const double> t, std::span<const double> a, double k_
   const std::size_t min_pts = std::max<std::size_t>(o.min_points, 4);
   const std::size_t min_plateau = std::max<std::size_t>(o.min_plateau_points, 2);
   if (N < min_plateau + min_pts) {
-    fit.status = ModeStatus::TooFewPoints;
+    fit.status = ModeStatus::kTooFewPoints;
     fit.note = "only " + std::to_string(N) + " samples; need at least " +
                std::to_string(min_plateau + min_pts);
     return fit;
@@ -436,7 +446,8 @@ ModeFit fit_mode(std::span<const double> t, std::span<const double> a, double k_
     const double cap2 = o.max_correlation * o.max_correlation;
     rho_plateau = std::min(std::sqrt(unbiased_lag1(r2, best_b, cap2)), o.max_correlation);
   }
-  if (noise_correlation) rho_plateau = std::max(rho_plateau, std::min(*noise_correlation, o.max_correlation));
+  if (noise_correlation)
+    rho_plateau = std::max(rho_plateau, std::min(*noise_correlation, o.max_correlation));
   const double b_eff = std::max(1.0, bd * (1 - r_plateau) / (1 + r_plateau));
   const double p2_err = std::sqrt(var_sq / b_eff);
   fit.plateau_m = plateau;
@@ -446,9 +457,8 @@ ModeFit fit_mode(std::span<const double> t, std::span<const double> a, double k_
   double max_a = 0;
   for (std::size_t i = 0; i < N; ++i) max_a = std::max(max_a, a[i]);
   if (!(plateau > 0) || max_a < o.min_growth_factor * plateau) {
-    fit.status = ModeStatus::NoGrowth;
-    fit.note = "amplitude stays within " + std::to_string(o.min_growth_factor) +
-               " x its plateau";
+    fit.status = ModeStatus::kNoGrowth;
+    fit.note = "amplitude stays within " + std::to_string(o.min_growth_factor) + " x its plateau";
     return fit;
   }
 
@@ -478,7 +488,7 @@ ModeFit fit_mode(std::span<const double> t, std::span<const double> a, double k_
   }
   const std::size_t count = w1 > w0 ? w1 - w0 : 0;
   if (count < min_pts) {
-    fit.status = ModeStatus::TooFewPoints;
+    fit.status = ModeStatus::kTooFewPoints;
     fit.note = "fit window has " + std::to_string(count) + " samples below 0.4 lambda; need " +
                std::to_string(min_pts) + " (record faster, or start earlier)";
     if (count > 0) {
@@ -498,10 +508,10 @@ ModeFit fit_mode(std::span<const double> t, std::span<const double> a, double k_
     in.dt = median_step(t.subspan(lo, hi - lo));
     return in;
   };
-  const Gls e = fit_gls(input(w0, w1, p2), o.max_correlation, std::nullopt, std::nullopt,
-                        rho_plateau);
+  const Gls e =
+      fit_gls(input(w0, w1, p2), o.max_correlation, std::nullopt, std::nullopt, rho_plateau);
   if (!e.ok || !(e.n > 0)) {
-    fit.status = ModeStatus::NoGrowth;
+    fit.status = ModeStatus::kNoGrowth;
     fit.note = e.ok ? "fitted rate is not positive" : "exponential fit did not converge";
     return fit;
   }
@@ -511,8 +521,8 @@ ModeFit fit_mode(std::span<const double> t, std::span<const double> a, double k_
   if (o.subtract_plateau && p2_err > 0) {
     const auto from = std::make_pair(e.c, e.n);
     const Gls hi = fit_gls(input(w0, w1, p2 + p2_err), o.max_correlation, e.rho, from);
-    const Gls lo = fit_gls(input(w0, w1, std::max(0.0, p2 - p2_err)), o.max_correlation, e.rho,
-                           from);
+    const Gls lo =
+        fit_gls(input(w0, w1, std::max(0.0, p2 - p2_err)), o.max_correlation, e.rho, from);
     if (hi.ok && lo.ok) n_plateau_err = 0.5 * std::abs(hi.n - lo.n);
   }
   // Alternative admissible windows, reported as a diagnostic of the window choice.
@@ -523,20 +533,19 @@ ModeFit fit_mode(std::span<const double> t, std::span<const double> a, double k_
                                    {w0, end - 1}};
     for (const auto& w : alt) {
       if (w[1] <= w[0] || w[1] - w[0] < min_pts) continue;
-      const Gls g = fit_gls(input(w[0], w[1], p2), o.max_correlation, e.rho,
-                            std::make_pair(e.c, e.n));
+      const Gls g =
+          fit_gls(input(w[0], w[1], p2), o.max_correlation, e.rho, std::make_pair(e.c, e.n));
       if (g.ok) spread = std::max(spread, std::abs(g.n - e.n));
     }
   }
   const auto tw = t.subspan(w0, count);
-  fit.status = ModeStatus::Grew;
+  fit.status = ModeStatus::kGrew;
   fit.n_per_s = e.n;
   fit.n_stderr_plateau_per_s = n_plateau_err;
   // The window choice: the spread over the alternative admissible windows, added in
   // quadrature (docs/theory.md: with time-correlated noise the fit on one window understates
   // how much the rate moves with the window, and the correlation estimate is biased low).
-  fit.n_stderr_per_s =
-      std::sqrt(e.var_n + n_plateau_err * n_plateau_err + spread * spread);
+  fit.n_stderr_per_s = std::sqrt(e.var_n + n_plateau_err * n_plateau_err + spread * spread);
   fit.n_stderr_white_per_s = e.n_err_white;
   fit.noise_correlation = e.rho;
   fit.window_spread_per_s = spread;
@@ -566,12 +575,17 @@ ModeFit fit_mode(std::span<const double> t, std::span<const double> a, double k_
   }
   fit.rms_log_residual = used ? std::sqrt(rms / static_cast<double>(used)) : 0.0;
   if (e.n < o.min_significance * fit.n_stderr_per_s || fit.efolds < o.min_efolds) {
-    fit.status = ModeStatus::NoGrowth;
+    fit.status = ModeStatus::kNoGrowth;
     char buf[200];
-    std::snprintf(buf, sizeof buf,
+    std::snprintf(buf,
+                  sizeof buf,
                   "rate %.3g +- %.2g 1/s over %.2g e-folds is not a clear exponential growth "
                   "(need %.3g s.e. and %.3g e-folds)",
-                  e.n, fit.n_stderr_per_s, fit.efolds, o.min_significance, o.min_efolds);
+                  e.n,
+                  fit.n_stderr_per_s,
+                  fit.efolds,
+                  o.min_significance,
+                  o.min_efolds);
     fit.note = buf;
   }
   return fit;

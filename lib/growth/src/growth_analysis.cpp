@@ -17,13 +17,14 @@ std::vector<std::size_t> GrowthAnalysis::kc_neighbours() const {
   return out;
 }
 
-GrowthAnalysis analyse_growth(const AmplitudeHistory& h, const FitOptions& options,
-                              std::optional<double> edge_end_s, const std::string& edge_reason) {
+GrowthAnalysis analyse_growth(const AmplitudeHistory& h,
+                              const FitOptions& options,
+                              std::optional<double> edge_end_s,
+                              const std::string& edge_reason) {
   const std::size_t T = h.time_s.size();
   if (h.amplitude_m.size() != h.k_per_m.size()) {
-    throw InputError("growth analysis: " + std::to_string(h.k_per_m.size()) +
-                     " wavenumbers but " + std::to_string(h.amplitude_m.size()) +
-                     " amplitude series");
+    throw InputError("growth analysis: " + std::to_string(h.k_per_m.size()) + " wavenumbers but " +
+                     std::to_string(h.amplitude_m.size()) + " amplitude series");
   }
   for (std::size_t i = 1; i < T; ++i) {
     if (!(h.time_s[i] > h.time_s[i - 1])) {
@@ -51,7 +52,8 @@ GrowthAnalysis analyse_growth(const AmplitudeHistory& h, const FitOptions& optio
   // not be mistaken for fast-growing modes. It also ends where the interface nears the edge of
   // the analysed region (the front end's edge_end_s): the extraction clips there.
   std::optional<double> end = edge_end_s;
-  if (edge_end_s) out.linear_end_reason = edge_reason.empty() ? "interface near the region edge" : edge_reason;
+  if (edge_end_s)
+    out.linear_end_reason = edge_reason.empty() ? "interface near the region edge" : edge_reason;
   for (std::size_t m = 0; m < h.k_per_m.size(); ++m) {
     const double limit = options.max_amplitude_per_wavelength / h.k_per_m[m];
     for (std::size_t t = 0; t < T; ++t) {
@@ -71,15 +73,15 @@ GrowthAnalysis analyse_growth(const AmplitudeHistory& h, const FitOptions& optio
   // time correlation of the noise, which the second pass uses as a floor for every mode.
   std::size_t end_index = T;
   if (end) {
-    end_index = static_cast<std::size_t>(
-        std::lower_bound(h.time_s.begin(), h.time_s.end(), *end) - h.time_s.begin());
+    end_index = static_cast<std::size_t>(std::lower_bound(h.time_s.begin(), h.time_s.end(), *end) -
+                                         h.time_s.begin());
   }
   std::vector<std::span<const double>> series;
   std::vector<std::size_t> ends;
   for (std::size_t m = 0; m < h.k_per_m.size(); ++m) {
     const ModeFit first = fit_mode(h.time_s, h.amplitude_m[m], h.k_per_m[m], options, end);
     std::size_t e = end_index;
-    if (first.status == ModeStatus::Grew || first.reached_nonlinear) {
+    if (first.status == ModeStatus::kGrew || first.reached_nonlinear) {
       e = static_cast<std::size_t>(
           std::lower_bound(h.time_s.begin(), h.time_s.end(), first.plateau_end_s) -
           h.time_s.begin());
@@ -87,16 +89,15 @@ GrowthAnalysis analyse_growth(const AmplitudeHistory& h, const FitOptions& optio
     series.emplace_back(h.amplitude_m[m]);
     ends.push_back(e);
   }
-  out.noise_correlation =
-      pooled_noise_correlation(h.time_s, series, ends, options.max_correlation);
+  out.noise_correlation = pooled_noise_correlation(h.time_s, series, ends, options.max_correlation);
   out.modes.reserve(h.k_per_m.size());
   for (std::size_t m = 0; m < h.k_per_m.size(); ++m) {
-    out.modes.push_back(fit_mode(h.time_s, h.amplitude_m[m], h.k_per_m[m], options, end,
-                                 out.noise_correlation));
+    out.modes.push_back(
+        fit_mode(h.time_s, h.amplitude_m[m], h.k_per_m[m], options, end, out.noise_correlation));
   }
   for (std::size_t m = 0; m < out.modes.size(); ++m) {
     const auto& f = out.modes[m];
-    if (f.status != ModeStatus::Grew) continue;
+    if (f.status != ModeStatus::kGrew) continue;
     // Ranked by the lower end of n +- 2 s.e.: a rate known only roughly (a short or noisy
     // window, leakage from a neighbour) does not win by its noise.
     auto lower = [](const ModeFit& x) { return x.n_per_s - 2.0 * x.n_stderr_per_s; };
@@ -125,8 +126,8 @@ GrowthAnalysis analyse_growth(const AmplitudeHistory& h, const FitOptions& optio
       if (out.dominant_index[t] == *out.kc_index) ++same;
     }
     if (in_window) {
-      out.dominant_in_window_index = static_cast<std::size_t>(
-          std::max_element(votes.begin(), votes.end()) - votes.begin());
+      out.dominant_in_window_index =
+          static_cast<std::size_t>(std::max_element(votes.begin(), votes.end()) - votes.begin());
       out.dominant_disagrees = *out.dominant_in_window_index != *out.kc_index;
     }
     out.dominant_is_kc_fraction =

@@ -98,7 +98,8 @@ InterfaceAnalysis analyse_interfaces(const InterfaceHistory& h, const AnalysisOp
     throw InputError("interface analysis: z(x,t) has the wrong size");
   }
   spectral::SpectrumOptions so = o.spectrum;
-  if (o.auto_basis) so.basis = h.periodic_x ? spectral::Basis::BoxModes : spectral::Basis::WallModes;
+  if (o.auto_basis)
+    so.basis = h.periodic_x ? spectral::Basis::kBoxModes : spectral::Basis::kWallModes;
   spectral::SpectrumAnalyzer analyzer(h.x_m, h.box_width_m, so);
   InterfaceAnalysis out;
   out.basis = so.basis;
@@ -122,8 +123,8 @@ InterfaceAnalysis analyse_interfaces(const InterfaceHistory& h, const AnalysisOp
     for (std::size_t m = 0; m < modes; ++m) out.spectra.amplitude_m[m][t] = s.amplitude_m[m];
   }
   out.edge_end_s = edge_end(h, o.edge_margin_fraction);
-  out.growth = analyse_growth(out.spectra, o.fit, out.edge_end_s,
-                              "the interface nears the top or bottom of the region");
+  out.growth = analyse_growth(
+      out.spectra, o.fit, out.edge_end_s, "the interface nears the top or bottom of the region");
   out.dispersion = dispersion_data(out.growth);
 
   TheoryComparison& th = out.theory;
@@ -143,15 +144,16 @@ InterfaceAnalysis analyse_interfaces(const InterfaceHistory& h, const AnalysisOp
     th.eta_from_lambda_stderr_pa_s =
         th.eta_from_lambda_pa_s * 1.5 * (dk / std::sqrt(12.0)) / kc.k_per_m;
   }
-  th.at_eta_from_lambda = evaluate_eq8(out.dispersion, o.bed, th.eta_from_lambda_pa_s, ratio,
-                                       o.eta_fit.min_relative_error);
+  th.at_eta_from_lambda = evaluate_eq8(
+      out.dispersion, o.bed, th.eta_from_lambda_pa_s, ratio, o.eta_fit.min_relative_error);
   th.fitted = fit_eta_eq8(out.dispersion, o.bed, o.eta_fit);
 
   // The puzzle (docs/theory.md, "What the measured rates say").
   const double Kc = 2 * std::numbers::pi * kc.k_per_m;
   auto eq8 = [&](double eta_light, double K) {
-    return theory::growth_rate(theory::Model::Eq8,
-                               theory::with_viscosities(o.bed, ratio * eta_light, eta_light), K)
+    return theory::growth_rate(theory::Model::kEq8,
+                               theory::with_viscosities(o.bed, ratio * eta_light, eta_light),
+                               K)
         .n;
   };
   th.eq8_n_at_kc_eta_from_lambda_per_s = eq8(th.eta_from_lambda_pa_s, Kc);
@@ -160,13 +162,18 @@ InterfaceAnalysis analyse_interfaces(const InterfaceHistory& h, const AnalysisOp
   th.g_eff_to_match_m_s2 = o.bed.g * std::pow(kc.n_per_s / th.eq8_peak_at_kc_n_max_per_s, 2);
   {
     char buf[600];
-    std::snprintf(buf, sizeof buf,
+    std::snprintf(buf,
+                  sizeof buf,
                   "Eq. (8) with eta = %.3g Pa s from lambda_c (Eq. 12) predicts n(k_c) = %.3g 1/s "
                   "against %.3g +- %.2g 1/s measured, and no eta can fix it: with Eq. (8)'s "
                   "fastest mode at k_c = %.4g 1/mm, n_max = %.4g 1/s for every eta and phi; "
                   "matching the measured rate would need an effective gravity of %.3g m/s^2",
-                  th.eta_from_lambda_pa_s, th.eq8_n_at_kc_eta_from_lambda_per_s, kc.n_per_s,
-                  kc.n_stderr_per_s, kc.k_per_m * 1e-3, th.eq8_peak_at_kc_n_max_per_s,
+                  th.eta_from_lambda_pa_s,
+                  th.eq8_n_at_kc_eta_from_lambda_per_s,
+                  kc.n_per_s,
+                  kc.n_stderr_per_s,
+                  kc.k_per_m * 1e-3,
+                  th.eq8_peak_at_kc_n_max_per_s,
                   th.g_eff_to_match_m_s2);
     th.puzzle = buf;
   }
@@ -187,11 +194,11 @@ InterfaceAnalysis analyse_interfaces(const InterfaceHistory& h, const AnalysisOp
     for (const auto& r : theory::growth_rates(m, b, K)) n.push_back(r.n);
     return n;
   };
-  th.curve_eq8_fit_n_per_s = curve(theory::Model::Eq8, th.fitted.eta_light_pa_s);
-  th.curve_eq8_lambda_n_per_s = curve(theory::Model::Eq8, th.eta_from_lambda_pa_s);
+  th.curve_eq8_fit_n_per_s = curve(theory::Model::kEq8, th.fitted.eta_light_pa_s);
+  th.curve_eq8_lambda_n_per_s = curve(theory::Model::kEq8, th.eta_from_lambda_pa_s);
   th.curve_chandrasekhar_fit_n_per_s =
-      curve(theory::Model::Chandrasekhar, th.fitted.eta_light_pa_s);
-  th.curve_inviscid_n_per_s = curve(theory::Model::Inviscid, 0.0);
+      curve(theory::Model::kChandrasekhar, th.fitted.eta_light_pa_s);
+  th.curve_inviscid_n_per_s = curve(theory::Model::kInviscid, 0.0);
   return out;
 }
 

@@ -8,9 +8,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <string>
 #include <numbers>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "fingering/growth/interface_analysis.hpp"
@@ -89,7 +89,7 @@ Case make_case(bool wall, const NoiseModel& noise, std::uint64_t seed) {
     for (int part = 0; part < per_mode; ++part) {
       std::vector<double> v;
       for (double x : h.x_m) {
-        v.push_back(wall       ? std::cos(kPi * j * x / L)
+        v.push_back(wall        ? std::cos(kPi * j * x / L)
                     : part == 0 ? std::cos(2 * kPi * j * x / L)
                                 : std::sin(2 * kPi * j * x / L));
       }
@@ -141,7 +141,7 @@ Tally run(bool wall, const NoiseModel& noise, std::size_t interfaces) {
         if (t.m == m) truth = &t;
       }
       if (truth) ++tally.growing;
-      if (f.status != ModeStatus::Grew) {
+      if (f.status != ModeStatus::kGrew) {
         if (truth) ++tally.missed_growth;
         continue;
       }
@@ -180,8 +180,9 @@ TEST(Calibration, TwoStandardErrorsCoverTheTruthAndRatesAreUnbiased) {
                       {false, {"AR(1) tau 0.4 s", 0.4}, false},
                       {false, {"AR(1) tau 1 s", 1.0}, false}};
   constexpr std::size_t kInterfaces = 40;  // per row: 240 interfaces, ~700 mode fits in all
-  std::printf("| basis | noise | interfaces | mode fits | coverage of +-2 s.e. | bias (+- s.e.) | "
-              "rms error | rms z | mean rho | missed | false |\n");
+  std::printf(
+      "| basis | noise | interfaces | mode fits | coverage of +-2 s.e. | bias (+- s.e.) | "
+      "rms error | rms z | mean rho | missed | false |\n");
   for (const Row& r : rows) {
     const Tally t = run(r.wall, r.noise, kInterfaces);
     const std::string what = std::string(r.wall ? "wall " : "box ") + r.noise.name;
@@ -190,11 +191,22 @@ TEST(Calibration, TwoStandardErrorsCoverTheTruthAndRatesAreUnbiased) {
     const double coverage = static_cast<double>(t.covered) / fits;
     const double bias = t.sum_rel / fits;
     const double rms = std::sqrt(t.sum_rel2 / fits);
-    std::printf("| %s | %s | %zu | %zu | %.1f %% | %+.2f %% (+- %.2f) | %.2f %% | %.2f | %.2f | %zu "
-                "of %zu | %zu |\n",
-                r.wall ? "wall" : "box", r.noise.name, kInterfaces, t.fits, 100 * coverage,
-                100 * bias, 100 * rms / std::sqrt(fits), 100 * rms, std::sqrt(t.sum_z2 / fits),
-                t.sum_rho / fits, t.missed_growth, t.growing, t.false_growth);
+    std::printf(
+        "| %s | %s | %zu | %zu | %.1f %% | %+.2f %% (+- %.2f) | %.2f %% | %.2f | %.2f | %zu "
+        "of %zu | %zu |\n",
+        r.wall ? "wall" : "box",
+        r.noise.name,
+        kInterfaces,
+        t.fits,
+        100 * coverage,
+        100 * bias,
+        100 * rms / std::sqrt(fits),
+        100 * rms,
+        std::sqrt(t.sum_z2 / fits),
+        t.sum_rho / fits,
+        t.missed_growth,
+        t.growing,
+        t.false_growth);
     if (r.target) {
       EXPECT_GE(coverage, 0.90) << what;
       EXPECT_LE(coverage, 0.98) << what;

@@ -12,8 +12,12 @@ namespace {
 // Ground truth: a mode with a noise plateau p that grows as A0 e^{n t}; the two meet at
 // t_on = ln(p / A0) / n. The amplitude is sqrt(p^2 + (A0 e^{nt})^2), optionally with
 // multiplicative noise.
-std::vector<double> series(const std::vector<double>& t, double p, double a0, double n,
-                           double noise = 0.0, unsigned seed = 1) {
+std::vector<double> series(const std::vector<double>& t,
+                           double p,
+                           double a0,
+                           double n,
+                           double noise = 0.0,
+                           unsigned seed = 1) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> g(0.0, noise);
   std::vector<double> a(t.size());
@@ -37,7 +41,7 @@ TEST(FitMode, RecoversRateAndOnsetOfACleanMode) {
   const double a0 = p * std::exp(-n * ton);
   const auto a = series(t, p, a0, n);
   const ModeFit f = fit_mode(t, a, k);
-  ASSERT_EQ(f.status, ModeStatus::Grew) << f.note;
+  ASSERT_EQ(f.status, ModeStatus::kGrew) << f.note;
   EXPECT_NEAR(f.n_per_s, n, 0.02 * n);
   EXPECT_NEAR(f.onset_s, ton, 0.15);
   EXPECT_NEAR(f.plateau_m, p, 0.1 * p);
@@ -53,7 +57,7 @@ TEST(FitMode, NoisyModeGivesRateWithinErrorBars) {
   const double p = 2e-4, n = 1.2, ton = 2.5;
   const auto a = series(t, p, p * std::exp(-n * ton), n, 0.05, 7);
   const ModeFit f = fit_mode(t, a, 15.0);
-  ASSERT_EQ(f.status, ModeStatus::Grew);
+  ASSERT_EQ(f.status, ModeStatus::kGrew);
   EXPECT_NEAR(f.n_per_s, n, 0.04 * n);
   EXPECT_GT(f.n_stderr_per_s, 0.0);
   EXPECT_LT(std::abs(f.n_per_s - n), 4 * f.n_stderr_per_s + 0.01);
@@ -65,7 +69,7 @@ TEST(FitMode, FlatNoiseIsNoGrowth) {
   const auto t = times(0.04, 150);
   const auto a = series(t, 3e-4, 1e-12, 0.1, 0.2, 3);
   const ModeFit f = fit_mode(t, a, 15.0);
-  EXPECT_EQ(f.status, ModeStatus::NoGrowth);
+  EXPECT_EQ(f.status, ModeStatus::kNoGrowth);
   EXPECT_FALSE(f.note.empty());
 }
 
@@ -74,7 +78,7 @@ TEST(FitMode, TooFewPointsBelowTheNonlinearLimit) {
   const auto t = times(1.0, 8);
   const auto a = series(t, 1e-4, 1e-4 * std::exp(-3 * 5.0), 3.0);
   const ModeFit f = fit_mode(t, a, 15.0);
-  EXPECT_EQ(f.status, ModeStatus::TooFewPoints);
+  EXPECT_EQ(f.status, ModeStatus::kTooFewPoints);
 }
 
 TEST(FitMode, WindowOverrideIsHonoured) {
@@ -85,7 +89,7 @@ TEST(FitMode, WindowOverrideIsHonoured) {
   o.window_start_s = 4.0;
   o.window_end_s = 5.0;
   const ModeFit f = fit_mode(t, a, 15.0, o);
-  ASSERT_EQ(f.status, ModeStatus::Grew);
+  ASSERT_EQ(f.status, ModeStatus::kGrew);
   EXPECT_NEAR(f.window_start_s, 4.0, 0.041);
   EXPECT_NEAR(f.window_end_s, 5.0, 0.041);
   EXPECT_NEAR(f.n_per_s, n, 0.01 * n);
@@ -100,19 +104,23 @@ TEST(GrowthAnalysis, PicksFastestModeAsKcAndChecksDominance) {
     const double k = static_cast<double>(m + 1) / 0.2;
     h.k_per_m.push_back(k);
     const double p = 2e-4;
-    h.amplitude_m.push_back(rates[m] > 0 ? series(t, p, p * std::exp(-rates[m] * 3.0), rates[m],
-                                                  0.02, static_cast<unsigned>(m + 10))
+    h.amplitude_m.push_back(rates[m] > 0 ? series(t,
+                                                  p,
+                                                  p * std::exp(-rates[m] * 3.0),
+                                                  rates[m],
+                                                  0.02,
+                                                  static_cast<unsigned>(m + 10))
                                          : series(t, p, 1e-12, 0.1, 0.05, 99));
   }
   const GrowthAnalysis g = analyse_growth(h);
   ASSERT_TRUE(g.kc_index.has_value());
   EXPECT_EQ(*g.kc_index, 2u);
   EXPECT_NEAR(g.kc()->n_per_s, 1.67, 0.05);
-  EXPECT_EQ(g.modes[4].status, ModeStatus::NoGrowth);
+  EXPECT_EQ(g.modes[4].status, ModeStatus::kNoGrowth);
   EXPECT_TRUE(g.dominant_constant);
   EXPECT_DOUBLE_EQ(g.dominant_is_kc_fraction, 1.0);
   for (std::size_t m = 0; m < 4; ++m) {
-    ASSERT_EQ(g.modes[m].status, ModeStatus::Grew) << m;
+    ASSERT_EQ(g.modes[m].status, ModeStatus::kGrew) << m;
     EXPECT_NEAR(g.modes[m].n_per_s, rates[m], 0.05 * rates[m]) << m;
   }
 }

@@ -23,8 +23,11 @@ struct TrueMode {
 
 // z(x, t) over a 0.2 m box sampled at 1000 column centres with 10 columns cut at each wall (so
 // the box modes do not fit the analysed window), modes with plateau p and distinct rates.
-InterfaceHistory make_history(const std::vector<TrueMode>& modes, double p, double noise_m,
-                              std::size_t frames = 200, double dt = 0.04) {
+InterfaceHistory make_history(const std::vector<TrueMode>& modes,
+                              double p,
+                              double noise_m,
+                              std::size_t frames = 200,
+                              double dt = 0.04) {
   InterfaceHistory h;
   h.box_width_m = 0.2;
   h.periodic_x = true;  // box modes with phases: the periodic basis
@@ -60,12 +63,12 @@ TEST(InterfaceAnalysis, RecoversPerModeRatesAndKcOnCroppedWindow) {
   EXPECT_NEAR(a.growth.kc()->k_per_m, 15.0, 1e-9);
   for (const auto& md : kModes) {
     const auto& f = a.growth.modes[static_cast<std::size_t>(md.m - 1)];
-    ASSERT_EQ(f.status, ModeStatus::Grew) << "mode " << md.m << ": " << f.note;
+    ASSERT_EQ(f.status, ModeStatus::kGrew) << "mode " << md.m << ": " << f.note;
     EXPECT_NEAR(f.n_per_s, md.n, 0.03 * md.n) << "mode " << md.m;
     EXPECT_NEAR(f.onset_s, md.ton, 0.3) << "mode " << md.m;
   }
   for (int m : {1, 5, 7, 8, 9, 10}) {
-    EXPECT_NE(a.growth.modes[static_cast<std::size_t>(m - 1)].status, ModeStatus::Grew) << m;
+    EXPECT_NE(a.growth.modes[static_cast<std::size_t>(m - 1)].status, ModeStatus::kGrew) << m;
   }
   EXPECT_EQ(a.dispersion.size(), kModes.size());
   ASSERT_TRUE(a.theory.available);
@@ -73,9 +76,9 @@ TEST(InterfaceAnalysis, RecoversPerModeRatesAndKcOnCroppedWindow) {
   // Eq. (12) inverse from the measured lambda_c, computed independently here.
   const theory::Bed bed;
   const double lam = 0.2 / 3;
-  const double sum = std::sqrt(std::pow(lam / (2 * kPi), 3) * bed.phi * bed.phi *
-                               (bed.rho_heavy * bed.rho_heavy - bed.rho_light * bed.rho_light) *
-                               bed.g / 8);
+  const double sum =
+      std::sqrt(std::pow(lam / (2 * kPi), 3) * bed.phi * bed.phi *
+                (bed.rho_heavy * bed.rho_heavy - bed.rho_light * bed.rho_light) * bed.g / 8);
   EXPECT_NEAR(a.theory.eta_from_lambda_pa_s, sum / 2, 1e-6 * sum);
   EXPECT_TRUE(a.theory.fitted.ok);
   EXPECT_GT(a.theory.fitted.eta_light_pa_s, 0.0);
@@ -90,7 +93,7 @@ TEST(InterfaceAnalysis, PlainFitIsBiasedLowForASlowMode) {
   o.fit.subtract_plateau = false;
   const auto a = analyse_interfaces(h, o);
   const auto& f = a.growth.modes[5];
-  ASSERT_EQ(f.status, ModeStatus::Grew);
+  ASSERT_EQ(f.status, ModeStatus::kGrew);
   EXPECT_LT(f.n_per_s, 0.97 * 0.8);
   EXPECT_GT(f.n_per_s, 0.85 * 0.8);
 }
@@ -103,13 +106,13 @@ TEST(InterfaceAnalysis, PlainWindowFftFallsIntoTheLeakageTrap) {
   const auto h = make_history({{3, 1.7, 3.0}}, 3e-4, 1e-6);
   AnalysisOptions box, fft;
   box.max_k_per_m = fft.max_k_per_m = 10 / 0.2;
-  fft.spectrum.basis = spectral::Basis::WindowFft;
+  fft.spectrum.basis = spectral::Basis::kWindowFft;
   fft.auto_basis = false;
   const auto a_box = analyse_interfaces(h, box);
   const auto a_fft = analyse_interfaces(h, fft);
   std::size_t grew_box = 0, grew_fft = 0;
-  for (const auto& f : a_box.growth.modes) grew_box += f.status == ModeStatus::Grew;
-  for (const auto& f : a_fft.growth.modes) grew_fft += f.status == ModeStatus::Grew;
+  for (const auto& f : a_box.growth.modes) grew_box += f.status == ModeStatus::kGrew;
+  for (const auto& f : a_fft.growth.modes) grew_fft += f.status == ModeStatus::kGrew;
   EXPECT_EQ(grew_box, 1u);
   EXPECT_GT(grew_fft, 3u);
 }
@@ -119,7 +122,7 @@ TEST(InterfaceAnalysis, DispersionFitRecoversTheViscosityOfEq8Data) {
   const theory::Bed bed = theory::with_viscosity(theory::Bed{}, 0.5);
   std::vector<DispersionPoint> pts;
   for (double k : {5.0, 10.0, 15.0, 20.0, 30.0}) {
-    const double n = theory::growth_rate(theory::Model::Eq8, bed, 2 * kPi * k).n;
+    const double n = theory::growth_rate(theory::Model::kEq8, bed, 2 * kPi * k).n;
     pts.push_back({k, n, 0.02 * n});
   }
   const EtaFit f = fit_eta_eq8(pts, theory::Bed{});

@@ -10,8 +10,8 @@ namespace fingering::h5 {
 namespace {
 
 struct StackInfo {
-  int os_errno = 0;          // from an "errno = N" in any entry's description
-  std::string innermost;     // description of the deepest entry
+  int os_errno = 0;       // from an "errno = N" in any entry's description
+  std::string innermost;  // description of the deepest entry
   hid_t innermost_major = H5I_INVALID_HID;
   bool any = false;
 };
@@ -53,7 +53,10 @@ std::string reason_from_stack(int saved_errno) {
   return "HDF5: " + one_line(info.innermost);
 }
 
-Handle checked(hid_t id, Handle::Closer close, const Object& o, const std::string& what,
+Handle checked(hid_t id,
+               Handle::Closer close,
+               const Object& o,
+               const std::string& what,
                const std::string& name) {
   if (id < 0) o.fail(what, name);
   return Handle(id, close);
@@ -98,30 +101,44 @@ void Object::fail(const std::string& what, const std::string& name) const {
 Object Object::create_group(const std::string& name) const {
   init();
   Handle g = checked(H5Gcreate2(id(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                     H5Gclose, *this, "create group", name);
+                     H5Gclose,
+                     *this,
+                     "create group",
+                     name);
   return Object(std::move(g), file_, child(name));
 }
 
-Object Object::write_dataset(const std::string& name, hid_t file_type, hid_t mem_type,
-                             const void* data, const std::vector<hsize_t>& dims,
+Object Object::write_dataset(const std::string& name,
+                             hid_t file_type,
+                             hid_t mem_type,
+                             const void* data,
+                             const std::vector<hsize_t>& dims,
                              const Storage& storage) const {
   init();
   hsize_t count = 1;
   for (auto d : dims) count *= d;
   Handle space = checked(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
-                         H5Sclose, *this, "make the dataspace of", name);
-  Handle dcpl = checked(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, *this,
-                        "make the creation properties of", name);
+                         H5Sclose,
+                         *this,
+                         "make the dataspace of",
+                         name);
+  Handle dcpl = checked(
+      H5Pcreate(H5P_DATASET_CREATE), H5Pclose, *this, "make the creation properties of", name);
   if (!storage.chunk.empty()) {
-    if (H5Pset_chunk(dcpl.get(), static_cast<int>(storage.chunk.size()), storage.chunk.data()) < 0 ||
+    if (H5Pset_chunk(dcpl.get(), static_cast<int>(storage.chunk.size()), storage.chunk.data()) <
+            0 ||
         (storage.shuffle && H5Pset_shuffle(dcpl.get()) < 0) ||
-        (storage.deflate > 0 && H5Pset_deflate(dcpl.get(), static_cast<unsigned>(storage.deflate)) < 0)) {
+        (storage.deflate > 0 &&
+         H5Pset_deflate(dcpl.get(), static_cast<unsigned>(storage.deflate)) < 0)) {
       fail("set chunks and compression of", name);
     }
   }
-  Handle ds = checked(H5Dcreate2(id(), name.c_str(), file_type, space.get(), H5P_DEFAULT,
-                                 dcpl.get(), H5P_DEFAULT),
-                      H5Dclose, *this, "create dataset", name);
+  Handle ds = checked(
+      H5Dcreate2(id(), name.c_str(), file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+      H5Dclose,
+      *this,
+      "create dataset",
+      name);
   if (count > 0 && H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
     fail("write dataset", name);
   }
@@ -143,11 +160,15 @@ Object Object::write_strings(const std::string& name,
   init();
   Handle type = utf8_string_type(*this, name);
   const hsize_t dims[1] = {values.size()};
-  Handle space = checked(H5Screate_simple(1, dims, nullptr), H5Sclose, *this,
-                         "make the dataspace of", name);
-  Handle ds = checked(H5Dcreate2(id(), name.c_str(), type.get(), space.get(), H5P_DEFAULT,
-                                 H5P_DEFAULT, H5P_DEFAULT),
-                      H5Dclose, *this, "create dataset", name);
+  Handle space =
+      checked(H5Screate_simple(1, dims, nullptr), H5Sclose, *this, "make the dataspace of", name);
+  Handle ds = checked(
+      H5Dcreate2(
+          id(), name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+      H5Dclose,
+      *this,
+      "create dataset",
+      name);
   std::vector<const char*> ptrs;
   ptrs.reserve(values.size());
   for (const auto& v : values) ptrs.push_back(v.c_str());
@@ -158,12 +179,13 @@ Object Object::write_strings(const std::string& name,
   return Object(std::move(ds), file_, child(name));
 }
 
-void Object::write_string_attr(const std::string& name, const std::string& value,
+void Object::write_string_attr(const std::string& name,
+                               const std::string& value,
                                StringKind kind) const {
   init();
   const std::string what = "write attribute '" + name + "' of";
   Handle type;
-  if (kind == StringKind::Utf8Variable) {
+  if (kind == StringKind::kUtf8Variable) {
     // Variable-length UTF-8, so h5py reads it as str (fixed-length strings come back as bytes).
     type = utf8_string_type(*this, "");
   } else {
@@ -174,24 +196,36 @@ void Object::write_string_attr(const std::string& name, const std::string& value
     }
   }
   Handle space = checked(H5Screate(H5S_SCALAR), H5Sclose, *this, what, "");
-  Handle a = checked(H5Acreate2(id(), name.c_str(), type.get(), space.get(), H5P_DEFAULT,
-                                H5P_DEFAULT),
-                     H5Aclose, *this, what, "");
+  Handle a =
+      checked(H5Acreate2(id(), name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+              H5Aclose,
+              *this,
+              what,
+              "");
   const char* ptr = value.c_str();
-  const herr_t s = kind == StringKind::Utf8Variable ? H5Awrite(a.get(), type.get(), &ptr)
+  const herr_t s = kind == StringKind::kUtf8Variable ? H5Awrite(a.get(), type.get(), &ptr)
                                                      : H5Awrite(a.get(), type.get(), ptr);
   if (s < 0) fail(what);
 }
 
-void Object::write_attr(const std::string& name, hid_t file_type, hid_t mem_type,
-                        const void* data, hsize_t count) const {
+void Object::write_attr(const std::string& name,
+                        hid_t file_type,
+                        hid_t mem_type,
+                        const void* data,
+                        hsize_t count) const {
   init();
   const std::string what = "write attribute '" + name + "' of";
   Handle space = checked(count == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &count, nullptr),
-                         H5Sclose, *this, what, "");
-  Handle a = checked(H5Acreate2(id(), name.c_str(), file_type, space.get(), H5P_DEFAULT,
-                                H5P_DEFAULT),
-                     H5Aclose, *this, what, "");
+                         H5Sclose,
+                         *this,
+                         what,
+                         "");
+  Handle a =
+      checked(H5Acreate2(id(), name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+              H5Aclose,
+              *this,
+              what,
+              "");
   if (H5Awrite(a.get(), mem_type, data) < 0) fail(what);
 }
 
@@ -213,15 +247,15 @@ bool Object::has_attr(const std::string& name) const {
 
 Object Object::open_group(const std::string& name) const {
   init();
-  Handle g = checked(H5Gopen2(id(), name.c_str(), H5P_DEFAULT), H5Gclose, *this, "open group",
-                     name);
+  Handle g =
+      checked(H5Gopen2(id(), name.c_str(), H5P_DEFAULT), H5Gclose, *this, "open group", name);
   return Object(std::move(g), file_, child(name));
 }
 
 Object Object::open_dataset(const std::string& name) const {
   init();
-  Handle d = checked(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose, *this,
-                     "open dataset", name);
+  Handle d =
+      checked(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose, *this, "open dataset", name);
   return Object(std::move(d), file_, child(name));
 }
 
@@ -235,8 +269,8 @@ std::vector<std::string> Object::link_names() const {
         H5Lget_name_by_idx(id(), ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
     if (len < 0) fail("list group");
     std::string name(static_cast<std::size_t>(len) + 1, '\0');
-    if (H5Lget_name_by_idx(id(), ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size(),
-                           H5P_DEFAULT) < 0) {
+    if (H5Lget_name_by_idx(
+            id(), ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size(), H5P_DEFAULT) < 0) {
       fail("list group");
     }
     name.resize(static_cast<std::size_t>(len));
@@ -316,8 +350,8 @@ OutputFile::OutputFile(const std::filesystem::path& target)
   if (!fapl.valid() || H5Pset_fapl_core(fapl.get(), std::size_t{1} << 20, 0) < 0) {
     h5::fail(*name_, "set up HDF5 file access");
   }
-  file_ = Handle(H5Fcreate(out_.temp_path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()),
-                 H5Fclose);
+  file_ =
+      Handle(H5Fcreate(out_.temp_path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose);
   if (!file_.valid()) h5::fail(*name_, "create HDF5 file");
 }
 

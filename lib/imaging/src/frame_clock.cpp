@@ -65,9 +65,8 @@ FrameClock FrameClock::from_csv(const std::filesystem::path& csv) {
     }
     seen_content = true;
     if (!clock.times_.empty() && !(t > clock.times_.back())) {
-      throw InputError(where + ": time " + number_text(t) +
-                       " s is not after the previous time " + number_text(clock.times_.back()) +
-                       " s (timestamps must increase)");
+      throw InputError(where + ": time " + number_text(t) + " s is not after the previous time " +
+                       number_text(clock.times_.back()) + " s (timestamps must increase)");
     }
     clock.times_.push_back(t);
   }

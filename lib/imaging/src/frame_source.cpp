@@ -1,18 +1,17 @@
 #include "fingering/imaging/frame_source.hpp"
 
+#include <zlib.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cstdint>
 #include <fstream>
-#include <system_error>
-
-#include <zlib.h>
-
 #include <mutex>
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <system_error>
 
 #include "fingering/core/error.hpp"
 #include "fingering/core/natural_sort.hpp"
@@ -23,8 +22,9 @@ namespace fingering::imaging {
 namespace {
 
 std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) {
+    return static_cast<char>(std::tolower(c));
+  });
   return s;
 }
 
@@ -34,14 +34,22 @@ std::string size_text(cv::Size s) {
 
 std::string depth_text(int depth) {
   switch (depth) {
-    case CV_8U: return "8-bit";
-    case CV_16U: return "16-bit";
-    case CV_8S: return "8-bit signed";
-    case CV_16S: return "16-bit signed";
-    case CV_32S: return "32-bit integer";
-    case CV_32F: return "32-bit float";
-    case CV_64F: return "64-bit float";
-    default: return "depth " + std::to_string(depth);
+    case CV_8U:
+      return "8-bit";
+    case CV_16U:
+      return "16-bit";
+    case CV_8S:
+      return "8-bit signed";
+    case CV_16S:
+      return "16-bit signed";
+    case CV_32S:
+      return "32-bit integer";
+    case CV_32F:
+      return "32-bit float";
+    case CV_64F:
+      return "64-bit float";
+    default:
+      return "depth " + std::to_string(depth);
   }
 }
 
@@ -71,8 +79,8 @@ std::string png_structure_error(const std::vector<std::uint8_t>& b) {
   std::size_t at = 8;
   bool first = true;
   while (at < b.size()) {
-    if (b.size() - at < 12) return "truncated PNG (a chunk header runs past the end at byte " +
-                                   std::to_string(at) + ")";
+    if (b.size() - at < 12)
+      return "truncated PNG (a chunk header runs past the end at byte " + std::to_string(at) + ")";
     const std::uint32_t len = be32(&b[at]);
     const std::string type(reinterpret_cast<const char*>(&b[at + 4]), 4);
     if (len > b.size() - at - 12) {
@@ -96,9 +104,8 @@ std::string png_structure_error(const std::vector<std::uint8_t>& b) {
 // are off: our errors say what failed. OpenCV's logger is process-wide; set it once.
 void silence_opencv_log() {
   static std::once_flag once;
-  std::call_once(once, [] {
-    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
-  });
+  std::call_once(once,
+                 [] { cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT); });
 }
 
 }  // namespace
@@ -115,7 +122,8 @@ cv::Mat to_grey(const cv::Mat& image, const std::string& what) {
                      " (expected 8- or 16-bit unsigned)");
   }
   switch (image.channels()) {
-    case 1: return image;
+    case 1:
+      return image;
     case 3: {
       cv::Mat grey;
       cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
@@ -190,8 +198,7 @@ SourceKind classify_source(const std::filesystem::path& path) {
     throw InputError(path.string() + ": no such folder or video file");
   }
   if (is_image_file(path)) {
-    throw InputError(path.string() +
-                     ": is a single image; pass the folder that holds the frames");
+    throw InputError(path.string() + ": is a single image; pass the folder that holds the frames");
   }
   return SourceKind::kVideo;
 }
@@ -266,7 +273,8 @@ struct VideoReader::Impl {
   cv::VideoCapture capture;
 };
 
-VideoReader::VideoReader(const std::filesystem::path& file, const FrameSelection& selection,
+VideoReader::VideoReader(const std::filesystem::path& file,
+                         const FrameSelection& selection,
                          VideoOptions options)
     : impl_(std::make_unique<Impl>()), path_(file), selection_(selection), options_(options) {
   check_selection(selection);
@@ -319,9 +327,8 @@ bool VideoReader::next(cv::Mat& grey, std::size_t& index) {
         throw InputError(path_.string() + ": decoding stopped at frame " +
                          std::to_string(position_) + " of the " + std::to_string(header_count_) +
                          " frames the container's header gives (truncated or corrupt video" +
-                         (chatter.empty() ? "" : ": " + chatter) +
-                         "; --skip-bad analyses the " + std::to_string(position_) +
-                         " frames before it)");
+                         (chatter.empty() ? "" : ": " + chatter) + "; --skip-bad analyses the " +
+                         std::to_string(position_) + " frames before it)");
       }
       truncated_at_ = position_;
     }

@@ -17,8 +17,11 @@ struct FrameResult {
   Interface interface;
 };
 
-FrameResult process(InterfaceExtractor& extract, const cv::Mat& grey, const std::string& name,
-                    bool first, const HistoryOptions::Names& n) {
+FrameResult process(InterfaceExtractor& extract,
+                    const cv::Mat& grey,
+                    const std::string& name,
+                    bool first,
+                    const HistoryOptions::Names& n) {
   const std::string check = "(check " + n.heavy + ", " + n.roi + " and the threshold)";
   FrameResult r;
   try {
@@ -31,8 +34,7 @@ FrameResult process(InterfaceExtractor& extract, const cv::Mat& grey, const std:
       // row. Checked on the first frame only, where the interface still spans the bed: late
       // frames whose fingers leave the ROI lose columns legitimately (flagged and filled).
       r.error = name + ": an interface in only " + std::to_string(r.interface.valid_columns) +
-                " of " + std::to_string(columns) +
-                " columns of the first frame " + check;
+                " of " + std::to_string(columns) + " columns of the first frame " + check;
     } else {
       r.ok = true;
     }
@@ -76,8 +78,7 @@ class Collector {
     pool_.for_each(items.size(), [&](std::size_t i, unsigned w) {
       try {
         const cv::Mat grey = items[i].read ? items[i].read() : items[i].grey;
-        results[i] =
-            process(extractors_[w], grey, items[i].name, base + i == 0, options_.names);
+        results[i] = process(extractors_[w], grey, items[i].name, base + i == 0, options_.names);
       } catch (const InputError& e) {
         results[i].error = e.what();
       }
@@ -151,8 +152,10 @@ ExtractOptions resolve_calibration(const HistoryOptions& options, cv::Size frame
   return o;
 }
 
-ExtractedHistory extract_history(const FolderSource& source, const FrameClock& clock,
-                                 const HistoryOptions& options, Progress* progress) {
+ExtractedHistory extract_history(const FolderSource& source,
+                                 const FrameClock& clock,
+                                 const HistoryOptions& options,
+                                 Progress* progress) {
   Collector c(options, progress);
   // The source has decoded its reference frame already: size and depth come from it.
   c.start(source.frame_size(), source.depth());
@@ -170,8 +173,10 @@ ExtractedHistory extract_history(const FolderSource& source, const FrameClock& c
   return c.finish(source.path(0).parent_path().string());
 }
 
-ExtractedHistory extract_history(VideoReader& source, const FrameClock& clock,
-                                 const HistoryOptions& options, Progress* progress) {
+ExtractedHistory extract_history(VideoReader& source,
+                                 const FrameClock& clock,
+                                 const HistoryOptions& options,
+                                 Progress* progress) {
   Collector c(options, progress);
   std::vector<Item> items;
   cv::Mat grey;

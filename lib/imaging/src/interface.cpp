@@ -3,9 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <utility>
-
 #include <opencv2/imgproc.hpp>
+#include <utility>
 
 #include "fingering/core/error.hpp"
 #include "runs.hpp"
@@ -53,13 +52,15 @@ void column_rule(const cv::Mat& heavy, std::vector<int>& first) {
 
 // Per column: the first row of the flagged runs (rows when none). Rows are visited top down
 // and the scan stops once every column has its row.
-void first_flagged_row(const detail::RunSet& runs, const std::vector<std::uint8_t>& flagged,
+void first_flagged_row(const detail::RunSet& runs,
+                       const std::vector<std::uint8_t>& flagged,
                        std::vector<int>& first) {
   first.assign(static_cast<std::size_t>(runs.cols), runs.rows);
   std::size_t missing = first.size();
   for (int r = 0; r < runs.rows && missing > 0; ++r) {
     for (int k = runs.row_begin[static_cast<std::size_t>(r)];
-         k < runs.row_begin[static_cast<std::size_t>(r) + 1]; ++k) {
+         k < runs.row_begin[static_cast<std::size_t>(r) + 1];
+         ++k) {
       const auto i = static_cast<std::size_t>(k);
       if (!flagged[i]) continue;
       for (int c = runs.start[i]; c < runs.end[i]; ++c) {
@@ -92,8 +93,10 @@ void first_set_row(const cv::Mat& mask, std::vector<int>& first) {
 // Per column: the last row of top-connected heavy that lies below `below[c]` (-1 when none).
 // Rows are visited bottom up and only down to the highest `below`, since no pixel above it can
 // be below its column's crossing: the work is the interface zone, not the heavy bulk.
-void last_top_below(const detail::RunSet& runs, const std::vector<std::uint8_t>& top,
-                    const std::vector<int>& below, std::vector<int>& last) {
+void last_top_below(const detail::RunSet& runs,
+                    const std::vector<std::uint8_t>& top,
+                    const std::vector<int>& below,
+                    std::vector<int>& last) {
   last.assign(static_cast<std::size_t>(runs.cols), -1);
   int highest = runs.rows;  // only columns with a crossing inside the ROI count
   for (int b : below) {
@@ -101,7 +104,8 @@ void last_top_below(const detail::RunSet& runs, const std::vector<std::uint8_t>&
   }
   for (int r = runs.rows - 1; r > highest; --r) {
     for (int k = runs.row_begin[static_cast<std::size_t>(r)];
-         k < runs.row_begin[static_cast<std::size_t>(r) + 1]; ++k) {
+         k < runs.row_begin[static_cast<std::size_t>(r) + 1];
+         ++k) {
       const auto i = static_cast<std::size_t>(k);
       if (!top[i]) continue;
       for (int c = runs.start[i]; c < runs.end[i]; ++c) {
@@ -187,17 +191,22 @@ Interface assemble(const cv::Mat& heavy, const ExtractOptions& o, int roi_width,
 
 const char* to_string(ColumnState state) {
   switch (state) {
-    case ColumnState::kOk: return "ok";
-    case ColumnState::kNoHeavy: return "no heavy phase above the light one";
-    case ColumnState::kNoLight: return "heavy phase down to the bottom";
+    case ColumnState::kOk:
+      return "ok";
+    case ColumnState::kNoHeavy:
+      return "no heavy phase above the light one";
+    case ColumnState::kNoLight:
+      return "heavy phase down to the bottom";
   }
   return "?";
 }
 
 const char* to_string(FrameStatus status) {
   switch (status) {
-    case FrameStatus::kOk: return "ok";
-    case FrameStatus::kPartial: return "interface missing in some columns";
+    case FrameStatus::kOk:
+      return "ok";
+    case FrameStatus::kPartial:
+      return "interface missing in some columns";
     case FrameStatus::kNoInterface:
       return "no interface found (the analysed region is all one phase, its grey levels do not "
              "separate into two phases, or the heavy phase is the other one)";
@@ -208,8 +217,8 @@ const char* to_string(FrameStatus status) {
 Interface interface_from_mask(const cv::Mat& heavy_roi, const ExtractOptions& options) {
   FINGERING_ASSERT(heavy_roi.type() == CV_8UC1, "heavy mask must be CV_8UC1");
   validate(options, heavy_roi.size(), -1);
-  const cv::Mat kept = heavy_roi(cv::Rect(options.wall_px, 0,
-                                          heavy_roi.cols - 2 * options.wall_px, heavy_roi.rows));
+  const cv::Mat kept =
+      heavy_roi(cv::Rect(options.wall_px, 0, heavy_roi.cols - 2 * options.wall_px, heavy_roi.rows));
   Scratch scratch;
   cv::compare(kept, 0, scratch.binary, cv::CMP_NE);  // any nonzero value is heavy -> 255
   return assemble(scratch.binary, options, heavy_roi.cols, scratch);
@@ -230,8 +239,8 @@ Interface InterfaceExtractor::operator()(const cv::Mat& grey) {
   }
   validate(options_, grey.size(), grey.depth());
   const Roi roi = resolve_roi(options_, grey.size());
-  const cv::Mat kept = grey(cv::Rect(roi.x + options_.wall_px, roi.y,
-                                     roi.width - 2 * options_.wall_px, roi.height));
+  const cv::Mat kept =
+      grey(cv::Rect(roi.x + options_.wall_px, roi.y, roi.width - 2 * options_.wall_px, roi.height));
   double contrast = 0.0;
   const double level =
       detail::segment_into(kept, options_, scratch_->filtered, scratch_->heavy, contrast);

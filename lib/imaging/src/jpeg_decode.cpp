@@ -36,8 +36,12 @@ void no_output(j_common_ptr) {}
 // The setjmp lives here, with nothing but PODs and references to the caller's objects in this
 // frame, so a longjmp back from libjpeg skips no destructor and leaves no value indeterminate.
 // Returns 1 decoded, 0 error or warning (err.text), -1 not handled here.
-int decode_into(const std::vector<std::uint8_t>& bytes, ErrorManager& err,
-                std::vector<std::uint8_t>& pixels, int& width, int& height, int& channels) {
+int decode_into(const std::vector<std::uint8_t>& bytes,
+                ErrorManager& err,
+                std::vector<std::uint8_t>& pixels,
+                int& width,
+                int& height,
+                int& channels) {
   jpeg_decompress_struct cinfo{};
   cinfo.err = jpeg_std_error(&err.pub);
   err.pub.error_exit = on_error;

@@ -5,10 +5,9 @@
 // warning or an error is the message of a failed decode instead, per call, so frames can still
 // be decoded in parallel.
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 namespace fingering::imaging::detail {
 

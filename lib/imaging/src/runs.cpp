@@ -99,7 +99,8 @@ void complement_runs(const RunSet& in, const std::vector<std::uint8_t>& flagged,
     out.row_begin[static_cast<std::size_t>(r)] = static_cast<int>(out.start.size());
     int pos = 0;
     for (int k = in.row_begin[static_cast<std::size_t>(r)];
-         k < in.row_begin[static_cast<std::size_t>(r) + 1]; ++k) {
+         k < in.row_begin[static_cast<std::size_t>(r) + 1];
+         ++k) {
       const auto i = static_cast<std::size_t>(k);
       if (!flagged[i]) continue;
       if (in.start[i] > pos) {
@@ -116,7 +117,10 @@ void complement_runs(const RunSet& in, const std::vector<std::uint8_t>& flagged,
   out.row_begin[static_cast<std::size_t>(in.rows)] = static_cast<int>(out.start.size());
 }
 
-void connected_to_row(const RunSet& runs, int row, bool eight, std::vector<int>& parent,
+void connected_to_row(const RunSet& runs,
+                      int row,
+                      bool eight,
+                      std::vector<int>& parent,
                       std::vector<std::uint8_t>& flagged) {
   const std::size_t n = runs.size();
   parent.resize(n);
@@ -147,7 +151,8 @@ void connected_to_row(const RunSet& runs, int row, bool eight, std::vector<int>&
   }
   std::vector<std::uint8_t> root_flag(n, 0);
   for (int k = runs.row_begin[static_cast<std::size_t>(row)];
-       k < runs.row_begin[static_cast<std::size_t>(row) + 1]; ++k) {
+       k < runs.row_begin[static_cast<std::size_t>(row) + 1];
+       ++k) {
     root_flag[static_cast<std::size_t>(find(parent, k))] = 1;
   }
   flagged.resize(n);
@@ -162,7 +167,8 @@ void paint_runs(const RunSet& runs, const std::vector<std::uint8_t>& flagged, cv
   for (int r = 0; r < runs.rows; ++r) {
     std::uint8_t* p = mask.ptr<std::uint8_t>(r);
     for (int k = runs.row_begin[static_cast<std::size_t>(r)];
-         k < runs.row_begin[static_cast<std::size_t>(r) + 1]; ++k) {
+         k < runs.row_begin[static_cast<std::size_t>(r) + 1];
+         ++k) {
       const auto i = static_cast<std::size_t>(k);
       if (flagged[i]) {
         std::memset(p + runs.start[i], 255, static_cast<std::size_t>(runs.end[i] - runs.start[i]));

@@ -4,9 +4,8 @@
 // runs connect to the top (or bottom) row", which union-find over horizontal runs answers in a
 // fraction of that: grain textures give ~10^5 runs per megapixel, not 10^6 pixels.
 #include <cstdint>
-#include <vector>
-
 #include <opencv2/core.hpp>
+#include <vector>
 
 namespace fingering::imaging::detail {
 
@@ -29,7 +28,10 @@ void complement_runs(const RunSet& in, const std::vector<std::uint8_t>& flagged,
 
 /// Flags the runs connected to any run of row `row` (4- or 8-connectivity between rows).
 /// `parent` is scratch for the union-find.
-void connected_to_row(const RunSet& runs, int row, bool eight, std::vector<int>& parent,
+void connected_to_row(const RunSet& runs,
+                      int row,
+                      bool eight,
+                      std::vector<int>& parent,
                       std::vector<std::uint8_t>& flagged);
 
 /// Sets the pixels of the flagged runs to 255 in `mask` (created rows x cols, zeroed).

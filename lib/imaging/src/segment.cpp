@@ -2,10 +2,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/imgproc.hpp>
 
 #include "fingering/core/error.hpp"
 #include "fingering/imaging/interface.hpp"
@@ -111,7 +110,10 @@ void threshold_global(const cv::Mat& grey, double level, HeavyPhase heavy, cv::M
   if (grey.depth() == CV_8U) {
     // For integer greys v > level is v > floor(level): OpenCV's vectorised threshold gives the
     // same mask as the table below, ten times faster.
-    cv::threshold(grey, out, std::floor(level), 255,
+    cv::threshold(grey,
+                  out,
+                  std::floor(level),
+                  255,
                   heavy == HeavyPhase::kBright ? cv::THRESH_BINARY : cv::THRESH_BINARY_INV);
     return;
   }
@@ -129,11 +131,18 @@ void threshold_global(const cv::Mat& grey, double level, HeavyPhase heavy, cv::M
 // src - mean, "> -C" is the same test, so this reproduces it exactly on 8-bit frames and extends
 // it to 16-bit ones (cv::adaptiveThreshold takes 8-bit only). We need the local mean anyway to
 // report a threshold.
-double threshold_adaptive(const cv::Mat& grey, const ExtractOptions& o, cv::Mat& out,
+double threshold_adaptive(const cv::Mat& grey,
+                          const ExtractOptions& o,
+                          cv::Mat& out,
                           double& contrast) {
   cv::Mat mean;
   const int b = o.adaptive_block_px;
-  cv::boxFilter(grey, mean, grey.depth(), cv::Size(b, b), cv::Point(-1, -1), true,
+  cv::boxFilter(grey,
+                mean,
+                grey.depth(),
+                cv::Size(b, b),
+                cv::Point(-1, -1),
+                true,
                 cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
   const double c_off = o.adaptive_offset;
   const bool bright = o.heavy == HeavyPhase::kBright;
@@ -152,10 +161,14 @@ double threshold_adaptive(const cv::Mat& grey, const ExtractOptions& o, cv::Mat&
   };
   for (int r = 0; r < grey.rows; ++r) {
     if (grey.depth() == CV_8U) {
-      run_row(grey.ptr<std::uint8_t>(r), mean.ptr<std::uint8_t>(r), out.ptr<std::uint8_t>(r),
+      run_row(grey.ptr<std::uint8_t>(r),
+              mean.ptr<std::uint8_t>(r),
+              out.ptr<std::uint8_t>(r),
               grey.cols);
     } else {
-      run_row(grey.ptr<std::uint16_t>(r), mean.ptr<std::uint16_t>(r), out.ptr<std::uint8_t>(r),
+      run_row(grey.ptr<std::uint16_t>(r),
+              mean.ptr<std::uint16_t>(r),
+              out.ptr<std::uint8_t>(r),
               grey.cols);
     }
   }
@@ -287,8 +300,11 @@ double otsu_from_histogram(const std::vector<double>& h) {
 
 namespace detail {
 
-double segment_into(const cv::Mat& grey_region, const ExtractOptions& o, cv::Mat& filtered,
-                    cv::Mat& heavy, double& contrast) {
+double segment_into(const cv::Mat& grey_region,
+                    const ExtractOptions& o,
+                    cv::Mat& filtered,
+                    cv::Mat& heavy,
+                    double& contrast) {
   FINGERING_ASSERT(grey_region.channels() == 1 &&
                        (grey_region.depth() == CV_8U || grey_region.depth() == CV_16U),
                    "segment takes one channel of 8 or 16 bits");
@@ -297,7 +313,11 @@ double segment_into(const cv::Mat& grey_region, const ExtractOptions& o, cv::Mat
     cv::medianBlur(grey_region, filtered, o.prefilter_px);
     src = filtered;
   } else if (o.prefilter == PreFilter::kGaussian) {
-    cv::GaussianBlur(grey_region, filtered, cv::Size(o.prefilter_px, o.prefilter_px), 0.0, 0.0,
+    cv::GaussianBlur(grey_region,
+                     filtered,
+                     cv::Size(o.prefilter_px, o.prefilter_px),
+                     0.0,
+                     0.0,
                      cv::BORDER_REPLICATE);
     src = filtered;
   }
@@ -313,8 +333,7 @@ double segment_into(const cv::Mat& grey_region, const ExtractOptions& o, cv::Mat
   // Opening removes heavy specks (highlights in the light phase), closing fills light gaps
   // between heavy grains. Morphology's default border value leaves the region edges alone.
   if (o.open_px > 0) {
-    const cv::Mat k =
-        cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(o.open_px, o.open_px));
+    const cv::Mat k = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(o.open_px, o.open_px));
     cv::morphologyEx(heavy, heavy, cv::MORPH_OPEN, k);
   }
   if (o.close_px > 0) {

@@ -4,9 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <random>
-
 #include <opencv2/imgproc.hpp>
+#include <random>
 
 #include "fingering/core/error.hpp"
 
@@ -25,8 +24,10 @@ std::string num(double v) {
 // the thread count or the order frames are rendered in.
 std::mt19937_64 frame_rng(std::uint64_t seed, std::size_t frame) {
   const auto f = static_cast<std::uint64_t>(frame);
-  std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
-                    static_cast<std::uint32_t>(f), static_cast<std::uint32_t>(f >> 32),
+  std::seed_seq seq{static_cast<std::uint32_t>(seed),
+                    static_cast<std::uint32_t>(seed >> 32),
+                    static_cast<std::uint32_t>(f),
+                    static_cast<std::uint32_t>(f >> 32),
                     0x5eed1234u};
   return std::mt19937_64(seq);
 }
@@ -58,8 +59,8 @@ double paper_like_rate(double m, double n_c, double m_c) {
   return n_c * (-0.5 * x * x + std::sqrt(0.25 * x * x * x * x + 2.0 * x));
 }
 
-std::vector<SynthMode> paper_like_modes(std::uint64_t seed, double n_c, double m_c,
-                                        double onset_c_s, double plateau_m) {
+std::vector<SynthMode> paper_like_modes(
+    std::uint64_t seed, double n_c, double m_c, double onset_c_s, double plateau_m) {
   // One A0 for every mode (a white initial perturbation): faster modes reach their plateau
   // crossing earlier, so the onset order follows n(k).
   const double a0 = plateau_m * std::exp(-n_c * onset_c_s);
@@ -111,8 +112,9 @@ void validate(const SynthOptions& o) {
   }
   if (!(o.spacing > 0.3 && o.spacing <= 2.0) || !(o.jitter >= 0.0 && o.jitter <= 0.5) ||
       !(o.polydispersity >= 0.0 && o.polydispersity < 0.5)) {
-    throw InputError("packing: expected 0.3 < spacing <= 2, 0 <= jitter <= 0.5, "
-                     "0 <= polydispersity < 0.5");
+    throw InputError(
+        "packing: expected 0.3 < spacing <= 2, 0 <= jitter <= 0.5, "
+        "0 <= polydispersity < 0.5");
   }
   if (!(o.noise_sd >= 0.0) || !(o.highlights_per_mpx >= 0.0) || o.highlight_radius_px < 0) {
     throw InputError("noise and highlights must be >= 0");
@@ -166,8 +168,8 @@ std::vector<double> fluctuation_m(const SynthOptions& o, std::size_t frame) {
   if (!(o.fluct_rms_m > 0.0) || o.fluct_modes < 1) return xi;
   // A stream of its own (not the per-frame pixel streams): the process is sequential in frames,
   // replayed from frame 0 (J x frames draws, negligible beside rendering).
-  std::seed_seq seq{static_cast<std::uint32_t>(o.seed), static_cast<std::uint32_t>(o.seed >> 32),
-                    0xf1c7u};
+  std::seed_seq seq{
+      static_cast<std::uint32_t>(o.seed), static_cast<std::uint32_t>(o.seed >> 32), 0xf1c7u};
   std::mt19937_64 rng(seq);
   std::normal_distribution<double> g(0.0, 1.0);
   // A cosine of amplitude c has variance c^2 / 2 over x: split the variance over J modes.
@@ -239,8 +241,7 @@ SynthCap overhang_cap(const SynthOptions& o, double t_s) {
   return cap_with(o, t_s, fluctuation_m(o, nearest_frame(o, t_s)));
 }
 
-bool is_heavy_at(const SynthOptions& o, const SynthCap& cap, double x_m, double z_m,
-                 double t_s) {
+bool is_heavy_at(const SynthOptions& o, const SynthCap& cap, double x_m, double z_m, double t_s) {
   if (z_m > model_z_m(o, x_m, t_s)) return true;
   double bottom = 0.0;
   double top = 0.0;
@@ -360,15 +361,20 @@ cv::Mat render_frame(const SynthOptions& o, std::size_t frame) {
         const double radius = 0.5 * d_px * (1.0 + o.polydispersity * uni(rng));
         double g = std::clamp(grey(rng), 0.0, 255.0);
         if (o.heavy == HeavyPhase::kDark) g = 255.0 - g;  // the particles swap shades
-        const double x = (i + 0.5) * cell + offset + jx;     // from the left wall
-        const double y = (j + 0.5) * row_step + jy;          // from the top edge
+        const double x = (i + 0.5) * cell + offset + jx;  // from the left wall
+        const double y = (j + 0.5) * row_step + jy;       // from the top edge
         if (x < 0.0 || x >= cols) continue;
         if (heavy_at(x, H - y) != heavy_phase) continue;
         // cv::circle puts integer coordinates at pixel centres; shift 4 = 1/16 px precision.
         const cv::Point centre(static_cast<int>(std::lround((x + wall - 0.5) * 16.0)),
                                static_cast<int>(std::lround((y - 0.5) * 16.0)));
-        cv::circle(canvas, centre, static_cast<int>(std::lround(radius * 16.0)),
-                   cv::Scalar(g), cv::FILLED, cv::LINE_8, 4);
+        cv::circle(canvas,
+                   centre,
+                   static_cast<int>(std::lround(radius * 16.0)),
+                   cv::Scalar(g),
+                   cv::FILLED,
+                   cv::LINE_8,
+                   4);
       }
     }
   }
@@ -399,8 +405,7 @@ cv::Mat render_frame(const SynthOptions& o, std::size_t frame) {
     if (o.highlight_radius_px == 0) {
       canvas.at<float>(centre) = 255.0f;
     } else {
-      cv::circle(canvas, centre, o.highlight_radius_px, cv::Scalar(255.0), cv::FILLED,
-                 cv::LINE_8);
+      cv::circle(canvas, centre, o.highlight_radius_px, cv::Scalar(255.0), cv::FILLED, cv::LINE_8);
     }
   }
 

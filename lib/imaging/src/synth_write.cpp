@@ -5,10 +5,9 @@
 #include <exception>
 #include <fstream>
 #include <mutex>
-#include <thread>
-
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <thread>
 
 #include "fingering/core/atomic_file.hpp"
 #include "fingering/core/error.hpp"
@@ -80,13 +79,14 @@ void prepare_folder(const std::filesystem::path& folder, bool force) {
                      "' does not exist");
   }
   if (!std::filesystem::create_directory(folder, ec) || ec) {
-    throw InputError("--out " + folder.string() + ": cannot create folder (" + ec.message() +
-                     ")");
+    throw InputError("--out " + folder.string() + ": cannot create folder (" + ec.message() + ")");
   }
 }
 
-void write_frame(const SynthOptions& o, const std::filesystem::path& folder,
-                 const std::string& format, std::size_t frame) {
+void write_frame(const SynthOptions& o,
+                 const std::filesystem::path& folder,
+                 const std::string& format,
+                 std::size_t frame) {
   const cv::Mat image = render_frame(o, frame);
   std::vector<std::uint8_t> bytes;
   if (!cv::imencode(extension(format), image, bytes, encode_params(format))) {
@@ -123,8 +123,8 @@ std::string truth_json(const SynthOptions& o, const SynthWriteOptions& w) {
   j["version"] = 1;
   j["toolkit_version"] = kVersion;
   if (!w.command_line.empty()) j["command"] = w.command_line;
-  j["units"] = {{"length", "mm"}, {"k", "cycles per mm"}, {"n", "1/s"}, {"time", "s"},
-                {"phase", "rad"}};
+  j["units"] = {
+      {"length", "mm"}, {"k", "cycles per mm"}, {"n", "1/s"}, {"time", "s"}, {"phase", "rad"}};
   j["model"] =
       "z(x,t) = z0 + sum_m a_m(t) cos(2 pi m x / L + phase_m), a_m(t) = sqrt(plateau_m^2 + "
       "(A0_m exp(n_m t))^2), onset_m = ln(plateau_m / A0_m) / n_m; x from the left side wall "
@@ -143,10 +143,14 @@ std::string truth_json(const SynthOptions& o, const SynthWriteOptions& w) {
       {"heavy_phase", o.heavy == HeavyPhase::kBright ? "bright" : "dark"},
   };
   j["particles"] = {
-      {"d_heavy_mm", o.d_heavy_m * mm},     {"d_light_mm", o.d_light_m * mm},
-      {"d_heavy_px", o.d_heavy_m * o.px_per_m}, {"d_light_px", o.d_light_m * o.px_per_m},
-      {"heavy_grey", o.heavy_grey},         {"light_grey", o.light_grey},
-      {"noise_sd", o.noise_sd},             {"highlights_per_mpx", o.highlights_per_mpx},
+      {"d_heavy_mm", o.d_heavy_m * mm},
+      {"d_light_mm", o.d_light_m * mm},
+      {"d_heavy_px", o.d_heavy_m * o.px_per_m},
+      {"d_light_px", o.d_light_m * o.px_per_m},
+      {"heavy_grey", o.heavy_grey},
+      {"light_grey", o.light_grey},
+      {"noise_sd", o.noise_sd},
+      {"highlights_per_mpx", o.highlights_per_mpx},
   };
   json modes = json::array();
   std::size_t dominant = 0;
@@ -173,9 +177,8 @@ std::string truth_json(const SynthOptions& o, const SynthWriteOptions& w) {
   j["file_format"] = w.format;
   j["seed"] = o.seed;
   j["fps"] = o.fps;
-  j["fluctuations"] = {{"rms_mm", o.fluct_rms_m * mm},
-                       {"tau_s", o.fluct_tau_s},
-                       {"wall_modes", o.fluct_modes}};
+  j["fluctuations"] = {
+      {"rms_mm", o.fluct_rms_m * mm}, {"tau_s", o.fluct_tau_s}, {"wall_modes", o.fluct_modes}};
   j["frame_count"] = o.frames;
   json frames = json::array();
   for (std::size_t f = 0; f < o.frames; ++f) {
@@ -188,15 +191,17 @@ std::string truth_json(const SynthOptions& o, const SynthWriteOptions& w) {
   return j.dump(1) + "\n";
 }
 
-void write_synth_frames(const SynthOptions& o, const std::filesystem::path& folder,
-                        const SynthWriteOptions& w, Progress* progress) {
+void write_synth_frames(const SynthOptions& o,
+                        const std::filesystem::path& folder,
+                        const SynthWriteOptions& w,
+                        Progress* progress) {
   validate(o);
   check_format(o, w.format);
   prepare_folder(folder, w.force);
 
   unsigned threads = w.threads == 0 ? std::thread::hardware_concurrency() : w.threads;
-  threads = std::clamp<unsigned>(threads, 1u,
-                                 static_cast<unsigned>(std::min<std::size_t>(o.frames, 256)));
+  threads = std::clamp<unsigned>(
+      threads, 1u, static_cast<unsigned>(std::min<std::size_t>(o.frames, 256)));
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   std::exception_ptr error;

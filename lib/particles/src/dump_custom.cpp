@@ -167,7 +167,7 @@ struct DumpCustomReader::Impl {
 
 bool DumpCustomReader::Impl::next(Snapshot& s) {
   detail::DumpHeader h;
-  if (!detail::read_dump_header(in, detail::DumpKind::custom, options.units, file_bytes, h)) {
+  if (!detail::read_dump_header(in, detail::DumpKind::kCustom, options.units, file_bytes, h)) {
     return false;
   }
   if (!have_plan || h.columns != plan.names) {
@@ -364,7 +364,7 @@ bool DumpCustomReader::Impl::next(Snapshot& s) {
               std::to_string(h.data_line) + "), got " + std::to_string(c));
     }
   }
-  detail::expect_end_of_block(in, detail::DumpKind::custom, h.count);
+  detail::expect_end_of_block(in, detail::DumpKind::kCustom, h.count);
 
   // Scaled coordinates are fractions of the box.
   for (std::size_t ax = 0; ax < 3; ++ax) {

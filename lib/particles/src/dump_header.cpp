@@ -49,7 +49,7 @@ bool read_dump_header(LineReader& in,
                       const UnitScale& units,
                       std::uintmax_t file_bytes,
                       DumpHeader& out) {
-  const bool custom = kind == DumpKind::custom;
+  const bool custom = kind == DumpKind::kCustom;
   const std::string count_item = custom ? "NUMBER OF ATOMS" : "NUMBER OF ENTRIES";
   const std::string data_item = custom ? "ATOMS" : "ENTRIES";
   const std::string other_count = custom ? "NUMBER OF ENTRIES" : "NUMBER OF ATOMS";
@@ -165,9 +165,9 @@ void expect_end_of_block(LineReader& in, DumpKind kind, std::int64_t count) {
       in.unread();
       return;
     }
-    in.fail(std::string("more ") + (kind == DumpKind::custom ? "atom" : "entry") +
+    in.fail(std::string("more ") + (kind == DumpKind::kCustom ? "atom" : "entry") +
             " lines than the header's " +
-            (kind == DumpKind::custom ? "NUMBER OF ATOMS" : "NUMBER OF ENTRIES") + " (" +
+            (kind == DumpKind::kCustom ? "NUMBER OF ATOMS" : "NUMBER OF ENTRIES") + " (" +
             std::to_string(count) + ")");
   }
 }

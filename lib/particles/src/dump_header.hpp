@@ -13,7 +13,7 @@
 
 namespace fingering::particles::detail {
 
-enum class DumpKind { custom, local };
+enum class DumpKind { kCustom, kLocal };
 
 struct DumpHeader {
   std::int64_t step = 0;

@@ -122,7 +122,7 @@ std::string ContactLayout::describe() const {
     if (width > 1) out += "-" + std::to_string(start + width);
     if (width == 0) out += " (empty)";
   }
-  return (kind == ContactKind::wall ? "wall: " : "pair: ") + out;
+  return (kind == ContactKind::kWall ? "wall: " : "pair: ") + out;
 }
 
 struct DumpLocalReader::Impl {
@@ -146,7 +146,7 @@ struct DumpLocalReader::Impl {
 
 void DumpLocalReader::Impl::make_plan(const detail::DumpHeader& h) {
   const ContactLayout& L = options.layout;
-  const bool wall = L.kind == ContactKind::wall;
+  const bool wall = L.kind == ContactKind::kWall;
   auto fail = [&](const std::string& what) {
     in.fail_at(h.data_line, what + " [layout " + L.describe() + "]");
   };
@@ -230,11 +230,11 @@ void DumpLocalReader::Impl::make_plan(const detail::DumpHeader& h) {
 
 bool DumpLocalReader::Impl::next(Contacts& out) {
   detail::DumpHeader h;
-  if (!detail::read_dump_header(in, detail::DumpKind::local, options.units, file_bytes, h)) {
+  if (!detail::read_dump_header(in, detail::DumpKind::kLocal, options.units, file_bytes, h)) {
     return false;
   }
   if (plan.empty() || h.columns != plan_names) make_plan(h);
-  const bool wall = options.layout.kind == ContactKind::wall;
+  const bool wall = options.layout.kind == ContactKind::kWall;
   const auto n = static_cast<std::size_t>(h.count);
   const double L = options.units.length_m;
   const double F = options.units.mass_kg * L / (options.units.time_s * options.units.time_s);
@@ -327,7 +327,7 @@ bool DumpLocalReader::Impl::next(Contacts& out) {
               std::to_string(h.data_line) + "), got " + std::to_string(c));
     }
   }
-  detail::expect_end_of_block(in, detail::DumpKind::local, h.count);
+  detail::expect_end_of_block(in, detail::DumpKind::kLocal, h.count);
   ++count;
   return true;
 }

@@ -27,7 +27,7 @@ ParticleFormat detect_format(const std::filesystem::path& path) {
     std::array<char, 8> head{};
     f.seekg(static_cast<std::streamoff>(offset));
     if (!f.read(head.data(), 8)) break;
-    if (std::memcmp(head.data(), kSignature.data(), 8) == 0) return ParticleFormat::hdf5;
+    if (std::memcmp(head.data(), kSignature.data(), 8) == 0) return ParticleFormat::kHdf5;
   }
 
   // Text: scan the first header (within 64 KiB) for the item that tells the two dumps apart.
@@ -49,10 +49,10 @@ ParticleFormat detect_format(const std::filesystem::path& path) {
     }
     saw_item = true;
     if (t.find("NUMBER OF ATOMS") != std::string_view::npos || t.starts_with("ITEM: ATOMS")) {
-      return ParticleFormat::dump_custom;
+      return ParticleFormat::kDumpCustom;
     }
     if (t.find("NUMBER OF ENTRIES") != std::string_view::npos || t.starts_with("ITEM: ENTRIES")) {
-      return ParticleFormat::dump_local;
+      return ParticleFormat::kDumpLocal;
     }
   }
   throw InputError(p +
@@ -64,23 +64,24 @@ ParticleFormat parse_particle_format(std::string_view name, std::string_view fla
   // The CLI offers the enum's own spellings (dump_custom, dump_local); accept those and the
   // short and dashed forms.
   if (name == "custom" || name == "dump-custom" || name == "dump_custom") {
-    return ParticleFormat::dump_custom;
+    return ParticleFormat::kDumpCustom;
   }
   if (name == "local" || name == "dump-local" || name == "dump_local") {
-    return ParticleFormat::dump_local;
+    return ParticleFormat::kDumpLocal;
   }
-  if (name == "hdf5" || name == "h5") return ParticleFormat::hdf5;
-  throw InputError(std::string(flag) + ": expected dump_custom, dump_local or hdf5 (or custom, local), got '" +
+  if (name == "hdf5" || name == "h5") return ParticleFormat::kHdf5;
+  throw InputError(std::string(flag) +
+                   ": expected dump_custom, dump_local or hdf5 (or custom, local), got '" +
                    std::string(name) + "'");
 }
 
 std::string_view format_name(ParticleFormat format) {
   switch (format) {
-    case ParticleFormat::dump_custom:
+    case ParticleFormat::kDumpCustom:
       return "custom";
-    case ParticleFormat::dump_local:
+    case ParticleFormat::kDumpLocal:
       return "local";
-    case ParticleFormat::hdf5:
+    case ParticleFormat::kHdf5:
       return "hdf5";
   }
   return "unknown";

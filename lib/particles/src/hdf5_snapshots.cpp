@@ -9,8 +9,8 @@
 #include "fingering/core/error.hpp"
 #include "fingering/core/natural_sort.hpp"
 #include "fingering/core/version.hpp"
-#include "fingering/particles/checks.hpp"
 #include "fingering/h5/h5.hpp"
+#include "fingering/particles/checks.hpp"
 
 namespace fingering::particles {
 namespace {
@@ -22,12 +22,16 @@ constexpr const char* kFormat = "fingering-particles";
 // ---------------------------------------------------------------- writing
 
 void write_string_attr(const Object& o, const char* name, const std::string& value) {
-  o.write_string_attr(name, value, Object::StringKind::AsciiFixed);
+  o.write_string_attr(name, value, Object::StringKind::kAsciiFixed);
 }
 
 template <class T>
-void write_attr(const Object& o, const char* name, hid_t file_type, hid_t mem_type,
-                const T* values, hsize_t count) {
+void write_attr(const Object& o,
+                const char* name,
+                hid_t file_type,
+                hid_t mem_type,
+                const T* values,
+                hsize_t count) {
   o.write_attr(name, file_type, mem_type, values, count);
 }
 
@@ -86,7 +90,11 @@ std::optional<std::string> read_string_attr(const Object& o, const char* name) {
 
 // Numeric attribute of exactly `count` values, converted to the memory type.
 template <class T>
-bool read_attr(const Object& o, const char* name, hid_t mem_type, T* out, hssize_t count,
+bool read_attr(const Object& o,
+               const char* name,
+               hid_t mem_type,
+               T* out,
+               hssize_t count,
                const std::string& w) {
   if (!o.has_attr(name)) return false;
   if (o.attr_points(name) != count) {
@@ -116,8 +124,8 @@ bool read_dataset(const Object& group,
   }
   const auto n = static_cast<std::int64_t>(dims[0]);
   if (rows >= 0 && n != rows) {
-    throw InputError(w + ": has " + std::to_string(n) + " rows, expected " +
-                     std::to_string(rows) + " (as many as 'id')");
+    throw InputError(w + ": has " + std::to_string(n) + " rows, expected " + std::to_string(rows) +
+                     " (as many as 'id')");
   }
   rows = n;
   out.resize(static_cast<std::size_t>(n) * cols);

@@ -24,7 +24,8 @@ namespace {
 using ContactsByStep = std::map<std::int64_t, Contacts>;
 
 ContactsByStep read_contacts(const std::vector<std::filesystem::path>& files,
-                             const std::string& layout, ContactKind kind) {
+                             const std::string& layout,
+                             ContactKind kind) {
   ContactsByStep by_step;
   DumpLocalOptions o;
   o.layout = ContactLayout::from_keywords(layout, kind);
@@ -46,9 +47,9 @@ class FileSource final : public SnapshotSource {
  public:
   FileSource(std::vector<std::filesystem::path> paths, SnapshotSourceOptions o)
       : paths_(std::move(paths)), options_(std::move(o)) {
-    pairs_ = read_contacts(options_.contact_files, options_.contact_layout, ContactKind::pair);
-    walls_ = read_contacts(options_.wall_contact_files, options_.wall_contact_layout,
-                           ContactKind::wall);
+    pairs_ = read_contacts(options_.contact_files, options_.contact_layout, ContactKind::kPair);
+    walls_ = read_contacts(
+        options_.wall_contact_files, options_.wall_contact_layout, ContactKind::kWall);
   }
 
   bool next(Frame& frame) override {
@@ -91,11 +92,12 @@ class FileSource final : public SnapshotSource {
  private:
   void open_file(const std::filesystem::path& path) {
     const ParticleFormat fmt = options_.format ? *options_.format : detect_format(path);
-    if (fmt == ParticleFormat::dump_local) {
-      throw InputError(path.string() +
-                       ": a dump local (contacts) file; pass it with --contacts or --wall-contacts");
+    if (fmt == ParticleFormat::kDumpLocal) {
+      throw InputError(
+          path.string() +
+          ": a dump local (contacts) file; pass it with --contacts or --wall-contacts");
     }
-    if (fmt == ParticleFormat::hdf5) {
+    if (fmt == ParticleFormat::kHdf5) {
       if (!pairs_.empty() || !walls_.empty()) {
         throw InputError(path.string() +
                          ": an HDF5 snapshot file carries its own contacts; contact dump files "

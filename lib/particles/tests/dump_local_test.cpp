@@ -18,7 +18,7 @@ using testing::expect_input_error;
 using testing::ScratchDir;
 
 DumpLocalOptions layout(std::string_view keywords,
-                        ContactKind kind = ContactKind::pair,
+                        ContactKind kind = ContactKind::kPair,
                         int history = 3) {
   DumpLocalOptions o;
   o.layout = ContactLayout::from_keywords(keywords, kind, history);
@@ -52,7 +52,7 @@ TEST(ContactLayout, OffsetsFollowLiggghtsOrderNotKeywordOrder) {
   EXPECT_EQ(d.history, 21);
   EXPECT_EQ(d.contact_area, 24);
   EXPECT_EQ(d.columns, 25);
-  EXPECT_EQ(ContactLayout::from_keywords("", ContactKind::pair, 0).columns, 22);
+  EXPECT_EQ(ContactLayout::from_keywords("", ContactKind::kPair, 0).columns, 22);
   const auto all = ContactLayout::from_keywords(
       "heatFlux ms_id contactPoint delta contactArea history torque_tangential torque_normal "
       "torque "
@@ -70,7 +70,7 @@ TEST(ContactLayout, OffsetsFollowLiggghtsOrderNotKeywordOrder) {
   EXPECT_EQ(a.describe(), "pair: pos c1-6, id c7-9, force c10-12");
   expect_input_error([] { (void)ContactLayout::from_keywords("pos forces"); },
                      {"'forces'", "expected some of"});
-  expect_input_error([] { (void)ContactLayout::from_keywords("", ContactKind::pair, -1); },
+  expect_input_error([] { (void)ContactLayout::from_keywords("", ContactKind::kPair, -1); },
                      {"history"});
 }
 
@@ -204,7 +204,7 @@ TEST(DumpLocal, WallRowsDefaultLayout) {
   o << "0.1 0.2 0 0.1 0.2 0.0005 0 0 0 1 2 3 0 5 17 0.01 0.02 0.3 0 0 0 0 0 0 1e-8\n";
   o << "0 0.3 0.004 0.0006 0.3 0.004 0 0 0 4 5 6 1 3 23 0.5 -0.01 0.02 0 0 0 0 0 0 1e-8\n";
   const auto c =
-      read_dump_local(dir.write("wall.local", o.str()), layout("", ContactKind::wall))[0];
+      read_dump_local(dir.write("wall.local", o.str()), layout("", ContactKind::kWall))[0];
   ASSERT_EQ(c.size(), 2u);
   EXPECT_EQ(c.id_i, (std::vector<std::int64_t>{17, 23}));
   EXPECT_EQ(c.id_j, (std::vector<std::int64_t>{Contacts::kWallId, Contacts::kWallId}));

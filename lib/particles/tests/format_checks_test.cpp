@@ -16,19 +16,19 @@ using testing::ScratchDir;
 TEST(Format, DetectsByContentNotName) {
   ScratchDir dir;
   EXPECT_EQ(detect_format(dir.write("a.h5", "ITEM: TIMESTEP\n1\nITEM: NUMBER OF ATOMS\n0\n")),
-            ParticleFormat::dump_custom);
+            ParticleFormat::kDumpCustom);
   EXPECT_EQ(detect_format(dir.write("b.txt", "ITEM: TIMESTEP\n1\nITEM: NUMBER OF ENTRIES\n0\n")),
-            ParticleFormat::dump_local);
+            ParticleFormat::kDumpLocal);
   // ITEM: TIME / UNITS may come first.
   EXPECT_EQ(
       detect_format(dir.write(
           "c", "ITEM: UNITS\nsi\nITEM: TIME\n0.1\nITEM: TIMESTEP\n1\nITEM: NUMBER OF ATOMS\n0\n")),
-      ParticleFormat::dump_custom);
+      ParticleFormat::kDumpCustom);
   Snapshot s;
   s.id = {1};
   s.position_m = {Eigen::Vector3d::Zero()};
   write_hdf5_snapshots(dir.file("d.dump"), {s});
-  EXPECT_EQ(detect_format(dir.file("d.dump")), ParticleFormat::hdf5);
+  EXPECT_EQ(detect_format(dir.file("d.dump")), ParticleFormat::kHdf5);
   const auto junk = dir.write("junk.txt", "x y z\n1 2 3\n");
   expect_input_error([&] { (void)detect_format(junk); },
                      {junk.string(), "not a particle file", "ITEM: TIMESTEP"});
@@ -39,22 +39,22 @@ TEST(Format, DetectsByContentNotName) {
 
 TEST(Format, RealSamplesAreRecognised) {
   const auto dir = testing::samples();
-  EXPECT_EQ(detect_format(dir / "dump.settled.txt"), ParticleFormat::dump_custom);
-  EXPECT_EQ(detect_format(dir / "dump.vibrated.txt"), ParticleFormat::dump_custom);
-  EXPECT_EQ(detect_format(dir / "pair.settled.local"), ParticleFormat::dump_local);
-  EXPECT_EQ(detect_format(dir / "wall.vibrated.local"), ParticleFormat::dump_local);
+  EXPECT_EQ(detect_format(dir / "dump.settled.txt"), ParticleFormat::kDumpCustom);
+  EXPECT_EQ(detect_format(dir / "dump.vibrated.txt"), ParticleFormat::kDumpCustom);
+  EXPECT_EQ(detect_format(dir / "pair.settled.local"), ParticleFormat::kDumpLocal);
+  EXPECT_EQ(detect_format(dir / "wall.vibrated.local"), ParticleFormat::kDumpLocal);
 }
 
 TEST(Format, NamesForTheFormatFlag) {
-  EXPECT_EQ(parse_particle_format("custom", "--format"), ParticleFormat::dump_custom);
-  EXPECT_EQ(parse_particle_format("local", "--format"), ParticleFormat::dump_local);
-  EXPECT_EQ(parse_particle_format("hdf5", "--format"), ParticleFormat::hdf5);
-  EXPECT_EQ(parse_particle_format("h5", "--format"), ParticleFormat::hdf5);
+  EXPECT_EQ(parse_particle_format("custom", "--format"), ParticleFormat::kDumpCustom);
+  EXPECT_EQ(parse_particle_format("local", "--format"), ParticleFormat::kDumpLocal);
+  EXPECT_EQ(parse_particle_format("hdf5", "--format"), ParticleFormat::kHdf5);
+  EXPECT_EQ(parse_particle_format("h5", "--format"), ParticleFormat::kHdf5);
   // The spellings `fingering dumps --format` offers (issue 10: it offered dump_custom, which the
   // parser refused).
-  EXPECT_EQ(parse_particle_format("dump_custom", "--format"), ParticleFormat::dump_custom);
-  EXPECT_EQ(parse_particle_format("dump_local", "--format"), ParticleFormat::dump_local);
-  for (auto f : {ParticleFormat::dump_custom, ParticleFormat::dump_local, ParticleFormat::hdf5}) {
+  EXPECT_EQ(parse_particle_format("dump_custom", "--format"), ParticleFormat::kDumpCustom);
+  EXPECT_EQ(parse_particle_format("dump_local", "--format"), ParticleFormat::kDumpLocal);
+  for (auto f : {ParticleFormat::kDumpCustom, ParticleFormat::kDumpLocal, ParticleFormat::kHdf5}) {
     EXPECT_EQ(parse_particle_format(format_name(f), "--format"), f);
   }
   expect_input_error([] { (void)parse_particle_format("vtk", "--format"); },

@@ -129,7 +129,7 @@ TEST(Hdf5, RoundTripIsExactForEveryField) {
     out.commit();
   }
   ASSERT_TRUE(std::filesystem::exists(path));
-  EXPECT_EQ(detect_format(path), ParticleFormat::hdf5);
+  EXPECT_EQ(detect_format(path), ParticleFormat::kHdf5);
   Hdf5SnapshotReader in(path);
   ASSERT_EQ(in.size(), 3u);
   expect_equal(in.read(0), a);

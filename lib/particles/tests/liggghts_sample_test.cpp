@@ -41,7 +41,7 @@ DumpLocalOptions pair_layout() {
 
 DumpLocalOptions wall_layout() {
   DumpLocalOptions o;
-  o.layout = ContactLayout::from_keywords("", ContactKind::wall);  // the compute had no keywords
+  o.layout = ContactLayout::from_keywords("", ContactKind::kWall);  // the compute had no keywords
   return o;
 }
 

@@ -38,10 +38,10 @@ std::vector<std::uint8_t> classify(const particles::Snapshot& s, const PhaseRule
     }
     for (std::size_t i = 0; i < s.size(); ++i) {
       const int t = s.type[i];
-      const bool h = std::find(rule.heavy_types.begin(), rule.heavy_types.end(), t) !=
-                     rule.heavy_types.end();
-      const bool l = std::find(rule.light_types.begin(), rule.light_types.end(), t) !=
-                     rule.light_types.end();
+      const bool h =
+          std::find(rule.heavy_types.begin(), rule.heavy_types.end(), t) != rule.heavy_types.end();
+      const bool l =
+          std::find(rule.light_types.begin(), rule.light_types.end(), t) != rule.light_types.end();
       if (h == l) {
         throw InputError(s.source + ": particle id " + std::to_string(s.id[i]) + " has type " +
                          std::to_string(t) +
@@ -60,8 +60,10 @@ std::vector<std::uint8_t> classify(const particles::Snapshot& s, const PhaseRule
     std::vector<double> rho = s.density_kg_per_m3;
     if (rho.size() != s.size()) {
       if (!s.has_mass() || !s.has_radius()) {
-        throw InputError(s.source + ": the dump has neither density nor mass and radius, "
-                                    "needed by " + n.density_threshold);
+        throw InputError(s.source +
+                         ": the dump has neither density nor mass and radius, "
+                         "needed by " +
+                         n.density_threshold);
       }
       rho.resize(s.size());
       for (std::size_t i = 0; i < s.size(); ++i) {
@@ -101,7 +103,8 @@ Frame frame_of(const particles::Snapshot& s, const RenderOptions& o) {
                      " px (8..20000 per side); choose another " + o.px_per_m_name);
   }
   // Two float thickness images, the grey image and the mask (4 + 4 + 1 + 1 bytes a pixel).
-  require_memory_budget(10.0 * w * h, default_memory_limit_bytes(),
+  require_memory_budget(10.0 * w * h,
+                        default_memory_limit_bytes(),
                         "rendering a " + num(w) + "x" + num(h) + " px image",
                         "choose a smaller " + o.px_per_m_name);
   f.width = static_cast<int>(w);
@@ -110,8 +113,11 @@ Frame frame_of(const particles::Snapshot& s, const RenderOptions& o) {
 }
 
 // Thickness through the slab of each phase, per pixel: sum of sphere chords 2 sqrt(r^2 - d^2).
-void thickness(const particles::Snapshot& s, const std::vector<std::uint8_t>& heavy,
-               const Frame& f, cv::Mat& th_heavy, cv::Mat& th_light) {
+void thickness(const particles::Snapshot& s,
+               const std::vector<std::uint8_t>& heavy,
+               const Frame& f,
+               cv::Mat& th_heavy,
+               cv::Mat& th_light) {
   FINGERING_ASSERT(heavy.size() == s.size(), "one phase flag per particle");
   th_heavy = cv::Mat::zeros(f.height, f.width, CV_32F);
   th_light = cv::Mat::zeros(f.height, f.width, CV_32F);
@@ -139,8 +145,11 @@ void thickness(const particles::Snapshot& s, const std::vector<std::uint8_t>& he
 }
 
 // Both phases' thickness maps of the rendered region (the shared first step of the renderings).
-void slab_thickness(const particles::Snapshot& s, const std::vector<std::uint8_t>& heavy,
-                    const RenderOptions& o, cv::Mat& th, cv::Mat& tl) {
+void slab_thickness(const particles::Snapshot& s,
+                    const std::vector<std::uint8_t>& heavy,
+                    const RenderOptions& o,
+                    cv::Mat& th,
+                    cv::Mat& tl) {
   if (!s.has_radius()) {
     throw InputError(s.source + ": the dump has no radius column, needed to render the slab");
   }
@@ -149,7 +158,8 @@ void slab_thickness(const particles::Snapshot& s, const std::vector<std::uint8_t
 
 }  // namespace
 
-cv::Mat render_grey(const particles::Snapshot& s, const std::vector<std::uint8_t>& heavy,
+cv::Mat render_grey(const particles::Snapshot& s,
+                    const std::vector<std::uint8_t>& heavy,
                     const RenderOptions& o) {
   cv::Mat th, tl;
   slab_thickness(s, heavy, o, th, tl);
@@ -177,14 +187,19 @@ cv::Mat heavy_mask_from_grey(const cv::Mat& grey) {
   return mask;
 }
 
-cv::Mat render_heavy_mask(const particles::Snapshot& s, const std::vector<std::uint8_t>& heavy,
+cv::Mat render_heavy_mask(const particles::Snapshot& s,
+                          const std::vector<std::uint8_t>& heavy,
                           const RenderOptions& o) {
   return heavy_mask_from_grey(render_grey(s, heavy, o));
 }
 
 ParticleInterface particle_interface(const particles::Snapshot& s,
-                                     const std::vector<std::uint8_t>& heavy, double dx,
-                                     double dz, double x_lo, double x_hi, double z_lo,
+                                     const std::vector<std::uint8_t>& heavy,
+                                     double dx,
+                                     double dz,
+                                     double x_lo,
+                                     double x_hi,
+                                     double z_lo,
                                      double z_hi) {
   if (!(dx > 0) || !(dz > 0) || !(x_hi > x_lo) || !(z_hi > z_lo)) {
     throw InputError("particle interface: column width, bin height and region must be positive");
@@ -196,10 +211,11 @@ ParticleInterface particle_interface(const particles::Snapshot& s,
   // overflowed the product and ended in std::bad_alloc.
   const double nx_d = std::max(1.0, std::floor((x_hi - x_lo) / dx));
   const double nz_d = std::max(1.0, std::ceil((z_hi - z_lo) / dz));
-  require_memory_budget(2.0 * sizeof(double) * nx_d * nz_d, default_memory_limit_bytes(),
-                        "the particle interface grid of " + num(nx_d) + " columns x " +
-                            num(nz_d) + " bins",
-                        "pass a larger --column-mm or --bin-mm");
+  require_memory_budget(
+      2.0 * sizeof(double) * nx_d * nz_d,
+      default_memory_limit_bytes(),
+      "the particle interface grid of " + num(nx_d) + " columns x " + num(nz_d) + " bins",
+      "pass a larger --column-mm or --bin-mm");
   const auto nx = static_cast<std::size_t>(nx_d);
   const auto nz = static_cast<std::size_t>(nz_d);
   const double cdx = (x_hi - x_lo) / static_cast<double>(nx);

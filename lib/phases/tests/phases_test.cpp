@@ -2,16 +2,15 @@
 
 #include <gtest/gtest.h>
 
-#include "fingering/testing/input_error.hpp"
-
 #include <cmath>
-#include <numbers>
 #include <cstdlib>
+#include <numbers>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
 #include "fingering/core/error.hpp"
 #include "fingering/imaging/interface.hpp"
+#include "fingering/testing/input_error.hpp"
 
 namespace fingering::phases {
 namespace {
@@ -55,17 +54,29 @@ double wavy(double x) { return 0.04 + 0.006 * std::cos(2 * kPi * 2 * x / 0.1); }
 TEST(Phases, ClassifyByTypeRadiusAndDensity) {
   const auto s = layered_bed(wavy);
   const auto by_type = classify(s, {.heavy_types = {2}, .light_types = {1}});
-  const auto by_radius = classify(s, {.heavy_types = {}, .light_types = {}, .radius_threshold_m = 0.0007});
-  const auto by_density = classify(s, {.heavy_types = {}, .light_types = {}, .radius_threshold_m = 0, .density_threshold_kg_m3 = 4000});
+  const auto by_radius =
+      classify(s, {.heavy_types = {}, .light_types = {}, .radius_threshold_m = 0.0007});
+  const auto by_density = classify(s,
+                                   {.heavy_types = {},
+                                    .light_types = {},
+                                    .radius_threshold_m = 0,
+                                    .density_threshold_kg_m3 = 4000});
   EXPECT_EQ(by_type, by_radius);
   EXPECT_EQ(by_type, by_density);
   std::size_t heavy = 0;
   for (auto v : by_type) heavy += v;
   EXPECT_GT(heavy, 100u);
   EXPECT_LT(heavy, s.size());
-  EXPECT_INPUT_ERROR(classify(s, {.heavy_types = {2}, .light_types = {}}), "constructed:1: particle id 1 has type 1, in neither heavy types nor light types");  // type 1 in neither list
-  EXPECT_INPUT_ERROR(classify(s, {}), "phases: give exactly one of heavy types/light types, radius threshold or density threshold");
-  EXPECT_INPUT_ERROR(classify(s, {.heavy_types = {2}, .light_types = {1}, .radius_threshold_m = 1}), "phases: give exactly one of heavy types/light types, radius threshold or density threshold");
+  // Type 1 in neither list:
+  EXPECT_INPUT_ERROR(classify(s, {.heavy_types = {2}, .light_types = {}}),
+                     "constructed:1: particle id 1 has type 1, in neither heavy types nor light "
+                     "types");
+  EXPECT_INPUT_ERROR(
+      classify(s, {}),
+      "phases: give exactly one of heavy types/light types, radius threshold or density threshold");
+  EXPECT_INPUT_ERROR(
+      classify(s, {.heavy_types = {2}, .light_types = {1}, .radius_threshold_m = 1}),
+      "phases: give exactly one of heavy types/light types, radius threshold or density threshold");
   try {
     classify(s, {.heavy_types = {2}, .light_types = {3}});
     FAIL();

@@ -67,7 +67,11 @@ Group write_interface(const Group& root, const InterfaceHistory& h) {
   g.attr("box_width_mm", units::m_to_mm(h.box_width_m));
   g.write("x_mm", scaled(h.x_m, 1e3), "mm", "column positions from the left wall");
   g.write("time_s", h.time_s, "s");
-  g.write("z_mm", scaled(h.z_m, 1e3), h.frames(), h.columns(), "mm",
+  g.write("z_mm",
+          scaled(h.z_m, 1e3),
+          h.frames(),
+          h.columns(),
+          "mm",
           "interface height above the bottom, [time, x]");
   std::vector<std::uint8_t> valid = h.valid;
   if (valid.empty()) valid.assign(h.frames() * h.columns(), 1);
@@ -75,7 +79,8 @@ Group write_interface(const Group& root, const InterfaceHistory& h) {
   return g;
 }
 
-void write_analysis(const Group& root, const growth::InterfaceAnalysis& a,
+void write_analysis(const Group& root,
+                    const growth::InterfaceAnalysis& a,
                     const growth::AnalysisOptions& options) {
   const auto& sp = a.spectra;
   const std::size_t M = sp.k_per_m.size(), T = sp.time_s.size();
@@ -84,7 +89,9 @@ void write_analysis(const Group& root, const growth::InterfaceAnalysis& a,
     g.attr("basis", a.spectrum_description);
     g.attr("basis_name", std::string(spectral::to_string(a.basis)));
     g.attr("amplitude", std::string("cosine amplitude 2|Z_m|/N of Eq. (7), mean removed"));
-    g.write("k_per_mm", scaled(sp.k_per_m, 1e-3), "1/mm",
+    g.write("k_per_mm",
+            scaled(sp.k_per_m, 1e-3),
+            "1/mm",
             "wavenumber k = m / L (box) or m / (2 L) (wall modes), cycles per mm");
     g.write("time_s", sp.time_s, "s");
     std::vector<double> amp;
@@ -114,7 +121,7 @@ void write_analysis(const Group& root, const growth::InterfaceAnalysis& a,
     std::vector<std::int64_t> pts;
     std::vector<std::string> status, note;
     for (const auto& f : a.growth.modes) {
-      const bool grew = f.status == ModeStatus::Grew;
+      const bool grew = f.status == ModeStatus::kGrew;
       k.push_back(f.k_per_m * 1e-3);
       n.push_back(grew ? f.n_per_s : kNaN);
       ne.push_back(grew ? f.n_stderr_per_s : kNaN);
@@ -146,12 +153,18 @@ void write_analysis(const Group& root, const growth::InterfaceAnalysis& a,
     g.write("plateau_mm", plateau, "mm", "noise plateau level P");
     g.write("onset_s", onset, "s", "ln(P / A0) / n");
     g.write("rms_log_residual", rms, "1");
-    g.write("growth_rate_stderr_white_per_s", ne_white, "1/s",
+    g.write("growth_rate_stderr_white_per_s",
+            ne_white,
+            "1/s",
             "the s.e. white noise would give (no time correlation), for comparison");
-    g.write("growth_rate_stderr_plateau_per_s", ne_plateau, "1/s",
+    g.write("growth_rate_stderr_plateau_per_s",
+            ne_plateau,
+            "1/s",
             "part of the s.e. propagated from the plateau estimate");
     g.write("noise_correlation", rho, "1", "lag-one AR(1) correlation of the fit residuals");
-    g.write("window_spread_per_s", spread, "1/s",
+    g.write("window_spread_per_s",
+            spread,
+            "1/s",
             "max |n' - n| over alternative fit windows (diagnostic)");
     g.write("onset_stderr_s", onset_e, "s");
     g.write("efolds", efolds, "1", "n (t1 - t0) over the fit window");
@@ -159,8 +172,8 @@ void write_analysis(const Group& root, const growth::InterfaceAnalysis& a,
     g.write("window_points", pts);
     std::vector<std::int64_t> dom(a.growth.dominant_index.begin(), a.growth.dominant_index.end());
     g.write("dominant_mode_index", dom, "index into k_per_mm of the largest mode, per time");
-    g.attr("kc_index", a.growth.kc_index ? static_cast<std::int64_t>(*a.growth.kc_index)
-                                         : std::int64_t{-1});
+    g.attr("kc_index",
+           a.growth.kc_index ? static_cast<std::int64_t>(*a.growth.kc_index) : std::int64_t{-1});
     g.attr("dominant_constant", static_cast<std::int64_t>(a.growth.dominant_constant));
     g.attr("dominant_is_kc_fraction", a.growth.dominant_is_kc_fraction);
     g.attr("dominant_in_window_index",
@@ -206,7 +219,9 @@ void write_analysis(const Group& root, const growth::InterfaceAnalysis& a,
     g.attr("eta_from_lambda_chi2_reduced", th.at_eta_from_lambda.chi2_reduced);
     g.write("eq8_fit_n_per_s", th.fitted.model_n_per_s, "1/s", "Eq. (8), fitted eta");
     g.write("eq8_fit_residual_per_s", th.fitted.residual_per_s, "1/s", "measured - model");
-    g.write("eq8_lambda_n_per_s", th.at_eta_from_lambda.model_n_per_s, "1/s",
+    g.write("eq8_lambda_n_per_s",
+            th.at_eta_from_lambda.model_n_per_s,
+            "1/s",
             "Eq. (8), eta from Eq. (12)");
     g.write("eq8_lambda_residual_per_s", th.at_eta_from_lambda.residual_per_s, "1/s");
     g.attr("eta_from_lambda_stderr_pa_s", th.eta_from_lambda_stderr_pa_s);
@@ -235,8 +250,8 @@ nlohmann::json analysis_summary(const growth::InterfaceAnalysis& a,
   j["lambda_c_mm"] = number_or_null(kc, kc ? 1e3 / kc->k_per_m : 0);
   j["growth_rate_per_s"] = number_or_null(kc, kc ? kc->n_per_s : 0);
   j["growth_rate_stderr_per_s"] = number_or_null(kc, kc ? kc->n_stderr_per_s : 0);
-  j["fit_window_s"] = kc ? nlohmann::json::array({kc->window_start_s, kc->window_end_s})
-                         : nlohmann::json(nullptr);
+  j["fit_window_s"] =
+      kc ? nlohmann::json::array({kc->window_start_s, kc->window_end_s}) : nlohmann::json(nullptr);
   j["onset_s"] = number_or_null(kc, kc ? kc->onset_s : 0);
   j["onset_stderr_s"] = number_or_null(kc, kc ? kc->onset_stderr_s : 0);
   j["fit_points"] = kc ? nlohmann::json(kc->window_points) : nlohmann::json(nullptr);
@@ -259,7 +274,7 @@ nlohmann::json analysis_summary(const growth::InterfaceAnalysis& a,
   nlohmann::json neighbours = nlohmann::json::array();
   for (std::size_t i : a.growth.kc_neighbours()) {
     const auto& f = a.growth.modes[i];
-    const bool grew = f.status == ModeStatus::Grew;
+    const bool grew = f.status == ModeStatus::kGrew;
     neighbours.push_back({{"k_per_mm", f.k_per_m * 1e-3},
                           {"status", growth::to_string(f.status)},
                           {"growth_rate_per_s", number_or_null(grew, f.n_per_s)},
@@ -268,7 +283,7 @@ nlohmann::json analysis_summary(const growth::InterfaceAnalysis& a,
   j["k_c_neighbours"] = neighbours;
   nlohmann::json modes = nlohmann::json::array();
   for (const auto& f : a.growth.modes) {
-    if (f.status != ModeStatus::Grew) continue;
+    if (f.status != ModeStatus::kGrew) continue;
     modes.push_back({{"k_per_mm", f.k_per_m * 1e-3},
                      {"growth_rate_per_s", f.n_per_s},
                      {"growth_rate_stderr_per_s", f.n_stderr_per_s},

@@ -14,7 +14,8 @@ nlohmann::json finite_or_null(double v) {
 }
 
 // One field of every snapshot, flattened snapshot after snapshot.
-std::vector<double> stacked(const dumps::Analysis& a, const coarsegrain::ScalarField Fields::*field,
+std::vector<double> stacked(const dumps::Analysis& a,
+                            const coarsegrain::ScalarField Fields::*field,
                             bool use_map) {
   std::vector<double> out;
   for (const auto& r : a.snapshots) {
@@ -34,8 +35,9 @@ void write_fields(const Group& root, const dumps::Analysis& a, const dumps::Opti
   Group fields = root.group("fields");
   fields.attr("kernel", std::string(coarsegrain::to_string(o.snapshot.kernel)));
   fields.attr("width_mm", units::m_to_mm(o.snapshot.cg_width_m));
-  fields.attr("meaning", std::string("coarse-grained fields (Weinhart et al.; Appendix B); "
-                                     "profile = average over x and y, map = average over y"));
+  fields.attr("meaning",
+              std::string("coarse-grained fields (Weinhart et al.; Appendix B); "
+                          "profile = average over x and y, map = average over y"));
   fields.write("time_s", a.history.time_s, "s");
   // /interface is measured from this corner (left wall, bottom); fields use the dump's
   // coordinates.
@@ -50,9 +52,12 @@ void write_fields(const Group& root, const dumps::Analysis& a, const dumps::Opti
     Group prof = fields.group("profile");
     prof.write("z_mm", zmm, "mm");
     prof.write_array("solid_fraction", stacked(a, &Fields::solid_fraction, false), {S, Z}, "1");
-    prof.write_array("density_kg_m3", stacked(a, &Fields::density_kg_per_m3, false), {S, Z},
-                     "kg/m^3");
-    prof.write_array("pressure_pa", stacked(a, &Fields::pressure_pa, false), {S, Z}, "Pa",
+    prof.write_array(
+        "density_kg_m3", stacked(a, &Fields::density_kg_per_m3, false), {S, Z}, "kg/m^3");
+    prof.write_array("pressure_pa",
+                     stacked(a, &Fields::pressure_pa, false),
+                     {S, Z},
+                     "Pa",
                      "P = tr(sigma)/3, kinetic + contact, [snapshot, z]");
     std::vector<double> szz, vz;
     for (const auto& r : rs) {
@@ -84,23 +89,31 @@ void write_fields(const Group& root, const dumps::Analysis& a, const dumps::Opti
     map.write("z_mm", zm, "mm");
     // Fields are stored x fastest: [snapshot, z, x].
     const std::vector<std::size_t> dims = {S, zm.size(), xm.size()};
-    map.write_array("solid_fraction", stacked(a, &Fields::solid_fraction, true), dims, "1",
+    map.write_array("solid_fraction",
+                    stacked(a, &Fields::solid_fraction, true),
+                    dims,
+                    "1",
                     "[snapshot, z, x]; void fraction = 1 - this");
-    map.write_array("pressure_pa", stacked(a, &Fields::pressure_pa, true), dims, "Pa",
-                    "[snapshot, z, x]");
+    map.write_array(
+        "pressure_pa", stacked(a, &Fields::pressure_pa, true), dims, "Pa", "[snapshot, z, x]");
   }
   if (a.profile_average && a.map_average) {
     const Fields& pa = *a.profile_average;
     const Fields& ma = *a.map_average;
     Group avg = fields.group("average");
     avg.attr("snapshots", static_cast<std::int64_t>(S));
-    avg.write("profile_solid_fraction", values(pa.solid_fraction), "1",
+    avg.write("profile_solid_fraction",
+              values(pa.solid_fraction),
+              "1",
               "time-averaged phi(z) on profile/z_mm");
-    avg.write("profile_pressure_pa", values(pa.pressure_pa), "Pa",
-              "time-averaged P(z) on profile/z_mm");
+    avg.write(
+        "profile_pressure_pa", values(pa.pressure_pa), "Pa", "time-averaged P(z) on profile/z_mm");
     const std::vector<std::size_t> dims2 = {static_cast<std::size_t>(g.n[2]),
                                             static_cast<std::size_t>(g.n[0])};
-    avg.write_array("map_solid_fraction", values(ma.solid_fraction), dims2, "1",
+    avg.write_array("map_solid_fraction",
+                    values(ma.solid_fraction),
+                    dims2,
+                    "1",
                     "[z, x] on map/z_mm, map/x_mm");
     avg.write_array("map_pressure_pa", values(ma.pressure_pa), dims2, "Pa", "[z, x]");
   }
@@ -127,7 +140,9 @@ void write_yield(const Group& root, const dumps::Analysis& a, const dumps::Optio
   }
   y.write("time_s", a.history.time_s, "s");
   y.write("interface_height_mm", zi, "mm", "mean interface height");
-  y.write("pressure_interface_pa", a.pressure_interface_pa, "Pa",
+  y.write("pressure_interface_pa",
+          a.pressure_interface_pa,
+          "Pa",
           "mean over x of P at the interface; NaN where the snapshot had no contacts");
   y.write("has_contacts", has_p, "1 where contact forces were given");
   y.write("tau_y_pa", a.yield.tau_y_pa, "Pa", "mu_s P (Eq. 17)");
@@ -148,8 +163,10 @@ void write_render(const Group& root, const dumps::Analysis& a, const dumps::Opti
     }
     t.push_back(a.snapshots[i].time_s);
   }
-  rg.write_array("grey", px,
-                 std::vector<std::size_t>{a.kept_renders.size(), static_cast<std::size_t>(g0.rows),
+  rg.write_array("grey",
+                 px,
+                 std::vector<std::size_t>{a.kept_renders.size(),
+                                          static_cast<std::size_t>(g0.rows),
                                           static_cast<std::size_t>(g0.cols)},
                  "slab seen along y: heavy 200, light 50, empty 0; row 0 = top");
   rg.write("time_s", t, "s");
@@ -166,25 +183,33 @@ nlohmann::json dumps_summary(const dumps::Analysis& a, const dumps::Options& o) 
     Y.push_back(finite_or_null(a.yield.yield_parameter[i]));
     zi.push_back(units::m_to_mm(a.snapshots[i].interface_height_m));
   }
-  return {{"snapshots", a.snapshots.size()},
-          {"solid_fraction_bulk", a.solid_fraction_mean},
-          {"pressure_interface_pa", P},
-          {"interface_height_mm", zi},
-          {"yield_parameter", Y},
-          {"yield_at_onset", a.yield.yield_at_onset ? nlohmann::json(*a.yield.yield_at_onset)
-                                                    : nlohmann::json(nullptr)},
-          {"Y_c", o.yield.Y_c},
-          {"Y_c_error", o.yield.Y_c_error},
-          {"lambda_c_for_yield_mm", a.lambda_c_m > 0 ? nlohmann::json(units::m_to_mm(a.lambda_c_m))
-                                                     : nlohmann::json(nullptr)},
-          {"yield_note", a.yield.note},
-          {"unmatched_contact_steps", a.unmatched_contact_steps}};
+  return {
+      {"snapshots", a.snapshots.size()},
+      {"solid_fraction_bulk", a.solid_fraction_mean},
+      {"pressure_interface_pa", P},
+      {"interface_height_mm", zi},
+      {"yield_parameter", Y},
+      {"yield_at_onset",
+       a.yield.yield_at_onset ? nlohmann::json(*a.yield.yield_at_onset) : nlohmann::json(nullptr)},
+      {"Y_c", o.yield.Y_c},
+      {"Y_c_error", o.yield.Y_c_error},
+      {"lambda_c_for_yield_mm",
+       a.lambda_c_m > 0 ? nlohmann::json(units::m_to_mm(a.lambda_c_m)) : nlohmann::json(nullptr)},
+      {"yield_note", a.yield.note},
+      {"unmatched_contact_steps", a.unmatched_contact_steps},
+      {"heavy_below_light_at_start", a.heavy_below_light_at_start}};
 }
 
-void write_dumps(const OutputPaths& paths, const Provenance& provenance, const dumps::Analysis& a,
+void write_dumps(const OutputPaths& paths,
+                 const Provenance& provenance,
+                 const dumps::Analysis& a,
                  const dumps::Options& o) {
   write_results(
-      paths, provenance, a.history, a.growth, o.analysis,
+      paths,
+      provenance,
+      a.history,
+      a.growth,
+      o.analysis,
       [&](const Group& root, const Group&) {
         write_fields(root, a, o);
         write_yield(root, a, o);

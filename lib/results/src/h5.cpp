@@ -33,13 +33,18 @@ Group Group::group(const std::string& name) const {
   return Group(std::make_shared<const h5::Object>(object_->create_group(name)));
 }
 
-void Group::write(const std::string& name, std::span<const double> values,
-                  const std::string& units, const std::string& description) const {
+void Group::write(const std::string& name,
+                  std::span<const double> values,
+                  const std::string& units,
+                  const std::string& description) const {
   write(name, values, values.size(), 1, units, description);
 }
 
-void Group::write(const std::string& name, std::span<const double> values, std::size_t rows,
-                  std::size_t cols, const std::string& units,
+void Group::write(const std::string& name,
+                  std::span<const double> values,
+                  std::size_t rows,
+                  std::size_t cols,
+                  const std::string& units,
                   const std::string& description) const {
   if (cols == 1) {
     write_array(name, values, std::vector<std::size_t>{rows}, units, description);
@@ -48,27 +53,36 @@ void Group::write(const std::string& name, std::span<const double> values, std::
   }
 }
 
-void Group::write_array(const std::string& name, std::span<const double> values,
-                        const std::vector<std::size_t>& dims, const std::string& units,
+void Group::write_array(const std::string& name,
+                        std::span<const double> values,
+                        const std::vector<std::size_t>& dims,
+                        const std::string& units,
                         const std::string& description) const {
   const auto hd = to_dims(dims, values.size());
   describe(object_->write_dataset(name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, values.data(), hd),
-           units, description);
-}
-
-void Group::write(const std::string& name, std::span<const std::int64_t> values,
-                  const std::string& description) const {
-  const std::vector<hsize_t> hd{values.size()};
-  describe(object_->write_dataset(name, H5T_STD_I64LE, H5T_NATIVE_INT64, values.data(), hd), "",
+           units,
            description);
 }
 
-void Group::write(const std::string& name, std::span<const std::uint8_t> values, std::size_t rows,
-                  std::size_t cols, const std::string& description) const {
+void Group::write(const std::string& name,
+                  std::span<const std::int64_t> values,
+                  const std::string& description) const {
+  const std::vector<hsize_t> hd{values.size()};
+  describe(object_->write_dataset(name, H5T_STD_I64LE, H5T_NATIVE_INT64, values.data(), hd),
+           "",
+           description);
+}
+
+void Group::write(const std::string& name,
+                  std::span<const std::uint8_t> values,
+                  std::size_t rows,
+                  std::size_t cols,
+                  const std::string& description) const {
   write_array(name, values, std::vector<std::size_t>{rows, cols}, description);
 }
 
-void Group::write_array(const std::string& name, std::span<const std::uint8_t> values,
+void Group::write_array(const std::string& name,
+                        std::span<const std::uint8_t> values,
                         const std::vector<std::size_t>& dims,
                         const std::string& description) const {
   const auto hd = to_dims(dims, values.size());
@@ -80,12 +94,13 @@ void Group::write_array(const std::string& name, std::span<const std::uint8_t> v
     storage.chunk[0] = std::min<hsize_t>(hd[0], hd.size() > 2 ? 1 : 64);
     storage.deflate = 4;
   }
-  describe(object_->write_dataset(name, H5T_STD_U8LE, H5T_NATIVE_UINT8, values.data(), hd,
-                                  storage),
-           "", description);
+  describe(object_->write_dataset(name, H5T_STD_U8LE, H5T_NATIVE_UINT8, values.data(), hd, storage),
+           "",
+           description);
 }
 
-void Group::write_strings(const std::string& name, const std::vector<std::string>& values,
+void Group::write_strings(const std::string& name,
+                          const std::vector<std::string>& values,
                           const std::string& description) const {
   describe(object_->write_strings(name, values), "", description);
 }

@@ -8,8 +8,10 @@
 
 namespace fingering::results {
 
-void write_csv_exports(const std::filesystem::path& dir, const InterfaceHistory& h,
-                       const growth::InterfaceAnalysis& a, const std::string& what) {
+void write_csv_exports(const std::filesystem::path& dir,
+                       const InterfaceHistory& h,
+                       const growth::InterfaceAnalysis& a,
+                       const std::string& what) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw InputError(what + ": cannot create '" + dir.string() + "' (" + ec.message() + ")");
@@ -51,15 +53,22 @@ std::size_t frames_with_overhangs(const imaging::ExtractedHistory& e) {
   return n;
 }
 
-void write_images(const OutputPaths& paths, const Provenance& provenance,
-                  const imaging::ExtractedHistory& e, const growth::InterfaceAnalysis& analysis,
-                  const growth::AnalysisOptions& options, const nlohmann::json& summary_extra) {
+void write_images(const OutputPaths& paths,
+                  const Provenance& provenance,
+                  const imaging::ExtractedHistory& e,
+                  const growth::InterfaceAnalysis& analysis,
+                  const growth::AnalysisOptions& options,
+                  const nlohmann::json& summary_extra) {
   nlohmann::json summary = summary_extra;
   summary["skipped_frames"] = e.skipped;
   summary["frames_with_overhangs"] = frames_with_overhangs(e);
   const InterfaceHistory& h = e.history;
   write_results(
-      paths, provenance, h, analysis, options,
+      paths,
+      provenance,
+      h,
+      analysis,
+      options,
       [&](const Group&, const Group& interface) {
         const auto& c = e.calibration;
         interface.attr("px_per_mm", units::per_m_to_per_mm(c.px_per_m));
@@ -70,11 +79,18 @@ void write_images(const OutputPaths& paths, const Provenance& provenance,
         interface.attr("wall_px", std::int64_t{c.wall_px});
         interface.attr("frame_width_px", std::int64_t{c.frame_width_px});
         interface.attr("frame_height_px", std::int64_t{c.frame_height_px});
-        interface.write("threshold", e.threshold, "grey level",
+        interface.write("threshold",
+                        e.threshold,
+                        "grey level",
                         "threshold used per frame (Otsu, fixed, or mean adaptive level)");
-        interface.write("overhang_columns", e.overhang_columns, "columns",
+        interface.write("overhang_columns",
+                        e.overhang_columns,
+                        "columns",
                         "columns with a multi-valued interface, per frame");
-        interface.write("overhang", e.overhang, h.frames(), h.columns(),
+        interface.write("overhang",
+                        e.overhang,
+                        h.frames(),
+                        h.columns(),
                         "1 where the interface is multi-valued (overhang), [time, x]");
         interface.write_strings("frame_files", e.frame_files, "the frame behind each time");
       },

@@ -4,9 +4,12 @@
 
 namespace fingering::results {
 
-void write_results(const OutputPaths& paths, const Provenance& provenance,
-                   const InterfaceHistory& history, const growth::InterfaceAnalysis& analysis,
-                   const growth::AnalysisOptions& options, const ExtraGroups& extra,
+void write_results(const OutputPaths& paths,
+                   const Provenance& provenance,
+                   const InterfaceHistory& history,
+                   const growth::InterfaceAnalysis& analysis,
+                   const growth::AnalysisOptions& options,
+                   const ExtraGroups& extra,
                    const nlohmann::json& summary_extra) {
   nlohmann::json summary = analysis_summary(analysis, options);
   summary.update(summary_extra);

@@ -97,7 +97,10 @@ std::vector<hsize_t> dims_of(hid_t ds) {
 }
 
 template <class T>
-std::vector<T> read_dataset(hid_t file, const char* path, hid_t mem_type, hid_t want_file_type,
+std::vector<T> read_dataset(hid_t file,
+                            const char* path,
+                            hid_t mem_type,
+                            hid_t want_file_type,
                             std::vector<hsize_t> want_dims) {
   const hid_t ds = H5Dopen2(file, path, H5P_DEFAULT);
   EXPECT_GE(ds, 0) << path;
@@ -168,7 +171,8 @@ TEST(ResultsH5, WhatIsWrittenReadsBackWithTheCApi) {
   const hid_t f = H5Fopen(target.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   ASSERT_GE(f, 0);
   EXPECT_EQ(read_vlen_string_attr(f, "format"), "fingering-results");
-  EXPECT_EQ(read_scalar_attr<std::int64_t>(f, "format_version", H5T_NATIVE_INT64, H5T_STD_I64LE), 1);
+  EXPECT_EQ(read_scalar_attr<std::int64_t>(f, "format_version", H5T_NATIVE_INT64, H5T_STD_I64LE),
+            1);
   EXPECT_EQ(read_scalar_attr<double>(f, "pi", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE),
             3.141592653589793);
 
@@ -186,10 +190,14 @@ TEST(ResultsH5, WhatIsWrittenReadsBackWithTheCApi) {
     const char* path;
     const char* units;
     const char* description;
-  } described[] = {{"/g/x_mm", "mm", "column positions"}, {"/g/m", "1/s", nullptr},
-                   {"/g/a", "Pa", "a 3D array"},           {"/g/empty", "s", nullptr},
-                   {"/g/i", nullptr, "counts"},            {"/g/u", nullptr, "flags"},
-                   {"/g/images", nullptr, "grey levels"},  {"/g/names", nullptr, "statuses"}};
+  } described[] = {{"/g/x_mm", "mm", "column positions"},
+                   {"/g/m", "1/s", nullptr},
+                   {"/g/a", "Pa", "a 3D array"},
+                   {"/g/empty", "s", nullptr},
+                   {"/g/i", nullptr, "counts"},
+                   {"/g/u", nullptr, "flags"},
+                   {"/g/images", nullptr, "grey levels"},
+                   {"/g/names", nullptr, "statuses"}};
   for (const auto& d : described) {
     const hid_t ds = H5Dopen2(f, d.path, H5P_DEFAULT);
     ASSERT_GE(ds, 0) << d.path;
@@ -255,8 +263,8 @@ TEST(ResultsH5, WhatIsWrittenReadsBackWithH5py) {
   const auto target = dir.path / "r.h5";
   const Content c;
   write_content(target, c);
-  const std::string cmd = std::string(FINGERING_PYTHON) + " " + FINGERING_RESULTS_H5PY_CHECK +
-                          " " + target.string() + " 2>&1";
+  const std::string cmd = std::string(FINGERING_PYTHON) + " " + FINGERING_RESULTS_H5PY_CHECK + " " +
+                          target.string() + " 2>&1";
   FILE* p = ::popen(cmd.c_str(), "r");
   ASSERT_NE(p, nullptr);
   std::string out;
@@ -367,7 +375,8 @@ TEST(ResultsH5, FileSizeLimitIsOneLineExitTwoAndLeavesNothing) {
   std::ifstream in(err);
   std::stringstream text;
   text << in.rdbuf();
-  EXPECT_EQ(text.str(), "fingering: error: " + target.string() + ": cannot write (File too large)\n");
+  EXPECT_EQ(text.str(),
+            "fingering: error: " + target.string() + ": cannot write (File too large)\n");
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"stderr.txt"});
 }
 

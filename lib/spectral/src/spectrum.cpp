@@ -63,7 +63,8 @@ Eigen::MatrixXd wall_design(const std::vector<double>& x, double width, int mode
 double condition(const Eigen::MatrixXd& design) {
   const Eigen::BDCSVD<Eigen::MatrixXd> svd(design);
   const auto& sv = svd.singularValues();
-  return sv(sv.size() - 1) > 0 ? sv(0) / sv(sv.size() - 1) : std::numeric_limits<double>::infinity();
+  return sv(sv.size() - 1) > 0 ? sv(0) / sv(sv.size() - 1)
+                               : std::numeric_limits<double>::infinity();
 }
 
 bool covers_box_evenly(const std::vector<double>& x, double width) {
@@ -81,11 +82,11 @@ bool covers_box_evenly(const std::vector<double>& x, double width) {
 
 const char* to_string(Basis b) {
   switch (b) {
-    case Basis::WallModes:
+    case Basis::kWallModes:
       return "wall";
-    case Basis::BoxModes:
+    case Basis::kBoxModes:
       return "box";
-    case Basis::WindowFft:
+    case Basis::kWindowFft:
       return "fft";
   }
   return "?";
@@ -116,7 +117,8 @@ struct SpectrumAnalyzer::Impl {
   }
 };
 
-SpectrumAnalyzer::SpectrumAnalyzer(std::vector<double> x_m, double box_width_m,
+SpectrumAnalyzer::SpectrumAnalyzer(std::vector<double> x_m,
+                                   double box_width_m,
                                    SpectrumOptions options)
     : impl_(std::make_unique<Impl>()) {
   auto& s = *impl_;
@@ -139,13 +141,13 @@ SpectrumAnalyzer::SpectrumAnalyzer(std::vector<double> x_m, double box_width_m,
   s.options = options;
   const int n_int = static_cast<int>(n);
 
-  if (options.basis == Basis::WindowFft) {
+  if (options.basis == Basis::kWindowFft) {
     s.use_fft = true;
     // The window's length is N samples at the mean spacing.
-    s.reference_length = (s.x.back() - s.x.front()) * static_cast<double>(n) /
-                         static_cast<double>(n - 1);
+    s.reference_length =
+        (s.x.back() - s.x.front()) * static_cast<double>(n) / static_cast<double>(n - 1);
     s.modes = options.max_mode > 0 ? std::min(options.max_mode, n_int / 2) : n_int / 2;
-    if (options.window == Window::Hann) {
+    if (options.window == Window::kHann) {
       s.window.resize(n);
       double sum = 0;
       for (std::size_t i = 0; i < n; ++i) {
@@ -157,7 +159,7 @@ SpectrumAnalyzer::SpectrumAnalyzer(std::vector<double> x_m, double box_width_m,
     }
   } else {
     s.reference_length = box_width_m;
-    const bool wall = options.basis == Basis::WallModes;
+    const bool wall = options.basis == Basis::kWallModes;
     // The same highest wavenumber for both bases: wall mode 2M is box mode M.
     const int ceiling = wall ? std::max(1, std::min(200, (n_int - 1) / 2))
                              : std::max(1, std::min(100, (n_int - 1) / 4));
@@ -186,8 +188,8 @@ SpectrumAnalyzer::SpectrumAnalyzer(std::vector<double> x_m, double box_width_m,
     }
   }
   s.k.resize(static_cast<std::size_t>(s.modes));
-  const double per_length =
-      options.basis == Basis::WallModes ? 1.0 / (2.0 * s.reference_length) : 1.0 / s.reference_length;
+  const double per_length = options.basis == Basis::kWallModes ? 1.0 / (2.0 * s.reference_length)
+                                                               : 1.0 / s.reference_length;
   for (int m = 1; m <= s.modes; ++m) s.k[static_cast<std::size_t>(m - 1)] = m * per_length;
 
   if (s.use_fft) {
@@ -200,18 +202,18 @@ SpectrumAnalyzer::SpectrumAnalyzer(std::vector<double> x_m, double box_width_m,
     // Design matrix of the box modes at the analysed positions; its pseudo-inverse (via a
     // Householder QR, well conditioned for M <= (N-1)/4 and a few cropped columns) maps a
     // profile to the mode coefficients with one matrix-vector product per frame.
-    const bool wall = options.basis == Basis::WallModes;
+    const bool wall = options.basis == Basis::kWallModes;
     const Eigen::Index cols = (wall ? 1 : 2) * s.modes + 1;
-    const Eigen::MatrixXd design = wall ? wall_design(s.x, box_width_m, s.modes)
-                                        : box_design(s.x, box_width_m, s.modes);
+    const Eigen::MatrixXd design =
+        wall ? wall_design(s.x, box_width_m, s.modes) : box_design(s.x, box_width_m, s.modes);
     s.cond = condition(design);
     Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(design);
     if (qr.rank() < cols) {
-      throw InputError("spectrum: the analysed samples cannot resolve " +
-                       std::to_string(s.modes) + " modes; lower --max-mode");
+      throw InputError("spectrum: the analysed samples cannot resolve " + std::to_string(s.modes) +
+                       " modes; lower --max-mode");
     }
-    s.projector = qr.solve(Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(n),
-                                                     static_cast<Eigen::Index>(n)));
+    s.projector = qr.solve(
+        Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n)));
   }
 }
 
@@ -227,11 +229,11 @@ double SpectrumAnalyzer::reference_length_m() const { return impl_->reference_le
 std::string SpectrumAnalyzer::description() const {
   const auto& s = *impl_;
   const std::string n = std::to_string(s.x.size());
-  if (s.options.basis == Basis::WindowFft) {
+  if (s.options.basis == Basis::kWindowFft) {
     return std::string("FFT of the analysed window (") + n + " samples" +
            (s.window.empty() ? "" : ", Hann window") + ")";
   }
-  if (s.options.basis == Basis::WallModes) {
+  if (s.options.basis == Basis::kWallModes) {
     return "wall modes cos(m pi x / L_box), k = m / (2 L_box), by least squares on " + n +
            " samples (condition " + std::to_string(s.cond).substr(0, 4) + "), " +
            std::to_string(s.modes) + " modes";
@@ -278,7 +280,7 @@ Spectrum SpectrumAnalyzer::analyse(std::span<const double> z_m) const {
   const Eigen::Map<const Eigen::VectorXd> z(z_m.data(), static_cast<Eigen::Index>(n));
   const Eigen::VectorXd c = s.projector * z;
   out.mean_m = c(0);
-  if (s.options.basis == Basis::WallModes) {
+  if (s.options.basis == Basis::kWallModes) {
     for (int m = 1; m <= s.modes; ++m) {
       const double a = std::abs(c(m));
       out.amplitude_m[static_cast<std::size_t>(m - 1)] = a;

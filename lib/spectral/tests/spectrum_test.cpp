@@ -28,7 +28,9 @@ struct Mode {
   double phase;
 };
 
-std::vector<double> profile(const std::vector<double>& x, double L, const std::vector<Mode>& modes,
+std::vector<double> profile(const std::vector<double>& x,
+                            double L,
+                            const std::vector<Mode>& modes,
                             double mean = 0.1) {
   std::vector<double> z(x.size(), mean);
   for (std::size_t i = 0; i < x.size(); ++i) {
@@ -42,7 +44,7 @@ TEST(Spectrum, FullBoxEqualsDirectEq7) {
   const int n = 256;
   const auto x = centres(n, L);
   const auto z = profile(x, L, {{3, 0.004, 0.3}, {5, 0.001, -1.0}});
-  SpectrumAnalyzer an(x, L, {.basis = Basis::BoxModes});
+  SpectrumAnalyzer an(x, L, {.basis = Basis::kBoxModes});
   const auto s = an.analyse(z);
   ASSERT_GE(s.amplitude_m.size(), 6u);
   EXPECT_NEAR(s.k_per_m[2], 3 / L, 1e-9);
@@ -66,7 +68,7 @@ TEST(Spectrum, BoxModesOnCroppedSamplesAvoidLeakage) {
   const double L = 0.2;
   const auto x = centres(1000, L, 10);
   const auto z = profile(x, L, {{3, 0.01, 0.7}, {7, 0.0005, 2.0}});
-  SpectrumAnalyzer box(x, L, {.basis = Basis::BoxModes});
+  SpectrumAnalyzer box(x, L, {.basis = Basis::kBoxModes});
   const auto s = box.analyse(z);
   EXPECT_NEAR(s.amplitude_m[2], 0.01, 1e-10);
   EXPECT_NEAR(s.amplitude_m[6], 0.0005, 1e-10);
@@ -77,7 +79,7 @@ TEST(Spectrum, BoxModesOnCroppedSamplesAvoidLeakage) {
   }
   // The plain DFT of the cropped window leaks the dominant mode into its neighbours: this is the
   // trap the box basis avoids (paper-notes).
-  SpectrumAnalyzer fft(x, L, {.basis = Basis::WindowFft});
+  SpectrumAnalyzer fft(x, L, {.basis = Basis::kWindowFft});
   const auto f = fft.analyse(z);
   EXPECT_GT(f.amplitude_m[1], 1e-4);
   EXPECT_GT(f.amplitude_m[3], 1e-4);
@@ -88,7 +90,7 @@ TEST(Spectrum, HannWindowRecoversBinCentredAmplitude) {
   const double L = 0.2;
   const auto x = centres(512, L);
   const auto z = profile(x, L, {{8, 0.002, 0.0}});
-  SpectrumAnalyzer an(x, L, {.basis = Basis::WindowFft, .window = Window::Hann});
+  SpectrumAnalyzer an(x, L, {.basis = Basis::kWindowFft, .window = Window::kHann});
   const auto s = an.analyse(z);
   EXPECT_NEAR(s.amplitude_m[7], 0.002, 0.002 * 0.01);
   EXPECT_LT(s.amplitude_m[20], 1e-6);
@@ -104,7 +106,7 @@ TEST(Spectrum, WallModesRecoverOddCosineModesThatTheBoxBasisSmears) {
   for (std::size_t i = 0; i < x.size(); ++i) {
     z[i] = 0.1 + 0.004 * std::cos(5 * kPi * x[i] / L) + 0.001 * std::cos(2 * kPi * x[i] / L);
   }
-  SpectrumAnalyzer wall(x, L, {.basis = Basis::WallModes});
+  SpectrumAnalyzer wall(x, L, {.basis = Basis::kWallModes});
   const auto w = wall.analyse(z);
   ASSERT_GE(w.amplitude_m.size(), 8u);
   EXPECT_NEAR(w.k_per_m[4], 5 / (2 * L), 1e-9);
@@ -116,7 +118,7 @@ TEST(Spectrum, WallModesRecoverOddCosineModesThatTheBoxBasisSmears) {
       EXPECT_LT(w.amplitude_m[m], 1e-12) << m;
     }
   }
-  SpectrumAnalyzer box(x, L, {.basis = Basis::BoxModes});
+  SpectrumAnalyzer box(x, L, {.basis = Basis::kBoxModes});
   const auto b = box.analyse(z);
   std::size_t leaked = 0;
   for (double a : b.amplitude_m) leaked += a > 2e-4;
@@ -127,7 +129,7 @@ TEST(Spectrum, SameAnswerFromManyThreads) {
   const double L = 0.2;
   const auto x = centres(600, L, 10);
   const auto z = profile(x, L, {{2, 0.003, 0.1}, {4, 0.002, 0.2}});
-  SpectrumAnalyzer an(x, L, {.basis = Basis::BoxModes});
+  SpectrumAnalyzer an(x, L, {.basis = Basis::kBoxModes});
   const auto ref = an.analyse(z);
   std::vector<std::thread> threads;
   std::vector<int> ok(4, 0);
@@ -148,7 +150,9 @@ TEST(Spectrum, RejectsUnusableSamples) {
   std::swap(x[3], x[4]);
   EXPECT_THROW(SpectrumAnalyzer(x, 0.2), InputError);
   EXPECT_THROW(SpectrumAnalyzer(centres(100, 0.2), -1.0), InputError);
-  EXPECT_THROW(SpectrumAnalyzer(centres(100, 0.2, 5), 0.2, {.basis = Basis::BoxModes, .max_mode = 60}), InputError);
+  EXPECT_THROW(
+      SpectrumAnalyzer(centres(100, 0.2, 5), 0.2, {.basis = Basis::kBoxModes, .max_mode = 60}),
+      InputError);
 }
 
 }  // namespace
@@ -162,7 +166,7 @@ TEST(Spectrum, AutomaticModeCountKeepsTheLeastSquaresWellConditioned) {
   // modes the condition number is ~1000: noise in z(x) is amplified into every mode.
   const double L = 0.2;
   const auto x = centres(800, L, 10);
-  SpectrumAnalyzer an(x, L, {.basis = Basis::BoxModes});
+  SpectrumAnalyzer an(x, L, {.basis = Basis::kBoxModes});
   EXPECT_LE(an.condition_number(), 5.0);
   EXPECT_GE(an.max_mode(), 20);  // k up to 0.1 mm^-1, the paper's range
   // Independent white noise of 0.4 mm: every mode's amplitude stays at the noise level expected
@@ -181,7 +185,7 @@ TEST(Spectrum, AutomaticModeCountKeepsTheLeastSquaresWellConditioned) {
   const double expected = 4e-4 * std::sqrt(kPi / static_cast<double>(x.size()));
   EXPECT_LT(mean_amp, 1.5 * expected);
   EXPECT_GT(mean_amp, 0.7 * expected);
-  SpectrumAnalyzer all(x, L, {.basis = Basis::BoxModes, .max_mode = 100});
+  SpectrumAnalyzer all(x, L, {.basis = Basis::kBoxModes, .max_mode = 100});
   EXPECT_GT(all.condition_number(), 100.0);
 }
 

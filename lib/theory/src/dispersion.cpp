@@ -14,34 +14,43 @@ namespace fingering::theory {
 
 std::string_view model_name(Model model) {
   switch (model) {
-    case Model::Eq8: return "eq8";
-    case Model::Eq10: return "eq10";
-    case Model::Inviscid: return "inviscid";
-    case Model::Chandrasekhar: return "chandrasekhar";
+    case Model::kEq8:
+      return "eq8";
+    case Model::kEq10:
+      return "eq10";
+    case Model::kInviscid:
+      return "inviscid";
+    case Model::kChandrasekhar:
+      return "chandrasekhar";
   }
   return "?";
 }
 
 Model parse_model(std::string_view text, std::string_view what) {
-  for (Model m : {Model::Eq8, Model::Eq10, Model::Inviscid, Model::Chandrasekhar}) {
+  for (Model m : {Model::kEq8, Model::kEq10, Model::kInviscid, Model::kChandrasekhar}) {
     if (text == model_name(m)) return m;
   }
-  throw InputError(std::string(what) + ": expected one of eq8, eq10, inviscid, chandrasekhar, got '" +
+  throw InputError(std::string(what) +
+                   ": expected one of eq8, eq10, inviscid, chandrasekhar, got '" +
                    std::string(text) + "'");
 }
 
 bool model_has_surface_tension(Model model) {
-  return model == Model::Inviscid || model == Model::Chandrasekhar;
+  return model == Model::kInviscid || model == Model::kChandrasekhar;
 }
 
-bool model_has_viscosity(Model model) { return model != Model::Inviscid; }
+bool model_has_viscosity(Model model) { return model != Model::kInviscid; }
 
 std::string_view status_name(RootStatus status) {
   switch (status) {
-    case RootStatus::Converged: return "converged";
-    case RootStatus::ClosedForm: return "closed_form";
-    case RootStatus::Stable: return "stable";
-    case RootStatus::NoConvergence: return "no_convergence";
+    case RootStatus::kConverged:
+      return "converged";
+    case RootStatus::kClosedForm:
+      return "closed_form";
+    case RootStatus::kStable:
+      return "stable";
+    case RootStatus::kNoConvergence:
+      return "no_convergence";
   }
   return "?";
 }
@@ -95,7 +104,7 @@ GrowthRate solve_eq8(const Bed& bed, double K) {
   GrowthRate out;
   if (bed.eta_sum() == 0.0) {  // Eq. (8) with η = 0 is the inviscid relation exactly
     out.n = t.quadratic_root(0.0);
-    out.status = RootStatus::ClosedForm;
+    out.status = RootStatus::kClosedForm;
     return out;
   }
   const double hi = t.quadratic_root(t.W(0.0));  // Eq. (10): an upper bound
@@ -110,11 +119,11 @@ GrowthRate solve_eq8(const Bed& bed, double K) {
   } else if (r_hi <= 0) {
     out.n = hi;
   } else {
-    const auto res = detail::brent_root([&t](double n) { return t.residual(n); }, lo, hi, r_lo,
-                                        r_hi, 0.0, 4.0 * DBL_EPSILON, 100);
+    const auto res = detail::brent_root(
+        [&t](double n) { return t.residual(n); }, lo, hi, r_lo, r_hi, 0.0, 4.0 * DBL_EPSILON, 100);
     out.n = res.x;
     out.evaluations += res.evaluations;
-    if (!res.converged) out.status = RootStatus::NoConvergence;
+    if (!res.converged) out.status = RootStatus::kNoConvergence;
   }
   out.relative_residual = std::fabs(t.residual(out.n)) / t.drive;
   return out;
@@ -126,17 +135,17 @@ GrowthRate solve_eq10(const Bed& bed, double K) {
   const Eq8Terms t(bed, K);
   GrowthRate out;
   out.n = t.quadratic_root(0.5 * K * bed.eta_sum());
-  out.status = RootStatus::ClosedForm;
+  out.status = RootStatus::kClosedForm;
   return out;
 }
 
 GrowthRate solve_inviscid(const Bed& bed, double K) {
   // n² = K (gΔ − T K²) / S; T = 0 gives n = sqrt(A g K).
   GrowthRate out;
-  out.status = RootStatus::ClosedForm;
+  out.status = RootStatus::kClosedForm;
   const double net = bed.g * bed.density_difference() - bed.surface_tension * K * K;
   if (net <= 0) {
-    out.status = RootStatus::Stable;
+    out.status = RootStatus::kStable;
     out.n = 0.0;
     return out;
   }
@@ -192,8 +201,9 @@ ChandrasekharTerms::Sum ChandrasekharTerms::terms(double n) const {
   const double T4 = 4.0 * K * K * K * d * d * c1 * c2;
   // Scale: the moduli of the pieces before they cancel, so that the relative residual measures
   // round-off of the evaluation (T1's own factor n² − n_T² is small near the inviscid limit).
-  const double scale = (n * n + nT2) * e + std::fabs(T2) + 4.0 * K * K * n * std::fabs(d) *
-                       (alpha2 * c1 * t2 + alpha1 * c2 * t1) + std::fabs(T4);
+  const double scale = (n * n + nT2) * e + std::fabs(T2) +
+                       4.0 * K * K * n * std::fabs(d) * (alpha2 * c1 * t2 + alpha1 * c2 * t1) +
+                       std::fabs(T4);
   return {T1 + T2 + T3 + T4, scale};
 }
 
@@ -202,7 +212,7 @@ GrowthRate solve_chandrasekhar(const Bed& bed, double K) {
   GrowthRate out;
   const ChandrasekharTerms t(bed, K);
   if (!(t.nT2 > 0)) {  // T K² >= gΔ: surface tension holds every mode
-    out.status = RootStatus::Stable;
+    out.status = RootStatus::kStable;
     out.n = 0.0;
     return out;
   }
@@ -216,8 +226,8 @@ GrowthRate solve_chandrasekhar(const Bed& bed, double K) {
   if (r_hi >= 0) {  // only for ν → 0, where the root sits at n_T to round-off
     out.n = hi;
   } else {
-    const double n_visc =
-        (bed.g * bed.density_difference() - bed.surface_tension * K * K) / (2.0 * K * bed.eta_sum());
+    const double n_visc = (bed.g * bed.density_difference() - bed.surface_tension * K * K) /
+                          (2.0 * K * bed.eta_sum());
     double lo = 0.5 * std::min(hi, n_visc);
     double r_lo = t.terms(lo).value;
     ++out.evaluations;
@@ -229,16 +239,22 @@ GrowthRate solve_chandrasekhar(const Bed& bed, double K) {
       ++out.evaluations;
     }
     if (r_lo <= 0) {
-      out.status = RootStatus::NoConvergence;
+      out.status = RootStatus::kNoConvergence;
       out.n = lo;
     } else if (r_hi == 0) {
       out.n = hi;
     } else {
-      const auto res = detail::brent_root([&t](double n) { return t.terms(n).value; }, lo, hi,
-                                          r_lo, r_hi, 0.0, 4.0 * DBL_EPSILON, 200);
+      const auto res = detail::brent_root([&t](double n) { return t.terms(n).value; },
+                                          lo,
+                                          hi,
+                                          r_lo,
+                                          r_hi,
+                                          0.0,
+                                          4.0 * DBL_EPSILON,
+                                          200);
       out.n = res.x;
       out.evaluations += res.evaluations;
-      if (!res.converged) out.status = RootStatus::NoConvergence;
+      if (!res.converged) out.status = RootStatus::kNoConvergence;
     }
   }
   const auto s = t.terms(out.n);
@@ -255,7 +271,7 @@ void check_wavenumber(double K) {
 }
 
 void check_model_inputs(Model model, const Bed& bed) {
-  if (model == Model::Inviscid) {
+  if (model == Model::kInviscid) {
     bed.validate_densities();
     if (!(std::isfinite(bed.surface_tension) && bed.surface_tension >= 0)) {
       std::ostringstream msg;
@@ -273,10 +289,14 @@ void check_model_inputs(Model model, const Bed& bed) {
 
 GrowthRate evaluate(Model model, const Bed& bed, double K) {
   switch (model) {
-    case Model::Eq8: return solve_eq8(bed, K);
-    case Model::Eq10: return solve_eq10(bed, K);
-    case Model::Inviscid: return solve_inviscid(bed, K);
-    case Model::Chandrasekhar: return solve_chandrasekhar(bed, K);
+    case Model::kEq8:
+      return solve_eq8(bed, K);
+    case Model::kEq10:
+      return solve_eq10(bed, K);
+    case Model::kInviscid:
+      return solve_inviscid(bed, K);
+    case Model::kChandrasekhar:
+      return solve_chandrasekhar(bed, K);
   }
   return {};
 }
@@ -307,8 +327,8 @@ double eq8_relative_residual(const Bed& bed, double K, double n) {
   const double a = bed.heavy(), b = bed.light();
   const double M = 1.0 / (bed.eta_heavy * K + std::sqrt(bed.eta_light * bed.eta_light * K * K +
                                                         b * n * bed.eta_light)) +
-                   1.0 / (bed.eta_light * K + std::sqrt(bed.eta_heavy * bed.eta_heavy * K * K +
-                                                        a * n * bed.eta_heavy));
+                   1.0 / (bed.eta_light * K +
+                          std::sqrt(bed.eta_heavy * bed.eta_heavy * K * K + a * n * bed.eta_heavy));
   const double drive = bed.g * bed.density_difference() * K;
   const double F = (-drive + bed.density_sum() * n * n) * M + 4.0 * n * K;
   return std::fabs(F) / (drive * M);

@@ -11,9 +11,12 @@ namespace fingering::theory {
 
 std::string_view max_status_name(MaxStatus status) {
   switch (status) {
-    case MaxStatus::Found: return "found";
-    case MaxStatus::NoMaximum: return "no_maximum";
-    case MaxStatus::NoConvergence: return "no_convergence";
+    case MaxStatus::kFound:
+      return "found";
+    case MaxStatus::kNoMaximum:
+      return "no_maximum";
+    case MaxStatus::kNoConvergence:
+      return "no_convergence";
   }
   return "?";
 }
@@ -26,9 +29,10 @@ FastestMode fastest_mode(Model model, const Bed& bed) {
   const bool viscous = model_has_viscosity(model) && bed.eta_sum() > 0;
   const double T = model_has_surface_tension(model) ? bed.surface_tension : 0.0;
   if (!viscous && T == 0.0) {
-    out.status = MaxStatus::NoMaximum;
-    out.note = "inviscid without surface tension: n = sqrt(A g K) grows without bound, so there "
-               "is no fastest-growing mode";
+    out.status = MaxStatus::kNoMaximum;
+    out.note =
+        "inviscid without surface tension: n = sqrt(A g K) grows without bound, so there "
+        "is no fastest-growing mode";
     return out;
   }
 
@@ -84,7 +88,7 @@ FastestMode fastest_mode(Model model, const Bed& bed) {
       out.n = -first.f;
     }
   } else {
-    out.status = MaxStatus::NoConvergence;
+    out.status = MaxStatus::kNoConvergence;
     out.note = "could not bracket the maximum of n(K) (flat or monotonic in the range searched)";
   }
   out.evaluations = evaluations;

@@ -74,9 +74,12 @@ double critical_pressure(const Bed& bed, double lambda_c, double Y_c, double mu_
   return bed.density_difference() * bed.g * lambda_c / (mu_s * Y_c);
 }
 
-YieldSeries yield_series(const Bed& bed, const std::vector<double>& time_s,
-                         const std::vector<double>& pressure_pa, double lambda_c_m,
-                         std::optional<double> onset_s, const YieldOptions& options) {
+YieldSeries yield_series(const Bed& bed,
+                         const std::vector<double>& time_s,
+                         const std::vector<double>& pressure_pa,
+                         double lambda_c_m,
+                         std::optional<double> onset_s,
+                         const YieldOptions& options) {
   if (time_s.size() != pressure_pa.size()) {
     throw InputError("yield series: " + std::to_string(time_s.size()) + " times for " +
                      std::to_string(pressure_pa.size()) + " pressures");
@@ -95,8 +98,8 @@ YieldSeries yield_series(const Bed& bed, const std::vector<double>& time_s,
   for (std::size_t i = 0; i < pressure_pa.size(); ++i) {
     const double p = pressure_pa[i];
     const double t = std::isnan(p) ? nan : yield_stress(p, options.mu_s);
-    const double v = (!std::isnan(p) && y.available && t > 0) ? yield_parameter(bed, lambda_c_m, t)
-                                                             : nan;
+    const double v =
+        (!std::isnan(p) && y.available && t > 0) ? yield_parameter(bed, lambda_c_m, t) : nan;
     y.tau_y_pa.push_back(t);
     y.yield_parameter.push_back(v);
     if (std::isfinite(v)) {

@@ -33,8 +33,14 @@ struct MinDeleter {
 
 }  // namespace
 
-RootResult brent_root(const std::function<double(double)>& f, double lo, double hi, double f_lo,
-                      double f_hi, double epsabs, double epsrel, int max_iterations) {
+RootResult brent_root(const std::function<double(double)>& f,
+                      double lo,
+                      double hi,
+                      double f_lo,
+                      double f_hi,
+                      double epsabs,
+                      double epsrel,
+                      int max_iterations) {
   FINGERING_ASSERT(lo < hi && std::isfinite(f_lo) && std::isfinite(f_hi) &&
                        ((f_lo < 0 && f_hi > 0) || (f_lo > 0 && f_hi < 0)),
                    "brent_root needs a sign change over [lo, hi]");
@@ -61,8 +67,15 @@ RootResult brent_root(const std::function<double(double)>& f, double lo, double 
   return result;
 }
 
-MinResult brent_minimum(const std::function<double(double)>& f, double a, double m, double b,
-                        double f_a, double f_m, double f_b, double epsabs, double epsrel,
+MinResult brent_minimum(const std::function<double(double)>& f,
+                        double a,
+                        double m,
+                        double b,
+                        double f_a,
+                        double f_m,
+                        double f_b,
+                        double epsabs,
+                        double epsrel,
                         int max_iterations) {
   FINGERING_ASSERT(a < m && m < b && f_m < f_a && f_m < f_b,
                    "brent_minimum needs an interior point below both ends");

@@ -18,8 +18,14 @@ struct RootResult {
 /// Root of f on [lo, hi] with f(lo) and f(hi) of opposite sign (the caller has checked, and passes
 /// the values it computed so they are not recomputed). Stops when the bracket is narrower than
 /// epsabs + epsrel·min(|lo|, |hi|), or f is exactly 0. f must return finite values on [lo, hi].
-RootResult brent_root(const std::function<double(double)>& f, double lo, double hi, double f_lo,
-                      double f_hi, double epsabs, double epsrel, int max_iterations);
+RootResult brent_root(const std::function<double(double)>& f,
+                      double lo,
+                      double hi,
+                      double f_lo,
+                      double f_hi,
+                      double epsabs,
+                      double epsrel,
+                      int max_iterations);
 
 struct MinResult {
   double x = 0.0;
@@ -31,8 +37,15 @@ struct MinResult {
 /// Minimum of f on [a, b] given an interior m with f(m) < f(a) and f(m) < f(b) (caller checked).
 /// Stops when the bracket is narrower than epsabs + epsrel·min(|lo|, |hi|); epsrel must exceed
 /// 2·sqrt(ε) ≈ 3e-8, the floor of GSL's Brent step.
-MinResult brent_minimum(const std::function<double(double)>& f, double a, double m, double b,
-                        double f_a, double f_m, double f_b, double epsabs, double epsrel,
+MinResult brent_minimum(const std::function<double(double)>& f,
+                        double a,
+                        double m,
+                        double b,
+                        double f_a,
+                        double f_m,
+                        double f_b,
+                        double epsabs,
+                        double epsrel,
                         int max_iterations);
 
 }  // namespace fingering::theory::detail

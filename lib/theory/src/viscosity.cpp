@@ -46,7 +46,8 @@ ViscosityPair eta_from_lambda_eq12(const Bed& bed, double lambda_c, double eta_r
   require_positive(eta_ratio, "eta_ratio", "");
   // Eq. (12) solved for η_H + η_L: (η_H+η_L)² = (λ_c/2π)³ φ²(ρ_H² − ρ_L²) g / 8.
   const double r = lambda_c / (2.0 * units::kPi);
-  const double sum = std::sqrt(r * r * r * bed.density_sum() * bed.density_difference() * bed.g / 8.0);
+  const double sum =
+      std::sqrt(r * r * r * bed.density_sum() * bed.density_difference() * bed.g / 8.0);
   return split(sum, eta_ratio);
 }
 
@@ -62,7 +63,7 @@ ViscosityPair eta_from_kc_eq8(const Bed& bed, double K_c, double eta_ratio) {
     const ViscosityPair v = split(std::exp(s), eta_ratio);
     b.eta_heavy = v.eta_heavy;
     b.eta_light = v.eta_light;
-    const FastestMode fm = fastest_mode(Model::Eq8, b);
+    const FastestMode fm = fastest_mode(Model::kEq8, b);
     evaluations += fm.evaluations;
     FINGERING_ASSERT(fm.found(), "Eq. (8) with eta > 0 always has a maximum: " + fm.note);
     return std::log(fm.K) - std::log(K_c);

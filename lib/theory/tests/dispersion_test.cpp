@@ -2,6 +2,8 @@
 // parameter sweep. Ground truth here is built independently of the library: closed-form limits,
 // the printed form of Eq. (8), and the 4×4 interface determinant of the linearised two-fluid
 // problem (derived from the boundary conditions, evaluated with Eigen).
+#include "fingering/theory/dispersion.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -11,7 +13,6 @@
 #include <vector>
 
 #include "fingering/core/error.hpp"
-#include "fingering/theory/dispersion.hpp"
 
 namespace fingering::theory {
 namespace {
@@ -39,10 +40,11 @@ double swapped_eq8_root(const Bed& b, double K) {
   const double a = b.heavy(), c = b.light(), S = b.density_sum();
   const double drive = b.g * b.density_difference() * K;
   auto F = [&](double n) {
-    const double M = 1.0 / (b.eta_light * K + std::sqrt(b.eta_light * b.eta_light * K * K +
-                                                        c * n * b.eta_light)) +
-                     1.0 / (b.eta_heavy * K + std::sqrt(b.eta_heavy * b.eta_heavy * K * K +
-                                                        a * n * b.eta_heavy));
+    const double M =
+        1.0 /
+            (b.eta_light * K + std::sqrt(b.eta_light * b.eta_light * K * K + c * n * b.eta_light)) +
+        1.0 /
+            (b.eta_heavy * K + std::sqrt(b.eta_heavy * b.eta_heavy * K * K + a * n * b.eta_heavy));
     return (S * n * n - drive) * M + 4.0 * n * K;
   };
   double lo = 1e-12, hi = inviscid_n(b, K);
@@ -63,8 +65,8 @@ double interface_determinant(const Bed& b, double K, double n) {
   const double qH = std::sqrt(K * K + n * rH / mH), qL = std::sqrt(K * K + n * rL / mL);
   const double G = K * K * (b.g * (rH - rL) - b.surface_tension * K * K) / n;
   Eigen::Matrix4d m;
-  m << 1, 1, -1, -1,                                                       //
-      -K, -qH, -K, -qL,                                                    //
+  m << 1, 1, -1, -1,                                                                     //
+      -K, -qH, -K, -qL,                                                                  //
       2 * mH * K * K, mH * (qH * qH + K * K), -2 * mL * K * K, -mL * (qL * qL + K * K),  //
       -(rH * n * K + 2 * mH * K * K * K) + G, -2 * mH * K * K * qH + G,
       -(rL * n * K + 2 * mL * K * K * K), -2 * mL * K * K * qL;
@@ -76,10 +78,10 @@ TEST(Dispersion, ZeroViscosityIsTheInviscidBoundExactly) {
     const double K = K_of(k);
     const Bed b = paper_bed(0.0, 0.0);
     const double expect = std::sqrt((6000.0 - 2500.0) / (6000.0 + 2500.0) * 9.81 * K);
-    for (Model m : {Model::Eq8, Model::Eq10, Model::Inviscid, Model::Chandrasekhar}) {
+    for (Model m : {Model::kEq8, Model::kEq10, Model::kInviscid, Model::kChandrasekhar}) {
       const GrowthRate r = growth_rate(m, b, K);
       EXPECT_NEAR(r.n, expect, 1e-14 * expect) << model_name(m) << " k=" << k;
-      EXPECT_EQ(r.status, RootStatus::ClosedForm);
+      EXPECT_EQ(r.status, RootStatus::kClosedForm);
     }
   }
 }
@@ -89,9 +91,9 @@ TEST(Dispersion, SmallViscosityTendsToTheInviscidRate) {
   const double n_inv = inviscid_n(Bed{}, K);
   double previous_gap = 1.0;
   for (double eta : {1e-2, 1e-4, 1e-6, 1e-8}) {
-    const double n = growth_rate(Model::Eq8, paper_bed(eta, eta), K).n;
+    const double n = growth_rate(Model::kEq8, paper_bed(eta, eta), K).n;
     const double gap = (n_inv - n) / n_inv;
-    EXPECT_GT(gap, 0.0) << eta;         // viscosity only slows growth
+    EXPECT_GT(gap, 0.0) << eta;           // viscosity only slows growth
     EXPECT_LT(gap, previous_gap) << eta;  // and less so the smaller it is
     previous_gap = gap;
   }
@@ -106,7 +108,7 @@ TEST(Dispersion, LargeViscosityTendsToTheViscousAsymptote) {
       const double eta_l = 1e3, eta_h = ratio * eta_l;
       const Bed b = paper_bed(eta_h, eta_l);
       const double asymptote = 9.81 * 0.6 * 3500.0 / (2.0 * K * (eta_h + eta_l));
-      for (Model m : {Model::Eq8, Model::Eq10, Model::Chandrasekhar}) {
+      for (Model m : {Model::kEq8, Model::kEq10, Model::kChandrasekhar}) {
         const double n = growth_rate(m, b, K).n;
         EXPECT_NEAR(n / asymptote, 1.0, 2e-3) << model_name(m) << " ratio " << ratio << " k " << k;
         EXPECT_LE(n, asymptote * (1 + 1e-12));  // it is an upper bound
@@ -121,8 +123,8 @@ TEST(Dispersion, Eq8ResidualAtTheRootIsRoundOff) {
     for (double ratio : {1.0, 0.01, 100.0}) {
       for (double k : logspace(1e-4, 1.0, 9)) {
         const Bed b = paper_bed(ratio * eta, eta);
-        const GrowthRate r = growth_rate(Model::Eq8, b, K_of(k));
-        ASSERT_EQ(r.status, RootStatus::Converged) << eta << " " << ratio << " " << k;
+        const GrowthRate r = growth_rate(Model::kEq8, b, K_of(k));
+        ASSERT_EQ(r.status, RootStatus::kConverged) << eta << " " << ratio << " " << k;
         EXPECT_LT(eq8_relative_residual(b, K_of(k), r.n), 1e-10) << eta << " " << ratio << " " << k;
         EXPECT_LT(r.relative_residual, 1e-12);
         // The residual is not trivially small: 1 % off the root it is large.
@@ -136,8 +138,8 @@ TEST(Dispersion, Eq10ApproachesEq8AtHighWavenumberAndBoundsItEverywhere) {
   const Bed b = paper_bed(1.98, 1.98);
   double previous = 1.0;
   for (double k : {0.01, 0.03, 0.1, 0.3, 1.0}) {
-    const double n8 = growth_rate(Model::Eq8, b, K_of(k)).n;
-    const double n10 = growth_rate(Model::Eq10, b, K_of(k)).n;
+    const double n8 = growth_rate(Model::kEq8, b, K_of(k)).n;
+    const double n10 = growth_rate(Model::kEq10, b, K_of(k)).n;
     const double rel = (n10 - n8) / n8;
     EXPECT_GE(rel, 0.0) << k;  // Eq. (10) freezes M at n = 0, which overestimates n
     EXPECT_LT(rel, previous) << k;
@@ -145,8 +147,8 @@ TEST(Dispersion, Eq10ApproachesEq8AtHighWavenumberAndBoundsItEverywhere) {
   }
   EXPECT_LT(previous, 1e-3);  // at k = 1 mm⁻¹
   // ...while near the fastest mode the simplification is far off.
-  const double n8 = growth_rate(Model::Eq8, b, K_of(0.015)).n;
-  const double n10 = growth_rate(Model::Eq10, b, K_of(0.015)).n;
+  const double n8 = growth_rate(Model::kEq8, b, K_of(0.015)).n;
+  const double n10 = growth_rate(Model::kEq10, b, K_of(0.015)).n;
   EXPECT_GT((n10 - n8) / n8, 0.1);
 }
 
@@ -157,9 +159,9 @@ TEST(Dispersion, Eq8EqualsTheExactTwoFluidRelationAlsoForUnequalViscosities) {
       for (double k : logspace(1e-4, 1.0, 7)) {
         const Bed b = paper_bed(ratio * eta, eta);
         const double K = K_of(k);
-        const GrowthRate e8 = growth_rate(Model::Eq8, b, K);
-        const GrowthRate ch = growth_rate(Model::Chandrasekhar, b, K);
-        ASSERT_EQ(ch.status, RootStatus::Converged);
+        const GrowthRate e8 = growth_rate(Model::kEq8, b, K);
+        const GrowthRate ch = growth_rate(Model::kChandrasekhar, b, K);
+        ASSERT_EQ(ch.status, RootStatus::kConverged);
         worst = std::max(worst, std::fabs(e8.n - ch.n) / ch.n);
         if (ratio != 1.0) {
           worst_swapped = std::max(worst_swapped, std::fabs(swapped_eq8_root(b, K) - ch.n) / ch.n);
@@ -182,7 +184,7 @@ TEST(Dispersion, ChandrasekharRootZeroesTheInterfaceDeterminant) {
           Bed b = paper_bed(eta_h, eta_l);
           b.surface_tension = T;
           const double K = K_of(k);
-          const double n = growth_rate(Model::Chandrasekhar, b, K).n;
+          const double n = growth_rate(Model::kChandrasekhar, b, K).n;
           ASSERT_GT(n, 0.0);
           const double below = interface_determinant(b, K, n * (1 - 1e-7));
           const double above = interface_determinant(b, K, n * (1 + 1e-7));
@@ -202,22 +204,22 @@ TEST(Dispersion, SurfaceTensionSlowsAndFinallyHoldsEveryMode) {
   const double D = b.density_difference();
   const double K = K_of(0.015);
   const double expect = std::sqrt(K * (9.81 * D - 0.05 * K * K) / b.density_sum());
-  EXPECT_NEAR(growth_rate(Model::Inviscid, b, K).n, expect, 1e-13 * expect);
-  EXPECT_NEAR(growth_rate(Model::Chandrasekhar, b, K).n, expect, 1e-13 * expect);
+  EXPECT_NEAR(growth_rate(Model::kInviscid, b, K).n, expect, 1e-13 * expect);
+  EXPECT_NEAR(growth_rate(Model::kChandrasekhar, b, K).n, expect, 1e-13 * expect);
   // Beyond the capillary cut-off K² = gΔ/T nothing grows, and that is reported, not NaN.
   const double K_cut = std::sqrt(9.81 * D / 0.05);
-  for (Model m : {Model::Inviscid, Model::Chandrasekhar}) {
+  for (Model m : {Model::kInviscid, Model::kChandrasekhar}) {
     const GrowthRate r = growth_rate(m, b, 1.01 * K_cut);
-    EXPECT_EQ(r.status, RootStatus::Stable);
+    EXPECT_EQ(r.status, RootStatus::kStable);
     EXPECT_EQ(r.n, 0.0);
   }
   // Viscous: surface tension reduces n.
   Bed v = paper_bed(1.0, 2.0);
-  const double n0 = growth_rate(Model::Chandrasekhar, v, K).n;
+  const double n0 = growth_rate(Model::kChandrasekhar, v, K).n;
   v.surface_tension = 0.05;
-  EXPECT_LT(growth_rate(Model::Chandrasekhar, v, K).n, n0);
+  EXPECT_LT(growth_rate(Model::kChandrasekhar, v, K).n, n0);
   v.surface_tension = 1e3;  // cut-off below K
-  EXPECT_EQ(growth_rate(Model::Chandrasekhar, v, K).status, RootStatus::Stable);
+  EXPECT_EQ(growth_rate(Model::kChandrasekhar, v, K).status, RootStatus::kStable);
 }
 
 TEST(Dispersion, SweepHasNoNaNAndNoFailedRoot) {
@@ -229,21 +231,21 @@ TEST(Dispersion, SweepHasNoNaNAndNoFailedRoot) {
       for (double k : logspace(1e-4, 1.0, 25)) {
         const Bed b = paper_bed(ratio * eta, eta);
         const double K = K_of(k);
-        const double bound = std::min(inviscid_n(b, K), 9.81 * b.density_difference() /
-                                                            (2.0 * K * b.eta_sum()));
+        const double bound =
+            std::min(inviscid_n(b, K), 9.81 * b.density_difference() / (2.0 * K * b.eta_sum()));
         double n10 = 0.0;
-        for (Model m : {Model::Eq10, Model::Eq8, Model::Chandrasekhar}) {
+        for (Model m : {Model::kEq10, Model::kEq8, Model::kChandrasekhar}) {
           const GrowthRate r = growth_rate(m, b, K);
           ASSERT_TRUE(std::isfinite(r.n)) << model_name(m) << eta << " " << ratio << " " << k;
-          ASSERT_NE(r.status, RootStatus::NoConvergence) << model_name(m);
+          ASSERT_NE(r.status, RootStatus::kNoConvergence) << model_name(m);
           ASSERT_GT(r.n, 0.0);
           ASSERT_LE(r.n, bound * (1 + 1e-12)) << model_name(m);
-          if (m == Model::Eq10) n10 = r.n;
-          if (m == Model::Eq8) {
+          if (m == Model::kEq10) n10 = r.n;
+          if (m == Model::kEq8) {
             ASSERT_LE(r.n, n10 * (1 + 1e-14));
             ASSERT_LT(r.relative_residual, 1e-12);
           }
-          if (m == Model::Chandrasekhar) {
+          if (m == Model::kChandrasekhar) {
             ASSERT_LT(r.relative_residual, 1e-12);
           }
           ++points;
@@ -259,8 +261,8 @@ TEST(Dispersion, OneViscosityZeroIsFine) {
     const double K = K_of(k);
     for (auto [h, l] : {std::pair{0.0, 2.0}, std::pair{2.0, 0.0}}) {
       const Bed b = paper_bed(h, l);
-      const double n8 = growth_rate(Model::Eq8, b, K).n;
-      const double nc = growth_rate(Model::Chandrasekhar, b, K).n;
+      const double n8 = growth_rate(Model::kEq8, b, K).n;
+      const double nc = growth_rate(Model::kChandrasekhar, b, K).n;
       EXPECT_NEAR(n8, nc, 1e-11 * nc);
       EXPECT_LT(n8, inviscid_n(b, K));
     }
@@ -278,36 +280,38 @@ TEST(Dispersion, BadInputNamesTheQuantity) {
   };
   Bed b = paper_bed(1.0, 1.0);
   b.phi = 1.5;
-  EXPECT_EQ(message([&] { growth_rate(Model::Eq8, b, 10.0); }),
+  EXPECT_EQ(message([&] { growth_rate(Model::kEq8, b, 10.0); }),
             "phi = 1.5: expected a solid fraction in (0, 1]");
   b = paper_bed(1.0, 1.0);
   b.rho_heavy = 2000;
-  EXPECT_EQ(message([&] { growth_rate(Model::Eq8, b, 10.0); }),
+  EXPECT_EQ(message([&] { growth_rate(Model::kEq8, b, 10.0); }),
             "rho_heavy = 2000 <= rho_light = 2500 kg/m^3: stable, no mode grows (the upper layer "
             "must be the denser one)");
   b = paper_bed(-1.0, 1.0);
-  EXPECT_EQ(message([&] { growth_rate(Model::Eq8, b, 10.0); }),
+  EXPECT_EQ(message([&] { growth_rate(Model::kEq8, b, 10.0); }),
             "eta_heavy = -1: expected a viscosity >= 0 Pa s (set it)");
-  EXPECT_EQ(message([&] { growth_rate(Model::Eq10, Bed{}, 10.0); }),
+  EXPECT_EQ(message([&] { growth_rate(Model::kEq10, Bed{}, 10.0); }),
             "eta_heavy = nan: expected a viscosity >= 0 Pa s (set it)");
-  EXPECT_EQ(message([&] { growth_rate(Model::Eq8, paper_bed(1, 1), 0.0); }),
+  EXPECT_EQ(message([&] { growth_rate(Model::kEq8, paper_bed(1, 1), 0.0); }),
             "K = 0 rad/m: expected a finite angular wavenumber > 0");
   b = paper_bed(1.0, 1.0);
   b.surface_tension = 0.1;
-  EXPECT_EQ(message([&] { growth_rate(Model::Eq8, b, 10.0); }),
-            "surface_tension: the eq8 model has no surface tension (use chandrasekhar or inviscid)");
-  EXPECT_NO_THROW(growth_rate(Model::Inviscid, Bed{}, 10.0));  // needs no viscosity
+  EXPECT_EQ(
+      message([&] { growth_rate(Model::kEq8, b, 10.0); }),
+      "surface_tension: the eq8 model has no surface tension (use chandrasekhar or inviscid)");
+  EXPECT_NO_THROW(growth_rate(Model::kInviscid, Bed{}, 10.0));  // needs no viscosity
   EXPECT_EQ(message([] { parse_model("eq9", "--model"); }),
             "--model: expected one of eq8, eq10, inviscid, chandrasekhar, got 'eq9'");
-  EXPECT_EQ(parse_model("chandrasekhar", "--model"), Model::Chandrasekhar);
+  EXPECT_EQ(parse_model("chandrasekhar", "--model"), Model::kChandrasekhar);
 }
 
 TEST(Dispersion, BatchEqualsSingle) {
   const Bed b = paper_bed(1.5, 2.5);
   const std::vector<double> K = {K_of(0.01), K_of(0.02), K_of(0.2)};
-  const auto rs = growth_rates(Model::Eq8, b, K);
+  const auto rs = growth_rates(Model::kEq8, b, K);
   ASSERT_EQ(rs.size(), 3u);
-  for (std::size_t i = 0; i < K.size(); ++i) EXPECT_EQ(rs[i].n, growth_rate(Model::Eq8, b, K[i]).n);
+  for (std::size_t i = 0; i < K.size(); ++i)
+    EXPECT_EQ(rs[i].n, growth_rate(Model::kEq8, b, K[i]).n);
 }
 
 }  // namespace

@@ -1,24 +1,26 @@
 // μ(I) rheology, yield stress and the yield parameter (Eqs. 13–18).
-#include <gtest/gtest.h>
+#include "fingering/theory/rheology.hpp"
 
-#include "fingering/testing/input_error.hpp"
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 #include <vector>
 
 #include "fingering/core/error.hpp"
-#include "fingering/theory/rheology.hpp"
+#include "fingering/testing/input_error.hpp"
 
 namespace fingering::theory {
 namespace {
 
 TEST(Rheology, InertialNumber) {
   // Eq. (13) by hand: γ̇ = 2 1/s, d = 1.16 mm, P = 500 Pa, ρ_p = 6000 kg/m³.
-  EXPECT_NEAR(inertial_number(2.0, 1.16e-3, 500.0, 6000.0), 2.0 * 1.16e-3 / std::sqrt(500.0 / 6000.0),
+  EXPECT_NEAR(inertial_number(2.0, 1.16e-3, 500.0, 6000.0),
+              2.0 * 1.16e-3 / std::sqrt(500.0 / 6000.0),
               1e-15);
   EXPECT_EQ(inertial_number(0.0, 1e-3, 1.0, 1.0), 0.0);
-  EXPECT_INPUT_ERROR(inertial_number(1.0, 1e-3, 0.0, 1.0), "pressure = 0: expected a pressure > 0 Pa");
+  EXPECT_INPUT_ERROR(inertial_number(1.0, 1e-3, 0.0, 1.0),
+                     "pressure = 0: expected a pressure > 0 Pa");
 }
 
 TEST(Rheology, FrictionLawLimits) {
@@ -29,11 +31,12 @@ TEST(Rheology, FrictionLawLimits) {
   EXPECT_NEAR(mu_of_I(0.1, p), 0.38 + 0.26 / (0.279 / 0.1 + 1), 1e-15);  // Eq. (15) as printed
   EXPECT_NEAR(shear_stress(0.1, 200.0, p), 200.0 * mu_of_I(0.1, p), 1e-12);
   EXPECT_INPUT_ERROR(mu_of_I(-0.1, p), "I = -0.1: expected an inertial number >= 0");
-  EXPECT_INPUT_ERROR(mu_of_I(0.1, MuIParams{0.5, 0.4, 0.279}), "mu_2 = 0.4: expected a value >= mu_s");
+  EXPECT_INPUT_ERROR(mu_of_I(0.1, MuIParams{0.5, 0.4, 0.279}),
+                     "mu_2 = 0.4: expected a value >= mu_s");
 }
 
 TEST(Rheology, YieldParameterAndCriticalPressure) {
-  const Bed bed;  // 6000/2500, φ 0.6, g 9.81
+  const Bed bed;                           // 6000/2500, φ 0.6, g 9.81
   const double tau = yield_stress(300.0);  // μ_s = 0.38
   EXPECT_DOUBLE_EQ(tau, 114.0);
   const double Y = yield_parameter(bed, 66.7e-3, tau);
@@ -43,10 +46,13 @@ TEST(Rheology, YieldParameterAndCriticalPressure) {
   EXPECT_NEAR(yield_parameter(bed, 66.7e-3, yield_stress(Pc)), 15.7, 1e-12);
   EXPECT_NEAR(Pc, 3500.0 * 0.6 * 9.81 * 66.7e-3 / (0.38 * 15.7), 1e-9);
   EXPECT_INPUT_ERROR(yield_parameter(bed, 0.0, tau), "lambda_c = 0: expected a wavelength > 0 m");
-  EXPECT_INPUT_ERROR(critical_pressure(bed, 0.05, 0.0), "Y_c = 0: expected a critical yield parameter > 0");
+  EXPECT_INPUT_ERROR(critical_pressure(bed, 0.05, 0.0),
+                     "Y_c = 0: expected a critical yield parameter > 0");
   Bed stable = bed;
   stable.rho_heavy = 1000;
-  EXPECT_INPUT_ERROR(yield_parameter(stable, 0.05, tau), "rho_heavy = 1000 <= rho_light = 2500 kg/m^3: stable, no mode grows (the upper layer must be the denser one)");
+  EXPECT_INPUT_ERROR(yield_parameter(stable, 0.05, tau),
+                     "rho_heavy = 1000 <= rho_light = 2500 kg/m^3: stable, no mode grows (the "
+                     "upper layer must be the denser one)");
 }
 
 }  // namespace
@@ -71,9 +77,10 @@ TEST(YieldSeries, InterpolatesYAtTheOnsetAndComparesWithYc) {
   // The onset at 1.5 s lies between the snapshots that have Y (0 s and 2 s): 3/4 of the way.
   ASSERT_TRUE(y.yield_at_onset.has_value());
   EXPECT_DOUBLE_EQ(*y.yield_at_onset, 0.25 * y0 + 0.75 * y2);
-  EXPECT_EQ(y.note, *y.yield_at_onset >= 15.7 - 1.98
-                        ? "consistent with Y_c (fingers grow once Y > Y_c)"
-                        : "below Y_c - error: growth below the critical value");
+  EXPECT_EQ(y.note,
+            *y.yield_at_onset >= 15.7 - 1.98
+                ? "consistent with Y_c (fingers grow once Y > Y_c)"
+                : "below Y_c - error: growth below the critical value");
   // Before the first and after the last snapshot with Y: clamped.
   EXPECT_DOUBLE_EQ(*yield_series(bed, t, P, lambda, -1.0, {}).yield_at_onset, y0);
   EXPECT_DOUBLE_EQ(*yield_series(bed, t, P, lambda, 9.0, {}).yield_at_onset, y2);

@@ -1,16 +1,16 @@
 // Viscosity from the wavelength (Eq. 12 and through Eq. 8), the correlation of ref. [26], and
 // the numbers the paper's inputs give.
-#include <gtest/gtest.h>
+#include "fingering/theory/viscosity.hpp"
 
-#include "fingering/testing/input_error.hpp"
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
 #include "fingering/core/error.hpp"
+#include "fingering/testing/input_error.hpp"
 #include "fingering/theory/dispersion.hpp"
 #include "fingering/theory/fastest_mode.hpp"
-#include "fingering/theory/viscosity.hpp"
 
 namespace fingering::theory {
 namespace {
@@ -38,7 +38,7 @@ TEST(Viscosity, Eq8AtThePapersViscosityIsSeveralTimesTheMeasuredRate) {
   // 1.67 1/s. The toolkit must show it (no fudge).
   const ViscosityPair v = eta_from_lambda_eq12(Bed{}, 66.7e-3);
   const Bed b = with_viscosity(Bed{}, v.eta_heavy);
-  const double n = growth_rate(Model::Eq8, b, 2 * kPi / 66.7e-3).n;
+  const double n = growth_rate(Model::kEq8, b, 2 * kPi / 66.7e-3).n;
   EXPECT_GT(n, 3 * 1.67);
   EXPECT_NEAR(n, 12.4, 0.1);
 }
@@ -48,13 +48,14 @@ TEST(Viscosity, InverseThroughEq8PutsTheMaximumAtKc) {
     const double K_c = 2 * kPi / 66.7e-3;
     const ViscosityPair v = eta_from_kc_eq8(Bed{}, K_c, ratio);
     EXPECT_NEAR(v.eta_heavy / v.eta_light, ratio, 1e-12);
-    const FastestMode fm = fastest_mode(Model::Eq8, with_viscosities(Bed{}, v.eta_heavy, v.eta_light));
+    const FastestMode fm =
+        fastest_mode(Model::kEq8, with_viscosities(Bed{}, v.eta_heavy, v.eta_light));
     ASSERT_TRUE(fm.found());
     EXPECT_NEAR(fm.K / K_c, 1.0, 1e-7) << ratio;
     // Independent check through the exact scaling K_max ∝ η^(−2/3): from any trial η₀,
     // η = η₀ (K_max(η₀)/K_c)^(3/2).
     const double eta0 = 1.0;
-    const FastestMode f0 = fastest_mode(Model::Eq8, with_viscosities(Bed{}, ratio * eta0, eta0));
+    const FastestMode f0 = fastest_mode(Model::kEq8, with_viscosities(Bed{}, ratio * eta0, eta0));
     const double predicted = eta0 * std::pow(f0.K / K_c, 1.5);
     EXPECT_NEAR(v.eta_light / predicted, 1.0, 1e-6) << ratio;
   }
@@ -62,7 +63,7 @@ TEST(Viscosity, InverseThroughEq8PutsTheMaximumAtKc) {
   // its maximum lies at a smaller K than Eq. (8)'s; matching k_c with Eq. (8) needs a larger η.
   const double K_c = 2 * kPi / 66.7e-3;
   const Bed b12 = with_viscosity(Bed{}, eta_from_lambda_eq12(Bed{}, 66.7e-3).mean());
-  EXPECT_GT(fastest_mode(Model::Eq8, b12).K, fastest_mode(Model::Eq10, b12).K);
+  EXPECT_GT(fastest_mode(Model::kEq8, b12).K, fastest_mode(Model::kEq10, b12).K);
   EXPECT_GT(eta_from_kc_eq8(Bed{}, K_c).mean(), eta_from_lambda_eq12(Bed{}, 66.7e-3).mean());
 }
 
@@ -72,15 +73,19 @@ TEST(Viscosity, CorrelationOfRef26) {
   EXPECT_NEAR(eta, 1.25, 0.005);
   EXPECT_NEAR(eta, 1.8e-5 * std::exp(2.0 - 1.78 * 1.67 + 20.20 * 0.6), 1e-14);
   EXPECT_LT(eta_correlation(3.0, 0.6), eta);  // shear thinning
-  EXPECT_INPUT_ERROR(eta_correlation(-1.0, 0.6), "shear_rate = -1: expected a finite shear rate >= 0 1/s");
+  EXPECT_INPUT_ERROR(eta_correlation(-1.0, 0.6),
+                     "shear_rate = -1: expected a finite shear rate >= 0 1/s");
   EXPECT_INPUT_ERROR(eta_correlation(1.0, 0.0), "phi = 0: expected a solid fraction in (0, 1]");
 }
 
 TEST(Viscosity, BadInput) {
-  EXPECT_INPUT_ERROR(eta_from_lambda_eq12(Bed{}, 0.0), "lambda_c = 0: expected a finite value > 0 m");
-  EXPECT_INPUT_ERROR(eta_from_lambda_eq12(Bed{}, 0.05, -1.0), "eta_ratio = -1: expected a finite value > 0");
+  EXPECT_INPUT_ERROR(eta_from_lambda_eq12(Bed{}, 0.0),
+                     "lambda_c = 0: expected a finite value > 0 m");
+  EXPECT_INPUT_ERROR(eta_from_lambda_eq12(Bed{}, 0.05, -1.0),
+                     "eta_ratio = -1: expected a finite value > 0");
   EXPECT_INPUT_ERROR(eta_from_kc_eq8(Bed{}, -1.0), "K_c = -1: expected a finite value > 0 rad/m");
-  EXPECT_INPUT_ERROR(lambda_from_eta_eq12(with_viscosity(Bed{}, 0.0)), "eta_heavy + eta_light = 0: expected a finite value > 0 Pa s");
+  EXPECT_INPUT_ERROR(lambda_from_eta_eq12(with_viscosity(Bed{}, 0.0)),
+                     "eta_heavy + eta_light = 0: expected a finite value > 0 Pa s");
   try {
     eta_from_lambda_eq12(Bed{}, std::nan(""));
     FAIL();

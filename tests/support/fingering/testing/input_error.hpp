@@ -12,17 +12,17 @@
 
 #include "fingering/core/error.hpp"
 
-#define EXPECT_INPUT_ERROR(statement, expected_message)                                       \
-  do {                                                                                        \
-    try {                                                                                     \
-      statement;                                                                              \
-      ADD_FAILURE() << "expected InputError \"" << (expected_message)                         \
-                    << "\", nothing thrown by: " #statement;                                  \
-    } catch (const ::fingering::InputError& fingering_input_error_) {                         \
-      EXPECT_EQ(std::string(fingering_input_error_.what()), std::string(expected_message))    \
-          << "from: " #statement;                                                             \
-    } catch (const std::exception& fingering_other_error_) {                                  \
-      ADD_FAILURE() << "expected InputError \"" << (expected_message) << "\", got another "   \
-                    << "exception: " << fingering_other_error_.what() << " from: " #statement;\
-    }                                                                                         \
+#define EXPECT_INPUT_ERROR(statement, expected_message)                                        \
+  do {                                                                                         \
+    try {                                                                                      \
+      statement;                                                                               \
+      ADD_FAILURE() << "expected InputError \"" << (expected_message)                          \
+                    << "\", nothing thrown by: " #statement;                                   \
+    } catch (const ::fingering::InputError& fingering_input_error_) {                          \
+      EXPECT_EQ(std::string(fingering_input_error_.what()), std::string(expected_message))     \
+          << "from: " #statement;                                                              \
+    } catch (const std::exception& fingering_other_error_) {                                   \
+      ADD_FAILURE() << "expected InputError \"" << (expected_message) << "\", got another "    \
+                    << "exception: " << fingering_other_error_.what() << " from: " #statement; \
+    }                                                                                          \
   } while (false)

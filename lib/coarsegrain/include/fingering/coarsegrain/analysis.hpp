@@ -36,7 +36,8 @@ double pressure_at_height(const Fields& fields, double z_m);
 /// tau_y = mu_s P at the interface. Returns 0 for an empty column list or a map with fewer than
 /// two points along x or z. Throws InputError when the map has no x or no z axis or x and z
 /// differ in length.
-double pressure_at_interface(const Fields& map, const std::vector<double>& x_m,
+double pressure_at_interface(const Fields& map,
+                             const std::vector<double>& x_m,
                              const std::vector<double>& z_m);
 
 struct BulkOptions {
@@ -52,12 +53,12 @@ struct BulkOptions {
 };
 
 struct BulkSolidFraction {
-  double mean = 0.0;            ///< mean phi over the bulk points (the summary's solid_fraction_bulk)
-  double stddev = 0.0;          ///< standard deviation of phi over those points
+  double mean = 0.0;    ///< mean phi over the bulk points (the summary's solid_fraction_bulk)
+  double stddev = 0.0;  ///< standard deviation of phi over those points
   double free_surface_m = 0.0;  ///< detected free-surface height, m
   double z_lo_m = 0.0;          ///< bulk z range used, m
   double z_hi_m = 0.0;
-  std::size_t points = 0;       ///< grid points averaged
+  std::size_t points = 0;  ///< grid points averaged
 };
 
 /// Mean solid fraction away from the walls and the free surface. Needs a z grid axis. Throws

@@ -12,7 +12,8 @@
 // exactly, up to the part of the kernels that sticks out along the grid axes.
 //
 // Sign conventions (compression positive, as the kinetic part):
-//   contact stress  sigma_c = - sum_contacts f_i ⊗ b_i int_0^1 psi(r - r_i - s b_i) ds      (Eq. B5)
+//   contact stress  sigma_c = - sum_contacts f_i ⊗ b_i int_0^1 psi(r - r_i - s b_i) ds      (Eq.
+//   B5)
 //     with f_i the force on particle i from its partner j (or from the wall) and b_i = r_j - r_i
 //     the branch vector from i to j (to the contact point for a wall contact). Each row of
 //     particles::Contacts is one contact and is counted once (Eq. B5's 1/2 sum over i,j counts
@@ -21,7 +22,7 @@
 //     (Eq. B5 prints a minus sign here; with compression positive both parts carry the same sign,
 //     as in MercuryCG).  v'_i = v_i - u(r_i): the fluctuation about the CG velocity at the
 //     particle, interpolated (multilinearly) from the grid after a first pass; or about u(r) at
-//     the field point, sum m v v psi - rho u u (KineticReference::FieldPoint).
+//     the field point, sum m v v psi - rho u u (KineticReference::kFieldPoint).
 //   total stress sigma = sigma_k + sigma_c, pressure P = tr(sigma) / 3.
 // Units: SI throughout (kg/m^3, kg/(m^2 s), m/s, Pa); solid fractions are dimensionless.
 #include <Eigen/Core>
@@ -65,12 +66,12 @@ struct GridOptions {
 
 /// Reference velocity of the kinetic-stress fluctuation v'.
 enum class KineticReference {
-  Particle,    ///< v'_i = v_i - u(r_i), u interpolated from the grid after a first pass (default)
-  FieldPoint,  ///< v'_i = v_i - u(r) at each field point r: sum m v v psi - rho u u (one pass)
+  kParticle,    ///< v'_i = v_i - u(r_i), u interpolated from the grid after a first pass (default)
+  kFieldPoint,  ///< v'_i = v_i - u(r) at each field point r: sum m v v psi - rho u u (one pass)
 };
 
 struct Options {
-  KernelType kernel = KernelType::Heaviside;  ///< the paper's choice (Appendix B)
+  KernelType kernel = KernelType::kHeaviside;  ///< the paper's choice (Appendix B)
   /// Kernel width w in m (Heaviside: sphere radius; Gaussian: standard deviation, cut at 3w;
   /// Lucy: support radius c). The default ~1.2-1.7 particle diameters of the paper's beds.
   double width_m = 2.0e-3;
@@ -80,7 +81,7 @@ struct Options {
   /// every particle and all of each branch counts; on a periodic grid axis a kernel that crosses
   /// the box face wraps around (needs a support below half the box size there).
   std::array<bool, 3> periodic{false, false, false};
-  KineticReference kinetic_reference = KineticReference::Particle;
+  KineticReference kinetic_reference = KineticReference::kParticle;
   /// Threads (>= 1). Results are bit-identical for any count: each thread owns a slab of grid
   /// points and sums the particles in their order.
   int threads = 1;
@@ -89,16 +90,17 @@ struct Options {
 /// The grid of a result: points at cell centres, x index fastest.
 struct Grid {
   AxisMask axes{false, false, true};
-  std::array<int, 3> n{1, 1, 1};                    ///< points per axis (1 on averaged axes)
-  particles::Box region;                            ///< grid extent / averaging window, m
-  std::array<double, 3> spacing_m{0.0, 0.0, 0.0};   ///< cell size; region extent on averaged axes
-  std::array<Eigen::VectorXd, 3> coordinate_m;      ///< cell centres, m; empty on averaged axes
+  std::array<int, 3> n{1, 1, 1};                   ///< points per axis (1 on averaged axes)
+  particles::Box region;                           ///< grid extent / averaging window, m
+  std::array<double, 3> spacing_m{0.0, 0.0, 0.0};  ///< cell size; region extent on averaged axes
+  std::array<Eigen::VectorXd, 3> coordinate_m;     ///< cell centres, m; empty on averaged axes
 
   int dims() const { return int(axes[0]) + int(axes[1]) + int(axes[2]); }
   std::size_t size() const { return std::size_t(n[0]) * std::size_t(n[1]) * std::size_t(n[2]); }
   /// Flat index of point (ix, iy, iz); pass 0 for averaged axes.
   std::size_t index(int ix, int iy, int iz) const {
-    return std::size_t(ix) + std::size_t(n[0]) * (std::size_t(iy) + std::size_t(n[1]) * std::size_t(iz));
+    return std::size_t(ix) +
+           std::size_t(n[0]) * (std::size_t(iy) + std::size_t(n[1]) * std::size_t(iz));
   }
   /// Volume a point stands for: product of spacing_m (m^3), so sum(density) * cell_volume = mass.
   double cell_volume_m3() const { return spacing_m[0] * spacing_m[1] * spacing_m[2]; }
@@ -119,23 +121,23 @@ constexpr int component(int a, int b) { return 3 * a + b; }
 /// Coarse-grained fields on `grid`; every array has grid.size() rows.
 struct Fields {
   Grid grid;
-  KernelType kernel = KernelType::Heaviside;
+  KernelType kernel = KernelType::kHeaviside;
   double width_m = 0.0;
-  std::size_t snapshots = 0;   ///< 1, or the number of snapshots averaged
-  double time_s = 0.0;         ///< snapshot time (mean time for an average)
-  std::string source;          ///< first snapshot's source, for messages
+  std::size_t snapshots = 0;  ///< 1, or the number of snapshots averaged
+  double time_s = 0.0;        ///< snapshot time (mean time for an average)
+  std::string source;         ///< first snapshot's source, for messages
 
-  ScalarField density_kg_per_m3;                     ///< sum m psi (Eq. B1)
-  ScalarField solid_fraction;                        ///< sum V psi, V = 4/3 pi r^3 (Eq. B2)
-  std::map<int, ScalarField> solid_fraction_by_type; ///< the same per particle type (key 0 when
-                                                     ///< the snapshot has no types)
-  VectorField momentum_kg_per_m2_s;                  ///< sum m v psi (Eq. B3)
-  VectorField velocity_m_per_s;                      ///< momentum / density (Eq. B4); 0 where !has_mass
-  Eigen::Array<bool, Eigen::Dynamic, 1> has_mass;    ///< density > 0
-  TensorField kinetic_stress_pa;                     ///< zero unless with_velocity
-  TensorField contact_stress_pa;                     ///< zero unless with_contacts
-  TensorField stress_pa;                             ///< kinetic + contact
-  ScalarField pressure_pa;                           ///< tr(stress) / 3
+  ScalarField density_kg_per_m3;                      ///< sum m psi (Eq. B1)
+  ScalarField solid_fraction;                         ///< sum V psi, V = 4/3 pi r^3 (Eq. B2)
+  std::map<int, ScalarField> solid_fraction_by_type;  ///< the same per particle type (key 0 when
+                                                      ///< the snapshot has no types)
+  VectorField momentum_kg_per_m2_s;                   ///< sum m v psi (Eq. B3)
+  VectorField velocity_m_per_s;  ///< momentum / density (Eq. B4); 0 where !has_mass
+  Eigen::Array<bool, Eigen::Dynamic, 1> has_mass;  ///< density > 0
+  TensorField kinetic_stress_pa;                   ///< zero unless with_velocity
+  TensorField contact_stress_pa;                   ///< zero unless with_contacts
+  TensorField stress_pa;                           ///< kinetic + contact
+  ScalarField pressure_pa;                         ///< tr(stress) / 3
   bool with_velocity = false;  ///< the snapshot had velocities (momentum, kinetic stress)
   bool with_contacts = false;  ///< contacts were given (contact stress)
 };
@@ -149,7 +151,8 @@ struct Fields {
 /// arrays, non-finite values, unknown or duplicate ids, a step mismatch, a wall contact without a
 /// contact point, or a branch vector longer than 1.5 (r_i + r_j) (1.5 r_i to a wall); and for bad
 /// options.
-Fields coarse_grain(const particles::Snapshot& snapshot, std::span<const particles::Contacts> contacts,
+Fields coarse_grain(const particles::Snapshot& snapshot,
+                    std::span<const particles::Contacts> contacts,
                     const Options& options);
 
 /// A frame checked by its particles::SnapshotSource (particles::check_frame): the snapshot's
@@ -159,9 +162,11 @@ Fields coarse_grain(const particles::Snapshot& snapshot, std::span<const particl
 Fields coarse_grain(const particles::Frame& frame, const Options& options);
 
 /// One set of contacts, or none (nullptr).
-inline Fields coarse_grain(const particles::Snapshot& snapshot, const particles::Contacts* contacts,
+inline Fields coarse_grain(const particles::Snapshot& snapshot,
+                           const particles::Contacts* contacts,
                            const Options& options) {
-  if (contacts == nullptr) return coarse_grain(snapshot, std::span<const particles::Contacts>{}, options);
+  if (contacts == nullptr)
+    return coarse_grain(snapshot, std::span<const particles::Contacts>{}, options);
   return coarse_grain(snapshot, std::span<const particles::Contacts>(contacts, 1), options);
 }
 

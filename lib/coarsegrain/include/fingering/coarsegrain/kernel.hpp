@@ -27,7 +27,7 @@
 
 namespace fingering::coarsegrain {
 
-enum class KernelType { Heaviside, Gaussian, Lucy };
+enum class KernelType { kHeaviside, kGaussian, kLucy };
 
 /// "heaviside", "gaussian", "lucy".
 std::string to_string(KernelType type);

@@ -44,14 +44,21 @@ struct Range {
 /// "<flag> <value>: expected a value in <range> <unit> (<reason>)", e.g.
 /// "--px-per-mm 0: expected a value in (0, 10000] px/mm (image scale of the camera)"; for NaN
 /// or inf "a finite value". An empty unit or reason is left out.
-double require_in_range(double value, const Range& range, std::string_view flag,
-                        std::string_view reason, std::string_view unit = "");
+double require_in_range(double value,
+                        const Range& range,
+                        std::string_view flag,
+                        std::string_view reason,
+                        std::string_view unit = "");
 /// Closed interval [lo, hi].
-double require_in_range(double value, double lo, double hi, std::string_view flag,
-                        std::string_view reason, std::string_view unit = "");
+double require_in_range(double value,
+                        double lo,
+                        double hi,
+                        std::string_view flag,
+                        std::string_view reason,
+                        std::string_view unit = "");
 /// Integer flags (counts, sizes, seeds): [lo, hi].
-long long require_count_in_range(long long value, long long lo, long long hi,
-                                 std::string_view flag, std::string_view reason);
+long long require_count_in_range(
+    long long value, long long lo, long long hi, std::string_view flag, std::string_view reason);
 
 /// The default memory limit for one grid or render: min(8 GiB, half of the physical memory).
 /// Half, because the analysis holds other buffers beside the one checked; 8 GiB, because no
@@ -66,7 +73,9 @@ std::string byte_text(double bytes);
 /// Throws InputError "<what> would need <bytes>, more than the memory limit of <limit> (<hint>)"
 /// when bytes_needed exceeds limit_bytes (or is NaN/inf: sizes computed in double so that a
 /// huge grid cannot overflow first). Pass what as e.g. "--bin-mm 1e-06: the 4e+10 x 4e+10 grid".
-void require_memory_budget(double bytes_needed, std::uint64_t limit_bytes, std::string_view what,
+void require_memory_budget(double bytes_needed,
+                           std::uint64_t limit_bytes,
+                           std::string_view what,
                            std::string_view hint = "");
 
 /// One output named by a flag; an empty path means "not requested" and is skipped.

@@ -16,7 +16,9 @@ class InputError : public std::runtime_error {
 };
 
 namespace detail {
-[[noreturn]] inline void assert_fail(const char* cond, const char* file, int line,
+[[noreturn]] inline void assert_fail(const char* cond,
+                                     const char* file,
+                                     int line,
                                      const std::string& msg) {
   throw std::logic_error(std::string("internal error: ") + cond + " failed at " + file + ":" +
                          std::to_string(line) + (msg.empty() ? "" : ": " + msg));
@@ -25,7 +27,7 @@ namespace detail {
 
 }  // namespace fingering
 
-#define FINGERING_ASSERT(cond, msg)                                                 \
-  do {                                                                              \
+#define FINGERING_ASSERT(cond, msg)                                                  \
+  do {                                                                               \
     if (!(cond)) ::fingering::detail::assert_fail(#cond, __FILE__, __LINE__, (msg)); \
   } while (false)

@@ -8,13 +8,13 @@
 namespace fingering {
 
 struct InterfaceHistory {
-  double box_width_m = 0;        ///< wall-to-wall width L_box (or the period for periodic x)
+  double box_width_m = 0;  ///< wall-to-wall width L_box (or the period for periodic x)
   /// x is periodic (a DEM box periodic in x): modes k = m / L_box. Otherwise side walls bound
   /// the bed (images always): cosine modes k = m / (2 L_box). Picks the default spectrum basis.
   bool periodic_x = false;
-  std::vector<double> x_m;       ///< sample positions from the left wall, increasing (N)
-  std::vector<double> time_s;    ///< analysed times, increasing (T)
-  std::vector<double> z_m;       ///< heights above the bottom, T x N row-major
+  std::vector<double> x_m;          ///< sample positions from the left wall, increasing (N)
+  std::vector<double> time_s;       ///< analysed times, increasing (T)
+  std::vector<double> z_m;          ///< heights above the bottom, T x N row-major
   std::vector<std::uint8_t> valid;  ///< 1 where the column had an interface, T x N (empty = all)
 
   std::size_t frames() const { return time_s.size(); }

@@ -8,7 +8,8 @@
 // **Example**:
 //   WorkerPool pool(threads);
 //   std::vector<Extractor> per_worker(pool.size(), Extractor(options));
-//   pool.for_each(frames.size(), [&](std::size_t i, unsigned w) { out[i] = per_worker[w](frames[i]); });
+//   pool.for_each(frames.size(), [&](std::size_t i, unsigned w) { out[i] =
+//   per_worker[w](frames[i]); });
 #include <condition_variable>
 #include <cstddef>
 #include <exception>
@@ -45,7 +46,7 @@ class WorkerPool {
   std::condition_variable wake_, done_;
   const Task* task_ = nullptr;
   std::size_t count_ = 0;
-  std::size_t next_ = 0;       // next index to hand out (under mutex_)
+  std::size_t next_ = 0;        // next index to hand out (under mutex_)
   std::size_t generation_ = 0;  // bumped by every for_each, so workers see new work
   unsigned busy_ = 0;           // workers still inside the current for_each
   bool stop_ = false;

@@ -32,7 +32,7 @@
 namespace fingering::coupling {
 
 struct DepositionOptions {
-  coarsegrain::KernelType kernel = coarsegrain::KernelType::Lucy;
+  coarsegrain::KernelType kernel = coarsegrain::KernelType::kLucy;
   /// Kernel width (coarsegrain convention: support radius for Heaviside and Lucy, standard
   /// deviation for the Gaussian), m; 0: the largest cell size of the grid.
   double width_m = 0.0;

@@ -37,18 +37,18 @@ struct VoidFraction {
 };
 
 struct ParticleForces {
-  std::vector<double> drag_coefficient_kg_per_s;         ///< K_p
-  std::vector<Eigen::Vector3d> gas_velocity_m_per_s;     ///< u_f at the particle (interstitial)
-  std::vector<double> void_fraction;                     ///< eps at the particle
-  std::vector<Eigen::Vector3d> pressure_force_n;         ///< -V_p grad p at the particle
-  std::vector<Eigen::Vector3d> force_n;                  ///< pressure force + K_p (u_f - v_p)
-  gas::CellField drag_coefficient_kg_per_m3_s;           ///< K_sl per cell
-  gas::CellVectorField explicit_force_n_per_m3;          ///< sum w K_p v_p / V_c per cell
+  std::vector<double> drag_coefficient_kg_per_s;      ///< K_p
+  std::vector<Eigen::Vector3d> gas_velocity_m_per_s;  ///< u_f at the particle (interstitial)
+  std::vector<double> void_fraction;                  ///< eps at the particle
+  std::vector<Eigen::Vector3d> pressure_force_n;      ///< -V_p grad p at the particle
+  std::vector<Eigen::Vector3d> force_n;               ///< pressure force + K_p (u_f - v_p)
+  gas::CellField drag_coefficient_kg_per_m3_s;        ///< K_sl per cell
+  gas::CellVectorField explicit_force_n_per_m3;       ///< sum w K_p v_p / V_c per cell
 };
 
 struct CouplerOptions {
   DepositionOptions deposition;
-  DragModel model = DragModel::A;
+  DragModel model = DragModel::kA;
   /// Lower bound of the gas void fraction: the kernel spreads particles, but a dense cluster or
   /// a cell cut by the bed surface can still pile up; the drag law and the gas need eps > 0.
   double min_void_fraction = 0.3;
@@ -68,7 +68,8 @@ class Coupler {
 
   /// Step 2, with the gas's cell-centred interstitial velocity, pressure gradient and void
   /// fraction (gas::Solver::cell_velocity(), pressure_gradient(), void_fraction()).
-  ParticleForces exchange(const ParticleView& particles, const gas::CellVectorField& gas_velocity_m_per_s,
+  ParticleForces exchange(const ParticleView& particles,
+                          const gas::CellVectorField& gas_velocity_m_per_s,
                           const gas::CellVectorField& pressure_gradient_pa_per_m,
                           const gas::CellField& void_fraction) const;
 

@@ -17,15 +17,16 @@ namespace fingering::dem {
 
 struct CheckpointInfo {
   std::uint64_t config_hash = 0;
-  std::int64_t part_count = 0;         ///< snapshot part files committed
+  std::int64_t part_count = 0;  ///< snapshot part files committed
   std::int64_t snapshots_written = 0;
   double dt = 0.0;
-  std::string log_rows;                ///< log.csv rows so far (without the header)
+  std::string log_rows;  ///< log.csv rows so far (without the header)
 };
 
 std::uint64_t fnv1a64(const void* data, std::size_t size, std::uint64_t h = 1469598103934665603ull);
 
-void save_checkpoint(const std::filesystem::path& path, const Engine& engine,
+void save_checkpoint(const std::filesystem::path& path,
+                     const Engine& engine,
                      const CheckpointInfo& info);
 /// Restores into `engine` (which must have been made with the same parameters and particle
 /// count); InputError naming the file if it is truncated, corrupt or of another version.

@@ -17,15 +17,15 @@ namespace fingering::dem {
 struct SpeciesConfig {
   int type = 1;
   double diameter_m = 1.7e-3;
-  double size_spread = 0.1;        ///< radii uniform in d/2 (1 +- spread)
+  double size_spread = 0.1;  ///< radii uniform in d/2 (1 +- spread)
   double density_kg_per_m3 = 2500.0;
-  double layer_height_m = 0.01;    ///< settled layer height to pour (0: none)
+  double layer_height_m = 0.01;  ///< settled layer height to pour (0: none)
 };
 
 struct Config {
   std::string preset = "small";
   double duration_s = 0.5;
-  double dt_s = 1e-5;              ///< 0: derived from the Rayleigh time x dt_safety
+  double dt_s = 1e-5;  ///< 0: derived from the Rayleigh time x dt_safety
   double dt_safety = 0.15;
   double snapshot_interval_s = 0.05;
   double checkpoint_interval_s = 0.1;

@@ -18,31 +18,42 @@ struct Material {
 
 /// Constants of one material pair, precomputed once (global_properties.cpp).
 struct PairConstants {
-  double e_star = 0.0;      ///< E* = 1 / [(1-nu_i^2)/E_i + (1-nu_j^2)/E_j]
-  double g_star = 0.0;      ///< G* = 1 / [2(2-nu_i)(1+nu_i)/E_i + 2(2-nu_j)(1+nu_j)/E_j]
-  double damp = 0.0;        ///< -2 sqrt(5/6) beta, beta = ln e / sqrt(ln^2 e + pi^2) (>= 0)
-  double friction = 0.0;    ///< Coulomb coefficient mu
-  double rolling = 0.0;     ///< rolling friction coefficient (cdt), 0: off
+  double e_star = 0.0;    ///< E* = 1 / [(1-nu_i^2)/E_i + (1-nu_j^2)/E_j]
+  double g_star = 0.0;    ///< G* = 1 / [2(2-nu_i)(1+nu_i)/E_i + 2(2-nu_j)(1+nu_j)/E_j]
+  double damp = 0.0;      ///< -2 sqrt(5/6) beta, beta = ln e / sqrt(ln^2 e + pi^2) (>= 0)
+  double friction = 0.0;  ///< Coulomb coefficient mu
+  double rolling = 0.0;   ///< rolling friction coefficient (cdt), 0: off
 };
 
-PairConstants make_pair_constants(const Material& a, const Material& b, double restitution,
-                                  double friction, double rolling);
+PairConstants make_pair_constants(
+    const Material& a, const Material& b, double restitution, double friction, double rolling);
 
 /// Result of one contact evaluation: force on i (normal + tangential), the vector
 /// tor = n x F_t (torque on i is -c_i tor, on j -c_j tor) and the normal force magnitude.
 struct ContactForce {
   double fx, fy, fz;
   double torx, tory, torz;
-  double fn;   ///< signed normal force (k_n delta - gamma_n v_n), N
-  double kn;   ///< normal stiffness k_n at this overlap, N/m
+  double fn;  ///< signed normal force (k_n delta - gamma_n v_n), N
+  double kn;  ///< normal stiffness k_n at this overlap, N/m
 };
 
 /// One contact. (nx,ny,nz): unit normal from j to i; delta > 0: overlap; (vrx..): v_i - v_j;
 /// (wrx..): c_i w_i + c_j w_j with contact radii c = R - delta/2 (c_j = 0 for a wall);
 /// reff, meff: R*, m*; shear: tangential spring (history), updated in place; dt: time step.
-inline ContactForce hertz_mindlin(const PairConstants& pc, double nx, double ny, double nz,
-                                  double delta, double vrx, double vry, double vrz, double wrx,
-                                  double wry, double wrz, double reff, double meff, double* shear,
+inline ContactForce hertz_mindlin(const PairConstants& pc,
+                                  double nx,
+                                  double ny,
+                                  double nz,
+                                  double delta,
+                                  double vrx,
+                                  double vry,
+                                  double vrz,
+                                  double wrx,
+                                  double wry,
+                                  double wrz,
+                                  double reff,
+                                  double meff,
+                                  double* shear,
                                   double dt) {
   constexpr double kSqrtFiveSixths = 0.91287092917527685576;
   const double sqrtval = std::sqrt(reff * delta);
@@ -106,8 +117,17 @@ inline ContactForce hertz_mindlin(const PairConstants& pc, double nx, double ny,
 /// Rolling friction torque r (cdt, rolling_model_cdt.h): r = mu_r k_n delta R_arm w/|w| with its
 /// component along n removed; the torque on i is -r (on j +r). Pairs: w = w_i - w_j, R_arm = R*;
 /// walls: w = w_i, R_arm = c_i. Writes zero when |w| = 0.
-inline void rolling_torque(double mu_r, double kn, double delta, double arm, double nx, double ny,
-                           double nz, double wx, double wy, double wz, double out[3]) {
+inline void rolling_torque(double mu_r,
+                           double kn,
+                           double delta,
+                           double arm,
+                           double nx,
+                           double ny,
+                           double nz,
+                           double wx,
+                           double wy,
+                           double wz,
+                           double out[3]) {
   const double wmag = std::sqrt(wx * wx + wy * wy + wz * wz);
   if (!(wmag > 0.0)) {
     out[0] = out[1] = out[2] = 0.0;

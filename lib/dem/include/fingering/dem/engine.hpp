@@ -43,10 +43,10 @@ struct EngineParams {
 };
 
 struct Diagnostics {
-  double kinetic_energy = 0.0;     ///< translational + rotational, J
-  std::size_t contacts = 0;        ///< pair contacts (overlap > 0)
+  double kinetic_energy = 0.0;  ///< translational + rotational, J
+  std::size_t contacts = 0;     ///< pair contacts (overlap > 0)
   std::size_t wall_contacts = 0;
-  double max_overlap = 0.0;        ///< m
+  double max_overlap = 0.0;                                    ///< m
   std::array<std::array<double, 3>, kWallCount> wall_force{};  ///< force ON each wall, N
 };
 
@@ -97,7 +97,7 @@ class Engine {
   std::vector<PairConstants> wall_table_;  ///< per species
   std::int64_t step_ = 0;
   int threads_ = 1;
-  std::vector<std::vector<double>> buf_;   ///< per thread: 6 per particle (force, torque)
+  std::vector<std::vector<double>> buf_;  ///< per thread: 6 per particle (force, torque)
   // Record-step outputs.
   bool recorded_ = false;
   std::vector<double> pair_force_, wall_force_entry_;

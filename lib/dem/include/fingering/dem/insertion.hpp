@@ -15,10 +15,10 @@ namespace fingering::dem {
 
 struct LayerSpec {
   std::uint8_t species = 0;
-  double radius = 0.85e-3;       ///< mean radius, m
+  double radius = 0.85e-3;  ///< mean radius, m
   double spread = 0.1;
   double density = 2500.0;
-  double layer_height = 0.01;    ///< settled height, m
+  double layer_height = 0.01;  ///< settled height, m
   double packing_fraction = 0.6;
 };
 
@@ -27,8 +27,11 @@ std::size_t layer_count(const LayerSpec& spec, const ContainerGeometry& g);
 
 /// Appends the layer's particles (ids continue from the largest present). z_start: lowest
 /// allowed particle bottom. Returns the number appended.
-std::size_t pour_layer(ParticleState& s, const LayerSpec& spec, const ContainerGeometry& g,
-                       double z_start, std::mt19937_64& rng);
+std::size_t pour_layer(ParticleState& s,
+                       const LayerSpec& spec,
+                       const ContainerGeometry& g,
+                       double z_start,
+                       std::mt19937_64& rng);
 
 /// Uniform double in [0, 1) from the top 53 bits.
 inline double uniform01(std::mt19937_64& rng) {

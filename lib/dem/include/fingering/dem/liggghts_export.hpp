@@ -18,7 +18,9 @@
 
 namespace fingering::dem {
 
-void export_liggghts(Config c, const std::filesystem::path& dir,
-                     const std::optional<std::filesystem::path>& initial, bool force);
+void export_liggghts(Config c,
+                     const std::filesystem::path& dir,
+                     const std::optional<std::filesystem::path>& initial,
+                     bool force);
 
 }  // namespace fingering::dem

@@ -3,9 +3,9 @@
 // particle pairs (j > i, stored per i in ascending j) within R_i + R_j + skin, and a list of
 // the walls each particle is within R_i + skin of. The lists stay valid until a particle has
 // moved more than skin/2, or a particle plus a moving wall more than skin, since the last build
-// (Engine::step checks it). Each list slot carries its contact's tangential spring (3 doubles); a rebuild
-// carries the springs of pairs that stay in the list over to their new slots (merge of the two
-// sorted per-particle lists), so history survives rebuilds exactly.
+// (Engine::step checks it). Each list slot carries its contact's tangential spring (3 doubles); a
+// rebuild carries the springs of pairs that stay in the list over to their new slots (merge of the
+// two sorted per-particle lists), so history survives rebuilds exactly.
 //
 // No allocation in steady state: vectors keep their capacity between builds.
 #include <cstddef>
@@ -27,11 +27,11 @@ class NeighborList {
   // Pair list (CSR over particles).
   std::vector<std::size_t> pair_offset;  ///< N + 1
   std::vector<std::uint32_t> pair_j;
-  std::vector<double> pair_shear;        ///< 3 per pair
+  std::vector<double> pair_shear;  ///< 3 per pair
   // Wall list (CSR over particles).
   std::vector<std::size_t> wall_offset;  ///< N + 1
   std::vector<std::uint8_t> wall_id;
-  std::vector<double> wall_shear;        ///< 3 per entry
+  std::vector<double> wall_shear;  ///< 3 per entry
   // Positions and container offset at the last build.
   std::vector<double> ref_x, ref_y, ref_z;
   double ref_offset = 0.0;

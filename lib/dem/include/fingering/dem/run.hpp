@@ -21,7 +21,7 @@ namespace fingering::dem {
 struct RunOptions {
   std::filesystem::path out_dir;
   std::optional<std::filesystem::path> initial;
-  bool force = false;   ///< overwrite an existing run folder; accept dt above the limit
+  bool force = false;  ///< overwrite an existing run folder; accept dt above the limit
   bool quiet = false;
   /// Stop (as if killed) after this many steps of the vibrated run; 0: never (tests).
   std::int64_t stop_after_steps = 0;
@@ -51,7 +51,8 @@ ParticleState read_initial(const std::filesystem::path& path, Config& c);
 RunSummary run_fresh(Config c, const RunOptions& options);
 /// Continues DIR from its checkpoint. `check`: a config given beside --resume, which must equal
 /// the stored one.
-RunSummary run_resume(const std::filesystem::path& dir, const std::optional<Config>& check,
+RunSummary run_resume(const std::filesystem::path& dir,
+                      const std::optional<Config>& check,
                       const RunOptions& options);
 
 }  // namespace fingering::dem

@@ -11,7 +11,7 @@
 
 namespace fingering::dem {
 
-enum class WallId : int { x_lo = 0, x_hi, y_lo, y_hi, bottom, lid };
+enum class WallId : int { kXLo = 0, kXHi, kYLo, kYHi, kBottom, kLid };
 inline constexpr int kWallCount = 6;
 const char* wall_name(int wall);
 
@@ -25,9 +25,9 @@ struct ContainerGeometry {
 };
 
 struct Plane {
-  int axis = 0;         ///< 0, 1, 2
-  double sign = 1.0;    ///< +1: the wall's normal points to +axis (particles above it)
-  double rest = 0.0;    ///< position along axis at rest, m
+  int axis = 0;       ///< 0, 1, 2
+  double sign = 1.0;  ///< +1: the wall's normal points to +axis (particles above it)
+  double rest = 0.0;  ///< position along axis at rest, m
 };
 
 class Container {

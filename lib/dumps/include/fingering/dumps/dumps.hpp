@@ -5,11 +5,10 @@
 // z(x, t) (lib/growth), the yield parameter Y(t) with the onset test (Eq. 18, Fig. 12), and time
 // averages of the fields. Writing results.h5 is lib/results' job (results/dumps_io.hpp).
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "fingering/coarsegrain/coarse_grain.hpp"
 #include "fingering/core/interface_history.hpp"
@@ -34,12 +33,12 @@ struct SnapshotOptions {
   int wall_px = 10;               ///< kRender: rendered columns disregarded at each side wall
   double column_m = 2e-3;         ///< kParticles column width
   double bin_m = 1e-3;            ///< kParticles bin height
-  coarsegrain::KernelType kernel = coarsegrain::KernelType::Heaviside;
-  double cg_width_m = 2e-3;       ///< coarse-graining width w
-  double cg_dz_m = 1e-3;          ///< spacing of the z profile
-  double cg_cell_m = 4e-3;        ///< cell size of the x-z map
-  int threads = 1;                ///< coarse-graining threads (results do not depend on it)
-  bool keep_render = false;       ///< keep the grey rendering (kRender) for figures
+  coarsegrain::KernelType kernel = coarsegrain::KernelType::kHeaviside;
+  double cg_width_m = 2e-3;  ///< coarse-graining width w
+  double cg_dz_m = 1e-3;     ///< spacing of the z profile
+  double cg_cell_m = 4e-3;   ///< cell size of the x-z map
+  int threads = 1;           ///< coarse-graining threads (results do not depend on it)
+  bool keep_render = false;  ///< keep the grey rendering (kRender) for figures
   std::string render_px_per_m_name = "render resolution";  ///< how messages name it
 };
 
@@ -48,7 +47,8 @@ struct SnapshotAnalysis {
   double time_s = 0;
   std::int64_t step = 0;
   std::string source;
-  std::vector<double> x_m, z_m;  ///< interface columns from the region's left face, heights above its bottom
+  std::vector<double> x_m,
+      z_m;  ///< interface columns from the region's left face, heights above its bottom
   std::vector<std::uint8_t> valid;
   double box_width_m = 0;
   coarsegrain::Fields profile;  ///< 1D in z
@@ -63,7 +63,8 @@ struct SnapshotAnalysis {
 /// Analyses one checked frame on `region` (phases::analysis_region of the run's first
 /// snapshot). Throws InputError naming the snapshot for a missing column the analysis needs or a
 /// snapshot without an interface between heavy and light particles.
-SnapshotAnalysis analyse_snapshot(const particles::Frame& frame, const particles::Box& region,
+SnapshotAnalysis analyse_snapshot(const particles::Frame& frame,
+                                  const particles::Box& region,
                                   const SnapshotOptions& options);
 
 struct Options {
@@ -72,7 +73,7 @@ struct Options {
   theory::YieldOptions yield;
   /// λ_c for Y, m; 0 = from the spectra (the fastest-growing mode).
   double lambda_c_m = 0;
-  bool time_average = false;  ///< also average the fields over all snapshots
+  bool time_average = false;     ///< also average the fields over all snapshots
   std::size_t renders_kept = 3;  ///< first, middle and last snapshot are kept for figures
 };
 
@@ -81,20 +82,25 @@ struct Analysis {
   std::vector<SnapshotAnalysis> snapshots;
   InterfaceHistory history;
   growth::InterfaceAnalysis growth;
-  double lambda_c_m = 0;            ///< used for Y (0: none)
-  std::string lambda_c_source;      ///< "given" or "spectra (fastest-growing mode)"
+  double lambda_c_m = 0;                      ///< used for Y (0: none)
+  std::string lambda_c_source;                ///< "given" or "spectra (fastest-growing mode)"
   std::vector<double> pressure_interface_pa;  ///< per snapshot; NaN without contacts
   theory::YieldSeries yield;
-  double solid_fraction_mean = 0;   ///< mean over snapshots of the bulk phi
+  double solid_fraction_mean = 0;  ///< mean over snapshots of the bulk phi
   std::optional<coarsegrain::Fields> profile_average, map_average;  ///< Options::time_average
-  std::vector<std::size_t> kept_renders;  ///< indices into snapshots
+  std::vector<std::size_t> kept_renders;                            ///< indices into snapshots
   std::vector<std::int64_t> unmatched_contact_steps;  ///< contact steps no snapshot had
+  /// Mean heights of the heavy and light particles in the first snapshot, and whether the heavy
+  /// phase lies below the light one there (a swapped type assignment, most likely).
+  double heavy_mean_z_at_start_m = 0, light_mean_z_at_start_m = 0;
+  bool heavy_below_light_at_start = false;
 };
 
 /// Streams every frame of `source` through analyse_snapshot(), then the shared growth analysis
 /// of z(x, t) and Y(t). Throws InputError for fewer than two snapshots, repeated times, or a box
 /// that changes between snapshots (two runs mixed).
-Analysis analyse(particles::SnapshotSource& source, const Options& options,
+Analysis analyse(particles::SnapshotSource& source,
+                 const Options& options,
                  Progress* progress = nullptr);
 
 }  // namespace fingering::dumps

@@ -16,15 +16,16 @@
 namespace fingering::gas {
 
 struct Grid {
-  std::array<int, 3> n{1, 1, 1};                          ///< cells per axis
-  Eigen::Vector3d lo = Eigen::Vector3d::Zero();           ///< corner, container frame, m
-  Eigen::Vector3d spacing_m = Eigen::Vector3d::Ones();    ///< cell size per axis, m
-  bool periodic_x = false;                                ///< no side walls in x
+  std::array<int, 3> n{1, 1, 1};                        ///< cells per axis
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero();         ///< corner, container frame, m
+  Eigen::Vector3d spacing_m = Eigen::Vector3d::Ones();  ///< cell size per axis, m
+  bool periodic_x = false;                              ///< no side walls in x
 
   bool periodic(int axis) const { return axis == 0 && periodic_x; }
   std::size_t cells() const { return std::size_t(n[0]) * std::size_t(n[1]) * std::size_t(n[2]); }
   std::size_t cell(int i, int j, int k) const {
-    return std::size_t(i) + std::size_t(n[0]) * (std::size_t(j) + std::size_t(n[1]) * std::size_t(k));
+    return std::size_t(i) +
+           std::size_t(n[0]) * (std::size_t(j) + std::size_t(n[1]) * std::size_t(k));
   }
   double cell_volume_m3() const { return spacing_m[0] * spacing_m[1] * spacing_m[2]; }
   /// Area of a face normal to `axis`, m^2.
@@ -41,14 +42,16 @@ struct Grid {
   }
   std::size_t face(int axis, int i, int j, int k) const {
     const auto f = face_counts(axis);
-    return std::size_t(i) + std::size_t(f[0]) * (std::size_t(j) + std::size_t(f[1]) * std::size_t(k));
+    return std::size_t(i) +
+           std::size_t(f[0]) * (std::size_t(j) + std::size_t(f[1]) * std::size_t(k));
   }
   Eigen::Vector3d extent_m() const {
     return {n[0] * spacing_m[0], n[1] * spacing_m[1], n[2] * spacing_m[2]};
   }
   /// Centre of cell (i, j, k), m.
   Eigen::Vector3d cell_centre(int i, int j, int k) const {
-    return lo + Eigen::Vector3d((i + 0.5) * spacing_m[0], (j + 0.5) * spacing_m[1], (k + 0.5) * spacing_m[2]);
+    return lo + Eigen::Vector3d(
+                    (i + 0.5) * spacing_m[0], (j + 0.5) * spacing_m[1], (k + 0.5) * spacing_m[2]);
   }
 };
 

@@ -7,14 +7,14 @@
 namespace fingering::gas {
 
 struct GasOptions {
-  bool enabled = true;                       ///< gas.enabled
-  double inlet_velocity_m_per_s = 1.13;      ///< gas.inlet_velocity_m_per_s: superficial, relative
-                                             ///< to the (vibrating) container
-  double cell_size_m = 5e-3;                 ///< gas.cell_size_m: cubic cells
-  double density_kg_per_m3 = 1.2;            ///< gas.density_kg_per_m3 (air)
-  double viscosity_pa_s = 1.8e-5;            ///< gas.viscosity_pa_s (air)
-  double outlet_pressure_pa = 1.2e5;         ///< gas.outlet_pressure_pa: fixed at the top
-  double coupling_interval_s = 5e-4;         ///< gas.coupling_interval_s: one CFD step per interval
+  bool enabled = true;                   ///< gas.enabled
+  double inlet_velocity_m_per_s = 1.13;  ///< gas.inlet_velocity_m_per_s: superficial, relative
+                                         ///< to the (vibrating) container
+  double cell_size_m = 5e-3;             ///< gas.cell_size_m: cubic cells
+  double density_kg_per_m3 = 1.2;        ///< gas.density_kg_per_m3 (air)
+  double viscosity_pa_s = 1.8e-5;        ///< gas.viscosity_pa_s (air)
+  double outlet_pressure_pa = 1.2e5;     ///< gas.outlet_pressure_pa: fixed at the top
+  double coupling_interval_s = 5e-4;     ///< gas.coupling_interval_s: one CFD step per interval
 };
 
 /// Largest accepted inlet velocity, m/s. The gas is incompressible (Eq. 3 with constant rho_f),
@@ -31,7 +31,9 @@ inline constexpr double kMaxInletVelocity_m_per_s = 50.0;
 /// averages over cells holding several particles: the drag law needs a local void fraction, and
 /// a particle larger than its cell would leave that cell with a void fraction below zero), or the
 /// coupling interval is not a whole multiple (>= 1) of the DEM step.
-void validate(const GasOptions& options, const Eigen::Vector3d& container_extent_m,
-              double largest_particle_diameter_m, double dem_dt_s);
+void validate(const GasOptions& options,
+              const Eigen::Vector3d& container_extent_m,
+              double largest_particle_diameter_m,
+              double dem_dt_s);
 
 }  // namespace fingering::gas

@@ -26,27 +26,27 @@
 
 namespace fingering::gas {
 
-using CellField = Eigen::ArrayXd;                         ///< one value per cell
+using CellField = Eigen::ArrayXd;                                 ///< one value per cell
 using CellVectorField = Eigen::Array<double, Eigen::Dynamic, 3>;  ///< one row per cell
 
 enum class WallType {
-  NoSlip,  ///< u = 0 at the wall (the physical default)
-  Slip,    ///< zero normal velocity, no shear (plug-flow checks, or cells too coarse to resolve
-           ///< the wall boundary layer anyway)
+  kNoSlip,  ///< u = 0 at the wall (the physical default)
+  kSlip,    ///< zero normal velocity, no shear (plug-flow checks, or cells too coarse to resolve
+            ///< the wall boundary layer anyway)
 };
 
 struct SolverOptions {
   double density_kg_per_m3 = 1.2;
   double viscosity_pa_s = 1.8e-5;
-  double outlet_pressure_pa = 1.2e5;  ///< fixed at the top face
-  WallType walls = WallType::NoSlip;  ///< side (x, unless periodic) and front/back (y) walls
+  double outlet_pressure_pa = 1.2e5;   ///< fixed at the top face
+  WallType walls = WallType::kNoSlip;  ///< side (x, unless periodic) and front/back (y) walls
 };
 
 /// What one step needs; every cell field has grid.cells() rows.
 struct StepInput {
   double dt_s = 0.0;
-  const CellField* void_fraction = nullptr;       ///< eps at the END of the step (0 < eps <= 1)
-  const CellField* drag_coefficient = nullptr;    ///< K_sl >= 0, kg/(m^3 s); nullptr: none
+  const CellField* void_fraction = nullptr;         ///< eps at the END of the step (0 < eps <= 1)
+  const CellField* drag_coefficient = nullptr;      ///< K_sl >= 0, kg/(m^3 s); nullptr: none
   const CellVectorField* explicit_force = nullptr;  ///< N/m^3; nullptr: none
   /// Superficial inlet velocity (volume flux per area, upward) relative to the grid, m/s.
   double inlet_velocity_m_per_s = 0.0;
@@ -55,13 +55,13 @@ struct StepInput {
 };
 
 struct StepReport {
-  double inflow_kg_per_s = 0.0;        ///< mass flux in through the inlet
-  double outflow_kg_per_s = 0.0;       ///< mass flux out through the outlet (negative: backflow)
-  double mass_change_kg = 0.0;         ///< change of sum(eps rho V) over the step
+  double inflow_kg_per_s = 0.0;   ///< mass flux in through the inlet
+  double outflow_kg_per_s = 0.0;  ///< mass flux out through the outlet (negative: backflow)
+  double mass_change_kg = 0.0;    ///< change of sum(eps rho V) over the step
   /// max over cells of |discrete Eq. (3) residual| * dt / (rho V): the solver's round-off
   double continuity_residual = 0.0;
-  double courant = 0.0;                ///< max |u| dt / h over faces (explicit limit: <~ 1)
-  double diffusion_number = 0.0;       ///< sum_a nu dt / h_a^2 (explicit limit: 0.5)
+  double courant = 0.0;           ///< max |u| dt / h over faces (explicit limit: <~ 1)
+  double diffusion_number = 0.0;  ///< sum_a nu dt / h_a^2 (explicit limit: 0.5)
   double max_pressure_correction_pa = 0.0;
 };
 
@@ -95,7 +95,7 @@ class Solver {
   void set_hydrostatic_pressure(const Eigen::Vector3d& body_acceleration_m_per_s2);
 
  private:
-  enum class FaceKind { Interior, Wall, Inlet, Outlet };
+  enum class FaceKind { kInterior, kWall, kInlet, kOutlet };
   FaceKind face_kind(int axis, int index_along_axis) const;
 
   Grid grid_;

@@ -32,11 +32,11 @@ struct EtaFitOptions {
 
 struct EtaFit {
   bool ok = false;
-  std::string note;               ///< why not ok, or a warning (e.g. at a bound)
+  std::string note;  ///< why not ok, or a warning (e.g. at a bound)
   double eta_heavy_pa_s = 0;
   double eta_light_pa_s = 0;
-  double eta_stderr_pa_s = 0;     ///< fitted only: standard error of eta_light (see fit_eta_eq8)
-  double chi2 = 0;                ///< sum of squared normalised residuals
+  double eta_stderr_pa_s = 0;  ///< fitted only: standard error of eta_light (see fit_eta_eq8)
+  double chi2 = 0;             ///< sum of squared normalised residuals
   /// chi2 / dof: dof = points for a given eta (evaluate_eq8: nothing is fitted), points - 1 for
   /// the fitted eta (0 when dof is 0).
   double chi2_reduced = 0;
@@ -49,11 +49,15 @@ struct EtaFit {
 /// `bed` supplies densities, φ and g; its viscosities are ignored. Standard error of η from the
 /// curvature of χ² in ln η (Δχ² = 1), scaled by sqrt(χ²/dof) when that exceeds 1 (the points
 /// scatter more than their errors say, e.g. because Eq. 8 does not describe them).
-EtaFit fit_eta_eq8(const std::vector<DispersionPoint>& points, const theory::Bed& bed,
+EtaFit fit_eta_eq8(const std::vector<DispersionPoint>& points,
+                   const theory::Bed& bed,
                    const EtaFitOptions& options = {});
 
 /// Eq. (8) growth rates at the measured k for a given η (η_H = ratio * η_L), and residuals.
-EtaFit evaluate_eq8(const std::vector<DispersionPoint>& points, const theory::Bed& bed,
-                    double eta_light_pa_s, double eta_ratio, double min_relative_error = 0.01);
+EtaFit evaluate_eq8(const std::vector<DispersionPoint>& points,
+                    const theory::Bed& bed,
+                    double eta_light_pa_s,
+                    double eta_ratio,
+                    double min_relative_error = 0.01);
 
 }  // namespace fingering::growth

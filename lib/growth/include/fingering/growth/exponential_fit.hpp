@@ -44,17 +44,17 @@ struct FitOptions {
   /// variance cannot both be estimated and a short burst of noise passes as growth (issue 9's
   /// spurious k_c came from a 5-point window).
   std::size_t min_points = 8;
-  double min_significance = 3.0;   ///< n must exceed this many (calibrated) standard errors
+  double min_significance = 3.0;  ///< n must exceed this many (calibrated) standard errors
   /// n (t1 - t0) over the window must reach this (the amplitude grows e-fold over the window).
   double min_efolds = 1.0;
-  bool subtract_plateau = true;    ///< fit A^2 - P2 instead of A^2 (see step 4)
+  bool subtract_plateau = true;  ///< fit A^2 - P2 instead of A^2 (see step 4)
   std::size_t min_plateau_points = 3;
-  double max_correlation = 0.98;   ///< cap on the estimated lag-one correlation of the noise
+  double max_correlation = 0.98;         ///< cap on the estimated lag-one correlation of the noise
   std::optional<double> window_start_s;  ///< user override of the fit window
   std::optional<double> window_end_s;
 };
 
-enum class ModeStatus { Grew, NoGrowth, TooFewPoints };
+enum class ModeStatus { kGrew, kNoGrowth, kTooFewPoints };
 const char* to_string(ModeStatus s);
 
 /// The error model, for files: "GLS on A^2 - P2, AR(1) noise, + plateau error".
@@ -64,27 +64,27 @@ const char* fit_method_description();
 /// status == Grew (they are 0 otherwise; files write them as missing).
 struct ModeFit {
   double k_per_m = 0;
-  ModeStatus status = ModeStatus::NoGrowth;
-  std::string note;              ///< why NoGrowth / TooFewPoints, or empty
-  double n_per_s = 0;            ///< growth rate n
-  double n_stderr_per_s = 0;     ///< calibrated: sqrt(statistical^2 + plateau^2)
+  ModeStatus status = ModeStatus::kNoGrowth;
+  std::string note;                   ///< why NoGrowth / TooFewPoints, or empty
+  double n_per_s = 0;                 ///< growth rate n
+  double n_stderr_per_s = 0;          ///< calibrated: sqrt(statistical^2 + plateau^2)
   double n_stderr_white_per_s = 0;    ///< what white noise would give (rho = 0), for comparison
   double n_stderr_plateau_per_s = 0;  ///< the part propagated from the plateau estimate
   double noise_correlation = 0;  ///< lag-one correlation of the noise used (per median frame step)
   double window_spread_per_s = 0;  ///< max |n' - n| over the alternative windows (onset factor
                                    ///< x 1.5 and / 1.5, end one frame earlier); a diagnostic
-  double a0_m = 0;               ///< A0 in A = A0 exp(n t), m
+  double a0_m = 0;                 ///< A0 in A = A0 exp(n t), m
   double a0_stderr_m = 0;
-  double window_start_s = 0;     ///< fit window [t0, t1]
+  double window_start_s = 0;  ///< fit window [t0, t1]
   double window_end_s = 0;
   std::size_t window_points = 0;
-  double efolds = 0;             ///< n (t1 - t0)
-  double plateau_m = 0;          ///< plateau level P, m
+  double efolds = 0;     ///< n (t1 - t0)
+  double plateau_m = 0;  ///< plateau level P, m
   double plateau_stderr_m = 0;
-  double plateau_end_s = 0;      ///< end of the plateau from the hinge fit
-  double onset_s = 0;            ///< ln(P / A0) / n
+  double plateau_end_s = 0;  ///< end of the plateau from the hinge fit
+  double onset_s = 0;        ///< ln(P / A0) / n
   double onset_stderr_s = 0;
-  double rms_log_residual = 0;   ///< rms of ln(A_c / fit) on the window (goodness of fit)
+  double rms_log_residual = 0;     ///< rms of ln(A_c / fit) on the window (goodness of fit)
   bool reached_nonlinear = false;  ///< A reached max_amplitude_per_wavelength * lambda
 };
 
@@ -92,8 +92,10 @@ struct ModeFit {
 /// linear_end_s (the end of the whole interface's linear regime) are not used. noise_correlation:
 /// a lower bound for the AR(1) correlation per median frame step, e.g. pooled over all modes by
 /// analyse_growth (one mode's own series is too short to estimate a correlation near 1).
-ModeFit fit_mode(std::span<const double> time_s, std::span<const double> amplitude_m,
-                 double k_per_m, const FitOptions& options = {},
+ModeFit fit_mode(std::span<const double> time_s,
+                 std::span<const double> amplitude_m,
+                 double k_per_m,
+                 const FitOptions& options = {},
                  std::optional<double> linear_end_s = std::nullopt,
                  std::optional<double> noise_correlation = std::nullopt);
 
@@ -102,6 +104,7 @@ ModeFit fit_mode(std::span<const double> time_s, std::span<const double> amplitu
 /// lag-one correlation is rho^2. Returns 0 when the segments are too short.
 double pooled_noise_correlation(std::span<const double> time_s,
                                 const std::vector<std::span<const double>>& series,
-                                const std::vector<std::size_t>& ends, double max_correlation);
+                                const std::vector<std::size_t>& ends,
+                                double max_correlation);
 
 }  // namespace fingering::growth

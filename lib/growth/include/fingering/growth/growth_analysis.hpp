@@ -6,9 +6,10 @@
 //
 // k_c is the fastest of the modes with status Grew, i.e. whose rate exceeds min_significance
 // calibrated standard errors over a window of at least min_points samples and min_efolds
-// e-foldings (FitOptions), ranked by n - 2 s.e. (the fastest with confidence). The linear regime of the whole interface ends at the first of: any
-// mode reaching max_amplitude_per_wavelength of its wavelength (mode coupling then feeds
-// harmonics), and `edge_end_s` (from the interface: it nears the top or bottom of the region).
+// e-foldings (FitOptions), ranked by n - 2 s.e. (the fastest with confidence). The linear regime of
+// the whole interface ends at the first of: any mode reaching max_amplitude_per_wavelength of its
+// wavelength (mode coupling then feeds harmonics), and `edge_end_s` (from the interface: it nears
+// the top or bottom of the region).
 #include <cstddef>
 #include <optional>
 #include <span>
@@ -56,7 +57,8 @@ struct GrowthAnalysis {
 
 /// Throws InputError when the history is malformed (length mismatch, times not increasing,
 /// negative or non-finite amplitudes), naming what is wrong.
-GrowthAnalysis analyse_growth(const AmplitudeHistory& history, const FitOptions& options = {},
+GrowthAnalysis analyse_growth(const AmplitudeHistory& history,
+                              const FitOptions& options = {},
                               std::optional<double> edge_end_s = std::nullopt,
                               const std::string& edge_reason = "");
 

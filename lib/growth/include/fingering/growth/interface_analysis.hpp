@@ -33,16 +33,16 @@ struct AnalysisOptions {
 };
 
 struct TheoryComparison {
-  bool available = false;      ///< false when no mode grew
+  bool available = false;  ///< false when no mode grew
   std::string note;
-  double lambda_c_m = 0;       ///< 1 / k_c
+  double lambda_c_m = 0;            ///< 1 / k_c
   double eta_from_lambda_pa_s = 0;  ///< Eq. (12) inverse, η_H = ratio η_L: η_L reported
   /// Its standard error from λ_c's resolution: λ_c is one of a discrete set of modes, so k_c is
   /// known to ±Δk/2 (Δk the mode spacing), taken as uniform: σ_k = Δk/√12; Eq. (12) gives
   /// η ∝ λ^{3/2}.
   double eta_from_lambda_stderr_pa_s = 0;
-  EtaFit at_eta_from_lambda;   ///< Eq. (8) with that η at the measured k, residuals
-  EtaFit fitted;               ///< Eq. (8) fitted to n(k)
+  EtaFit at_eta_from_lambda;  ///< Eq. (8) with that η at the measured k, residuals
+  EtaFit fitted;              ///< Eq. (8) fitted to n(k)
   /// The paper's puzzle in numbers (docs/theory.md): Eq. (8) at k_c with the Eq. (12) η; the η
   /// that puts Eq. (8)'s fastest mode at k_c and the n_max it then gives (Eq. 8's n_max at a
   /// given K_max does not depend on η or φ); the gravity that would make that n_max the measured
@@ -51,7 +51,7 @@ struct TheoryComparison {
   double eq8_peak_at_kc_eta_pa_s = 0;
   double eq8_peak_at_kc_n_max_per_s = 0;
   double g_eff_to_match_m_s2 = 0;
-  std::string puzzle;          ///< the above in one plain sentence
+  std::string puzzle;  ///< the above in one plain sentence
   /// Smooth curves over the measured k range (and a little beyond) for figures.
   std::vector<double> curve_k_per_m;
   std::vector<double> curve_eq8_fit_n_per_s, curve_eq8_lambda_n_per_s,
@@ -59,11 +59,11 @@ struct TheoryComparison {
 };
 
 struct InterfaceAnalysis {
-  AmplitudeHistory spectra;    ///< A(k, t), cosine amplitudes in m
-  std::vector<double> mean_height_m;  ///< per time
+  AmplitudeHistory spectra;                 ///< A(k, t), cosine amplitudes in m
+  std::vector<double> mean_height_m;        ///< per time
   std::vector<std::size_t> filled_columns;  ///< per time, invalid columns interpolated
   std::string spectrum_description;
-  spectral::Basis basis = spectral::Basis::WallModes;  ///< the basis used (auto resolved)
+  spectral::Basis basis = spectral::Basis::kWallModes;  ///< the basis used (auto resolved)
   /// First time the interface nears or leaves the region's top or bottom (empty: never).
   std::optional<double> edge_end_s;
   GrowthAnalysis growth;

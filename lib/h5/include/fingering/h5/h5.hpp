@@ -67,7 +67,7 @@ class Handle {
 
 /// How a dataset is stored.
 struct Storage {
-  int deflate = 0;             ///< gzip level (0: none)
+  int deflate = 0;  ///< gzip level (0: none)
   bool shuffle = false;
   std::vector<hsize_t> chunk;  ///< empty: contiguous
 };
@@ -86,22 +86,30 @@ class Object {
   [[noreturn]] void fail(const std::string& what, const std::string& name = "") const;
 
   // ---- writing
-  enum class StringKind { Utf8Variable, AsciiFixed };  ///< vlen UTF-8 (h5py: str) or NUL-term
+  enum class StringKind { kUtf8Variable, kAsciiFixed };  ///< vlen UTF-8 (h5py: str) or NUL-term
   using Storage = h5::Storage;
   Object create_group(const std::string& name) const;
   /// A dataset of `dims` filled from `data` (row-major; nothing written when it is empty).
-  Object write_dataset(const std::string& name, hid_t file_type, hid_t mem_type, const void* data,
-                       const std::vector<hsize_t>& dims, const Storage& storage = {}) const;
+  Object write_dataset(const std::string& name,
+                       hid_t file_type,
+                       hid_t mem_type,
+                       const void* data,
+                       const std::vector<hsize_t>& dims,
+                       const Storage& storage = {}) const;
   /// One-dimensional dataset of variable-length UTF-8 strings.
   Object write_strings(const std::string& name, const std::vector<std::string>& values) const;
-  void write_string_attr(const std::string& name, const std::string& value,
-                         StringKind kind = StringKind::Utf8Variable) const;
+  void write_string_attr(const std::string& name,
+                         const std::string& value,
+                         StringKind kind = StringKind::kUtf8Variable) const;
   /// `count` values (1: a scalar attribute, else one-dimensional).
-  void write_attr(const std::string& name, hid_t file_type, hid_t mem_type, const void* data,
+  void write_attr(const std::string& name,
+                  hid_t file_type,
+                  hid_t mem_type,
+                  const void* data,
                   hsize_t count) const;
 
   // ---- reading
-  bool has(const std::string& name) const;       ///< a link of that name
+  bool has(const std::string& name) const;  ///< a link of that name
   bool has_attr(const std::string& name) const;
   Object open_group(const std::string& name) const;
   Object open_dataset(const std::string& name) const;

@@ -17,10 +17,9 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 namespace fingering::imaging {
 
@@ -30,7 +29,7 @@ namespace fingering::imaging {
 struct FrameSelection {
   std::size_t start = 0;
   std::size_t stop = std::numeric_limits<std::size_t>::max();  ///< exclusive; max() = to the end
-  std::size_t step = 1;                                         ///< >= 1
+  std::size_t step = 1;                                        ///< >= 1
 };
 
 /// True for .png .tif .tiff .jpg .jpeg .bmp, case-insensitive.
@@ -68,8 +67,8 @@ class FolderSource {
   /// --stop or --step), or when no selected frame decodes (the first decode error).
   explicit FolderSource(const std::filesystem::path& folder, const FrameSelection& selection = {});
 
-  std::size_t size() const { return selected_.size(); }   ///< selected frames
-  std::size_t total() const { return files_.size(); }     ///< image files in the folder
+  std::size_t size() const { return selected_.size(); }  ///< selected frames
+  std::size_t total() const { return files_.size(); }    ///< image files in the folder
   /// Index in the sorted list (what FrameClock::time_s wants) of selected frame i.
   std::size_t index(std::size_t i) const { return selected_.at(i); }
   const std::filesystem::path& path(std::size_t i) const { return files_.at(selected_.at(i)); }
@@ -107,7 +106,8 @@ struct VideoOptions {
 class VideoReader {
  public:
   /// Throws InputError "<path>: cannot open video (...)" or for an invalid selection.
-  explicit VideoReader(const std::filesystem::path& file, const FrameSelection& selection = {},
+  explicit VideoReader(const std::filesystem::path& file,
+                       const FrameSelection& selection = {},
                        VideoOptions options = {});
   ~VideoReader();
   VideoReader(const VideoReader&) = delete;
@@ -127,8 +127,9 @@ class VideoReader {
   /// Frames read from the stream so far (selected or skipped).
   std::size_t frames_decoded() const { return position_; }
 
-  double fps() const;                    ///< the container's frame rate, 0 when unknown
-  std::size_t frame_count_hint() const;  ///< the container's frame count, 0 when unknown (may be inexact)
+  double fps() const;  ///< the container's frame rate, 0 when unknown
+  std::size_t frame_count_hint()
+      const;  ///< the container's frame count, 0 when unknown (may be inexact)
   const std::filesystem::path& path() const { return path_; }
 
  private:
@@ -160,7 +161,7 @@ class FrameClock {
   /// "<csv>: no timestamp for frame <index> (the file has <n>)".
   double time_s(std::size_t index) const;
   bool uses_timestamps() const { return !times_.empty(); }
-  double fps() const { return fps_; }                 ///< 0 for a CSV clock
+  double fps() const { return fps_; }                  ///< 0 for a CSV clock
   std::size_t count() const { return times_.size(); }  ///< timestamps in the CSV, 0 for fps
   /// For a CSV clock: throws InputError "<csv>: <n> timestamps for <frames> frames" unless the
   /// counts match. No-op for an fps clock.

@@ -41,15 +41,16 @@ struct HistoryOptions {
 /// The calibration that was used, for the results file (so figures read numbers, not flags).
 struct Calibration {
   double px_per_m = 0;
-  Roi roi_px;          ///< resolved: never 0 x 0
-  int wall_px = 0;     ///< columns disregarded at each side wall
+  Roi roi_px;       ///< resolved: never 0 x 0
+  int wall_px = 0;  ///< columns disregarded at each side wall
   int frame_width_px = 0, frame_height_px = 0;
 };
 
 struct ExtractedHistory {
   InterfaceHistory history;
   Calibration calibration;
-  std::vector<std::string> frame_files;  ///< the frame behind each time (absolute paths, or "<video> frame N")
+  std::vector<std::string>
+      frame_files;  ///< the frame behind each time (absolute paths, or "<video> frame N")
   std::vector<double> threshold;         ///< per used frame
   std::vector<double> overhang_columns;  ///< per used frame
   std::vector<std::uint8_t> overhang;    ///< T x N, 1 where the interface is multi-valued
@@ -60,10 +61,14 @@ struct ExtractedHistory {
 /// Throws InputError for the first unusable frame (no interface, an interface in under 10 % of
 /// the columns of the first frame, a decode error), naming the frame, unless skip_bad; for an
 /// empty selection; and for fewer than two usable frames.
-ExtractedHistory extract_history(const FolderSource& source, const FrameClock& clock,
-                                 const HistoryOptions& options, Progress* progress = nullptr);
-ExtractedHistory extract_history(VideoReader& source, const FrameClock& clock,
-                                 const HistoryOptions& options, Progress* progress = nullptr);
+ExtractedHistory extract_history(const FolderSource& source,
+                                 const FrameClock& clock,
+                                 const HistoryOptions& options,
+                                 Progress* progress = nullptr);
+ExtractedHistory extract_history(VideoReader& source,
+                                 const FrameClock& clock,
+                                 const HistoryOptions& options,
+                                 Progress* progress = nullptr);
 
 /// ExtractOptions with the calibration resolved for a frame of this size (px_per_m from
 /// width_m when that is given), validated (InputError naming the option).

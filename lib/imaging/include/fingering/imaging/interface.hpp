@@ -22,9 +22,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
-#include <vector>
-
 #include <opencv2/core.hpp>
+#include <vector>
 
 namespace fingering::imaging {
 
@@ -66,8 +65,8 @@ struct ExtractOptions {
   HeavyPhase heavy = HeavyPhase::kBright;
 
   ThresholdMethod threshold = ThresholdMethod::kOtsu;
-  double fixed_level = 128.0;  ///< kFixed: heavy-bright means grey > level (grey <= level if dark)
-  int adaptive_block_px = 301;   ///< kAdaptive: odd window size of the local mean
+  double fixed_level = 128.0;   ///< kFixed: heavy-bright means grey > level (grey <= level if dark)
+  int adaptive_block_px = 301;  ///< kAdaptive: odd window size of the local mean
   double adaptive_offset = 0.0;  ///< kAdaptive: C; heavy-bright means grey > local mean - C
 
   PreFilter prefilter = PreFilter::kNone;
@@ -147,8 +146,8 @@ struct Interface {
                                        ///< (top-connected heavy below the first crossing)
   std::size_t valid_columns = 0;
   std::size_t overhang_columns = 0;
-  double threshold = 0.0;  ///< see Segmentation::threshold (0 for interface_from_mask)
-  double contrast = 0.0;   ///< see Segmentation::contrast (0 for interface_from_mask)
+  double threshold = 0.0;     ///< see Segmentation::threshold (0 for interface_from_mask)
+  double contrast = 0.0;      ///< see Segmentation::contrast (0 for interface_from_mask)
   bool low_contrast = false;  ///< contrast < min_contrast: status forced to kNoInterface
   FrameStatus status = FrameStatus::kNoInterface;
   double box_width_m = 0.0;   ///< roi.width / px_per_m, wall to wall

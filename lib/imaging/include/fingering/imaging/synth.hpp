@@ -10,11 +10,11 @@
 // at the onset t_on = ln(p_m / A0_m) / n_m (the paper's onset construction, Section 3 / Fig. 12).
 // Mode numbers m need not be integers (modes that do not fit the analysed window: the spectral
 // leakage trap of docs/paper-notes.md). Rates differ per mode. A side-wall mode (`wall`) is
-// a_m(t) s_m cos(pi m x / L) instead, s_m = sign of cos(phi_m): zero slope at both walls, k = m/(2L);
-// odd m have no period that fits the box.
-// Optional fluctuations: sum_{j=1..J} xi_j(t) cos(pi j x / L), each xi_j an AR(1) process in
-// frames with correlation exp(-dt / tau) (white for tau = 0), all together `fluct_rms_m` rms
-// over x, drawn from the seed (a granular interface's own time-correlated jitter).
+// a_m(t) s_m cos(pi m x / L) instead, s_m = sign of cos(phi_m): zero slope at both walls, k =
+// m/(2L); odd m have no period that fits the box. Optional fluctuations: sum_{j=1..J} xi_j(t)
+// cos(pi j x / L), each xi_j an AR(1) process in frames with correlation exp(-dt / tau) (white for
+// tau = 0), all together `fluct_rms_m` rms over x, drawn from the seed (a granular interface's own
+// time-correlated jitter).
 //
 // Frame layout: `wall_px` columns of near-black wall at both sides inside the frame; the box
 // interior (ROI x = wall_px, y = 0, w = width_px - 2 wall_px, h = height_px) holds the particles:
@@ -26,10 +26,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "fingering/imaging/interface.hpp"
 
@@ -40,15 +39,15 @@ class Progress;
 namespace fingering::imaging {
 
 struct SynthMode {
-  double m = 3.0;            ///< mode number on the wall-to-wall width L (cycles per L)
-  double n_per_s = 1.7;      ///< growth rate n_m
-  double a0_m = 1e-6;        ///< A0_m: amplitude of the exponential branch at t = 0
-  double plateau_m = 1e-4;   ///< p_m: the noise plateau
-  double phase_rad = 0.0;    ///< phi_m
-  bool wall = false;         ///< side-wall mode cos(pi m x / L) (k = m / (2L)), see above
+  double m = 3.0;           ///< mode number on the wall-to-wall width L (cycles per L)
+  double n_per_s = 1.7;     ///< growth rate n_m
+  double a0_m = 1e-6;       ///< A0_m: amplitude of the exponential branch at t = 0
+  double plateau_m = 1e-4;  ///< p_m: the noise plateau
+  double phase_rad = 0.0;   ///< phi_m
+  bool wall = false;        ///< side-wall mode cos(pi m x / L) (k = m / (2L)), see above
 
-  double amplitude_m(double t_s) const;  ///< a_m(t)
-  double onset_s() const;                ///< ln(p_m / A0_m) / n_m
+  double amplitude_m(double t_s) const;       ///< a_m(t)
+  double onset_s() const;                     ///< ln(p_m / A0_m) / n_m
   double k_per_m(double box_width_m) const {  ///< cycles per m
     return wall ? m / (2.0 * box_width_m) : m / box_width_m;
   }
@@ -59,26 +58,29 @@ struct SynthMode {
 /// K_c. One A0 for all modes, chosen so mode m_c has its onset at `onset_c_s`; all plateaus
 /// `plateau_m`; phases uniform in [0, 2 pi) from `seed`. Defaults resemble the paper: L = 200 mm
 /// gives k_c = 3 / 200 mm = 0.015 mm^-1, n(k_c) = 1.7 s^-1, onsets 3.0 s (mode 3) to 3.6 s.
-std::vector<SynthMode> paper_like_modes(std::uint64_t seed, double n_c = 1.7, double m_c = 3.0,
-                                        double onset_c_s = 3.0, double plateau_m = 1.5e-4);
+std::vector<SynthMode> paper_like_modes(std::uint64_t seed,
+                                        double n_c = 1.7,
+                                        double m_c = 3.0,
+                                        double onset_c_s = 3.0,
+                                        double plateau_m = 1.5e-4);
 
 /// n(m) of paper_like_modes: n_c * f(m / m_c), f(x) = -x^2/2 + sqrt(x^4/4 + 2x).
 double paper_like_rate(double m, double n_c = 1.7, double m_c = 3.0);
 
 struct SynthOptions {
-  int width_px = 808;     ///< frame width, walls included (808 = 200 mm at 4 px/mm + 2 walls)
+  int width_px = 808;  ///< frame width, walls included (808 = 200 mm at 4 px/mm + 2 walls)
   int height_px = 640;
   double px_per_m = 4000.0;
-  int wall_px = 4;        ///< near-black wall strip at each side, inside the frame
-  double z0_m = -1.0;     ///< mean interface height above the frame bottom; < 0: mid-height
+  int wall_px = 4;     ///< near-black wall strip at each side, inside the frame
+  double z0_m = -1.0;  ///< mean interface height above the frame bottom; < 0: mid-height
   std::vector<SynthMode> modes = paper_like_modes(1);
 
   std::size_t frames = 150;
   double fps = 25.0;
 
-  double fluct_rms_m = 0.0;   ///< rms over x of the AR(1) fluctuations (0: none)
-  double fluct_tau_s = 0.0;   ///< their correlation time (0: white in time)
-  int fluct_modes = 20;       ///< wall modes j = 1..J that carry them
+  double fluct_rms_m = 0.0;  ///< rms over x of the AR(1) fluctuations (0: none)
+  double fluct_tau_s = 0.0;  ///< their correlation time (0: white in time)
+  int fluct_modes = 20;      ///< wall modes j = 1..J that carry them
 
   double d_heavy_m = 1.16e-3;  ///< the paper's simulation particles
   double d_light_m = 1.70e-3;
@@ -96,15 +98,15 @@ struct SynthOptions {
   int highlight_radius_px = 1;
   HeavyPhase heavy = HeavyPhase::kBright;  ///< kDark: disc greys g -> 255 - g (interstices,
                                            ///< walls and highlights keep their shades)
-  bool overhang = false;  ///< mushroom cap on the deepest heavy finger
-  int bit_depth = 8;      ///< 8 or 16 (16-bit: greys * 257 plus the noise at full resolution)
+  bool overhang = false;                   ///< mushroom cap on the deepest heavy finger
+  int bit_depth = 8;  ///< 8 or 16 (16-bit: greys * 257 plus the noise at full resolution)
   std::uint64_t seed = 1;
 };
 
 /// Throws InputError naming the option (as a CLI flag where there is one) when inconsistent.
 void validate(const SynthOptions& options);
 
-double box_width_m(const SynthOptions& o);  ///< L = (width_px - 2 wall_px) / px_per_m
+double box_width_m(const SynthOptions& o);    ///< L = (width_px - 2 wall_px) / px_per_m
 double mean_height_m(const SynthOptions& o);  ///< z0 (mid-height when z0_m < 0)
 Roi interior_roi(const SynthOptions& o);      ///< {wall_px, 0, width_px - 2 wall_px, height_px}
 double frame_time_s(const SynthOptions& o, std::size_t frame);  ///< frame / fps
@@ -158,7 +160,9 @@ std::string truth_json(const SynthOptions& o, const SynthWriteOptions& w);
 /// Writes all frames and truth.json into `folder` (created if missing; its parent must exist).
 /// Refuses a non-empty folder without force (InputError naming --out). Each file is written to a
 /// temporary name and renamed. `progress` may be null.
-void write_synth_frames(const SynthOptions& o, const std::filesystem::path& folder,
-                        const SynthWriteOptions& w, Progress* progress);
+void write_synth_frames(const SynthOptions& o,
+                        const std::filesystem::path& folder,
+                        const SynthWriteOptions& w,
+                        Progress* progress);
 
 }  // namespace fingering::imaging

@@ -31,12 +31,12 @@
 
 namespace fingering::particles {
 
-enum class ContactKind { pair, wall };
+enum class ContactKind { kPair, kWall };
 
 /// Where each group starts among the compute's columns (0-based: group column k is c_ID[k+1]);
 /// -1 where the group is absent.
 struct ContactLayout {
-  ContactKind kind = ContactKind::pair;
+  ContactKind kind = ContactKind::kPair;
   int history_values = 3;
   int pos = -1, vel = -1, id = -1, force = -1, force_normal = -1, force_tangential = -1;
   int torque = -1, torque_normal = -1, torque_tangential = -1, history = -1;
@@ -48,7 +48,7 @@ struct ContactLayout {
   /// `history_values` is the number of history values of the contact model (3 for Hertz with
   /// tangential history). Throws InputError naming an unknown keyword.
   static ContactLayout from_keywords(std::string_view keywords,
-                                     ContactKind kind = ContactKind::pair,
+                                     ContactKind kind = ContactKind::kPair,
                                      int history_values = 3);
   /// "pos c1-6, id c7-9, force c10-12" (1-based like c_ID[k]).
   std::string describe() const;

@@ -8,7 +8,7 @@
 
 namespace fingering::particles {
 
-enum class ParticleFormat { dump_custom, dump_local, hdf5 };
+enum class ParticleFormat { kDumpCustom, kDumpLocal, kHdf5 };
 
 /// Throws InputError("<path>: ...") if the file cannot be read or is none of the three.
 ParticleFormat detect_format(const std::filesystem::path& path);

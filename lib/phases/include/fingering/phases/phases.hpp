@@ -7,10 +7,9 @@
 //    fraction crosses 0.5.
 // SI units throughout.
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "fingering/particles/snapshot.hpp"
 
@@ -51,11 +50,13 @@ struct RenderOptions {
 /// Empty pixels (gaps, the air above the bed) take the phase of the pixel above them, so the air
 /// above the heavy layer counts as heavy and a gap inside the light layer as light.
 /// Returns CV_8U, 255 = heavy, 0 = light; row 0 is the top (z_hi).
-cv::Mat render_heavy_mask(const particles::Snapshot& s, const std::vector<std::uint8_t>& heavy,
+cv::Mat render_heavy_mask(const particles::Snapshot& s,
+                          const std::vector<std::uint8_t>& heavy,
                           const RenderOptions& options);
 
 /// Grey rendering for figures: heavy 200, light 50, empty 0 (row 0 = top).
-cv::Mat render_grey(const particles::Snapshot& s, const std::vector<std::uint8_t>& heavy,
+cv::Mat render_grey(const particles::Snapshot& s,
+                    const std::vector<std::uint8_t>& heavy,
                     const RenderOptions& options);
 
 /// The heavy mask of render_heavy_mask() from a render_grey() image, so a caller that needs both
@@ -70,8 +71,8 @@ cv::Mat heavy_mask_from_grey(const cv::Mat& grey);
 particles::Box analysis_region(const particles::Snapshot& s);
 
 struct ParticleInterface {
-  std::vector<double> x_m;       ///< column centres, from x_lo
-  std::vector<double> z_m;       ///< height where the heavy fraction falls below 0.5, from z_lo
+  std::vector<double> x_m;          ///< column centres, from x_lo
+  std::vector<double> z_m;          ///< height where the heavy fraction falls below 0.5, from z_lo
   std::vector<std::uint8_t> valid;  ///< 0 where the column has no crossing
 };
 
@@ -79,8 +80,12 @@ struct ParticleInterface {
 /// top; z is the first crossing of 0.5, interpolated linearly between bin centres. Bins are
 /// filled by particle centres (volume to the bin of the centre).
 ParticleInterface particle_interface(const particles::Snapshot& s,
-                                     const std::vector<std::uint8_t>& heavy, double dx_m,
-                                     double dz_m, double x_lo, double x_hi, double z_lo,
+                                     const std::vector<std::uint8_t>& heavy,
+                                     double dx_m,
+                                     double dz_m,
+                                     double x_lo,
+                                     double x_hi,
+                                     double z_lo,
                                      double z_hi);
 
 }  // namespace fingering::phases

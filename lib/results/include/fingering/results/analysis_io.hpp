@@ -28,7 +28,8 @@ void write_provenance(const Group& root, const Provenance& p);
 Group write_interface(const Group& root, const InterfaceHistory& h);
 /// /spectra, /growth and /theory from the shared analysis. Only stores: every number, including
 /// the theory curves, is computed by the analysis (lib/growth).
-void write_analysis(const Group& root, const growth::InterfaceAnalysis& a,
+void write_analysis(const Group& root,
+                    const growth::InterfaceAnalysis& a,
                     const growth::AnalysisOptions& options);
 
 /// The summary keys common to images and dumps: frames, k_c_per_mm, lambda_c_mm,

@@ -8,8 +8,10 @@
 
 namespace fingering::results {
 
-void write_dumps(const OutputPaths& paths, const Provenance& provenance,
-                 const dumps::Analysis& analysis, const dumps::Options& options);
+void write_dumps(const OutputPaths& paths,
+                 const Provenance& provenance,
+                 const dumps::Analysis& analysis,
+                 const dumps::Options& options);
 
 /// The summary keys of a dumps run beyond the shared ones.
 nlohmann::json dumps_summary(const dumps::Analysis& analysis, const dumps::Options& options);

@@ -27,24 +27,38 @@ class Group {
   Group group(const std::string& name) const;  ///< creates the subgroup
   const std::string& path() const { return path_; }
 
-  void write(const std::string& name, std::span<const double> values,
-             const std::string& units, const std::string& description = "") const;
+  void write(const std::string& name,
+             std::span<const double> values,
+             const std::string& units,
+             const std::string& description = "") const;
   /// rows x cols, row-major.
-  void write(const std::string& name, std::span<const double> values, std::size_t rows,
-             std::size_t cols, const std::string& units, const std::string& description = "") const;
+  void write(const std::string& name,
+             std::span<const double> values,
+             std::size_t rows,
+             std::size_t cols,
+             const std::string& units,
+             const std::string& description = "") const;
   /// Any rank, row-major (last index fastest).
-  void write_array(const std::string& name, std::span<const double> values,
-             const std::vector<std::size_t>& dims, const std::string& units,
+  void write_array(const std::string& name,
+                   std::span<const double> values,
+                   const std::vector<std::size_t>& dims,
+                   const std::string& units,
+                   const std::string& description = "") const;
+  void write(const std::string& name,
+             std::span<const std::int64_t> values,
              const std::string& description = "") const;
-  void write(const std::string& name, std::span<const std::int64_t> values,
+  void write(const std::string& name,
+             std::span<const std::uint8_t> values,
+             std::size_t rows,
+             std::size_t cols,
              const std::string& description = "") const;
-  void write(const std::string& name, std::span<const std::uint8_t> values, std::size_t rows,
-             std::size_t cols, const std::string& description = "") const;
   /// uint8 of any rank (images: [count, rows, cols]), chunked and deflated.
-  void write_array(const std::string& name, std::span<const std::uint8_t> values,
+  void write_array(const std::string& name,
+                   std::span<const std::uint8_t> values,
                    const std::vector<std::size_t>& dims,
                    const std::string& description = "") const;
-  void write_strings(const std::string& name, const std::vector<std::string>& values,
+  void write_strings(const std::string& name,
+                     const std::vector<std::string>& values,
                      const std::string& description = "") const;
 
   void attr(const std::string& name, const std::string& value) const;

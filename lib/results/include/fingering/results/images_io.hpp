@@ -12,16 +12,20 @@
 
 namespace fingering::results {
 
-void write_images(const OutputPaths& paths, const Provenance& provenance,
+void write_images(const OutputPaths& paths,
+                  const Provenance& provenance,
                   const imaging::ExtractedHistory& extracted,
                   const growth::InterfaceAnalysis& analysis,
-                  const growth::AnalysisOptions& options, const nlohmann::json& summary_extra);
+                  const growth::AnalysisOptions& options,
+                  const nlohmann::json& summary_extra);
 
 /// CSV exports of z(x, t) (interface_z_mm.csv: a time column, then one column per x in mm) and
 /// A(k, t) (spectra_amplitude_mm.csv) into `dir`, created if needed (InputError naming `what`
 /// when it cannot be), each file written atomically.
-void write_csv_exports(const std::filesystem::path& dir, const InterfaceHistory& history,
-                       const growth::InterfaceAnalysis& analysis, const std::string& what);
+void write_csv_exports(const std::filesystem::path& dir,
+                       const InterfaceHistory& history,
+                       const growth::InterfaceAnalysis& analysis,
+                       const std::string& what);
 
 /// Frames whose interface is multi-valued somewhere.
 std::size_t frames_with_overhangs(const imaging::ExtractedHistory& extracted);

@@ -22,9 +22,12 @@ struct OutputPaths {
 /// Adds the front end's groups: called with the root and the /interface group.
 using ExtraGroups = std::function<void(const Group& root, const Group& interface)>;
 
-void write_results(const OutputPaths& paths, const Provenance& provenance,
-                   const InterfaceHistory& history, const growth::InterfaceAnalysis& analysis,
-                   const growth::AnalysisOptions& options, const ExtraGroups& extra,
+void write_results(const OutputPaths& paths,
+                   const Provenance& provenance,
+                   const InterfaceHistory& history,
+                   const growth::InterfaceAnalysis& analysis,
+                   const growth::AnalysisOptions& options,
+                   const ExtraGroups& extra,
                    const nlohmann::json& summary_extra);
 
 }  // namespace fingering::results

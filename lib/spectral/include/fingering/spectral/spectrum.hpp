@@ -13,15 +13,15 @@
 // the fastest-growing mode makes every bin appear to grow at n(k_c). The default basis therefore
 // keeps the box modes and finds their amplitudes by linear least squares on the samples actually
 // analysed. Which box modes depends on the x boundary:
-//  * Basis::WallModes (side walls, the default): the walls impose dz/dx = 0 at x = 0 and x = L, so
+//  * Basis::kWallModes (side walls, the default): the walls impose dz/dx = 0 at x = 0 and x = L, so
 //    the modes are cos(m pi x / L), m = 1, 2, ..., with k_m = m / (2 L) (cycles per length). Odd m
 //    have no period that fits the box; the box basis below contains only the even ones, and an odd
 //    wall mode leaks into every box mode (docs/theory.md, "Mode basis").
-//  * Basis::BoxModes (periodic x, e.g. a DEM box periodic in x): cos and sin of 2 pi m x / L,
+//  * Basis::kBoxModes (periodic x, e.g. a DEM box periodic in x): cos and sin of 2 pi m x / L,
 //    k_m = m / L. Where the samples cover the whole box evenly this is exactly the DFT, and FFTW
 //    computes it.
 // Both find the amplitudes by linear least squares on the samples actually analysed.
-// Basis::WindowFft is the plain DFT of the analysed window (k_m = m / L_window), optionally with a
+// Basis::kWindowFft is the plain DFT of the analysed window (k_m = m / L_window), optionally with a
 // Hann window, for comparison with scripts that do that.
 #include <cstddef>
 #include <memory>
@@ -31,18 +31,18 @@
 
 namespace fingering::spectral {
 
-enum class Basis { WallModes, BoxModes, WindowFft };
+enum class Basis { kWallModes, kBoxModes, kWindowFft };
 const char* to_string(Basis b);  ///< "wall", "box", "fft"
-enum class Window { None, Hann };
+enum class Window { kNone, kHann };
 
 struct SpectrumOptions {
-  Basis basis = Basis::WallModes;
-  Window window = Window::None;  ///< WindowFft only; amplitudes corrected by the coherent gain
+  Basis basis = Basis::kWallModes;
+  Window window = Window::kNone;  ///< WindowFft only; amplitudes corrected by the coherent gain
   /// Highest mode number m reported; 0 = automatic: for BoxModes the largest M <= min(100,
-  /// (N-1)/4) (WallModes: M <= min(200, (N-1)/2), the same highest k) whose least-squares problem has a condition number <= max_condition (with columns
-  /// cut at the walls, high modes can combine into a function that lives in the cut columns
-  /// only; its amplitude is undetermined and noise projected onto it shows in every mode);
-  /// N/2 for WindowFft.
+  /// (N-1)/4) (WallModes: M <= min(200, (N-1)/2), the same highest k) whose least-squares problem
+  /// has a condition number <= max_condition (with columns cut at the walls, high modes can combine
+  /// into a function that lives in the cut columns only; its amplitude is undetermined and noise
+  /// projected onto it shows in every mode); N/2 for WindowFft.
   int max_mode = 0;
   double max_condition = 5.0;
 };

@@ -20,8 +20,8 @@
 // **Example**:
 //   fingering::theory::Bed bed;                       // the paper's densities, φ = 0.6
 //   bed = fingering::theory::with_viscosity(bed, 1.98);
-//   auto r = growth_rate(Model::Eq8, bed, 2 * pi * 15.0);   // k = 0.015 mm⁻¹ = 15 m⁻¹
-//   // r.n ≈ 12.4 1/s, r.status == RootStatus::Converged
+//   auto r = growth_rate(Model::kEq8, bed, 2 * pi * 15.0);   // k = 0.015 mm⁻¹ = 15 m⁻¹
+//   // r.n ≈ 12.4 1/s, r.status == RootStatus::kConverged
 #include <span>
 #include <string>
 #include <string_view>
@@ -31,7 +31,7 @@
 
 namespace fingering::theory {
 
-enum class Model { Eq8, Eq10, Inviscid, Chandrasekhar };
+enum class Model { kEq8, kEq10, kInviscid, kChandrasekhar };
 
 /// "eq8", "eq10", "inviscid", "chandrasekhar".
 std::string_view model_name(Model model);
@@ -44,18 +44,18 @@ bool model_has_surface_tension(Model model);
 bool model_has_viscosity(Model model);
 
 enum class RootStatus {
-  Converged,      // bracketed root found to ~4 ulp
-  ClosedForm,     // explicit formula (Eq10, Inviscid, or a viscous model with η_H = η_L = 0)
-  Stable,         // no unstable mode at this K (surface tension: T K² >= gΔ); n = 0
-  NoConvergence,  // iteration limit hit; n is the best bracket midpoint (never seen in tests)
+  kConverged,      // bracketed root found to ~4 ulp
+  kClosedForm,     // explicit formula (Eq10, Inviscid, or a viscous model with η_H = η_L = 0)
+  kStable,         // no unstable mode at this K (surface tension: T K² >= gΔ); n = 0
+  kNoConvergence,  // iteration limit hit; n is the best bracket midpoint (never seen in tests)
 };
 std::string_view status_name(RootStatus status);
 
 /// One point of a dispersion relation.
 struct GrowthRate {
-  double n = 0.0;                  // growth rate, 1/s (0 when Stable)
-  RootStatus status = RootStatus::Converged;
-  int evaluations = 0;             // residual evaluations spent (0 for closed forms)
+  double n = 0.0;  // growth rate, 1/s (0 when Stable)
+  RootStatus status = RootStatus::kConverged;
+  int evaluations = 0;  // residual evaluations spent (0 for closed forms)
   /// |residual| / scale at n. Eq8: |S n² + 4 K n/M − gΔK| / (gΔK), i.e. Eq. (8) divided by M,
   /// relative to the buoyancy term gφ(ρ_H−ρ_L)K. Chandrasekhar: |Σ terms| / Σ|pieces| (see
   /// chandrasekhar_relative_residual).

@@ -16,20 +16,20 @@
 namespace fingering::theory {
 
 enum class MaxStatus {
-  Found,          // interior maximum located
-  NoMaximum,      // n(K) increases without bound (inviscid without surface tension)
-  NoConvergence,  // bracketing or minimiser hit its limit (not seen in tests); see `note`
+  kFound,          // interior maximum located
+  kNoMaximum,      // n(K) increases without bound (inviscid without surface tension)
+  kNoConvergence,  // bracketing or minimiser hit its limit (not seen in tests); see `note`
 };
 std::string_view max_status_name(MaxStatus status);
 
 struct FastestMode {
-  MaxStatus status = MaxStatus::Found;
+  MaxStatus status = MaxStatus::kFound;
   double K = 0.0;       // angular wavenumber of the maximum, rad/m (0 unless Found)
   double n = 0.0;       // growth rate there, 1/s (0 unless Found)
   int evaluations = 0;  // growth-rate evaluations spent
   std::string note;     // why there is no maximum, or what failed; empty when Found
 
-  bool found() const { return status == MaxStatus::Found; }
+  bool found() const { return status == MaxStatus::kFound; }
   /// Wavelength 2π/K_max in m (only when found()).
   double wavelength() const;
 };

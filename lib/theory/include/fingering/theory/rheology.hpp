@@ -12,9 +12,9 @@ namespace fingering::theory {
 
 /// Parameters of the friction law Eq. (15); defaults for glass beads, as in the paper.
 struct MuIParams {
-  double mu_s = 0.38;   // static friction, tan 20.9°
-  double mu_2 = 0.64;   // limiting friction at large I, tan 32.76°
-  double I_0 = 0.279;   // inertial-number scale
+  double mu_s = 0.38;  // static friction, tan 20.9°
+  double mu_2 = 0.64;  // limiting friction at large I, tan 32.76°
+  double I_0 = 0.279;  // inertial-number scale
 };
 
 /// Eq. (13): I = γ̇ d / sqrt(P/ρ_p). shear_rate (1/s, >= 0), d (m, > 0), P (Pa, > 0),
@@ -40,9 +40,9 @@ double yield_parameter(const Bed& bed, double lambda_c, double tau_y);
 double critical_pressure(const Bed& bed, double lambda_c, double Y_c, double mu_s = 0.38);
 
 struct YieldOptions {
-  double mu_s = 0.38;        ///< static bulk friction of Eq. (17)
-  double Y_c = 15.7;         ///< the paper's critical yield parameter ...
-  double Y_c_error = 1.98;   ///< ... and its uncertainty
+  double mu_s = 0.38;       ///< static bulk friction of Eq. (17)
+  double Y_c = 15.7;        ///< the paper's critical yield parameter ...
+  double Y_c_error = 1.98;  ///< ... and its uncertainty
 };
 
 /// Y(t) over a run (Eq. 18, Fig. 12) and the test at the onset of growth.
@@ -63,8 +63,11 @@ struct YieldSeries {
 /// (<= 0: unknown), and the onset of growth if one was found. Y at the onset is compared with
 /// Y_c − its error: at or above it the run is consistent with fingering once Y > Y_c. Throws
 /// InputError for a non-positive pressure (as yield_stress) or mismatched lengths.
-YieldSeries yield_series(const Bed& bed, const std::vector<double>& time_s,
-                         const std::vector<double>& pressure_pa, double lambda_c_m,
-                         std::optional<double> onset_s, const YieldOptions& options = {});
+YieldSeries yield_series(const Bed& bed,
+                         const std::vector<double>& time_s,
+                         const std::vector<double>& pressure_pa,
+                         double lambda_c_m,
+                         std::optional<double> onset_s,
+                         const YieldOptions& options = {});
 
 }  // namespace fingering::theory

@@ -46,7 +46,7 @@ double eq11_kc_as_printed(const Bed& bed, double n_at_kc);
 struct ViscosityCorrelation {
   double eta_air = 1.8e-5;  // Pa·s
   double k0 = 2.0;
-  double k1 = -1.78;        // s (multiplies γ̇ in 1/s)
+  double k1 = -1.78;  // s (multiplies γ̇ in 1/s)
   double k2 = 20.20;
 };
 

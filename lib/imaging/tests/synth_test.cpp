@@ -1,20 +1,20 @@
 // The synthetic generator: its model against independent evaluations, and the extraction
 // against the generator's ground truth on textured, noisy frames with highlights.
+#include "fingering/imaging/synth.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <numbers>
-
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <opencv2/imgcodecs.hpp>
 
 #include "fingering/core/error.hpp"
 #include "fingering/imaging/frame_source.hpp"
 #include "fingering/imaging/interface.hpp"
-#include "fingering/imaging/synth.hpp"
 
 namespace fingering::imaging {
 namespace {
@@ -32,7 +32,8 @@ SynthOptions small_options() {
   o.fps = 20.0;
   // m, n (1/s), A0 (m), plateau (m), phase: onsets 2.5, 2.9 and 2.3 s; about 25 mm of
   // displacement at the last frame (t = 4.95 s). 4.5 is a mode that fits no window.
-  o.modes = {{2.0, 1.2, 0.025e-3, 0.5e-3, 0.3}, {3.0, 1.6, 0.004e-3, 0.4e-3, 2.0},
+  o.modes = {{2.0, 1.2, 0.025e-3, 0.5e-3, 0.3},
+             {3.0, 1.6, 0.004e-3, 0.4e-3, 2.0},
              {4.5, 1.0, 0.03e-3, 0.3e-3, 4.0}};
   o.seed = 42;
   return o;
@@ -63,7 +64,7 @@ TEST(SynthModel, PlateauThenExponentialWithExactOnset) {
   const double t_on = std::log(1.5e-4 / 2e-6) / 1.7;
   EXPECT_DOUBLE_EQ(m.onset_s(), t_on);
   EXPECT_NEAR(m.amplitude_m(t_on), std::sqrt(2.0) * 1.5e-4, 1e-15);  // plateau meets exponential
-  EXPECT_DOUBLE_EQ(m.amplitude_m(0.0), std::hypot(1.5e-4, 2e-6));     // on the plateau
+  EXPECT_DOUBLE_EQ(m.amplitude_m(0.0), std::hypot(1.5e-4, 2e-6));    // on the plateau
   const double late = t_on + 4.0;
   EXPECT_NEAR(m.amplitude_m(late) / (2e-6 * std::exp(1.7 * late)), 1.0, 1e-6);
   EXPECT_DOUBLE_EQ(m.k_per_m(0.2), 15.0);  // 0.015 mm^-1

@@ -1,16 +1,15 @@
 // Interface rules on constructed masks and grey images with a known answer per column.
-#include <gtest/gtest.h>
+#include "fingering/imaging/interface.hpp"
 
-#include "fingering/testing/input_error.hpp"
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
+#include <opencv2/imgproc.hpp>
 #include <random>
 
-#include <opencv2/imgproc.hpp>
-
 #include "fingering/core/error.hpp"
-#include "fingering/imaging/interface.hpp"
+#include "fingering/testing/input_error.hpp"
 
 namespace fingering::imaging {
 namespace {
@@ -119,17 +118,18 @@ TEST_P(BothRules, WholeFrameOnePhaseHasNoInterface) {
             std::string::npos);
 }
 
-INSTANTIATE_TEST_SUITE_P(Rules, BothRules,
+INSTANTIATE_TEST_SUITE_P(Rules,
+                         BothRules,
                          ::testing::Values(InterfaceRule::kColumn, InterfaceRule::kAttached));
 
 TEST(AttachedRule, IgnoresSpecksClustersAndHoles) {
   const int rows = 100;
   cv::Mat mask = mask_from_boundary(std::vector<int>(80, 50), rows);
-  mask.at<std::uint8_t>(70, 10) = 255;            // heavy speck in the light phase
-  mask(cv::Rect(30, 60, 12, 8)).setTo(255);        // detached heavy cluster below the interface
-  mask.at<std::uint8_t>(51, 60) = 255;            // speck one row below the interface
-  mask(cv::Rect(54, 10, 4, 3)).setTo(0);           // light hole (a gap) inside the heavy phase
-  mask.at<std::uint8_t>(20, 5) = 0;               // single dark pixel in the heavy phase
+  mask.at<std::uint8_t>(70, 10) = 255;       // heavy speck in the light phase
+  mask(cv::Rect(30, 60, 12, 8)).setTo(255);  // detached heavy cluster below the interface
+  mask.at<std::uint8_t>(51, 60) = 255;       // speck one row below the interface
+  mask(cv::Rect(54, 10, 4, 3)).setTo(0);     // light hole (a gap) inside the heavy phase
+  mask.at<std::uint8_t>(20, 5) = 0;          // single dark pixel in the heavy phase
 
   const Interface robust = interface_from_mask(mask, mask_options(InterfaceRule::kAttached));
   EXPECT_EQ(robust.status, FrameStatus::kOk);
@@ -237,8 +237,8 @@ TEST(Segmentation, AdaptiveMatchesOpenCvAndReportsTheMeanLevel) {
   o.wall_px = 0;
   const Segmentation seg = segment(img, o);
   cv::Mat expected;
-  cv::adaptiveThreshold(img, expected, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY, 241,
-                        0.0);
+  cv::adaptiveThreshold(
+      img, expected, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY, 241, 0.0);
   EXPECT_EQ(cv::countNonZero(seg.heavy != expected), 0);
   EXPECT_FALSE(std::isnan(seg.threshold));
   EXPECT_GT(seg.threshold, 40.0);
@@ -307,35 +307,44 @@ TEST(Validation, BadOptionsNameWhatIsWrong) {
   ExtractOptions o;
   o.px_per_m = kPx;
   o.roi = {10, 10, 100, 50};
-  EXPECT_INPUT_ERROR({
+  EXPECT_INPUT_ERROR(
+      {
         try {
           extract_interface(img, o);
         } catch (const InputError& e) {
           EXPECT_STREQ(e.what(), "ROI 10,10,100,50 (x,y,w,h px) does not fit the 100x100 px frame");
           throw;
         }
-      }, "ROI 10,10,100,50 (x,y,w,h px) does not fit the 100x100 px frame");
+      },
+      "ROI 10,10,100,50 (x,y,w,h px) does not fit the 100x100 px frame");
   o.roi = {};
   o.wall_px = 50;
-  EXPECT_INPUT_ERROR(extract_interface(img, o), "wall exclusion of 50 px at each side leaves fewer than 2 columns of the 100 px wide ROI");
+  EXPECT_INPUT_ERROR(
+      extract_interface(img, o),
+      "wall exclusion of 50 px at each side leaves fewer than 2 columns of the 100 px wide ROI");
   o.wall_px = 10;
   o.close_px = 4;
-  EXPECT_INPUT_ERROR(InterfaceExtractor{o}, "closing size: expected an odd size >= 3 px (or 0 for off), got 4");
+  EXPECT_INPUT_ERROR(InterfaceExtractor{o},
+                     "closing size: expected an odd size >= 3 px (or 0 for off), got 4");
   o.close_px = 0;
   o.px_per_m = 0.0;
-  EXPECT_INPUT_ERROR(InterfaceExtractor{o}, "pixel scale: expected a positive number of px per length, got 0 px/m");
+  EXPECT_INPUT_ERROR(InterfaceExtractor{o},
+                     "pixel scale: expected a positive number of px per length, got 0 px/m");
   o.px_per_m = kPx;
   o.threshold = ThresholdMethod::kFixed;
   o.fixed_level = 300.0;
-  EXPECT_INPUT_ERROR(extract_interface(img, o), "threshold level 300: expected 0 <= level < 255 for 8-bit frames");
+  EXPECT_INPUT_ERROR(extract_interface(img, o),
+                     "threshold level 300: expected 0 <= level < 255 for 8-bit frames");
   o.threshold = ThresholdMethod::kOtsu;
   o.prefilter = PreFilter::kMedian;
   o.prefilter_px = 7;
   const cv::Mat img16(100, 100, CV_16U, cv::Scalar(0));
-  EXPECT_INPUT_ERROR(extract_interface(img16, o), "median filter of 7 px: OpenCV filters 16-bit frames with sizes 3 or 5 only");
+  EXPECT_INPUT_ERROR(extract_interface(img16, o),
+                     "median filter of 7 px: OpenCV filters 16-bit frames with sizes 3 or 5 only");
   EXPECT_NO_THROW(extract_interface(img, o));
   const cv::Mat colour(100, 100, CV_8UC3, cv::Scalar(0, 0, 0));
-  EXPECT_INPUT_ERROR(extract_interface(colour, o), "frames must be one-channel 8- or 16-bit images");
+  EXPECT_INPUT_ERROR(extract_interface(colour, o),
+                     "frames must be one-channel 8- or 16-bit images");
 }
 
 }  // namespace

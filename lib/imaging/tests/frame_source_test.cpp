@@ -1,20 +1,19 @@
 // Frame folders, decoding, selection, timestamps and video, on real files written here.
-#include <gtest/gtest.h>
+#include "fingering/imaging/frame_source.hpp"
 
-#include "fingering/testing/input_error.hpp"
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "fingering/core/error.hpp"
-#include "fingering/imaging/frame_source.hpp"
+#include "fingering/testing/input_error.hpp"
 
 namespace fingering::imaging {
 namespace {
@@ -123,7 +122,8 @@ TEST_F(FolderTest, CorruptFrameNamesTheFile) {
   write("frame_2.png", 3);
   const FolderSource src(dir_);
   EXPECT_EQ(src.read(0).at<std::uint8_t>(0, 0), 1);
-  EXPECT_EQ(error_of([&] { src.read(1); }), (dir_ / "frame_1.png").string() + ": cannot decode image");
+  EXPECT_EQ(error_of([&] { src.read(1); }),
+            (dir_ / "frame_1.png").string() + ": cannot decode image");
   EXPECT_EQ(src.read(2).at<std::uint8_t>(0, 0), 3);  // the caller may skip the bad one
 
   // A truncated JPEG: libjpeg alone would decode it and fill the missing part with grey.
@@ -133,7 +133,8 @@ TEST_F(FolderTest, CorruptFrameNamesTheFile) {
   ASSERT_TRUE(cv::imencode(".jpg", noise, bytes));
   bytes.resize(bytes.size() * 2 / 3);
   std::ofstream(dir_ / "cut.jpg", std::ios::binary)
-      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+      .write(reinterpret_cast<const char*>(bytes.data()),
+             static_cast<std::streamsize>(bytes.size()));
   EXPECT_EQ(error_of([&] { decode_frame(dir_ / "cut.jpg"); }),
             (dir_ / "cut.jpg").string() + ": cannot decode image (truncated JPEG)");
   write_text("empty.png", "");
@@ -154,9 +155,9 @@ TEST_F(FolderTest, FramesOfDifferentSizesAreAnError) {
   write("frame_0.png", 1, {32, 24});
   write("frame_1.png", 1, {30, 24});
   const FolderSource src(dir_);
-  EXPECT_EQ(error_of([&] { src.read(1); }),
-            (dir_ / "frame_1.png").string() +
-                ": frame is 30x24 px, expected 32x24 px like frame_0.png");
+  EXPECT_EQ(
+      error_of([&] { src.read(1); }),
+      (dir_ / "frame_1.png").string() + ": frame is 30x24 px, expected 32x24 px like frame_0.png");
   write("frame_2.png", 1000, {32, 24}, CV_16U);
   EXPECT_EQ(error_of([&] { FolderSource(dir_).read(2); }),
             (dir_ / "frame_2.png").string() + ": frame is 16-bit, expected 8-bit like frame_0.png");
@@ -166,7 +167,9 @@ TEST_F(FolderTest, EmptyOrMissingFolderIsAnError) {
   EXPECT_EQ(error_of([&] { FolderSource{dir_}; }),
             dir_.string() + ": no image files (expected .png, .tif, .tiff, .jpg, .jpeg or .bmp)");
   write_text("readme.txt", "x");
-  EXPECT_INPUT_ERROR(FolderSource{dir_}, dir_.string() + ": no image files (expected .png, .tif, .tiff, .jpg, .jpeg or .bmp)");
+  EXPECT_INPUT_ERROR(
+      FolderSource{dir_},
+      dir_.string() + ": no image files (expected .png, .tif, .tiff, .jpg, .jpeg or .bmp)");
   EXPECT_EQ(error_of([&] { FolderSource{dir_ / "missing"}; }),
             (dir_ / "missing").string() + ": no such folder");
   write_text("bad.png", "x");
@@ -178,11 +181,17 @@ TEST_F(FolderTest, EmptyOrMissingFolderIsAnError) {
 TEST_F(FolderTest, ClassifySource) {
   EXPECT_EQ(classify_source(dir_), SourceKind::kFolder);
   const fs::path img = write("one.png", 1);
-  EXPECT_INPUT_ERROR(classify_source(img), (dir_ / "one.png").string() + ": is a single image; pass the folder that holds the frames");
+  EXPECT_INPUT_ERROR(
+      classify_source(img),
+      (dir_ / "one.png").string() + ": is a single image; pass the folder that holds the frames");
   write_text("movie.avi", "x");
   EXPECT_EQ(classify_source(dir_ / "movie.avi"), SourceKind::kVideo);
-  EXPECT_INPUT_ERROR(classify_source(dir_ / "nothing"), (dir_ / "nothing").string() + ": no such folder or video file");
-  EXPECT_INPUT_ERROR(VideoReader(dir_ / "movie.avi"), (dir_ / "movie.avi").string() + ": cannot open video (no OpenCV backend reads it)");  // not a video after all
+  EXPECT_INPUT_ERROR(classify_source(dir_ / "nothing"),
+                     (dir_ / "nothing").string() + ": no such folder or video file");
+  EXPECT_INPUT_ERROR(
+      VideoReader(dir_ / "movie.avi"),
+      (dir_ / "movie.avi").string() +
+          ": cannot open video (no OpenCV backend reads it)");  // not a video after all
 }
 
 using ClockTest = TempDir;
@@ -233,15 +242,16 @@ TEST_F(ClockTest, CsvErrorsNameFileAndLine) {
   write_text("t.csv", "0.0\nnan\n");
   EXPECT_EQ(error_of([&] { FrameClock::from_csv(csv); }),
             csv + ":2: expected a time in s, got 'nan'");
-  EXPECT_INPUT_ERROR(FrameClock::from_csv(dir_ / "missing.csv"), (dir_ / "missing.csv").string() + ": cannot open timestamp file");
+  EXPECT_INPUT_ERROR(FrameClock::from_csv(dir_ / "missing.csv"),
+                     (dir_ / "missing.csv").string() + ": cannot open timestamp file");
 }
 
 using VideoTest = TempDir;
 
 TEST_F(VideoTest, SequentialReadWithSelection) {
   const fs::path file = dir_ / "clip.avi";
-  cv::VideoWriter writer(file.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 20.0,
-                         cv::Size(64, 48), true);
+  cv::VideoWriter writer(
+      file.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 20.0, cv::Size(64, 48), true);
   if (!writer.isOpened()) GTEST_SKIP() << "no MJPG video writer in this OpenCV build";
   for (int i = 0; i < 10; ++i) writer.write(cv::Mat(48, 64, CV_8UC3, cv::Scalar::all(20 * i + 10)));
   writer.release();
@@ -305,7 +315,9 @@ TEST_F(QuietTest, BrokenPngGivesOurLineAndNoLibpngChatter) {
   EXPECT_EQ(chatter, "");
   EXPECT_EQ(cut_error.rfind(a.string() + ": cannot decode image (truncated PNG (chunk IDAT", 0), 0u)
       << cut_error;
-  EXPECT_EQ(flip_error.rfind(b.string() + ": cannot decode image (corrupt PNG (CRC error in chunk IDAT", 0), 0u)
+  EXPECT_EQ(flip_error.rfind(
+                b.string() + ": cannot decode image (corrupt PNG (CRC error in chunk IDAT", 0),
+            0u)
       << flip_error;
   // The intact file still decodes, to the same pixels.
   const cv::Mat back = decode_frame(put("ok.png", bytes));
@@ -324,17 +336,20 @@ TEST_F(QuietTest, CorruptJpegFailsWithLibjpegWordsInOurLine) {
     ASSERT_TRUE(cv::imencode(".jpg", noise, bytes));
     const fs::path ok = dir_ / "ok.jpg";
     std::ofstream(ok, std::ios::binary)
-        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+        .write(reinterpret_cast<const char*>(bytes.data()),
+               static_cast<std::streamsize>(bytes.size()));
     cv::Mat expected = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
     if (expected.channels() == 3) cv::cvtColor(expected, expected, cv::COLOR_BGR2GRAY);
     EXPECT_EQ(cv::norm(decode_frame(ok), expected, cv::NORM_INF), 0.0) << channels;
 
-    std::vector<std::uint8_t> zeroed(bytes.begin(), bytes.begin() + static_cast<long>(bytes.size() / 2));
+    std::vector<std::uint8_t> zeroed(bytes.begin(),
+                                     bytes.begin() + static_cast<long>(bytes.size() / 2));
     zeroed.push_back(0xFF);
     zeroed.push_back(0xD9);
     const fs::path bad = dir_ / "zeroed.jpg";
     std::ofstream(bad, std::ios::binary)
-        .write(reinterpret_cast<const char*>(zeroed.data()), static_cast<std::streamsize>(zeroed.size()));
+        .write(reinterpret_cast<const char*>(zeroed.data()),
+               static_cast<std::streamsize>(zeroed.size()));
     testing::internal::CaptureStderr();
     const std::string error = error_of([&] { decode_frame(bad); });
     EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
@@ -353,8 +368,8 @@ TEST_F(QuietTest, NonVideoFileGivesOurLineOnly) {
 }
 
 fs::path write_clip(const fs::path& file, int frames) {
-  cv::VideoWriter writer(file.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 20.0,
-                         cv::Size(64, 48), true);
+  cv::VideoWriter writer(
+      file.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 20.0, cv::Size(64, 48), true);
   if (!writer.isOpened()) return {};
   cv::Mat noise(48, 64, CV_8UC3);
   for (int i = 0; i < frames; ++i) {
