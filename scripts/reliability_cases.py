@@ -5,7 +5,7 @@ with a bad format_version or kind).
 
   /usr/bin/python3 scripts/reliability_cases.py build/ci/apps/fingering/fingering > table.md
 
-Cases other sessions own are run too and marked "pending: <owner>" with what they print today.
+A case without a command carries the note that says where it is tested.
 """
 import os
 import shutil
@@ -71,10 +71,10 @@ def main():
     cases = [
         # (issue item, command, owner or None)
         ("1 failed write: images, `ulimit -f 100`",
-         f"ulimit -f 100; {F} images {frames} {' '.join(img)} --out w.h5", "HDF5 helper"),
-        ("1 failed write: dumps, `ulimit -f 100`",
-         f"ulimit -f 100; {F} dumps {dump} --dt 1e-5 --heavy-type 2 --light-type 1 --out w.h5 --quiet",
-         "HDF5 helper"),
+         f"ulimit -f 100; {F} images {frames} {' '.join(img)} --out w.h5", None),
+        ("1 failed write: dumps, `ulimit -f 40` (its results file is 77 KB)",
+         f"ulimit -f 40; {F} dumps {dump} --dt 1e-5 --heavy-type 2 --light-type 1 --out w.h5 --quiet",
+         None),
         ("1 failed write: report, `ulimit -f 100` (EFBIG)",
          f"ulimit -f 100; {F} report good.h5 --out rep --quiet", None),
         ("2 `--bin-mm 1e-9`",
@@ -90,21 +90,22 @@ def main():
          f"{F} dumps {dump} --dt 1e-5 --heavy-type 2 --light-type 1 --render-px-per-mm 1e6 --out x.h5",
          None),
         ("2 `--px-per-mm 1e-300`",
-         f"{F} images {frames} --px-per-mm 1e-300 --fps 10 --out x.h5", "lead (cmd_images)"),
+         f"{F} images {frames} --px-per-mm 1e-300 --fps 10 --out x.h5", None),
         ("2 `--fps 1e308`", f"{F} images {frames} --px-per-mm 2 --fps 1e308 --out x.h5", None),
         ("2 synth: 20000 x 20000 px frames on many threads",
          f"{F} synth frames --out big --frames 64 --width-px 20000 --height-px 20000 --threads 64 --quiet",
          None),
         ("3 `--out X --summary X`",
-         f"{F} images {frames} {' '.join(img)} --out same --summary same", "lead (analysis_flags)"),
+         f"{F} images {frames} {' '.join(img)} --out same --summary same", None),
         ("3 `--csv-dir` that cannot be created",
-         f"{F} images {frames} {' '.join(img)} --out c.h5 --csv-dir /proc/nope/csv", "lead (cmd_images)"),
-        ("3 SIGINT/SIGTERM during the HDF5 write", "(interactive)", "HDF5 helper"),
+         f"{F} images {frames} {' '.join(img)} --out c.h5 --csv-dir /proc/nope/csv", None),
+        ("3 SIGINT/SIGTERM during the HDF5 write", "(interactive)",
+         "done: lib/core/tests/atomic_file_test.cpp signals a real child mid-write"),
         ("3 report `--out` onto an input", f"{F} report good.h5 --out good.h5", None),
         ("4 truncated PNG", f"{F} images badpng --px-per-mm 1 --fps 10 --out p.h5", None),
         ("4 truncated PNG, `--skip-bad`",
          f"{F} images badpng --px-per-mm 1 --fps 10 --skip-bad --out p.h5 --quiet", None),
-        ("4 bad `--out`", f"{F} images {frames} {' '.join(img)} --out /proc/x.h5", "HDF5 helper"),
+        ("4 bad `--out`", f"{F} images {frames} {' '.join(img)} --out /proc/x.h5", None),
         ("4 short AVI (half the bytes of 64 frames)",
          f"{F} images short.avi {' '.join(img)} --out a.h5", None),
         ("4 not a video, named .avi", f"{F} images notes.avi {' '.join(img)} --out a.h5", None),
@@ -112,7 +113,7 @@ def main():
          f"{F} images claims100.avi {' '.join(img)} --out a.h5", None),
         ("5 short AVI with `--skip-bad`",
          f"{F} images short.avi {' '.join(img)} --skip-bad --out a.h5 --quiet",
-         "lead (cmd_images: VideoOptions{.allow_short = skip_bad}, warning, summary)"),
+         None),
         ("5 report: format_version 0", f"{F} report v0.h5 --out r0", None),
         ("5 report: format_version a string", f"{F} report vstr.h5 --out r1", None),
         ("5 report: format_version missing", f"{F} report vnone.h5 --out r2", None),
@@ -120,7 +121,7 @@ def main():
         ("5 report: kind unknown", f"{F} report kind.h5 --out r4", None),
         ("5 swapped heavy/light types",
          f"{F} dumps {dump} --dt 1e-5 --heavy-type 1 --light-type 2 --out s.h5 --quiet",
-         "lead (cmd_dumps warning)"),
+         None),
         ("6 `bash bench/images/run.sh`, no frames folder, no build",
          f"FRAMES_DIR={tmp}/nofolder bash {ROOT}/bench/images/run.sh {tmp}/nobuild", None),
         ("6 `bash bench/dumps/run.sh`, no dump, no build",
@@ -129,12 +130,12 @@ def main():
          f"{F} dumps {dump} --format dump_custom --dt 1e-5 --heavy-type 2 --light-type 1 --out fmt.h5 --quiet",
          None),
         ("7 `--px-per-mm 0`", f"{F} images {frames} --px-per-mm 0 --fps 10 --out x.h5",
-         "lead (cmd_images)"),
+         None),
         ("7 `--dt 0`", f"{F} dumps {dump} --dt 0 --heavy-type 2 --light-type 1 --out x.h5",
-         "lead (cmd_dumps)"),
+         None),
         ("7 `--fps inf`", f"{F} images {frames} --px-per-mm 2 --fps inf --out x.h5", None),
         ("7 `--px-per-mm inf`", f"{F} images {frames} --px-per-mm inf --fps 10 --out x.h5",
-         "lead (cmd_images)"),
+         None),
         ("7 `theory viscosity --lambda-mm 1e308`", f"{F} theory viscosity --lambda-mm 1e308", None),
         ("7 `theory viscosity --lambda-mm 66.7 --g inf`",
          f"{F} theory viscosity --lambda-mm 66.7 --g inf", None),
@@ -146,7 +147,7 @@ def main():
     for n, (item, cmd, owner) in enumerate(cases):
         cmd = cmd.replace("x.h5", f"out{n}.h5")  # each case its own output
         if cmd.startswith("("):
-            print(f"| {item} | {cmd} | | | pending: {owner} |")
+            print(f"| {item} | {cmd} | | | {owner} |")
             continue
         p = sh(cmd)
         lines = [l for l in p.stderr.splitlines() if l.strip()]

@@ -249,8 +249,9 @@ void register_dumps(CLI::App& app, Runner& run, const std::vector<std::string>& 
                   "LIGGGHTS/LAMMPS dump custom text files or fingering HDF5 snapshot files")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--format", f->format, "auto, custom (LIGGGHTS dump custom) or hdf5")
-      ->check(CLI::IsMember({"auto", "custom", "hdf5"}))
+  cmd->add_option(
+         "--format", f->format, "auto, custom (LIGGGHTS dump custom; also dump_custom) or hdf5")
+      ->check(CLI::IsMember({"auto", "custom", "dump_custom", "hdf5"}))
       ->capture_default_str();
   cmd->add_option("--dt", f->dt, "DEM time step, s: time = step * dt (unless a time column)");
   cmd->add_option("--contacts", f->contacts, "dump local files of compute pair/gran/local")

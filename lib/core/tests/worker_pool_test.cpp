@@ -42,15 +42,26 @@ TEST(WorkerPool, OneThreadRunsInlineInOrder) {
 }
 
 TEST(WorkerPool, RethrowsTheFirstErrorAndStaysUsable) {
+  {
+    // One thread runs in order: after item 3 throws, no later item is started.
+    WorkerPool pool(1);
+    int ran = 0;
+    EXPECT_THROW(pool.for_each(100,
+                               [&](std::size_t i, unsigned) {
+                                 ++ran;
+                                 if (i == 3) throw std::runtime_error("item 3");
+                               }),
+                 std::runtime_error);
+    EXPECT_EQ(ran, 4);
+  }
+  // Several threads: the error still reaches the caller (how many other items ran first depends
+  // on timing), and the pool serves the next call in full.
   WorkerPool pool(2);
-  std::atomic<int> ran{0};
   EXPECT_THROW(pool.for_each(100,
                              [&](std::size_t i, unsigned) {
-                               ++ran;
                                if (i == 3) throw std::runtime_error("item 3");
                              }),
                std::runtime_error);
-  EXPECT_LT(ran.load(), 100);  // items after the failure are not started
   std::atomic<int> after{0};
   pool.for_each(10, [&](std::size_t, unsigned) { ++after; });
   EXPECT_EQ(after.load(), 10);
