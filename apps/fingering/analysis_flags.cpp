@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <thread>
 
 #include "fingering/core/atomic_file.hpp"
@@ -12,6 +13,25 @@
 #include "fingering/core/units.hpp"
 
 namespace fingering::app {
+namespace {
+
+// One table per choice flag: CLI11 turns the text into the enum, to_json() turns it back.
+const std::map<std::string, BasisFlag> kBasisNames{{"auto", BasisFlag::kAuto},
+                                                   {"wall", BasisFlag::kWall},
+                                                   {"box", BasisFlag::kBox},
+                                                   {"fft", BasisFlag::kFft}};
+const std::map<std::string, spectral::Window> kWindowNames{{"none", spectral::Window::kNone},
+                                                           {"hann", spectral::Window::kHann}};
+
+template <typename Enum>
+std::string name_of(const std::map<std::string, Enum>& names, Enum value) {
+  for (const auto& [name, v] : names) {
+    if (v == value) return name;
+  }
+  return "?";  // unreachable: every enum value has a name in its table
+}
+
+}  // namespace
 
 void add_analysis_flags(CLI::App& cmd, AnalysisFlags& f) {
   cmd.add_option("--basis",
@@ -19,11 +39,11 @@ void add_analysis_flags(CLI::App& cmd, AnalysisFlags& f) {
                  "spectrum basis: auto (wall unless x is periodic), wall (side-wall cosine modes "
                  "k = m/(2 L_box)), box (periodic modes k = m/L_box), both by least squares on "
                  "the analysed columns, or fft (plain FFT of the analysed window)")
-      ->check(CLI::IsMember({"auto", "wall", "box", "fft"}))
-      ->capture_default_str();
+      ->transform(CLI::CheckedTransformer(kBasisNames, CLI::ignore_case))
+      ->default_str("auto");
   cmd.add_option("--window", f.window, "window for --basis fft: none or hann")
-      ->check(CLI::IsMember({"none", "hann"}))
-      ->capture_default_str();
+      ->transform(CLI::CheckedTransformer(kWindowNames, CLI::ignore_case))
+      ->default_str("none");
   cmd.add_option("--max-mode", f.max_mode, "highest mode number analysed (0 = automatic)");
   cmd.add_option(
       "--max-k-per-mm", f.max_k_per_mm, "fit and report only modes with k <= this, 1/mm (0 = all)");
@@ -74,15 +94,16 @@ growth::AnalysisOptions analysis_options(const AnalysisFlags& f) {
   require_in_range(f.g, Range::above(0, 1e4), "--g", "a gravitational acceleration", "m/s^2");
   require_in_range(f.eta_ratio, 1e-6, 1e6, "--eta-ratio", "a viscosity ratio");
   growth::AnalysisOptions o;
-  o.auto_basis = f.basis == "auto";
-  o.spectrum.basis = f.basis == "fft"   ? spectral::Basis::kWindowFft
-                     : f.basis == "box" ? spectral::Basis::kBoxModes
-                                        : spectral::Basis::kWallModes;
-  o.spectrum.window = f.window == "hann" ? spectral::Window::kHann : spectral::Window::kNone;
-  if (f.window == "hann" && f.basis != "fft") {
+  o.auto_basis = f.basis == BasisFlag::kAuto;
+  o.spectrum.basis = f.basis == BasisFlag::kFft   ? spectral::Basis::kWindowFft
+                     : f.basis == BasisFlag::kBox ? spectral::Basis::kBoxModes
+                                                  : spectral::Basis::kWallModes;
+  o.spectrum.window = f.window;
+  if (f.window == spectral::Window::kHann && f.basis != BasisFlag::kFft) {
     throw InputError("--window hann: only with --basis fft (the mode bases need no window)");
   }
   o.spectrum.max_mode = f.max_mode;
+  o.spectrum.max_mode_name = "--max-mode";
   o.max_k_per_m = units::per_mm_to_per_m(f.max_k_per_mm);
   if (!f.fit_window.empty()) {
     const auto colon = f.fit_window.find(':');
@@ -114,8 +135,8 @@ growth::AnalysisOptions analysis_options(const AnalysisFlags& f) {
 }
 
 nlohmann::json to_json(const AnalysisFlags& f) {
-  return {{"basis", f.basis},
-          {"window", f.window},
+  return {{"basis", name_of(kBasisNames, f.basis)},
+          {"window", name_of(kWindowNames, f.window)},
           {"max_mode", f.max_mode},
           {"max_k_per_mm", f.max_k_per_mm},
           {"fit_window", f.fit_window},
@@ -140,8 +161,8 @@ void add_output_flags(CLI::App& cmd, OutputFlags& f) {
 void check_outputs(const OutputFlags& f,
                    const std::vector<std::filesystem::path>& inputs,
                    const std::vector<OutputPath>& more) {
-  check_can_write(f.out, f.force, "--out");
-  if (!f.summary.empty()) check_can_write(f.summary, f.force, "--summary");
+  check_can_write(f.out, f.force, "--out", "--force");
+  if (!f.summary.empty()) check_can_write(f.summary, f.force, "--summary", "--force");
   std::vector<OutputPath> outputs = {{"--out", f.out, false}};
   if (!f.summary.empty()) outputs.push_back({"--summary", f.summary, false});
   outputs.insert(outputs.end(), more.begin(), more.end());
@@ -162,7 +183,7 @@ void print_analysis(const growth::InterfaceAnalysis& a, const OutputFlags& f) {
     return;
   }
   std::printf("k_c                    %.5g 1/mm (lambda_c %.4g mm)\n",
-              kc->k_per_m * 1e-3,
+              units::per_m_to_per_mm(kc->k_per_m),
               1e3 / kc->k_per_m);
   std::printf("n(k_c)                 %.4g +- %.2g 1/s on [%.3g, %.3g] s (%zu samples)\n",
               kc->n_per_s,
@@ -176,12 +197,14 @@ void print_analysis(const growth::InterfaceAnalysis& a, const OutputFlags& f) {
               100 * a.growth.dominant_is_kc_fraction);
   std::printf("modes that grew        %zu\n", a.dispersion.size());
   for (const auto& p : a.dispersion) {
-    std::printf(
-        "  k %.5g 1/mm  n %.4g +- %.2g 1/s\n", p.k_per_m * 1e-3, p.n_per_s, p.n_stderr_per_s);
+    std::printf("  k %.5g 1/mm  n %.4g +- %.2g 1/s\n",
+                units::per_m_to_per_mm(p.k_per_m),
+                p.n_per_s,
+                p.n_stderr_per_s);
   }
   if (a.growth.dominant_disagrees) {
     std::printf("warning                the largest-amplitude mode is k = %.5g 1/mm, not k_c\n",
-                a.growth.modes[*a.growth.dominant_in_window_index].k_per_m * 1e-3);
+                units::per_m_to_per_mm(a.growth.modes[*a.growth.dominant_in_window_index].k_per_m));
   }
   std::printf("eta from lambda_c      %.4g +- %.2g Pa s (Eq. 12; Eq. 8 chi2/dof %.3g)\n",
               a.theory.eta_from_lambda_pa_s,

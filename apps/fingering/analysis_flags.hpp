@@ -14,9 +14,12 @@
 
 namespace fingering::app {
 
+/// --basis: the spectrum basis, or auto (wall unless x is periodic: growth decides per input).
+enum class BasisFlag { kAuto, kWall, kBox, kFft };
+
 struct AnalysisFlags {
-  std::string basis = "auto";   // auto | wall | box | fft
-  std::string window = "none";  // none | hann (fft only)
+  BasisFlag basis = BasisFlag::kAuto;
+  spectral::Window window = spectral::Window::kNone;  // kHann with --basis fft only
   int max_mode = 0;
   double max_k_per_mm = 0;
   std::string fit_window;  // "T0:T1" in s, empty = automatic

@@ -136,6 +136,7 @@ particles::SnapshotSourceOptions source_options(const DumpsFlags& f) {
   o.wall_contact_files = f.wall_contacts;
   o.contact_layout = f.contact_layout;
   o.wall_contact_layout = f.wall_contact_layout;
+  o.names = {.contacts = "--contacts", .wall_contacts = "--wall-contacts"};
   return o;
 }
 

@@ -154,8 +154,8 @@ int run_images(const ImagesFlags& f) {
   if (f.fps_given && !f.timestamps.empty()) {
     throw InputError("--fps and --timestamps: give one time base, not both");
   }
-  if (f.step == 0) throw InputError("--step: expected a positive integer");
   imaging::FrameSelection sel;
+  sel.names = {.start = "--start", .stop = "--stop", .step = "--step"};
   sel.start = f.start;
   sel.step = f.step;
   if (f.stop >= 0) sel.stop = static_cast<std::size_t>(f.stop);
@@ -167,16 +167,20 @@ int run_images(const ImagesFlags& f) {
     folder.emplace(f.input, sel);
   } else {
     // A video shorter than its header says is an error, unless --skip-bad (then a warning).
-    video.emplace(f.input, sel, imaging::VideoOptions{.allow_short = f.skip_bad});
+    video.emplace(
+        f.input,
+        sel,
+        imaging::VideoOptions{.allow_short = f.skip_bad, .allow_short_name = "--skip-bad"});
   }
   std::optional<imaging::FrameClock> clock;
   if (!f.timestamps.empty()) {
     clock = imaging::FrameClock::from_csv(f.timestamps);
     if (folder) clock->require_frames(folder->total());
   } else if (f.fps_given) {
-    clock = imaging::FrameClock::from_fps(f.fps);
+    clock = imaging::FrameClock::from_fps(f.fps, "--fps");
   } else if (video && video->fps() > 0) {
-    clock = imaging::FrameClock::from_fps(video->fps());
+    clock =
+        imaging::FrameClock::from_fps(video->fps(), f.input.string() + ": the video's frame rate");
   } else {
     throw InputError("--fps: required (or --timestamps CSV)");
   }

@@ -14,7 +14,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <random>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -56,50 +55,6 @@ struct SynthFlags {
   bool force = false;
   bool quiet = false;
 };
-
-// "m:n:A0_mm:plateau_mm[:phase_rad],..."; a missing phase is drawn from the seed.
-std::vector<imaging::SynthMode> parse_modes(const std::string& text, std::uint64_t seed) {
-  std::vector<imaging::SynthMode> modes;
-  std::mt19937_64 rng(seed ^ 0x51ed270b27f3a9c5ull);
-  std::uniform_real_distribution<double> phase(0.0, 2.0 * units::kPi);
-  std::size_t start = 0;
-  std::size_t index = 0;
-  while (start <= text.size()) {
-    const std::size_t comma = text.find(',', start);
-    const std::string entry =
-        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    ++index;
-    const std::string what = "--modes entry " + std::to_string(index);
-    std::vector<std::string> parts;
-    std::size_t p = 0;
-    while (true) {
-      const std::size_t colon = entry.find(':', p);
-      parts.push_back(entry.substr(p, colon == std::string::npos ? std::string::npos : colon - p));
-      if (colon == std::string::npos) break;
-      p = colon + 1;
-    }
-    if (parts.size() != 4 && parts.size() != 5) {
-      throw InputError(what + ": expected m:n:A0_mm:plateau_mm[:phase_rad], got '" + entry + "'");
-    }
-    imaging::SynthMode m;
-    // "w5": side-wall mode cos(5 pi x / L), k = 5 / (2L).
-    std::string mtext = parts[0];
-    if (!mtext.empty() && (mtext[0] == 'w' || mtext[0] == 'W')) {
-      m.wall = true;
-      mtext = mtext.substr(1);
-    }
-    m.m = parse_double(mtext, what + " (m)");
-    m.n_per_s = parse_double(parts[1], what + " (n)");
-    m.a0_m = units::mm_to_m(parse_double(parts[2], what + " (A0_mm)"));
-    m.plateau_m = units::mm_to_m(parse_double(parts[3], what + " (plateau_mm)"));
-    const double drawn = phase(rng);  // drawn always, so later entries do not depend on this one
-    m.phase_rad = parts.size() == 5 ? parse_double(parts[4], what + " (phase_rad)") : drawn;
-    modes.push_back(m);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return modes;
-}
 
 std::string command_line(const SynthFlags& f) {
   char buf[512];
@@ -166,29 +121,33 @@ int run_synth(const SynthFlags& f) {
   o.fps = f.fps;
   o.width_px = f.width_px;
   o.height_px = f.height_px;
-  if (!(f.px_per_mm > 0.0) || !std::isfinite(f.px_per_mm)) {
-    throw InputError("--px-per-mm: expected a positive number");
-  }
-  o.px_per_m = f.px_per_mm * 1e3;
+  o.px_per_m = units::per_mm_to_per_m(f.px_per_mm);
   o.wall_px = f.wall_px;
   o.z0_m = f.z0_mm >= 0.0 ? units::mm_to_m(f.z0_mm) : -1.0;
-  o.modes = f.modes.empty() ? imaging::paper_like_modes(f.seed) : parse_modes(f.modes, f.seed);
+  o.modes = f.modes.empty() ? imaging::paper_like_modes(f.seed)
+                            : imaging::parse_modes(f.modes, f.seed, "--modes");
   o.seed = f.seed;
   o.bit_depth = f.bit_depth;
   o.overhang = f.overhang;
-  if (f.heavy != "bright" && f.heavy != "dark") {
-    throw InputError("--heavy: expected bright or dark, got '" + f.heavy + "'");
-  }
   o.heavy = f.heavy == "dark" ? imaging::HeavyPhase::kDark : imaging::HeavyPhase::kBright;
   o.d_heavy_m = units::mm_to_m(f.d_heavy_mm);
   o.d_light_m = units::mm_to_m(f.d_light_mm);
-  if (!(f.noise >= 0.0) || !std::isfinite(f.noise)) {
-    throw InputError("--noise: expected a grey-level standard deviation >= 0");
-  }
   o.noise_sd = f.noise;
   o.fluct_rms_m = units::mm_to_m(f.fluct_mm);
   o.fluct_tau_s = f.fluct_tau_s;
   o.fluct_modes = f.fluct_modes;
+  o.names = {.width_px = "--width-px",
+             .height_px = "--height-px",
+             .px_per_m = "--px-per-mm",
+             .wall_px = "--wall-px",
+             .z0 = "--z0-mm",
+             .modes = "--modes",
+             .frames = "--frames",
+             .fps = "--fps",
+             .fluct_rms = "--fluct-mm",
+             .fluct_tau = "--fluct-tau-s",
+             .fluct_modes = "--fluct-modes",
+             .bit_depth = "--bit-depth"};
   imaging::validate(o);
   // Frames render in parallel, one per worker (write_synth_frames: at most 256, one per frame).
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
@@ -206,6 +165,7 @@ int run_synth(const SynthFlags& f) {
   w.force = f.force;
   w.threads = f.threads;
   w.command_line = command_line(f);
+  w.names = {.out = "--out", .force = "--force", .format = "--format", .bit_depth = "--bit-depth"};
 
   // 2. Frames in parallel (each from its own seeded stream), then truth.json.
   Progress progress("frames", o.frames, Progress::terminal_enabled(f.quiet));
@@ -288,7 +248,9 @@ void register_synth(CLI::App& app, Runner& run) {
   cmd->add_option("--bit-depth", f->bit_depth, "8 or 16")->capture_default_str();
   cmd->add_flag("--overhang", f->overhang, "mushroom cap on the deepest heavy finger");
   cmd->add_option("--format", f->format, "png | tiff | jpg | bmp")->capture_default_str();
-  cmd->add_option("--heavy", f->heavy, "heavy particles bright | dark")->capture_default_str();
+  cmd->add_option("--heavy", f->heavy, "heavy particles bright | dark")
+      ->check(CLI::IsMember({"bright", "dark"}))
+      ->capture_default_str();
   cmd->add_option("--d-heavy-mm", f->d_heavy_mm, "heavy particle diameter, mm")
       ->capture_default_str();
   cmd->add_option("--d-light-mm", f->d_light_mm, "light particle diameter, mm")

@@ -12,9 +12,7 @@
 // name the flag too. mm and mm⁻¹ are converted to SI right after parsing; the library works in SI.
 #include <cmath>
 #include <cstdio>
-#include <initializer_list>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,12 +22,12 @@
 #include "fingering/core/error.hpp"
 #include "fingering/core/parse.hpp"
 #include "fingering/core/units.hpp"
+#include "fingering/theory/summaries.hpp"
 #include "fingering/theory/theory.hpp"
+#include "theory_print.hpp"
 
 namespace fingering::app {
 namespace {
-
-using Json = nlohmann::ordered_json;
 
 // Flags every theory subcommand that needs the bed takes (defaults: the paper's values).
 struct BedFlags {
@@ -99,36 +97,6 @@ theory::Bed parse_bed(const BedFlags& f) {
   return b;
 }
 
-// Results come from closed forms and root finders; inside the flag bounds they are finite, and
-// this keeps it that way should a bound be widened ("eta_heavy = -nan" must never be printed).
-void require_finite(std::initializer_list<std::pair<const char*, double>> values,
-                    const std::string& inputs) {
-  for (const auto& [name, v] : values) {
-    if (!std::isfinite(v)) {
-      throw InputError(std::string(name) + " is not finite for " + inputs +
-                       " (the inputs are outside the range the formulas hold for)");
-    }
-  }
-}
-
-void bed_json(Json& j, const theory::Bed& b) {
-  j["rho_heavy_kg_m3"] = b.rho_heavy;
-  j["rho_light_kg_m3"] = b.rho_light;
-  j["phi"] = b.phi;
-  j["g_m_s2"] = b.g;
-}
-
-void print_bed(const theory::Bed& b) {
-  std::printf(
-      "  bed: rho_H = %g kg/m^3, rho_L = %g kg/m^3, phi = %g, g = %g m/s^2 (densities x phi)\n",
-      b.rho_heavy,
-      b.rho_light,
-      b.phi,
-      b.g);
-}
-
-void print_json(const Json& j) { std::printf("%s\n", j.dump(2).c_str()); }
-
 // ---- viscosity ------------------------------------------------------------------------------
 
 struct ViscosityFlags : BedFlags {
@@ -145,63 +113,9 @@ int run_viscosity(const ViscosityFlags& f) {
                                      "the characteristic wavelength of the fingers");
   const double ratio =
       number_in(f.eta_ratio, "--eta-ratio", kRatio, "", "the viscosity ratio eta_heavy/eta_light");
-  const double lambda = units::mm_to_m(lambda_mm);
-  const double K_c = 2.0 * units::kPi / lambda;
-  const theory::ViscosityPair v12 = theory::eta_from_lambda_eq12(bed, lambda, ratio);
-  const theory::ViscosityPair v8 = theory::eta_from_kc_eq8(bed, K_c, ratio);
-  const theory::Bed b12 = theory::with_viscosities(bed, v12.eta_heavy, v12.eta_light);
-  const theory::Bed b8 = theory::with_viscosities(bed, v8.eta_heavy, v8.eta_light);
-  const double n8_12 = theory::growth_rate(theory::Model::kEq8, b12, K_c).n;
-  const double n10_12 = theory::growth_rate(theory::Model::kEq10, b12, K_c).n;
-  const double n8_8 = theory::growth_rate(theory::Model::kEq8, b8, K_c).n;
-  require_finite({{"eta_heavy", v12.eta_heavy},
-                  {"eta_light", v12.eta_light},
-                  {"eta_heavy (Eq. 8)", v8.eta_heavy},
-                  {"eta_light (Eq. 8)", v8.eta_light},
-                  {"n(k_c)", n8_12},
-                  {"n(k_c) (Eq. 10)", n10_12},
-                  {"n(k_c) (Eq. 8 eta)", n8_8}},
-                 "--lambda-mm " + f.lambda_mm);
-  if (f.json) {
-    Json j;
-    j["lambda_mm"] = lambda_mm;
-    j["k_c_per_mm"] = 1.0 / lambda_mm;
-    j["eta_ratio"] = ratio;
-    bed_json(j, bed);
-    j["eta_pa_s"] = v12.mean();
-    j["eta_heavy_pa_s"] = v12.eta_heavy;
-    j["eta_light_pa_s"] = v12.eta_light;
-    j["eta_eq8_pa_s"] = v8.mean();
-    j["eta_eq8_heavy_pa_s"] = v8.eta_heavy;
-    j["eta_eq8_light_pa_s"] = v8.eta_light;
-    j["n_eq8_at_kc_per_s"] = n8_12;
-    j["n_eq10_at_kc_per_s"] = n10_12;
-    j["n_eq8_at_kc_eta_eq8_per_s"] = n8_8;
-    j["note"] =
-        "eta_pa_s: Eq. (12) inverse; eta_eq8_pa_s: eta for which Eq. (8)'s fastest mode is "
-        "k_c; *_pa_s without heavy/light is the mean (eta_H + eta_L)/2; n_*: growth rates "
-        "at k_c with the Eq. (12) viscosity (last: with the Eq. (8) one)";
-    print_json(j);
-    return 0;
-  }
-  std::printf("fingering theory viscosity: lambda_c = %g mm (k_c = %g mm^-1), eta_H/eta_L = %g\n",
-              lambda_mm,
-              1.0 / lambda_mm,
-              ratio);
-  print_bed(bed);
-  std::printf("  %-44s %10.4g Pa s  (eta_H %.4g, eta_L %.4g)\n",
-              "eta from Eq. (12) inverse",
-              v12.mean(),
-              v12.eta_heavy,
-              v12.eta_light);
-  std::printf("  %-44s %10.4g Pa s  (eta_H %.4g, eta_L %.4g)\n",
-              "eta with Eq. (8) fastest mode at k_c",
-              v8.mean(),
-              v8.eta_heavy,
-              v8.eta_light);
-  std::printf("  %-44s %10.4g 1/s\n", "n(k_c), Eq. (8),  eta from Eq. (12)", n8_12);
-  std::printf("  %-44s %10.4g 1/s\n", "n(k_c), Eq. (10), eta from Eq. (12)", n10_12);
-  std::printf("  %-44s %10.4g 1/s\n", "n(k_c), Eq. (8),  eta from Eq. (8) maximum", n8_8);
+  const theory::ViscosityEstimate e = theory::estimate_viscosity(
+      bed, units::mm_to_m(lambda_mm), ratio, "--lambda-mm " + f.lambda_mm);
+  print_viscosity(e, lambda_mm, bed, f.json);
   return 0;
 }
 
@@ -275,68 +189,9 @@ int run_dispersion(const DispersionFlags& f) {
   }
   std::vector<double> K;
   for (double k : k_per_mm) K.push_back(units::angular(units::per_mm_to_per_m(k)));
-  const std::vector<theory::GrowthRate> rates = theory::growth_rates(model, bed, K);
-  for (const auto& r : rates) {
-    require_finite({{"n(k)", r.n}}, k_flag + " " + (k_flag == "--k-per-mm" ? f.k_list : f.k_range));
-  }
-  const theory::FastestMode fm = theory::fastest_mode(model, bed);
-  const double k_max_per_mm = units::per_m_to_per_mm(units::cycles(fm.K));
-
-  if (f.json) {
-    Json j;
-    j["model"] = name;
-    bed_json(j, bed);
-    if (theory::model_has_viscosity(model)) {
-      j["eta_heavy_pa_s"] = bed.eta_heavy;
-      j["eta_light_pa_s"] = bed.eta_light;
-    } else {
-      j["eta_heavy_pa_s"] = nullptr;
-      j["eta_light_pa_s"] = nullptr;
-    }
-    j["surface_tension_n_m"] = bed.surface_tension;
-    Json points = Json::array();
-    for (std::size_t i = 0; i < K.size(); ++i) {
-      points.push_back({{"k_per_mm", k_per_mm[i]},
-                        {"n_per_s", rates[i].n},
-                        {"status", std::string(theory::status_name(rates[i].status))}});
-    }
-    j["points"] = points;
-    if (fm.found()) {
-      j["k_max_per_mm"] = k_max_per_mm;
-      j["lambda_max_mm"] = 1.0 / k_max_per_mm;
-      j["n_max_per_s"] = fm.n;
-    } else {
-      j["k_max_per_mm"] = nullptr;
-      j["lambda_max_mm"] = nullptr;
-      j["n_max_per_s"] = nullptr;
-    }
-    j["max_status"] = std::string(theory::max_status_name(fm.status));
-    j["note"] = fm.note.empty() ? Json(nullptr) : Json(fm.note);
-    print_json(j);
-    return 0;
-  }
-  std::printf("fingering theory dispersion: model %s", name.c_str());
-  if (theory::model_has_viscosity(model)) {
-    std::printf(", eta_H = %g Pa s, eta_L = %g Pa s", bed.eta_heavy, bed.eta_light);
-  }
-  if (bed.surface_tension > 0) std::printf(", T = %g N/m", bed.surface_tension);
-  std::printf("\n");
-  print_bed(bed);
-  std::printf("  %14s  %14s  %s\n", "k (1/mm)", "n (1/s)", "status");
-  for (std::size_t i = 0; i < K.size(); ++i) {
-    std::printf("  %14.6g  %14.6g  %s\n",
-                k_per_mm[i],
-                rates[i].n,
-                std::string(theory::status_name(rates[i].status)).c_str());
-  }
-  if (fm.found()) {
-    std::printf("  fastest mode: k_max = %.6g 1/mm (lambda = %.6g mm), n_max = %.6g 1/s\n",
-                k_max_per_mm,
-                1.0 / k_max_per_mm,
-                fm.n);
-  } else {
-    std::printf("  fastest mode: none (%s)\n", fm.note.c_str());
-  }
+  const theory::DispersionCurve curve = theory::dispersion_curve(
+      model, bed, K, k_flag + " " + (k_flag == "--k-per-mm" ? f.k_list : f.k_range));
+  print_dispersion(curve, k_per_mm, bed, f.json);
   return 0;
 }
 
@@ -362,40 +217,14 @@ int run_yield(const YieldFlags& f) {
   if (!f.critical.empty()) {
     Y_c = number_in(f.critical, "--critical", kYieldParameter, "", "a critical yield parameter");
   }
-  const double lambda = units::mm_to_m(lambda_mm);
-  const double tau_y = theory::yield_stress(P, mu_s);            // Eq. (17)
-  const double Y = theory::yield_parameter(bed, lambda, tau_y);  // Eq. (18)
-  const double P_c = Y_c ? theory::critical_pressure(bed, lambda, *Y_c, mu_s) : 0.0;
-  require_finite({{"tau_y", tau_y}, {"Y", Y}, {"the critical pressure", P_c}},
-                 "--pressure-pa " + f.pressure_pa + " --lambda-mm " + f.lambda_mm);
-  if (f.json) {
-    Json j;
-    j["pressure_pa"] = P;
-    j["lambda_mm"] = lambda_mm;
-    j["mu_s"] = mu_s;
-    bed_json(j, bed);
-    j["tau_y_pa"] = tau_y;
-    j["Y"] = Y;
-    if (Y_c) {
-      j["Y_c"] = *Y_c;
-      j["critical_pressure_pa"] = P_c;
-      j["fingering_expected"] = Y > *Y_c;
-    }
-    print_json(j);
-    return 0;
-  }
-  std::printf(
-      "fingering theory yield: P = %g Pa, lambda_c = %g mm, mu_s = %g\n", P, lambda_mm, mu_s);
-  print_bed(bed);
-  std::printf("  %-36s %12.6g Pa\n", "yield stress tau_y = mu_s P (17)", tau_y);
-  std::printf("  %-36s %12.6g\n", "yield parameter Y (18)", Y);
-  if (Y_c) {
-    std::printf("  %-36s %12.6g Pa  (Y = %g there; fingering expected: %s)\n",
-                "critical pressure",
-                P_c,
-                *Y_c,
-                Y > *Y_c ? "yes, Y > Y_c" : "no, Y <= Y_c");
-  }
+  const theory::YieldEstimate e =
+      theory::estimate_yield(bed,
+                             P,
+                             units::mm_to_m(lambda_mm),
+                             mu_s,
+                             Y_c,
+                             "--pressure-pa " + f.pressure_pa + " --lambda-mm " + f.lambda_mm);
+  print_yield(e, lambda_mm, bed, f.json);
   return 0;
 }
 
@@ -412,23 +241,11 @@ int run_correlation(const CorrelationFlags& f) {
   const double phi = parse_phi(f.phi);
   const theory::ViscosityCorrelation c;
   const double eta = theory::eta_correlation(rate, phi, c);
-  require_finite({{"eta", eta}}, "--shear-rate " + f.shear_rate);
-  if (f.json) {
-    Json j;
-    j["shear_rate_per_s"] = rate;
-    j["phi"] = phi;
-    j["eta_air_pa_s"] = c.eta_air;
-    j["k0"] = c.k0;
-    j["k1"] = c.k1;
-    j["k2"] = c.k2;
-    j["eta_pa_s"] = eta;
-    print_json(j);
-    return 0;
+  if (!std::isfinite(eta)) {
+    throw InputError("eta is not finite for --shear-rate " + f.shear_rate +
+                     " (the inputs are outside the range the formulas hold for)");
   }
-  std::printf(
-      "fingering theory correlation (ref. [26]): eta = eta_air exp(k0 + k1 rate + k2 phi)\n");
-  std::printf("  eta_air = %g Pa s, k0 = %g, k1 = %g s, k2 = %g\n", c.eta_air, c.k0, c.k1, c.k2);
-  std::printf("  shear rate %g 1/s, phi %g: eta = %.6g Pa s\n", rate, phi, eta);
+  print_correlation(rate, phi, c, eta, f.json);
   return 0;
 }
 

@@ -7,7 +7,8 @@ add_library(fingering_theory
   src/fastest_mode.cpp
   src/viscosity.cpp
   src/rheology.cpp
-  src/solvers.cpp)
+  src/solvers.cpp
+  src/summaries.cpp)
 add_library(fingering::theory ALIAS fingering_theory)
 target_include_directories(fingering_theory
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -1,8 +1,10 @@
 """End-to-end tests of `fingering report` (scripts/report) on results made from the samples.
 
 Results come from the real front ends: `fingering images` on data_samples/frames, `fingering dumps`
-on data_samples/liggghts, and `fingering images` on a narrower synthetic bed, so the report is a
-sweep over the box width (found in the generator's truth.json and in /interface@box_width_mm).
+on data_samples/liggghts, and `fingering images` on a narrower synthetic bed. The two image results
+form a sweep over the box width (found in the generator's truth.json; a dumps file's in
+/interface@box_width_mm); all three together, of two kinds, or files without a swept parameter,
+get no sweep figures.
 The tests check every figure file (PNG signature and size, SVG parses as XML), that index.html is
 self-contained, embeds every figure and shows the summary's numbers in the report's format
 (4 significant digits, standard errors with 2), that a file missing groups gives visible notes
@@ -73,12 +75,19 @@ class ReportEndToEnd(unittest.TestCase):
         for name in ("images", "dumps", "narrow"):
             with open(os.path.join(t, name + ".json")) as f:
                 cls.summaries[name] = json.load(f)
+        # One report of all three: files of two kinds are no sweep, even with a swept key.
         cls.out = os.path.join(t, "report")
         cls.result = run("report", cls.images, cls.narrow, cls.dumps, "--out", cls.out,
                          "--sweep-key", "box_width_mm", "--sweep-label", "box width (mm)",
                          "--quiet")
         with open(os.path.join(cls.out, "index.html"), encoding="utf-8") as f:
             cls.html = f.read()
+        # The box-width sweep proper: the two image results.
+        cls.sweep_out = os.path.join(t, "sweep")
+        run("report", cls.images, cls.narrow, "--out", cls.sweep_out, "--sweep-key",
+            "box_width_mm", "--sweep-label", "box width (mm)", "--quiet")
+        with open(os.path.join(cls.sweep_out, "index.html"), encoding="utf-8") as f:
+            cls.sweep_html = f.read()
         cls.ids = {"images": "01_images", "narrow": "02_narrow", "dumps": "03_dumps"}
 
     @classmethod
@@ -86,7 +95,7 @@ class ReportEndToEnd(unittest.TestCase):
         shutil.rmtree(cls.tmp, ignore_errors=True)
 
     def expected_figures(self):
-        names = list(SWEEP)
+        names = []
         for key in ("images", "narrow"):
             names += [f"{self.ids[key]}_{n}" for n in PER_FILE]
         # No mode grows in the short LIGGGHTS sample: no further growth fits, no n(k).
@@ -185,12 +194,36 @@ class ReportEndToEnd(unittest.TestCase):
             self.assertRegex(self.html, rf'data-figure="03_dumps_{name}"><b>[^<]*not drawn\.</b>'
                                         r"[^<]*no mode grew")
 
-    def test_sweep_values_come_from_the_metadata(self):
-        table = self.html[self.html.index("<h2>Sweep over box width (mm)</h2>"):]
+    @staticmethod
+    def sweep_table(html):
+        table = html[html.index("<h2>Sweep over box width (mm)</h2>"):]
         table = table[:table.index("</table>")]
         rows = re.findall(r"<tr><td[^>]*>([^<]*)</td><td[^>]*>([^<]*)</td><td[^>]*>([^<]*)</td>",
                           table)
-        got = {r[0]: (r[1], r[2]) for r in rows}
+        return {r[0]: (r[1], r[2]) for r in rows}
+
+    def test_files_of_two_kinds_are_no_sweep(self):
+        self.assertNotIn("<h2>Sweep over", self.html)
+        self.assertIn("no sweep figures: the files are of different kinds (dumps, images)",
+                      self.html)
+        self.assertEqual(glob.glob(os.path.join(self.out, "figures", "sweep_*")), [])
+
+    def test_a_sweep_of_one_kind_gets_the_sweep_figures(self):
+        for name in SWEEP:
+            with open(os.path.join(self.sweep_out, "figures", name + ".png"), "rb") as f:
+                self.assertEqual(f.read(8), PNG_SIGNATURE, name)
+        self.assertNotIn('class="error"', self.sweep_html)
+
+    def test_files_without_a_swept_parameter_are_no_sweep(self):
+        out = os.path.join(self.tmp, "nokey")
+        run("report", self.images, self.narrow, "--out", out, "--quiet")
+        with open(os.path.join(out, "index.html"), encoding="utf-8") as f:
+            html = f.read()
+        self.assertIn("no sweep figures: 2 files but no swept parameter", html)
+        self.assertEqual(glob.glob(os.path.join(out, "figures", "sweep_*")), [])
+
+    def test_sweep_values_come_from_the_metadata(self):
+        got = self.sweep_table(self.sweep_html)
         # The generator's truth for the frames; the dumps file's own attribute for the dumps.
         with open(os.path.join(SAMPLES, "frames", "truth.json")) as f:
             self.assertEqual(json.load(f)["geometry"]["box_width_mm"], 200)
@@ -200,9 +233,17 @@ class ReportEndToEnd(unittest.TestCase):
         self.assertIn("truth.json", got["images.h5"][1])
         self.assertEqual(got["narrow.h5"][0], "100")
         self.assertIn("truth.json", got["narrow.h5"][1])
+        # A dumps file's own attribute (a sweep of the dumps result and a copy of it).
         import h5py
         with h5py.File(self.dumps, "r") as f:
             width = float(f["interface"].attrs["box_width_mm"])
+        copy = os.path.join(self.tmp, "dumps_copy.h5")
+        shutil.copy(self.dumps, copy)
+        out = os.path.join(self.tmp, "dumps_sweep")
+        run("report", self.dumps, copy, "--out", out, "--sweep-key", "box_width_mm",
+            "--sweep-label", "box width (mm)", "--quiet")
+        with open(os.path.join(out, "index.html"), encoding="utf-8") as f:
+            got = self.sweep_table(f.read())
         self.assertEqual(got["dumps.h5"][0], g4(width))
         self.assertIn("/interface@box_width_mm", got["dumps.h5"][1])
 

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "fingering/core/error.hpp"
+#include "fingering/core/units.hpp"
 
 namespace fingering::coarsegrain {
 
@@ -14,7 +15,7 @@ namespace {
 std::string mm(double v_m) {
   std::ostringstream os;
   os.precision(6);
-  os << v_m * 1e3 << " mm";
+  os << units::m_to_mm(v_m) << " mm";
   return os.str();
 }
 

@@ -12,6 +12,7 @@
 
 #include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
+#include "fingering/core/units.hpp"
 #include "fingering/particles/id_index.hpp"
 #include "kernel_impl.hpp"
 
@@ -29,7 +30,7 @@ std::string fmt(double v) {
   return os.str();
 }
 
-std::string mm(double v_m) { return fmt(v_m * 1e3) + " mm"; }
+std::string mm(double v_m) { return fmt(units::m_to_mm(v_m)) + " mm"; }
 
 std::string where(const std::string& source, const char* fallback) {
   return source.empty() ? std::string(fallback) : source;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "fingering/core/error.hpp"
+#include "fingering/testing/input_error.hpp"
 #include "test_util.hpp"
 
 namespace fingering::coarsegrain {
@@ -44,7 +45,7 @@ TEST(Analysis, BulkSolidFractionOfAPartlyFilledBox) {
   EXPECT_NEAR(bulk1.free_surface_m, bulk.free_surface_m, 1e-6);
   // Margins that leave nothing are an error, not a NaN.
   b.surface_margin_m = 40e-3;
-  EXPECT_THROW(solid_fraction_bulk(f, b), InputError);
+  EXPECT_INPUT_ERROR(solid_fraction_bulk(f, b), "?");
 }
 
 TEST(Analysis, ProfilesNeedAZAxis) {
@@ -60,7 +61,7 @@ TEST(Analysis, ProfilesNeedAZAxis) {
     EXPECT_STREQ(e.what(),
                  "height profile: needs a grid with a z axis (z, xz, yz or xyz), got 'x'");
   }
-  EXPECT_THROW(solid_fraction_bulk(f), InputError);
+  EXPECT_INPUT_ERROR(solid_fraction_bulk(f), "?");
 }
 
 TEST(Analysis, PressureAtHeightInterpolatesAndAverages) {

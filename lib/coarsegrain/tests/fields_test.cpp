@@ -8,6 +8,7 @@
 
 #include "fingering/coarsegrain/coarse_grain.hpp"
 #include "fingering/core/error.hpp"
+#include "fingering/testing/input_error.hpp"
 #include "test_util.hpp"
 
 namespace fingering::coarsegrain {
@@ -360,11 +361,11 @@ TEST(Fields, TimeAverageIsTheMeanOfTheFields) {
   c.box.hi[2] += 1e-3;
   TimeAverage t;
   t.add(fa);
-  EXPECT_THROW(t.add(coarse_grain(c, nullptr, o)), InputError);
+  EXPECT_INPUT_ERROR(t.add(coarse_grain(c, nullptr, o)), "?");
   o.grid.region = a.box;
   t.add(coarse_grain(c, nullptr, o));
   EXPECT_EQ(t.count(), 2u);
-  EXPECT_THROW(TimeAverage{}.result(), InputError);
+  EXPECT_INPUT_ERROR(TimeAverage{}.result(), "?");
 }
 
 TEST(Fields, GridOptions) {
@@ -393,8 +394,8 @@ TEST(Fields, GridOptions) {
   }
   go.cells = {0, 1, 1};
   go.spacing_m = {0, 0, 0};
-  EXPECT_THROW(make_grid(go, box), InputError);
-  EXPECT_THROW(make_grid(GridOptions{}, particles::Box{}), InputError);  // empty box
+  EXPECT_INPUT_ERROR(make_grid(go, box), "?");
+  EXPECT_INPUT_ERROR(make_grid(GridOptions{}, particles::Box{}), "?");  // empty box
 }
 
 TEST(Fields, BadSnapshotsNameTheirSource) {
@@ -420,10 +421,10 @@ TEST(Fields, BadSnapshotsNameTheirSource) {
   }
   Options o;
   o.threads = 0;
-  EXPECT_THROW(coarse_grain(test::simple_cubic(2, 2, 2, 1e-3, 2500.0), nullptr, o), InputError);
+  EXPECT_INPUT_ERROR(coarse_grain(test::simple_cubic(2, 2, 2, 1e-3, 2500.0), nullptr, o), "?");
   o = Options{};
   o.width_m = -1.0;
-  EXPECT_THROW(coarse_grain(test::simple_cubic(2, 2, 2, 1e-3, 2500.0), nullptr, o), InputError);
+  EXPECT_INPUT_ERROR(coarse_grain(test::simple_cubic(2, 2, 2, 1e-3, 2500.0), nullptr, o), "?");
 }
 
 }  // namespace

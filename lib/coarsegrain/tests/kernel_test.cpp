@@ -9,6 +9,7 @@
 #include <string>
 
 #include "fingering/core/error.hpp"
+#include "fingering/testing/input_error.hpp"
 
 namespace fingering::coarsegrain {
 namespace {
@@ -144,8 +145,8 @@ TEST(Kernel, BadInputNamesWhatWasExpected) {
     EXPECT_STREQ(e.what(),
                  "--kernel: expected a kernel name (heaviside, gaussian or lucy), got 'box'");
   }
-  EXPECT_THROW(Kernel(KernelType::kGaussian, 0.0), InputError);
-  EXPECT_THROW(Kernel(KernelType::kGaussian, std::nan("")), InputError);
+  EXPECT_INPUT_ERROR(Kernel(KernelType::kGaussian, 0.0), "?");
+  EXPECT_INPUT_ERROR(Kernel(KernelType::kGaussian, std::nan("")), "?");
 }
 
 }  // namespace

@@ -75,10 +75,14 @@ void remove_temp_files_on_signal() {
   }
 }
 
-void check_can_write(const std::filesystem::path& target, bool force, const std::string& flag) {
+void check_can_write(const std::filesystem::path& target,
+                     bool force,
+                     const std::string& flag,
+                     const std::string& force_name) {
   std::error_code ec;
   if (std::filesystem::exists(target, ec) && !force) {
-    throw InputError(flag + ": '" + target.string() + "' exists; pass --force to overwrite it");
+    throw InputError(flag + ": '" + target.string() + "' exists; pass " + force_name +
+                     " to overwrite it");
   }
   const auto parent = target.has_parent_path() ? target.parent_path() : ".";
   if (!std::filesystem::is_directory(parent, ec)) {

@@ -77,8 +77,10 @@ TEST(AtomicFile, NothingLeftBehindWithoutCommit) {
   std::string s;
   in >> s;
   EXPECT_EQ(s, "whole");
-  EXPECT_INPUT_ERROR(check_can_write(target, false, "--out"),
+  EXPECT_INPUT_ERROR(check_can_write(target, false, "--out", "--force"),
                      "--out: '" + target.string() + "' exists; pass --force to overwrite it");
+  EXPECT_INPUT_ERROR(check_can_write(target, false, "output"),
+                     "output: '" + target.string() + "' exists; pass force to overwrite it");
   EXPECT_NO_THROW(check_can_write(target, true, "--out"));
   EXPECT_INPUT_ERROR(check_can_write(dir / "missing" / "x.h5", true, "--out"),
                      "--out: folder '" + (dir / "missing").string() + "' does not exist");

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "fingering/core/error.hpp"
+#include "fingering/core/units.hpp"
 #include "fingering/theory/dispersion.hpp"
 #include "fingering/theory/viscosity.hpp"
 
@@ -172,7 +173,7 @@ InterfaceAnalysis analyse_interfaces(const InterfaceHistory& h, const AnalysisOp
                   th.eq8_n_at_kc_eta_from_lambda_per_s,
                   kc.n_per_s,
                   kc.n_stderr_per_s,
-                  kc.k_per_m * 1e-3,
+                  units::per_m_to_per_mm(kc.k_per_m),
                   th.eq8_peak_at_kc_n_max_per_s,
                   th.g_eff_to_match_m_s2);
     th.puzzle = buf;

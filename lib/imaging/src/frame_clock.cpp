@@ -27,10 +27,10 @@ std::string number_text(double v) {
 
 }  // namespace
 
-FrameClock FrameClock::from_fps(double fps) {
+FrameClock FrameClock::from_fps(double fps, const std::string& what) {
   // High-speed cameras reach ~1e6 frames/s; beyond that a value is a typo (--fps 1e308 was
   // accepted and analysed, with every frame at t = 0).
-  require_in_range(fps, Range::above(0.0, 1e6), "--fps", "a camera frame rate", "frames/s");
+  require_in_range(fps, Range::above(0.0, 1e6), what, "a camera frame rate", "frames/s");
   FrameClock clock;
   clock.fps_ = fps;
   return clock;

@@ -53,12 +53,11 @@ std::string depth_text(int depth) {
   }
 }
 
-// Selection checks name the CLI flags: the selection only ever comes from --start/--stop/--step.
 void check_selection(const FrameSelection& sel) {
-  if (sel.step == 0) throw InputError("--step: expected an integer >= 1, got 0");
+  if (sel.step == 0) throw InputError(sel.names.step + ": expected an integer >= 1, got 0");
   if (sel.stop <= sel.start) {
-    throw InputError("--stop " + std::to_string(sel.stop) + ": must be greater than --start " +
-                     std::to_string(sel.start));
+    throw InputError(sel.names.stop + " " + std::to_string(sel.stop) + ": must be greater than " +
+                     sel.names.start + " " + std::to_string(sel.start));
   }
 }
 
@@ -231,9 +230,10 @@ FolderSource::FolderSource(const std::filesystem::path& folder, const FrameSelec
     : files_(list_frame_files(folder)) {
   check_selection(selection);
   if (selection.start >= files_.size()) {
-    throw InputError("--start " + std::to_string(selection.start) + ": the folder '" +
-                     folder.string() + "' has only " + std::to_string(files_.size()) +
-                     " frames (indices 0.." + std::to_string(files_.size() - 1) + ")");
+    throw InputError(selection.names.start + " " + std::to_string(selection.start) +
+                     ": the folder '" + folder.string() + "' has only " +
+                     std::to_string(files_.size()) + " frames (indices 0.." +
+                     std::to_string(files_.size() - 1) + ")");
   }
   const std::size_t stop = std::min(selection.stop, files_.size());
   for (std::size_t i = selection.start; i < stop; i += selection.step) selected_.push_back(i);
@@ -316,9 +316,9 @@ bool VideoReader::next(cv::Mat& grey, std::size_t& index) {
       throw InputError(path_.string() + ": cannot decode video frame 0" + why);
     }
     if (returned_ == 0) {
-      throw InputError("--start " + std::to_string(selection_.start) + ": the video '" +
-                       path_.string() + "' has only " + std::to_string(position_) + " frames" +
-                       why);
+      throw InputError(selection_.names.start + " " + std::to_string(selection_.start) +
+                       ": the video '" + path_.string() + "' has only " +
+                       std::to_string(position_) + " frames" + why);
     }
     // FFmpeg derives the count from the duration for some containers, which can round by one.
     const bool short_of_header = header_count_ > 0 && position_ + 1 < header_count_;
@@ -327,8 +327,9 @@ bool VideoReader::next(cv::Mat& grey, std::size_t& index) {
         throw InputError(path_.string() + ": decoding stopped at frame " +
                          std::to_string(position_) + " of the " + std::to_string(header_count_) +
                          " frames the container's header gives (truncated or corrupt video" +
-                         (chatter.empty() ? "" : ": " + chatter) + "; --skip-bad analyses the " +
-                         std::to_string(position_) + " frames before it)");
+                         (chatter.empty() ? "" : ": " + chatter) + "; " +
+                         options_.allow_short_name + " analyses the " + std::to_string(position_) +
+                         " frames before it)");
       }
       truncated_at_ = position_;
     }

@@ -8,6 +8,8 @@
 #include <random>
 
 #include "fingering/core/error.hpp"
+#include "fingering/core/parse.hpp"
+#include "fingering/core/units.hpp"
 
 namespace fingering::imaging {
 namespace {
@@ -79,27 +81,74 @@ std::vector<SynthMode> paper_like_modes(
   return modes;
 }
 
+std::vector<SynthMode> parse_modes(const std::string& text,
+                                   std::uint64_t seed,
+                                   const std::string& what_flag) {
+  std::vector<SynthMode> modes;
+  std::mt19937_64 rng(seed ^ 0x51ed270b27f3a9c5ull);
+  std::uniform_real_distribution<double> phase(0.0, 2.0 * units::kPi);
+  std::size_t start = 0;
+  std::size_t index = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = text.find(',', start);
+    const std::string entry =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    ++index;
+    const std::string what = what_flag + " entry " + std::to_string(index);
+    std::vector<std::string> parts;
+    std::size_t p = 0;
+    while (true) {
+      const std::size_t colon = entry.find(':', p);
+      parts.push_back(entry.substr(p, colon == std::string::npos ? std::string::npos : colon - p));
+      if (colon == std::string::npos) break;
+      p = colon + 1;
+    }
+    if (parts.size() != 4 && parts.size() != 5) {
+      throw InputError(what + ": expected m:n:A0_mm:plateau_mm[:phase_rad], got '" + entry + "'");
+    }
+    SynthMode m;
+    // "w5": side-wall mode cos(5 pi x / L), k = 5 / (2L).
+    std::string mtext = parts[0];
+    if (!mtext.empty() && (mtext[0] == 'w' || mtext[0] == 'W')) {
+      m.wall = true;
+      mtext = mtext.substr(1);
+    }
+    m.m = parse_double(mtext, what + " (m)");
+    m.n_per_s = parse_double(parts[1], what + " (n)");
+    m.a0_m = units::mm_to_m(parse_double(parts[2], what + " (A0_mm)"));
+    m.plateau_m = units::mm_to_m(parse_double(parts[3], what + " (plateau_mm)"));
+    const double drawn = phase(rng);  // drawn always, so later entries do not depend on this one
+    m.phase_rad = parts.size() == 5 ? parse_double(parts[4], what + " (phase_rad)") : drawn;
+    modes.push_back(m);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return modes;
+}
+
 void validate(const SynthOptions& o) {
+  const SynthOptions::Names& n = o.names;
   if (o.width_px < 16 || o.width_px > 20000) {
-    throw InputError("--width-px: expected 16..20000, got " + std::to_string(o.width_px));
+    throw InputError(n.width_px + ": expected 16..20000, got " + std::to_string(o.width_px));
   }
   if (o.height_px < 16 || o.height_px > 20000) {
-    throw InputError("--height-px: expected 16..20000, got " + std::to_string(o.height_px));
+    throw InputError(n.height_px + ": expected 16..20000, got " + std::to_string(o.height_px));
   }
   if (!(o.px_per_m > 0.0) || !std::isfinite(o.px_per_m)) {
-    throw InputError("--px-per-mm: expected a positive number, got " + num(o.px_per_m * 1e-3));
+    throw InputError(n.px_per_m + ": expected a positive number of pixels per length");
   }
   if (o.wall_px < 0 || o.width_px - 2 * o.wall_px < 8) {
-    throw InputError("--wall-px " + std::to_string(o.wall_px) + ": leaves fewer than 8 px of box");
+    throw InputError(n.wall_px + " " + std::to_string(o.wall_px) +
+                     ": leaves fewer than 8 px of box");
   }
   if (o.frames < 1 || o.frames > 1000000) {
-    throw InputError("--frames: expected 1..1000000, got " + std::to_string(o.frames));
+    throw InputError(n.frames + ": expected 1..1000000, got " + std::to_string(o.frames));
   }
   if (!(o.fps > 0.0) || !std::isfinite(o.fps)) {
-    throw InputError("--fps: expected a positive number, got " + num(o.fps));
+    throw InputError(n.fps + ": expected a positive number, got " + num(o.fps));
   }
   if (o.bit_depth != 8 && o.bit_depth != 16) {
-    throw InputError("--bit-depth: expected 8 or 16, got " + std::to_string(o.bit_depth));
+    throw InputError(n.bit_depth + ": expected 8 or 16, got " + std::to_string(o.bit_depth));
   }
   const double d_min = std::min(o.d_heavy_m, o.d_light_m) * o.px_per_m;
   if (!(o.d_heavy_m > 0.0) || !(o.d_light_m > 0.0) || d_min < 1.0) {
@@ -108,7 +157,7 @@ void validate(const SynthOptions& o) {
                      " px)");
   }
   if (std::max(o.d_heavy_m, o.d_light_m) * o.px_per_m > 0.25 * o.height_px) {
-    throw InputError("particle diameters must be below a quarter of --height-px");
+    throw InputError("particle diameters must be below a quarter of " + n.height_px);
   }
   if (!(o.spacing > 0.3 && o.spacing <= 2.0) || !(o.jitter >= 0.0 && o.jitter <= 0.5) ||
       !(o.polydispersity >= 0.0 && o.polydispersity < 0.5)) {
@@ -120,32 +169,32 @@ void validate(const SynthOptions& o) {
     throw InputError("noise and highlights must be >= 0");
   }
   if (!(o.fluct_rms_m >= 0.0) || !std::isfinite(o.fluct_rms_m)) {
-    throw InputError("--fluct-mm: expected an rms >= 0 mm");
+    throw InputError(n.fluct_rms + ": expected an rms >= 0");
   }
   if (!(o.fluct_tau_s >= 0.0) || !std::isfinite(o.fluct_tau_s)) {
-    throw InputError("--fluct-tau-s: expected a correlation time >= 0 s");
+    throw InputError(n.fluct_tau + ": expected a correlation time >= 0 s");
   }
   if (o.fluct_modes < 1 || o.fluct_modes > 10000) {
-    throw InputError("--fluct-modes: expected 1..10000, got " + std::to_string(o.fluct_modes));
+    throw InputError(n.fluct_modes + ": expected 1..10000, got " + std::to_string(o.fluct_modes));
   }
-  if (o.modes.empty()) throw InputError("--modes: expected at least one mode");
+  if (o.modes.empty()) throw InputError(n.modes + ": expected at least one mode");
   for (std::size_t i = 0; i < o.modes.size(); ++i) {
     const SynthMode& m = o.modes[i];
-    const std::string where = "--modes entry " + std::to_string(i + 1);
+    const std::string where = n.modes + " entry " + std::to_string(i + 1);
     if (!(m.m > 0.0) || !std::isfinite(m.m)) {
       throw InputError(where + ": mode number must be > 0, got " + num(m.m));
     }
     if (!std::isfinite(m.n_per_s)) throw InputError(where + ": growth rate must be finite");
     if (!(m.a0_m > 0.0) || !std::isfinite(m.a0_m)) {
-      throw InputError(where + ": A0 must be > 0 mm, got " + num(m.a0_m * 1e3));
+      throw InputError(where + ": A0 must be > 0, got " + num(m.a0_m) + " m");
     }
     if (!(m.plateau_m > 0.0) || !std::isfinite(m.plateau_m)) {
-      throw InputError(where + ": plateau must be > 0 mm, got " + num(m.plateau_m * 1e3));
+      throw InputError(where + ": plateau must be > 0, got " + num(m.plateau_m) + " m");
     }
     if (!std::isfinite(m.phase_rad)) throw InputError(where + ": phase must be finite");
   }
   if (o.z0_m >= 0.0 && o.z0_m * o.px_per_m > o.height_px) {
-    throw InputError("--z0-mm: the mean interface height lies above the frame");
+    throw InputError(n.z0 + ": the mean interface height lies above the frame");
   }
 }
 

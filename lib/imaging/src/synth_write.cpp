@@ -19,18 +19,19 @@
 namespace fingering::imaging {
 namespace {
 
-std::string extension(const std::string& format) {
+std::string extension(const std::string& format, const std::string& what = "format") {
   if (format == "png") return ".png";
   if (format == "tiff") return ".tiff";
   if (format == "jpg") return ".jpg";
   if (format == "bmp") return ".bmp";
-  throw InputError("--format: expected png, tiff, jpg or bmp, got '" + format + "'");
+  throw InputError(what + ": expected png, tiff, jpg or bmp, got '" + format + "'");
 }
 
-void check_format(const SynthOptions& o, const std::string& format) {
-  extension(format);
+void check_format(const SynthOptions& o, const SynthWriteOptions& w) {
+  const std::string& format = w.format;
+  extension(format, w.names.format);
   if (o.bit_depth == 16 && format != "png" && format != "tiff") {
-    throw InputError("--bit-depth 16: --format " + format +
+    throw InputError(w.names.bit_depth + " 16: " + w.names.format + " " + format +
                      " holds 8-bit images only (use png or tiff)");
   }
 }
@@ -46,11 +47,12 @@ bool is_our_file(const std::filesystem::path& p) {
   return name == "truth.json" || (name.rfind("frame_", 0) == 0 && is_image_file(p));
 }
 
-void prepare_folder(const std::filesystem::path& folder, bool force) {
+void prepare_folder(const std::filesystem::path& folder, const SynthWriteOptions& w) {
+  const std::string out = w.names.out + " " + folder.string();
   std::error_code ec;
   if (std::filesystem::exists(folder, ec)) {
     if (!std::filesystem::is_directory(folder, ec)) {
-      throw InputError("--out " + folder.string() + ": exists and is not a folder");
+      throw InputError(out + ": exists and is not a folder");
     }
     bool empty = true;
     for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
@@ -58,9 +60,8 @@ void prepare_folder(const std::filesystem::path& folder, bool force) {
       empty = false;
       break;
     }
-    if (!empty && !force) {
-      throw InputError("--out " + folder.string() +
-                       ": folder is not empty; pass --force to write into it");
+    if (!empty && !w.force) {
+      throw InputError(out + ": folder is not empty (" + w.names.force + " writes into it)");
     }
     if (!empty) {
       // Stale frames from a longer earlier run would join a later analysis of this folder, so
@@ -75,11 +76,10 @@ void prepare_folder(const std::filesystem::path& folder, bool force) {
   }
   const auto parent = folder.has_parent_path() ? folder.parent_path() : ".";
   if (!std::filesystem::is_directory(parent, ec)) {
-    throw InputError("--out " + folder.string() + ": parent folder '" + parent.string() +
-                     "' does not exist");
+    throw InputError(out + ": parent folder '" + parent.string() + "' does not exist");
   }
   if (!std::filesystem::create_directory(folder, ec) || ec) {
-    throw InputError("--out " + folder.string() + ": cannot create folder (" + ec.message() + ")");
+    throw InputError(out + ": cannot create folder (" + ec.message() + ")");
   }
 }
 
@@ -196,8 +196,8 @@ void write_synth_frames(const SynthOptions& o,
                         const SynthWriteOptions& w,
                         Progress* progress) {
   validate(o);
-  check_format(o, w.format);
-  prepare_folder(folder, w.force);
+  check_format(o, w);
+  prepare_folder(folder, w);
 
   unsigned threads = w.threads == 0 ? std::thread::hardware_concurrency() : w.threads;
   threads = std::clamp<unsigned>(

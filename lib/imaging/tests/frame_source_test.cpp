@@ -92,10 +92,14 @@ TEST_F(FolderTest, SelectionIndexesTheSortedList) {
   EXPECT_EQ(FolderSource(dir_, {.start = 8}).size(), 2u);
 
   EXPECT_EQ(error_of([&] { FolderSource(dir_, {.start = 10}); }),
-            "--start 10: the folder '" + dir_.string() + "' has only 10 frames (indices 0..9)");
+            "start 10: the folder '" + dir_.string() + "' has only 10 frames (indices 0..9)");
   EXPECT_EQ(error_of([&] { FolderSource(dir_, {.step = 0}); }),
-            "--step: expected an integer >= 1, got 0");
+            "step: expected an integer >= 1, got 0");
   EXPECT_EQ(error_of([&] { FolderSource(dir_, {.start = 5, .stop = 5}); }),
+            "stop 5: must be greater than start 5");
+  // The caller names the bounds (the CLI passes its flags).
+  const FrameSelection named{.start = 5, .stop = 5, .names = {"--start", "--stop", "--step"}};
+  EXPECT_EQ(error_of([&] { FolderSource(dir_, named); }),
             "--stop 5: must be greater than --start 5");
 }
 
@@ -203,11 +207,11 @@ TEST_F(ClockTest, FpsClock) {
   EXPECT_FALSE(c.uses_timestamps());
   EXPECT_NO_THROW(c.require_frames(123));
   EXPECT_EQ(error_of([] { FrameClock::from_fps(0.0); }),
-            "--fps 0: expected a value in (0, 1e+06] frames/s (a camera frame rate)");
+            "fps 0: expected a value in (0, 1e+06] frames/s (a camera frame rate)");
   // Issue 10: 1e308 was accepted; inf is named with the flag.
-  EXPECT_EQ(error_of([] { FrameClock::from_fps(1e308); }),
+  EXPECT_EQ(error_of([] { FrameClock::from_fps(1e308, "--fps"); }),
             "--fps 1e+308: expected a value in (0, 1e+06] frames/s (a camera frame rate)");
-  EXPECT_EQ(error_of([] { FrameClock::from_fps(HUGE_VAL); }),
+  EXPECT_EQ(error_of([] { FrameClock::from_fps(HUGE_VAL, "--fps"); }),
             "--fps inf: expected a finite value in (0, 1e+06] frames/s (a camera frame rate)");
   EXPECT_NO_THROW(FrameClock::from_fps(1e6));
 }
@@ -279,7 +283,7 @@ TEST_F(VideoTest, SequentialReadWithSelection) {
 
   VideoReader past(file, {.start = 50});
   EXPECT_EQ(error_of([&] { past.next(g, index); }),
-            "--start 50: the video '" + file.string() + "' has only 10 frames");
+            "start 50: the video '" + file.string() + "' has only 10 frames");
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "fingering/core/error.hpp"
 #include "fingering/imaging/frame_source.hpp"
 #include "fingering/imaging/interface.hpp"
+#include "fingering/testing/input_error.hpp"
 
 namespace fingering::imaging {
 namespace {
@@ -363,7 +364,7 @@ TEST_F(SynthFiles, RefusesNonEmptyFolderWithoutForce) {
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "--out " + dir_.string() + ": folder is not empty; pass --force to write into it");
+              "output folder " + dir_.string() + ": folder is not empty (force writes into it)");
   }
   // --force removes stale frames of a longer earlier run, and only our files.
   o.frames = 5;
@@ -390,10 +391,13 @@ TEST_F(SynthFiles, FormatsAndBitDepths) {
   EXPECT_EQ(cv::countNonZero(src.read(1) != render_frame(o, 1)), 0);
   w.format = "jpg";
   w.force = true;
-  EXPECT_THROW(write_synth_frames(o, dir_, w, nullptr), InputError);  // JPEG is 8-bit
+  EXPECT_INPUT_ERROR(
+      write_synth_frames(o, dir_, w, nullptr),
+      "bit_depth 16: format jpg holds 8-bit images only (use png or tiff)");  // JPEG is 8-bit
   w.format = "gif";
   o.bit_depth = 8;
-  EXPECT_THROW(write_synth_frames(o, dir_, w, nullptr), InputError);
+  EXPECT_INPUT_ERROR(write_synth_frames(o, dir_, w, nullptr),
+                     "format: expected png, tiff, jpg or bmp, got 'gif'");
   w.format = "bmp";
   write_synth_frames(o, dir_, w, nullptr);
   EXPECT_EQ(FolderSource(dir_).path(0).extension(), ".bmp");
@@ -402,18 +406,39 @@ TEST_F(SynthFiles, FormatsAndBitDepths) {
 TEST(SynthValidate, BadOptionsAreNamed) {
   SynthOptions o = small_options();
   o.frames = 0;
-  EXPECT_THROW(validate(o), InputError);
+  EXPECT_INPUT_ERROR(validate(o), "frames: expected 1..1000000, got 0");
   o = small_options();
   o.modes[1].plateau_m = 0.0;
   try {
     validate(o);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "--modes entry 2: plateau must be > 0 mm, got 0");
+    EXPECT_EQ(std::string(e.what()), "modes entry 2: plateau must be > 0, got 0 m");
   }
   o = small_options();
   o.bit_depth = 12;
-  EXPECT_THROW(validate(o), InputError);
+  EXPECT_INPUT_ERROR(validate(o), "bit_depth: expected 8 or 16, got 12");
+}
+
+TEST(SynthModes, ParsesTheModeList) {
+  const auto modes = parse_modes("3:1.7:0.9:0.15:0.5,w5:1.2:2:0.3", 7);
+  ASSERT_EQ(modes.size(), 2u);
+  EXPECT_EQ(modes[0].m, 3.0);
+  EXPECT_FALSE(modes[0].wall);
+  EXPECT_EQ(modes[0].n_per_s, 1.7);
+  EXPECT_DOUBLE_EQ(modes[0].a0_m, 0.9e-3);
+  EXPECT_DOUBLE_EQ(modes[0].plateau_m, 0.15e-3);
+  EXPECT_EQ(modes[0].phase_rad, 0.5);
+  EXPECT_TRUE(modes[1].wall);
+  EXPECT_EQ(modes[1].m, 5.0);
+  EXPECT_DOUBLE_EQ(modes[1].a0_m, 2e-3);
+  // A drawn phase depends on the seed and the entry's position only.
+  const auto other = parse_modes("3:1.7:0.9:0.15,w5:1.2:2:0.3", 7);
+  EXPECT_EQ(other[1].phase_rad, modes[1].phase_rad);
+  EXPECT_NE(parse_modes("w5:1.2:2:0.3", 8)[0].phase_rad,
+            parse_modes("w5:1.2:2:0.3", 7)[0].phase_rad);
+  EXPECT_INPUT_ERROR(parse_modes("3:1.7:0.9:0.15,1:2", 1, "--modes"),
+                     "--modes entry 2: expected m:n:A0_mm:plateau_mm[:phase_rad], got '1:2'");
 }
 
 }  // namespace

@@ -19,23 +19,23 @@ static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double),
               "positions are written through a double* with stride 3");
 
 enum class Field : std::uint8_t {
-  skip,
-  id,
-  type,
-  pos,         // x y z or xu yu zu
-  scaled_pos,  // xs ys zs or xsu ysu zsu: fractions of the box
-  vel,
-  force,
-  omega,
-  radius,
-  diameter,
-  mass,
-  density,
-  time,
+  kSkip,
+  kId,
+  kType,
+  kPos,        // x y z or xu yu zu
+  kScaledPos,  // xs ys zs or xsu ysu zsu: fractions of the box
+  kVel,
+  kForce,
+  kOmega,
+  kRadius,
+  kDiameter,
+  kMass,
+  kDensity,
+  kTime,
 };
 
 struct Column {
-  Field field = Field::skip;
+  Field field = Field::kSkip;
   int axis = 0;
   double scale = 1.0;  // dump unit -> SI
 };
@@ -78,9 +78,9 @@ Plan make_plan(const std::vector<std::string>& names,
 
   const int id = find("id");
   if (id < 0) fail("ITEM: ATOMS has no 'id' column (needed to match particles and contacts)");
-  set(id, Field::id, 0, 1.0);
+  set(id, Field::kId, 0, 1.0);
   const int type = find("type");
-  set(type, Field::type, 0, 1.0);
+  set(type, Field::kType, 0, 1.0);
   plan.type = type >= 0;
 
   for (const char a : {'x', 'y', 'z'}) {
@@ -90,17 +90,17 @@ Plan make_plan(const std::vector<std::string>& names,
     const int plain = find(s), unwrapped = find(s + "u"), scaled = find(s + "s"),
               scaled_u = find(s + "su");
     if (plain >= 0) {
-      set(plain, Field::pos, ax, L);
-      plan.position_kind[static_cast<std::size_t>(ax)] = Field::pos;
+      set(plain, Field::kPos, ax, L);
+      plan.position_kind[static_cast<std::size_t>(ax)] = Field::kPos;
     } else if (unwrapped >= 0) {
-      set(unwrapped, Field::pos, ax, L);
-      plan.position_kind[static_cast<std::size_t>(ax)] = Field::pos;
+      set(unwrapped, Field::kPos, ax, L);
+      plan.position_kind[static_cast<std::size_t>(ax)] = Field::kPos;
     } else if (scaled >= 0) {
-      set(scaled, Field::scaled_pos, ax, 1.0);
-      plan.position_kind[static_cast<std::size_t>(ax)] = Field::scaled_pos;
+      set(scaled, Field::kScaledPos, ax, 1.0);
+      plan.position_kind[static_cast<std::size_t>(ax)] = Field::kScaledPos;
     } else if (scaled_u >= 0) {
-      set(scaled_u, Field::scaled_pos, ax, 1.0);
-      plan.position_kind[static_cast<std::size_t>(ax)] = Field::scaled_pos;
+      set(scaled_u, Field::kScaledPos, ax, 1.0);
+      plan.position_kind[static_cast<std::size_t>(ax)] = Field::kScaledPos;
     } else {
       fail("ITEM: ATOMS has no position column for " + s + " (expected " + s + ", " + s + "u, " +
            s + "s or " + s + "su)");
@@ -123,24 +123,24 @@ Plan make_plan(const std::vector<std::string>& names,
     for (int ax = 0; ax < 3; ++ax) set(c[static_cast<std::size_t>(ax)], f, ax, scale);
     return lack.empty();
   };
-  plan.velocity = vector_group("v", Field::vel, L / T, "velocity");
-  plan.force = vector_group("f", Field::force, M * L / (T * T), "force");
-  plan.omega = vector_group("omega", Field::omega, 1.0 / T, "angular velocity");
+  plan.velocity = vector_group("v", Field::kVel, L / T, "velocity");
+  plan.force = vector_group("f", Field::kForce, M * L / (T * T), "force");
+  plan.omega = vector_group("omega", Field::kOmega, 1.0 / T, "angular velocity");
 
   const int radius = find("radius"), diameter = find("diameter");
   if (radius >= 0) {
-    set(radius, Field::radius, 0, L);
+    set(radius, Field::kRadius, 0, L);
   } else if (diameter >= 0) {
-    set(diameter, Field::diameter, 0, 0.5 * L);
+    set(diameter, Field::kDiameter, 0, 0.5 * L);
   }
   plan.radius = radius >= 0 || diameter >= 0;
   const int mass = find("mass"), density = find("density");
-  set(mass, Field::mass, 0, M);
-  set(density, Field::density, 0, M / (L * L * L));
+  set(mass, Field::kMass, 0, M);
+  set(density, Field::kDensity, 0, M / (L * L * L));
   plan.mass = mass >= 0 || (density >= 0 && plan.radius);
   plan.density = density >= 0;
   const int time = find("time");
-  set(time, Field::time, 0, T);
+  set(time, Field::kTime, 0, T);
   plan.time = time >= 0;
   return plan;
 }
@@ -191,9 +191,9 @@ bool DumpCustomReader::Impl::next(Snapshot& s) {
 
   // What to do with each column: where a real value goes (base pointer, stride 3 for vector
   // components), its unit scale, and which checks apply. Kept in one flat array for the hot loop.
-  enum class Op : std::uint8_t { skip, id, type, real, positive, time };
+  enum class Op : std::uint8_t { kSkip, kId, kType, kReal, kPositive, kTime };
   struct Dest {
-    Op op = Op::skip;
+    Op op = Op::kSkip;
     double* base = nullptr;
     std::size_t stride = 1;
     double scale = 1.0;
@@ -209,49 +209,49 @@ bool DumpCustomReader::Impl::next(Snapshot& s) {
     const auto ax = static_cast<std::size_t>(col.axis);
     Dest& d = dest[c];
     d.scale = col.scale;
-    d.op = Op::real;
+    d.op = Op::kReal;
     switch (col.field) {
-      case Field::skip:
-        d.op = Op::skip;
+      case Field::kSkip:
+        d.op = Op::kSkip;
         break;
-      case Field::id:
-        d.op = Op::id;
+      case Field::kId:
+        d.op = Op::kId;
         break;
-      case Field::type:
-        d.op = Op::type;
+      case Field::kType:
+        d.op = Op::kType;
         break;
-      case Field::time:
-        d.op = Op::time;
+      case Field::kTime:
+        d.op = Op::kTime;
         break;
-      case Field::pos:
-      case Field::scaled_pos:
+      case Field::kPos:
+      case Field::kScaledPos:
         d.base = first(s.position_m, ax);
         d.stride = 3;
         break;
-      case Field::vel:
+      case Field::kVel:
         d.base = first(s.velocity_m_per_s, ax);
         d.stride = 3;
         break;
-      case Field::force:
+      case Field::kForce:
         d.base = first(s.force_n, ax);
         d.stride = 3;
         break;
-      case Field::omega:
+      case Field::kOmega:
         d.base = first(s.omega_rad_per_s, ax);
         d.stride = 3;
         break;
-      case Field::radius:
-      case Field::diameter:
+      case Field::kRadius:
+      case Field::kDiameter:
         d.base = s.radius_m.data();
-        d.op = Op::positive;
+        d.op = Op::kPositive;
         break;
-      case Field::mass:
+      case Field::kMass:
         d.base = s.mass_kg.data();
-        d.op = Op::positive;
+        d.op = Op::kPositive;
         break;
-      case Field::density:
+      case Field::kDensity:
         d.base = s.density_kg_per_m3.data();
-        d.op = Op::positive;
+        d.op = Op::kPositive;
         break;
     }
   }
@@ -309,11 +309,11 @@ bool DumpCustomReader::Impl::next(Snapshot& s) {
       }
       const Dest& d = dp[c];
       switch (d.op) {
-        case Op::skip:
+        case Op::kSkip:
           p = token_end(p, e);
           break;
-        case Op::id:
-        case Op::type: {
+        case Op::kId:
+        case Op::kType: {
           std::int64_t v = 0;
           auto [q, ec] = std::from_chars(p, e, v);
           if (ec == std::errc() && (q == e || blank(*q))) {
@@ -321,7 +321,7 @@ bool DumpCustomReader::Impl::next(Snapshot& s) {
           } else {
             p = slow_int(c, p, e, v);
           }
-          if (d.op == Op::id) {
+          if (d.op == Op::kId) {
             s.id[i] = v;
           } else {
             if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) {
@@ -340,9 +340,9 @@ bool DumpCustomReader::Impl::next(Snapshot& s) {
           } else {
             p = slow_real(c, p, e, v);
           }
-          if (d.op == Op::real) {
+          if (d.op == Op::kReal) {
             d.base[i * d.stride] = v * d.scale;
-          } else if (d.op == Op::positive) {
+          } else if (d.op == Op::kPositive) {
             if (!(v > 0.0)) {
               in.fail("column '" + plan.names[c] + "' must be > 0, got " +
                       detail::quote(std::string_view(t, static_cast<std::size_t>(p - t))));
@@ -368,7 +368,7 @@ bool DumpCustomReader::Impl::next(Snapshot& s) {
 
   // Scaled coordinates are fractions of the box.
   for (std::size_t ax = 0; ax < 3; ++ax) {
-    if (plan.position_kind[ax] != Field::scaled_pos) continue;
+    if (plan.position_kind[ax] != Field::kScaledPos) continue;
     const double lo = s.box.lo[static_cast<Eigen::Index>(ax)];
     const double len = s.box.size()[static_cast<Eigen::Index>(ax)];
     for (auto& x : s.position_m)
@@ -377,7 +377,7 @@ bool DumpCustomReader::Impl::next(Snapshot& s) {
   // Mass from density when the dump has no mass column (sphere volume).
   if (plan.mass && plan.density &&
       !std::count_if(plan.columns.begin(), plan.columns.end(), [](const Column& c) {
-        return c.field == Field::mass;
+        return c.field == Field::kMass;
       })) {
     for (std::size_t i = 0; i < n; ++i) {
       const double r = s.radius_m[i];

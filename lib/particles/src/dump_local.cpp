@@ -40,20 +40,20 @@ constexpr std::string_view kDefaults[] = {
     "pos", "vel", "id", "force", "torque", "history", "contactArea"};
 
 enum class Target : std::uint8_t {
-  skip,
-  id_i,
-  id_j,
-  periodic,
-  mesh,
-  particle,  // wall rows: the particle id
-  force,
-  pos_i,
-  pos_j,
-  contact_point,
+  kSkip,
+  kIdI,
+  kIdJ,
+  kPeriodic,
+  kMesh,
+  kParticle,  // wall rows: the kParticle id
+  kForce,
+  kPosI,
+  kPosJ,
+  kContactPoint,
 };
 
 struct Slot {
-  Target target = Target::skip;
+  Target target = Target::kSkip;
   int axis = 0;
 };
 
@@ -200,14 +200,14 @@ void DumpLocalReader::Impl::make_plan(const detail::DumpHeader& h) {
     plan[static_cast<std::size_t>(c)] = Slot{t, axis};
   };
   if (wall) {
-    need(L.id + 0, Target::mesh, 0, "mesh id");
-    need(L.id + 2, Target::particle, 0, "particle id");
+    need(L.id + 0, Target::kMesh, 0, "mesh id");
+    need(L.id + 2, Target::kParticle, 0, "particle id");
   } else {
-    need(L.id + 0, Target::id_i, 0, "id of particle i");
-    need(L.id + 1, Target::id_j, 0, "id of particle j");
-    need(L.id + 2, Target::periodic, 0, "periodic flag");
+    need(L.id + 0, Target::kIdI, 0, "id of particle i");
+    need(L.id + 1, Target::kIdJ, 0, "id of particle j");
+    need(L.id + 2, Target::kPeriodic, 0, "periodic flag");
   }
-  for (int a = 0; a < 3; ++a) need(L.force + a, Target::force, a, "force");
+  for (int a = 0; a < 3; ++a) need(L.force + a, Target::kForce, a, "force");
   // Positions are optional: used when all six columns were dumped, ignored when none were.
   int pos_present = 0;
   for (int k = 0; L.pos >= 0 && k < 6; ++k)
@@ -216,11 +216,11 @@ void DumpLocalReader::Impl::make_plan(const detail::DumpHeader& h) {
   if (pos_present > 0) {
     for (int a = 0; a < 3; ++a) {
       need(L.pos + a,
-           wall ? Target::contact_point : Target::pos_i,
+           wall ? Target::kContactPoint : Target::kPosI,
            a,
            wall ? "contact point" : "position of i");
       need(L.pos + 3 + a,
-           wall ? Target::pos_i : Target::pos_j,
+           wall ? Target::kPosI : Target::kPosJ,
            a,
            wall ? "particle position" : "position of j");
     }
@@ -274,15 +274,15 @@ bool DumpLocalReader::Impl::next(Contacts& out) {
       if (p == e) break;
       const char* const t = p;
       while (p < e && *p != ' ' && *p != '\t') ++p;
-      if (c < ncols && plan[c].target != Target::skip) {
+      if (c < ncols && plan[c].target != Target::kSkip) {
         const Slot& slot = plan[c];
         const std::string_view tok(t, static_cast<std::size_t>(p - t));
         switch (slot.target) {
-          case Target::id_i:
-          case Target::id_j:
-          case Target::particle:
-          case Target::mesh:
-          case Target::periodic: {
+          case Target::kIdI:
+          case Target::kIdJ:
+          case Target::kParticle:
+          case Target::kMesh:
+          case Target::kPeriodic: {
             std::int64_t v = 0;
             if (!detail::scan_int64(t, p, v)) {
               in.fail("column " + plan_names[c] + ": expected an integer id or flag, got " +
@@ -293,14 +293,14 @@ bool DumpLocalReader::Impl::next(Contacts& out) {
                       " was rounded by %g printing (ids >= 1e6); set a dump_modify format with "
                       "more digits for the id columns");
             }
-            if (slot.target == Target::id_i) out.id_i[i] = v;
-            if (slot.target == Target::id_j) out.id_j[i] = v;
-            if (slot.target == Target::particle) {
+            if (slot.target == Target::kIdI) out.id_i[i] = v;
+            if (slot.target == Target::kIdJ) out.id_j[i] = v;
+            if (slot.target == Target::kParticle) {
               out.id_i[i] = v;
               out.id_j[i] = Contacts::kWallId;
             }
-            if (slot.target == Target::mesh) out.wall_mesh_id[i] = static_cast<int>(v);
-            if (slot.target == Target::periodic) out.periodic[i] = v != 0 ? 1 : 0;
+            if (slot.target == Target::kMesh) out.wall_mesh_id[i] = static_cast<int>(v);
+            if (slot.target == Target::kPeriodic) out.periodic[i] = v != 0 ? 1 : 0;
             break;
           }
           default: {
@@ -312,10 +312,10 @@ bool DumpLocalReader::Impl::next(Contacts& out) {
               in.fail("column " + plan_names[c] + " is " + detail::quote(tok) + " (NaN or inf)");
             }
             const auto a = static_cast<Eigen::Index>(slot.axis);
-            if (slot.target == Target::force) out.force_on_i_n[i][a] = v * F;
-            if (slot.target == Target::pos_i) out.position_i_m[i][a] = v * L;
-            if (slot.target == Target::pos_j) out.position_j_m[i][a] = v * L;
-            if (slot.target == Target::contact_point) out.contact_point_m[i][a] = v * L;
+            if (slot.target == Target::kForce) out.force_on_i_n[i][a] = v * F;
+            if (slot.target == Target::kPosI) out.position_i_m[i][a] = v * L;
+            if (slot.target == Target::kPosJ) out.position_j_m[i][a] = v * L;
+            if (slot.target == Target::kContactPoint) out.contact_point_m[i][a] = v * L;
             break;
           }
         }

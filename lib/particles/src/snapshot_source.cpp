@@ -93,9 +93,8 @@ class FileSource final : public SnapshotSource {
   void open_file(const std::filesystem::path& path) {
     const ParticleFormat fmt = options_.format ? *options_.format : detect_format(path);
     if (fmt == ParticleFormat::kDumpLocal) {
-      throw InputError(
-          path.string() +
-          ": a dump local (contacts) file; pass it with --contacts or --wall-contacts");
+      throw InputError(path.string() + ": a dump local (contacts) file; pass it as " +
+                       options_.names.contacts + " or " + options_.names.wall_contacts);
     }
     if (fmt == ParticleFormat::kHdf5) {
       if (!pairs_.empty() || !walls_.empty()) {

@@ -12,6 +12,7 @@
 #include "fingering/particles/checks.hpp"
 #include "fingering/particles/dump_custom.hpp"
 #include "fingering/particles/dump_local.hpp"
+#include "fingering/testing/input_error.hpp"
 #include "test_util.hpp"
 
 namespace fingering::particles {
@@ -323,7 +324,7 @@ TEST(Vibrated, SnapshotsContactsAndMotion) {
     }
   }
   // Contacts of one step belong to that step's snapshot only.
-  EXPECT_THROW(check_contacts(pairs[0], snaps[0]), InputError);
+  EXPECT_INPUT_ERROR(check_contacts(pairs[0], snaps[0]), "?");
 }
 
 }  // namespace

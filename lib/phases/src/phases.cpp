@@ -215,7 +215,7 @@ ParticleInterface particle_interface(const particles::Snapshot& s,
       2.0 * sizeof(double) * nx_d * nz_d,
       default_memory_limit_bytes(),
       "the particle interface grid of " + num(nx_d) + " columns x " + num(nz_d) + " bins",
-      "pass a larger --column-mm or --bin-mm");
+      "use wider columns or taller bins");
   const auto nx = static_cast<std::size_t>(nx_d);
   const auto nz = static_cast<std::size_t>(nz_d);
   const double cdx = (x_hi - x_lo) / static_cast<double>(nx);

@@ -97,7 +97,7 @@ void write_analysis(const Group& root,
     std::vector<double> amp;
     amp.reserve(M * T);
     for (const auto& row : sp.amplitude_m) {
-      for (double v : row) amp.push_back(v * 1e3);
+      for (double v : row) amp.push_back(units::m_to_mm(v));
     }
     g.write("amplitude_mm", amp, M, T, "mm", "A(k, t), [mode, time]");
     g.write("mean_height_mm", scaled(a.mean_height_m, 1e3), "mm");
@@ -122,10 +122,10 @@ void write_analysis(const Group& root,
     std::vector<std::string> status, note;
     for (const auto& f : a.growth.modes) {
       const bool grew = f.status == ModeStatus::kGrew;
-      k.push_back(f.k_per_m * 1e-3);
+      k.push_back(units::per_m_to_per_mm(f.k_per_m));
       n.push_back(grew ? f.n_per_s : kNaN);
       ne.push_back(grew ? f.n_stderr_per_s : kNaN);
-      a0.push_back(grew ? f.a0_m * 1e3 : kNaN);
+      a0.push_back(grew ? units::m_to_mm(f.a0_m) : kNaN);
       t0.push_back(grew ? f.window_start_s : kNaN);
       t1.push_back(grew ? f.window_end_s : kNaN);
       onset.push_back(grew ? f.onset_s : kNaN);
@@ -136,8 +136,8 @@ void write_analysis(const Group& root,
       spread.push_back(grew ? f.window_spread_per_s : kNaN);
       onset_e.push_back(grew ? f.onset_stderr_s : kNaN);
       efolds.push_back(grew ? f.efolds : kNaN);
-      plateau_e.push_back(f.plateau_stderr_m * 1e3);
-      plateau.push_back(f.plateau_m * 1e3);
+      plateau_e.push_back(units::m_to_mm(f.plateau_stderr_m));
+      plateau.push_back(units::m_to_mm(f.plateau_m));
       pts.push_back(static_cast<std::int64_t>(f.window_points));
       status.push_back(growth::to_string(f.status));
       note.push_back(f.note);
@@ -186,7 +186,7 @@ void write_analysis(const Group& root,
       g.attr("linear_end_reason", a.growth.linear_end_reason);
       if (a.growth.nonlinear_mode_index) {
         g.attr("linear_end_mode_k_per_mm",
-               a.growth.modes[*a.growth.nonlinear_mode_index].k_per_m * 1e-3);
+               units::per_m_to_per_mm(a.growth.modes[*a.growth.nonlinear_mode_index].k_per_m));
       }
     }
     if (a.edge_end_s) g.attr("edge_end_s", *a.edge_end_s);
@@ -204,7 +204,7 @@ void write_analysis(const Group& root,
     g.attr("note", th.note.empty() ? th.fitted.note : th.note);
     std::vector<double> mk, mn, me;
     for (const auto& p : a.dispersion) {
-      mk.push_back(p.k_per_m * 1e-3);
+      mk.push_back(units::per_m_to_per_mm(p.k_per_m));
       mn.push_back(p.n_per_s);
       me.push_back(p.n_stderr_per_s);
     }
@@ -212,7 +212,7 @@ void write_analysis(const Group& root,
     g.write("measured_n_per_s", mn, "1/s");
     g.write("measured_n_stderr_per_s", me, "1/s");
     if (!th.available) return;
-    g.attr("lambda_c_mm", th.lambda_c_m * 1e3);
+    g.attr("lambda_c_mm", units::m_to_mm(th.lambda_c_m));
     g.attr("eta_from_lambda_pa_s", th.eta_from_lambda_pa_s);
     g.attr("eta_fit_pa_s", th.fitted.eta_light_pa_s);
     g.attr("eta_fit_chi2_reduced", th.fitted.chi2_reduced);
@@ -246,7 +246,7 @@ nlohmann::json analysis_summary(const growth::InterfaceAnalysis& a,
   const auto* kc = a.growth.kc();
   j["frames"] = a.spectra.time_s.size();
   j["spectrum_basis"] = a.spectrum_description;
-  j["k_c_per_mm"] = number_or_null(kc, kc ? kc->k_per_m * 1e-3 : 0);
+  j["k_c_per_mm"] = number_or_null(kc, kc ? units::per_m_to_per_mm(kc->k_per_m) : 0);
   j["lambda_c_mm"] = number_or_null(kc, kc ? 1e3 / kc->k_per_m : 0);
   j["growth_rate_per_s"] = number_or_null(kc, kc ? kc->n_per_s : 0);
   j["growth_rate_stderr_per_s"] = number_or_null(kc, kc ? kc->n_stderr_per_s : 0);
@@ -257,15 +257,15 @@ nlohmann::json analysis_summary(const growth::InterfaceAnalysis& a,
   j["fit_points"] = kc ? nlohmann::json(kc->window_points) : nlohmann::json(nullptr);
   j["efolds"] = number_or_null(kc, kc ? kc->efolds : 0);
   j["noise_correlation"] = number_or_null(kc, kc ? kc->noise_correlation : 0);
-  j["plateau_mm"] = number_or_null(kc, kc ? kc->plateau_m * 1e3 : 0);
+  j["plateau_mm"] = number_or_null(kc, kc ? units::m_to_mm(kc->plateau_m) : 0);
   j["error_method"] = growth::fit_method_description();
   j["spectrum_basis_name"] = spectral::to_string(a.basis);
   j["dominant_mode_constant"] = a.growth.dominant_constant;
   j["dominant_disagrees"] = a.growth.dominant_disagrees;
-  j["dominant_k_per_mm"] =
-      a.growth.dominant_in_window_index
-          ? nlohmann::json(a.growth.modes[*a.growth.dominant_in_window_index].k_per_m * 1e-3)
-          : nlohmann::json(nullptr);
+  j["dominant_k_per_mm"] = a.growth.dominant_in_window_index
+                               ? nlohmann::json(units::per_m_to_per_mm(
+                                     a.growth.modes[*a.growth.dominant_in_window_index].k_per_m))
+                               : nlohmann::json(nullptr);
   j["linear_regime_end_s"] =
       a.growth.linear_end_s ? nlohmann::json(*a.growth.linear_end_s) : nlohmann::json(nullptr);
   j["linear_regime_end_reason"] =
@@ -275,7 +275,7 @@ nlohmann::json analysis_summary(const growth::InterfaceAnalysis& a,
   for (std::size_t i : a.growth.kc_neighbours()) {
     const auto& f = a.growth.modes[i];
     const bool grew = f.status == ModeStatus::kGrew;
-    neighbours.push_back({{"k_per_mm", f.k_per_m * 1e-3},
+    neighbours.push_back({{"k_per_mm", units::per_m_to_per_mm(f.k_per_m)},
                           {"status", growth::to_string(f.status)},
                           {"growth_rate_per_s", number_or_null(grew, f.n_per_s)},
                           {"growth_rate_stderr_per_s", number_or_null(grew, f.n_stderr_per_s)}});
@@ -284,7 +284,7 @@ nlohmann::json analysis_summary(const growth::InterfaceAnalysis& a,
   nlohmann::json modes = nlohmann::json::array();
   for (const auto& f : a.growth.modes) {
     if (f.status != ModeStatus::kGrew) continue;
-    modes.push_back({{"k_per_mm", f.k_per_m * 1e-3},
+    modes.push_back({{"k_per_mm", units::per_m_to_per_mm(f.k_per_m)},
                      {"growth_rate_per_s", f.n_per_s},
                      {"growth_rate_stderr_per_s", f.n_stderr_per_s},
                      {"onset_s", f.onset_s},

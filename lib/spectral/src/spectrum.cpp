@@ -124,8 +124,9 @@ SpectrumAnalyzer::SpectrumAnalyzer(std::vector<double> x_m,
   auto& s = *impl_;
   const std::size_t n = x_m.size();
   if (n < 8) {
-    throw InputError("spectrum: need at least 8 interface samples across the bed, got " +
-                     std::to_string(n) + " (check --roi and --wall-px)");
+    throw InputError(
+        "spectrum: need at least 8 interface samples across the bed, got " + std::to_string(n) +
+        " (the analysed region is too narrow: widen it, or leave out fewer columns at the walls)");
   }
   if (!(box_width_m > 0) || !std::isfinite(box_width_m)) {
     throw InputError("spectrum: box width must be positive");
@@ -182,9 +183,9 @@ SpectrumAnalyzer::SpectrumAnalyzer(std::vector<double> x_m,
         s.modes = lo;
       }
     } else if (per_mode * s.modes + 1 > n_int) {
-      throw InputError("spectrum: --max-mode " + std::to_string(s.modes) + " needs at least " +
-                       std::to_string(per_mode * s.modes + 1) + " samples, have " +
-                       std::to_string(n));
+      throw InputError("spectrum: " + options.max_mode_name + " " + std::to_string(s.modes) +
+                       " needs at least " + std::to_string(per_mode * s.modes + 1) +
+                       " samples, have " + std::to_string(n));
     }
   }
   s.k.resize(static_cast<std::size_t>(s.modes));
@@ -210,7 +211,7 @@ SpectrumAnalyzer::SpectrumAnalyzer(std::vector<double> x_m,
     Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(design);
     if (qr.rank() < cols) {
       throw InputError("spectrum: the analysed samples cannot resolve " + std::to_string(s.modes) +
-                       " modes; lower --max-mode");
+                       " modes; lower " + options.max_mode_name);
     }
     s.projector = qr.solve(
         Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n)));

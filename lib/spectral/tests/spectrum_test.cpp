@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "fingering/core/error.hpp"
+#include "fingering/testing/input_error.hpp"
 
 namespace fingering::spectral {
 namespace {
@@ -145,11 +146,16 @@ TEST(Spectrum, SameAnswerFromManyThreads) {
 }
 
 TEST(Spectrum, RejectsUnusableSamples) {
-  EXPECT_THROW(SpectrumAnalyzer(centres(5, 0.2), 0.2), InputError);
+  EXPECT_INPUT_ERROR(SpectrumAnalyzer(centres(5, 0.2), 0.2),
+                     "spectrum: need at least 8 interface samples across the bed, got 5 (the "
+                     "analysed region is too narrow: widen it, or leave out fewer columns at the "
+                     "walls)");
   auto x = centres(100, 0.2);
   std::swap(x[3], x[4]);
-  EXPECT_THROW(SpectrumAnalyzer(x, 0.2), InputError);
-  EXPECT_THROW(SpectrumAnalyzer(centres(100, 0.2), -1.0), InputError);
+  EXPECT_INPUT_ERROR(SpectrumAnalyzer(x, 0.2),
+                     "spectrum: sample positions must increase strictly inside the box");
+  EXPECT_INPUT_ERROR(SpectrumAnalyzer(centres(100, 0.2), -1.0),
+                     "spectrum: box width must be positive");
   EXPECT_THROW(
       SpectrumAnalyzer(centres(100, 0.2, 5), 0.2, {.basis = Basis::kBoxModes, .max_mode = 60}),
       InputError);

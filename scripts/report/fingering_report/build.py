@@ -270,10 +270,11 @@ def make_report(args):
         for i, r in enumerate(results):
             r.id = f"{i + 1:02d}_{safe(os.path.splitext(r.name)[0])}"
         label = args.sweep_label or args.sweep_key or "results file"
-        global_notes = sweep.assign(results, args.sweep_key, [v for _, v in pairs])
-        if len(results) > 1 and not args.sweep_key and all(v is None for _, v in pairs):
-            global_notes.append("no --sweep-key given: the sweep figures show the files in "
-                                "command-line order")
+        overrides = [v for _, v in pairs]
+        global_notes = sweep.assign(results, args.sweep_key, overrides)
+        is_sweep, why_not = sweep.forms_sweep(results, args.sweep_key, overrides)
+        if why_not:
+            global_notes.append(why_not)
         # 2. Build in a temporary folder beside the target.
         tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(out)}.tmp-", dir=os.path.dirname(out))
         try:
@@ -289,7 +290,7 @@ def make_report(args):
                     lines.append("")
                 lines += [f"NOTE: {n}" for n in global_notes]
                 text_page(pdf, args.title, lines)
-                if len(results) > 1:
+                if is_sweep:
                     for name, heading, fn in sweep.sweep_figures():
                         log(f"report: sweep figure {name}")
                         f = render(name, heading, lambda fn=fn: fn(results, label), tmp, pdf,

@@ -104,6 +104,28 @@ def assign(results, key, overrides):
     return notes
 
 
+def forms_sweep(results, key, overrides):
+    """(True, None) when the files form a sweep, else (False, why) for a note in the report.
+
+    A sweep is two or more results of one kind (images or dumps: their k_c and n(k_c) are
+    measured differently, so a trend across kinds would mix methods with the swept parameter)
+    with a swept value: --sweep-key, or FILE:VALUE for every file. A file whose value was not
+    found stays in the sweep with its own note (see assign()); a sweep needs one value at least.
+    """
+    if len(results) < 2:
+        return False, None
+    kinds = sorted({r.kind for r in results})
+    if len(kinds) > 1:
+        return False, (f"no sweep figures: the files are of different kinds ({', '.join(kinds)}); "
+                       "a sweep compares results of one kind")
+    if not key and any(v is None for v in overrides):
+        return False, (f"no sweep figures: {len(results)} files but no swept parameter (give "
+                       "--sweep-key KEY, or FILE:VALUE for every file)")
+    if all(r.sweep_value is None for r in results):
+        return False, f"no sweep figures: no file has a value of '{key}'"
+    return True, None
+
+
 def _positions(results):
     """x positions and tick labels: numbers when every value is one, else categories."""
     vals = [r.sweep_value for r in results]

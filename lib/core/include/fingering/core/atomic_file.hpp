@@ -14,7 +14,12 @@
 namespace fingering {
 
 /// Throws InputError when `target` exists and `force` is false, or when its folder is missing.
-void check_can_write(const std::filesystem::path& target, bool force, const std::string& flag);
+/// `flag` names the target in messages, `force_name` the setting that allows overwriting (the CLI
+/// passes its flags: "--out", "--force").
+void check_can_write(const std::filesystem::path& target,
+                     bool force,
+                     const std::string& flag,
+                     const std::string& force_name = "force");
 
 class AtomicOutput {
  public:

@@ -30,6 +30,10 @@ struct FrameSelection {
   std::size_t start = 0;
   std::size_t stop = std::numeric_limits<std::size_t>::max();  ///< exclusive; max() = to the end
   std::size_t step = 1;                                        ///< >= 1
+  /// How messages name the three bounds (the CLI passes its flags, e.g. "--start").
+  struct Names {
+    std::string start = "start", stop = "stop", step = "step";
+  } names{};
 };
 
 /// True for .png .tif .tiff .jpg .jpeg .bmp, case-insensitive.
@@ -96,6 +100,7 @@ struct VideoOptions {
   /// corrupt file) is an InputError naming the frame where decoding stopped; with allow_short
   /// (the CLI's --skip-bad) next() just ends there and truncated_at() says where.
   bool allow_short = false;
+  std::string allow_short_name = "allow_short";  ///< how messages name it (the CLI: "--skip-bad")
 };
 
 /// One video file read front to back (cv::VideoCapture with the FFmpeg backend, else OpenCV's
@@ -151,9 +156,10 @@ class VideoReader {
 /// increasing. Errors name "<csv>:<line>".
 class FrameClock {
  public:
-  /// Throws InputError "--fps <v>: expected a value in (0, 1e+06] frames/s (a camera frame
-  /// rate)" for a rate that is not finite, not positive or above a million.
-  static FrameClock from_fps(double fps);
+  /// Throws InputError "<what> <v>: expected a value in (0, 1e+06] frames/s (a camera frame
+  /// rate)" for a rate that is not finite, not positive or above a million; `what` names where
+  /// the rate came from (the CLI passes "--fps", or the video's path for its own rate).
+  static FrameClock from_fps(double fps, const std::string& what = "fps");
   /// Throws InputError "<csv>:<line>: ..." for bad lines, or "<csv>: no timestamps".
   static FrameClock from_csv(const std::filesystem::path& csv);
 

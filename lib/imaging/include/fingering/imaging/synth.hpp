@@ -64,6 +64,14 @@ std::vector<SynthMode> paper_like_modes(std::uint64_t seed,
                                         double onset_c_s = 3.0,
                                         double plateau_m = 1.5e-4);
 
+/// Modes from the text "m:n:A0_mm:plateau_mm[:phase_rad],..." (the CLI's --modes): m the mode
+/// number ("w5": the side-wall mode cos(5 pi x / L)), n in 1/s, A0 and the plateau in mm, the
+/// phase in rad (drawn from `seed` when left out; drawn for every entry, so later entries do not
+/// depend on whether earlier ones gave theirs). Errors name "<what> entry <i>".
+std::vector<SynthMode> parse_modes(const std::string& text,
+                                   std::uint64_t seed,
+                                   const std::string& what = "modes");
+
 /// n(m) of paper_like_modes: n_c * f(m / m_c), f(x) = -x^2/2 + sqrt(x^4/4 + 2x).
 double paper_like_rate(double m, double n_c = 1.7, double m_c = 3.0);
 
@@ -101,9 +109,18 @@ struct SynthOptions {
   bool overhang = false;                   ///< mushroom cap on the deepest heavy finger
   int bit_depth = 8;  ///< 8 or 16 (16-bit: greys * 257 plus the noise at full resolution)
   std::uint64_t seed = 1;
+  /// How messages name the settings (the CLI passes its flags, e.g. "--fluct-mm"). Messages give
+  /// values in the options' own units (m, s, px), so a caller naming an option in other units
+  /// (mm) checks that one itself first, as the CLI does.
+  struct Names {
+    std::string width_px = "width_px", height_px = "height_px", px_per_m = "px_per_m";
+    std::string wall_px = "wall_px", z0 = "z0_m", modes = "modes", frames = "frames";
+    std::string fps = "fps", fluct_rms = "fluct_rms_m", fluct_tau = "fluct_tau_s";
+    std::string fluct_modes = "fluct_modes", bit_depth = "bit_depth";
+  } names{};
 };
 
-/// Throws InputError naming the option (as a CLI flag where there is one) when inconsistent.
+/// Throws InputError naming the option (by `names`) when inconsistent.
 void validate(const SynthOptions& options);
 
 double box_width_m(const SynthOptions& o);    ///< L = (width_px - 2 wall_px) / px_per_m
@@ -148,6 +165,10 @@ struct SynthWriteOptions {
   bool force = false;          ///< allow a non-empty folder (our frame_* and truth.json go first)
   unsigned threads = 0;        ///< 0: std::thread::hardware_concurrency()
   std::string command_line;    ///< recorded in truth.json
+  /// How messages name the settings (the CLI passes its flags, e.g. "--out").
+  struct Names {
+    std::string out = "output folder", force = "force", format = "format", bit_depth = "bit_depth";
+  } names{};
 };
 
 /// Frame file name: frame_0000.png, ... (at least 4 digits, more when frames > 10000).
@@ -158,8 +179,8 @@ std::string frame_file_name(const SynthOptions& o, std::size_t frame, const std:
 std::string truth_json(const SynthOptions& o, const SynthWriteOptions& w);
 
 /// Writes all frames and truth.json into `folder` (created if missing; its parent must exist).
-/// Refuses a non-empty folder without force (InputError naming --out). Each file is written to a
-/// temporary name and renamed. `progress` may be null.
+/// Refuses a non-empty folder without force (InputError naming `w.names.out`). Each file is written
+/// to a temporary name and renamed. `progress` may be null.
 void write_synth_frames(const SynthOptions& o,
                         const std::filesystem::path& folder,
                         const SynthWriteOptions& w,

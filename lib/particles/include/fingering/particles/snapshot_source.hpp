@@ -63,6 +63,10 @@ struct SnapshotSourceOptions {
   /// files carry their own contacts.
   std::vector<std::filesystem::path> contact_files, wall_contact_files;
   std::string contact_layout, wall_contact_layout;
+  /// How messages name the contact settings (the CLI passes its flags, e.g. "--contacts").
+  struct Names {
+    std::string contacts = "contact_files", wall_contacts = "wall_contact_files";
+  } names{};
 };
 
 /// Opens snapshot files of any format. Contact files are read up front and indexed by step

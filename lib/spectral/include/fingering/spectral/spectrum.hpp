@@ -45,6 +45,7 @@ struct SpectrumOptions {
   /// projected onto it shows in every mode); N/2 for WindowFft.
   int max_mode = 0;
   double max_condition = 5.0;
+  std::string max_mode_name = "max_mode";  ///< how messages name max_mode (the CLI: "--max-mode")
 };
 
 /// One spectrum: modes m = 1..M (the mean is removed and reported separately).
