@@ -26,7 +26,7 @@ if(FINGERING_FUZZ)
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
   set(FINGERING_BUILD_TESTS OFF)
-  set(FINGERING_MODULES core h5 particles imaging)
+  set(FINGERING_MODULES core h5 particles imaging dem)
 endif()
 
 if(FINGERING_SANITIZE)

@@ -12,8 +12,9 @@ packages=(
   libopencv-dev libfftw3-dev libgsl-dev libnlopt-cxx-dev libhdf5-dev libeigen3-dev
   libcli11-dev nlohmann-json3-dev libgtest-dev zlib1g-dev libjpeg-dev
   libtomlplusplus-dev
-  # the fuzz build (scripts/fuzz.sh): clang with libFuzzer and the sanitizer runtimes
-  clang
+  # the fuzz build (scripts/fuzz.sh): clang with libFuzzer and the sanitizer runtimes, and
+  # LLVM's OpenMP runtime (clang's -fopenmp links libomp; lib/dem uses OpenMP)
+  clang libomp-dev
   # the format check of scripts/test.sh (.clang-format)
   clang-format
   # pgrep, for the test that no report child outlives its parent

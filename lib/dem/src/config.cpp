@@ -201,6 +201,12 @@ std::string value_text(const Ref& ref) {
 }
 
 void check_range(const FieldInfo& info, double v, const std::string& where) {
+  // TOML spells inf and nan (and --set refuses both); no key means anything infinite, and an
+  // infinite duration, size or modulus would make the run loop forever or size unbounded grids.
+  if (!std::isfinite(v)) {
+    throw InputError(where + ": " + info.key + " = " + format_double(v) +
+                     " is not a finite number (" + info.unit + ")");
+  }
   const bool low = info.lo_open ? !(v > info.lo) : !(v >= info.lo);
   if (low || !(v <= info.hi)) {
     std::string range = std::string(info.lo_open ? "(" : "[") + format_double(info.lo) + ", " +

@@ -67,6 +67,24 @@ TEST(DemConfig, TypesAndRangesAreChecked) {
   EXPECT_EQ(c.vibration_frequency_hz, 25.0);
 }
 
+// Found by tests/fuzz/fuzz_dem_config (tests/fuzz/regressions/dem_config/): TOML's inf and nan
+// passed the range check, whose upper bound is often +inf, and reached the engine.
+TEST(DemConfig, InfAndNanAreRefused) {
+  for (const char* text : {"duration_s = inf\n",
+                           "duration_s = +inf\n",
+                           "[container]\nx0_m = -inf\n",
+                           "gravity_m_per_s2 = nan\n",
+                           "[contact]\nfriction = -nan\n"}) {
+    Config c;
+    const std::string m = message_of([&] { load_toml_text(c, text, "run.toml"); });
+    EXPECT_NE(m.find("run.toml:"), std::string::npos) << text << " -> " << m;
+    EXPECT_NE(m.find("is not a finite number"), std::string::npos) << text << " -> " << m;
+    EXPECT_EQ(to_toml(c), to_toml(Config{})) << text;  // nothing was set
+  }
+  Config c;
+  EXPECT_NE(message_of([&] { apply_set(c, "duration_s=inf"); }).find("finite"), std::string::npos);
+}
+
 TEST(DemConfig, EffectiveTomlRoundTrips) {
   Config a = preset_config("paper");
   apply_set(a, "contact.friction=0.123456789012345");

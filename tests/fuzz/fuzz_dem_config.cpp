@@ -1,0 +1,61 @@
+// libFuzzer target: the TOML config of `fingering simulate --config` (dem::load_toml_text, then
+// dem::validate), the same path as load_toml_file after the read. Only InputError may come out.
+//
+// Beyond "no crash", what a config that was accepted must satisfy (an abort otherwise, so
+// libFuzzer keeps the input):
+// - every number finite: the engine sizes grids and loops from them (an inf duration or width
+//   would run forever or ask for unbounded memory), and --set already refuses inf and nan;
+// - the effective config.toml written for the run (to_toml) reads back to the same config, as
+//   --resume relies on.
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "fingering/core/error.hpp"
+#include "fingering/dem/config.hpp"
+
+namespace {
+
+bool all_finite(const fingering::dem::Config& c) {
+  // describe() prints every key's value; a non-finite double prints as inf or nan.
+  const std::string text = fingering::dem::describe(c);
+  return text.find(" = inf") == std::string::npos && text.find(" = -inf") == std::string::npos &&
+         text.find(" = nan") == std::string::npos && text.find(" = -nan") == std::string::npos;
+}
+
+[[noreturn]] void fail(const char* what, const std::string& detail) {
+  std::fprintf(stderr, "fuzz_dem_config: %s\n%s\n", what, detail.c_str());
+  std::abort();
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  // Config files are a few kB; longer inputs only slow the search down.
+  if (size > 16384) return 0;
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  fingering::dem::Config c;
+  try {
+    fingering::dem::load_toml_text(c, text, "fuzz.toml");
+  } catch (const fingering::InputError&) {
+    return 0;
+  }
+  if (!all_finite(c)) fail("a non-finite value was accepted", fingering::dem::describe(c));
+  const std::string effective = fingering::dem::to_toml(c);
+  fingering::dem::Config back = fingering::dem::preset_config("paper");
+  try {
+    fingering::dem::load_toml_text(back, effective, "config.toml");
+  } catch (const fingering::InputError& e) {
+    fail("the effective config does not read back", std::string(e.what()) + "\n" + effective);
+  }
+  if (fingering::dem::to_toml(back) != effective) {
+    fail("the effective config reads back different", effective);
+  }
+  try {
+    fingering::dem::validate(c);
+  } catch (const fingering::InputError&) {
+  }
+  return 0;
+}
