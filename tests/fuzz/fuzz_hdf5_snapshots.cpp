@@ -10,6 +10,10 @@
 // Debian's libhdf5 1.10.8 has heap-use-after-free and leaks there (found in the first few
 // hundred byte-mutated inputs, inside H5Aexists/H5Fopen; see docs/reliability.md), which no code
 // of ours can prevent.
+//
+// Cost: ~0.9 ms of CPU an input (was 5.6 ms): the file is built in memory and taken out as an
+// image (one write of a few kB to /dev/shm for the reader, which takes a path), and libhdf5's
+// free lists keep its large blocks between inputs (see LLVMFuzzerTestOneInput).
 #include <fuzzer/FuzzedDataProvider.h>
 #include <hdf5.h>
 
@@ -24,6 +28,10 @@
 #include "fuzz_input.hpp"
 
 namespace {
+
+// Growth step of the in-memory file: the files are a few kB, and each step is allocated and
+// zeroed (64 kB steps made zeroing pages a tenth of the time per input).
+constexpr std::size_t kCoreIncrement = 8192;
 
 double any_double(FuzzedDataProvider& in) {
   static const double kSpecial[] = {0.0,
@@ -152,14 +160,14 @@ void dataset(hid_t group,
   H5Sclose(space);
 }
 
-void write_file(const char* path, FuzzedDataProvider& in) {
-  // The core driver builds the file in memory and writes it once at close: a fraction of the
-  // system calls of the default driver, which dominated the time per input.
+// The file's bytes: built in memory (core driver, no backing store) and taken out as an image,
+// so libhdf5 never touches the disk while writing.
+std::vector<std::uint8_t> file_image(FuzzedDataProvider& in) {
   const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
-  H5Pset_fapl_core(fapl, 1 << 16, 1);
-  const hid_t f = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+  H5Pset_fapl_core(fapl, kCoreIncrement, 0);
+  const hid_t f = H5Fcreate("fuzz.h5", H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
   H5Pclose(fapl);
-  if (f < 0) return;
+  if (f < 0) return {};
   string_attribute(f, "format", in, "fingering-particles");
   attribute(f, "format_version", in, 1, true);
   attribute(f, "snapshot_count", in, 1, true);
@@ -212,18 +220,38 @@ void write_file(const char* path, FuzzedDataProvider& in) {
       H5Dclose(snaps);
     }
   }
+  std::vector<std::uint8_t> image;
+  if (H5Fflush(f, H5F_SCOPE_GLOBAL) >= 0) {
+    const ssize_t size = H5Fget_file_image(f, nullptr, 0);
+    if (size > 0) {
+      image.resize(static_cast<std::size_t>(size));
+      if (H5Fget_file_image(f, image.data(), image.size()) != size) image.clear();
+    }
+  }
   H5Fclose(f);
+  return image;
 }
 
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static fingering::fuzz::ScratchFile scratch("snapshots.h5");
-  static const bool quiet = [] { return H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr) >= 0; }();
-  (void)quiet;
-  const auto& path = scratch.write(nullptr, 0);
+  static const bool once = [] {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    // Every file open (one for writing, one for reading, per input) callocs libhdf5's metadata
+    // cache (H5C_create; its hash table alone is 512 kB). Past the default free-list limits
+    // libhdf5 frees it, ASan maps fresh pages for the next one, and the page faults of zeroing
+    // them took most of the time per input (perf: memset in H5FL_reg_calloc and page faults,
+    // ~60%). Unlimited free lists keep the block for the next input: 5.6 -> 1.2 ms of CPU an
+    // input. Only libhdf5's reuse of its own blocks changes; our reader's memory is checked by
+    // ASan on every input as before.
+    H5set_free_list_limits(-1, -1, -1, -1, -1, -1);
+    return true;
+  }();
+  (void)once;
   FuzzedDataProvider in(data, size);
-  write_file(path.c_str(), in);
+  const std::vector<std::uint8_t> image = file_image(in);
+  const auto& path = scratch.write(image.data(), image.size());
   try {
     fingering::particles::Hdf5SnapshotReader reader(path);
     fingering::particles::Snapshot s;
