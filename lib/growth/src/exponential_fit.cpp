@@ -53,14 +53,26 @@ Line fit_line(std::span<const double> x, std::span<const double> y) {
 // Generalised least squares of Y_i = A_i^2 - p2_sub against f_i = exp(2c + 2n t_i), parameters
 // (c, n) = (ln A0, n) (fit_mode, step 4). Noise model: var(Y_i) = s^2 (f_i + q) with q = P2 / 2
 // (additive noise on the mode's coefficient: Y - f = 2 S eps + eps^2 - P2), and the standardised
-// residuals an AR(1) process in time with correlation rho per reference step dt, i.e.
-// corr(e_i, e_j) = rho^{|t_i - t_j| / dt}. Whitened exactly (Prais-Winsten for uneven spacing),
-// solved by Gauss-Newton with the variance weights refreshed each step (IRLS).
+// residuals correlated in time as an AR(1) process plus white noise (Eq. G3):
+// corr(e_i, e_j) = w rho^{|t_i - t_j| / dt} for i != j, w the correlated fraction of the
+// variance (w = 1: pure AR(1)). Whitened exactly by the Kalman filter of that state-space model
+// (the innovations divided by their standard deviations; Prais-Winsten when w = 1, uneven
+// spacing allowed), solved by Gauss-Newton with the variance weights refreshed each step (IRLS).
+struct Corr {
+  double rho = 0;  // AR(1) correlation per reference step dt
+  double w = 1;    // correlated fraction of the variance
+};
+
+// Long-run variance of a unit-variance stationary series per sample, 1 + 2 sum_k corr(lag k):
+// what the error of a slope or a mean scales with. Used to pick the more conservative of two
+// noise models.
+double long_run_factor(const Corr& c) { return 1.0 + 2.0 * c.w * c.rho / (1.0 - c.rho); }
+
 struct Gls {
   bool ok = false;
   double c = 0, n = 0;
   double var_c = 0, var_n = 0, cov_cn = 0;
-  double rho = 0;
+  Corr corr;
   double n_err_white = 0;
 };
 
@@ -70,33 +82,57 @@ struct GlsInput {
   double p2_sub = 0;  // subtracted noise power (0: plain fit)
   double q = 0;       // variance floor P2 / 2
   double dt = 1;      // reference step for rho
+  // (ln A0, n) the variance weights are computed from; none: the current iterate (IRLS).
+  std::optional<std::pair<double, double>> weights_from;
 };
 
-// One GLS fit at fixed rho, starting from (c, n). Returns false when it cannot proceed.
+// One GLS fit at a fixed correlation model, starting from (c, n). Returns false when it cannot
+// proceed.
 bool gls_at(const GlsInput& in,
-            double rho,
+            const Corr& corr,
             double& c,
             double& n,
             double& s2,
             double cov[3],
-            std::vector<double>* std_resid,
-            double* reml = nullptr) {
+            std::vector<double>* std_resid) {
   const std::size_t N = in.t.size();
   std::vector<double> e(N), j0(N), j1(N);
+  // Kalman filter gains of x_i = phi_i x_{i-1} + eta_i (var x = w), e_i = x_i + white (var
+  // 1 - w); they do not depend on the data, so they are computed once per model.
+  std::vector<double> phi(N, 0.0), gain(N), sd(N);
+  {
+    const double w = std::clamp(corr.w, 0.0, 1.0), white = 1.0 - w;
+    double p = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+      double pp = w;
+      if (i > 0) {
+        phi[i] = corr.rho > 0 ? std::pow(corr.rho, (in.t[i] - in.t[i - 1]) / in.dt) : 0.0;
+        pp = phi[i] * phi[i] * p + w * (1.0 - phi[i] * phi[i]);
+      }
+      const double f = std::max(pp + white, 1e-300);
+      gain[i] = pp / f;
+      sd[i] = std::sqrt(f);
+      p = pp * (1.0 - gain[i]);
+    }
+  }
   auto whiten = [&](std::vector<double>& v) {
-    double prev = v[0];
-    for (std::size_t i = 1; i < N; ++i) {
-      const double phi = rho > 0 ? std::pow(rho, (in.t[i] - in.t[i - 1]) / in.dt) : 0.0;
-      const double cur = v[i];
-      v[i] = (cur - phi * prev) / std::sqrt(1.0 - phi * phi);
-      prev = cur;
+    double m = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+      const double pred = i > 0 ? phi[i] * m : 0.0;
+      const double innov = v[i] - pred;
+      m = pred + gain[i] * innov;
+      v[i] = innov / sd[i];
     }
   };
   auto evaluate = [&](double cc, double nn) {
     double sse = 0;
     for (std::size_t i = 0; i < N; ++i) {
       const double f = std::exp(2 * cc + 2 * nn * in.t[i]);
-      const double d = std::sqrt(f + in.q);
+      const double fw =
+          in.weights_from
+              ? std::exp(2 * in.weights_from->first + 2 * in.weights_from->second * in.t[i])
+              : f;
+      const double d = std::sqrt(fw + in.q);
       const double y = in.a[i] * in.a[i] - in.p2_sub;
       e[i] = (y - f) / d;
       j0[i] = 2 * f / d;
@@ -145,16 +181,6 @@ bool gls_at(const GlsInput& in,
   const double det = a00 * a11 - a01 * a01;
   if (!(det > 0)) return false;
   s2 = sse / static_cast<double>(N - 2);
-  if (reml) {
-    // Restricted log-likelihood of rho (up to a constant): the whitening's log-determinant,
-    // the residual variance on N - 2 degrees of freedom, and the parameters' information.
-    double logdet = 0;
-    for (std::size_t i = 1; i < N; ++i) {
-      const double phi = rho > 0 ? std::pow(rho, (in.t[i] - in.t[i - 1]) / in.dt) : 0.0;
-      logdet += std::log(1.0 - phi * phi);
-    }
-    *reml = -0.5 * (static_cast<double>(N - 2) * std::log(s2) + logdet + std::log(det));
-  }
   cov[0] = s2 * a11 / det;   // var c
   cov[1] = -s2 * a01 / det;  // cov c n
   cov[2] = s2 * a00 / det;   // var n
@@ -171,14 +197,20 @@ double lag1(const std::vector<double>& e) {
   return den > 0 ? num / den : 0.0;
 }
 
-// Expected lag-one autocorrelation (ratio of expectations) of an AR(1) series with correlation
+// Expected lag-k autocorrelations (ratio of expectations) of an AR(1) series with correlation
 // `rho` and N samples after a straight line is removed by least squares:
-//   E[r] ~ tr(M L M R) / tr(M R),
-// M = I - Q Q^T the residual projector (Q orthonormal basis of {1, i}), L the symmetric lag-one
-// matrix (1/2 on both off-diagonals), R_ij = rho^|i-j|. O(N) via the AR recursion for R q. For
-// a correlation time comparable to the series this is far from the first-order rho - (1 + 3 rho)/N,
-// which is why the estimates below invert it exactly instead.
-double expected_lag1(double rho, std::size_t N) {
+//   E[r_k] ~ tr(M L_k M R) / tr(M R),                                           (Eq. G3a)
+// M = I - Q Q^T the residual projector (Q orthonormal basis of {1, i}), L_k the symmetric lag-k
+// matrix (1/2 on both k-th off-diagonals), R_ij = rho^|i-j| (rho = 0: R = I, white noise). O(N)
+// per lag via the AR recursion for R q. For a correlation time comparable to the series this is
+// far from the first-order rho - (1 + 3 rho)/N, which is why the estimates below invert it
+// exactly instead. Returns the numerators for k = 1..K (num[k - 1]) and the denominator.
+struct LagTraces {
+  std::vector<double> num;
+  double den = 0;
+};
+
+LagTraces lag_traces(double rho, std::size_t N, std::size_t K) {
   const auto n = static_cast<double>(N);
   std::vector<double> q0(N, 1.0 / std::sqrt(n)), q1(N);
   double mean = 0.5 * (n - 1), norm = 0;
@@ -194,11 +226,11 @@ double expected_lag1(double rho, std::size_t N) {
     for (std::size_t i = 0; i < N; ++i) out[i] = f[i] + b[i] - q[i];
     return out;
   };
-  auto Lmul = [&](const std::vector<double>& q) {
+  auto Lmul = [&](const std::vector<double>& q, std::size_t k) {
     std::vector<double> out(N, 0.0);
     for (std::size_t i = 0; i < N; ++i) {
-      if (i > 0) out[i] += 0.5 * q[i - 1];
-      if (i + 1 < N) out[i] += 0.5 * q[i + 1];
+      if (i >= k) out[i] += 0.5 * q[i - k];
+      if (i + k < N) out[i] += 0.5 * q[i + k];
     }
     return out;
   };
@@ -208,14 +240,25 @@ double expected_lag1(double rho, std::size_t N) {
     return d;
   };
   const std::vector<double>* Q[2] = {&q0, &q1};
-  std::vector<double> RQ[2] = {Rmul(q0), Rmul(q1)}, LQ[2] = {Lmul(q0), Lmul(q1)};
-  double tr_mr = n, tr_mlmr = (n - 1) * rho;
-  for (int a = 0; a < 2; ++a) {
-    tr_mr -= dot(*Q[a], RQ[a]);
-    tr_mlmr -= 2 * dot(LQ[a], RQ[a]);  // tr(P L R) + tr(L P R)
-    for (int b = 0; b < 2; ++b) tr_mlmr += dot(*Q[a], LQ[b]) * dot(*Q[b], RQ[a]);
+  const std::vector<double> RQ[2] = {Rmul(q0), Rmul(q1)};
+  LagTraces out;
+  out.den = n;
+  for (int a = 0; a < 2; ++a) out.den -= dot(*Q[a], RQ[a]);
+  for (std::size_t k = 1; k <= K; ++k) {
+    const std::vector<double> LQ[2] = {Lmul(q0, k), Lmul(q1, k)};
+    double tr = k < N ? (n - static_cast<double>(k)) * std::pow(rho, static_cast<double>(k)) : 0.0;
+    for (int a = 0; a < 2; ++a) {
+      tr -= 2 * dot(LQ[a], RQ[a]);  // tr(P L R) + tr(L P R)
+      for (int b = 0; b < 2; ++b) tr += dot(*Q[a], LQ[b]) * dot(*Q[b], RQ[a]);
+    }
+    out.num.push_back(tr);
   }
-  return tr_mr > 0 ? tr_mlmr / tr_mr : 0.0;
+  return out;
+}
+
+double expected_lag1(double rho, std::size_t N) {
+  const LagTraces tr = lag_traces(rho, N, 1);
+  return tr.den > 0 ? tr.num[0] / tr.den : 0.0;
 }
 
 // The AR(1) correlation whose expected lag-one estimate (line removed, N samples) is r.
@@ -232,9 +275,9 @@ double unbiased_lag1(double r, std::size_t N, double max_rho) {
 
 Gls fit_gls(const GlsInput& in,
             double max_rho,
-            std::optional<double> fixed_rho = std::nullopt,
+            std::optional<Corr> fixed = std::nullopt,
             std::optional<std::pair<double, double>> start = std::nullopt,
-            double min_rho = 0.0) {
+            Corr floor = {0.0, 1.0}) {
   Gls g;
   const std::size_t N = in.t.size();
   if (N < 3) return g;
@@ -259,26 +302,36 @@ Gls fit_gls(const GlsInput& in,
   }
   double s2 = 0, cov[3] = {0, 0, 0};
   std::vector<double> resid;
-  double rho = 0.0;
-  if (!gls_at(in, rho, c, n, s2, cov, &resid)) return g;
+  Corr corr{0.0, 1.0};
+  if (!gls_at(in, corr, c, n, s2, cov, &resid)) return g;
   // White-noise errors (rho = 0), reported beside the calibrated ones.
   g.n_err_white = std::sqrt(std::max(0.0, cov[2]));
-  if (fixed_rho) {
-    rho = *fixed_rho;
-    if (rho > 0 && !gls_at(in, rho, c, n, s2, cov, &resid)) return g;
+  // Under correlated noise the variance weights stay those of this white-noise fit (Eq. G2a).
+  // Refreshed with the correlated fit's own iterate, the weights follow that fit's error and
+  // the fit feeds back on itself: measured, rates biased low by 0.6-0.8 % at tau = 0.4-1 s
+  // (docs/calibration.md). The white-noise fit's rate is unbiased there (only its errors are
+  // wrong), so weights taken from it are not tied to the correlated fit's error.
+  GlsInput in_fixed = in;
+  in_fixed.weights_from = std::make_pair(c, n);
+  auto positive = [](const Corr& x) { return x.rho > 0 && x.w > 0; };
+  if (fixed) {
+    corr = *fixed;
+    if (positive(corr) && !gls_at(in_fixed, corr, c, n, s2, cov, &resid)) return g;
   } else {
-    // Iterate rho with the fit. The lag-one autocorrelation of regression residuals is biased
-    // low by about (1 + 4 rho) / N for a short series (trend and level are fitted); corrected
-    // here and kept in [min_rho, max_rho]: a negative estimate is noise, not anti-correlation,
-    // and min_rho is the estimate from the noise-only samples.
-    rho = std::min(min_rho, max_rho);
-    if (rho > 0 && !gls_at(in, rho, c, n, s2, cov, &resid)) return g;
+    // Iterate an AR(1) rho with the fit. The lag-one autocorrelation of regression residuals is
+    // biased low for a short series (trend and level are fitted); inverted exactly (G3a) and
+    // kept in [0, max_rho]: a negative estimate is noise, not anti-correlation. `floor` is the
+    // model from the noise-only samples; the one with the larger long-run variance is used.
+    floor.rho = std::min(floor.rho, max_rho);
+    corr = floor;
+    if (positive(corr) && !gls_at(in_fixed, corr, c, n, s2, cov, &resid)) return g;
     for (int it = 0; it < 6; ++it) {
       const double r = lag1(resid);
-      const double next = std::clamp(std::max(unbiased_lag1(r, N, max_rho), min_rho), 0.0, max_rho);
-      if (std::abs(next - rho) < 1e-3) break;
-      rho = next;
-      if (!gls_at(in, rho, c, n, s2, cov, &resid)) return g;
+      Corr next{std::clamp(unbiased_lag1(r, N, max_rho), 0.0, max_rho), 1.0};
+      if (long_run_factor(next) <= long_run_factor(floor)) next = floor;
+      if (std::abs(next.rho - corr.rho) < 1e-3 && std::abs(next.w - corr.w) < 1e-3) break;
+      corr = next;
+      if (!gls_at(in_fixed, corr, c, n, s2, cov, &resid)) return g;
     }
   }
   g.ok = true;
@@ -287,7 +340,7 @@ Gls fit_gls(const GlsInput& in,
   g.var_c = std::max(0.0, cov[0]);
   g.cov_cn = cov[1];
   g.var_n = std::max(0.0, cov[2]);
-  g.rho = rho;
+  g.corr = corr;
   return g;
 }
 
@@ -301,16 +354,20 @@ double median_step(std::span<const double> t) {
 
 }  // namespace
 
-double pooled_noise_correlation(std::span<const double> t,
-                                const std::vector<std::span<const double>>& series,
-                                const std::vector<std::size_t>& ends,
-                                double max_correlation) {
-  double num = 0, den = 0, segments = 0, samples = 0;
-  for (std::size_t k = 0; k < series.size(); ++k) {
-    const std::size_t b = std::min(ends[k], series[k].size());
+NoiseCorrelation pooled_noise_correlation(std::span<const double> t,
+                                          const std::vector<std::span<const double>>& power,
+                                          const std::vector<std::size_t>& ends,
+                                          double max_correlation) {
+  // Lags 1..kLags of the detrended A^2: lag one alone cannot tell an AR(1) process from an
+  // AR(1) process plus white noise (pixel-level noise on the interface), and the white part
+  // hides most of the long-run correlation that the rate's error depends on.
+  constexpr std::size_t kLags = 6;
+  std::vector<double> num(kLags, 0.0);
+  double den = 0, segments = 0, samples = 0;
+  for (std::size_t k = 0; k < power.size(); ++k) {
+    const std::size_t b = std::min(ends[k], power[k].size());
     if (b < 8) continue;
-    std::vector<double> sq(b);
-    for (std::size_t i = 0; i < b; ++i) sq[i] = series[k][i] * series[k][i];
+    const std::span<const double> sq = power[k].subspan(0, b);
     const Line trend = fit_line(t.subspan(0, b), sq);
     std::vector<double> d(b);
     for (std::size_t i = 0; i < b; ++i) d[i] = sq[i] - (trend.intercept + trend.slope * t[i]);
@@ -319,24 +376,60 @@ double pooled_noise_correlation(std::span<const double> t,
     if (!(var > 0)) continue;
     // Weighted by each segment's noise power: the loud modes are those whose noise matters for a
     // growing mode's fit (a mode with only the white pixel-level noise says little about it).
-    for (std::size_t i = 1; i < b; ++i) num += d[i] * d[i - 1];
+    for (std::size_t lag = 1; lag <= kLags; ++lag) {
+      for (std::size_t i = lag; i < b; ++i) num[lag - 1] += d[i] * d[i - lag];
+    }
     den += var;
     segments += 1;
     samples += static_cast<double>(b);
   }
-  if (segments == 0) return 0.0;
-  const double r2 = num / den;
+  NoiseCorrelation out;
+  if (segments == 0) return out;
+  std::vector<double> r(kLags);
+  for (std::size_t lag = 0; lag < kLags; ++lag) r[lag] = num[lag] / den;
   const auto mean_len = static_cast<std::size_t>(std::lround(samples / segments));
-  // The bias of a lag-one estimate after removing a line, inverted exactly for the mean
-  // segment length (A^2 has correlation rho^2 per step).
-  const double cap2 = max_correlation * max_correlation;
-  return std::min(std::sqrt(unbiased_lag1(r2, mean_len, cap2)), max_correlation);
+  // For Gaussian noise with corr(eps_i, eps_j) = w rho^|i-j| (i != j), A^2 has the correlation
+  // matrix (1 - W) I + W R(phi), W = w^2, phi = rho^2 (Eq. G3b). Its expected lag-k estimates
+  // after a line is removed (G3a, for the mean segment length) are linear-fractional in W; (W, phi)
+  // are fitted to the observed r_1..r_6 by least squares on a grid (rho in steps of 0.002).
+  const LagTraces white = lag_traces(0.0, mean_len, kLags);
+  double best = std::numeric_limits<double>::infinity();
+  for (int step = 1;; ++step) {
+    const double rho = 0.002 * step;
+    if (rho > max_correlation + 1e-12) break;
+    const LagTraces ar = lag_traces(rho * rho, mean_len, kLags);
+    for (int wi = 1; wi <= 100; ++wi) {
+      const double W = 0.01 * wi;
+      const double d = (1 - W) * white.den + W * ar.den;
+      if (!(d > 0)) continue;
+      double sse = 0;
+      for (std::size_t lag = 0; lag < kLags; ++lag) {
+        const double e = ((1 - W) * white.num[lag] + W * ar.num[lag]) / d - r[lag];
+        sse += e * e;
+      }
+      if (sse < best) {
+        best = sse;
+        out.rho = rho;
+        out.correlated_fraction = std::sqrt(W);
+      }
+    }
+  }
+  // White noise (W = 0) unless the correlated model fits significantly better: with W near 0,
+  // rho is not identified, and a small W at a rho near the cap would still inflate the errors
+  // (long-run factor 1 + 2 w rho / (1 - rho)). Each r_k of white noise has a variance of about
+  // 1 / (pooled samples); two fitted parameters: chi^2_2 at 99 % is 9.21.
+  double sse0 = 0;
+  for (std::size_t lag = 0; lag < kLags; ++lag)
+    sse0 += std::pow(white.num[lag] / white.den - r[lag], 2);
+  if ((sse0 - best) * samples < 9.21) out = NoiseCorrelation{};
+  return out;
 }
 
 const char* fit_method_description() {
   return "GLS fit of A^2 - P2 = A0^2 exp(2 n t) with var proportional to A0^2 exp(2 n t) + P2/2 "
-         "and AR(1) noise in time (lag-one correlation estimated from the residuals); s.e. from "
-         "the GLS covariance plus the propagated plateau error (docs/theory.md)";
+         "and AR(1) plus white noise in time (correlation w rho^k, fitted to the lags 1-6 of the "
+         "noise pooled over all modes, or the mode's own AR(1) estimate if larger); s.e. from "
+         "the GLS covariance plus the propagated plateau and window errors (docs/theory.md)";
 }
 
 ModeFit fit_mode(std::span<const double> t,
@@ -344,7 +437,7 @@ ModeFit fit_mode(std::span<const double> t,
                  double k_per_m,
                  const FitOptions& o,
                  std::optional<double> linear_end_s,
-                 std::optional<double> noise_correlation) {
+                 std::optional<NoiseCorrelation> noise_correlation) {
   FINGERING_ASSERT(t.size() == a.size(), "time and amplitude series differ in length");
   FINGERING_ASSERT(k_per_m > 0, "wavenumber must be positive");
   ModeFit fit;
@@ -446,9 +539,24 @@ ModeFit fit_mode(std::span<const double> t,
     const double cap2 = o.max_correlation * o.max_correlation;
     rho_plateau = std::min(std::sqrt(unbiased_lag1(r2, best_b, cap2)), o.max_correlation);
   }
-  if (noise_correlation)
-    rho_plateau = std::max(rho_plateau, std::min(*noise_correlation, o.max_correlation));
-  const double b_eff = std::max(1.0, bd * (1 - r_plateau) / (1 + r_plateau));
+  // The noise model the fit starts from: the mode's own AR(1) estimate or the pooled one
+  // (AR(1) plus white), whichever gives the larger long-run variance.
+  Corr floor{rho_plateau, 1.0};
+  double b_eff = std::max(1.0, bd * (1 - r_plateau) / (1 + r_plateau));
+  if (noise_correlation) {
+    const Corr pooled{std::min(noise_correlation->rho, o.max_correlation),
+                      std::clamp(noise_correlation->correlated_fraction, 0.0, 1.0)};
+    if (long_run_factor(pooled) > long_run_factor(floor)) floor = pooled;
+    // The plateau's mean of A^2 under the pooled model (A^2 has correlations W phi^k, Eq. G3b):
+    // var(mean) = var(A^2) / b^2 sum_ij C_ij; the smaller effective sample size is kept.
+    const double W = pooled.w * pooled.w, phi = pooled.rho * pooled.rho;
+    double sum = bd, pk = 1.0;
+    for (std::size_t k = 1; k < best_b; ++k) {
+      pk *= phi;
+      sum += 2.0 * (bd - static_cast<double>(k)) * W * pk;
+    }
+    b_eff = std::max(1.0, std::min(b_eff, bd * bd / sum));
+  }
   const double p2_err = std::sqrt(var_sq / b_eff);
   fit.plateau_m = plateau;
   fit.plateau_stderr_m = std::sqrt(var_a / b_eff);
@@ -508,8 +616,7 @@ ModeFit fit_mode(std::span<const double> t,
     in.dt = median_step(t.subspan(lo, hi - lo));
     return in;
   };
-  const Gls e =
-      fit_gls(input(w0, w1, p2), o.max_correlation, std::nullopt, std::nullopt, rho_plateau);
+  const Gls e = fit_gls(input(w0, w1, p2), o.max_correlation, std::nullopt, std::nullopt, floor);
   if (!e.ok || !(e.n > 0)) {
     fit.status = ModeStatus::kNoGrowth;
     fit.note = e.ok ? "fitted rate is not positive" : "exponential fit did not converge";
@@ -520,9 +627,9 @@ ModeFit fit_mode(std::span<const double> t,
   double n_plateau_err = 0;
   if (o.subtract_plateau && p2_err > 0) {
     const auto from = std::make_pair(e.c, e.n);
-    const Gls hi = fit_gls(input(w0, w1, p2 + p2_err), o.max_correlation, e.rho, from);
+    const Gls hi = fit_gls(input(w0, w1, p2 + p2_err), o.max_correlation, e.corr, from);
     const Gls lo =
-        fit_gls(input(w0, w1, std::max(0.0, p2 - p2_err)), o.max_correlation, e.rho, from);
+        fit_gls(input(w0, w1, std::max(0.0, p2 - p2_err)), o.max_correlation, e.corr, from);
     if (hi.ok && lo.ok) n_plateau_err = 0.5 * std::abs(hi.n - lo.n);
   }
   // Alternative admissible windows, reported as a diagnostic of the window choice.
@@ -534,7 +641,7 @@ ModeFit fit_mode(std::span<const double> t,
     for (const auto& w : alt) {
       if (w[1] <= w[0] || w[1] - w[0] < min_pts) continue;
       const Gls g =
-          fit_gls(input(w[0], w[1], p2), o.max_correlation, e.rho, std::make_pair(e.c, e.n));
+          fit_gls(input(w[0], w[1], p2), o.max_correlation, e.corr, std::make_pair(e.c, e.n));
       if (g.ok) spread = std::max(spread, std::abs(g.n - e.n));
     }
   }
@@ -547,7 +654,8 @@ ModeFit fit_mode(std::span<const double> t,
   // how much the rate moves with the window, and the correlation estimate is biased low).
   fit.n_stderr_per_s = std::sqrt(e.var_n + n_plateau_err * n_plateau_err + spread * spread);
   fit.n_stderr_white_per_s = e.n_err_white;
-  fit.noise_correlation = e.rho;
+  fit.noise_correlation = e.corr.rho;
+  fit.noise_correlated_fraction = e.corr.w;
   fit.window_spread_per_s = spread;
   fit.a0_m = std::exp(e.c);
   fit.a0_stderr_m = fit.a0_m * std::sqrt(e.var_c);

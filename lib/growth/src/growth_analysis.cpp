@@ -76,7 +76,10 @@ GrowthAnalysis analyse_growth(const AmplitudeHistory& h,
     end_index = static_cast<std::size_t>(std::lower_bound(h.time_s.begin(), h.time_s.end(), *end) -
                                          h.time_s.begin());
   }
-  std::vector<std::span<const double>> series;
+  // The noise power series: A^2, less the first pass's fitted power A0^2 e^{2nt} for a mode
+  // that grew (its plateau ends where it rises out of the noise, and the rise left in would read
+  // as a strong long-range correlation).
+  std::vector<std::vector<double>> powers(h.k_per_m.size());
   std::vector<std::size_t> ends;
   for (std::size_t m = 0; m < h.k_per_m.size(); ++m) {
     const ModeFit first = fit_mode(h.time_s, h.amplitude_m[m], h.k_per_m[m], options, end);
@@ -86,9 +89,17 @@ GrowthAnalysis analyse_growth(const AmplitudeHistory& h,
           std::lower_bound(h.time_s.begin(), h.time_s.end(), first.plateau_end_s) -
           h.time_s.begin());
     }
-    series.emplace_back(h.amplitude_m[m]);
+    powers[m].resize(T);
+    for (std::size_t t = 0; t < T; ++t) {
+      const double a = h.amplitude_m[m][t];
+      const double signal = first.status == ModeStatus::kGrew
+                                ? std::pow(first.a0_m * std::exp(first.n_per_s * h.time_s[t]), 2)
+                                : 0.0;
+      powers[m][t] = a * a - signal;
+    }
     ends.push_back(e);
   }
+  std::vector<std::span<const double>> series(powers.begin(), powers.end());
   out.noise_correlation = pooled_noise_correlation(h.time_s, series, ends, options.max_correlation);
   out.modes.reserve(h.k_per_m.size());
   for (std::size_t m = 0; m < h.k_per_m.size(); ++m) {

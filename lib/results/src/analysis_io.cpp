@@ -117,7 +117,7 @@ void write_analysis(const Group& root,
     g.attr("error_method", std::string(growth::fit_method_description()));
     g.attr("missing_values", std::string("NaN where status != 'grew'"));
     std::vector<double> k, n, ne, a0, t0, t1, plateau, onset, rms;
-    std::vector<double> ne_white, ne_plateau, rho, spread, onset_e, efolds, plateau_e;
+    std::vector<double> ne_white, ne_plateau, rho, rho_w, spread, onset_e, efolds, plateau_e;
     std::vector<std::int64_t> pts;
     std::vector<std::string> status, note;
     for (const auto& f : a.growth.modes) {
@@ -133,6 +133,7 @@ void write_analysis(const Group& root,
       ne_white.push_back(grew ? f.n_stderr_white_per_s : kNaN);
       ne_plateau.push_back(grew ? f.n_stderr_plateau_per_s : kNaN);
       rho.push_back(grew ? f.noise_correlation : kNaN);
+      rho_w.push_back(grew ? f.noise_correlated_fraction : kNaN);
       spread.push_back(grew ? f.window_spread_per_s : kNaN);
       onset_e.push_back(grew ? f.onset_stderr_s : kNaN);
       efolds.push_back(grew ? f.efolds : kNaN);
@@ -161,7 +162,14 @@ void write_analysis(const Group& root,
             ne_plateau,
             "1/s",
             "part of the s.e. propagated from the plateau estimate");
-    g.write("noise_correlation", rho, "1", "lag-one AR(1) correlation of the fit residuals");
+    g.write("noise_correlation",
+            rho,
+            "1",
+            "AR(1) correlation rho per frame step of the noise model (corr(lag k) = w rho^k)");
+    g.write("noise_correlated_fraction",
+            rho_w,
+            "1",
+            "w: the AR(1) part's share of the noise variance (the rest is white)");
     g.write("window_spread_per_s",
             spread,
             "1/s",
@@ -257,6 +265,7 @@ nlohmann::json analysis_summary(const growth::InterfaceAnalysis& a,
   j["fit_points"] = kc ? nlohmann::json(kc->window_points) : nlohmann::json(nullptr);
   j["efolds"] = number_or_null(kc, kc ? kc->efolds : 0);
   j["noise_correlation"] = number_or_null(kc, kc ? kc->noise_correlation : 0);
+  j["noise_correlated_fraction"] = number_or_null(kc, kc ? kc->noise_correlated_fraction : 0);
   j["plateau_mm"] = number_or_null(kc, kc ? kc->plateau_m * 1e3 : 0);
   j["error_method"] = growth::fit_method_description();
   j["spectrum_basis_name"] = spectral::to_string(a.basis);

@@ -17,10 +17,12 @@
 //     powers add and E[Y] = (A0 e^{nt})^2 exactly; subtract_plateau = false fits A^2 itself, the
 //     paper's plain fit) against exp(2 ln A0 + 2 n t) by generalised least squares: additive noise
 //     on the mode coefficient gives var(Y) proportional to (A0 e^{nt})^2 + P2/2, and the noise is
-//     correlated in time as an AR(1) process (continuous-time, so uneven frame spacing is fine)
-//     whose lag-one correlation is estimated from the standardised residuals (bias-corrected
-//     for the window length) and iterated with the fit. Standard errors come from the GLS
-//     covariance scaled by the whitened residual variance, plus the propagated error of P2.
+//     correlated in time as an AR(1) process plus white noise (continuous-time, so uneven frame
+//     spacing is fine): corr(lag k) = w rho^k, (w, rho) pooled over all modes' noise-only
+//     samples (pooled_noise_correlation), or the AR(1) estimated from the mode's own plateau
+//     and standardised residuals (bias-corrected for the length) when that has the larger
+//     long-run variance. Standard errors come from the GLS covariance scaled by the whitened
+//     residual variance, plus the propagated error of P2.
 //  5. Onset: intersection of the plateau line with the fit, t_on = ln(P / A0) / n, with its
 //     standard error from the covariance of (ln A0, n) and the error of ln P.
 // A mode whose amplitude never exceeds min_growth_factor * P, or whose fitted rate is not
@@ -54,6 +56,13 @@ struct FitOptions {
   std::optional<double> window_end_s;
 };
 
+/// Time correlation of a mode's noise (Eq. G3): an AR(1) process plus white noise,
+/// corr(e_i, e_j) = correlated_fraction * rho^{|t_i - t_j| / dt} for i != j.
+struct NoiseCorrelation {
+  double rho = 0;                  ///< AR(1) correlation per median frame step
+  double correlated_fraction = 1;  ///< w: the AR(1) part's share of the variance
+};
+
 enum class ModeStatus { kGrew, kNoGrowth, kTooFewPoints };
 const char* to_string(ModeStatus s);
 
@@ -70,7 +79,10 @@ struct ModeFit {
   double n_stderr_per_s = 0;          ///< calibrated: sqrt(statistical^2 + plateau^2)
   double n_stderr_white_per_s = 0;    ///< what white noise would give (rho = 0), for comparison
   double n_stderr_plateau_per_s = 0;  ///< the part propagated from the plateau estimate
-  double noise_correlation = 0;  ///< lag-one correlation of the noise used (per median frame step)
+  /// AR(1) correlation rho of the noise used (per median frame step).
+  double noise_correlation = 0;
+  /// Correlated fraction w of the noise's variance: corr(lag k) = w rho^k (1: pure AR(1)).
+  double noise_correlated_fraction = 1;
   double window_spread_per_s = 0;  ///< max |n' - n| over the alternative windows (onset factor
                                    ///< x 1.5 and / 1.5, end one frame earlier); a diagnostic
   double a0_m = 0;                 ///< A0 in A = A0 exp(n t), m
@@ -97,14 +109,16 @@ ModeFit fit_mode(std::span<const double> time_s,
                  double k_per_m,
                  const FitOptions& options = {},
                  std::optional<double> linear_end_s = std::nullopt,
-                 std::optional<double> noise_correlation = std::nullopt);
+                 std::optional<NoiseCorrelation> noise_correlation = std::nullopt);
 
-/// Lag-one correlation of the noise per median frame step, pooled over noise-only segments
-/// (series[i] over [0, ends[i])): A^2 detrended by a line per segment; for Gaussian noise its
-/// lag-one correlation is rho^2. Returns 0 when the segments are too short.
-double pooled_noise_correlation(std::span<const double> time_s,
-                                const std::vector<std::span<const double>>& series,
-                                const std::vector<std::size_t>& ends,
-                                double max_correlation);
+/// Time correlation of the noise per median frame step, pooled over noise-only segments
+/// (power[i] over [0, ends[i]), power = A^2 less any fitted signal power): detrended by a line
+/// per segment; for Gaussian noise with
+/// corr(lag k) = w rho^k its lag-k correlation is w^2 rho^2k (Eq. G3b), fitted over lags 1-6
+/// with the short-series bias inverted (G3a). Returns rho = 0 when the segments are too short.
+NoiseCorrelation pooled_noise_correlation(std::span<const double> time_s,
+                                          const std::vector<std::span<const double>>& power,
+                                          const std::vector<std::size_t>& ends,
+                                          double max_correlation);
 
 }  // namespace fingering::growth

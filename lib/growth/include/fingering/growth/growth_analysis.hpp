@@ -46,9 +46,9 @@ struct GrowthAnalysis {
   std::optional<double> linear_end_s;
   std::string linear_end_reason;
   std::optional<std::size_t> nonlinear_mode_index;
-  /// AR(1) correlation of the noise per median frame step, pooled over the noise-only segments
-  /// of all modes (a floor for every mode's fit).
-  double noise_correlation = 0;
+  /// Time correlation of the noise (AR(1) rho per median frame step and its share w of the
+  /// variance), pooled over the noise-only segments of all modes (a floor for every mode's fit).
+  NoiseCorrelation noise_correlation;
 
   const ModeFit* kc() const { return kc_index ? &modes[*kc_index] : nullptr; }
   /// k_c's neighbours in k (index - 1, index + 1), where they exist.
