@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "fingering/core/error.hpp"
+#include "fingering/core/parse.hpp"
 #include "kernel_impl.hpp"
 
 namespace fingering::coarsegrain {
@@ -157,9 +159,10 @@ KernelType parse_kernel(std::string_view text, std::string_view what) {
 }
 
 Kernel::Kernel(KernelType type, double width_m) : type_(type), width_m_(width_m) {
-  if (!std::isfinite(width_m) || width_m <= 0.0)
+  if (!std::isfinite(width_m) || width_m <= 0.0) {
     throw InputError("coarse-graining width: expected a finite width > 0 m, got " +
-                     std::to_string(width_m));
+                     number_text(width_m));
+  }
   support_m_ = detail::make_params(type, width_m).R;
 }
 

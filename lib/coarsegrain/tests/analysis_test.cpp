@@ -45,7 +45,10 @@ TEST(Analysis, BulkSolidFractionOfAPartlyFilledBox) {
   EXPECT_NEAR(bulk1.free_surface_m, bulk.free_surface_m, 1e-6);
   // Margins that leave nothing are an error, not a NaN.
   b.surface_margin_m = 40e-3;
-  EXPECT_INPUT_ERROR(solid_fraction_bulk(f, b), "?");
+  EXPECT_INPUT_ERROR(
+      solid_fraction_bulk(f, b),
+      "bulk solid fraction: no grid point is left between z = 5 mm and -10.0001 mm (free surface "
+      "at 29.9999 mm) after the wall and surface margins; use smaller margins or a finer grid");
 }
 
 TEST(Analysis, ProfilesNeedAZAxis) {
@@ -61,7 +64,8 @@ TEST(Analysis, ProfilesNeedAZAxis) {
     EXPECT_STREQ(e.what(),
                  "height profile: needs a grid with a z axis (z, xz, yz or xyz), got 'x'");
   }
-  EXPECT_INPUT_ERROR(solid_fraction_bulk(f), "?");
+  EXPECT_INPUT_ERROR(solid_fraction_bulk(f),
+                     "bulk solid fraction: needs a grid with a z axis (z, xz, yz or xyz), got 'x'");
 }
 
 TEST(Analysis, PressureAtHeightInterpolatesAndAverages) {

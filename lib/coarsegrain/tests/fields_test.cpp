@@ -361,11 +361,13 @@ TEST(Fields, TimeAverageIsTheMeanOfTheFields) {
   c.box.hi[2] += 1e-3;
   TimeAverage t;
   t.add(fa);
-  EXPECT_INPUT_ERROR(t.add(coarse_grain(c, nullptr, o)), "?");
+  EXPECT_INPUT_ERROR(t.add(coarse_grain(c, nullptr, o)),
+                     "simple_cubic: its coarse-graining grid (region or cells) differs from the "
+                     "first snapshot's (the box changed between dumps? set the region explicitly)");
   o.grid.region = a.box;
   t.add(coarse_grain(c, nullptr, o));
   EXPECT_EQ(t.count(), 2u);
-  EXPECT_INPUT_ERROR(TimeAverage{}.result(), "?");
+  EXPECT_INPUT_ERROR(TimeAverage{}.result(), "time average: no snapshots to average");
 }
 
 TEST(Fields, GridOptions) {
@@ -394,8 +396,11 @@ TEST(Fields, GridOptions) {
   }
   go.cells = {0, 1, 1};
   go.spacing_m = {0, 0, 0};
-  EXPECT_INPUT_ERROR(make_grid(go, box), "?");
-  EXPECT_INPUT_ERROR(make_grid(GridOptions{}, particles::Box{}), "?");  // empty box
+  EXPECT_INPUT_ERROR(make_grid(go, box),
+                     "coarse-graining grid cells along x: expected 1 to 1e7, got 0");
+  EXPECT_INPUT_ERROR(make_grid(GridOptions{}, particles::Box{}),
+                     "coarse-graining region: expected lo < hi along x, got [0, 0] m (an empty "
+                     "box? set GridOptions::region)");
 }
 
 TEST(Fields, BadSnapshotsNameTheirSource) {
@@ -421,10 +426,12 @@ TEST(Fields, BadSnapshotsNameTheirSource) {
   }
   Options o;
   o.threads = 0;
-  EXPECT_INPUT_ERROR(coarse_grain(test::simple_cubic(2, 2, 2, 1e-3, 2500.0), nullptr, o), "?");
+  EXPECT_INPUT_ERROR(coarse_grain(test::simple_cubic(2, 2, 2, 1e-3, 2500.0), nullptr, o),
+                     "coarse-graining threads: expected 1 to 1024, got 0");
   o = Options{};
   o.width_m = -1.0;
-  EXPECT_INPUT_ERROR(coarse_grain(test::simple_cubic(2, 2, 2, 1e-3, 2500.0), nullptr, o), "?");
+  EXPECT_INPUT_ERROR(coarse_grain(test::simple_cubic(2, 2, 2, 1e-3, 2500.0), nullptr, o),
+                     "coarse-graining width: expected a finite width > 0 m, got -1");
 }
 
 }  // namespace

@@ -145,8 +145,10 @@ TEST(Kernel, BadInputNamesWhatWasExpected) {
     EXPECT_STREQ(e.what(),
                  "--kernel: expected a kernel name (heaviside, gaussian or lucy), got 'box'");
   }
-  EXPECT_INPUT_ERROR(Kernel(KernelType::kGaussian, 0.0), "?");
-  EXPECT_INPUT_ERROR(Kernel(KernelType::kGaussian, std::nan("")), "?");
+  EXPECT_INPUT_ERROR(Kernel(KernelType::kGaussian, 0.0),
+                     "coarse-graining width: expected a finite width > 0 m, got 0");
+  EXPECT_INPUT_ERROR(Kernel(KernelType::kGaussian, std::nan("")),
+                     "coarse-graining width: expected a finite width > 0 m, got nan");
 }
 
 }  // namespace

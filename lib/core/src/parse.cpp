@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 
 #include "fingering/core/error.hpp"
 
@@ -88,6 +89,12 @@ std::vector<long> parse_int_list(std::string_view text, std::size_t count, std::
                      " comma-separated integers, got '" + std::string(text) + "'");
   }
   return values;
+}
+
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
 }
 
 }  // namespace fingering

@@ -7,6 +7,7 @@
 
 #include "fingering/coarsegrain/analysis.hpp"
 #include "fingering/core/error.hpp"
+#include "fingering/core/parse.hpp"
 #include "fingering/imaging/interface.hpp"
 #include "fingering/particles/checks.hpp"
 
@@ -131,7 +132,7 @@ Analysis analyse(particles::SnapshotSource& source, const Options& options, Prog
       rs.begin(), rs.end(), [](const auto& x, const auto& y) { return x.time_s < y.time_s; });
   for (std::size_t i = 1; i < rs.size(); ++i) {
     if (!(rs[i].time_s > rs[i - 1].time_s)) {
-      throw InputError(rs[i].source + ": snapshot time " + std::to_string(rs[i].time_s) +
+      throw InputError(rs[i].source + ": snapshot time " + number_text(rs[i].time_s) +
                        " s repeats an earlier one (give the time step, or one copy of each step)");
     }
     if (rs[i].x_m.size() != rs[0].x_m.size() || !(rs[i].map.grid == rs[0].map.grid) ||

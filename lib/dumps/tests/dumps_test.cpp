@@ -120,7 +120,7 @@ TEST(DumpsAnalysis, RejectsRepeatedTimesAndTooFewSnapshots) {
   b.snapshot.source = "b:1";
   MemorySource twice({a, b});
   EXPECT_INPUT_ERROR(analyse(twice, options()),
-                     "b:1: snapshot time 0.000000 s repeats an earlier one (give the time step, "
+                     "b:1: snapshot time 0 s repeats an earlier one (give the time step, "
                      "or one copy of each step)");
 }
 

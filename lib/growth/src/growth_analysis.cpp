@@ -6,6 +6,7 @@
 #include <string>
 
 #include "fingering/core/error.hpp"
+#include "fingering/core/parse.hpp"
 
 namespace fingering::growth {
 
@@ -29,7 +30,7 @@ GrowthAnalysis analyse_growth(const AmplitudeHistory& h,
   for (std::size_t i = 1; i < T; ++i) {
     if (!(h.time_s[i] > h.time_s[i - 1])) {
       throw InputError("growth analysis: times must increase strictly (sample " +
-                       std::to_string(i) + " at " + std::to_string(h.time_s[i]) + " s)");
+                       std::to_string(i) + " at " + number_text(h.time_s[i]) + " s)");
     }
   }
   for (std::size_t m = 0; m < h.amplitude_m.size(); ++m) {

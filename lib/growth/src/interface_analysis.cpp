@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "fingering/core/error.hpp"
+#include "fingering/core/parse.hpp"
 #include "fingering/core/units.hpp"
 #include "fingering/theory/dispersion.hpp"
 #include "fingering/theory/viscosity.hpp"
@@ -26,7 +27,7 @@ std::size_t fill_invalid(const InterfaceHistory& h, std::size_t t, std::vector<d
     if (h.is_valid(t, i)) good.push_back(i);
   }
   if (good.empty()) {
-    throw InputError("interface at t = " + std::to_string(h.time_s[t]) +
+    throw InputError("interface at t = " + number_text(h.time_s[t]) +
                      " s: no column has an interface (all one phase?)");
   }
   std::size_t filled = 0;

@@ -5,6 +5,7 @@
 
 #include "fingering/core/error.hpp"
 #include "fingering/growth/growth_analysis.hpp"
+#include "fingering/testing/input_error.hpp"
 
 namespace fingering::growth {
 namespace {
@@ -130,12 +131,14 @@ TEST(GrowthAnalysis, RejectsMalformedHistory) {
   h.time_s = {0.0, 1.0, 0.5};
   h.k_per_m = {1.0};
   h.amplitude_m = {{1, 2, 3}};
-  EXPECT_THROW(analyse_growth(h), InputError);
+  EXPECT_INPUT_ERROR(analyse_growth(h),
+                     "growth analysis: times must increase strictly (sample 2 at 0.5 s)");
   h.time_s = {0.0, 1.0, 2.0};
   h.amplitude_m = {{1, 2}};
-  EXPECT_THROW(analyse_growth(h), InputError);
+  EXPECT_INPUT_ERROR(analyse_growth(h),
+                     "growth analysis: mode 1 has a negative or non-finite amplitude");
   h.amplitude_m = {{1, std::nan(""), 2}};
-  EXPECT_THROW(analyse_growth(h), InputError);
+  EXPECT_INPUT_ERROR(analyse_growth(h), "growth analysis: mode 1 has 2 samples, expected 3");
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "fingering/core/error.hpp"
+#include "fingering/testing/input_error.hpp"
 #include "fingering/theory/dispersion.hpp"
 #include "fingering/theory/viscosity.hpp"
 
@@ -148,7 +149,8 @@ TEST(InterfaceAnalysis, InvalidColumnsAreFilledAndAllInvalidIsAnError) {
   EXPECT_EQ(a.filled_columns[5], 10u);
   EXPECT_EQ(a.filled_columns[4], 0u);
   for (std::size_t i = 0; i < h.columns(); ++i) h.valid[7 * h.columns() + i] = 0;
-  EXPECT_THROW(analyse_interfaces(h, {}), InputError);
+  EXPECT_INPUT_ERROR(analyse_interfaces(h, {}),
+                     "interface at t = 0.28 s: no column has an interface (all one phase?)");
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "dump_header.hpp"
+#include "fingering/core/parse.hpp"
 #include "fingering/particles/id_index.hpp"
 #include "line_reader.hpp"
 
@@ -414,7 +415,7 @@ bool DumpCustomReader::Impl::next(Snapshot& s) {
 DumpCustomReader::DumpCustomReader(const std::filesystem::path& path, DumpCustomOptions options) {
   if (!std::isfinite(options.timestep_s) || options.timestep_s < 0.0) {
     throw InputError(path.string() + ": time step must be a finite number >= 0 s, got " +
-                     std::to_string(options.timestep_s));
+                     number_text(options.timestep_s));
   }
   detail::validate_units(options.units, path.string());
   impl_ = std::make_unique<Impl>(path, options);

@@ -37,9 +37,8 @@ void validate_units(const UnitScale& units, const std::string& what) {
   for (double v : {units.length_m, units.mass_kg, units.time_s}) {
     if (!std::isfinite(v) || v <= 0.0) {
       throw InputError(what + ": unit scale must be finite and > 0 (length " +
-                       std::to_string(units.length_m) + " m, mass " +
-                       std::to_string(units.mass_kg) + " kg, time " + std::to_string(units.time_s) +
-                       " s)");
+                       number_text(units.length_m) + " m, mass " + number_text(units.mass_kg) +
+                       " kg, time " + number_text(units.time_s) + " s)");
     }
   }
 }

@@ -324,7 +324,11 @@ TEST(Vibrated, SnapshotsContactsAndMotion) {
     }
   }
   // Contacts of one step belong to that step's snapshot only.
-  EXPECT_INPUT_ERROR(check_contacts(pairs[0], snaps[0]), "?");
+  EXPECT_INPUT_ERROR(
+      check_contacts(pairs[0], snaps[0]),
+      (samples() / "pair.vibrated.local").string() +
+          ":1: contacts of step 88000 do not belong to the snapshot of step 84000 (" +
+          (samples() / "dump.vibrated.txt").string() + ":1)");
 }
 
 }  // namespace

@@ -17,6 +17,10 @@ std::vector<double> parse_double_list(std::string_view text, std::string_view wh
 /// Parses "MIN:MAX:COUNT" into COUNT evenly spaced values (COUNT >= 1, MIN <= MAX).
 std::vector<double> parse_range(std::string_view text, std::string_view what);
 
+/// A number as messages show it: printf's %g (6 significant digits, "0.5", "1e-05", "nan"), not
+/// std::to_string's fixed "0.500000".
+std::string number_text(double v);
+
 /// Parses "a,b,c,d" into exactly `count` integers.
 std::vector<long> parse_int_list(std::string_view text, std::size_t count, std::string_view what);
 
