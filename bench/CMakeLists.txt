@@ -23,3 +23,8 @@ fingering_set_warnings(fingering_bench_extract_stages)
 add_executable(fingering_bench_parse_cpu dumps/parse_cpu.cpp)
 target_link_libraries(fingering_bench_parse_cpu PRIVATE fingering::particles)
 fingering_set_warnings(fingering_bench_parse_cpu)
+
+# One coupling step of the gas at the paper's scale (docs/gas.md, "Speed").
+add_executable(fingering_bench_gas_exchange gas/exchange_bench.cpp)
+target_link_libraries(fingering_bench_gas_exchange PRIVATE fingering::coupling)
+fingering_set_warnings(fingering_bench_gas_exchange)

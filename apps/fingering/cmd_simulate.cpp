@@ -95,6 +95,18 @@ int run_simulate(const SimulateFlags& f) {
         s.particle_steps_per_s,
         s.bytes_per_particle,
         f.out.c_str());
+  if (!f.quiet && s.gas_timing.exchanges > 0)
+    std::fprintf(stderr,
+                 "simulate: gas and coupling %.3g s of %.3g s (%.1f %%: void fraction %.3g s, gas "
+                 "%.3g s, exchange %.3g s, %lld exchanges); %.3g simulated s per wall-clock hour\n",
+                 s.gas_s,
+                 s.wall_s,
+                 s.wall_s > 0 ? 100.0 * s.gas_s / s.wall_s : 0.0,
+                 s.gas_timing.void_fraction_s,
+                 s.gas_timing.gas_step_s,
+                 s.gas_timing.exchange_s,
+                 static_cast<long long>(s.gas_timing.exchanges),
+                 s.wall_s > 0 ? 3600.0 * s.simulated_s / s.wall_s : 0.0);
   return 0;
 }
 

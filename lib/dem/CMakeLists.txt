@@ -10,12 +10,13 @@ add_library(fingering_dem
   src/config.cpp
   src/checkpoint.cpp
   src/run.cpp
-  src/liggghts_export.cpp)
+  src/liggghts_export.cpp
+  src/gas_coupling.cpp)
 add_library(fingering::dem ALIAS fingering_dem)
 target_include_directories(fingering_dem PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_compile_features(fingering_dem PUBLIC cxx_std_20)
 target_link_libraries(fingering_dem
-  PUBLIC fingering::core fingering::particles
+  PUBLIC fingering::core fingering::particles fingering::coupling fingering::gas
   PRIVATE OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus)
 fingering_set_warnings(fingering_dem)
 

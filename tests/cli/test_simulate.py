@@ -1,6 +1,7 @@
 """End-to-end tests of `fingering simulate`: a tiny poured bed run to the end, the same run
 killed (SIGKILL, a real process) after its first checkpoint and resumed, which must give
-bit-identical snapshots; `fingering dumps` on the result; bad input; and an exported LIGGGHTS
+bit-identical snapshots; the same with the gas coupled (gas fields in particles.h5 and the XDMF
+file, the gas's bad input); `fingering dumps` on the result; bad input; and an exported LIGGGHTS
 deck run by Debian's liggghts (skipped when it is not installed)."""
 import os
 import shutil
@@ -58,6 +59,37 @@ def snapshots(path):
     return out
 
 
+def kill_resume_and_compare(test, cfg, full, part):
+    """Runs cfg into `part`, SIGKILLs it after its second checkpoint, resumes it, and checks
+    every dataset against the uninterrupted run in `full`."""
+    p = subprocess.Popen([BIN, "simulate", "--config", cfg, "--out", part, "--quiet"],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    ckpt = os.path.join(part, "checkpoint.bin")
+    deadline = time.time() + 300
+    seen = None
+    # Wait for the second checkpoint (the first is the settled state), then kill.
+    while time.time() < deadline and p.poll() is None:
+        if os.path.exists(ckpt):
+            m = os.path.getmtime(ckpt)
+            if seen is None:
+                seen = m
+            elif m != seen:
+                break
+        time.sleep(0.01)
+    test.assertIsNone(p.poll(), "the run ended before it could be killed")
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    test.assertFalse(os.path.exists(os.path.join(part, "particles.h5")))
+    run("simulate", "--resume", part, "--quiet")
+    a = snapshots(os.path.join(full, "particles.h5"))
+    b = snapshots(os.path.join(part, "particles.h5"))
+    test.assertEqual(sorted(a), sorted(b))
+    for k in a:
+        test.assertTrue(np.array_equal(a[k], b[k]), k)
+    # Resuming a finished run is refused.
+    test.assertEqual(run("simulate", "--resume", part, check=False).returncode, 2)
+
+
 class Simulate(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -108,33 +140,7 @@ class Simulate(unittest.TestCase):
             self.assertIn("particles.h5:/snapshots/000006/position", f.read())
 
     def test_kill_and_resume_is_bit_identical(self):
-        part = os.path.join(self.tmp, "killed")
-        p = subprocess.Popen([BIN, "simulate", "--config", self.cfg, "--out", part, "--quiet"],
-                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        ckpt = os.path.join(part, "checkpoint.bin")
-        deadline = time.time() + 300
-        seen = None
-        # Wait for the second checkpoint (the first is the settled state), then kill.
-        while time.time() < deadline and p.poll() is None:
-            if os.path.exists(ckpt):
-                m = os.path.getmtime(ckpt)
-                if seen is None:
-                    seen = m
-                elif m != seen:
-                    break
-            time.sleep(0.01)
-        self.assertIsNone(p.poll(), "the run ended before it could be killed")
-        p.send_signal(signal.SIGKILL)
-        p.wait()
-        self.assertFalse(os.path.exists(os.path.join(part, "particles.h5")))
-        run("simulate", "--resume", part, "--quiet")
-        a = snapshots(os.path.join(self.full, "particles.h5"))
-        b = snapshots(os.path.join(part, "particles.h5"))
-        self.assertEqual(sorted(a), sorted(b))
-        for k in a:
-            self.assertTrue(np.array_equal(a[k], b[k]), k)
-        # Resuming a finished run, or with another config, is refused.
-        self.assertEqual(run("simulate", "--resume", part, check=False).returncode, 2)
+        kill_resume_and_compare(self, self.cfg, self.full, os.path.join(self.tmp, "killed"))
 
     def test_bad_input(self):
         p = run("simulate", "--config", self.cfg, "--out", self.full, check=False)
@@ -168,6 +174,12 @@ class Simulate(unittest.TestCase):
         p = run("simulate", "--print-config", "--preset", "paper")
         self.assertIn("container.width_m = 0.2  [m]", p.stdout)
         self.assertIn("heavy.diameter_m = 0.00116  [m]", p.stdout)
+        for line in ["gas.enabled = true", "gas.inlet_velocity_m_per_s = 1.13  [m/s]",
+                     "gas.cell_size_m = 0.005  [m]", "gas.density_kg_per_m3 = 1.2  [kg/m^3]",
+                     "gas.viscosity_pa_s = 1.8e-05  [Pa s]", "gas.outlet_pressure_pa = 120000.0  [Pa]",
+                     "gas.coupling_interval_s = 5e-04  [s]"]:
+            self.assertIn(line, p.stdout)
+        self.assertIn("gas.enabled = false", run("simulate", "--print-config").stdout)
 
     def test_initial_from_own_snapshot(self):
         out = os.path.join(self.tmp, "from_initial")
@@ -175,6 +187,76 @@ class Simulate(unittest.TestCase):
             "--set", "snapshot_interval_s=0.001", "--out", out, "--quiet")
         with h5py.File(os.path.join(out, "particles.h5"), "r") as f:
             self.assertEqual(len(f["snapshots"]), 3)
+
+
+# The tiny bed in a 10 x 5 mm column of 5 mm gas cells (2 x 1 x 8), fluidised.
+GAS = TINY.replace("width_m = 0.012", "width_m = 0.01") + """
+[gas]
+enabled = true
+inlet_velocity_m_per_s = 1.1
+"""
+
+
+class SimulateGas(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="fingering_simulate_gas_")
+        cls.cfg = os.path.join(cls.tmp, "gas.toml")
+        with open(cls.cfg, "w") as f:
+            f.write(GAS)
+        cls.full = os.path.join(cls.tmp, "full")
+        run("simulate", "--config", cls.cfg, "--out", cls.full, "--quiet")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_gas_fields_in_particles_h5_and_xdmf(self):
+        with h5py.File(os.path.join(self.full, "particles.h5"), "r") as f:
+            snaps = f["snapshots"]
+            self.assertEqual(len(snaps), 7)
+            for name in snaps:
+                g = snaps[name]["gas"]
+                self.assertEqual(list(g.attrs["cells"]), [2, 1, 8])
+                np.testing.assert_allclose(g.attrs["spacing_m"], [0.005] * 3)
+                self.assertEqual(g["void_fraction"].shape, (8, 1, 2))
+                self.assertEqual(g["velocity"].shape, (8, 1, 2, 3))
+                eps = g["void_fraction"][()]
+                self.assertTrue(((eps > 0.29) & (eps <= 1.0)).all())
+                # The bed at the bottom, empty gas above it.
+                self.assertLess(eps[0].mean(), 0.7)
+                self.assertGreater(eps[-1].min(), 0.99)
+            g = snaps["000006/gas"]
+            p = g["pressure"][()]
+            # Pressure falls upward through the bed and is the outlet's at the top (this bed is
+            # barely one 5 mm cell deep, so the drop is not its weight: GasRun.Fluidisation*
+            # checks that on a resolved bed).
+            layers = p.mean(axis=(1, 2))
+            self.assertGreater(layers[0] - layers[2], 1.0)
+            self.assertLess(abs(layers[-1] - 1.2e5), 1.0)
+            # The superficial velocity in the empty top cells is the inlet's, upward.
+            np.testing.assert_allclose(g["velocity"][-1, :, :, 2], 1.1, rtol=0.05)
+        with open(os.path.join(self.full, "particles.xdmf")) as f:
+            x = f.read()
+        self.assertIn("particles.h5:/snapshots/000006/gas/void_fraction", x)
+        self.assertIn('TopologyType="3DCoRectMesh" Dimensions="9 2 3"', x)
+
+    def test_kill_and_resume_is_bit_identical_with_gas(self):
+        kill_resume_and_compare(self, self.cfg, self.full, os.path.join(self.tmp, "killed"))
+
+    def test_bad_gas_input(self):
+        for key, value, words in [("gas.cell_size_m", "0.003", "does not divide"),
+                                  ("gas.cell_size_m", "0.001", "smaller than the largest particle"),
+                                  ("gas.inlet_velocity_m_per_s", "-0.1", "upward"),
+                                  ("gas.inlet_velocity_m_per_s", "500", "incompressible"),
+                                  ("gas.coupling_interval_s", "5.5e-5", "whole multiple")]:
+            out = os.path.join(self.tmp, "bad")
+            p = run("simulate", "--config", self.cfg, "--set", f"{key}={value}", "--out", out, check=False)
+            self.assertEqual(p.returncode, 2, (key, value, p.stderr))
+            self.assertIn(words, p.stderr)
+            self.assertIn(key, p.stderr)
+            self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+            self.assertFalse(os.path.exists(out))
 
 
 # Deep enough (two 10 mm layers, 24 mm wide) for the analysis' wall and surface margins.

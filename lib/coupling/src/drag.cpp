@@ -26,7 +26,8 @@ KochHill koch_hill(double d, double eps, double slip, double rho, double mu, Dra
   } else {
     k.F0 = 10.0 * phi / (eps * eps * eps);
   }
-  k.F3 = 0.0673 + 0.212 * phi + 0.0232 / std::pow(eps, 5);
+  const double eps2 = eps * eps;
+  k.F3 = 0.0673 + 0.212 * phi + 0.0232 / (eps2 * eps2 * eps);  // eps^5 without pow
   k.F = eps * (k.F0 + 0.5 * k.F3 * k.reynolds);
   k.beta = 18.0 * nu * rho / (d * d) * eps * k.F;
   const double volume = std::numbers::pi / 6.0 * d * d * d;

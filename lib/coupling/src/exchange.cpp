@@ -39,17 +39,38 @@ void Coupler::check(const ParticleView& p) const {
   }
 }
 
-VoidFraction Coupler::void_fraction(const ParticleView& p) const {
+ParticleWeights Coupler::weights(const ParticleView& p) const {
   check(p);
+  const std::size_t n = p.position_m.size();
+  ParticleWeights out;
+  out.offset.resize(n + 1);
+  out.weights.reserve(n * 27);  // support one cell: 3 cells per axis
+  std::vector<CellWeight> w;
+  out.offset[0] = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    deposition_.weights(p.position_m[i], w);
+    out.weights.insert(out.weights.end(), w.begin(), w.end());
+    out.offset[i + 1] = out.weights.size();
+  }
+  return out;
+}
+
+VoidFraction Coupler::void_fraction(const ParticleView& p) const {
+  return void_fraction(p, weights(p));
+}
+
+VoidFraction Coupler::void_fraction(const ParticleView& p, const ParticleWeights& pw) const {
   const gas::Grid& g = deposition_.grid();
+  const std::size_t n = p.position_m.size();
+  if (pw.offset.size() != n + 1) throw InputError("coupling: weights of other particles");
   VoidFraction out;
   out.solid_volume_m3 = gas::CellField::Zero(Eigen::Index(g.cells()));
-  std::vector<CellWeight> w;
-  for (std::size_t i = 0; i < p.position_m.size(); ++i) {
+  double* solid = out.solid_volume_m3.data();
+  for (std::size_t i = 0; i < n; ++i) {
     const double r = p.radius_m[i];
     const double volume = 4.0 / 3.0 * std::numbers::pi * r * r * r;
-    deposition_.weights(p.position_m[i], w);
-    for (const CellWeight& cw : w) out.solid_volume_m3[Eigen::Index(cw.cell)] += cw.weight * volume;
+    for (std::size_t k = pw.offset[i]; k < pw.offset[i + 1]; ++k)
+      solid[pw.weights[k].cell] += pw.weights[k].weight * volume;
   }
   out.void_fraction =
       (1.0 - out.solid_volume_m3 / g.cell_volume_m3()).max(options_.min_void_fraction);
@@ -60,12 +81,20 @@ ParticleForces Coupler::exchange(const ParticleView& p,
                                  const gas::CellVectorField& u_gas,
                                  const gas::CellVectorField& grad_p,
                                  const gas::CellField& eps_field) const {
-  check(p);
+  return exchange(p, u_gas, grad_p, eps_field, weights(p));
+}
+
+ParticleForces Coupler::exchange(const ParticleView& p,
+                                 const gas::CellVectorField& u_gas,
+                                 const gas::CellVectorField& grad_p,
+                                 const gas::CellField& eps_field,
+                                 const ParticleWeights& pw) const {
   const gas::Grid& g = deposition_.grid();
   const Eigen::Index N = Eigen::Index(g.cells());
   if (u_gas.rows() != N || grad_p.rows() != N || eps_field.size() != N)
     throw InputError("coupling: gas fields must have one row per cell of the grid");
   const std::size_t n = p.position_m.size();
+  if (pw.offset.size() != n + 1) throw InputError("coupling: weights of other particles");
   ParticleForces out;
   out.drag_coefficient_kg_per_s.resize(n);
   out.gas_velocity_m_per_s.resize(n);
@@ -75,17 +104,33 @@ ParticleForces Coupler::exchange(const ParticleView& p,
   out.drag_coefficient_kg_per_m3_s = gas::CellField::Zero(N);
   out.explicit_force_n_per_m3 = gas::CellVectorField::Zero(N, 3);
   const double inv_V = 1.0 / g.cell_volume_m3();
-  std::vector<CellWeight> w;
+  // Columns as plain arrays: a row of a column-major N x 3 array is strided.
+  const double* ux = u_gas.col(0).data();
+  const double* uy = u_gas.col(1).data();
+  const double* uz = u_gas.col(2).data();
+  const double* gx = grad_p.col(0).data();
+  const double* gy = grad_p.col(1).data();
+  const double* gz = grad_p.col(2).data();
+  const double* ef = eps_field.data();
+  double* ksl = out.drag_coefficient_kg_per_m3_s.data();
+  double* fx = out.explicit_force_n_per_m3.col(0).data();
+  double* fy = out.explicit_force_n_per_m3.col(1).data();
+  double* fz = out.explicit_force_n_per_m3.col(2).data();
   for (std::size_t i = 0; i < n; ++i) {
-    deposition_.weights(p.position_m[i], w);
-    Eigen::Vector3d uf = Eigen::Vector3d::Zero(), gp = Eigen::Vector3d::Zero();
-    double eps = 0.0;
-    for (const CellWeight& cw : w) {
-      const Eigen::Index c = Eigen::Index(cw.cell);
-      uf += cw.weight * u_gas.row(c).matrix().transpose();
-      gp += cw.weight * grad_p.row(c).matrix().transpose();
-      eps += cw.weight * eps_field[c];
+    const std::size_t k0 = pw.offset[i], k1 = pw.offset[i + 1];
+    double u0 = 0, u1 = 0, u2 = 0, g0 = 0, g1 = 0, g2 = 0, eps = 0.0;
+    for (std::size_t k = k0; k < k1; ++k) {
+      const std::size_t c = pw.weights[k].cell;
+      const double w = pw.weights[k].weight;
+      u0 += w * ux[c];
+      u1 += w * uy[c];
+      u2 += w * uz[c];
+      g0 += w * gx[c];
+      g1 += w * gy[c];
+      g2 += w * gz[c];
+      eps += w * ef[c];
     }
+    const Eigen::Vector3d uf(u0, u1, u2), gp(g0, g1, g2);
     eps = std::clamp(eps, options_.min_void_fraction, 1.0);
     const Eigen::Vector3d v =
         p.velocity_m_per_s.empty() ? Eigen::Vector3d::Zero() : p.velocity_m_per_s[i];
@@ -103,10 +148,14 @@ ParticleForces Coupler::exchange(const ParticleView& p,
     out.void_fraction[i] = eps;
     out.pressure_force_n[i] = -volume * gp;
     out.force_n[i] = out.pressure_force_n[i] + K * (uf - v);
-    for (const CellWeight& cw : w) {
-      const Eigen::Index c = Eigen::Index(cw.cell);
-      out.drag_coefficient_kg_per_m3_s[c] += cw.weight * K * inv_V;
-      out.explicit_force_n_per_m3.row(c) += (cw.weight * K * inv_V) * v.array().transpose();
+    const double kv = K * inv_V;
+    for (std::size_t k = k0; k < k1; ++k) {
+      const std::size_t c = pw.weights[k].cell;
+      const double wk = pw.weights[k].weight * kv;
+      ksl[c] += wk;
+      fx[c] += wk * v.x();
+      fy[c] += wk * v.y();
+      fz[c] += wk * v.z();
     }
   }
   return out;

@@ -12,7 +12,7 @@ namespace fingering::dem {
 namespace {
 
 constexpr char kMagic[8] = {'F', 'I', 'N', 'G', 'D', 'E', 'M', '1'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;
 
 struct Writer {
   std::string buf;
@@ -105,7 +105,8 @@ std::uint64_t fnv1a64(const void* data, std::size_t size, std::uint64_t h) {
 
 void save_checkpoint(const std::filesystem::path& path,
                      const Engine& engine,
-                     const CheckpointInfo& info) {
+                     const CheckpointInfo& info,
+                     const GasCheckpoint* gas) {
   Writer w;
   w.buf.append(kMagic, sizeof kMagic);
   w.pod(kVersion);
@@ -151,6 +152,17 @@ void save_checkpoint(const std::filesystem::path& path,
   w.vec(l.ref_z);
   w.pod(l.ref_offset);
   w.pod(l.builds);
+  w.pod(static_cast<std::uint8_t>(gas != nullptr ? 1 : 0));
+  if (gas != nullptr) {
+    w.pod(gas->last_exchange_step);
+    w.vec(gas->void_fraction);
+    w.vec(gas->pressure_pa);
+    for (const auto& u : gas->face_velocity) w.vec(u);
+    w.vec(gas->drag_coefficient);
+    w.vec(gas->explicit_force);
+    w.vec(gas->external_force);
+    w.vec(gas->external_damping);
+  }
   w.pod(fnv1a64(w.buf.data(), w.buf.size()));
   AtomicOutput out(path);
   {
@@ -171,7 +183,9 @@ CheckpointInfo peek_checkpoint(const std::filesystem::path& path, std::size_t* p
   return info;
 }
 
-CheckpointInfo load_checkpoint(const std::filesystem::path& path, Engine& engine) {
+CheckpointInfo load_checkpoint(const std::filesystem::path& path,
+                               Engine& engine,
+                               GasCheckpoint* gas) {
   const std::string buf = read_verified(path);
   Reader r{buf, 0, path.string()};
   CheckpointInfo info = read_header(r);
@@ -219,6 +233,24 @@ CheckpointInfo load_checkpoint(const std::filesystem::path& path, Engine& engine
   r.vec(l.ref_z);
   l.ref_offset = r.pod<double>();
   l.builds = r.pod<std::int64_t>();
+  const bool has_gas = r.pod<std::uint8_t>() != 0;
+  if (has_gas != (gas != nullptr))
+    throw InputError(path.string() + (has_gas
+                                          ? ": checkpoint holds a gas state, the run has none"
+                                          : ": checkpoint holds no gas state, the run needs one"));
+  if (gas != nullptr) {
+    gas->last_exchange_step = r.pod<std::int64_t>();
+    r.vec(gas->void_fraction);
+    r.vec(gas->pressure_pa);
+    for (auto& u : gas->face_velocity) r.vec(u);
+    r.vec(gas->drag_coefficient);
+    r.vec(gas->explicit_force);
+    r.vec(gas->external_force);
+    r.vec(gas->external_damping);
+    if (!gas->external_force.empty() &&
+        (gas->external_force.size() != 3 * n || gas->external_damping.size() != n))
+      throw InputError(path.string() + ": checkpoint gas arrays differ in length");
+  }
   const bool ok =
       l.pair_offset.size() == n + 1 && l.wall_offset.size() == n + 1 &&
       l.pair_offset.back() == l.pair_j.size() && l.pair_shear.size() == 3 * l.pair_j.size() &&

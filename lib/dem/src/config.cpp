@@ -162,6 +162,27 @@ void for_each_field(Config& c, F&& f) {
     Ref{&c.insertion_max_overlap_fraction});
   f(FieldInfo{"output.compression_level", "1", "gzip level of particles.h5 (0..9)", 0, 9},
     Ref{&c.output_compression_level});
+  // Gas keys take any number here: gas::validate checks them with reasons (docs/gas.md).
+  f(FieldInfo{"gas.enabled", "bool", "couple the locally averaged gas (CFD-DEM, docs/gas.md)"},
+    Ref{&c.gas_enabled});
+  f(FieldInfo{"gas.inlet_velocity_m_per_s",
+              "m/s",
+              "superficial gas velocity U at the distributor, relative to the container"},
+    Ref{&c.gas_inlet_velocity_m_per_s});
+  f(FieldInfo{"gas.cell_size_m",
+              "m",
+              "cubic CFD cell; must divide the container and exceed the largest particle"},
+    Ref{&c.gas_cell_size_m});
+  f(FieldInfo{"gas.density_kg_per_m3", "kg/m^3", "gas density rho_f"},
+    Ref{&c.gas_density_kg_per_m3});
+  f(FieldInfo{"gas.viscosity_pa_s", "Pa s", "gas dynamic viscosity mu_f"},
+    Ref{&c.gas_viscosity_pa_s});
+  f(FieldInfo{"gas.outlet_pressure_pa", "Pa", "fixed (absolute) pressure at the top"},
+    Ref{&c.gas_outlet_pressure_pa});
+  f(FieldInfo{"gas.coupling_interval_s",
+              "s",
+              "CFD step = time between exchanges; a whole multiple of dt_s"},
+    Ref{&c.gas_coupling_interval_s});
 }
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
@@ -288,6 +309,7 @@ Config preset_config(const std::string& name) {
     c.light.layer_height_m = 0.1;
     c.heavy.layer_height_m = 0.1;
     c.insertion_settle_time_s = 0.4;
+    c.gas_enabled = true;  // the paper's bed is fluidised at U = 1.13 m/s
     return c;
   }
   throw InputError("--preset: unknown preset '" + name + "' (expected small or paper)");

@@ -40,6 +40,14 @@ Engine::Engine(EngineParams params, ParticleState state)
   thread_counts_.resize(static_cast<std::size_t>(threads_));
 }
 
+void Engine::set_external_force(std::vector<double> force, std::vector<double> damping) {
+  FINGERING_ASSERT((force.empty() && damping.empty()) ||
+                       (force.size() == 3 * s_.size() && damping.size() == s_.size()),
+                   "external force: 3 values and 1 damping per particle expected");
+  ext_force_ = std::move(force);
+  ext_damping_ = std::move(damping);
+}
+
 void Engine::set_container(const ContainerGeometry& g) {
   params_.container = g;
   box_ = Container(g);
@@ -313,6 +321,8 @@ void Engine::compute_forces() {
     // Sum the thread buffers in thread order (deterministic for a given thread count).
     const double g_acc = params_.gravity;
     const int nt = omp_get_num_threads();
+    const double* EF = ext_force_.empty() ? nullptr : ext_force_.data();
+    const double* ED = ext_damping_.data();
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       double f[6] = {0, 0, 0, 0, 0, 0};
@@ -326,6 +336,11 @@ void Engine::compute_forces() {
       s_.tx[i] = f[3];
       s_.ty[i] = f[4];
       s_.tz[i] = f[5];
+      if (EF != nullptr) {  // the gas (set_external_force), with the half-step velocity
+        s_.fx[i] += EF[3 * i] - ED[i] * VX[i];
+        s_.fy[i] += EF[3 * i + 1] - ED[i] * VY[i];
+        s_.fz[i] += EF[3 * i + 2] - ED[i] * VZ[i];
+      }
       if constexpr (Kick) verlet_second_half(s_, i, dt);
     }
   }

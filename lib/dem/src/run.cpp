@@ -14,6 +14,7 @@
 #include "fingering/core/error.hpp"
 #include "fingering/core/progress.hpp"
 #include "fingering/dem/checkpoint.hpp"
+#include "fingering/dem/gas_coupling.hpp"
 #include "fingering/dem/insertion.hpp"
 #include "fingering/particles/dump_custom.hpp"
 #include "fingering/particles/format.hpp"
@@ -113,7 +114,16 @@ std::pair<double, std::string> worst_overlap(const Engine& e) {
   return {worst, where};
 }
 
-std::string xdmf_text(const std::vector<double>& times, std::size_t n) {
+/// One gas grid of the XDMF file: cell data on a 3DCoRectMesh (ParaView: "Cell Data").
+struct GasXdmf {
+  std::size_t snapshot = 0;  ///< index of the snapshot group holding /gas
+  double time = 0.0;
+  particles::GasFields grid;  ///< cells, origin and spacing (values not needed)
+};
+
+std::string xdmf_text(const std::vector<double>& times,
+                      std::size_t n,
+                      const std::vector<GasXdmf>& gas) {
   std::ostringstream x;
   x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
        "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
@@ -157,7 +167,57 @@ std::string xdmf_text(const std::vector<double>& times, std::size_t n) {
     }
     x << "   </Grid>\n";
   }
-  x << "  </Grid>\n </Domain>\n</Xdmf>\n";
+  x << "  </Grid>\n";
+  if (!gas.empty()) {
+    x << "  <Grid Name=\"gas\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (const GasXdmf& g : gas) {
+      const auto& c = g.grid.cells;
+      const std::string cells =
+          std::to_string(c[2]) + " " + std::to_string(c[1]) + " " + std::to_string(c[0]);
+      const std::string nodes = std::to_string(c[2] + 1) + " " + std::to_string(c[1] + 1) + " " +
+                                std::to_string(c[0] + 1);
+      char buf[256];
+      std::snprintf(buf, sizeof buf, "%.17g", g.time);
+      x << "   <Grid Name=\"gas" << g.snapshot << "\" GridType=\"Uniform\">\n";
+      x << "    <Time Value=\"" << buf << "\"/>\n";
+      x << "    <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"" << nodes << "\"/>\n";
+      x << "    <Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n";
+      std::snprintf(buf,
+                    sizeof buf,
+                    "%.17g %.17g %.17g",
+                    g.grid.origin_m.z(),
+                    g.grid.origin_m.y(),
+                    g.grid.origin_m.x());
+      x << "     <DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" "
+           "Format=\"XML\">"
+        << buf << "</DataItem>\n";
+      std::snprintf(buf,
+                    sizeof buf,
+                    "%.17g %.17g %.17g",
+                    g.grid.spacing_m.z(),
+                    g.grid.spacing_m.y(),
+                    g.grid.spacing_m.x());
+      x << "     <DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" "
+           "Format=\"XML\">"
+        << buf << "</DataItem>\n";
+      x << "    </Geometry>\n";
+      char path[64];
+      std::snprintf(path, sizeof path, "/snapshots/%06zu/gas/", g.snapshot);
+      for (const auto& [name, vec] : {std::pair<const char*, bool>{"void_fraction", false},
+                                      {"pressure", false},
+                                      {"velocity", true}}) {
+        x << "    <Attribute Name=\"gas_" << name << "\" AttributeType=\""
+          << (vec ? "Vector" : "Scalar") << "\" Center=\"Cell\">\n";
+        x << "     <DataItem Dimensions=\"" << cells << (vec ? " 3" : "")
+          << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">particles.h5:" << path << name
+          << "</DataItem>\n";
+        x << "    </Attribute>\n";
+      }
+      x << "   </Grid>\n";
+    }
+    x << "  </Grid>\n";
+  }
+  x << " </Domain>\n</Xdmf>\n";
   return x.str();
 }
 
@@ -167,7 +227,8 @@ RunSummary drive(Engine& e,
                  const fs::path& dir,
                  CheckpointInfo info,
                  const RunOptions& opt,
-                 bool initial_snapshot) {
+                 bool initial_snapshot,
+                 GasCoupling* gas) {
   const double dt = info.dt;
   const std::int64_t total = std::llround(c.duration_s / dt);
   const std::int64_t snap_every = every(c.snapshot_interval_s, dt);
@@ -187,7 +248,8 @@ RunSummary drive(Engine& e,
     }
     const particles::Snapshot s = e.snapshot();
     const particles::Contacts k = e.contacts();
-    writer->write(s, &k);
+    const particles::GasFields g = gas ? gas->fields(e) : particles::GasFields{};
+    writer->write(s, &k, g.empty() ? nullptr : &g);
     ++info.snapshots_written;
   };
   auto clock = std::chrono::steady_clock::now();
@@ -211,9 +273,19 @@ RunSummary drive(Engine& e,
       writer.reset();
       ++info.part_count;
     }
-    save_checkpoint(dir / "checkpoint.bin", e, info);
+    if (gas) {
+      const GasCheckpoint gc = gas->checkpoint(e);
+      save_checkpoint(dir / "checkpoint.bin", e, info, &gc);
+    } else {
+      save_checkpoint(dir / "checkpoint.bin", e, info);
+    }
     write_log();
   };
+  if (initial_snapshot && gas) {
+    // The first exchange before the first step, and the forces at t0 again with the gas in.
+    gas->exchange(e);
+    e.prime();
+  }
   if (initial_snapshot) {
     info.log_rows += log_row(e, 0.0);
     write_snapshot();
@@ -229,6 +301,7 @@ RunSummary drive(Engine& e,
     const std::int64_t next = e.step_count() + 1;
     const bool snap = next % snap_every == 0 || next == total;
     const bool log = next % log_every == 0 || next == total;
+    if (gas && gas->due(e)) gas->exchange(e);
     e.step(snap || log);
     progress.advance();
     if (log) info.log_rows += log_row(e, rate_now());
@@ -246,31 +319,34 @@ RunSummary drive(Engine& e,
   progress.finish();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  if (writer) {
-    writer->commit();
-    writer.reset();
-    ++info.part_count;
-  }
-  save_checkpoint(dir / "checkpoint.bin", e, info);
-  write_log();
+  checkpoint();
   // Merge the parts into particles.h5.
   std::vector<double> times;
+  std::vector<GasXdmf> gas_grids;
   {
     particles::Hdf5SnapshotWriter out(dir / "particles.h5", wopt);
     for (std::int64_t k = 1; k <= info.part_count; ++k) {
       particles::Hdf5SnapshotReader in(parts / part_name(k));
       particles::Snapshot s;
       particles::Contacts cts;
-      while (in.next(s, &cts)) {
+      particles::GasFields g;
+      while (in.next(s, &cts, &g)) {
         s.source = "fingering simulate, step " + std::to_string(s.step);
         cts.source = s.source;
+        if (!g.empty()) {
+          GasXdmf x{times.size(), s.time_s, particles::GasFields{}};
+          x.grid.cells = g.cells;
+          x.grid.origin_m = g.origin_m;
+          x.grid.spacing_m = g.spacing_m;
+          gas_grids.push_back(std::move(x));
+        }
         times.push_back(s.time_s);
-        out.write(s, &cts);
+        out.write(s, &cts, g.empty() ? nullptr : &g);
       }
     }
     out.commit();
   }
-  write_text_atomically(dir / "particles.xdmf", xdmf_text(times, n));
+  write_text_atomically(dir / "particles.xdmf", xdmf_text(times, n, gas_grids));
   fs::remove_all(parts);
   RunSummary sum;
   sum.particles = n;
@@ -280,6 +356,12 @@ RunSummary drive(Engine& e,
   sum.bytes_per_particle = n > 0 ? static_cast<double>(e.bytes()) / static_cast<double>(n) : 0.0;
   sum.particle_steps_per_s =
       wall > 0 ? static_cast<double>(e.step_count() - first) * static_cast<double>(n) / wall : 0.0;
+  sum.wall_s = wall;
+  sum.simulated_s = static_cast<double>(e.step_count() - first) * dt;
+  if (gas) {
+    sum.gas_s = gas->timing().total_s();
+    sum.gas_timing = gas->timing();
+  }
   return sum;
 }
 
@@ -322,6 +404,18 @@ double rayleigh_min(const Config& c, const ParticleState* s) {
                                p.species[0].material));
   }
   return t;
+}
+
+/// Largest particle diameter of the run (the state's, else the layers' largest size).
+double largest_diameter(const Config& c, const ParticleState* s) {
+  double d = 0.0;
+  if (s != nullptr && s->size() > 0) {
+    for (double r : s->radius) d = std::max(d, 2.0 * r);
+    return d;
+  }
+  for (const SpeciesConfig* sp : {&c.light, &c.heavy})
+    if (sp->layer_height_m > 0) d = std::max(d, sp->diameter_m * (1 + sp->size_spread));
+  return d;
 }
 
 double choose_dt(const Config& c, const ParticleState* s, bool force) {
@@ -488,6 +582,7 @@ RunSummary run_fresh(Config c, const RunOptions& opt) {
   std::optional<ParticleState> initial;
   if (opt.initial) initial = read_initial(*opt.initial, c);
   const double dt = choose_dt(c, initial ? &*initial : nullptr, opt.force);
+  if (c.gas_enabled) validate_gas(c, dt, largest_diameter(c, initial ? &*initial : nullptr));
   prepare_dir(opt.out_dir, opt.force);
   const std::string cfg_text = to_toml(c);
   write_text_atomically(opt.out_dir / "config.toml", cfg_text);
@@ -505,10 +600,14 @@ RunSummary run_fresh(Config c, const RunOptions& opt) {
                        " of the smaller radius (more than insertion.max_overlap_fraction = " +
                        std::to_string(c.insertion_max_overlap_fraction) + ")");
     }
-    return drive(e, c, opt.out_dir, info, opt, true);
+    std::unique_ptr<GasCoupling> gas;
+    if (c.gas_enabled) gas = std::make_unique<GasCoupling>(c, dt);
+    return drive(e, c, opt.out_dir, info, opt, true, gas.get());
   }
   Engine e = prepare_poured(c, dt, opt.quiet);
-  return drive(e, c, opt.out_dir, info, opt, true);
+  std::unique_ptr<GasCoupling> gas;
+  if (c.gas_enabled) gas = std::make_unique<GasCoupling>(c, dt);
+  return drive(e, c, opt.out_dir, info, opt, true, gas.get());
 }
 
 RunSummary run_resume(const fs::path& dir,
@@ -540,7 +639,16 @@ RunSummary run_resume(const fs::path& dir,
   if (head.config_hash != config_hash(c))
     throw InputError(ck.string() + ": made with another config than " + cfg_path.string());
   Engine e(engine_params(c, head.dt), ParticleState{});
-  const CheckpointInfo info = load_checkpoint(ck, e);
+  std::unique_ptr<GasCoupling> gas;
+  CheckpointInfo info;
+  if (c.gas_enabled) {
+    gas = std::make_unique<GasCoupling>(c, head.dt);
+    GasCheckpoint gc;
+    info = load_checkpoint(ck, e, &gc);
+    gas->restore(gc, e);
+  } else {
+    info = load_checkpoint(ck, e);
+  }
   // Parts committed after the checkpoint belong to steps that will be run again.
   const fs::path parts = dir / ".parts";
   if (fs::exists(parts)) {
@@ -557,7 +665,7 @@ RunSummary run_resume(const fs::path& dir,
     if (!fs::exists(parts / part_name(k)))
       throw InputError("--resume " + dir.string() + ": snapshot part " + part_name(k) +
                        " is missing");
-  return drive(e, c, dir, info, opt, false);
+  return drive(e, c, dir, info, opt, false, gas.get());
 }
 
 }  // namespace fingering::dem

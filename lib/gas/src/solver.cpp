@@ -385,4 +385,15 @@ void Solver::set_hydrostatic_pressure(const Eigen::Vector3d& body_acceleration_m
                                               (grid_.cell_centre(i, j, k)[2] - top);
 }
 
+void Solver::restore(const CellField& void_fraction,
+                     const CellField& pressure_pa,
+                     const std::array<Eigen::ArrayXd, 3>& face_velocity) {
+  bool ok = void_fraction.size() == eps_.size() && pressure_pa.size() == p_.size();
+  for (std::size_t a = 0; a < 3; ++a) ok = ok && face_velocity[a].size() == u_[a].size();
+  if (!ok) throw InputError("gas state: arrays do not match the grid");
+  eps_ = void_fraction;
+  p_ = pressure_pa;
+  u_ = face_velocity;
+}
+
 }  // namespace fingering::gas

@@ -192,10 +192,18 @@ Hdf5SnapshotWriter::~Hdf5SnapshotWriter() = default;
 
 std::size_t Hdf5SnapshotWriter::count() const { return impl_->count; }
 
-void Hdf5SnapshotWriter::write(const Snapshot& s, const Contacts* contacts) {
+void Hdf5SnapshotWriter::write(const Snapshot& s, const Contacts* contacts, const GasFields* gas) {
   if (impl_->committed) throw std::logic_error("Hdf5SnapshotWriter::write after commit");
   validate_snapshot(s);
   if (contacts != nullptr) validate_contacts(*contacts);
+  if (gas != nullptr) {
+    const std::size_t cells = std::size_t(std::max(gas->cells[0], 0)) *
+                              std::size_t(std::max(gas->cells[1], 0)) *
+                              std::size_t(std::max(gas->cells[2], 0));
+    if (cells == 0 || gas->void_fraction.size() != cells || gas->pressure_pa.size() != cells ||
+        gas->velocity_m_per_s.size() != cells)
+      throw InputError(s.source + ": gas fields do not match their grid");
+  }
   char name[32];
   std::snprintf(name, sizeof name, "%06zu", impl_->count);
   const Object g = impl_->snapshots->create_group(name);
@@ -255,6 +263,27 @@ void Hdf5SnapshotWriter::write(const Snapshot& s, const Contacts* contacts) {
                     "1",
                     level);
     }
+  }
+  if (gas != nullptr) {
+    const Object gg = g.create_group("gas");
+    write_attr(gg, "cells", H5T_STD_I32LE, H5T_NATIVE_INT, gas->cells.data(), 3);
+    write_attr(gg, "origin_m", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, gas->origin_m.data(), 3);
+    write_attr(gg, "spacing_m", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, gas->spacing_m.data(), 3);
+    // (nz, ny, nx): C order of the flat index i + nx (j + ny k), as XDMF's 3DCoRectMesh wants.
+    std::vector<hsize_t> dims = {
+        hsize_t(gas->cells[2]), hsize_t(gas->cells[1]), hsize_t(gas->cells[0])};
+    auto put = [&](const char* dataset,
+                   const double* data,
+                   const std::vector<hsize_t>& d,
+                   const char* units) {
+      const Object ds = gg.write_dataset(dataset, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, data, d);
+      write_string_attr(ds, "units", units);
+    };
+    put("void_fraction", gas->void_fraction.data(), dims, "1");
+    put("pressure", gas->pressure_pa.data(), dims, "Pa");
+    std::vector<hsize_t> dims3 = dims;
+    dims3.push_back(3);
+    put("velocity", gas->velocity_m_per_s.data()->data(), dims3, "m/s");
   }
   ++impl_->count;
 }
@@ -428,10 +457,48 @@ bool Hdf5SnapshotReader::read_contacts(std::size_t index, Contacts& c) const {
   return true;
 }
 
-bool Hdf5SnapshotReader::next(Snapshot& out, Contacts* contacts) {
+bool Hdf5SnapshotReader::has_gas(std::size_t index) const { return impl_->open(index).has("gas"); }
+
+bool Hdf5SnapshotReader::read_gas(std::size_t index, GasFields& out) const {
+  out = GasFields{};
+  const Object g = impl_->open(index);
+  if (!g.has("gas")) return false;
+  const Object gg = g.open_group("gas");
+  const std::string w = where(gg);
+  if (!read_attr(gg, "cells", H5T_NATIVE_INT, out.cells.data(), 3, w) ||
+      !read_attr(gg, "origin_m", H5T_NATIVE_DOUBLE, out.origin_m.data(), 3, w) ||
+      !read_attr(gg, "spacing_m", H5T_NATIVE_DOUBLE, out.spacing_m.data(), 3, w))
+    throw InputError(w + ": attributes 'cells', 'origin_m' and 'spacing_m' are required");
+  if (out.cells[0] <= 0 || out.cells[1] <= 0 || out.cells[2] <= 0)
+    throw InputError(w + ": 'cells' must be positive");
+  const std::vector<hsize_t> dims = {
+      hsize_t(out.cells[2]), hsize_t(out.cells[1]), hsize_t(out.cells[0])};
+  const std::size_t n = std::size_t(dims[0] * dims[1] * dims[2]);
+  auto get = [&](const char* name, std::vector<double>& v, bool vec) {
+    if (!gg.has(name)) throw InputError(w + ": dataset '" + std::string(name) + "' is missing");
+    const Object ds = gg.open_dataset(name);
+    std::vector<hsize_t> want = dims;
+    if (vec) want.push_back(3);
+    if (ds.dims() != want)
+      throw InputError(where(ds) + ": shape does not match the attribute 'cells'");
+    v.resize(n * (vec ? 3 : 1));
+    ds.read(H5T_NATIVE_DOUBLE, v.data());
+  };
+  get("void_fraction", out.void_fraction, false);
+  get("pressure", out.pressure_pa, false);
+  std::vector<double> flat;
+  get("velocity", flat, true);
+  out.velocity_m_per_s.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    out.velocity_m_per_s[i] = {flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]};
+  return true;
+}
+
+bool Hdf5SnapshotReader::next(Snapshot& out, Contacts* contacts, GasFields* gas) {
   if (impl_->next >= impl_->names.size()) return false;
   out = read(impl_->next);
   if (contacts != nullptr) read_contacts(impl_->next, *contacts);
+  if (gas != nullptr) read_gas(impl_->next, *gas);
   ++impl_->next;
   return true;
 }

@@ -31,6 +31,14 @@ struct ParticleView {
   std::span<const double> radius_m;
 };
 
+/// The kernel weights of every particle (cells and weights of particle i at
+/// [offset[i], offset[i + 1])), computed once per coupling step and shared by void_fraction()
+/// and exchange(), whose particles stand at the same positions.
+struct ParticleWeights {
+  std::vector<std::size_t> offset;
+  std::vector<CellWeight> weights;
+};
+
 struct VoidFraction {
   gas::CellField solid_volume_m3;  ///< sum_p w_c V_p per cell (conserves sum V_p to round-off)
   gas::CellField void_fraction;    ///< max(1 - solid / V_c, min_void_fraction)
@@ -65,6 +73,10 @@ class Coupler {
 
   /// Step 1. Throws InputError when the spans differ in length or a radius is not positive.
   VoidFraction void_fraction(const ParticleView& particles) const;
+  /// The weights of every particle (checks the particles as void_fraction does).
+  ParticleWeights weights(const ParticleView& particles) const;
+  /// Step 1 with weights from weights(particles).
+  VoidFraction void_fraction(const ParticleView& particles, const ParticleWeights& w) const;
 
   /// Step 2, with the gas's cell-centred interstitial velocity, pressure gradient and void
   /// fraction (gas::Solver::cell_velocity(), pressure_gradient(), void_fraction()).
@@ -72,6 +84,12 @@ class Coupler {
                           const gas::CellVectorField& gas_velocity_m_per_s,
                           const gas::CellVectorField& pressure_gradient_pa_per_m,
                           const gas::CellField& void_fraction) const;
+  /// Step 2 with weights from weights(particles) (the same positions).
+  ParticleForces exchange(const ParticleView& particles,
+                          const gas::CellVectorField& gas_velocity_m_per_s,
+                          const gas::CellVectorField& pressure_gradient_pa_per_m,
+                          const gas::CellField& void_fraction,
+                          const ParticleWeights& w) const;
 
  private:
   void check(const ParticleView& particles) const;

@@ -5,11 +5,14 @@
 // later steps is recomputed. The file ends in an FNV-1a 64 checksum of everything before it,
 // and carries the hash of the effective config it was made with.
 //
-// Layout (little-endian, native doubles): "FINGDEM1", u32 version, then fields in the order of
-// save_checkpoint(); each vector as u64 length + raw elements.
+// Layout (little-endian, native doubles): "FINGDEM1", u32 version (2: with the gas section),
+// then fields in the order of save_checkpoint(); each vector as u64 length + raw elements; then
+// a u8 (1: a gas section follows, the fields of GasCheckpoint in order).
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "fingering/dem/engine.hpp"
 
@@ -23,14 +26,29 @@ struct CheckpointInfo {
   std::string log_rows;  ///< log.csv rows so far (without the header)
 };
 
+/// The gas of a coupled run (docs/gas.md): everything later steps depend on.
+struct GasCheckpoint {
+  std::int64_t last_exchange_step = -1;
+  std::vector<double> void_fraction, pressure_pa;    ///< per cell (empty: no exchange yet)
+  std::array<std::vector<double>, 3> face_velocity;  ///< per face of each axis
+  std::vector<double> drag_coefficient;              ///< K_sl per cell
+  std::vector<double> explicit_force;                ///< 3 per cell (row-major)
+  std::vector<double> external_force;                ///< 3 per particle (Engine)
+  std::vector<double> external_damping;              ///< 1 per particle (Engine)
+};
+
 std::uint64_t fnv1a64(const void* data, std::size_t size, std::uint64_t h = 1469598103934665603ull);
 
 void save_checkpoint(const std::filesystem::path& path,
                      const Engine& engine,
-                     const CheckpointInfo& info);
+                     const CheckpointInfo& info,
+                     const GasCheckpoint* gas = nullptr);
 /// Restores into `engine` (which must have been made with the same parameters and particle
-/// count); InputError naming the file if it is truncated, corrupt or of another version.
-CheckpointInfo load_checkpoint(const std::filesystem::path& path, Engine& engine);
+/// count); InputError naming the file if it is truncated, corrupt or of another version, or if
+/// it holds a gas section and `gas` is null (or none and `gas` is not).
+CheckpointInfo load_checkpoint(const std::filesystem::path& path,
+                               Engine& engine,
+                               GasCheckpoint* gas = nullptr);
 /// Reads only the header fields (for the config check before building an engine) and the
 /// particle count.
 CheckpointInfo peek_checkpoint(const std::filesystem::path& path, std::size_t* particles);

@@ -56,6 +56,14 @@ struct Config {
   double insertion_max_overlap_fraction = 0.1;
   // output
   std::int64_t output_compression_level = 1;
+  // gas (docs/gas.md; paper's values; off unless set, so DEM-only runs stay as they were)
+  bool gas_enabled = false;
+  double gas_inlet_velocity_m_per_s = 1.13;  ///< superficial, relative to the container
+  double gas_cell_size_m = 5e-3;
+  double gas_density_kg_per_m3 = 1.2;
+  double gas_viscosity_pa_s = 1.8e-5;
+  double gas_outlet_pressure_pa = 1.2e5;
+  double gas_coupling_interval_s = 5e-4;
 
   /// Keys given explicitly (file or --set), e.g. to know whether the container was set.
   std::set<std::string> explicitly_set;

@@ -84,6 +84,15 @@ class Engine {
   /// Bytes held by the engine (state, lists, buffers).
   std::size_t bytes() const;
 
+  /// External per-particle force, linear in the particle's own velocity, added at every force
+  /// evaluation until replaced: f_i = force[3i..3i+2] - damping[i] v_i (N). The gas coupling
+  /// (docs/gas.md) sets it once per coupling interval: force = Eq. 6's pressure force plus
+  /// K_p u_f, damping = K_p, so the drag acts on the current velocity (CFDEM's implicit DEM
+  /// drag). Empty arrays (the default) switch it off and leave the DEM bit-identical.
+  void set_external_force(std::vector<double> force, std::vector<double> damping);
+  const std::vector<double>& external_force() const { return ext_force_; }
+  const std::vector<double>& external_damping() const { return ext_damping_; }
+
  private:
   template <bool Record, bool Kick>
   void compute_forces();
@@ -105,6 +114,7 @@ class Engine {
   std::vector<std::array<double, 3 * kWallCount + 1>> thread_walls_;  // + max overlap
   std::vector<std::array<std::size_t, 2>> thread_counts_;
   Diagnostics diag_;
+  std::vector<double> ext_force_, ext_damping_;  ///< see set_external_force
 };
 
 }  // namespace fingering::dem

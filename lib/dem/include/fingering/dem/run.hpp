@@ -15,6 +15,7 @@
 
 #include "fingering/dem/config.hpp"
 #include "fingering/dem/engine.hpp"
+#include "fingering/dem/gas_coupling.hpp"
 
 namespace fingering::dem {
 
@@ -34,6 +35,10 @@ struct RunSummary {
   double particle_steps_per_s = 0.0;
   std::size_t snapshots = 0;
   double bytes_per_particle = 0.0;  ///< engine memory (state, lists, buffers) at the end
+  double wall_s = 0.0;              ///< wall-clock time of the stepping loop (this process)
+  double simulated_s = 0.0;         ///< simulated time stepped in this process
+  double gas_s = 0.0;               ///< of wall_s: in the gas and coupling (0 without gas)
+  GasTiming gas_timing;
 };
 
 /// Engine parameters for a config and time step.

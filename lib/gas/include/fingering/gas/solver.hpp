@@ -91,6 +91,13 @@ class Solver {
   /// Largest dt the explicit convection and diffusion allow for the current velocity, with
   /// `safety` (<= 1) applied: safety / (sum_a |u|_max,a / h_a + 2 nu sum_a 1/h_a^2).
   double stable_dt_s(double safety = 0.5) const;
+  /// Puts back a state taken from void_fraction(), pressure_pa() and face_velocity(0..2) (a
+  /// checkpoint): everything later steps depend on, so a restored solver continues bit for bit
+  /// (the factorisation is redone each step, its ordering is deterministic). Throws InputError
+  /// for arrays of the wrong size.
+  void restore(const CellField& void_fraction,
+               const CellField& pressure_pa,
+               const std::array<Eigen::ArrayXd, 3>& face_velocity);
   /// Sets the pressure to outlet + rho g_z (z - top) (for a faster start from rest).
   void set_hydrostatic_pressure(const Eigen::Vector3d& body_acceleration_m_per_s2);
 

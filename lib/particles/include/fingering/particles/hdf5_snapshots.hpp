@@ -11,6 +11,10 @@
 //       id_i, id_j (M, int64; id_j = -1 for walls)  force (M x 3, N, on i by j)
 //       contact_point (M x 3, m)  position_i, position_j (M x 3, m)  periodic (M, uint8)
 //       wall_mesh_id (M, int32)
+//     gas/                 (coupled runs only) attrs cells[3] (nx, ny, nz), origin_m[3],
+//                                spacing_m[3]
+//       void_fraction (nz x ny x nx, 1)  pressure (nz x ny x nx, Pa)
+//       velocity (nz x ny x nx x 3, m/s, interstitial)
 //
 // Every dataset carries a "units" attribute. Only id and position are required; the optional
 // per-particle datasets are written when the Snapshot has them. The writer goes through
@@ -34,6 +38,21 @@ namespace fingering::particles {
 
 inline constexpr int kHdf5FormatVersion = 1;
 
+/// The gas of a coupled run on its grid at the time of a snapshot: cell-centred values, cell
+/// (i, j, k) at flat index i + nx (j + ny k) (x fastest), the grid's corner at origin_m (lab
+/// frame: the grid moves with the vibrating container). An optional group of a snapshot, so
+/// files of DEM-only runs and older readers are unaffected (format version stays 1).
+struct GasFields {
+  std::array<int, 3> cells{0, 0, 0};
+  Eigen::Vector3d origin_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d spacing_m = Eigen::Vector3d::Zero();
+  std::vector<double> void_fraction;
+  std::vector<double> pressure_pa;
+  std::vector<Eigen::Vector3d> velocity_m_per_s;  ///< interstitial
+  std::size_t size() const { return void_fraction.size(); }
+  bool empty() const { return void_fraction.empty(); }
+};
+
 struct Hdf5WriteOptions {
   /// gzip level 0..9 for the datasets (0: uncompressed); shuffle is on with compression.
   int compression_level = 4;
@@ -50,9 +69,12 @@ class Hdf5SnapshotWriter {
   Hdf5SnapshotWriter(const Hdf5SnapshotWriter&) = delete;
   Hdf5SnapshotWriter& operator=(const Hdf5SnapshotWriter&) = delete;
 
-  /// Appends one snapshot (and its contacts, if given). Both are validated first
-  /// (validate_snapshot / validate_contacts: InputError naming the snapshot's source).
-  void write(const Snapshot& snapshot, const Contacts* contacts = nullptr);
+  /// Appends one snapshot (and its contacts and gas fields, if given). Both are validated first
+  /// (validate_snapshot / validate_contacts: InputError naming the snapshot's source; gas
+  /// arrays must match cells).
+  void write(const Snapshot& snapshot,
+             const Contacts* contacts = nullptr,
+             const GasFields* gas = nullptr);
   /// Closes the file and renames it onto the target.
   void commit();
   std::size_t count() const;
@@ -82,8 +104,12 @@ class Hdf5SnapshotReader {
   bool has_contacts(std::size_t index) const;
   /// Contacts of snapshot `index`; false (and `out` emptied) if it has none.
   bool read_contacts(std::size_t index, Contacts& out) const;
-  /// Streaming: the next snapshot (and its contacts into *contacts, emptied if none).
-  bool next(Snapshot& out, Contacts* contacts = nullptr);
+  bool has_gas(std::size_t index) const;
+  /// Gas fields of snapshot `index`; false (and `out` emptied) if it has none.
+  bool read_gas(std::size_t index, GasFields& out) const;
+  /// Streaming: the next snapshot (and its contacts into *contacts, gas into *gas, emptied if
+  /// none).
+  bool next(Snapshot& out, Contacts* contacts = nullptr, GasFields* gas = nullptr);
 
  private:
   struct Impl;

@@ -1,0 +1,232 @@
+#include "fingering/dem/gas_coupling.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <span>
+
+#include "fingering/core/error.hpp"
+#include "fingering/gas/grid.hpp"
+
+namespace fingering::dem {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+ContainerGeometry lab_container(const Config& c) {
+  ContainerGeometry g;
+  g.x0 = c.container_x0_m;
+  g.y0 = c.container_y0_m;
+  g.z0 = c.container_z0_m;
+  g.width = c.container_width_m;
+  g.depth = c.container_depth_m;
+  g.height = c.container_height_m;
+  g.periodic_x = c.container_periodic_x;
+  g.lid = c.container_lid;
+  g.amplitude = c.vibration_amplitude_m;
+  g.frequency = c.vibration_frequency_hz;
+  return g;
+}
+
+Eigen::Vector3d extent(const Config& c) {
+  return {c.container_width_m, c.container_depth_m, c.container_height_m};
+}
+
+coupling::CouplerOptions coupler_options(const Config& c) {
+  coupling::CouplerOptions o;
+  o.fluid_density_kg_per_m3 = c.gas_density_kg_per_m3;
+  o.fluid_viscosity_pa_s = c.gas_viscosity_pa_s;
+  return o;
+}
+
+}  // namespace
+
+gas::GasOptions gas_options(const Config& c) {
+  gas::GasOptions o;
+  o.enabled = c.gas_enabled;
+  o.inlet_velocity_m_per_s = c.gas_inlet_velocity_m_per_s;
+  o.cell_size_m = c.gas_cell_size_m;
+  o.density_kg_per_m3 = c.gas_density_kg_per_m3;
+  o.viscosity_pa_s = c.gas_viscosity_pa_s;
+  o.outlet_pressure_pa = c.gas_outlet_pressure_pa;
+  o.coupling_interval_s = c.gas_coupling_interval_s;
+  return o;
+}
+
+void validate_gas(const Config& c, double dt, double largest_particle_diameter_m) {
+  gas::validate(gas_options(c), extent(c), largest_particle_diameter_m, dt);
+}
+
+GasCoupling::GasCoupling(const Config& c, double dt)
+    : options_(gas_options(c)),
+      geometry_(lab_container(c)),
+      gravity_(c.gravity_m_per_s2),
+      dt_(dt),
+      every_(std::max<std::int64_t>(1, std::llround(c.gas_coupling_interval_s / dt))),
+      grid_(gas::make_grid(extent(c), c.gas_cell_size_m, c.container_periodic_x)),
+      coupler_(grid_, coupler_options(c)) {
+  solver_options_.density_kg_per_m3 = c.gas_density_kg_per_m3;
+  solver_options_.viscosity_pa_s = c.gas_viscosity_pa_s;
+  solver_options_.outlet_pressure_pa = c.gas_outlet_pressure_pa;
+  const auto N = Eigen::Index(grid_.cells());
+  drag_coefficient_ = gas::CellField::Zero(N);
+  explicit_force_ = gas::CellVectorField::Zero(N, 3);
+}
+
+Eigen::Vector3d GasCoupling::body_acceleration(double t) const {
+  // Container frame: g minus the container's acceleration a_c = -A w^2 sin(w t) (z only).
+  const double w = 2.0 * std::numbers::pi * geometry_.frequency;
+  const double a_c = -geometry_.amplitude * w * w * std::sin(w * t);
+  return {0.0, 0.0, -gravity_ - a_c};
+}
+
+void GasCoupling::gather(const Engine& e) {
+  const ParticleState& s = e.state();
+  const double t = e.time();
+  const double off = e.container().offset(t), vc = e.container().velocity(t);
+  const std::size_t n = s.size();
+  position_.resize(n);
+  velocity_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    position_[i] = {s.x[i] - geometry_.x0, s.y[i] - geometry_.y0, s.z[i] - geometry_.z0 - off};
+    velocity_[i] = {s.vx[i], s.vy[i], s.vz[i] - vc};
+  }
+}
+
+void GasCoupling::exchange(Engine& e) {
+  const double t = e.time();
+  const Eigen::Vector3d body = body_acceleration(t);
+  auto t0 = Clock::now();
+  gather(e);
+  const ParticleState& s = e.state();
+  const coupling::ParticleView view{std::span<const Eigen::Vector3d>(position_),
+                                    std::span<const Eigen::Vector3d>(velocity_),
+                                    std::span<const double>(s.radius)};
+  const coupling::ParticleWeights weights = coupler_.weights(view);  // once for both uses
+  const coupling::VoidFraction vf = coupler_.void_fraction(view, weights);
+  timing_.void_fraction_s += seconds_since(t0);
+  if (!solver_) {
+    // First exchange: gas at rest in the bed's void fraction with its hydrostatic pressure, and
+    // the drag coefficients of particles in that still gas, so the first step already feels
+    // the bed (not an empty column).
+    solver_ = std::make_unique<gas::Solver>(grid_, solver_options_, vf.void_fraction);
+    solver_->set_hydrostatic_pressure(body);
+    t0 = Clock::now();
+    const coupling::ParticleForces f0 = coupler_.exchange(
+        view, solver_->cell_velocity(), solver_->pressure_gradient(), vf.void_fraction, weights);
+    drag_coefficient_ = f0.drag_coefficient_kg_per_m3_s;
+    explicit_force_ = f0.explicit_force_n_per_m3;
+    timing_.exchange_s += seconds_since(t0);
+  }
+  t0 = Clock::now();
+  gas::StepInput in;
+  in.dt_s = static_cast<double>(every_) * dt_;
+  in.void_fraction = &vf.void_fraction;
+  in.drag_coefficient = &drag_coefficient_;
+  in.explicit_force = &explicit_force_;
+  in.inlet_velocity_m_per_s = options_.inlet_velocity_m_per_s;
+  in.body_acceleration_m_per_s2 = body;
+  solver_->step(in);
+  timing_.gas_step_s += seconds_since(t0);
+  t0 = Clock::now();
+  coupling::ParticleForces f = coupler_.exchange(view,
+                                                 solver_->cell_velocity(),
+                                                 solver_->pressure_gradient(),
+                                                 solver_->void_fraction(),
+                                                 weights);
+  drag_coefficient_ = std::move(f.drag_coefficient_kg_per_m3_s);
+  explicit_force_ = std::move(f.explicit_force_n_per_m3);
+  // Lab frame: K (u_f - (v - v_c)) = K (u_f + v_c) - K v, with v_c frozen over the interval
+  // (it changes by A w^2 x interval = 2e-3 m/s for the paper's vibration).
+  const std::size_t n = s.size();
+  const double vc = e.container().velocity(t);
+  std::vector<double> force(3 * n), damping(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double K = f.drag_coefficient_kg_per_s[i];
+    const Eigen::Vector3d& u = f.gas_velocity_m_per_s[i];
+    const Eigen::Vector3d& fp = f.pressure_force_n[i];
+    force[3 * i] = fp.x() + K * u.x();
+    force[3 * i + 1] = fp.y() + K * u.y();
+    force[3 * i + 2] = fp.z() + K * (u.z() + vc);
+    damping[i] = K;
+  }
+  e.set_external_force(std::move(force), std::move(damping));
+  timing_.exchange_s += seconds_since(t0);
+  ++timing_.exchanges;
+  last_step_ = e.step_count();
+}
+
+particles::GasFields GasCoupling::fields(const Engine& e) const {
+  particles::GasFields g;
+  if (!solver_) return g;
+  g.cells = grid_.n;
+  g.origin_m = {geometry_.x0, geometry_.y0, geometry_.z0 + e.container().offset(e.time())};
+  g.spacing_m = grid_.spacing_m;
+  const gas::CellField& eps = solver_->void_fraction();
+  const gas::CellField& p = solver_->pressure_pa();
+  const gas::CellVectorField u = solver_->cell_velocity();
+  const std::size_t N = grid_.cells();
+  g.void_fraction.assign(eps.data(), eps.data() + N);
+  g.pressure_pa.assign(p.data(), p.data() + N);
+  g.velocity_m_per_s.resize(N);
+  for (std::size_t c = 0; c < N; ++c) {
+    const auto r = Eigen::Index(c);
+    g.velocity_m_per_s[c] = {u(r, 0), u(r, 1), u(r, 2)};
+  }
+  return g;
+}
+
+GasCheckpoint GasCoupling::checkpoint(const Engine& e) const {
+  GasCheckpoint g;
+  g.last_exchange_step = last_step_;
+  if (solver_) {
+    const auto& eps = solver_->void_fraction();
+    const auto& p = solver_->pressure_pa();
+    g.void_fraction.assign(eps.data(), eps.data() + eps.size());
+    g.pressure_pa.assign(p.data(), p.data() + p.size());
+    for (int a = 0; a < 3; ++a) {
+      const Eigen::ArrayXd& u = solver_->face_velocity(a);
+      g.face_velocity[std::size_t(a)].assign(u.data(), u.data() + u.size());
+    }
+  }
+  g.drag_coefficient.assign(drag_coefficient_.data(),
+                            drag_coefficient_.data() + drag_coefficient_.size());
+  g.explicit_force.resize(std::size_t(explicit_force_.rows()) * 3);
+  for (Eigen::Index c = 0; c < explicit_force_.rows(); ++c)
+    for (Eigen::Index a = 0; a < 3; ++a)
+      g.explicit_force[std::size_t(3 * c + a)] = explicit_force_(c, a);
+  g.external_force = e.external_force();
+  g.external_damping = e.external_damping();
+  return g;
+}
+
+void GasCoupling::restore(const GasCheckpoint& g, Engine& e) {
+  const std::size_t N = grid_.cells();
+  if (g.drag_coefficient.size() != N || g.explicit_force.size() != 3 * N ||
+      (!g.void_fraction.empty() && (g.void_fraction.size() != N || g.pressure_pa.size() != N)))
+    throw InputError("checkpoint: the gas state does not match the grid of gas.cell_size_m");
+  last_step_ = g.last_exchange_step;
+  drag_coefficient_ = Eigen::Map<const gas::CellField>(g.drag_coefficient.data(), Eigen::Index(N));
+  for (std::size_t c = 0; c < N; ++c)
+    for (std::size_t a = 0; a < 3; ++a)
+      explicit_force_(Eigen::Index(c), Eigen::Index(a)) = g.explicit_force[3 * c + a];
+  if (!g.void_fraction.empty()) {
+    const gas::CellField eps =
+        Eigen::Map<const gas::CellField>(g.void_fraction.data(), Eigen::Index(N));
+    const gas::CellField p =
+        Eigen::Map<const gas::CellField>(g.pressure_pa.data(), Eigen::Index(N));
+    std::array<Eigen::ArrayXd, 3> u;
+    for (std::size_t a = 0; a < 3; ++a)
+      u[a] = Eigen::Map<const Eigen::ArrayXd>(g.face_velocity[a].data(),
+                                              Eigen::Index(g.face_velocity[a].size()));
+    solver_ = std::make_unique<gas::Solver>(grid_, solver_options_, eps);
+    solver_->restore(eps, p, u);
+  }
+  e.set_external_force(g.external_force, g.external_damping);
+}
+
+}  // namespace fingering::dem
