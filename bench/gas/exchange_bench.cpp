@@ -52,9 +52,10 @@ int main(int argc, char** argv) {
   coupling::ParticleForces f =
       coupler.exchange(view, solver.cell_velocity(), solver.pressure_gradient(), vf0.void_fraction);
   double best_w = 1e9, best_vf = 1e9, best_gas = 1e9, best_ex = 1e9, best_old = 1e9;
+  coupling::ParticleWeights w;  // reused, as GasCoupling does
   for (int k = 0; k < reps; ++k) {
     auto t = Clock::now();
-    const coupling::ParticleWeights w = coupler.weights(view);
+    coupler.weights(view, w);
     best_w = std::min(best_w, since(t));
     t = Clock::now();
     const coupling::VoidFraction vf = coupler.void_fraction(view, w);

@@ -127,6 +127,10 @@ AxisWeights Deposition::axis_weights(int axis, double x) const {
 
 void Deposition::weights(const Eigen::Vector3d& x, std::vector<CellWeight>& out) const {
   out.clear();
+  append_weights(x, out);
+}
+
+void Deposition::append_weights(const Eigen::Vector3d& x, std::vector<CellWeight>& out) const {
   const AxisWeights wx = axis_weights(0, x[0]), wy = axis_weights(1, x[1]),
                     wz = axis_weights(2, x[2]);
   for (int c = 0; c < wz.count; ++c)

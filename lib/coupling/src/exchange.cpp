@@ -40,19 +40,21 @@ void Coupler::check(const ParticleView& p) const {
 }
 
 ParticleWeights Coupler::weights(const ParticleView& p) const {
+  ParticleWeights out;
+  weights(p, out);
+  return out;
+}
+
+void Coupler::weights(const ParticleView& p, ParticleWeights& out) const {
   check(p);
   const std::size_t n = p.position_m.size();
-  ParticleWeights out;
   out.offset.resize(n + 1);
-  out.weights.reserve(n * 27);  // support one cell: 3 cells per axis
-  std::vector<CellWeight> w;
+  out.weights.clear();
   out.offset[0] = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    deposition_.weights(p.position_m[i], w);
-    out.weights.insert(out.weights.end(), w.begin(), w.end());
+    deposition_.append_weights(p.position_m[i], out.weights);
     out.offset[i + 1] = out.weights.size();
   }
-  return out;
 }
 
 VoidFraction Coupler::void_fraction(const ParticleView& p) const {

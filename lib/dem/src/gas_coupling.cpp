@@ -106,7 +106,8 @@ void GasCoupling::exchange(Engine& e) {
   const coupling::ParticleView view{std::span<const Eigen::Vector3d>(position_),
                                     std::span<const Eigen::Vector3d>(velocity_),
                                     std::span<const double>(s.radius)};
-  const coupling::ParticleWeights weights = coupler_.weights(view);  // once for both uses
+  coupler_.weights(view, weights_);  // once for both uses, memory reused
+  const coupling::ParticleWeights& weights = weights_;
   const coupling::VoidFraction vf = coupler_.void_fraction(view, weights);
   timing_.void_fraction_s += seconds_since(t0);
   if (!solver_) {

@@ -65,6 +65,8 @@ class Deposition {
   /// written to `out` (cleared first). Positions outside the grid are clamped onto it along walled
   /// axes and wrapped along a periodic x.
   void weights(const Eigen::Vector3d& x_m, std::vector<CellWeight>& out) const;
+  /// As weights(), appended to `out` (not cleared): many particles into one array.
+  void append_weights(const Eigen::Vector3d& x_m, std::vector<CellWeight>& out) const;
 
   /// 1D weights along `axis` for coordinate x (grid frame). Exposed for tests.
   AxisWeights axis_weights(int axis, double x_m) const;

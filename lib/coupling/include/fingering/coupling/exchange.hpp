@@ -75,6 +75,9 @@ class Coupler {
   VoidFraction void_fraction(const ParticleView& particles) const;
   /// The weights of every particle (checks the particles as void_fraction does).
   ParticleWeights weights(const ParticleView& particles) const;
+  /// As weights(particles), into `out`, reusing its memory (27 weights per particle with the
+  /// default kernel: 84 MB for 194k particles, whose first touch alone cost ~0.1 s per step).
+  void weights(const ParticleView& particles, ParticleWeights& out) const;
   /// Step 1 with weights from weights(particles).
   VoidFraction void_fraction(const ParticleView& particles, const ParticleWeights& w) const;
 

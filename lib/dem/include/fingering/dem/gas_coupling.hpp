@@ -84,6 +84,7 @@ class GasCoupling {
   gas::CellVectorField explicit_force_;
   std::int64_t last_step_ = -1;
   std::vector<Eigen::Vector3d> position_, velocity_;  ///< scratch, container frame
+  coupling::ParticleWeights weights_;                 ///< scratch, reused between exchanges
   GasTiming timing_;
 };
 
