@@ -46,8 +46,9 @@ struct SweepPoint {
   double bottom_pa = 0.0;         ///< mean force of the bed on the distributor (bottom wall) / area
 };
 
-TEST(GasRun, FluidisationPressureDropLevelsAtTheBedsWeight) {
-  const Config c = fluid_bed_config();
+// Sweeps U over `sweep` (two fixed-bed points, then fluidised ones; the third is checked against
+// the weight) for a bed of the layer species of `c`.
+void fluidisation_sweep(const Config& c, const std::vector<double>& sweep) {
   const double dt = c.dt_s;
   Engine e = prepare_poured(c, dt, true);
   const ParticleState& s = e.state();
@@ -68,7 +69,6 @@ TEST(GasRun, FluidisationPressureDropLevelsAtTheBedsWeight) {
   // bubbles, so its pressure drop swings by tens of percent; the mean over a window equals the
   // weight up to the change of the bed's momentum over the window (Newton for the bed, walls
   // frictionless), which is subtracted.
-  const std::vector<double> sweep = {0.3, 0.6, 1.3, 1.6};
   std::vector<SweepPoint> points;
   double bed_eps_gas = 0.0;
   auto bed_momentum = [&] {
@@ -187,6 +187,19 @@ TEST(GasRun, FluidisationPressureDropLevelsAtTheBedsWeight) {
         << "U = " << pt.u;
   // The sweep's U_mf near the drag law's for the bed's void fraction on the grid.
   EXPECT_NEAR(u_mf / u_mf_kh, 1.0, 0.25);
+}
+
+TEST(GasRun, FluidisationPressureDropLevelsAtTheBedsWeight) {
+  fluidisation_sweep(fluid_bed_config(), {0.3, 0.6, 1.3, 1.6});
+}
+
+// The paper's heavy particles in the same column (3 x as many: 7 s here, so not in the default
+// run; --gtest_also_run_disabled_tests). U_mf (Koch-Hill) ~ 1.2 m/s.
+TEST(GasRun, DISABLED_FluidisationOfTheHeavySpecies) {
+  Config c = fluid_bed_config();
+  c.light.diameter_m = c.heavy.diameter_m;
+  c.light.density_kg_per_m3 = c.heavy.density_kg_per_m3;
+  fluidisation_sweep(c, {0.3, 0.6, 1.5, 1.8});
 }
 
 TEST(GasRun, DisabledGasLeavesTheDemRunBitIdentical) {
