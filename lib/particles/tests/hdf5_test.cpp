@@ -165,6 +165,46 @@ TEST(Hdf5, RoundTripIsExactForEveryField) {
             17u);  // id type x y z vx vy vz radius mass density fx fy fz omega*3
 }
 
+TEST(Hdf5, GasFieldsRoundTripBesideTheirSnapshot) {
+  ScratchDir dir;
+  const auto path = dir.file("gas.h5");
+  const Snapshot a = make_snapshot(20, 1, true);
+  GasFields g;
+  g.cells = {3, 2, 4};
+  g.origin_m = {0.0, 0.001, -0.0005};
+  g.spacing_m = {0.005, 0.005, 0.005};
+  for (std::size_t c = 0; c < 24; ++c) {
+    g.void_fraction.push_back(0.4 + 0.01 * static_cast<double>(c));
+    g.pressure_pa.push_back(1.2e5 + static_cast<double>(c));
+    g.velocity_m_per_s.emplace_back(0.1 * static_cast<double>(c), -1.0, 2.0);
+  }
+  {
+    Hdf5SnapshotWriter out(path);
+    out.write(a, nullptr, &g);
+    out.write(a);  // no gas
+    GasFields bad = g;
+    bad.pressure_pa.pop_back();
+    EXPECT_THROW(out.write(a, nullptr, &bad), InputError);
+    out.commit();
+  }
+  Hdf5SnapshotReader in(path);
+  ASSERT_EQ(in.size(), 2u);
+  GasFields r;
+  ASSERT_TRUE(in.read_gas(0, r));
+  EXPECT_EQ(r.cells, g.cells);
+  EXPECT_EQ(r.origin_m, g.origin_m);
+  EXPECT_EQ(r.spacing_m, g.spacing_m);
+  EXPECT_EQ(r.void_fraction, g.void_fraction);
+  EXPECT_EQ(r.pressure_pa, g.pressure_pa);
+  EXPECT_EQ(r.velocity_m_per_s, g.velocity_m_per_s);
+  // The cell (i, j, k) = (2, 1, 3) is at [k][j][i] of the (nz, ny, nx) dataset: flat index
+  // i + nx (j + ny k) = 2 + 3 (1 + 2 * 3) = 23, the last one.
+  EXPECT_EQ(r.pressure_pa[23], 1.2e5 + 23.0);
+  EXPECT_FALSE(in.has_gas(1));
+  EXPECT_FALSE(in.read_gas(1, r));
+  EXPECT_TRUE(r.empty());
+}
+
 TEST(Hdf5, AttributesAndUnitsAreInTheFile) {
   ScratchDir dir;
   const auto path = dir.file("attrs.h5");
