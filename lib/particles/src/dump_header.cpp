@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "fingering/core/parse.hpp"
+
 namespace fingering::particles::detail {
 namespace {
 
