@@ -23,3 +23,8 @@ fingering_set_warnings(fingering_bench_extract_stages)
 add_executable(fingering_bench_parse_cpu dumps/parse_cpu.cpp)
 target_link_libraries(fingering_bench_parse_cpu PRIVATE fingering::particles)
 fingering_set_warnings(fingering_bench_parse_cpu)
+
+# The DEM stepping loop alone (bench/dem/step_bench.cpp; profiles under callgrind).
+add_executable(fingering_dem_step_bench dem/step_bench.cpp)
+target_link_libraries(fingering_dem_step_bench PRIVATE fingering::dem)
+fingering_set_warnings(fingering_dem_step_bench)

@@ -17,6 +17,11 @@ PairConstants make_pair_constants(
   pc.damp = -2.0 * beta;
   pc.friction = friction;
   pc.rolling = rolling;
+  const double sqrt_five_sixths = std::sqrt(5.0 / 6.0);
+  pc.kn_factor = 4.0 / 3.0 * pc.e_star;
+  pc.kt_factor = 8.0 * pc.g_star;
+  pc.gn_factor = pc.damp * sqrt_five_sixths * std::sqrt(2.0 * pc.e_star);
+  pc.gt_factor = pc.damp * sqrt_five_sixths * std::sqrt(8.0 * pc.g_star);
   return pc;
 }
 

@@ -38,6 +38,8 @@ Engine::Engine(EngineParams params, ParticleState state)
   buf_.resize(static_cast<std::size_t>(threads_));
   thread_walls_.resize(static_cast<std::size_t>(threads_));
   thread_counts_.resize(static_cast<std::size_t>(threads_));
+  block_.resize(static_cast<std::size_t>(threads_) + 1);
+  reach_.resize(static_cast<std::size_t>(threads_));
 }
 
 void Engine::set_container(const ContainerGeometry& g) {
@@ -71,6 +73,12 @@ void Engine::step(bool record) {
   const double* rx = lists_.ref_x.data();
   const double* ry = lists_.ref_y.data();
   const double* rz = lists_.ref_z.data();
+  // Displacements are measured relative to the container's own motion c since the last build:
+  // a pair's distance changes by |(d_i - c) - (d_j - c)| <= 2 max |d_i - c|, a particle's distance
+  // to a wall (moving by c, along z) by at most |d_i - c|. So the lists stay valid while
+  // 2 max |d_i - c| <= skin, and a bed riding on the vibrating container needs no rebuild.
+  const double c_move =
+      refs ? box_.offset(static_cast<double>(step_ + 1) * dt) - lists_.ref_offset : 0.0;
   double max_d2 = 0.0;
   // First half-step fused with the largest displacement since the last list build.
 #pragma omp parallel for num_threads(threads_) if (parallel()) schedule(static) \
@@ -79,15 +87,13 @@ void Engine::step(bool record) {
   for (std::size_t i = 0; i < n; ++i) {
     verlet_first_half(s_, i, dt);
     if (refs) {
-      const double dx = s_.x[i] - rx[i], dy = s_.y[i] - ry[i], dz = s_.z[i] - rz[i];
+      const double dx = s_.x[i] - rx[i], dy = s_.y[i] - ry[i], dz = s_.z[i] - rz[i] - c_move;
       max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
     }
   }
   ++step_;
   const double t = time();
-  const double d = std::sqrt(max_d2);
-  const double wall = std::fabs(box_.offset(t) - lists_.ref_offset);
-  if (!refs || 2.0 * d > params_.skin || d + wall > params_.skin)
+  if (!refs || 4.0 * max_d2 > params_.skin * params_.skin)
     lists_.build(s_, box_, t, params_.skin, parallel() ? threads_ : 1);
   if (record) {
     compute_forces<true, true>();
@@ -137,17 +143,45 @@ void Engine::compute_forces() {
   const PairConstants* ptab = pair_table_.data();
   const PairConstants* wtab = wall_table_.data();
 
+  // Work per particle ~ its list length plus a fixed part: thread blocks of equal work (a bed
+  // indexed bottom to top has fewer pairs per particle near its surface). The blocks depend on
+  // the lists only, so they are the same in a resumed run.
+  constexpr std::size_t kParticleWeight = 2;  // fixed cost of a particle in units of list entries
+  const std::size_t total_work = poff[n] + kParticleWeight * n;
+  auto block_start = [&](std::size_t q, std::size_t nt) {
+    if (q >= nt) return n;
+    const std::size_t target = total_work / nt * q;
+    std::size_t lo = 0, hi = n;
+    while (lo < hi) {  // first i with work(i) >= target
+      const std::size_t mid = (lo + hi) / 2;
+      if (poff[mid] + kParticleWeight * mid < target)
+        lo = mid + 1;
+      else
+        hi = mid;
+    }
+    return lo;
+  };
+
 #pragma omp parallel num_threads(threads_) if (parallel())
   {
     const auto tid = static_cast<std::size_t>(omp_get_thread_num());
+    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t i_lo = block_start(tid, nt), i_hi = block_start(tid + 1, nt);
+    block_[tid] = i_lo;
+    // Half lists (j > i): this thread adds forces only to particles in [i_lo, reach).
+    std::size_t reach = i_hi;
+    for (std::size_t i = i_lo; i < i_hi; ++i)
+      if (poff[i + 1] > poff[i]) reach = std::max<std::size_t>(reach, pj[poff[i + 1] - 1] + 1);
+    reach_[tid] = reach;
     std::vector<double>& bv = buf_[tid];
     if (bv.size() != 6 * n) bv.resize(6 * n);
-    std::fill(bv.begin(), bv.end(), 0.0);
+    std::fill(bv.begin() + static_cast<std::ptrdiff_t>(6 * i_lo),
+              bv.begin() + static_cast<std::ptrdiff_t>(6 * reach),
+              0.0);
     double* B = bv.data();
     std::array<double, 3 * kWallCount + 1> walls_acc{};
     std::size_t n_contacts = 0, n_wall_contacts = 0;
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = i_lo; i < i_hi; ++i) {
       const double xi = X[i], yi = Y[i], zi = Z[i];
       const double vxi = VX[i], vyi = VY[i], vzi = VZ[i];
       const double wxi = WX[i], wyi = WY[i], wzi = WZ[i];
@@ -173,7 +207,9 @@ void Engine::compute_forces() {
         const double radsum = ri + rj;
         double* sh = pshear + 3 * k;
         if (rsq >= radsum * radsum) {
-          sh[0] = sh[1] = sh[2] = 0.0;  // contact lost: history gone (LIGGGHTS surfacesClose)
+          // Contact lost: history gone (LIGGGHTS surfacesClose). Written only when set, so that
+          // the many near-but-apart pairs leave their cache lines clean.
+          if (sh[0] != 0.0 || sh[1] != 0.0 || sh[2] != 0.0) sh[0] = sh[1] = sh[2] = 0.0;
           continue;
         }
         const double r = std::sqrt(rsq);
@@ -249,7 +285,7 @@ void Engine::compute_forces() {
         const double dist = p.sign * (pos - wall_pos[w]);
         double* sh = wshear + 3 * k;
         if (dist >= ri) {
-          sh[0] = sh[1] = sh[2] = 0.0;
+          if (sh[0] != 0.0 || sh[1] != 0.0 || sh[2] != 0.0) sh[0] = sh[1] = sh[2] = 0.0;
           continue;
         }
         const double delta = ri - dist;
@@ -310,14 +346,16 @@ void Engine::compute_forces() {
       thread_walls_[tid] = walls_acc;
       thread_counts_[tid] = {n_contacts, n_wall_contacts};
     }
-    // Sum the thread buffers in thread order (deterministic for a given thread count).
+    // Sum the thread buffers in thread order (deterministic for a given thread count); thread q
+    // touched only [block q, reach q).
     const double g_acc = params_.gravity;
-    const int nt = omp_get_num_threads();
+#pragma omp barrier
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       double f[6] = {0, 0, 0, 0, 0, 0};
-      for (int q = 0; q < nt; ++q) {
-        const double* b = buf_[static_cast<std::size_t>(q)].data() + 6 * i;
+      for (std::size_t q = 0; q < nt && block_[q] <= i; ++q) {
+        if (i >= reach_[q]) continue;
+        const double* b = buf_[q].data() + 6 * i;
         for (int c = 0; c < 6; ++c) f[c] += b[c];
       }
       s_.fx[i] = f[0];

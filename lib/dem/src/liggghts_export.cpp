@@ -51,6 +51,29 @@ std::string matrix3(double pp, double pw) {
          num(pw) + " " + num(pw) + " " + num(pw) + " " + num(pw);
 }
 
+// Height of a layer's insert/pack region: three layer heights, or more where the region's
+// cross-section (the container less a radius margin on each side) would hold the layer's
+// particles at a poured solid fraction above 0.15; insert/pack places fewer particles than asked
+// in a crowded region (../shared/docs/liggghts-notes.md).
+double insertion_height(const Config& c, const SpeciesConfig& s) {
+  const double rm = 0.5 * s.diameter_m * (1 + s.size_spread);
+  ContainerGeometry g;
+  g.width = c.container_width_m;
+  g.depth = c.container_depth_m;
+  const std::size_t n = layer_count(LayerSpec{0,
+                                              0.5 * s.diameter_m,
+                                              s.size_spread,
+                                              s.density_kg_per_m3,
+                                              s.layer_height_m,
+                                              c.insertion_packing_fraction},
+                                    g);
+  const double r = 0.5 * s.diameter_m;
+  const double v = 4.0 / 3.0 * std::numbers::pi * r * r * r * (1.0 + s.size_spread * s.size_spread);
+  const double area =
+      std::max(c.container_width_m - 2 * rm, rm) * std::max(c.container_depth_m - 2 * rm, rm);
+  return std::max(3.0 * s.layer_height_m, static_cast<double>(n) * v / (0.15 * area));
+}
+
 }  // namespace
 
 void export_liggghts(Config c,
@@ -73,8 +96,8 @@ void export_liggghts(Config c,
   const double x0 = c.container_x0_m, y0 = c.container_y0_m, z0 = c.container_z0_m;
   const double W = c.container_width_m, D = c.container_depth_m, H = c.container_height_m;
   const double A = c.vibration_amplitude_m;
-  const double pour_top = z0 + 1.1 * c.light.layer_height_m + 3.0 * c.heavy.layer_height_m +
-                          3.0 * c.light.layer_height_m;
+  const double pour_top = z0 + 1.1 * (c.light.layer_height_m + c.heavy.layer_height_m) +
+                          insertion_height(c, c.heavy) + insertion_height(c, c.light);
   const double ztop = std::max(z0 + H, parts ? z0 + H : pour_top) + A + 0.002;
   const double m = 1e-3;  // box margin around the walls
   // Walls (mesh planes), slightly larger than the container so corners stay closed.
@@ -228,7 +251,7 @@ void export_liggghts(Config c,
       const double z_lo = zstart + (sp == 0 ? 0.0 : 0.1 * s.layer_height_m);
       in << "region          ins" << tag << " block " << num(x0 + rm) << " " << num(x0 + W - rm)
          << " " << num(y0 + rm) << " " << num(y0 + D - rm) << " " << num(z_lo + rm) << " "
-         << num(z_lo + 3.0 * s.layer_height_m) << " units box\n"
+         << num(z_lo + insertion_height(c, s)) << " units box\n"
          << "fix             ins" << tag << " all insert/pack seed " << next_seed()
          << " distributiontemplate pd" << tag
          << " maxattempt 500 insert_every once overlapcheck yes all_in yes vel constant 0. 0. 0. "

@@ -23,6 +23,13 @@ struct PairConstants {
   double damp = 0.0;      ///< -2 sqrt(5/6) beta, beta = ln e / sqrt(ln^2 e + pi^2) (>= 0)
   double friction = 0.0;  ///< Coulomb coefficient mu
   double rolling = 0.0;   ///< rolling friction coefficient (cdt), 0: off
+  // Factors of the hot loop, so that a contact needs two square roots for its stiffness and
+  // damping instead of three (k_n, k_t scale with sqrt(R* delta); gamma_n, gamma_t with
+  // sqrt(sqrt(R* delta) m*)).
+  double kn_factor = 0.0;  ///< 4/3 E*
+  double kt_factor = 0.0;  ///< 8 G*
+  double gn_factor = 0.0;  ///< damp sqrt(5/6) sqrt(2 E*)
+  double gt_factor = 0.0;  ///< damp sqrt(5/6) sqrt(8 G*)
 };
 
 PairConstants make_pair_constants(
@@ -40,30 +47,32 @@ struct ContactForce {
 /// One contact. (nx,ny,nz): unit normal from j to i; delta > 0: overlap; (vrx..): v_i - v_j;
 /// (wrx..): c_i w_i + c_j w_j with contact radii c = R - delta/2 (c_j = 0 for a wall);
 /// reff, meff: R*, m*; shear: tangential spring (history), updated in place; dt: time step.
-inline ContactForce hertz_mindlin(const PairConstants& pc,
-                                  double nx,
-                                  double ny,
-                                  double nz,
-                                  double delta,
-                                  double vrx,
-                                  double vry,
-                                  double vrz,
-                                  double wrx,
-                                  double wry,
-                                  double wrz,
-                                  double reff,
-                                  double meff,
-                                  double* shear,
-                                  double dt) {
-  constexpr double kSqrtFiveSixths = 0.91287092917527685576;
+/// Always inlined: called out of line (15 arguments, a returned struct) the call itself cost a
+/// quarter of the contact's instructions (callgrind, docs/performance.md).
+[[gnu::always_inline]] inline ContactForce hertz_mindlin(const PairConstants& pc,
+                                                         double nx,
+                                                         double ny,
+                                                         double nz,
+                                                         double delta,
+                                                         double vrx,
+                                                         double vry,
+                                                         double vrz,
+                                                         double wrx,
+                                                         double wry,
+                                                         double wrz,
+                                                         double reff,
+                                                         double meff,
+                                                         double* shear,
+                                                         double dt) {
+  // LIGGGHTS: S_n = 2 E* sqrt(R* delta), S_t = 8 G* sqrt(R* delta), k_n = 4/3 E* sqrt(R* delta),
+  // k_t = S_t, gamma = -2 sqrt(5/6) beta sqrt(S m*). sqrt(S m*) = sqrt(2E* or 8G*) sqrt(sqrt(R*
+  // delta) m*): the constant square roots are in pc (make_pair_constants), one root is shared.
   const double sqrtval = std::sqrt(reff * delta);
-  const double sn = 2.0 * pc.e_star * sqrtval;
-  const double st = 8.0 * pc.g_star * sqrtval;
-  const double kn = 4.0 / 3.0 * pc.e_star * sqrtval;
-  const double kt = st;
-  // gamma = -2 sqrt(5/6) beta sqrt(S m*); pc.damp holds -2 beta.
-  const double gamman = pc.damp * kSqrtFiveSixths * std::sqrt(sn * meff);
-  const double gammat = pc.damp * kSqrtFiveSixths * std::sqrt(st * meff);
+  const double sqrt_sm = std::sqrt(sqrtval * meff);
+  const double kn = pc.kn_factor * sqrtval;
+  const double kt = pc.kt_factor * sqrtval;
+  const double gamman = pc.gn_factor * sqrt_sm;
+  const double gammat = pc.gt_factor * sqrt_sm;
   // Normal: Hertz spring + dashpot (no clipping, as LIGGGHTS' default limitForce off).
   const double vn = vrx * nx + vry * ny + vrz * nz;
   const double fn = kn * delta - gamman * vn;
@@ -80,23 +89,20 @@ inline ContactForce hertz_mindlin(const PairConstants& pc,
   shear[0] -= rsht * nx;
   shear[1] -= rsht * ny;
   shear[2] -= rsht * nz;
-  const double shrmag = std::sqrt(shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2]);
+  const double shr2 = shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2];
   double ftx = -kt * shear[0], fty = -kt * shear[1], ftz = -kt * shear[2];
-  const double ft_shear = kt * shrmag;
   const double ft_friction = pc.friction * std::fabs(fn);
-  if (ft_shear > ft_friction) {
+  // |F_t,spring| > mu |F_n|, compared squared: the square root only for sliding contacts.
+  if (kt * kt * shr2 > ft_friction * ft_friction) {
     // Sliding: force on the Coulomb cone, spring reset to it, no tangential damping.
-    if (shrmag != 0.0) {
-      const double ratio = ft_friction / ft_shear;
-      ftx *= ratio;
-      fty *= ratio;
-      ftz *= ratio;
-      shear[0] = -ftx / kt;
-      shear[1] = -fty / kt;
-      shear[2] = -ftz / kt;
-    } else {
-      ftx = fty = ftz = 0.0;
-    }
+    const double ratio = ft_friction / (kt * std::sqrt(shr2));
+    ftx *= ratio;
+    fty *= ratio;
+    ftz *= ratio;
+    // Spring reset to the cone: -F_t / k_t = ratio * spring.
+    shear[0] *= ratio;
+    shear[1] *= ratio;
+    shear[2] *= ratio;
   } else {
     ftx -= gammat * vtrx;
     fty -= gammat * vtry;

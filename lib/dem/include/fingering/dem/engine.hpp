@@ -5,9 +5,9 @@
 // for output (snapshot(), contacts()) and the diagnostics.
 //
 // Determinism: every loop over particles is independent per particle except the force sum.
-// Pair forces go into one buffer per thread (static schedule over particles), summed in thread
-// order; so results are identical for the same thread count, and differ between thread counts
-// only by the rounding of that sum.
+// Pair forces go into one buffer per thread (contiguous particle blocks of equal list work, fixed
+// by the lists), summed in thread order; so results are identical for the same thread count, and
+// differ between thread counts only by the rounding of that sum.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -98,6 +98,8 @@ class Engine {
   std::int64_t step_ = 0;
   int threads_ = 1;
   std::vector<std::vector<double>> buf_;  ///< per thread: 6 per particle (force, torque)
+  std::vector<std::size_t> block_;        ///< thread q runs particles [block_[q], block_[q+1])
+  std::vector<std::size_t> reach_;        ///< thread q's buffer is used for [block_[q], reach_[q])
   // Record-step outputs.
   bool recorded_ = false;
   std::vector<double> pair_force_, wall_force_entry_;

@@ -2,10 +2,10 @@
 // Neighbour lists: a cell list (cells >= the largest cut-off) builds a half Verlet list of
 // particle pairs (j > i, stored per i in ascending j) within R_i + R_j + skin, and a list of
 // the walls each particle is within R_i + skin of. The lists stay valid until a particle has
-// moved more than skin/2, or a particle plus a moving wall more than skin, since the last build
-// (Engine::step checks it). Each list slot carries its contact's tangential spring (3 doubles); a
-// rebuild carries the springs of pairs that stay in the list over to their new slots (merge of the
-// two sorted per-particle lists), so history survives rebuilds exactly.
+// moved more than skin/2 relative to the container (which moves rigidly along z) since the last
+// build (Engine::step checks it). Each list slot carries its contact's tangential spring (3
+// doubles); a rebuild carries the springs of pairs that stay in the list over to their new slots
+// (merge of the two sorted per-particle lists), so history survives rebuilds exactly.
 //
 // No allocation in steady state: vectors keep their capacity between builds.
 #include <cstddef>
