@@ -32,6 +32,7 @@ struct SimulateFlags {
   std::vector<std::string> sets;
   std::filesystem::path out;
   std::filesystem::path initial;
+  std::int64_t initial_snapshot = 0;
   std::filesystem::path resume;
   std::filesystem::path export_dir;
   bool print_config = false;
@@ -48,6 +49,8 @@ dem::Config build_config(const SimulateFlags& f) {
 }
 
 int run_simulate(const SimulateFlags& f) {
+  if (f.initial_snapshot != 0 && f.initial.empty())
+    throw InputError("--initial-snapshot: needs --initial FILE");
   dem::RunOptions opt;
   opt.force = f.force;
   opt.quiet = f.quiet;
@@ -71,8 +74,11 @@ int run_simulate(const SimulateFlags& f) {
     return 0;
   }
   if (!f.export_dir.empty()) {
-    dem::export_liggghts(
-        c, f.export_dir, f.initial.empty() ? std::nullopt : std::optional(f.initial), f.force);
+    dem::export_liggghts(c,
+                         f.export_dir,
+                         f.initial.empty() ? std::nullopt : std::optional(f.initial),
+                         f.force,
+                         f.initial_snapshot);
     if (!f.quiet)
       std::fprintf(stderr, "simulate: LIGGGHTS deck written to %s\n", f.export_dir.c_str());
     if (f.out.empty()) return 0;
@@ -82,6 +88,7 @@ int run_simulate(const SimulateFlags& f) {
         "--out: an output folder is required (or --print-config, --export-liggghts, --resume)");
   opt.out_dir = f.out;
   if (!f.initial.empty()) opt.initial = f.initial;
+  opt.initial_snapshot = f.initial_snapshot;
   const dem::RunSummary s = dem::run_fresh(c, opt);
   if (!f.quiet)
     std::fprintf(
@@ -114,6 +121,9 @@ void register_simulate(CLI::App& app, Runner& run) {
   sub->add_option(
          "--initial", flags->initial, "initial particles: LIGGGHTS dump custom or toolkit HDF5")
       ->check(CLI::ExistingFile);
+  sub->add_option("--initial-snapshot",
+                  flags->initial_snapshot,
+                  "which snapshot of --initial: 0 the first (default), -1 the last, -2 ...");
   sub->add_option("--resume", flags->resume, "continue the run in this folder from its checkpoint")
       ->check(CLI::ExistingDirectory);
   sub->add_option(

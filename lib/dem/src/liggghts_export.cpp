@@ -79,13 +79,14 @@ double insertion_height(const Config& c, const SpeciesConfig& s) {
 void export_liggghts(Config c,
                      const fs::path& dir,
                      const std::optional<fs::path>& initial,
-                     bool force) {
+                     bool force,
+                     std::int64_t initial_snapshot) {
   validate(c);
   if (!((c.light.type == 1 && c.heavy.type == 2) || (c.light.type == 2 && c.heavy.type == 1)))
     throw InputError(
         "--export-liggghts: light.type and heavy.type must be 1 and 2 (the walls are type 3)");
   std::optional<ParticleState> parts;
-  if (initial) parts = read_initial(*initial, c);
+  if (initial) parts = read_initial(*initial, c, initial_snapshot);
   if (fs::exists(dir) && !force)
     throw InputError("--export-liggghts " + dir.string() + ": exists (pass --force to overwrite)");
   std::error_code ec;

@@ -408,16 +408,34 @@ Engine prepare_poured(const Config& c, double dt, bool quiet) {
   return std::move(*e);
 }
 
-ParticleState read_initial(const fs::path& path, Config& c) {
+ParticleState read_initial(const fs::path& path, Config& c, std::int64_t index) {
   particles::Snapshot snap;
   const particles::ParticleFormat f = particles::detect_format(path);
+  // index >= 0 counts from the first snapshot, < 0 from the last (-1: the last).
+  auto resolve = [&](std::size_t count) {
+    const std::int64_t n = static_cast<std::int64_t>(count);
+    const std::int64_t k = index < 0 ? n + index : index;
+    if (n == 0) throw InputError(path.string() + ": no snapshots");
+    if (k < 0 || k >= n)
+      throw InputError(path.string() + ": snapshot " + std::to_string(index) +
+                       " requested, the file has " + std::to_string(n) + " (0 to " +
+                       std::to_string(n - 1) + ", or -1 to -" + std::to_string(n) + ")");
+    return static_cast<std::size_t>(k);
+  };
   if (f == particles::ParticleFormat::kHdf5) {
     particles::Hdf5SnapshotReader in(path);
-    if (in.size() == 0) throw InputError(path.string() + ": no snapshots");
-    snap = in.read(0);
+    snap = in.read(resolve(in.size()));
   } else if (f == particles::ParticleFormat::kDumpCustom) {
+    std::size_t k = 0;
+    if (index != 0) {  // count the frames first (a dump custom has no index)
+      particles::DumpCustomReader counter(path);
+      while (counter.next(snap)) {
+      }
+      k = resolve(counter.count());
+    }
     particles::DumpCustomReader in(path);
-    if (!in.next(snap)) throw InputError(path.string() + ": no snapshots");
+    for (std::size_t q = 0; q <= k; ++q)
+      if (!in.next(snap)) throw InputError(path.string() + ": no snapshots");
   } else {
     throw InputError(path.string() +
                      ": a dump local holds contacts, not particles (expected a dump custom or HDF5 "
@@ -486,7 +504,7 @@ ParticleState read_initial(const fs::path& path, Config& c) {
 RunSummary run_fresh(Config c, const RunOptions& opt) {
   validate(c);
   std::optional<ParticleState> initial;
-  if (opt.initial) initial = read_initial(*opt.initial, c);
+  if (opt.initial) initial = read_initial(*opt.initial, c, opt.initial_snapshot);
   const double dt = choose_dt(c, initial ? &*initial : nullptr, opt.force);
   prepare_dir(opt.out_dir, opt.force);
   const std::string cfg_text = to_toml(c);

@@ -11,6 +11,7 @@
 // (compute pair/gran/local pos id force) and wall.<step>.local (wall/gran/local, default).
 // Poured layers use fix insert/pack with three discrete radii per species (-spread, 0,
 // +spread; number fractions 1/4, 1/2, 1/4) since particletemplate/sphere takes one radius.
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 
@@ -21,6 +22,7 @@ namespace fingering::dem {
 void export_liggghts(Config c,
                      const std::filesystem::path& dir,
                      const std::optional<std::filesystem::path>& initial,
-                     bool force);
+                     bool force,
+                     std::int64_t initial_snapshot = 0);
 
 }  // namespace fingering::dem

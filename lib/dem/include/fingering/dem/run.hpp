@@ -21,6 +21,7 @@ namespace fingering::dem {
 struct RunOptions {
   std::filesystem::path out_dir;
   std::optional<std::filesystem::path> initial;
+  std::int64_t initial_snapshot = 0;  ///< which snapshot of `initial`: 0 first, -1 last
   bool force = false;  ///< overwrite an existing run folder; accept dt above the limit
   bool quiet = false;
   /// Stop (as if killed) after this many steps of the vibrated run; 0: never (tests).
@@ -44,9 +45,9 @@ double stable_dt_limit(const Config& c, const ParticleState& s);
 /// The initial state from the seed: light layer poured and settled, heavy layer poured on top
 /// and settled (vibration off). Returns the engine at t = 0, ready to step.
 Engine prepare_poured(const Config& c, double dt, bool quiet);
-/// Particles of an --initial file (first snapshot of a dump custom or HDF5 file). Sets the
-/// container from the file's box where the config did not set it.
-ParticleState read_initial(const std::filesystem::path& path, Config& c);
+/// Particles of an --initial file (snapshot `index` of a dump custom or HDF5 file: 0 the first,
+/// -1 the last). Sets the container from the file's box where the config did not set it.
+ParticleState read_initial(const std::filesystem::path& path, Config& c, std::int64_t index = 0);
 
 RunSummary run_fresh(Config c, const RunOptions& options);
 /// Continues DIR from its checkpoint. `check`: a config given beside --resume, which must equal
