@@ -28,3 +28,8 @@ fingering_set_warnings(fingering_bench_parse_cpu)
 add_executable(fingering_bench_gas_exchange gas/exchange_bench.cpp)
 target_link_libraries(fingering_bench_gas_exchange PRIVATE fingering::coupling)
 fingering_set_warnings(fingering_bench_gas_exchange)
+
+# The DEM stepping loop alone (bench/dem/step_bench.cpp; profiles under callgrind).
+add_executable(fingering_dem_step_bench dem/step_bench.cpp)
+target_link_libraries(fingering_dem_step_bench PRIVATE fingering::dem)
+fingering_set_warnings(fingering_dem_step_bench)
