@@ -17,21 +17,6 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-ContainerGeometry lab_container(const Config& c) {
-  ContainerGeometry g;
-  g.x0 = c.container_x0_m;
-  g.y0 = c.container_y0_m;
-  g.z0 = c.container_z0_m;
-  g.width = c.container_width_m;
-  g.depth = c.container_depth_m;
-  g.height = c.container_height_m;
-  g.periodic_x = c.container_periodic_x;
-  g.lid = c.container_lid;
-  g.amplitude = c.vibration_amplitude_m;
-  g.frequency = c.vibration_frequency_hz;
-  return g;
-}
-
 Eigen::Vector3d extent(const Config& c) {
   return {c.container_width_m, c.container_depth_m, c.container_height_m};
 }
@@ -63,7 +48,7 @@ void validate_gas(const Config& c, double dt, double largest_particle_diameter_m
 
 GasCoupling::GasCoupling(const Config& c, double dt)
     : options_(gas_options(c)),
-      geometry_(lab_container(c)),
+      geometry_(container_geometry(c, true)),
       gravity_(c.gravity_m_per_s2),
       dt_(dt),
       every_(std::max<std::int64_t>(1, std::llround(c.gas_coupling_interval_s / dt))),

@@ -24,21 +24,6 @@ namespace fingering::dem {
 namespace fs = std::filesystem;
 namespace {
 
-ContainerGeometry geometry(const Config& c, bool vibrating) {
-  ContainerGeometry g;
-  g.x0 = c.container_x0_m;
-  g.y0 = c.container_y0_m;
-  g.z0 = c.container_z0_m;
-  g.width = c.container_width_m;
-  g.depth = c.container_depth_m;
-  g.height = c.container_height_m;
-  g.periodic_x = c.container_periodic_x;
-  g.lid = c.container_lid;
-  g.amplitude = vibrating ? c.vibration_amplitude_m : 0.0;
-  g.frequency = vibrating ? c.vibration_frequency_hz : 0.0;
-  return g;
-}
-
 std::int64_t every(double interval, double dt) {
   return std::max<std::int64_t>(1, std::llround(interval / dt));
 }
@@ -438,7 +423,7 @@ double choose_dt(const Config& c, const ParticleState* s, bool force) {
 
 EngineParams engine_params(const Config& c, double dt) {
   EngineParams p;
-  p.container = geometry(c, true);
+  p.container = container_geometry(c, true);
   Material m{c.contact_youngs_modulus_pa, c.contact_poisson_ratio};
   p.species = {SpeciesInfo{c.light.type, c.light.density_kg_per_m3, m},
                SpeciesInfo{c.heavy.type, c.heavy.density_kg_per_m3, m}};
@@ -462,7 +447,7 @@ double stable_dt_limit(const Config& c, const ParticleState& s) {
 
 Engine prepare_poured(const Config& c, double dt, bool quiet) {
   EngineParams still = engine_params(c, dt);
-  still.container = geometry(c, false);
+  still.container = container_geometry(c, false);
   std::mt19937_64 rng(static_cast<std::uint64_t>(c.seed));
   ParticleState s;
   const std::int64_t settle = std::llround(c.insertion_settle_time_s / dt);
@@ -496,7 +481,7 @@ Engine prepare_poured(const Config& c, double dt, bool quiet) {
   }
   if (!e)
     throw InputError("light.layer_height_m, heavy.layer_height_m: both are 0, nothing to simulate");
-  e->set_container(geometry(c, true));
+  e->set_container(container_geometry(c, true));
   e->set_step(0);
   e->prime();
   return std::move(*e);
