@@ -135,10 +135,10 @@ TEST(GrowthAnalysis, RejectsMalformedHistory) {
                      "growth analysis: times must increase strictly (sample 2 at 0.5 s)");
   h.time_s = {0.0, 1.0, 2.0};
   h.amplitude_m = {{1, 2}};
+  EXPECT_INPUT_ERROR(analyse_growth(h), "growth analysis: mode 1 has 2 samples, expected 3");
+  h.amplitude_m = {{1, std::nan(""), 2}};
   EXPECT_INPUT_ERROR(analyse_growth(h),
                      "growth analysis: mode 1 has a negative or non-finite amplitude");
-  h.amplitude_m = {{1, std::nan(""), 2}};
-  EXPECT_INPUT_ERROR(analyse_growth(h), "growth analysis: mode 1 has 2 samples, expected 3");
 }
 
 }  // namespace
