@@ -41,9 +41,9 @@ struct SimulateFlags {
 };
 
 dem::Config build_config(const SimulateFlags& f) {
-  dem::Config c = dem::preset_config(f.preset.empty() ? "small" : f.preset);
+  dem::Config c = dem::preset_config(f.preset.empty() ? "small" : f.preset, "--preset");
   if (!f.config.empty()) dem::load_toml_file(c, f.config);
-  for (const std::string& s : f.sets) dem::apply_set(c, s);
+  for (const std::string& s : f.sets) dem::apply_set(c, s, "--set");
   dem::validate(c);
   return c;
 }
@@ -54,6 +54,7 @@ int run_simulate(const SimulateFlags& f) {
   dem::RunOptions opt;
   opt.force = f.force;
   opt.quiet = f.quiet;
+  opt.names = {.out = "--out", .resume = "--resume", .force = "--force"};
   if (!f.resume.empty()) {
     if (!f.out.empty() || !f.initial.empty() || !f.export_dir.empty() || f.print_config)
       throw InputError("--resume: takes no --out, --initial, --export-liggghts or --print-config");
@@ -78,7 +79,9 @@ int run_simulate(const SimulateFlags& f) {
                          f.export_dir,
                          f.initial.empty() ? std::nullopt : std::optional(f.initial),
                          f.force,
-                         f.initial_snapshot);
+                         f.initial_snapshot,
+                         "--export-liggghts",
+                         "--force");
     if (!f.quiet)
       std::fprintf(stderr, "simulate: LIGGGHTS deck written to %s\n", f.export_dir.c_str());
     if (f.out.empty()) return 0;

@@ -296,7 +296,7 @@ const std::vector<std::string>& preset_names() {
   return names;
 }
 
-Config preset_config(const std::string& name) {
+Config preset_config(const std::string& name, const std::string& what) {
   Config c;
   if (name == "small") {
     c.preset = "small";
@@ -318,7 +318,7 @@ Config preset_config(const std::string& name) {
     c.gas_enabled = true;  // the paper's bed is fluidised at U = 1.13 m/s
     return c;
   }
-  throw InputError("--preset: unknown preset '" + name + "' (expected small or paper)");
+  throw InputError(what + ": unknown preset '" + name + "' (expected small or paper)");
 }
 
 std::vector<std::string> known_keys() {
@@ -385,9 +385,9 @@ void load_toml_file(Config& c, const std::filesystem::path& path) {
   load_toml_text(c, ss.str(), path.string());
 }
 
-void apply_set(Config& c, const std::string& assignment) {
+void apply_set(Config& c, const std::string& assignment, const std::string& what) {
   const auto eq = assignment.find('=');
-  const std::string where = "--set " + assignment;
+  const std::string where = what + " " + assignment;
   if (eq == std::string::npos || eq == 0)
     throw InputError(where + ": expected key=value (e.g. contact.friction=0.1)");
   std::string key = assignment.substr(0, eq);
@@ -400,13 +400,13 @@ void apply_set(Config& c, const std::string& assignment) {
   trim(value);
   FieldInfo info{};
   Ref ref;
-  if (!find_field(c, key, info, ref)) unknown_key("--set", key);
+  if (!find_field(c, key, info, ref)) unknown_key(what, key);
   std::visit(
       [&](auto* p) {
         using T = std::remove_pointer_t<decltype(p)>;
         if constexpr (std::is_same_v<T, double>) {
           const double v = parse_double(value, where);
-          check_range(info, v, "--set");
+          check_range(info, v, what);
           *p = v;
         } else if constexpr (std::is_same_v<T, bool>) {
           if (value == "true")
@@ -420,7 +420,7 @@ void apply_set(Config& c, const std::string& assignment) {
           const auto r = std::from_chars(value.data(), value.data() + value.size(), v);
           if (r.ec != std::errc() || r.ptr != value.data() + value.size())
             throw InputError(where + ": " + key + " must be an integer");
-          check_range(info, static_cast<double>(v), "--set");
+          check_range(info, static_cast<double>(v), what);
           *p = static_cast<T>(v);
         }
       },

@@ -80,18 +80,19 @@ void export_liggghts(Config c,
                      const fs::path& dir,
                      const std::optional<fs::path>& initial,
                      bool force,
-                     std::int64_t initial_snapshot) {
+                     std::int64_t initial_snapshot,
+                     const std::string& what,
+                     const std::string& force_name) {
   validate(c);
   if (!((c.light.type == 1 && c.heavy.type == 2) || (c.light.type == 2 && c.heavy.type == 1)))
-    throw InputError(
-        "--export-liggghts: light.type and heavy.type must be 1 and 2 (the walls are type 3)");
+    throw InputError(what + ": light.type and heavy.type must be 1 and 2 (the walls are type 3)");
   std::optional<ParticleState> parts;
   if (initial) parts = read_initial(*initial, c, initial_snapshot);
   if (fs::exists(dir) && !force)
-    throw InputError("--export-liggghts " + dir.string() + ": exists (pass --force to overwrite)");
+    throw InputError(what + " " + dir.string() + ": exists (pass " + force_name + " to overwrite)");
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw InputError("--export-liggghts " + dir.string() + ": cannot create the folder");
+  if (ec) throw InputError(what + " " + dir.string() + ": cannot create the folder");
 
   const double dt = c.dt_s > 0 ? c.dt_s : 1e-5;
   const double x0 = c.container_x0_m, y0 = c.container_y0_m, z0 = c.container_z0_m;

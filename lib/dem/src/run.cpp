@@ -350,23 +350,22 @@ RunSummary drive(Engine& e,
   return sum;
 }
 
-void prepare_dir(const fs::path& dir, bool force) {
-  if (dir.empty()) throw InputError("--out: an output folder is required");
+void prepare_dir(const fs::path& dir, bool force, const RunOptions::Names& names) {
+  const std::string out = names.out + " " + dir.string();
+  if (dir.empty()) throw InputError(names.out + ": an output folder is required");
   if (fs::exists(dir)) {
-    if (!force) throw InputError("--out " + dir.string() + ": exists (pass --force to overwrite)");
-    if (!fs::is_directory(dir))
-      throw InputError("--out " + dir.string() + ": exists and is not a folder");
+    if (!force) throw InputError(out + ": exists (pass " + names.force + " to overwrite)");
+    if (!fs::is_directory(dir)) throw InputError(out + ": exists and is not a folder");
     for (const char* name :
          {"particles.h5", "particles.xdmf", "log.csv", "checkpoint.bin", "config.toml", ".parts"})
       fs::remove_all(dir / name);
   }
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec)
-    throw InputError("--out " + dir.string() + ": cannot create the folder (" + ec.message() + ")");
+  if (ec) throw InputError(out + ": cannot create the folder (" + ec.message() + ")");
   const fs::path probe = dir / ".write_probe";
   std::ofstream f(probe);
-  if (!f) throw InputError("--out " + dir.string() + ": folder is not writable");
+  if (!f) throw InputError(out + ": folder is not writable");
   f.close();
   fs::remove(probe);
 }
@@ -586,7 +585,7 @@ RunSummary run_fresh(Config c, const RunOptions& opt) {
   if (opt.initial) initial = read_initial(*opt.initial, c, opt.initial_snapshot);
   const double dt = choose_dt(c, initial ? &*initial : nullptr, opt.force);
   if (c.gas_enabled) validate_gas(c, dt, largest_diameter(c, initial ? &*initial : nullptr));
-  prepare_dir(opt.out_dir, opt.force);
+  prepare_dir(opt.out_dir, opt.force, opt.names);
   const std::string cfg_text = to_toml(c);
   write_text_atomically(opt.out_dir / "config.toml", cfg_text);
   CheckpointInfo info;
@@ -618,9 +617,10 @@ RunSummary run_resume(const fs::path& dir,
                       const RunOptions& opt) {
   const fs::path cfg_path = dir / "config.toml";
   if (!fs::exists(cfg_path))
-    throw InputError("--resume " + dir.string() + ": no config.toml (not a simulate run folder)");
+    throw InputError(opt.names.resume + " " + dir.string() +
+                     ": no config.toml (not a simulate run folder)");
   if (fs::exists(dir / "particles.h5"))
-    throw InputError("--resume " + dir.string() +
+    throw InputError(opt.names.resume + " " + dir.string() +
                      ": the run is already complete (particles.h5 exists)");
   Config c;
   load_toml_file(c, cfg_path);
@@ -629,15 +629,16 @@ RunSummary run_resume(const fs::path& dir,
     std::string la, lb;
     while (std::getline(a, la) && std::getline(b, lb)) {
       if (la != lb) {
-        throw InputError("--resume " + dir.string() + ": the given config differs from " +
-                         cfg_path.string() + " (" + la.substr(0, la.find("  [")) + " vs " +
-                         lb.substr(0, lb.find("  [")) + ")");
+        throw InputError(opt.names.resume + " " + dir.string() +
+                         ": the given config differs from " + cfg_path.string() + " (" +
+                         la.substr(0, la.find("  [")) + " vs " + lb.substr(0, lb.find("  [")) +
+                         ")");
       }
     }
   }
   const fs::path ck = dir / "checkpoint.bin";
   if (!fs::exists(ck))
-    throw InputError("--resume " + dir.string() + ": no checkpoint.bin to resume from");
+    throw InputError(opt.names.resume + " " + dir.string() + ": no checkpoint.bin to resume from");
   const CheckpointInfo head = peek_checkpoint(ck, nullptr);
   if (head.config_hash != config_hash(c))
     throw InputError(ck.string() + ": made with another config than " + cfg_path.string());
@@ -666,7 +667,7 @@ RunSummary run_resume(const fs::path& dir,
   }
   for (std::int64_t k = 1; k <= info.part_count; ++k)
     if (!fs::exists(parts / part_name(k)))
-      throw InputError("--resume " + dir.string() + ": snapshot part " + part_name(k) +
+      throw InputError(opt.names.resume + " " + dir.string() + ": snapshot part " + part_name(k) +
                        " is missing");
   return drive(e, c, dir, info, opt, false, gas.get());
 }

@@ -6,6 +6,7 @@
 #include <functional>
 
 #include "fingering/core/error.hpp"
+#include "fingering/testing/input_error.hpp"
 
 namespace fingering::dem {
 namespace {
@@ -50,6 +51,15 @@ TEST(DemConfig, UnknownKeyNamesTheClosest) {
   EXPECT_NE(m.find("contact.friction"), std::string::npos) << m;
   const std::string s = message_of([&] { apply_set(c, "vibration.amplitud_m=0.001"); });
   EXPECT_NE(s.find("vibration.amplitude_m"), std::string::npos) << s;
+}
+
+TEST(DemConfig, MessagesNameSettingsAsTheCallerDoes) {
+  Config c;
+  EXPECT_INPUT_ERROR(apply_set(c, "x"), "set x: expected key=value (e.g. contact.friction=0.1)");
+  EXPECT_INPUT_ERROR(apply_set(c, "x", "--set"),
+                     "--set x: expected key=value (e.g. contact.friction=0.1)");
+  EXPECT_INPUT_ERROR(preset_config("huge", "--preset"),
+                     "--preset: unknown preset 'huge' (expected small or paper)");
 }
 
 TEST(DemConfig, TypesAndRangesAreChecked) {

@@ -70,14 +70,14 @@ struct Config {
 };
 
 /// Presets: "small" (reduced bed, minutes on 2 cores) and "paper" (Section 2B).
-Config preset_config(const std::string& name);
+Config preset_config(const std::string& name, const std::string& what = "preset");
 const std::vector<std::string>& preset_names();
 
 /// Merges a TOML file into `c` (InputError "<file>:<line>: ..." on any problem).
 void load_toml_file(Config& c, const std::filesystem::path& path);
 void load_toml_text(Config& c, const std::string& text, const std::string& where);
 /// Applies "key=value" (--set). The value is TOML-like: numbers, true/false, strings.
-void apply_set(Config& c, const std::string& assignment);
+void apply_set(Config& c, const std::string& assignment, const std::string& what = "set");
 /// Checks ranges and consistency (InputError naming the key).
 void validate(const Config& c);
 

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <string>
 
 #include "fingering/dem/config.hpp"
 
@@ -23,6 +24,8 @@ void export_liggghts(Config c,
                      const std::filesystem::path& dir,
                      const std::optional<std::filesystem::path>& initial,
                      bool force,
-                     std::int64_t initial_snapshot = 0);
+                     std::int64_t initial_snapshot = 0,
+                     const std::string& what = "export_dir",
+                     const std::string& force_name = "force");
 
 }  // namespace fingering::dem

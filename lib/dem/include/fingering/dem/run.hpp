@@ -27,6 +27,10 @@ struct RunOptions {
   bool quiet = false;
   /// Stop (as if killed) after this many steps of the vibrated run; 0: never (tests).
   std::int64_t stop_after_steps = 0;
+  /// How messages name the settings (the CLI passes its flags, e.g. "--out").
+  struct Names {
+    std::string out = "out_dir", resume = "resume", force = "force";
+  } names{};
 };
 
 struct RunSummary {
