@@ -16,6 +16,7 @@
 
 #include "analysis_flags.hpp"
 #include "commands.hpp"
+#include "dumps_print.hpp"
 #include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
 #include "fingering/core/progress.hpp"
@@ -163,58 +164,6 @@ nlohmann::json parameters(const DumpsFlags& f) {
   return p;
 }
 
-// Suspicious input that is not an error: said on stderr, not only in the summary.
-void warn_dumps(const dumps::Analysis& a, const DumpsFlags& f) {
-  if (a.heavy_below_light_at_start) {
-    std::fprintf(stderr,
-                 "fingering: warning: %s: at t = %g s the heavy phase lies below the light one "
-                 "(mean z %.4g mm < %.4g mm); are --heavy-type and --light-type swapped?\n",
-                 a.snapshots.front().source.c_str(),
-                 a.snapshots.front().time_s,
-                 units::m_to_mm(a.heavy_mean_z_at_start_m),
-                 units::m_to_mm(a.light_mean_z_at_start_m));
-  }
-  if (!a.unmatched_contact_steps.empty()) {
-    const auto& files = f.contacts.empty() ? f.wall_contacts : f.contacts;
-    std::fprintf(stderr,
-                 "fingering: warning: %s: contacts for %zu step(s) with no snapshot (first: step "
-                 "%lld); not used\n",
-                 files.empty() ? "contacts" : files.front().c_str(),
-                 a.unmatched_contact_steps.size(),
-                 static_cast<long long>(a.unmatched_contact_steps.front()));
-  }
-}
-
-void print_dumps(const dumps::Analysis& a, const dumps::Options& o, const OutputFlags& out) {
-  print_analysis(a.growth, out);
-  if (out.quiet) return;
-  std::printf("snapshots              %zu\n", a.snapshots.size());
-  std::printf("bulk solid fraction    %.3f\n", a.solid_fraction_mean);
-  std::vector<double> yy;
-  for (double y : a.yield.yield_parameter) {
-    if (std::isfinite(y)) yy.push_back(y);
-  }
-  if (!yy.empty()) {
-    std::printf(
-        "Y(t)                   %.3g ... %.3g at %zu snapshots (lambda_c %.4g mm from %s)\n",
-        *std::min_element(yy.begin(), yy.end()),
-        *std::max_element(yy.begin(), yy.end()),
-        yy.size(),
-        units::m_to_mm(a.lambda_c_m),
-        a.lambda_c_source == "given" ? "--lambda-c-mm" : a.lambda_c_source.c_str());
-  }
-  if (a.yield.yield_at_onset) {
-    std::printf("Y at onset             %.3g vs Y_c %.3g +- %.3g: %s\n",
-                *a.yield.yield_at_onset,
-                o.yield.Y_c,
-                o.yield.Y_c_error,
-                a.yield.note.c_str());
-  } else if (!a.yield.available) {
-    std::printf("yield parameter        %s\n", a.yield.note.c_str());
-  }
-  std::printf("wrote                  %s\n", out.out.c_str());
-}
-
 int run_dumps(const DumpsFlags& f) {
   // 1. Flags and outputs first: nothing is read before they are known to be right.
   std::vector<std::filesystem::path> inputs = f.inputs;
@@ -226,7 +175,7 @@ int run_dumps(const DumpsFlags& f) {
   const auto source = particles::open_snapshots(f.inputs, source_options(f));
   Progress progress("snapshots", 0, Progress::terminal_enabled(f.output.quiet));
   const dumps::Analysis a = dumps::analyse(*source, options, &progress);
-  warn_dumps(a, f);
+  warn_dumps(a, f.contacts.empty() ? f.wall_contacts : f.contacts);
   // 3. Outputs.
   results::Provenance prov;
   prov.kind = "dumps";

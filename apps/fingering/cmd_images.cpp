@@ -151,51 +151,29 @@ int run_images(const ImagesFlags& f) {
   }
   const growth::AnalysisOptions analysis = analysis_options(f.analysis);
   const imaging::HistoryOptions ho = history_options(f);
-  if (f.fps_given && !f.timestamps.empty()) {
-    throw InputError("--fps and --timestamps: give one time base, not both");
-  }
   imaging::FrameSelection sel;
-  sel.names = {.start = "--start", .stop = "--stop", .step = "--step"};
   sel.start = f.start;
   sel.step = f.step;
+  sel.names = {.start = "--start", .stop = "--stop", .step = "--step"};
   if (f.stop >= 0) sel.stop = static_cast<std::size_t>(f.stop);
+  imaging::TimeBase time;
+  time.timestamps = f.timestamps;
+  time.names = {.fps = "--fps", .timestamps = "--timestamps"};
+  if (f.fps_given) time.fps = f.fps;
 
-  // 2. The frame loop: a folder (random access) or a video (front to back).
-  std::optional<imaging::FolderSource> folder;
-  std::optional<imaging::VideoReader> video;
-  if (imaging::classify_source(f.input) == imaging::SourceKind::kFolder) {
-    folder.emplace(f.input, sel);
-  } else {
-    // A video shorter than its header says is an error, unless --skip-bad (then a warning).
-    video.emplace(
-        f.input,
-        sel,
-        imaging::VideoOptions{.allow_short = f.skip_bad, .allow_short_name = "--skip-bad"});
-  }
-  std::optional<imaging::FrameClock> clock;
-  if (!f.timestamps.empty()) {
-    clock = imaging::FrameClock::from_csv(f.timestamps);
-    if (folder) clock->require_frames(folder->total());
-  } else if (f.fps_given) {
-    clock = imaging::FrameClock::from_fps(f.fps, "--fps");
-  } else if (video && video->fps() > 0) {
-    clock =
-        imaging::FrameClock::from_fps(video->fps(), f.input.string() + ": the video's frame rate");
-  } else {
-    throw InputError("--fps: required (or --timestamps CSV)");
-  }
+  // 2. The frame loop: a folder (random access) or a video (front to back; shorter than its
+  // header says is an error, unless --skip-bad: then a warning).
+  imaging::FrameInput frames = imaging::open_frames(
+      f.input, sel, time, {.allow_short = f.skip_bad, .allow_short_name = "--skip-bad"});
   // Frames are processed in parallel here; OpenCV's own pool would only oversubscribe the cores.
   cv::setNumThreads(1);
-  Progress progress("frames",
-                    folder ? folder->size() : video->frame_count_hint(),
-                    Progress::terminal_enabled(f.output.quiet));
-  imaging::ExtractedHistory e = folder ? imaging::extract_history(*folder, *clock, ho, &progress)
-                                       : imaging::extract_history(*video, *clock, ho, &progress);
+  Progress progress("frames", frames.expected_frames(), Progress::terminal_enabled(f.output.quiet));
+  imaging::ExtractedHistory e = imaging::extract_history(frames, ho, &progress);
   for (const auto& w : e.warnings) {
     std::fprintf(stderr, "fingering: warning: %s; frame skipped\n", w.c_str());
   }
   nlohmann::json extra = {{"input", f.input.string()}};
-  if (video && video->truncated_at() > 0) {
+  if (const auto& video = frames.video; video && video->truncated_at() > 0) {
     std::fprintf(
         stderr,
         "fingering: warning: %s: decoding stopped at frame %zu (the header promised more); "

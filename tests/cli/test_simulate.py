@@ -154,6 +154,15 @@ class Simulate(unittest.TestCase):
         p = run("simulate", "--set", "dt_s=1e-4", "--out", os.path.join(self.tmp, "y"), check=False)
         self.assertEqual(p.returncode, 2)
         self.assertIn("stability", p.stderr)
+        # A bed too large for memory is refused before anything is poured or written (a
+        # container of 1e300 m hung; a 10 km layer would be 5e8 particles).
+        for key, value in (("container.width_m", "1e300"), ("light.layer_height_m", "1e4")):
+            out = os.path.join(self.tmp, "huge")
+            p = run("simulate", "--set", f"{key}={value}", "--out", out, check=False)
+            self.assertEqual(p.returncode, 2, (key, p.stderr))
+            self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+            self.assertIn("the poured bed of", p.stderr)
+            self.assertFalse(os.path.exists(out))
         # A corrupt checkpoint, and a resume with another config.
         bad = os.path.join(self.tmp, "corrupt")
         shutil.copytree(self.full, bad)

@@ -6,12 +6,15 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <numbers>
 #include <random>
 #include <sstream>
 #include <vector>
 
 #include "fingering/core/atomic_file.hpp"
+#include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
+#include "fingering/core/parse.hpp"
 #include "fingering/core/progress.hpp"
 #include "fingering/dem/checkpoint.hpp"
 #include "fingering/dem/gas_coupling.hpp"
@@ -418,6 +421,24 @@ double choose_dt(const Config& c, const ParticleState* s, bool force) {
   return c.dt_s;
 }
 
+// The bed to pour must fit in memory: estimated in double from the layers (a container of
+// 1e300 m would otherwise overflow the count, a 10 km layer pour for days before failing).
+// 1 KiB per particle covers the engine's state, lists and buffers (measured: ~650 B).
+void require_bed_fits(const Config& c) {
+  const auto count = [&](const SpeciesConfig& s) {
+    const double r = 0.5 * s.diameter_m;
+    const double v =
+        4.0 / 3.0 * std::numbers::pi * r * r * r * (1.0 + s.size_spread * s.size_spread);
+    return s.layer_height_m * c.container_width_m * c.container_depth_m *
+           c.insertion_packing_fraction / v;
+  };
+  const double n = count(c.light) + count(c.heavy);
+  require_memory_budget(1024.0 * n,
+                        default_memory_limit_bytes(),
+                        "the poured bed of " + number_text(n) + " particles",
+                        "use a smaller container or thinner layers");
+}
+
 }  // namespace
 
 EngineParams engine_params(const Config& c, double dt) {
@@ -582,7 +603,11 @@ ParticleState read_initial(const fs::path& path, Config& c, std::int64_t index) 
 RunSummary run_fresh(Config c, const RunOptions& opt) {
   validate(c);
   std::optional<ParticleState> initial;
-  if (opt.initial) initial = read_initial(*opt.initial, c, opt.initial_snapshot);
+  if (opt.initial) {
+    initial = read_initial(*opt.initial, c, opt.initial_snapshot);
+  } else {
+    require_bed_fits(c);
+  }
   const double dt = choose_dt(c, initial ? &*initial : nullptr, opt.force);
   if (c.gas_enabled) validate_gas(c, dt, largest_diameter(c, initial ? &*initial : nullptr));
   prepare_dir(opt.out_dir, opt.force, opt.names);

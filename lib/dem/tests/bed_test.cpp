@@ -12,6 +12,7 @@
 #include "fingering/dem/checkpoint.hpp"
 #include "fingering/dem/engine.hpp"
 #include "fingering/dem/insertion.hpp"
+#include "fingering/testing/input_error.hpp"
 #include "test_helpers.hpp"
 
 namespace fingering::dem {
@@ -175,7 +176,8 @@ TEST(DemCheckpoint, RestoredRunIsBitIdentical) {
     std::fclose(f);
   }
   Engine c(a.params(), ParticleState{});
-  EXPECT_THROW(load_checkpoint(path, c), InputError);
+  EXPECT_INPUT_ERROR(load_checkpoint(path, c),
+                     path.string() + ": checkpoint is corrupt (checksum mismatch)");
   std::filesystem::remove(path);
 }
 

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 
 #include "fingering/core/error.hpp"
@@ -195,6 +196,44 @@ ExtractedHistory extract_history(VideoReader& source,
   if (!any) throw InputError(source.path().string() + ": no frames in the selection");
   if (!items.empty()) c.run(items);
   return c.finish(source.path().string());
+}
+
+std::size_t FrameInput::expected_frames() const {
+  return folder ? folder->size() : video ? video->frame_count_hint() : 0;
+}
+
+FrameInput open_frames(const std::filesystem::path& input,
+                       const FrameSelection& selection,
+                       const TimeBase& time,
+                       const VideoOptions& video) {
+  if (time.fps && !time.timestamps.empty()) {
+    throw InputError(time.names.fps + " and " + time.names.timestamps +
+                     ": give one time base, not both");
+  }
+  FrameInput in;
+  if (classify_source(input) == SourceKind::kFolder) {
+    in.folder.emplace(input, selection);
+  } else {
+    in.video = std::make_unique<VideoReader>(input, selection, video);
+  }
+  if (!time.timestamps.empty()) {
+    in.clock = FrameClock::from_csv(time.timestamps);
+    if (in.folder) in.clock->require_frames(in.folder->total());
+  } else if (time.fps) {
+    in.clock = FrameClock::from_fps(*time.fps, time.names.fps);
+  } else if (in.video && in.video->fps() > 0) {
+    in.clock = FrameClock::from_fps(in.video->fps(), input.string() + ": the video's frame rate");
+  } else {
+    throw InputError(time.names.fps + ": required (or " + time.names.timestamps + " CSV)");
+  }
+  return in;
+}
+
+ExtractedHistory extract_history(FrameInput& input,
+                                 const HistoryOptions& options,
+                                 Progress* progress) {
+  if (input.folder) return extract_history(*input.folder, *input.clock, options, progress);
+  return extract_history(*input.video, *input.clock, options, progress);
 }
 
 }  // namespace fingering::imaging

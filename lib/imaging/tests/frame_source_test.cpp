@@ -13,6 +13,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "fingering/core/error.hpp"
+#include "fingering/imaging/history.hpp"
 #include "fingering/testing/input_error.hpp"
 
 namespace fingering::imaging {
@@ -430,6 +431,53 @@ TEST_F(QuietTest, CompleteVideoIsNotTruncated) {
   EXPECT_EQ(n, 12u);
   EXPECT_EQ(r.truncated_at(), 0u);
   EXPECT_EQ(r.frames_decoded(), 12u);
+}
+
+}  // namespace
+}  // namespace fingering::imaging
+
+namespace fingering::imaging {
+namespace {
+
+TEST_F(FolderTest, OpenFramesChoosesTheSourceAndTheClock) {
+  for (int i = 0; i < 4; ++i) write("f" + std::to_string(i) + ".png", 10 * i);
+  TimeBase fps;
+  fps.fps = 10.0;
+  FrameInput in = open_frames(dir_, {}, fps);
+  ASSERT_TRUE(in.folder.has_value());
+  EXPECT_EQ(in.video, nullptr);
+  EXPECT_EQ(in.expected_frames(), 4u);
+  EXPECT_DOUBLE_EQ(in.clock->time_s(3), 0.3);
+  write_text("t.csv", "time_s\n0\n0.5\n1\n2\n");
+  TimeBase times;
+  times.timestamps = dir_ / "t.csv";
+  FrameSelection from1;
+  from1.start = 1;
+  const FrameInput csv = open_frames(dir_, from1, times);
+  EXPECT_TRUE(csv.clock->uses_timestamps());
+  EXPECT_EQ(csv.expected_frames(), 3u);
+  EXPECT_DOUBLE_EQ(csv.clock->time_s(3), 2.0);
+  TimeBase both = times;
+  both.fps = 10.0;
+  both.names = {.fps = "--fps", .timestamps = "--timestamps"};
+  EXPECT_INPUT_ERROR(open_frames(dir_, {}, both),
+                     "--fps and --timestamps: give one time base, not both");
+  // A folder has no rate of its own.
+  EXPECT_INPUT_ERROR(open_frames(dir_, {}, {}), "fps: required (or timestamps CSV)");
+}
+
+TEST_F(FolderTest, OpenFramesTakesAVideosOwnRate) {
+  const fs::path file = dir_ / "clip.avi";
+  cv::VideoWriter writer(
+      file.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 20.0, cv::Size(64, 48), true);
+  if (!writer.isOpened()) GTEST_SKIP() << "no MJPG video writer in this OpenCV build";
+  for (int i = 0; i < 6; ++i) writer.write(cv::Mat(48, 64, CV_8UC3, cv::Scalar::all(20 * i + 10)));
+  writer.release();
+  FrameInput in = open_frames(file, {}, {});
+  ASSERT_NE(in.video, nullptr);
+  EXPECT_FALSE(in.folder.has_value());
+  EXPECT_NEAR(in.clock->fps(), 20.0, 1e-6);
+  EXPECT_EQ(in.expected_frames(), 6u);
 }
 
 }  // namespace

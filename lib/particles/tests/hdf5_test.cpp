@@ -12,6 +12,7 @@
 #include "fingering/particles/dump_local.hpp"
 #include "fingering/particles/format.hpp"
 #include "fingering/particles/hdf5_snapshots.hpp"
+#include "fingering/testing/input_error.hpp"
 #include "test_util.hpp"
 
 namespace fingering::particles {
@@ -184,7 +185,8 @@ TEST(Hdf5, GasFieldsRoundTripBesideTheirSnapshot) {
     out.write(a);  // no gas
     GasFields bad = g;
     bad.pressure_pa.pop_back();
-    EXPECT_THROW(out.write(a, nullptr, &bad), InputError);
+    EXPECT_INPUT_ERROR(out.write(a, nullptr, &bad),
+                       "made-up:1: gas fields do not match their grid");
     out.commit();
   }
   Hdf5SnapshotReader in(path);

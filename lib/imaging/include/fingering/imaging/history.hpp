@@ -12,6 +12,9 @@
 //   growth::analyse_interfaces(h.history, ...);
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -67,6 +70,42 @@ ExtractedHistory extract_history(const FolderSource& source,
                                  Progress* progress = nullptr);
 ExtractedHistory extract_history(VideoReader& source,
                                  const FrameClock& clock,
+                                 const HistoryOptions& options,
+                                 Progress* progress = nullptr);
+
+/// Where frame times come from: a frame rate, or a CSV of timestamps; neither: a video's own
+/// rate.
+struct TimeBase {
+  std::optional<double> fps{};
+  std::filesystem::path timestamps{};  ///< empty: none
+  /// How messages name the two (the CLI passes its flags, "--fps" and "--timestamps").
+  struct Names {
+    std::string fps = "fps", timestamps = "timestamps";
+  } names{};
+};
+
+/// A folder of frames or one video, opened with its clock.
+struct FrameInput {
+  std::optional<FolderSource> folder;
+  std::unique_ptr<VideoReader> video;  ///< set when the input is not a folder
+  std::optional<FrameClock> clock;     ///< always set by open_frames
+  /// For a progress bar: the selected frames of a folder, the container's count of a video (0
+  /// when unknown).
+  std::size_t expected_frames() const;
+};
+
+/// Opens `input` (classify_source: a folder, else a video) with the selection, and its clock.
+/// A timestamp CSV must have one time per file of a folder. Throws InputError for both an fps
+/// and a CSV ("<fps> and <timestamps>: give one time base, not both"), for neither when the
+/// input has no rate of its own ("<fps>: required (or <timestamps> CSV)"), and whatever the
+/// sources and the clock throw.
+FrameInput open_frames(const std::filesystem::path& input,
+                       const FrameSelection& selection,
+                       const TimeBase& time,
+                       const VideoOptions& video = {});
+
+/// extract_history of whichever source `input` holds, on its clock.
+ExtractedHistory extract_history(FrameInput& input,
                                  const HistoryOptions& options,
                                  Progress* progress = nullptr);
 
