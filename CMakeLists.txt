@@ -26,7 +26,8 @@ if(FINGERING_FUZZ)
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
   set(FINGERING_BUILD_TESTS OFF)
-  set(FINGERING_MODULES core h5 particles imaging dem)
+  # dem links the gas and its coupling (coupling: coarsegrain), as in the full build.
+  set(FINGERING_MODULES core h5 particles imaging coarsegrain gas coupling dem)
 endif()
 
 if(FINGERING_SANITIZE)
