@@ -12,6 +12,7 @@
 
 #include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
+#include "fingering/core/parse.hpp"
 #include "fingering/core/units.hpp"
 #include "fingering/particles/id_index.hpp"
 #include "kernel_impl.hpp"
@@ -23,14 +24,7 @@ namespace {
 constexpr char kAxisName[3] = {'x', 'y', 'z'};
 constexpr double kFieldBytesPerPoint = 48.0 * sizeof(double);  // see make_grid
 
-std::string fmt(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
-
-std::string mm(double v_m) { return fmt(units::m_to_mm(v_m)) + " mm"; }
+std::string mm(double v_m) { return number_text(units::m_to_mm(v_m)) + " mm"; }
 
 std::string where(const std::string& source, const char* fallback) {
   return source.empty() ? std::string(fallback) : source;
@@ -80,7 +74,7 @@ Grid make_grid(const GridOptions& options, const particles::Box& box) {
     const double extent = hi - lo;
     if (!std::isfinite(lo) || !std::isfinite(hi) || !(extent > 0.0))
       throw InputError(std::string("coarse-graining region: expected lo < hi along ") +
-                       kAxisName[a] + ", got [" + fmt(lo) + ", " + fmt(hi) +
+                       kAxisName[a] + ", got [" + number_text(lo) + ", " + number_text(hi) +
                        "] m (an empty box? set GridOptions::region)");
     if (!g.axes[a]) {
       g.n[a] = 1;
@@ -93,7 +87,7 @@ Grid make_grid(const GridOptions& options, const particles::Box& box) {
       if (!std::isfinite(spacing) || spacing < 0.0)
         throw InputError(std::string("coarse-graining grid spacing along ") + kAxisName[a] +
                          ": expected a spacing > 0 m (or 0 to use the cell count), got " +
-                         fmt(spacing));
+                         number_text(spacing));
       const double count = std::round(extent / spacing);
       if (count > 1e7)
         throw InputError(std::string("coarse-graining grid spacing along ") + kAxisName[a] + " " +
@@ -532,7 +526,8 @@ void validate_options(const Options& o) {
     throw InputError("coarse-graining threads: expected 1 to 1024, got " +
                      std::to_string(o.threads));
   if (!std::isfinite(o.width_m) || o.width_m <= 0.0)
-    throw InputError("coarse-graining width: expected a finite width > 0 m, got " + fmt(o.width_m));
+    throw InputError("coarse-graining width: expected a finite width > 0 m, got " +
+                     number_text(o.width_m));
 }
 
 bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }

@@ -5,15 +5,28 @@
 #include <numbers>
 
 #include "fingering/core/error.hpp"
+#include "fingering/dem/config.hpp"
 
 namespace fingering::dem {
 
-std::size_t layer_count(const LayerSpec& spec, const ContainerGeometry& g) {
+LayerSpec layer_spec(const Config& c, const SpeciesConfig& s, std::uint8_t species) {
+  return LayerSpec{species,
+                   0.5 * s.diameter_m,
+                   s.size_spread,
+                   s.density_kg_per_m3,
+                   s.layer_height_m,
+                   c.insertion_packing_fraction};
+}
+
+double layer_count_estimate(const LayerSpec& spec, const ContainerGeometry& g) {
   // E[r^3] for r uniform in R (1 +- s): R^3 (1 + s^2).
   const double r3 = spec.radius * spec.radius * spec.radius * (1.0 + spec.spread * spec.spread);
   const double v = 4.0 / 3.0 * std::numbers::pi * r3;
-  return static_cast<std::size_t>(
-      std::llround(spec.layer_height * g.width * g.depth * spec.packing_fraction / v));
+  return spec.layer_height * g.width * g.depth * spec.packing_fraction / v;
+}
+
+std::size_t layer_count(const LayerSpec& spec, const ContainerGeometry& g) {
+  return static_cast<std::size_t>(std::llround(layer_count_estimate(spec, g)));
 }
 
 std::size_t pour_layer(ParticleState& s,

@@ -60,13 +60,7 @@ double insertion_height(const Config& c, const SpeciesConfig& s) {
   ContainerGeometry g;
   g.width = c.container_width_m;
   g.depth = c.container_depth_m;
-  const std::size_t n = layer_count(LayerSpec{0,
-                                              0.5 * s.diameter_m,
-                                              s.size_spread,
-                                              s.density_kg_per_m3,
-                                              s.layer_height_m,
-                                              c.insertion_packing_fraction},
-                                    g);
+  const std::size_t n = layer_count(layer_spec(c, s, 0), g);
   const double r = 0.5 * s.diameter_m;
   const double v = 4.0 / 3.0 * std::numbers::pi * r * r * r * (1.0 + s.size_spread * s.size_spread);
   const double area =
@@ -234,13 +228,7 @@ void export_liggghts(Config c,
       ContainerGeometry g;
       g.width = W;
       g.depth = D;
-      const std::size_t n = layer_count(LayerSpec{0,
-                                                  0.5 * s.diameter_m,
-                                                  s.size_spread,
-                                                  s.density_kg_per_m3,
-                                                  s.layer_height_m,
-                                                  c.insertion_packing_fraction},
-                                        g);
+      const std::size_t n = layer_count(layer_spec(c, s, 0), g);
       const double r = 0.5 * s.diameter_m;
       const double radii[3] = {r * (1 - s.size_spread), r, r * (1 + s.size_spread)};
       for (int k = 0; k < 3; ++k)

@@ -425,14 +425,9 @@ double choose_dt(const Config& c, const ParticleState* s, bool force) {
 // 1e300 m would otherwise overflow the count, a 10 km layer pour for days before failing).
 // 1 KiB per particle covers the engine's state, lists and buffers (measured: ~650 B).
 void require_bed_fits(const Config& c) {
-  const auto count = [&](const SpeciesConfig& s) {
-    const double r = 0.5 * s.diameter_m;
-    const double v =
-        4.0 / 3.0 * std::numbers::pi * r * r * r * (1.0 + s.size_spread * s.size_spread);
-    return s.layer_height_m * c.container_width_m * c.container_depth_m *
-           c.insertion_packing_fraction / v;
-  };
-  const double n = count(c.light) + count(c.heavy);
+  const ContainerGeometry g = container_geometry(c, false);
+  const double n = layer_count_estimate(layer_spec(c, c.light, 0), g) +
+                   layer_count_estimate(layer_spec(c, c.heavy, 1), g);
   require_memory_budget(1024.0 * n,
                         default_memory_limit_bytes(),
                         "the poured bed of " + number_text(n) + " particles",
@@ -476,12 +471,7 @@ Engine prepare_poured(const Config& c, double dt, bool quiet) {
   for (std::uint8_t sp = 0; sp < 2; ++sp) {
     const SpeciesConfig& cfg = *layers[sp];
     if (cfg.layer_height_m <= 0.0) continue;
-    LayerSpec spec{sp,
-                   0.5 * cfg.diameter_m,
-                   cfg.size_spread,
-                   cfg.density_kg_per_m3,
-                   cfg.layer_height_m,
-                   c.insertion_packing_fraction};
+    const LayerSpec spec = layer_spec(c, cfg, sp);
     double z_start = c.container_z0_m;
     if (e) {
       s = e->state();

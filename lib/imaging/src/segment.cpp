@@ -7,17 +7,12 @@
 #include <vector>
 
 #include "fingering/core/error.hpp"
+#include "fingering/core/parse.hpp"
 #include "fingering/imaging/interface.hpp"
 #include "segment_impl.hpp"
 
 namespace fingering::imaging {
 namespace {
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 void check_kernel(int size, const char* what, bool zero_allowed, int max_size = 999) {
   if (zero_allowed && size == 0) return;
@@ -207,7 +202,7 @@ Roi resolve_roi(const ExtractOptions& o, cv::Size frame) {
 void validate(const ExtractOptions& o, cv::Size frame, int depth) {
   if (!(o.px_per_m > 0.0) || !std::isfinite(o.px_per_m)) {
     throw InputError("pixel scale: expected a positive number of px per length, got " +
-                     num(o.px_per_m) + " px/m");
+                     number_text(o.px_per_m) + " px/m");
   }
   if (o.wall_px < 0) {
     throw InputError("wall exclusion: expected >= 0 px, got " + std::to_string(o.wall_px));
@@ -222,10 +217,11 @@ void validate(const ExtractOptions& o, cv::Size frame, int depth) {
     }
   }
   if (!(o.min_contrast >= 0.0) || !std::isfinite(o.min_contrast)) {
-    throw InputError("minimum contrast: expected >= 0, got " + num(o.min_contrast));
+    throw InputError("minimum contrast: expected >= 0, got " + number_text(o.min_contrast));
   }
   if (!(o.overhang_min_m >= 0.0) || !std::isfinite(o.overhang_min_m)) {
-    throw InputError("overhang minimum size: expected >= 0, got " + num(o.overhang_min_m) + " m");
+    throw InputError("overhang minimum size: expected >= 0, got " + number_text(o.overhang_min_m) +
+                     " m");
   }
   if (o.threshold == ThresholdMethod::kFixed && !std::isfinite(o.fixed_level)) {
     throw InputError("threshold level: expected a finite number");
@@ -237,8 +233,9 @@ void validate(const ExtractOptions& o, cv::Size frame, int depth) {
     const double max_grey = depth == CV_8U ? 255.0 : 65535.0;
     if (o.threshold == ThresholdMethod::kFixed &&
         (o.fixed_level < 0.0 || o.fixed_level >= max_grey)) {
-      throw InputError("threshold level " + num(o.fixed_level) + ": expected 0 <= level < " +
-                       num(max_grey) + " for " + (depth == CV_8U ? "8" : "16") + "-bit frames");
+      throw InputError("threshold level " + number_text(o.fixed_level) +
+                       ": expected 0 <= level < " + number_text(max_grey) + " for " +
+                       (depth == CV_8U ? "8" : "16") + "-bit frames");
     }
     if (o.prefilter == PreFilter::kMedian && depth == CV_16U && o.prefilter_px > 5) {
       throw InputError("median filter of " + std::to_string(o.prefilter_px) +

@@ -16,12 +16,6 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
 // Independent, reproducible stream per frame: the same frame gives the same pixels whatever
 // the thread count or the order frames are rendered in.
 std::mt19937_64 frame_rng(std::uint64_t seed, std::size_t frame) {
@@ -145,7 +139,7 @@ void validate(const SynthOptions& o) {
     throw InputError(n.frames + ": expected 1..1000000, got " + std::to_string(o.frames));
   }
   if (!(o.fps > 0.0) || !std::isfinite(o.fps)) {
-    throw InputError(n.fps + ": expected a positive number, got " + num(o.fps));
+    throw InputError(n.fps + ": expected a positive number, got " + number_text(o.fps));
   }
   if (o.bit_depth != 8 && o.bit_depth != 16) {
     throw InputError(n.bit_depth + ": expected 8 or 16, got " + std::to_string(o.bit_depth));
@@ -153,8 +147,8 @@ void validate(const SynthOptions& o) {
   const double d_min = std::min(o.d_heavy_m, o.d_light_m) * o.px_per_m;
   if (!(o.d_heavy_m > 0.0) || !(o.d_light_m > 0.0) || d_min < 1.0) {
     throw InputError("particle diameters must be at least 1 px (got " +
-                     num(o.d_heavy_m * o.px_per_m) + " and " + num(o.d_light_m * o.px_per_m) +
-                     " px)");
+                     number_text(o.d_heavy_m * o.px_per_m) + " and " +
+                     number_text(o.d_light_m * o.px_per_m) + " px)");
   }
   if (std::max(o.d_heavy_m, o.d_light_m) * o.px_per_m > 0.25 * o.height_px) {
     throw InputError("particle diameters must be below a quarter of " + n.height_px);
@@ -182,14 +176,14 @@ void validate(const SynthOptions& o) {
     const SynthMode& m = o.modes[i];
     const std::string where = n.modes + " entry " + std::to_string(i + 1);
     if (!(m.m > 0.0) || !std::isfinite(m.m)) {
-      throw InputError(where + ": mode number must be > 0, got " + num(m.m));
+      throw InputError(where + ": mode number must be > 0, got " + number_text(m.m));
     }
     if (!std::isfinite(m.n_per_s)) throw InputError(where + ": growth rate must be finite");
     if (!(m.a0_m > 0.0) || !std::isfinite(m.a0_m)) {
-      throw InputError(where + ": A0 must be > 0, got " + num(m.a0_m) + " m");
+      throw InputError(where + ": A0 must be > 0, got " + number_text(m.a0_m) + " m");
     }
     if (!(m.plateau_m > 0.0) || !std::isfinite(m.plateau_m)) {
-      throw InputError(where + ": plateau must be > 0, got " + num(m.plateau_m) + " m");
+      throw InputError(where + ": plateau must be > 0, got " + number_text(m.plateau_m) + " m");
     }
     if (!std::isfinite(m.phase_rad)) throw InputError(where + ": phase must be finite");
   }

@@ -22,7 +22,16 @@ struct LayerSpec {
   double packing_fraction = 0.6;
 };
 
-/// Number of particles in a settled layer of the spec over the container's floor.
+struct Config;
+struct SpeciesConfig;
+/// The layer a species of the config pours (its diameter, spread, density, layer height, and
+/// the config's packing fraction).
+LayerSpec layer_spec(const Config& c, const SpeciesConfig& s, std::uint8_t species);
+
+/// Particles in a settled layer of the spec over the container's floor, in double and unrounded
+/// (finite for any finite sizes: what a memory check wants before anything is counted).
+double layer_count_estimate(const LayerSpec& spec, const ContainerGeometry& g);
+/// The same, rounded: the number pour_layer places.
 std::size_t layer_count(const LayerSpec& spec, const ContainerGeometry& g);
 
 /// Appends the layer's particles (ids continue from the largest present). z_start: lowest
