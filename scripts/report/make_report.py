@@ -122,10 +122,12 @@ def main(argv=None):
         index = build.make_report(args)
     except InputError as e:
         fail(str(e))
-    except OSError as e:
-        fail(os_error_line(e, args.out))
     except (KeyboardInterrupt, Terminated) as e:
         stopped(e)
+    except OSError as e:
+        if SIGNAL[0]:  # a write cut short by the stop
+            stopped(e)
+        fail(os_error_line(e, args.out))
     print(f"report: {index}")
     return 0
 
@@ -138,6 +140,10 @@ if __name__ == "__main__":
     except (KeyboardInterrupt, Terminated) as e:  # before the report started (importing numpy)
         stopped(e)
     except Exception as e:  # a bug in the scripts: one line, traceback only on request
+        if SIGNAL[0]:
+            # The stop landed in a cleanup that then failed in its own way (matplotlib's PdfPages
+            # closing a half-written page: "No offset for object N"): the signal is the cause.
+            stopped(e)
         if os.environ.get("FINGERING_REPORT_DEBUG"):
             raise
         print(f"{PROG}: internal error: {type(e).__name__}: {e} "
