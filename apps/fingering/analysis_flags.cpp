@@ -6,6 +6,7 @@
 #include <map>
 #include <thread>
 
+#include "choice_flags.hpp"
 #include "fingering/core/atomic_file.hpp"
 #include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
@@ -15,35 +16,26 @@
 namespace fingering::app {
 namespace {
 
-// One table per choice flag: CLI11 turns the text into the enum, to_json() turns it back.
-const std::map<std::string, BasisFlag> kBasisNames{{"auto", BasisFlag::kAuto},
-                                                   {"wall", BasisFlag::kWall},
-                                                   {"box", BasisFlag::kBox},
-                                                   {"fft", BasisFlag::kFft}};
-const std::map<std::string, spectral::Window> kWindowNames{{"none", spectral::Window::kNone},
-                                                           {"hann", spectral::Window::kHann}};
-
-template <typename Enum>
-std::string name_of(const std::map<std::string, Enum>& names, Enum value) {
-  for (const auto& [name, v] : names) {
-    if (v == value) return name;
-  }
-  return "?";  // unreachable: every enum value has a name in its table
-}
+// One table per choice flag (choice_flags.hpp): CLI11 turns the text into the enum, to_json()
+// turns it back.
+const Choices<BasisFlag> kBasisNames{{"auto", BasisFlag::kAuto},
+                                     {"wall", BasisFlag::kWall},
+                                     {"box", BasisFlag::kBox},
+                                     {"fft", BasisFlag::kFft}};
+const Choices<spectral::Window> kWindowNames{{"none", spectral::Window::kNone},
+                                             {"hann", spectral::Window::kHann}};
 
 }  // namespace
 
 void add_analysis_flags(CLI::App& cmd, AnalysisFlags& f) {
-  cmd.add_option("--basis",
-                 f.basis,
-                 "spectrum basis: auto (wall unless x is periodic), wall (side-wall cosine modes "
-                 "k = m/(2 L_box)), box (periodic modes k = m/L_box), both by least squares on "
-                 "the analysed columns, or fft (plain FFT of the analysed window)")
-      ->transform(CLI::CheckedTransformer(kBasisNames, CLI::ignore_case))
-      ->default_str("auto");
-  cmd.add_option("--window", f.window, "window for --basis fft: none or hann")
-      ->transform(CLI::CheckedTransformer(kWindowNames, CLI::ignore_case))
-      ->default_str("none");
+  add_choice(cmd,
+             "--basis",
+             f.basis,
+             kBasisNames,
+             "spectrum basis: auto (wall unless x is periodic), wall (side-wall cosine modes "
+             "k = m/(2 L_box)), box (periodic modes k = m/L_box), both by least squares on "
+             "the analysed columns, or fft (plain FFT of the analysed window)");
+  add_choice(cmd, "--window", f.window, kWindowNames, "window for --basis fft: none or hann");
   cmd.add_option("--max-mode", f.max_mode, "highest mode number analysed (0 = automatic)");
   cmd.add_option(
       "--max-k-per-mm", f.max_k_per_mm, "fit and report only modes with k <= this, 1/mm (0 = all)");

@@ -9,10 +9,10 @@
 // summary.json (lib/results), each written to a temporary file and renamed; 5. the account.
 #include <cstdio>
 #include <filesystem>
-#include <map>
 #include <optional>
 
 #include "analysis_flags.hpp"
+#include "choice_flags.hpp"
 #include "commands.hpp"
 #include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
@@ -25,6 +25,19 @@
 namespace fingering::app {
 namespace {
 
+// The choice flags' words, for CLI11 and for the provenance (choice_flags.hpp).
+const Choices<imaging::HeavyPhase> kHeavyNames{{"bright", imaging::HeavyPhase::kBright},
+                                               {"dark", imaging::HeavyPhase::kDark}};
+const Choices<imaging::ThresholdMethod> kThresholdNames{
+    {"otsu", imaging::ThresholdMethod::kOtsu},
+    {"fixed", imaging::ThresholdMethod::kFixed},
+    {"adaptive", imaging::ThresholdMethod::kAdaptive}};
+const Choices<imaging::PreFilter> kPrefilterNames{{"none", imaging::PreFilter::kNone},
+                                                  {"median", imaging::PreFilter::kMedian},
+                                                  {"gaussian", imaging::PreFilter::kGaussian}};
+const Choices<imaging::InterfaceRule> kRuleNames{{"attached", imaging::InterfaceRule::kAttached},
+                                                 {"column", imaging::InterfaceRule::kColumn}};
+
 struct ImagesFlags {
   std::filesystem::path input;
   double px_per_mm = 0;
@@ -34,16 +47,7 @@ struct ImagesFlags {
   std::size_t start = 0, step = 1;
   long stop = -1;
   std::string roi;
-  int wall_px = 10;
-  imaging::HeavyPhase heavy = imaging::HeavyPhase::kBright;
-  imaging::ThresholdMethod threshold = imaging::ThresholdMethod::kOtsu;
-  double level = 128;
-  int adaptive_block = 301;
-  double adaptive_offset = 0;
-  imaging::PreFilter prefilter = imaging::PreFilter::kNone;
-  int prefilter_px = 5;
-  int open_px = 0, close_px = 0;
-  imaging::InterfaceRule rule = imaging::InterfaceRule::kAttached;
+  imaging::ExtractOptions x;  // bound to the flags directly; calibration and ROI set below
   unsigned threads = 0;
   bool skip_bad = false;
   bool px_given = false, width_given = false, fps_given = false;
@@ -66,14 +70,14 @@ void check_ranges(const ImagesFlags& f) {
         f.fps, Range::above(0, 1e6), "--fps", "high-speed cameras reach ~1e6", "frames/s");
   require_count_in_range(
       static_cast<long long>(f.step), 1, 1000000000, "--step", "every n-th frame");
-  require_count_in_range(f.wall_px, 0, 10000, "--wall-px", "at most the frame width");
-  require_in_range(f.level, 0, 65535, "--level", "a grey level of 8- or 16-bit frames");
+  require_count_in_range(f.x.wall_px, 0, 10000, "--wall-px", "at most the frame width");
+  require_in_range(f.x.fixed_level, 0, 65535, "--level", "a grey level of 8- or 16-bit frames");
   require_count_in_range(
-      f.adaptive_block, 3, 2001, "--adaptive-block", "OpenCV's adaptive threshold");
-  require_in_range(f.adaptive_offset, -65535, 65535, "--adaptive-offset", "grey levels");
-  require_count_in_range(f.prefilter_px, 1, 255, "--prefilter-px", "a smoothing kernel");
-  require_count_in_range(f.open_px, 0, 1000, "--open-px", "a morphology kernel");
-  require_count_in_range(f.close_px, 0, 1000, "--close-px", "a morphology kernel");
+      f.x.adaptive_block_px, 3, 2001, "--adaptive-block", "OpenCV's adaptive threshold");
+  require_in_range(f.x.adaptive_offset, -65535, 65535, "--adaptive-offset", "grey levels");
+  require_count_in_range(f.x.prefilter_px, 1, 255, "--prefilter-px", "a smoothing kernel");
+  require_count_in_range(f.x.open_px, 0, 1000, "--open-px", "a morphology kernel");
+  require_count_in_range(f.x.close_px, 0, 1000, "--close-px", "a morphology kernel");
   require_count_in_range(f.threads, 0, 1024, "--threads", "0 = one per core");
 }
 
@@ -81,6 +85,7 @@ imaging::HistoryOptions history_options(const ImagesFlags& f) {
   check_ranges(f);
   imaging::HistoryOptions h;
   imaging::ExtractOptions& o = h.extract;
+  o = f.x;
   if (!f.roi.empty()) {
     const auto v = parse_int_list(f.roi, 4, "--roi");
     o.roi = {static_cast<int>(v[0]),
@@ -90,17 +95,6 @@ imaging::HistoryOptions history_options(const ImagesFlags& f) {
   }
   o.px_per_m = units::per_mm_to_per_m(f.px_per_mm);
   h.width_m = units::mm_to_m(f.width_mm);
-  o.wall_px = f.wall_px;
-  o.heavy = f.heavy;
-  o.threshold = f.threshold;
-  o.fixed_level = f.level;
-  o.adaptive_block_px = f.adaptive_block;
-  o.adaptive_offset = f.adaptive_offset;
-  o.prefilter = f.prefilter;
-  o.prefilter_px = f.prefilter_px;
-  o.open_px = f.open_px;
-  o.close_px = f.close_px;
-  o.rule = f.rule;
   h.skip_bad = f.skip_bad;
   h.threads = resolve_threads(f.threads);
   h.names.px_per_m = "--px-per-mm";
@@ -119,20 +113,14 @@ nlohmann::json parameters(const ImagesFlags& f, std::size_t skipped) {
             {"fps", f.fps},
             {"timestamps", f.timestamps.string()},
             {"roi", f.roi},
-            {"wall_px", f.wall_px},
-            {"heavy", f.heavy == imaging::HeavyPhase::kDark ? "dark" : "bright"},
-            {"threshold",
-             f.threshold == imaging::ThresholdMethod::kFixed      ? "fixed"
-             : f.threshold == imaging::ThresholdMethod::kAdaptive ? "adaptive"
-                                                                  : "otsu"},
-            {"level", f.level},
-            {"prefilter",
-             f.prefilter == imaging::PreFilter::kMedian     ? "median"
-             : f.prefilter == imaging::PreFilter::kGaussian ? "gaussian"
-                                                            : "none"},
-            {"open_px", f.open_px},
-            {"close_px", f.close_px},
-            {"rule", f.rule == imaging::InterfaceRule::kColumn ? "column" : "attached"},
+            {"wall_px", f.x.wall_px},
+            {"heavy", name_of(kHeavyNames, f.x.heavy)},
+            {"threshold", name_of(kThresholdNames, f.x.threshold)},
+            {"level", f.x.fixed_level},
+            {"prefilter", name_of(kPrefilterNames, f.x.prefilter)},
+            {"open_px", f.x.open_px},
+            {"close_px", f.x.close_px},
+            {"rule", name_of(kRuleNames, f.x.rule)},
             {"skipped_frames", skipped}});
   return p;
 }
@@ -227,45 +215,23 @@ void register_images(CLI::App& app, Runner& run, const std::vector<std::string>&
   cmd->add_option("--stop", f->stop, "stop before this frame index");
   cmd->add_option("--step", f->step, "use every n-th frame");
   cmd->add_option("--roi", f->roi, "x,y,w,h in px: the bed between the side walls");
-  cmd->add_option("--wall-px", f->wall_px, "columns disregarded next to each side wall")
+  cmd->add_option("--wall-px", f->x.wall_px, "columns disregarded next to each side wall")
       ->capture_default_str();
-  cmd->add_option("--heavy", f->heavy, "heavy (top) phase: bright or dark")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, imaging::HeavyPhase>{{"bright", imaging::HeavyPhase::kBright},
-                                                     {"dark", imaging::HeavyPhase::kDark}},
-          CLI::ignore_case))
-      ->default_str("bright");
-  cmd->add_option("--threshold", f->threshold, "otsu, fixed or adaptive")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, imaging::ThresholdMethod>{
-              {"otsu", imaging::ThresholdMethod::kOtsu},
-              {"fixed", imaging::ThresholdMethod::kFixed},
-              {"adaptive", imaging::ThresholdMethod::kAdaptive}},
-          CLI::ignore_case))
-      ->default_str("otsu");
-  cmd->add_option("--level", f->level, "grey level for --threshold fixed");
-  cmd->add_option("--adaptive-block", f->adaptive_block, "odd block size for adaptive, px");
-  cmd->add_option("--adaptive-offset", f->adaptive_offset, "offset C for adaptive");
-  cmd->add_option("--prefilter", f->prefilter, "none, median or gaussian")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, imaging::PreFilter>{{"none", imaging::PreFilter::kNone},
-                                                    {"median", imaging::PreFilter::kMedian},
-                                                    {"gaussian", imaging::PreFilter::kGaussian}},
-          CLI::ignore_case))
-      ->default_str("none");
-  cmd->add_option("--prefilter-px", f->prefilter_px, "odd pre-filter kernel size, px");
-  cmd->add_option("--open-px", f->open_px, "morphological opening size, px (0 = off)");
-  cmd->add_option("--close-px", f->close_px, "morphological closing size, px (0 = off)");
-  cmd->add_option("--rule",
-                  f->rule,
-                  "interface rule: attached (boundary of the heavy region attached to the top; "
-                  "ignores specks) or column (the paper's first heavy->light change)")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, imaging::InterfaceRule>{
-              {"attached", imaging::InterfaceRule::kAttached},
-              {"column", imaging::InterfaceRule::kColumn}},
-          CLI::ignore_case))
-      ->default_str("attached");
+  add_choice(*cmd, "--heavy", f->x.heavy, kHeavyNames, "heavy (top) phase: bright or dark");
+  add_choice(*cmd, "--threshold", f->x.threshold, kThresholdNames, "otsu, fixed or adaptive");
+  cmd->add_option("--level", f->x.fixed_level, "grey level for --threshold fixed");
+  cmd->add_option("--adaptive-block", f->x.adaptive_block_px, "odd block size for adaptive, px");
+  cmd->add_option("--adaptive-offset", f->x.adaptive_offset, "offset C for adaptive");
+  add_choice(*cmd, "--prefilter", f->x.prefilter, kPrefilterNames, "none, median or gaussian");
+  cmd->add_option("--prefilter-px", f->x.prefilter_px, "odd pre-filter kernel size, px");
+  cmd->add_option("--open-px", f->x.open_px, "morphological opening size, px (0 = off)");
+  cmd->add_option("--close-px", f->x.close_px, "morphological closing size, px (0 = off)");
+  add_choice(*cmd,
+             "--rule",
+             f->x.rule,
+             kRuleNames,
+             "interface rule: attached (boundary of the heavy region attached to the top; "
+             "ignores specks) or column (the paper's first heavy->light change)");
   cmd->add_option("--threads", f->threads, "worker threads (0 = all cores)");
   cmd->add_flag("--skip-bad", f->skip_bad, "warn about unusable frames and leave them out");
   cmd->add_option("--csv-dir", f->csv_dir, "also export z(x,t) and A(k,t) as CSV here");

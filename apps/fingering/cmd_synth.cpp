@@ -16,7 +16,6 @@
 #include <memory>
 #include <string>
 #include <string_view>
-#include <thread>
 #include <vector>
 
 #include "commands.hpp"
@@ -56,24 +55,16 @@ struct SynthFlags {
   bool quiet = false;
 };
 
+// The command with every value spelled out (recorded in truth.json), so a frame set can be
+// made again even if a default changes.
 std::string command_line(const SynthFlags& f) {
-  char buf[512];
-  std::snprintf(buf,
-                sizeof buf,
-                "fingering synth frames --out %s --frames %zu --fps %g --width-px %d --height-px "
-                "%d --px-per-mm %g --wall-px %d --seed %llu --bit-depth %d --format %s --heavy %s",
-                f.out.string().c_str(),
-                f.frames,
-                f.fps,
-                f.width_px,
-                f.height_px,
-                f.px_per_mm,
-                f.wall_px,
-                static_cast<unsigned long long>(f.seed),
-                f.bit_depth,
-                f.format.c_str(),
-                f.heavy.c_str());
-  std::string s = buf;
+  std::string s = "fingering synth frames --out " + f.out.string() + " --frames " +
+                  std::to_string(f.frames) + " --fps " + number_text(f.fps) + " --width-px " +
+                  std::to_string(f.width_px) + " --height-px " + std::to_string(f.height_px) +
+                  " --px-per-mm " + number_text(f.px_per_mm) + " --wall-px " +
+                  std::to_string(f.wall_px) + " --seed " + std::to_string(f.seed) +
+                  " --bit-depth " + std::to_string(f.bit_depth) + " --format " + f.format +
+                  " --heavy " + f.heavy;
   if (!f.modes.empty()) s += " --modes \"" + f.modes + "\"";
   if (f.overhang) s += " --overhang";
   if (f.z0_mm >= 0) s += " --z0-mm " + std::to_string(f.z0_mm);
@@ -83,10 +74,6 @@ std::string command_line(const SynthFlags& f) {
   }
   return s;
 }
-
-// Bytes one frame in flight holds: the float canvas and the float noise field (4 + 4 per px),
-// the 8/16-bit image and its encoded copy (at most 2 + 2 per px).
-constexpr double kRenderBytesPerPx = 12.0;
 
 // Bounds of the numeric flags (docs/reliability.md lists them with the other commands'):
 // wide enough for any camera and bed, narrow enough to keep out typos that would make frames
@@ -149,23 +136,17 @@ int run_synth(const SynthFlags& f) {
              .fluct_modes = "--fluct-modes",
              .bit_depth = "--bit-depth"};
   imaging::validate(o);
-  // Frames render in parallel, one per worker (write_synth_frames: at most 256, one per frame).
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  const double in_flight = static_cast<double>(
-      std::min<std::size_t>({f.threads == 0 ? cores : f.threads, o.frames, 256}));
-  require_memory_budget(kRenderBytesPerPx * f.width_px * f.height_px * in_flight,
-                        default_memory_limit_bytes(),
-                        "rendering " + std::to_string(static_cast<long>(in_flight)) +
-                            " frames of " + std::to_string(f.width_px) + "x" +
-                            std::to_string(f.height_px) + " px at once",
-                        "pass fewer --threads or smaller --width-px/--height-px");
 
   imaging::SynthWriteOptions w;
   w.format = f.format;
   w.force = f.force;
   w.threads = f.threads;
   w.command_line = command_line(f);
-  w.names = {.out = "--out", .force = "--force", .format = "--format", .bit_depth = "--bit-depth"};
+  w.names = {.out = "--out",
+             .force = "--force",
+             .format = "--format",
+             .bit_depth = "--bit-depth",
+             .threads = "--threads"};
 
   // 2. Frames in parallel (each from its own seeded stream), then truth.json.
   Progress progress("frames", o.frames, Progress::terminal_enabled(f.quiet));

@@ -7,9 +7,7 @@
 //   fingering theory yield --pressure-pa 800 --lambda-mm 66.7 --critical 15.7
 //   fingering theory correlation --shear-rate 1.67
 //
-// Every numeric flag is read as text and parsed with fingering::parse_double, so a bad value gives
-// the same one-line message everywhere ("--phi: expected a finite number, got 'x'"); range checks
-// name the flag too. mm and mm⁻¹ are converted to SI right after parsing; the library works in SI.
+// Flags are read as text and checked in theory_flags.cpp (one message style for every number).
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -24,78 +22,11 @@
 #include "fingering/core/units.hpp"
 #include "fingering/theory/summaries.hpp"
 #include "fingering/theory/theory.hpp"
+#include "theory_flags.hpp"
 #include "theory_print.hpp"
 
 namespace fingering::app {
 namespace {
-
-// Flags every theory subcommand that needs the bed takes (defaults: the paper's values).
-struct BedFlags {
-  std::string rho_heavy = "6000";
-  std::string rho_light = "2500";
-  std::string phi = "0.6";
-  std::string g = "9.81";
-  bool json = false;
-};
-
-void add_bed_flags(CLI::App* cmd, BedFlags& f) {
-  cmd->add_option("--rho-heavy", f.rho_heavy, "particle density of the heavy (upper) layer, kg/m^3")
-      ->capture_default_str();
-  cmd->add_option("--rho-light", f.rho_light, "particle density of the light (lower) layer, kg/m^3")
-      ->capture_default_str();
-  cmd->add_option("--phi", f.phi, "bulk solid fraction, in (0, 1] (1: fluids)")
-      ->capture_default_str();
-  cmd->add_option("--g", f.g, "gravitational acceleration, m/s^2")->capture_default_str();
-  cmd->add_flag("--json", f.json, "print one JSON object instead of a table");
-}
-
-[[noreturn]] void bad(const std::string& flag,
-                      const std::string& expected,
-                      const std::string& text) {
-  throw InputError(flag + ": expected " + expected + ", got '" + text + "'");
-}
-
-// Bounds of the numeric flags (docs/reliability.md lists them). They are wide: they only keep
-// out values no bed, lab or planet has, which would otherwise overflow the formulas (Eq. (12)
-// with --lambda-mm 1e308 gave eta = -nan) or describe a different physics.
-constexpr Range kDensity = Range::above(0.0, 1e5);  // kg/m^3; osmium, the densest solid, is 22,600
-constexpr Range kGravity = Range::above(0.0, 1e4);  // m/s^2; centrifuges reach ~1000 g
-constexpr Range kWavelengthMm = Range::closed(1e-3, 1e6);   // a micrometre to a kilometre
-constexpr Range kWavenumberPerMm = Range::above(0.0, 1e3);  // wavelengths >= 1 um
-constexpr Range kViscosity = Range::closed(0.0, 1e9);       // Pa s; glacier ice ~1e13 is no bed
-constexpr Range kRatio = Range::closed(1e-6, 1e6);
-constexpr Range kSurfaceTension = Range::closed(0.0, 1e3);  // N/m; liquid metals ~1
-constexpr Range kPressure = Range::above(0.0, 1e9);         // Pa; 1 GPa crushes the grains
-constexpr Range kFriction = Range::above(0.0, 10.0);        // granular mu_s is 0.1..1
-constexpr Range kYieldParameter = Range::above(0.0, 1e9);
-constexpr Range kShearRate = Range::closed(0.0, 1e3);  // 1/s; ref. [26] fitted rates ~1/s
-
-double number_in(const std::string& text,
-                 const std::string& flag,
-                 const Range& range,
-                 std::string_view unit,
-                 std::string_view reason) {
-  return require_in_range(parse_double(text, flag), range, flag, reason, unit);
-}
-
-double parse_phi(const std::string& text) {
-  return number_in(
-      text, "--phi", Range::above(0.0, 1.0), "", "a bulk solid fraction; 1 for fluids");
-}
-
-theory::Bed parse_bed(const BedFlags& f) {
-  theory::Bed b;
-  b.rho_heavy = number_in(f.rho_heavy, "--rho-heavy", kDensity, "kg/m^3", "a particle density");
-  b.rho_light = number_in(f.rho_light, "--rho-light", kDensity, "kg/m^3", "a particle density");
-  b.phi = parse_phi(f.phi);
-  b.g = number_in(f.g, "--g", kGravity, "m/s^2", "a gravitational acceleration");
-  if (!(b.rho_heavy > b.rho_light)) {
-    throw InputError("--rho-heavy " + f.rho_heavy + " <= --rho-light " + f.rho_light +
-                     " kg/m^3: stable, no mode grows (the upper layer must be the denser one)");
-  }
-  b.validate_densities();  // cannot fail after the checks above; keeps the library the authority
-  return b;
-}
 
 // ---- viscosity ------------------------------------------------------------------------------
 
@@ -131,67 +62,20 @@ struct DispersionFlags : BedFlags {
 int run_dispersion(const DispersionFlags& f) {
   const theory::Model model = theory::parse_model(f.model, "--model");
   theory::Bed bed = parse_bed(f);
-  const std::string name(theory::model_name(model));
-  // Viscosity: --eta, or --eta-heavy with --eta-light; none for the inviscid model.
-  const bool any_eta = !f.eta.empty() || !f.eta_heavy.empty() || !f.eta_light.empty();
-  if (!theory::model_has_viscosity(model)) {
-    if (any_eta) {
-      throw InputError(std::string(!f.eta.empty()         ? "--eta"
-                                   : !f.eta_heavy.empty() ? "--eta-heavy"
-                                                          : "--eta-light") +
-                       ": the inviscid model has no viscosity (leave out --eta, --eta-heavy, "
-                       "--eta-light)");
-    }
-    bed.eta_heavy = bed.eta_light = 0.0;
-  } else if (!f.eta.empty()) {
-    if (!f.eta_heavy.empty() || !f.eta_light.empty()) {
-      throw InputError("--eta: give either --eta or --eta-heavy and --eta-light, not both");
-    }
-    bed.eta_heavy = bed.eta_light = number_in(f.eta, "--eta", kViscosity, "Pa s", "a viscosity");
-  } else if (!f.eta_heavy.empty() || !f.eta_light.empty()) {
-    if (f.eta_heavy.empty()) throw InputError("--eta-heavy: needed together with --eta-light");
-    if (f.eta_light.empty()) throw InputError("--eta-light: needed together with --eta-heavy");
-    bed.eta_heavy = number_in(f.eta_heavy, "--eta-heavy", kViscosity, "Pa s", "a viscosity");
-    bed.eta_light = number_in(f.eta_light, "--eta-light", kViscosity, "Pa s", "a viscosity");
-  } else {
-    throw InputError("--eta: the " + name +
-                     " model needs a viscosity (--eta, or --eta-heavy and --eta-light)");
-  }
+  set_viscosities(model, {f.eta, f.eta_heavy, f.eta_light}, bed);
   if (!f.surface_tension.empty()) {
     if (!theory::model_has_surface_tension(model)) {
-      throw InputError("--surface-tension: the " + name +
+      throw InputError("--surface-tension: the " + std::string(theory::model_name(model)) +
                        " model has no surface tension (use chandrasekhar or inviscid)");
     }
     bed.surface_tension = number_in(
         f.surface_tension, "--surface-tension", kSurfaceTension, "N/m", "an interfacial tension");
   }
-  // Wavenumbers, cycles per mm at the edge.
-  std::vector<double> k_per_mm;
-  std::string k_flag;
-  if (!f.k_list.empty() && !f.k_range.empty()) {
-    throw InputError("--k-per-mm: give either --k-per-mm or --k-range-per-mm, not both");
-  } else if (!f.k_list.empty()) {
-    k_flag = "--k-per-mm";
-    k_per_mm = parse_double_list(f.k_list, k_flag);
-  } else if (!f.k_range.empty()) {
-    k_flag = "--k-range-per-mm";
-    k_per_mm = parse_range(f.k_range, k_flag);
-  } else {
-    throw InputError(
-        "--k-per-mm: give the wavenumbers (--k-per-mm K1,K2,... or --k-range-per-mm "
-        "MIN:MAX:COUNT, in mm^-1)");
-  }
-  for (double k : k_per_mm) {
-    if (!(k > 0)) {
-      bad(k_flag, "wavenumbers > 0 mm^-1", k_flag == "--k-per-mm" ? f.k_list : f.k_range);
-    }
-    require_in_range(k, kWavenumberPerMm, k_flag, "wavenumbers in cycles per mm", "mm^-1");
-  }
+  const Wavenumbers k = parse_wavenumbers(f.k_list, f.k_range);
   std::vector<double> K;
-  for (double k : k_per_mm) K.push_back(units::angular(units::per_mm_to_per_m(k)));
-  const theory::DispersionCurve curve = theory::dispersion_curve(
-      model, bed, K, k_flag + " " + (k_flag == "--k-per-mm" ? f.k_list : f.k_range));
-  print_dispersion(curve, k_per_mm, bed, f.json);
+  for (double k_mm : k.k_per_mm) K.push_back(units::angular(units::per_mm_to_per_m(k_mm)));
+  const theory::DispersionCurve curve = theory::dispersion_curve(model, bed, K, k.given);
+  print_dispersion(curve, k.k_per_mm, bed, f.json);
   return 0;
 }
 

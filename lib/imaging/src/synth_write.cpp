@@ -1,18 +1,17 @@
 // Writing synthetic frame sets: image files (encoded in memory, written via AtomicOutput) and
 // truth.json.
 #include <algorithm>
-#include <atomic>
-#include <exception>
 #include <fstream>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <thread>
 
 #include "fingering/core/atomic_file.hpp"
+#include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
 #include "fingering/core/progress.hpp"
 #include "fingering/core/version.hpp"
+#include "fingering/core/worker_pool.hpp"
 #include "fingering/imaging/frame_source.hpp"
 #include "fingering/imaging/synth.hpp"
 
@@ -197,35 +196,26 @@ void write_synth_frames(const SynthOptions& o,
                         Progress* progress) {
   validate(o);
   check_format(o, w);
-  prepare_folder(folder, w);
-
+  // One frame per worker in flight, at most 256 (and no more than there are frames).
   unsigned threads = w.threads == 0 ? std::thread::hardware_concurrency() : w.threads;
   threads = std::clamp<unsigned>(
       threads, 1u, static_cast<unsigned>(std::min<std::size_t>(o.frames, 256)));
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> failed{false};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  const auto worker = [&]() {
-    while (!failed.load()) {
-      const std::size_t f = next.fetch_add(1);
-      if (f >= o.frames) return;
-      try {
-        write_frame(o, folder, w.format, f);
-      } catch (...) {
-        std::lock_guard lock(error_mutex);
-        if (!error) error = std::current_exception();
-        failed = true;
-        return;
-      }
-      if (progress) progress->advance();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned i = 1; i < threads; ++i) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  // Bytes one frame in flight holds: the float canvas and the float noise field (4 + 4 per px),
+  // the 8/16-bit image and its encoded copy (at most 2 + 2 per px).
+  constexpr double kRenderBytesPerPx = 12.0;
+  require_memory_budget(kRenderBytesPerPx * o.width_px * o.height_px * threads,
+                        default_memory_limit_bytes(),
+                        "rendering " + std::to_string(threads) + " frames of " +
+                            std::to_string(o.width_px) + "x" + std::to_string(o.height_px) +
+                            " px at once",
+                        "pass fewer " + w.names.threads + " or smaller " + o.names.width_px + "/" +
+                            o.names.height_px);
+  prepare_folder(folder, w);  // only once every check has passed
+  WorkerPool pool(threads);
+  pool.for_each(o.frames, [&](std::size_t f, unsigned) {
+    write_frame(o, folder, w.format, f);
+    if (progress) progress->advance();
+  });
   write_text_atomically(folder / "truth.json", truth_json(o, w));
 }
 

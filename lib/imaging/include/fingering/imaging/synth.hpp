@@ -168,6 +168,7 @@ struct SynthWriteOptions {
   /// How messages name the settings (the CLI passes its flags, e.g. "--out").
   struct Names {
     std::string out = "output folder", force = "force", format = "format", bit_depth = "bit_depth";
+    std::string threads = "threads";
   } names{};
 };
 
@@ -178,7 +179,9 @@ std::string frame_file_name(const SynthOptions& o, std::size_t frame, const std:
 /// the frame list with times.
 std::string truth_json(const SynthOptions& o, const SynthWriteOptions& w);
 
-/// Writes all frames and truth.json into `folder` (created if missing; its parent must exist).
+/// Writes all frames and truth.json into `folder` (created if missing; its parent must exist),
+/// rendering frames in parallel on `w.threads` workers (refused, InputError, when the frames in
+/// flight would not fit the memory limit).
 /// Refuses a non-empty folder without force (InputError naming `w.names.out`). Each file is written
 /// to a temporary name and renamed. `progress` may be null.
 void write_synth_frames(const SynthOptions& o,
