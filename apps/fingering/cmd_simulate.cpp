@@ -147,7 +147,10 @@ void register_simulate(CLI::App& app, Runner& run) {
   sub->add_flag(
       "--force", flags->force, "overwrite an existing folder; accept dt above the stability limit");
   sub->add_flag("--quiet", flags->quiet, "no progress line");
-  sub->callback([flags, &run] { run = [flags] { return run_simulate(*flags); }; });
+  // Runs after a subcommand's callback (simulate fluidisation), which has then set `run`.
+  sub->callback([flags, &run, sub] {
+    if (sub->get_subcommands().empty()) run = [flags] { return run_simulate(*flags); };
+  });
 }
 
 }  // namespace fingering::app

@@ -688,3 +688,15 @@ RunSummary run_resume(const fs::path& dir,
 }
 
 }  // namespace fingering::dem
+
+namespace fingering::dem {
+
+double checked_poured_dt(const Config& c, bool force) {
+  validate(c);
+  require_bed_fits(c);
+  const double dt = choose_dt(c, nullptr, force);
+  if (c.gas_enabled) validate_gas(c, dt, largest_diameter(c, nullptr));
+  return dt;
+}
+
+}  // namespace fingering::dem

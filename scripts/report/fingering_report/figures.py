@@ -724,6 +724,9 @@ def fig_void_fraction(r):
 
 def per_file_figures(r):
     """(name, heading, function) of the figures for one file, in report order."""
+    if r.kind == "fluidisation":
+        from . import fluidisation  # noqa: PLC0415 (it imports this module)
+        return fluidisation.per_file_figures()
     figs = [
         ("snapshot", "Snapshot with the interface (Fig. 2)", fig_snapshot),
         ("interface_spectra", "Interface and spectra (Fig. 4)", fig_interface_spectra),

@@ -49,6 +49,9 @@ def yes_no(v):
 
 def summary_rows(r):
     """(label, text) rows of the key numbers of one results file (its summary.json)."""
+    if r.kind == "fluidisation":
+        from . import fluidisation  # noqa: PLC0415 (it imports this module)
+        return fluidisation.summary_rows(r)
     s = r.summary
     rows = [
         ("kind", r.kind),
@@ -104,6 +107,9 @@ def chi2(x):
 
 def key_numbers(r):
     """The one-line caption part every figure of a file carries: k_c, n ± err, onset, both η."""
+    if r.kind == "fluidisation":
+        from . import fluidisation  # noqa: PLC0415 (it imports this module)
+        return fluidisation.key_numbers(r)
     s = r.summary
     if not finite(s.get("k_c_per_mm")):
         return "no mode grew: no k_c, no growth rate, no onset, no viscosity" + (

@@ -14,7 +14,7 @@ import numpy as np
 
 FORMAT = "fingering-results"
 FORMAT_VERSION = 1
-KINDS = ("images", "dumps")  # root attribute `kind` (docs/formats.md)
+KINDS = ("images", "dumps", "fluidisation")  # root attribute `kind` (docs/formats.md)
 
 
 class InputError(Exception):
@@ -141,6 +141,8 @@ class Results:
                 self.notes.append(f"group /{group} is missing from the file")
 
     def expected_groups(self):
+        if self.kind == "fluidisation":
+            return ["fluidisation"]
         groups = ["interface", "spectra", "growth", "theory"]
         if self.kind == "dumps":
             groups += ["fields", "yield", "render"]

@@ -118,6 +118,8 @@ def forms_sweep(results, key, overrides):
     if len(kinds) > 1:
         return False, (f"no sweep figures: the files are of different kinds ({', '.join(kinds)}); "
                        "a sweep compares results of one kind")
+    if kinds == ["fluidisation"]:
+        return False, "no sweep figures: fluidisation curves have no growth rates to compare"
     if not key and any(v is None for v in overrides):
         return False, (f"no sweep figures: {len(results)} files but no swept parameter (give "
                        "--sweep-key KEY, or FILE:VALUE for every file)")

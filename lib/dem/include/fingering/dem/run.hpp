@@ -51,6 +51,9 @@ EngineParams engine_params(const Config& c, double dt);
 /// Largest stable time step the engine accepts without --force: 0.3 x the Rayleigh time of the
 /// smallest particle (LIGGGHTS' check/timestep/gran rule of thumb).
 double stable_dt_limit(const Config& c, const ParticleState& s);
+/// The checks of a poured run before anything is made (config ranges, the bed against the memory
+/// limit, the time step, the gas settings; InputError naming the key) and its time step.
+double checked_poured_dt(const Config& c, bool force);
 /// The initial state from the seed: light layer poured and settled, heavy layer poured on top
 /// and settled (vibration off). Returns the engine at t = 0, ready to step.
 Engine prepare_poured(const Config& c, double dt, bool quiet);

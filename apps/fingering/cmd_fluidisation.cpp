@@ -1,0 +1,113 @@
+// fingering simulate fluidisation: the fluidisation curve of one species in the coupled
+// generator (lib/dem fluidisation, docs/gas.md "Minimum fluidisation"): a settled bed, the
+// inlet velocity stepped up, the pressure drop against the bed's weight, and U_mf beside the
+// drag law's and Wen-Yu's. `fingering report` draws the curve.
+//
+//   fingering simulate fluidisation --species light --out fl.h5 --summary fl.json
+//   fingering simulate fluidisation --species heavy --velocities 0.3,0.6,1.5,1.8 --out fh.h5
+//   fingering simulate fluidisation --config my_particles.toml --set light.diameter_m=2e-3 ...
+//
+// Steps: 1. the config: the fluidisation column, then --config, then each --set, then the
+// species; the outputs checked; 2. the sweep (lib/dem); 3. results.h5 + summary.json
+// (lib/results); 4. one line per point.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "analysis_flags.hpp"
+#include "choice_flags.hpp"
+#include "commands.hpp"
+#include "fingering/core/checks.hpp"
+#include "fingering/core/parse.hpp"
+#include "fingering/dem/config.hpp"
+#include "fingering/dem/fluidisation.hpp"
+#include "fingering/results/fluidisation_io.hpp"
+
+namespace fingering::app {
+namespace {
+
+const Choices<dem::Species> kSpeciesNames{{"light", dem::Species::kLight},
+                                          {"heavy", dem::Species::kHeavy}};
+
+struct FluidisationFlags {
+  dem::Species species = dem::Species::kLight;
+  std::string velocities = "0.3,0.6,1.3,1.6";
+  std::filesystem::path config;
+  std::vector<std::string> sets;
+  OutputFlags output;
+  std::vector<std::string> argv;
+};
+
+int run_fluidisation(const FluidisationFlags& f) {
+  dem::Config c = dem::fluidisation_column();
+  if (!f.config.empty()) dem::load_toml_file(c, f.config);
+  for (const std::string& s : f.sets) dem::apply_set(c, s, "--set");
+  c = dem::single_species(c, f.species);
+  dem::validate(c);
+  dem::FluidisationOptions o;
+  o.velocities_m_per_s = parse_double_list(f.velocities, "--velocities");
+  o.velocities_name = "--velocities";
+  std::vector<std::filesystem::path> inputs;
+  if (!f.config.empty()) inputs.push_back(f.config);
+  check_outputs(f.output, inputs);
+
+  const dem::FluidisationCurve r = dem::fluidisation_curve(c, o, f.output.quiet);
+
+  results::Provenance prov;
+  prov.kind = "fluidisation";
+  prov.command_line = f.argv;
+  if (!f.config.empty()) prov.inputs = {f.config.string()};
+  prov.parameters = {{"species", name_of(kSpeciesNames, f.species)},
+                     {"velocities_m_per_s", o.velocities_m_per_s},
+                     {"config_toml", dem::to_toml(c)}};
+  results::write_fluidisation({f.output.out, f.output.summary}, prov, r);
+  if (f.output.quiet) return 0;
+  const double W = r.weight_per_area_pa;
+  std::printf("bed                    %zu particles of %.4g mm, %.5g kg/m^3; weight/area %.5g Pa\n",
+              r.particles,
+              1e3 * r.diameter_m,
+              r.density_kg_per_m3,
+              W);
+  for (const dem::FluidisationPoint& p : r.points)
+    std::printf(
+        "U = %-6.3g m/s %-9s  dp = %8.2f Pa = %.3f W/A  (distributor %.3f, momentum %.3f)\n",
+        p.u_m_per_s,
+        p.fixed_bed ? "fixed" : "fluidised",
+        p.pressure_drop_pa,
+        p.pressure_drop_pa / W,
+        p.distributor_pa / W,
+        p.momentum_rate_pa / W);
+  std::printf(
+      "U_mf                   %.4g m/s (sweep), %.4g (Koch-Hill at eps %.3f), %.4g (at 0.4), "
+      "%.4g (Wen-Yu)\n",
+      r.u_mf_sweep_m_per_s,
+      r.u_mf_koch_hill_m_per_s,
+      r.bed_void_fraction_grid,
+      r.u_mf_koch_hill_04_m_per_s,
+      r.u_mf_wen_yu_m_per_s);
+  std::printf("wrote                  %s\n", f.output.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void register_fluidisation(CLI::App& simulate, Runner& run, const std::vector<std::string>& argv) {
+  auto f = std::make_shared<FluidisationFlags>();
+  CLI::App* cmd = simulate.add_subcommand(
+      "fluidisation", "pressure drop vs inlet velocity of a one-species bed, and U_mf");
+  add_choice(*cmd, "--species", f->species, kSpeciesNames, "the bed: light or heavy species");
+  cmd->add_option("--velocities", f->velocities, "inlet velocities U1,U2,... in m/s, increasing")
+      ->capture_default_str();
+  cmd->add_option("--config", f->config, "TOML over the fluidisation column (docs/gas.md)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--set", f->sets, "key=value override (repeatable), e.g. light.diameter_m=2e-3");
+  add_output_flags(*cmd, f->output);
+  cmd->callback([f, &run, argv] {
+    f->argv = argv;
+    run = [f] { return run_fluidisation(*f); };
+  });
+}
+
+}  // namespace fingering::app
