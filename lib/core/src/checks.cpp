@@ -121,6 +121,24 @@ void require_memory_budget(double bytes_needed,
   throw InputError(msg);
 }
 
+void require_free_space(const std::filesystem::path& folder,
+                        double bytes_needed,
+                        std::string_view what,
+                        std::string_view hint) {
+  std::error_code ec;
+  const std::filesystem::space_info info = std::filesystem::space(folder, ec);
+  if (ec) {
+    throw InputError(std::string(what) + ": cannot read the free space of '" + folder.string() +
+                     "' (" + ec.message() + ")");
+  }
+  const double available = static_cast<double>(info.available);
+  if (std::isfinite(bytes_needed) && bytes_needed <= available) return;
+  std::string msg = std::string(what) + " needs " + byte_text(bytes_needed) + " on the disk of '" +
+                    folder.string() + "', which has " + byte_text(available) + " free";
+  if (!hint.empty()) msg += " (" + std::string(hint) + ")";
+  throw InputError(msg);
+}
+
 void check_distinct_outputs(const std::vector<OutputPath>& outputs,
                             const std::vector<std::filesystem::path>& inputs) {
   std::vector<std::pair<std::filesystem::path, const OutputPath*>> seen;

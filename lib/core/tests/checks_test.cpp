@@ -96,6 +96,21 @@ TEST(MemoryBudget, SaysWhatItWouldNeedAndTheLimit) {
   EXPECT_NE(error_of([] { require_memory_budget(HUGE_VAL, 1024, "grid"); }), "");
 }
 
+TEST(FreeSpace, RefusesMoreThanTheDiskHasAndNamesTheFolder) {
+  const auto tmp = std::filesystem::temp_directory_path();
+  EXPECT_NO_THROW(require_free_space(tmp, 1.0, "particles.h5"));
+  const std::string e =
+      error_of([&] { require_free_space(tmp, 1e30, "particles.h5", "free some space"); });
+  EXPECT_EQ(e.rfind("particles.h5 needs ", 0), 0u) << e;
+  EXPECT_NE(e.find("on the disk of '" + tmp.string() + "', which has "), std::string::npos) << e;
+  EXPECT_NE(e.find(" free (free some space)"), std::string::npos) << e;
+  EXPECT_NE(error_of([&] { require_free_space(tmp, std::nan(""), "x"); }), "");
+  EXPECT_EQ(error_of([] {
+              require_free_space("/no/such/folder", 1.0, "x");
+            }).rfind("x: cannot read the free space of '/no/such/folder' (", 0),
+            0u);
+}
+
 TEST(ByteText, Units) {
   EXPECT_EQ(byte_text(17), "17 B");
   EXPECT_EQ(byte_text(12.0 * 1024), "12 KiB");

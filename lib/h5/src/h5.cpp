@@ -341,13 +341,15 @@ void Object::read(hid_t mem_type, void* out) const {
 
 // ---------------------------------------------------------------- files
 
-OutputFile::OutputFile(const std::filesystem::path& target)
-    : out_(target), name_(std::make_shared<const std::string>(target.string())) {
+OutputFile::OutputFile(const std::filesystem::path& target, FileStorage storage)
+    : out_(target), name_(std::make_shared<const std::string>(target.string())), storage_(storage) {
   init();
   out_.create();  // an unwritable folder is reported now, in our words, not at commit
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
-  // In memory (core driver, no backing store): see the header for why.
-  if (!fapl.valid() || H5Pset_fapl_core(fapl.get(), std::size_t{1} << 20, 0) < 0) {
+  if (!fapl.valid()) h5::fail(*name_, "set up HDF5 file access");
+  // In memory (core driver, no backing store) unless asked otherwise: see the header for why.
+  if (storage_ == FileStorage::kMemory &&
+      H5Pset_fapl_core(fapl.get(), std::size_t{1} << 20, 0) < 0) {
     h5::fail(*name_, "set up HDF5 file access");
   }
   file_ =
@@ -355,7 +357,7 @@ OutputFile::OutputFile(const std::filesystem::path& target)
   if (!file_.valid()) h5::fail(*name_, "create HDF5 file");
 }
 
-OutputFile::~OutputFile() = default;  // file_ is closed (in memory) before out_ removes the temp
+OutputFile::~OutputFile() = default;  // file_ is closed before out_ removes the temp
 
 Object OutputFile::root() const {
   init();
@@ -367,6 +369,11 @@ Object OutputFile::root() const {
 void OutputFile::commit() {
   init();
   if (H5Fflush(file_.get(), H5F_SCOPE_GLOBAL) < 0) h5::fail(*name_, "finish the HDF5 file");
+  if (storage_ == FileStorage::kDisk) {
+    if (!file_.reset()) h5::fail(*name_, "close the HDF5 file");
+    out_.commit();
+    return;
+  }
   const ssize_t size = H5Fget_file_image(file_.get(), nullptr, 0);
   if (size < 0) h5::fail(*name_, "finish the HDF5 file");
   std::vector<char> image(static_cast<std::size_t>(size));

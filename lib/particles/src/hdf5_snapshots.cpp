@@ -153,8 +153,9 @@ bool read_vec3(const Object& group,
 // ================================================================ writer
 
 struct Hdf5SnapshotWriter::Impl {
-  Impl(const std::filesystem::path& path, Hdf5WriteOptions o) : file(path), options(o) {}
-  h5::OutputFile file;  // in memory until commit (lib/h5: why)
+  Impl(const std::filesystem::path& path, Hdf5WriteOptions o)
+      : file(path, o.in_memory ? h5::FileStorage::kMemory : h5::FileStorage::kDisk), options(o) {}
+  h5::OutputFile file;  // in memory until commit unless options.in_memory is false (lib/h5: why)
   Hdf5WriteOptions options;
   std::optional<Object> root;
   std::optional<Object> snapshots;

@@ -291,6 +291,31 @@ TEST(Hdf5, UncompressedAndCompressedReadTheSame) {
   expect_input_error([&] { Hdf5SnapshotWriter w(dir.file("x.h5"), bad); }, {"x.h5", "compression"});
 }
 
+// Files larger than memory go straight to disk (in_memory = false): the same bytes on reading,
+// and without commit nothing left behind either.
+TEST(Hdf5, DiskBackedWriterReadsTheSameAndLeavesNothingWithoutCommit) {
+  ScratchDir dir;
+  const Snapshot a = make_snapshot(70000, 9, true), b = make_snapshot(500, 3, false);
+  Hdf5WriteOptions disk;
+  disk.in_memory = false;
+  write_hdf5_snapshots(dir.file("disk.h5"), {a, b}, nullptr, disk);
+  write_hdf5_snapshots(dir.file("memory.h5"), {a, b});
+  const Hdf5SnapshotReader on_disk(dir.file("disk.h5")), in_memory(dir.file("memory.h5"));
+  ASSERT_EQ(on_disk.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    expect_equal(on_disk.read(i), i == 0 ? a : b);
+    expect_equal(in_memory.read(i), i == 0 ? a : b);
+  }
+  {
+    Hdf5SnapshotWriter out(dir.file("never.h5"), disk);
+    out.write(a);
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.file("never.h5")));
+  std::size_t files = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path())) ++files;
+  EXPECT_EQ(files, 2u) << "the temporary file must be removed too";
+}
+
 TEST(Hdf5, NoCommitLeavesNothingBehind) {
   ScratchDir dir;
   const auto path = dir.file("never.h5");

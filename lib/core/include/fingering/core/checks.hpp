@@ -78,6 +78,15 @@ void require_memory_budget(double bytes_needed,
                            std::string_view what,
                            std::string_view hint = "");
 
+/// Throws InputError "<what> needs <bytes> on the disk of '<folder>', which has <free> free
+/// (<hint>)" when the space available to us there (std::filesystem::space) is smaller, or when it
+/// cannot be read. For files written straight to disk by a library that cannot recover from a
+/// full disk (HDF5 1.10: lib/h5).
+void require_free_space(const std::filesystem::path& folder,
+                        double bytes_needed,
+                        std::string_view what,
+                        std::string_view hint = "");
+
 /// One output named by a flag; an empty path means "not requested" and is skipped.
 struct OutputPath {
   std::string flag;

@@ -12,6 +12,10 @@
 //   in one POSIX write at commit (OutputFile). HDF5 1.10 cannot close a file whose last flush
 //   failed: the id stays registered with freed state and H5_term_library crashes at exit. With
 //   the file in memory no HDF5 call can meet a full disk; the write that can is ours, with errno.
+//   A file too large for memory (a generator run's particles.h5: ~320 B per particle and
+//   snapshot, 15 GB for the paper's bed) is written by HDF5 straight into the temporary file
+//   (FileStorage::kDisk); its caller checks the free space first (core::require_free_space), so the
+//   full disk that HDF5 cannot recover from is refused before the first byte.
 #include <hdf5.h>
 
 #include <cstdint>
@@ -134,9 +138,13 @@ class Object {
 /// `target` and renames it there. Destroyed without commit(): nothing at the target, no
 /// temporary file. The temporary file is created by the constructor, so an unwritable folder
 /// is reported before any work ("<target>: cannot create (<OS error>)").
+/// Where a file being written lives until commit (see the top of this file).
+enum class FileStorage { kMemory, kDisk };
+
 class OutputFile {
  public:
-  explicit OutputFile(const std::filesystem::path& target);
+  explicit OutputFile(const std::filesystem::path& target,
+                      FileStorage storage = FileStorage::kMemory);
   OutputFile(const OutputFile&) = delete;
   OutputFile& operator=(const OutputFile&) = delete;
   ~OutputFile();
@@ -147,6 +155,7 @@ class OutputFile {
  private:
   AtomicOutput out_;
   std::shared_ptr<const std::string> name_;
+  FileStorage storage_;
   Handle file_;
 };
 

@@ -58,6 +58,10 @@ struct Hdf5WriteOptions {
   int compression_level = 4;
   /// Free text stored in the root attribute "creator" (the toolkit version is added).
   std::string creator = "fingering";
+  /// true: the file is built in memory and written in one go at commit (a full disk cannot
+  /// hurt HDF5). false: HDF5 writes straight into the temporary file, for files larger than
+  /// memory; check the free space first (core::require_free_space; lib/h5 says why).
+  bool in_memory = true;
 };
 
 class Hdf5SnapshotWriter {
