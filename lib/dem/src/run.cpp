@@ -308,11 +308,26 @@ RunSummary drive(Engine& e,
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   checkpoint();
-  // Merge the parts into particles.h5.
+  // Merge the parts into particles.h5. Built in memory, a file needs about twice its size
+  // (lib/h5); one larger than a quarter of the memory limit (a long run of a large bed: the
+  // paper preset's 5 s are ~15 GB) goes straight to disk once the disk is known to hold it (the
+  // parts' size: the same data, the same compression). A merge that fails leaves the parts and
+  // the last checkpoint, so --resume merges again.
+  double part_bytes = 0.0;
+  for (std::int64_t k = 1; k <= info.part_count; ++k)
+    part_bytes += static_cast<double>(fs::file_size(parts / part_name(k)));
+  particles::Hdf5WriteOptions merged = wopt;
+  merged.in_memory = part_bytes < 0.25 * static_cast<double>(default_memory_limit_bytes());
+  if (!merged.in_memory)
+    require_free_space(dir,
+                       1.05 * part_bytes + 64.0 * 1024 * 1024,
+                       "merging the snapshots into " + (dir / "particles.h5").string(),
+                       "they stay in " + parts.string() + "; free some space, then " +
+                           opt.names.resume + " " + dir.string());
   std::vector<double> times;
   std::vector<GasXdmf> gas_grids;
   {
-    particles::Hdf5SnapshotWriter out(dir / "particles.h5", wopt);
+    particles::Hdf5SnapshotWriter out(dir / "particles.h5", merged);
     for (std::int64_t k = 1; k <= info.part_count; ++k) {
       particles::Hdf5SnapshotReader in(parts / part_name(k));
       particles::Snapshot s;
