@@ -18,5 +18,7 @@ void register_dumps(CLI::App& app, Runner& run, const std::vector<std::string>& 
 void register_synth(CLI::App& app, Runner& run);
 void register_report(CLI::App& app, Runner& run);
 void register_simulate(CLI::App& app, Runner& run);
+// Records argv in the frame folder it writes (render.json).
+void register_render(CLI::App& app, Runner& run, const std::vector<std::string>& argv);
 
 }  // namespace fingering::app

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   app::register_dumps(app, run, args);
   app::register_report(app, run);
   app::register_simulate(app, run);
+  app::register_render(app, run, args);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
-#include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -14,32 +13,19 @@
 #include "fingering/core/progress.hpp"
 #include "fingering/core/version.hpp"
 #include "fingering/imaging/frame_source.hpp"
+#include "fingering/imaging/frame_writer.hpp"
 #include "fingering/imaging/synth.hpp"
 
 namespace fingering::imaging {
 namespace {
 
-std::string extension(const std::string& format, const std::string& what = "format") {
-  if (format == "png") return ".png";
-  if (format == "tiff") return ".tiff";
-  if (format == "jpg") return ".jpg";
-  if (format == "bmp") return ".bmp";
-  throw InputError(what + ": expected png, tiff, jpg or bmp, got '" + format + "'");
-}
-
 void check_format(const SynthOptions& o, const SynthWriteOptions& w) {
   const std::string& format = w.format;
-  extension(format, w.names.format);
+  frame_extension(format, w.names.format);
   if (o.bit_depth == 16 && format != "png" && format != "tiff") {
     throw InputError(w.names.bit_depth + " 16: " + w.names.format + " " + format +
                      " holds 8-bit images only (use png or tiff)");
   }
-}
-
-std::vector<int> encode_params(const std::string& format) {
-  if (format == "png") return {cv::IMWRITE_PNG_COMPRESSION, 1};  // speed over size
-  if (format == "jpg") return {cv::IMWRITE_JPEG_QUALITY, 95};
-  return {};
 }
 
 bool is_our_file(const std::filesystem::path& p) {
@@ -87,31 +73,44 @@ void write_frame(const SynthOptions& o,
                  const std::filesystem::path& folder,
                  const std::string& format,
                  std::size_t frame) {
-  const cv::Mat image = render_frame(o, frame);
-  std::vector<std::uint8_t> bytes;
-  if (!cv::imencode(extension(format), image, bytes, encode_params(format))) {
-    throw InputError((folder / frame_file_name(o, frame, format)).string() +
-                     ": cannot encode image");
-  }
-  AtomicOutput out(folder / frame_file_name(o, frame, format));
-  {
-    std::ofstream f(out.temp_path(), std::ios::binary);
-    f.write(reinterpret_cast<const char*>(bytes.data()),
-            static_cast<std::streamsize>(bytes.size()));
-    f.flush();
-    if (!f) throw InputError(out.target().string() + ": cannot write");
-  }
-  out.commit();
+  write_frame_file(folder / frame_file_name(o, frame, format), render_frame(o, frame), format);
 }
 
 }  // namespace
 
-std::string frame_file_name(const SynthOptions& o, std::size_t frame, const std::string& format) {
+std::string frame_extension(const std::string& format, const std::string& what) {
+  if (format == "png") return ".png";
+  if (format == "tiff") return ".tiff";
+  if (format == "jpg") return ".jpg";
+  if (format == "bmp") return ".bmp";
+  throw InputError(what + ": expected png, tiff, jpg or bmp, got '" + format + "'");
+}
+
+std::string frame_file_name(std::size_t frame, std::size_t count, const std::string& format) {
   std::size_t digits = 4;
-  for (std::size_t n = o.frames > 0 ? o.frames - 1 : 0; n >= 10000; n /= 10) ++digits;
+  for (std::size_t n = count > 0 ? count - 1 : 0; n >= 10000; n /= 10) ++digits;
   std::string index = std::to_string(frame);
   if (index.size() < digits) index.insert(0, digits - index.size(), '0');
-  return "frame_" + index + extension(format);
+  return "frame_" + index + frame_extension(format);
+}
+
+std::string frame_file_name(const SynthOptions& o, std::size_t frame, const std::string& format) {
+  return frame_file_name(frame, o.frames, format);
+}
+
+void write_frame_file(const std::filesystem::path& path,
+                      const cv::Mat& image,
+                      const std::string& format) {
+  std::vector<int> params;
+  if (format == "png") params = {cv::IMWRITE_PNG_COMPRESSION, 1};  // speed over size
+  if (format == "jpg") params = {cv::IMWRITE_JPEG_QUALITY, 95};
+  std::vector<std::uint8_t> bytes;
+  if (!cv::imencode(frame_extension(format), image, bytes, params)) {
+    throw InputError(path.string() + ": cannot encode image");
+  }
+  AtomicOutput out(path);
+  out.write_all(bytes.data(), bytes.size());
+  out.commit();
 }
 
 std::string truth_json(const SynthOptions& o, const SynthWriteOptions& w) {

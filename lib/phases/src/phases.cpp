@@ -78,12 +78,12 @@ std::vector<std::uint8_t> classify(const particles::Snapshot& s, const PhaseRule
 namespace {
 
 struct Frame {
-  double x_lo, x_hi, z_lo, z_hi, px_per_m;
+  double x_lo, x_hi, z_lo, z_hi, y_lo, y_hi, px_per_m;
   int width, height;
 };
 
 Frame frame_of(const particles::Snapshot& s, const RenderOptions& o) {
-  Frame f{o.x_lo, o.x_hi, o.z_lo, o.z_hi, o.px_per_m, 0, 0};
+  Frame f{o.x_lo, o.x_hi, o.z_lo, o.z_hi, o.y_lo, o.y_hi, o.px_per_m, 0, 0};
   if (!(f.x_hi > f.x_lo)) {
     f.x_lo = s.box.lo.x();
     f.x_hi = s.box.hi.x();
@@ -122,8 +122,11 @@ void thickness(const particles::Snapshot& s,
   th_heavy = cv::Mat::zeros(f.height, f.width, CV_32F);
   th_light = cv::Mat::zeros(f.height, f.width, CV_32F);
   const double pix = 1.0 / f.px_per_m;
+  const bool slab = f.y_hi > f.y_lo;
   for (std::size_t i = 0; i < s.size(); ++i) {
     const double r = s.radius_m[i];
+    const double cy = s.position_m[i].y();
+    if (slab && (cy + r <= f.y_lo || cy - r >= f.y_hi)) continue;   // wholly outside the slab
     const double cx = (s.position_m[i].x() - f.x_lo) * f.px_per_m;  // pixel units
     const double cz = (f.z_hi - s.position_m[i].z()) * f.px_per_m;
     const double rp = r * f.px_per_m;
@@ -138,7 +141,11 @@ void thickness(const particles::Snapshot& s,
       for (int col = c0; col <= c1; ++col) {
         const double dx = (col + 0.5 - cx) * pix;
         const double d2 = r * r - dx * dx - dz * dz;
-        if (d2 > 0) p[col] += static_cast<float>(2.0 * std::sqrt(d2));
+        if (!(d2 > 0)) continue;
+        const double h = std::sqrt(d2);
+        // The chord's part inside the slab (all of it without a slab).
+        const double len = slab ? std::min(cy + h, f.y_hi) - std::max(cy - h, f.y_lo) : 2.0 * h;
+        if (len > 0) p[col] += static_cast<float>(len);
       }
     }
   }

@@ -293,7 +293,7 @@ def make_report(args):
                 if is_sweep:
                     for name, heading, fn in sweep.sweep_figures():
                         log(f"report: sweep figure {name}")
-                        f = render(name, heading, lambda fn=fn: fn(results, label), tmp, pdf,
+                        f = render(name, heading, lambda fn=fn: fn(results, label, args.sweep_key), tmp, pdf,
                                    args.strict, warn)
                         sweep_figs.append(f)
                 for r in results:

@@ -2,11 +2,13 @@
 
 The swept value of each file comes from, in order: FILE:VALUE on the command line; the key in the
 file's parameters_json; in its summary_json; in the generator's truth.json beside the analysed
-frames (synthetic runs); an attribute of that name on the root or any group of the file. A key
+frames (synthetic runs) or the config.toml beside the analysed particles.h5 (`fingering simulate`
+runs: contact.friction, ...); an attribute of that name on the root or any group of the file. A key
 may be dotted (geometry.box_width_mm) or a plain name found at any depth.
 """
 import json
 import os
+import tomllib
 
 import h5py
 import numpy as np
@@ -76,6 +78,17 @@ def lookup(r, key):
             v = _find(truth, key)
             if v is not None:
                 return _as_value(v), f"truth.json beside the frames ({p})"
+        # A run of `fingering simulate`: its effective config beside particles.h5.
+        p = r.resolve(os.path.join(d, "config.toml"), beside=False)
+        if p:
+            try:
+                with open(p, "rb") as f:
+                    config = tomllib.load(f)
+            except (OSError, ValueError):
+                continue
+            v = _find(config, key)
+            if v is not None:
+                return _as_value(v), f"config.toml of the simulated run ({p})"
     found = []
 
     def visit(name, obj):
@@ -142,8 +155,27 @@ def _axis(ax, label, ticks):
         ax.set_xticklabels(ticks, rotation=20, ha="right", fontsize=8)
 
 
-def fig_sweep_kc(results, label):
-    """n(k_c) ± s.e. and λ_c against the swept parameter (Figs. 7, 8a)."""
+# The paper's n(k_c) for its two contact sweeps (docs/paper-notes.md; Fig. 8a: 1.45 s⁻¹ for
+# μ_p ≥ 0.1 and 5.3 s⁻¹ at μ_p = 0; Fig. 10: one fit of 1.48 s⁻¹ for every e), drawn beside ours
+# when the swept key is the generator's key for that parameter (fingering simulate --sweep).
+PAPER_SWEEPS = {
+    "contact.friction": ([(0.0, 5.3), (0.1, 1.45), (0.3, 1.45)],
+                         "paper Fig. 8a (200 mm bed): n(k_c) ≈ 1.45 s⁻¹ for μ_p ≥ 0.1, 5.3 s⁻¹ "
+                         "at μ_p = 0"),
+    "contact.restitution": ([(0.06, 1.48), (0.3, 1.48), (0.98, 1.48)],
+                            "paper Fig. 10 (200 mm bed): n(k_c) ≈ 1.48 s⁻¹ for e = 0.06, 0.30 "
+                            "and 0.98 (one fit)"),
+}
+
+
+def paper_values(key):
+    """[(value, n(k_c))] and their source for a swept key, or (None, None)."""
+    return PAPER_SWEEPS.get(key or "", (None, None))
+
+
+def fig_sweep_kc(results, label, key=None):
+    """n(k_c) ± s.e. and λ_c against the swept parameter (Figs. 7, 8a), with the paper's values
+    when the key is one the paper swept."""
     xs, ticks = _positions(results)
     rows = [(x, r) for x, r in zip(xs, results) if finite(r.s("growth_rate_per_s"))]
     skipped = [r.name for r in results if not finite(r.s("growth_rate_per_s"))]
@@ -163,8 +195,16 @@ def fig_sweep_kc(results, label):
             ax.plot([p[0] for p in none], [0] * len(none), "x", color="0.4", ms=9, mew=2,
                     clip_on=False, label="no mode grew")
         a.legend(fontsize=8, loc="lower right")
+    paper, paper_src = paper_values(key)
+    top = float(np.nanmax(n + e))
+    if paper and ticks is None:
+        px, pn = zip(*paper)
+        a.plot(px, pn, "D--", color="#ff7f0e", mfc="none", ms=7, lw=1,
+               label="paper, 200 mm bed")
+        top = max(top, max(pn))
+        a.legend(fontsize=8, loc="upper right")
     a.set_ylabel("growth rate n(k_c) (s⁻¹)")
-    a.set_ylim(0, 1.25 * float(np.nanmax(n + e)))
+    a.set_ylim(0, 1.25 * top)
     a.set_title("(a) growth rate of the characteristic mode", fontsize=10)
     b.plot(x, lam, "o-", color="#d62728", ms=6, label="λ_c")
     b.set_ylabel("characteristic wavelength λ_c (mm)")
@@ -179,6 +219,8 @@ def fig_sweep_kc(results, label):
         f"λ_c = {num(r.s('lambda_c_mm'))} mm" for _, r in rows) + "."
     if skipped:
         cap += " No mode grew in: " + ", ".join(skipped) + "."
+    if paper and ticks is None:
+        cap += f" Open diamonds: {paper_src}."
     return fig, cap
 
 
@@ -187,7 +229,7 @@ def _v(r):
     return num(v) if finite(v) else (str(v) if v is not None else r.name)
 
 
-def fig_sweep_growth(results, label):
+def fig_sweep_growth(results, label, key=None):
     """A(k_c, t) of every file with its fit (Fig. 10)."""
     fig, axes = new_figure(width=8, height=5)
     ax = axes[0][0]
@@ -222,7 +264,7 @@ def fig_sweep_growth(results, label):
                  f"{len(drawn)} of {len(results)} files had a k_c.")
 
 
-def fig_sweep_dispersion(results, label):
+def fig_sweep_dispersion(results, label, key=None):
     """Measured n(k) of every file, with each file's Eq. (8) fit (Fig. 8b)."""
     fig, axes = new_figure(width=8, height=5)
     ax = axes[0][0]

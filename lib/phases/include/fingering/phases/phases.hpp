@@ -41,6 +41,9 @@ struct RenderOptions {
   double px_per_m = 2000;  ///< image resolution (2 px/mm)
   /// Region rendered, m; defaults (lo == hi) to the snapshot's box in x and z.
   double x_lo = 0, x_hi = 0, z_lo = 0, z_hi = 0;
+  /// The slab along y whose particles are seen, m: only the part of each sphere's chord inside
+  /// [y_lo, y_hi] counts. lo == hi (the default): the whole depth.
+  double y_lo = 0, y_hi = 0;
   /// How messages name px_per_m (the CLI passes its flag).
   std::string px_per_m_name = "render resolution";
 };

@@ -1,0 +1,102 @@
+#!/usr/bin/python3
+"""One command for a sweep of the generator, its analyses and the report (issue 12).
+
+    scripts/sweep.py --sweep contact.friction=0,0.1,0.3 --out runs/mu [--preset small]
+                     [--config run.toml] [--set key=value ...] [--force]
+    scripts/sweep.py --resume runs/mu          # finish what a killed sweep left undone
+
+1. `fingering simulate --sweep KEY=V1,V2,... --out DIR` (or `--resume DIR`): one run folder per
+   value, DIR/<key>=<value>/, each with its effective config.toml and particles.h5;
+2. `fingering dumps` on each run's particles.h5 (heavy and light types from its config.toml)
+   -> DIR/<key>=<value>/results.h5 and summary.json (skipped when newer than particles.h5);
+3. `fingering report` over the results files with --sweep-key KEY -> DIR/report/, whose sweep
+   figure draws n(k_c) against the swept value (and the paper's values for contact.friction and
+   contact.restitution, Figs. 8a and 10).
+
+Bad input is found by `fingering simulate` before anything is written (one line, exit 2); any
+step that fails stops the driver with that step's exit code. Extra `fingering dumps` flags go
+after `--dumps-args` (e.g. --dumps-args --render-px-per-mm 8). The executable is --bin, else
+$FINGERING_BIN, else `fingering` on the PATH.
+"""
+import argparse
+import os
+import subprocess
+import sys
+import tomllib
+
+
+def read_sweep(folder):
+    """(key, [values]) from DIR/sweep.txt, written by `fingering simulate --sweep`."""
+    with open(os.path.join(folder, "sweep.txt"), encoding="utf-8") as f:
+        lines = f.read().splitlines()
+    key = lines[0].split("=", 1)[1].strip()
+    values = lines[1].split("=", 1)[1].split()
+    return key, values
+
+
+def step(cmd, quiet):
+    if not quiet:
+        print("sweep: " + " ".join(cmd), file=sys.stderr)
+    p = subprocess.run(cmd)
+    if p.returncode != 0:
+        sys.exit(p.returncode)
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--sweep", help="KEY=V1,V2,... (fingering simulate --sweep)")
+    ap.add_argument("--out", help="sweep folder to write")
+    ap.add_argument("--resume", help="sweep folder to finish")
+    ap.add_argument("--preset")
+    ap.add_argument("--config")
+    ap.add_argument("--set", action="append", default=[], dest="sets")
+    ap.add_argument("--force", action="store_true")
+    ap.add_argument("--quiet", action="store_true")
+    ap.add_argument("--bin", default=os.environ.get("FINGERING_BIN", "fingering"))
+    ap.add_argument("--dumps-args", nargs=argparse.REMAINDER, default=[])
+    a = ap.parse_args(argv)
+    if bool(a.sweep) == bool(a.resume) or (a.sweep and not a.out) or (a.resume and a.out):
+        print("sweep.py: error: give --sweep KEY=V1,V2,... --out DIR, or --resume DIR",
+              file=sys.stderr)
+        return 2
+    q = ["--quiet"] if a.quiet else []
+    # 1. The runs.
+    if a.sweep:
+        cmd = [a.bin, "simulate", "--sweep", a.sweep, "--out", a.out]
+        for flag, v in (("--preset", a.preset), ("--config", a.config)):
+            if v:
+                cmd += [flag, v]
+        for s in a.sets:
+            cmd += ["--set", s]
+        step(cmd + (["--force"] if a.force else []) + q, a.quiet)
+        folder = a.out
+    else:
+        folder = a.resume
+        step([a.bin, "simulate", "--resume", folder] + q, a.quiet)
+    key, values = read_sweep(folder)
+    # 2. The analyses.
+    results = []
+    for v in values:
+        run = os.path.join(folder, f"{key}={v}")
+        particles = os.path.join(run, "particles.h5")
+        out = os.path.join(run, "results.h5")
+        results.append(out)
+        if os.path.exists(out) and os.path.getmtime(out) >= os.path.getmtime(particles):
+            continue
+        with open(os.path.join(run, "config.toml"), "rb") as f:
+            config = tomllib.load(f)
+        step([a.bin, "dumps", particles, "--heavy-type", str(config["heavy"]["type"]),
+              "--light-type", str(config["light"]["type"]), "--out", out,
+              "--summary", os.path.join(run, "summary.json"), "--force"] + q + a.dumps_args,
+             a.quiet)
+    # 3. The report.
+    step([a.bin, "report", *results, "--sweep-key", key, "--out",
+          os.path.join(folder, "report"), "--force"] + q, a.quiet)
+    if not a.quiet:
+        print(f"sweep: report of {len(values)} runs of {key} in "
+              f"{os.path.join(folder, 'report')}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

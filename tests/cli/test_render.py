@@ -1,0 +1,199 @@
+"""`fingering render` and the cross-check of the two front ends (issue 12): particle snapshots
+with a known growing interface, analysed by `fingering dumps` on the particles and by `fingering
+images` on the frames `fingering render` makes of them, must both recover the known k_c and
+n(k_c) within their ±2 s.e. and agree with each other. Plus the bad-input paths of render."""
+import json
+import math
+import os
+import shutil
+import subprocess
+import tempfile
+import unittest
+
+BIN = os.environ["FINGERING_BIN"]
+
+# The constructed bed: walls at x = 0 and L, two layers of 2 mm spheres in y (a pseudo-2D bed),
+# heavy (type 2) above z(x, t) = z0 + a(t) cos(m pi x / L), light (type 1) below, with
+# a(t) = sqrt(p^2 + (A0 e^{n t})^2): a plateau p until the onset t_on, then growth at n.
+L, H, D, DEPTH = 0.1, 0.08, 0.002, 0.004
+M, N, P, T_ON = 3, 1.5, 0.0015, 1.0
+Z0 = 0.04
+SNAPSHOTS, INTERVAL, DT = 30, 0.1, 1e-5
+K_TRUE = M / (2 * L) / 1000  # cycles per mm: 0.015, lambda 66.7 mm (the paper's lambda_c)
+ANALYSIS = ["--max-k-per-mm", 0.05]
+
+
+def run(*args, check=True):
+    p = subprocess.run([BIN, *map(str, args)], capture_output=True, text=True, timeout=600)
+    if check and p.returncode != 0:
+        raise AssertionError(f"{args} failed ({p.returncode}): {p.stderr}")
+    return p
+
+
+def write_bed(path, snapshots=SNAPSHOTS):
+    a0 = P * math.exp(-N * T_ON)
+    r = 0.5 * D  # touching the walls: the analysis region is then the box itself
+    with open(path, "w") as f:
+        for s in range(snapshots):
+            t = INTERVAL * s
+            amp = math.sqrt(P * P + (a0 * math.exp(N * t)) ** 2)
+            rows = []
+            idx = 1
+            for i in range(int(L / D)):
+                x = (i + 0.5) * D
+                zi = Z0 + amp * math.cos(M * math.pi * x / L)
+                for k in range(int(DEPTH / D)):
+                    y = (k + 0.5) * D
+                    for j in range(int(H / D)):
+                        z = (j + 0.5) * D
+                        heavy = z > zi
+                        m = (6000 if heavy else 2500) * 4 / 3 * math.pi * r ** 3
+                        rows.append(f"{idx} {2 if heavy else 1} {x:.6g} {y:.6g} {z:.6g} "
+                                    f"{r:g} {m:.6g}\n")
+                        idx += 1
+            f.write(f"ITEM: TIMESTEP\n{round(t / DT)}\nITEM: NUMBER OF ATOMS\n{len(rows)}\n")
+            f.write(f"ITEM: BOX BOUNDS ff ff ff\n0 {L:g}\n0 {DEPTH:g}\n0 {H:g}\n")
+            f.write("ITEM: ATOMS id type x y z radius mass\n")
+            f.writelines(rows)
+
+
+def summary(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+class ImagesVersusDumps(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="fingering_render_")
+        cls.dump = os.path.join(cls.tmp, "dump.bed.txt")
+        write_bed(cls.dump)
+        j = lambda name: os.path.join(cls.tmp, name)  # noqa: E731
+        run("dumps", cls.dump, "--dt", DT, "--heavy-type", 2, "--light-type", 1,
+            "--render-px-per-mm", 4, *ANALYSIS, "--out", j("d.h5"), "--summary", j("d.json"),
+            "--quiet")
+        cls.d = summary(j("d.json"))
+        cls.frames = {}
+        cls.render_stdout = {}
+        cls.i = {}
+        for name, slab in [("whole", 0), ("front", 2)]:
+            folder = j(f"frames_{name}")
+            p = run("render", cls.dump, "--dt", DT, "--heavy-type", 2, "--light-type", 1,
+                    "--px-per-mm", 4, "--slab-depth-mm", slab, "--out", folder)
+            cls.render_stdout[name] = p.stdout
+            cls.frames[name] = folder
+            run("images", folder, "--px-per-mm", 4, "--timestamps",
+                os.path.join(folder, "times.csv"), *ANALYSIS, "--out", j(f"i_{name}.h5"),
+                "--summary", j(f"i_{name}.json"), "--quiet")
+            cls.i[name] = summary(j(f"i_{name}.json"))
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def assert_recovers(self, s, what):
+        self.assertAlmostEqual(s["k_c_per_mm"], K_TRUE, places=9, msg=what)
+        n, se = s["growth_rate_per_s"], s["growth_rate_stderr_per_s"]
+        self.assertTrue(se > 0, what)
+        self.assertLessEqual(abs(n - N), 2 * se, f"{what}: n = {n} ± {se}, true {N}")
+
+    def test_dumps_recovers_the_known_mode(self):
+        self.assert_recovers(self.d, "dumps")
+
+    def test_images_on_the_rendered_frames_recover_it(self):
+        for name, s in self.i.items():
+            self.assert_recovers(s, f"images ({name} slab)")
+
+    def test_the_front_ends_agree(self):
+        nd, sd = self.d["growth_rate_per_s"], self.d["growth_rate_stderr_per_s"]
+        for name, s in self.i.items():
+            ni, si = s["growth_rate_per_s"], s["growth_rate_stderr_per_s"]
+            self.assertEqual(s["k_c_per_mm"], self.d["k_c_per_mm"])
+            self.assertLessEqual(abs(ni - nd), 2 * math.hypot(sd, si),
+                                 f"{name}: images {ni} ± {si}, dumps {nd} ± {sd}")
+            self.assertEqual(s["frames"], SNAPSHOTS)
+
+    def test_folder_layout(self):
+        folder = self.frames["whole"]
+        names = sorted(os.listdir(folder))
+        self.assertEqual(names[:2], ["frame_0000.png", "frame_0001.png"])
+        self.assertEqual(len([n for n in names if n.startswith("frame_")]), SNAPSHOTS)
+        self.assertIn("times.csv", names)
+        with open(os.path.join(folder, "times.csv")) as f:
+            lines = f.read().split()
+        self.assertEqual(lines[0], "time_s")
+        times = [float(v) for v in lines[1:]]
+        self.assertEqual(len(times), SNAPSHOTS)
+        for s, t in enumerate(times):
+            self.assertAlmostEqual(t, INTERVAL * s, places=12)
+        meta = summary(os.path.join(folder, "render.json"))
+        self.assertEqual(meta["format"], "fingering-render")
+        self.assertEqual((meta["width_px"], meta["height_px"]), (400, 320))
+        self.assertAlmostEqual(meta["fps"], 10.0, places=6)
+        self.assertEqual(summary(os.path.join(self.frames["front"], "render.json"))
+                         ["slab_depth_mm"], 2)
+        self.assertIn("analyse with: fingering images", self.render_stdout["whole"])
+        self.assertFalse([n for n in os.listdir(self.tmp) if n.startswith(".")])
+
+
+class RenderBadInput(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="fingering_render_bad_")
+        self.dump = os.path.join(self.tmp, "dump.txt")
+        write_bed(self.dump, snapshots=3)
+        self.out = os.path.join(self.tmp, "frames")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def assert_fails(self, args, *needles):
+        before = sorted(os.listdir(self.tmp))
+        p = run("render", *args, check=False)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertEqual(p.stderr.count("\n"), 1, p.stderr)
+        for needle in needles:
+            self.assertIn(needle, p.stderr)
+        self.assertEqual(sorted(os.listdir(self.tmp)), before, "something was written")
+
+    def test_missing_phase_rule(self):
+        self.assert_fails([self.dump, "--dt", DT, "--out", self.out], "--heavy-type")
+
+    def test_bad_resolution(self):
+        self.assert_fails([self.dump, "--dt", DT, "--heavy-type", 2, "--light-type", 1,
+                           "--px-per-mm", -1, "--out", self.out], "--px-per-mm")
+
+    def test_slab_deeper_than_the_bed(self):
+        self.assert_fails([self.dump, "--dt", DT, "--heavy-type", 2, "--light-type", 1,
+                           "--slab-depth-mm", 9, "--out", self.out], "--slab-depth-mm")
+
+    def test_no_time(self):
+        self.assert_fails([self.dump, "--heavy-type", 2, "--light-type", 1, "--out", self.out],
+                          "no time")
+
+    def test_one_snapshot(self):
+        one = os.path.join(self.tmp, "one.txt")
+        write_bed(one, snapshots=1)
+        self.assert_fails([one, "--dt", DT, "--heavy-type", 2, "--light-type", 1,
+                           "--out", self.out], "time series")
+
+    def test_unknown_type_half_way_leaves_nothing(self):
+        self.assert_fails([self.dump, "--dt", DT, "--heavy-type", 2, "--light-type", 3,
+                           "--out", self.out], "type 1")
+
+    def test_existing_folder_needs_force(self):
+        os.mkdir(self.out)
+        with open(os.path.join(self.out, "frame_0099.png"), "w") as f:
+            f.write("stale")
+        with open(os.path.join(self.out, "notes.txt"), "w") as f:
+            f.write("mine")
+        self.assert_fails([self.dump, "--dt", DT, "--heavy-type", 2, "--light-type", 1,
+                           "--out", self.out], "--force")
+        run("render", self.dump, "--dt", DT, "--heavy-type", 2, "--light-type", 1,
+            "--out", self.out, "--force", "--quiet")
+        names = sorted(os.listdir(self.out))
+        self.assertEqual(names, ["frame_0000.png", "frame_0001.png", "frame_0002.png",
+                                 "notes.txt", "render.json", "times.csv"])
+
+
+if __name__ == "__main__":
+    unittest.main()
