@@ -8,13 +8,14 @@
 1. `fingering simulate --sweep KEY=V1,V2,... --out DIR` (or `--resume DIR`): one run folder per
    value, DIR/<key>=<value>/, each with its effective config.toml and particles.h5;
 2. `fingering dumps` on each run's particles.h5 (heavy and light types from its config.toml)
-   -> DIR/<key>=<value>/results.h5 and summary.json (skipped when newer than particles.h5);
+   -> DIR/<key>=<value>/<key>=<value>.h5 and .json (skipped when newer than particles.h5);
 3. `fingering report` over the results files with --sweep-key KEY -> DIR/report/, whose sweep
    figure draws n(k_c) against the swept value (and the paper's values for contact.friction and
    contact.restitution, Figs. 8a and 10).
 
-Bad input is found by `fingering simulate` before anything is written (one line, exit 2); any
-step that fails stops the driver with that step's exit code. Extra `fingering dumps` flags go
+Bad input is found by `fingering simulate` before anything is written (one line, exit 2); a
+failed run or report stops the driver with its exit code. A run whose `fingering dumps` fails is
+left out of the report (named at the end, and the driver exits with that code). Extra `fingering dumps` flags go
 after `--dumps-args` (e.g. --dumps-args --render-px-per-mm 8). The executable is --bin, else
 $FINGERING_BIN, else `fingering` on the PATH.
 """
@@ -34,12 +35,14 @@ def read_sweep(folder):
     return key, values
 
 
-def step(cmd, quiet):
+def step(cmd, quiet, stop=True):
+    """Runs one command; its exit code (the driver stops on a failure when `stop`)."""
     if not quiet:
         print("sweep: " + " ".join(cmd), file=sys.stderr)
     p = subprocess.run(cmd)
-    if p.returncode != 0:
+    if p.returncode != 0 and stop:
         sys.exit(p.returncode)
+    return p.returncode
 
 
 def main(argv):
@@ -75,26 +78,37 @@ def main(argv):
         step([a.bin, "simulate", "--resume", folder] + q, a.quiet)
     key, values = read_sweep(folder)
     # 2. The analyses.
-    results = []
+    results, failed = [], []
     for v in values:
         run = os.path.join(folder, f"{key}={v}")
         particles = os.path.join(run, "particles.h5")
-        out = os.path.join(run, "results.h5")
+        # Named by the value, so the report's tables tell the runs apart.
+        out = os.path.join(run, f"{key}={v}.h5")
+        if not (os.path.exists(out) and os.path.getmtime(out) >= os.path.getmtime(particles)):
+            with open(os.path.join(run, "config.toml"), "rb") as f:
+                config = tomllib.load(f)
+            # A run whose analysis fails (its own one line above) leaves the sweep; the report
+            # covers the others, and the driver ends with that failure's exit code.
+            rc = step([a.bin, "dumps", particles, "--heavy-type", str(config["heavy"]["type"]),
+                       "--light-type", str(config["light"]["type"]), "--out", out,
+                       "--summary", os.path.join(run, f"{key}={v}.json"), "--force"]
+                      + q + a.dumps_args, a.quiet, stop=False)
+            if rc != 0:
+                failed.append((f"{key}={v}", rc))
+                continue
         results.append(out)
-        if os.path.exists(out) and os.path.getmtime(out) >= os.path.getmtime(particles):
-            continue
-        with open(os.path.join(run, "config.toml"), "rb") as f:
-            config = tomllib.load(f)
-        step([a.bin, "dumps", particles, "--heavy-type", str(config["heavy"]["type"]),
-              "--light-type", str(config["light"]["type"]), "--out", out,
-              "--summary", os.path.join(run, "summary.json"), "--force"] + q + a.dumps_args,
-             a.quiet)
     # 3. The report.
-    step([a.bin, "report", *results, "--sweep-key", key, "--out",
-          os.path.join(folder, "report"), "--force"] + q, a.quiet)
-    if not a.quiet:
-        print(f"sweep: report of {len(values)} runs of {key} in "
-              f"{os.path.join(folder, 'report')}", file=sys.stderr)
+    if results:
+        step([a.bin, "report", *results, "--sweep-key", key, "--out",
+              os.path.join(folder, "report"), "--force"] + q, a.quiet)
+        if not a.quiet:
+            print(f"sweep: report of {len(results)} of {len(values)} runs of {key} in "
+                  f"{os.path.join(folder, 'report')}", file=sys.stderr)
+    if failed:
+        print("sweep.py: error: fingering dumps failed for " +
+              ", ".join(name for name, _ in failed) + " (left out of the report)",
+              file=sys.stderr)
+        return failed[0][1]
     return 0
 
 

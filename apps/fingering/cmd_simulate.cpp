@@ -259,7 +259,10 @@ void register_simulate(CLI::App& app, Runner& run) {
   sub->add_option("--initial-snapshot",
                   flags->initial_snapshot,
                   "which snapshot of --initial: 0 the first (default), -1 the last, -2 ...");
-  sub->add_option("--resume", flags->resume, "continue the run in this folder from its checkpoint")
+  sub->add_option("--resume",
+                  flags->resume,
+                  "continue the run in this folder from its checkpoint (a --sweep folder: its "
+                  "unfinished runs)")
       ->check(CLI::ExistingDirectory);
   sub->add_option(
       "--export-liggghts", flags->export_dir, "write a LIGGGHTS 3.8 deck of the set-up here");

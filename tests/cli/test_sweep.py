@@ -145,7 +145,7 @@ class SweepDriver(unittest.TestCase):
                                capture_output=True, text=True, env=env, timeout=600)
             self.assertEqual(p.returncode, 0, p.stderr)
             for v in ("0.06", "0.98"):
-                s = os.path.join(out, f"contact.restitution={v}", "summary.json")
+                s = os.path.join(out, f"contact.restitution={v}", f"contact.restitution={v}.json")
                 with open(s) as f:
                     self.assertEqual(json.load(f)["snapshots"], 3)
             html = os.path.join(out, "report", "index.html")

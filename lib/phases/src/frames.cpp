@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <system_error>
@@ -70,6 +71,14 @@ class Staging {
   fs::path path_;
 };
 
+// The shortest text that reads back as the same double (std::to_chars), so the image front end's
+// clock holds exactly the snapshot times (number_text's %g keeps 6 digits).
+std::string exact_text(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
 void rename_or_throw(const fs::path& from, const fs::path& to) {
   std::error_code ec;
   fs::rename(from, to, ec);
@@ -90,9 +99,9 @@ void publish(const fs::path& staged, const fs::path& target) {
     if (e.is_regular_file(ec) && is_our_file(e.path())) old.push_back(e.path());
   }
   for (const auto& p : old) fs::remove(p, ec);
-  for (const auto& e : fs::directory_iterator(staged, ec)) {
-    rename_or_throw(e.path(), target / e.path().filename());
-  }
+  std::vector<fs::path> ours;  // listed first: the loop below empties the folder it reads
+  for (const auto& e : fs::directory_iterator(staged, ec)) ours.push_back(e.path());
+  for (const auto& p : ours) rename_or_throw(p, target / p.filename());
 }
 
 }  // namespace
@@ -123,9 +132,11 @@ cv::Mat camera_frame(const particles::Snapshot& s,
 }
 
 FrameRenderSummary render_frames(particles::SnapshotSource& source,
-                                 const fs::path& folder,
+                                 const fs::path& out,
                                  const FrameRenderOptions& o,
                                  Progress* progress) {
+  // "frames/" names the folder "frames" (the staging folder goes beside it, not into it).
+  const fs::path folder = out.has_filename() ? out : out.parent_path();
   if (!(o.px_per_m > 0) || !std::isfinite(o.px_per_m)) {
     throw InputError(o.names.px_per_m + ": must be a positive resolution");
   }
@@ -201,7 +212,7 @@ FrameRenderSummary render_frames(particles::SnapshotSource& source,
   for (std::size_t i = 0; i < staged.size(); ++i) {
     const std::string name = imaging::frame_file_name(i, staged.size(), "png");
     rename_or_throw(staged[i].file, staging.path() / name);
-    times += number_text(staged[i].time_s) + "\n";
+    times += exact_text(staged[i].time_s) + "\n";
     frames.push_back({{"file", name}, {"t_s", staged[i].time_s}, {"source", staged[i].source}});
     if (i > 0 && std::abs(staged[i].time_s - staged[i - 1].time_s - step) > 1e-6 * step)
       sum.uniform = false;

@@ -179,7 +179,10 @@ def fig_sweep_kc(results, label, key=None):
     xs, ticks = _positions(results)
     rows = [(x, r) for x, r in zip(xs, results) if finite(r.s("growth_rate_per_s"))]
     skipped = [r.name for r in results if not finite(r.s("growth_rate_per_s"))]
-    if not rows:
+    paper, paper_src = paper_values(key)
+    if paper and ticks is not None:
+        paper = None  # the paper's values need a numeric axis
+    if not rows and not paper:
         raise Missing("no file of the sweep has a mode that grew")
     rows.sort(key=lambda p: p[0])
     x = np.array([p[0] for p in rows])
@@ -188,27 +191,28 @@ def fig_sweep_kc(results, label, key=None):
     lam = np.array([p[1].s("lambda_c_mm") for p in rows], dtype=float)
     fig, axes = new_figure(nrows=2, width=7.5, height=6.2, sharex=True)
     a, b = axes[0][0], axes[1][0]
-    a.errorbar(x, n, yerr=e, fmt="s-", color="#1f77b4", ms=6, capsize=3, label="n(k_c) ± s.e.")
+    if rows:
+        a.errorbar(x, n, yerr=e, fmt="s-", color="#1f77b4", ms=6, capsize=3,
+                   label="n(k_c) ± s.e.")
     none = [(x, r) for x, r in zip(xs, results) if not finite(r.s("growth_rate_per_s"))]
     if none:  # files where nothing grew: marked on the axis, so the sweep shows every file
         for ax in (a, b):
             ax.plot([p[0] for p in none], [0] * len(none), "x", color="0.4", ms=9, mew=2,
                     clip_on=False, label="no mode grew")
-        a.legend(fontsize=8, loc="lower right")
-    paper, paper_src = paper_values(key)
-    top = float(np.nanmax(n + e))
-    if paper and ticks is None:
+    top = float(np.nanmax(n + e)) if rows else 0.0
+    if paper:
         px, pn = zip(*paper)
         a.plot(px, pn, "D--", color="#ff7f0e", mfc="none", ms=7, lw=1,
                label="paper, 200 mm bed")
         top = max(top, max(pn))
+    if none or paper:
         a.legend(fontsize=8, loc="upper right")
     a.set_ylabel("growth rate n(k_c) (s⁻¹)")
     a.set_ylim(0, 1.25 * top)
     a.set_title("(a) growth rate of the characteristic mode", fontsize=10)
     b.plot(x, lam, "o-", color="#d62728", ms=6, label="λ_c")
     b.set_ylabel("characteristic wavelength λ_c (mm)")
-    b.set_ylim(0, 1.25 * float(np.nanmax(lam)))
+    b.set_ylim(0, 1.25 * float(np.nanmax(lam)) if rows else 1.0)
     b.set_title("(b) characteristic wavelength λ_c = 1/k_c", fontsize=10)
     _axis(b, label, ticks)
     fig.suptitle(f"sweep of {len(results)} results files: n(k_c) and λ_c against {label} "
@@ -216,12 +220,12 @@ def fig_sweep_kc(results, label, key=None):
     cap = "; ".join(
         f"{label} = {_v(r)}: n(k_c) = "
         f"{pm(r.s('growth_rate_per_s'), r.s('growth_rate_stderr_per_s'), 's⁻¹')}, "
-        f"λ_c = {num(r.s('lambda_c_mm'))} mm" for _, r in rows) + "."
+        f"λ_c = {num(r.s('lambda_c_mm'))} mm" for _, r in rows) + ("." if rows else "")
     if skipped:
         cap += " No mode grew in: " + ", ".join(skipped) + "."
-    if paper and ticks is None:
+    if paper:
         cap += f" Open diamonds: {paper_src}."
-    return fig, cap
+    return fig, cap.strip()
 
 
 def _v(r):
