@@ -72,6 +72,8 @@ Sweep parse_sweep(const std::string& text, const std::string& what) {
   if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
     throw InputError(what + " " + text + ": expected key=v1,v2,... (e.g. contact.friction=0,0.1)");
   Sweep sw{text.substr(0, eq), {}};
+  if (sw.key.find_first_of("/\\ \t") != std::string::npos)
+    throw InputError(what + " " + text + ": the key '" + sw.key + "' is not a config key");
   std::stringstream values(text.substr(eq + 1));
   for (std::string v; std::getline(values, v, ',');) {
     if (v.empty() || v.find_first_of("/\\ \t") != std::string::npos)
@@ -148,12 +150,14 @@ int run_sweep(const SimulateFlags& f, dem::RunOptions opt) {
   }
   if (std::filesystem::exists(f.out) && !f.force)
     throw InputError("--out " + f.out.string() + ": exists (pass --force to overwrite)");
-  std::filesystem::create_directories(f.out);
   for (std::size_t i = 0; i < sw.values.size(); ++i) {
+    const auto dir = sw.folder(f.out, sw.values[i]);
+    std::error_code ec;
     // --force: this sweep's runs start afresh (a complete run of an earlier sweep is not kept).
-    if (f.force) std::filesystem::remove_all(sw.folder(f.out, sw.values[i]));
-    std::filesystem::create_directories(sw.folder(f.out, sw.values[i]));
-    write_text_atomically(sw.folder(f.out, sw.values[i]) / "config.toml", configs[i]);
+    if (f.force) std::filesystem::remove_all(dir, ec);
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw InputError("--out " + dir.string() + ": cannot create (" + ec.message() + ")");
+    write_text_atomically(dir / "config.toml", configs[i]);
   }
   std::string list = "key = " + sw.key + "\nvalues =";
   for (const auto& v : sw.values) list += " " + v;

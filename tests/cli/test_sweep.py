@@ -114,6 +114,7 @@ class SimulateSweep(unittest.TestCase):
         self.assert_refused(["--sweep", "contact.friction=0,0"], "twice")
         self.assert_refused(["--sweep", "contact.friction"], "key=v1,v2")
         self.assert_refused(["--sweep", "contact.friction=0,,1"], "empty")
+        self.assert_refused(["--sweep", "contact.friction =0,1"], "not a config key")
 
     def test_existing_folder_needs_force(self):
         p = run("simulate", "--config", self.cfg, "--sweep", "contact.friction=0,0.3",
