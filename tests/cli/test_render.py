@@ -136,6 +136,54 @@ class ImagesVersusDumps(unittest.TestCase):
         self.assertFalse([n for n in os.listdir(self.tmp) if n.startswith(".")])
 
 
+# A generated bed (the tall tiny bed of test_sweep.py: dumps needs 10 mm clear of the bottom and of
+# the free surface), 3 snapshots.
+GENERATED = """
+duration_s = 0.004
+dt_s = 1e-5
+snapshot_interval_s = 0.002
+checkpoint_interval_s = 0.002
+seed = 4
+threads = 1
+[container]
+width_m = 0.012
+depth_m = 0.005
+height_m = 0.06
+[light]
+layer_height_m = 0.012
+[heavy]
+layer_height_m = 0.012
+[insertion]
+settle_time_s = 0.02
+"""
+
+
+class RenderOfAGeneratedRun(unittest.TestCase):
+    def test_whole_depth_frames_give_dumps_interface(self):
+        import h5py
+        tmp = tempfile.mkdtemp(prefix="fingering_render_sim_")
+        try:
+            j = lambda name: os.path.join(tmp, name)  # noqa: E731
+            with open(j("bed.toml"), "w") as f:
+                f.write(GENERATED)
+            run("simulate", "--config", j("bed.toml"), "--out", j("run"), "--quiet")
+            particles = j("run/particles.h5")
+            run("dumps", particles, "--heavy-type", 2, "--light-type", 1, "--render-px-per-mm", 8,
+                "--wall-px", 4, "--out", j("d.h5"), "--quiet")
+            run("render", particles, "--heavy-type", 2, "--light-type", 1, "--px-per-mm", 8,
+                "--out", j("frames"), "--quiet")
+            run("images", j("frames"), "--px-per-mm", 8, "--wall-px", 4, "--timestamps",
+                j("frames/times.csv"), "--out", j("i.h5"), "--quiet")
+            with h5py.File(j("d.h5")) as d, h5py.File(j("i.h5")) as i:
+                self.assertEqual(d["interface/z_mm"].shape, i["interface/z_mm"].shape)
+                self.assertEqual(d["interface/z_mm"].shape[0], 3)
+                self.assertEqual(list(d["interface/time_s"][()]), list(i["interface/time_s"][()]))
+                self.assertEqual(list(d["interface/z_mm"][()].ravel()),
+                                 list(i["interface/z_mm"][()].ravel()))
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
 class RenderBadInput(unittest.TestCase):
     def setUp(self):
         self.tmp = tempfile.mkdtemp(prefix="fingering_render_bad_")
