@@ -20,5 +20,7 @@ void register_report(CLI::App& app, Runner& run);
 void register_simulate(CLI::App& app, Runner& run);
 /// `simulate fluidisation`, under the simulate subcommand.
 void register_fluidisation(CLI::App& simulate, Runner& run, const std::vector<std::string>& argv);
+// Records argv in the frame folder it writes (render.json).
+void register_render(CLI::App& app, Runner& run, const std::vector<std::string>& argv);
 
 }  // namespace fingering::app
