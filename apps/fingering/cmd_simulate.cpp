@@ -14,19 +14,17 @@
 // 2. one action: print, export, resume, a sweep or a fresh run.
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
-#include "fingering/core/atomic_file.hpp"
 #include "fingering/core/error.hpp"
 #include "fingering/dem/config.hpp"
 #include "fingering/dem/liggghts_export.hpp"
 #include "fingering/dem/run.hpp"
+#include "fingering/dem/sweep.hpp"
 
 namespace fingering::app {
 namespace {
@@ -54,115 +52,27 @@ dem::Config build_config(const SimulateFlags& f) {
   return c;
 }
 
-// --sweep key=v1,v2,...: one run folder per value, DIR/<key>=<value>/, each a normal run
-// folder. Every value's config is built and checked, and written as that folder's config.toml,
-// before any run starts; DIR/sweep.txt lists the key and values so that --resume DIR finds the
-// runs: complete ones (particles.h5) are kept, killed ones resumed from their checkpoint, the
-// others run afresh from their config.toml.
-struct Sweep {
-  std::string key;
-  std::vector<std::string> values;
-  std::filesystem::path folder(const std::filesystem::path& dir, const std::string& v) const {
-    return dir / (key + "=" + v);
-  }
-};
-
-Sweep parse_sweep(const std::string& text, const std::string& what) {
-  const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
-    throw InputError(what + " " + text + ": expected key=v1,v2,... (e.g. contact.friction=0,0.1)");
-  Sweep sw{text.substr(0, eq), {}};
-  if (sw.key.find_first_of("/\\ \t") != std::string::npos)
-    throw InputError(what + " " + text + ": the key '" + sw.key + "' is not a config key");
-  std::stringstream values(text.substr(eq + 1));
-  for (std::string v; std::getline(values, v, ',');) {
-    if (v.empty() || v.find_first_of("/\\ \t") != std::string::npos)
-      throw InputError(what + " " + text + ": value " + std::to_string(sw.values.size() + 1) +
-                       " '" + v + "' is empty or not a folder name");
-    for (const auto& u : sw.values)
-      if (u == v) throw InputError(what + " " + text + ": value '" + v + "' is given twice");
-    sw.values.push_back(v);
-  }
-  if (sw.values.size() < 2)
-    throw InputError(what + " " + text + ": a sweep needs two values at least");
-  return sw;
-}
-
-// The runs of a sweep folder that are not complete, in the order of sweep.txt.
-int resume_sweep(const std::filesystem::path& dir, dem::RunOptions opt) {
-  std::ifstream in(dir / "sweep.txt");
-  Sweep sw;
-  std::string line, word;
-  std::getline(in, line);
-  sw.key = line.substr(line.find('=') + 2);
-  std::getline(in, line);
-  std::istringstream values(line.substr(line.find('=') + 1));
-  while (values >> word) sw.values.push_back(word);
-  if (sw.key.empty() || sw.values.empty())
-    throw InputError("--resume " + (dir / "sweep.txt").string() + ": not a sweep list");
-  std::size_t done = 0;
-  for (const auto& v : sw.values) {
-    opt.out_dir = sw.folder(dir, v);
-    opt.names.out = "--sweep " + sw.key + "=" + v;
-    if (std::filesystem::exists(opt.out_dir / "particles.h5")) {
-      ++done;
-      continue;
-    }
-    if (!opt.quiet)
-      std::fprintf(stderr,
-                   "simulate: sweep %s = %s -> %s\n",
-                   sw.key.c_str(),
-                   v.c_str(),
-                   opt.out_dir.c_str());
-    if (std::filesystem::exists(opt.out_dir / "checkpoint.bin")) {
-      dem::run_resume(opt.out_dir, std::nullopt, opt);
-    } else {
-      dem::Config c = dem::preset_config("small");
-      dem::load_toml_file(c, opt.out_dir / "config.toml");
-      opt.force = true;  // our own folder, started but killed before its first checkpoint
-      dem::run_fresh(c, opt);
-    }
-  }
+int finish_sweep(const std::filesystem::path& dir, const dem::RunOptions& opt) {
+  const dem::SweepSummary s = dem::run_sweep(dir, opt, "--sweep");
   if (!opt.quiet)
     std::fprintf(stderr,
                  "simulate: sweep of %s over %zu values complete in %s (%zu were already)\n",
-                 sw.key.c_str(),
-                 sw.values.size(),
+                 s.key.c_str(),
+                 s.values,
                  dir.c_str(),
-                 done);
+                 s.already_complete);
   return 0;
 }
 
-int run_sweep(const SimulateFlags& f, dem::RunOptions opt) {
+// --sweep key=v1,v2,...: one run folder per value (lib/dem sweep.hpp), then its runs.
+int run_sweep(const SimulateFlags& f, const dem::RunOptions& opt) {
   if (!f.initial.empty() || !f.export_dir.empty() || f.print_config || !f.resume.empty())
     throw InputError(
         "--sweep: takes no --initial, --export-liggghts, --print-config or --resume (resume a "
         "sweep with --resume DIR alone)");
   if (f.out.empty()) throw InputError("--sweep: needs --out DIR (one run folder per value)");
-  const Sweep sw = parse_sweep(f.sweep, "--sweep");
-  const dem::Config base = build_config(f);
-  std::vector<std::string> configs;
-  for (const auto& v : sw.values) {
-    dem::Config c = base;
-    dem::apply_set(c, sw.key + "=" + v, "--sweep");
-    dem::validate(c);
-    configs.push_back(dem::to_toml(c));
-  }
-  if (std::filesystem::exists(f.out) && !f.force)
-    throw InputError("--out " + f.out.string() + ": exists (pass --force to overwrite)");
-  for (std::size_t i = 0; i < sw.values.size(); ++i) {
-    const auto dir = sw.folder(f.out, sw.values[i]);
-    std::error_code ec;
-    // --force: this sweep's runs start afresh (a complete run of an earlier sweep is not kept).
-    if (f.force) std::filesystem::remove_all(dir, ec);
-    std::filesystem::create_directories(dir, ec);
-    if (ec) throw InputError("--out " + dir.string() + ": cannot create (" + ec.message() + ")");
-    write_text_atomically(dir / "config.toml", configs[i]);
-  }
-  std::string list = "key = " + sw.key + "\nvalues =";
-  for (const auto& v : sw.values) list += " " + v;
-  write_text_atomically(f.out / "sweep.txt", list + "\n");
-  return resume_sweep(f.out, opt);
+  dem::prepare_sweep(build_config(f), dem::parse_sweep(f.sweep, "--sweep"), f.out, opt, "--sweep");
+  return finish_sweep(f.out, opt);
 }
 
 int run_simulate(const SimulateFlags& f) {
@@ -180,7 +90,7 @@ int run_simulate(const SimulateFlags& f) {
       if (!f.preset.empty() || !f.config.empty() || !f.sets.empty())
         throw InputError("--resume " + f.resume.string() +
                          ": a sweep resumes from its own configs");
-      return resume_sweep(f.resume, opt);
+      return finish_sweep(f.resume, opt);
     }
     std::optional<dem::Config> check;
     if (!f.preset.empty() || !f.config.empty() || !f.sets.empty()) check = build_config(f);

@@ -12,7 +12,8 @@ add_library(fingering_dem
   src/run.cpp
   src/liggghts_export.cpp
   src/gas_coupling.cpp
-  src/fluidisation.cpp)
+  src/fluidisation.cpp
+  src/sweep.cpp)
 add_library(fingering::dem ALIAS fingering_dem)
 target_include_directories(fingering_dem PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_compile_features(fingering_dem PUBLIC cxx_std_20)
