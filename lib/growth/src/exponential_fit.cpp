@@ -74,6 +74,7 @@ struct Gls {
   double var_c = 0, var_n = 0, cov_cn = 0;
   Corr corr;
   double n_err_white = 0;
+  double bias_n = 0;  // the second-order bias taken off n (Eq. G6)
 };
 
 struct GlsInput {
@@ -94,7 +95,8 @@ bool gls_at(const GlsInput& in,
             double& n,
             double& s2,
             double cov[3],
-            std::vector<double>* std_resid) {
+            std::vector<double>* std_resid,
+            double bias[2]) {
   const std::size_t N = in.t.size();
   std::vector<double> e(N), j0(N), j1(N);
   // Kalman filter gains of x_i = phi_i x_{i-1} + eta_i (var x = w), e_i = x_i + white (var
@@ -184,7 +186,31 @@ bool gls_at(const GlsInput& in,
   cov[0] = s2 * a11 / det;   // var c
   cov[1] = -s2 * a01 / det;  // cov c n
   cov[2] = s2 * a00 / det;   // var n
-  return std::isfinite(c) && std::isfinite(n);
+  // Second-order bias of the estimate (Eq. G6): the model is curved in (c, n), so a symmetric
+  // error of (c, n) raises the fitted curve, E[f(c^, n^)] - f ~ 1/2 tr(H_i Cov), and the fit
+  // pays for it with a biased slope, b = -1/2 (J'J)^-1 J' W q, q_i = tr(H_i Cov) standardised
+  // and whitened like the residuals (Box 1971, for a fixed covariance model). H_i of
+  // exp(2c + 2nt) is 4 f [[1, t], [t, t^2]]. The weights make late samples count most, so the
+  // design is skewed to early times and the bias in n is positive, of the order var(n) / n.
+  std::vector<double> qv(N);
+  for (std::size_t i = 0; i < N; ++i) {
+    const double f = std::exp(2 * c + 2 * n * in.t[i]);
+    const double fw =
+        in.weights_from
+            ? std::exp(2 * in.weights_from->first + 2 * in.weights_from->second * in.t[i])
+            : f;
+    const double ti = in.t[i];
+    qv[i] = 4 * f / std::sqrt(fw + in.q) * (cov[0] + 2 * ti * cov[1] + ti * ti * cov[2]);
+  }
+  whiten(qv);
+  double q0 = 0, q1 = 0;
+  for (std::size_t i = 0; i < N; ++i) {
+    q0 += j0[i] * qv[i];
+    q1 += j1[i] * qv[i];
+  }
+  bias[0] = -0.5 * (a11 * q0 - a01 * q1) / det;
+  bias[1] = -0.5 * (a00 * q1 - a01 * q0) / det;
+  return std::isfinite(c) && std::isfinite(n) && std::isfinite(bias[0]) && std::isfinite(bias[1]);
 }
 
 // Lag-one autocorrelation by index (the frames are near-evenly spaced; dt is their median step).
@@ -300,10 +326,10 @@ Gls fit_gls(const GlsInput& in,
     c = l.intercept;
     n = l.slope;
   }
-  double s2 = 0, cov[3] = {0, 0, 0};
+  double s2 = 0, cov[3] = {0, 0, 0}, bias[2] = {0, 0};
   std::vector<double> resid;
   Corr corr{0.0, 1.0};
-  if (!gls_at(in, corr, c, n, s2, cov, &resid)) return g;
+  if (!gls_at(in, corr, c, n, s2, cov, &resid, bias)) return g;
   // White-noise errors (rho = 0), reported beside the calibrated ones.
   g.n_err_white = std::sqrt(std::max(0.0, cov[2]));
   // Under correlated noise the variance weights stay those of this white-noise fit (Eq. G2a).
@@ -316,7 +342,7 @@ Gls fit_gls(const GlsInput& in,
   auto positive = [](const Corr& x) { return x.rho > 0 && x.w > 0; };
   if (fixed) {
     corr = *fixed;
-    if (positive(corr) && !gls_at(in_fixed, corr, c, n, s2, cov, &resid)) return g;
+    if (positive(corr) && !gls_at(in_fixed, corr, c, n, s2, cov, &resid, bias)) return g;
   } else {
     // Iterate an AR(1) rho with the fit. The lag-one autocorrelation of regression residuals is
     // biased low for a short series (trend and level are fitted); inverted exactly (G3a) and
@@ -324,19 +350,24 @@ Gls fit_gls(const GlsInput& in,
     // model from the noise-only samples; the one with the larger long-run variance is used.
     floor.rho = std::min(floor.rho, max_rho);
     corr = floor;
-    if (positive(corr) && !gls_at(in_fixed, corr, c, n, s2, cov, &resid)) return g;
+    if (positive(corr) && !gls_at(in_fixed, corr, c, n, s2, cov, &resid, bias)) return g;
     for (int it = 0; it < 6; ++it) {
       const double r = lag1(resid);
       Corr next{std::clamp(unbiased_lag1(r, N, max_rho), 0.0, max_rho), 1.0};
       if (long_run_factor(next) <= long_run_factor(floor)) next = floor;
       if (std::abs(next.rho - corr.rho) < 1e-3 && std::abs(next.w - corr.w) < 1e-3) break;
       corr = next;
-      if (!gls_at(in_fixed, corr, c, n, s2, cov, &resid)) return g;
+      if (!gls_at(in_fixed, corr, c, n, s2, cov, &resid, bias)) return g;
     }
   }
   g.ok = true;
-  g.c = c;
-  g.n = n;
+  // The second-order (curvature) bias of the last fit removed (Eq. G6). Measured on the
+  // calibration set it was +0.1 to +0.3 % under AR(1) noise (larger where the window ends at a
+  // low signal-to-noise ratio, the rate's error being larger there) and the correction takes
+  // 0.1-0.25 % off (docs/calibration.md).
+  g.c = c - bias[0];
+  g.n = n - bias[1];
+  g.bias_n = bias[1];
   g.var_c = std::max(0.0, cov[0]);
   g.cov_cn = cov[1];
   g.var_n = std::max(0.0, cov[2]);
@@ -428,8 +459,9 @@ NoiseCorrelation pooled_noise_correlation(std::span<const double> t,
 const char* fit_method_description() {
   return "GLS fit of A^2 - P2 = A0^2 exp(2 n t) with var proportional to A0^2 exp(2 n t) + P2/2 "
          "and AR(1) plus white noise in time (correlation w rho^k, fitted to the lags 1-6 of the "
-         "noise pooled over all modes, or the mode's own AR(1) estimate if larger); s.e. from "
-         "the GLS covariance plus the propagated plateau and window errors (docs/theory.md)";
+         "noise pooled over all modes, or the mode's own AR(1) estimate if larger), less its "
+         "second-order bias; s.e. from the GLS covariance plus the propagated plateau and window "
+         "errors (docs/theory.md)";
 }
 
 ModeFit fit_mode(std::span<const double> t,
@@ -654,6 +686,7 @@ ModeFit fit_mode(std::span<const double> t,
   // how much the rate moves with the window, and the correlation estimate is biased low).
   fit.n_stderr_per_s = std::sqrt(e.var_n + n_plateau_err * n_plateau_err + spread * spread);
   fit.n_stderr_white_per_s = e.n_err_white;
+  fit.n_bias_correction_per_s = e.bias_n;
   fit.noise_correlation = e.corr.rho;
   fit.noise_correlated_fraction = e.corr.w;
   fit.window_spread_per_s = spread;

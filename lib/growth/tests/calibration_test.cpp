@@ -2,7 +2,8 @@
 // z(x, t) with known n(k), under white and AR(1) time-correlated fluctuations, through the whole
 // analysis (spectrum, plateau, window, GLS fit). Asserts that +-2 s.e. covers the true n in 90-98 %
 // of the mode fits for the wall and the box basis, and that the mean relative rate error is below
-// 0.2 % for white noise (a floor of 1 % under AR(1) noise). Prints the calibration table.
+// 0.2 % for white noise (0.2 % + 2 standard errors of the mean under AR(1) noise, which 40
+// interfaces cannot resolve to 0.2 %). Prints the calibration table.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -165,21 +166,23 @@ Tally run(bool wall, const NoiseModel& noise, std::size_t interfaces) {
 
 // Coverage: the target (90-98 %) is asserted on every row. Bias: the target
 // (|bias| < 0.2 %) is asserted for white noise. Under AR(1) noise the mean error of 40
-// interfaces has a standard error of 0.23-0.43 %, larger than the target itself; measured on 120
-// interfaces per row (docs/calibration.md) it is +0.07 to +0.51 %, so those rows assert a floor
-// of 1 % (the IRLS weights refreshed with the correlated fit gave -0.6 to -0.9 %).
+// interfaces has a standard error of 0.23-0.42 %, larger than the target itself, so those rows
+// assert |bias| < 0.2 % + 2 s.e.: a sample consistent with the target. Measured on 720
+// interfaces per row (docs/calibration.md) the bias is within +-0.1 % on every row with the
+// second-order correction (Eq. G6), +0.1 to +0.3 % without it; the correction itself is
+// resolved by FitMode.SecondOrderBiasOfTheRateIsRemoved (growth_test.cpp).
 TEST(Calibration, TwoStandardErrorsCoverTheTruthAndRatesAreUnbiased) {
   struct Row {
     bool wall;
     NoiseModel noise;
-    double max_abs_bias;  // the 0.2 %, or the floor reached
+    bool bias_within_stderr;  // |bias| < 0.2 % + 2 s.e. instead of < 0.2 %
   };
-  const Row rows[] = {{true, {"white", 0.0}, 0.002},
-                      {true, {"AR(1) tau 0.4 s", 0.4}, 0.01},
-                      {true, {"AR(1) tau 1 s", 1.0}, 0.01},
-                      {false, {"white", 0.0}, 0.002},
-                      {false, {"AR(1) tau 0.4 s", 0.4}, 0.01},
-                      {false, {"AR(1) tau 1 s", 1.0}, 0.01}};
+  const Row rows[] = {{true, {"white", 0.0}, false},
+                      {true, {"AR(1) tau 0.4 s", 0.4}, true},
+                      {true, {"AR(1) tau 1 s", 1.0}, true},
+                      {false, {"white", 0.0}, false},
+                      {false, {"AR(1) tau 0.4 s", 0.4}, true},
+                      {false, {"AR(1) tau 1 s", 1.0}, true}};
   constexpr std::size_t kInterfaces = 40;  // per row: 240 interfaces, ~700 mode fits in all
   std::printf(
       "| basis | noise | interfaces | mode fits | coverage of +-2 s.e. | bias (+- s.e.) | "
@@ -192,6 +195,7 @@ TEST(Calibration, TwoStandardErrorsCoverTheTruthAndRatesAreUnbiased) {
     const double coverage = static_cast<double>(t.covered) / fits;
     const double bias = t.sum_rel / fits;
     const double rms = std::sqrt(t.sum_rel2 / fits);
+    const double bias_stderr = std::sqrt(std::max(0.0, t.sum_rel2 / fits - bias * bias) / fits);
     std::printf(
         "| %s | %s | %zu | %zu | %.1f %% | %+.2f %% (+- %.2f) | %.2f %% | %.2f | %.2f | %.2f | %zu "
         "of %zu | %zu |\n",
@@ -201,7 +205,7 @@ TEST(Calibration, TwoStandardErrorsCoverTheTruthAndRatesAreUnbiased) {
         t.fits,
         100 * coverage,
         100 * bias,
-        100 * rms / std::sqrt(fits),
+        100 * bias_stderr,
         100 * rms,
         std::sqrt(t.sum_z2 / fits),
         t.sum_rho / fits,
@@ -211,7 +215,7 @@ TEST(Calibration, TwoStandardErrorsCoverTheTruthAndRatesAreUnbiased) {
         t.false_growth);
     EXPECT_GE(coverage, 0.90) << what;
     EXPECT_LE(coverage, 0.98) << what;
-    EXPECT_LT(std::abs(bias), r.max_abs_bias) << what;
+    EXPECT_LT(std::abs(bias), 0.002 + (r.bias_within_stderr ? 2 * bias_stderr : 0.0)) << what;
     // Fluctuation-only modes are (almost) never taken for growth, growing ones rarely missed.
     EXPECT_LE(t.false_growth, kInterfaces / 10) << what;
     EXPECT_LE(t.missed_growth, t.growing / 20) << what;

@@ -96,6 +96,45 @@ TEST(FitMode, WindowOverrideIsHonoured) {
   EXPECT_NEAR(f.n_per_s, n, 0.01 * n);
 }
 
+TEST(FitMode, SecondOrderBiasOfTheRateIsRemoved) {
+  // Eq. G6 (docs/theory.md): a mode whose window ends at a low signal-to-noise ratio (another
+  // mode ended the linear regime at 3 s, S/noise ~ 19 there) under AR(1) noise (tau = 1 s) plus
+  // white noise. Its least-squares rate is biased high by about var(n) / n; 800 realisations
+  // resolve that, and the corrected rate must be unbiased within its standard error.
+  const auto t = times(0.04, 100);
+  const double sd = 1e-4, white = 3e-5, n = 1.5, onset = 1.5, rho = 0.96;
+  const double a0 = 2 * sd * std::exp(-n * onset);
+  const NoiseCorrelation noise{rho, sd * sd / (sd * sd + white * white)};
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0.0, 1.0);
+  double sum = 0, sum2 = 0, usum = 0, usum2 = 0;
+  int grew = 0;
+  for (int r = 0; r < 800; ++r) {
+    std::vector<double> a(t.size());
+    double x = sd * g(rng);
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (i > 0) x = rho * x + std::sqrt(1 - rho * rho) * sd * g(rng);
+      a[i] = std::abs(a0 * std::exp(n * t[i]) + x + white * g(rng));
+    }
+    const ModeFit f = fit_mode(t, a, 5.0, {}, 3.0, noise);
+    if (f.status != ModeStatus::kGrew) continue;
+    ++grew;
+    const double e = (f.n_per_s - n) / n;
+    const double u = (f.n_per_s + f.n_bias_correction_per_s - n) / n;  // before the correction
+    sum += e;
+    sum2 += e * e;
+    usum += u;
+    usum2 += u * u;
+  }
+  ASSERT_GE(grew, 700);
+  const double m = sum / grew, um = usum / grew;
+  const double se = std::sqrt((sum2 / grew - m * m) / grew);
+  const double use = std::sqrt((usum2 / grew - um * um) / grew);
+  EXPECT_GT(um, 2 * use) << "uncorrected " << um << " +- " << use;  // the bias is there
+  EXPECT_GT(um - m, 0.01);  // and the correction is material
+  EXPECT_LT(std::abs(m), 2 * se) << "corrected " << m << " +- " << se;
+}
+
 TEST(GrowthAnalysis, PicksFastestModeAsKcAndChecksDominance) {
   const auto t = times(0.04, 200);
   AmplitudeHistory h;

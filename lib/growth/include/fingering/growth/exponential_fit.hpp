@@ -22,7 +22,10 @@
 //     samples (pooled_noise_correlation), or the AR(1) estimated from the mode's own plateau
 //     and standardised residuals (bias-corrected for the length) when that has the larger
 //     long-run variance. Standard errors come from the GLS covariance scaled by the whitened
-//     residual variance, plus the propagated error of P2.
+//     residual variance, plus the propagated error of P2. The model is curved in (ln A0, n), so
+//     the least-squares rate has a second-order bias of order var(n) / n (positive: +0.1 to
+//     +0.3 % under AR(1) noise); it is estimated from the fit's own covariance and taken off
+//     (Eq. G6 of docs/theory.md).
 //  5. Onset: intersection of the plateau line with the fit, t_on = ln(P / A0) / n, with its
 //     standard error from the covariance of (ln A0, n) and the error of ln P.
 // A mode whose amplitude never exceeds min_growth_factor * P, or whose fitted rate is not
@@ -79,6 +82,9 @@ struct ModeFit {
   double n_stderr_per_s = 0;          ///< calibrated: sqrt(statistical^2 + plateau^2)
   double n_stderr_white_per_s = 0;    ///< what white noise would give (rho = 0), for comparison
   double n_stderr_plateau_per_s = 0;  ///< the part propagated from the plateau estimate
+  /// The second-order (curvature) bias estimated for the fit and taken off n (Eq. G6,
+  /// docs/theory.md): n_per_s = least-squares rate - this. A diagnostic.
+  double n_bias_correction_per_s = 0;
   /// AR(1) correlation rho of the noise used (per median frame step).
   double noise_correlation = 0;
   /// Correlated fraction w of the noise's variance: corr(lag k) = w rho^k (1: pure AR(1)).
