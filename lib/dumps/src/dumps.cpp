@@ -20,6 +20,35 @@ int cells_along(double extent_m, double cell_m, int at_least) {
 
 }  // namespace
 
+GasVoidMap gas_void_map(const particles::GasFields& gas, const std::string& what) {
+  GasVoidMap m;
+  if (gas.empty()) return m;
+  const auto [nx, ny, nz] = gas.cells;
+  if (nx < 1 || ny < 1 || nz < 1 ||
+      gas.void_fraction.size() != static_cast<std::size_t>(nx) * ny * nz) {
+    throw InputError(what + ": gas void fraction has " + std::to_string(gas.void_fraction.size()) +
+                     " values; expected nx*ny*nz = " + std::to_string(nx) + "*" +
+                     std::to_string(ny) + "*" + std::to_string(nz));
+  }
+  m.nx = nx;
+  m.nz = nz;
+  m.x0_m = gas.origin_m.x();
+  m.z0_m = gas.origin_m.z();
+  m.dx_m = gas.spacing_m.x();
+  m.dz_m = gas.spacing_m.z();
+  m.void_fraction.assign(static_cast<std::size_t>(nx) * nz, 0.0);
+  for (int k = 0; k < nz; ++k) {
+    for (int j = 0; j < ny; ++j) {
+      for (int i = 0; i < nx; ++i) {
+        m.void_fraction[i + static_cast<std::size_t>(nx) * k] +=
+            gas.void_fraction[i + static_cast<std::size_t>(nx) * (j + ny * k)];
+      }
+    }
+  }
+  for (double& v : m.void_fraction) v /= ny;
+  return m;
+}
+
 SnapshotAnalysis analyse_snapshot(const particles::Frame& frame,
                                   const particles::Box& region,
                                   const SnapshotOptions& o) {
@@ -91,6 +120,7 @@ SnapshotAnalysis analyse_snapshot(const particles::Frame& frame,
   r.map = coarsegrain::coarse_grain(frame, co);
   r.pressure_interface_pa = coarsegrain::pressure_at_interface(r.map, r.x_m, r.z_m);
   r.solid_fraction_bulk = coarsegrain::solid_fraction_bulk(r.profile).mean;
+  r.gas = gas_void_map(frame.gas, s.source);
   return r;
 }
 
@@ -139,6 +169,11 @@ Analysis analyse(particles::SnapshotSource& source, const Options& options, Prog
         !(rs[i].profile.grid == rs[0].profile.grid)) {
       throw InputError(rs[i].source + ": the box differs from " + rs[0].source +
                        "; analyse one run at a time");
+    }
+    if (rs[i].gas.empty() != rs[0].gas.empty() ||
+        (!rs[0].gas.empty() && !rs[i].gas.same_grid(rs[0].gas))) {
+      throw InputError(rs[i].source + (rs[i].gas.empty() ? ": has no gas" : ": has a gas grid") +
+                       " unlike " + rs[0].source + "; analyse one run at a time");
     }
   }
   // Renders for figures: first, middle, last.

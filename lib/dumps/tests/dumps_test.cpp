@@ -124,5 +124,41 @@ TEST(DumpsAnalysis, RejectsRepeatedTimesAndTooFewSnapshots) {
                      "or one copy of each step)");
 }
 
+TEST(DumpsGas, VoidMapIsTheMeanOverY) {
+  // 3 x 2 x 2 cells, value 100 k + 10 j + i: the y mean of column (i, k) is 100 k + 5 + i.
+  particles::GasFields g;
+  g.cells = {3, 2, 2};
+  g.origin_m = Eigen::Vector3d(0.01, 0, -0.001);
+  g.spacing_m = Eigen::Vector3d(0.005, 0.005, 0.004);
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 3; ++i) g.void_fraction.push_back(100.0 * k + 10.0 * j + i);
+  const GasVoidMap m = gas_void_map(g, "snap");
+  ASSERT_EQ(m.nx, 3);
+  ASSERT_EQ(m.nz, 2);
+  EXPECT_EQ(m.x0_m, 0.01);
+  EXPECT_EQ(m.z0_m, -0.001);
+  EXPECT_EQ(m.dz_m, 0.004);
+  const std::vector<double> want = {5, 6, 7, 105, 106, 107};
+  EXPECT_EQ(m.void_fraction, want);
+  EXPECT_TRUE(gas_void_map(particles::GasFields{}, "snap").empty());
+  g.void_fraction.pop_back();
+  EXPECT_INPUT_ERROR(gas_void_map(g, "snap"),
+                     "snap: gas void fraction has 11 values; expected nx*ny*nz = 3*2*2");
+}
+
+TEST(DumpsGas, FramesWithAndWithoutGasAreNotMixed) {
+  // A coupled run's snapshot beside a DEM-only one: two runs mixed.
+  particles::Frame a = bed(0, 0.0, 1e-4), b = bed(1000, 0.1, 2e-4);
+  a.snapshot.source = "a:1";
+  b.snapshot.source = "b:1";
+  a.gas.cells = {1, 1, 1};
+  a.gas.spacing_m = Eigen::Vector3d(0.12, 0.006, 0.06);
+  a.gas.void_fraction = {0.5};
+  MemorySource src({a, b});
+  EXPECT_INPUT_ERROR(analyse(src, options()),
+                     "b:1: has no gas unlike a:1; analyse one run at a time");
+}
+
 }  // namespace
 }  // namespace fingering::dumps

@@ -59,6 +59,7 @@ class FileSource final : public SnapshotSource {
         open_file(paths_[file_]);
       }
       frame.contacts.clear();
+      frame.gas = GasFields{};
       const bool got = hdf5_ ? next_hdf5(frame) : next_text(frame);
       if (got) {
         check_frame(frame, /*snapshot_checked=*/true);  // the readers validated the snapshot
@@ -113,7 +114,7 @@ class FileSource final : public SnapshotSource {
 
   bool next_hdf5(Frame& frame) {
     Contacts c;
-    if (!hdf5_->next(frame.snapshot, &c)) return false;
+    if (!hdf5_->next(frame.snapshot, &c, &frame.gas)) return false;
     if (c.size()) frame.contacts.push_back(std::move(c));
     return true;
   }

@@ -29,6 +29,36 @@ std::vector<double> values(const coarsegrain::ScalarField& f) {
   return {f.data(), f.data() + f.size()};
 }
 
+// The run's own gas void fraction (coupled runs): [snapshot, z, x] on the gas grid, averaged
+// over y. The grid rides on the vibrating container, so its bottom is given per snapshot.
+void write_gas(const Group& fields, const dumps::Analysis& a) {
+  const auto& rs = a.snapshots;
+  if (rs.empty() || rs[0].gas.empty()) return;
+  const auto& g0 = rs[0].gas;
+  Group gas = fields.group("gas");
+  gas.attr("meaning",
+           std::string("gas void fraction epsilon_f of the coupled run (particles.h5 gas/), on "
+                       "the CFD grid, averaged over y"));
+  gas.attr("cell_x_mm", units::m_to_mm(g0.dx_m));
+  gas.attr("cell_z_mm", units::m_to_mm(g0.dz_m));
+  std::vector<double> x, z, z0, eps;
+  for (int i = 0; i < g0.nx; ++i) x.push_back(units::m_to_mm(g0.x0_m + (i + 0.5) * g0.dx_m));
+  for (int k = 0; k < g0.nz; ++k) z.push_back(units::m_to_mm((k + 0.5) * g0.dz_m));
+  for (const auto& r : rs) {
+    z0.push_back(units::m_to_mm(r.gas.z0_m));
+    eps.insert(eps.end(), r.gas.void_fraction.begin(), r.gas.void_fraction.end());
+  }
+  gas.write("x_mm", x, "mm", "cell centres, dump coordinates");
+  gas.write("z_mm", z, "mm", "cell centres above the grid's bottom");
+  gas.write(
+      "grid_bottom_z_mm", z0, "mm", "per snapshot, dump coordinates (moves with the container)");
+  gas.write_array("void_fraction",
+                  eps,
+                  {rs.size(), static_cast<std::size_t>(g0.nz), static_cast<std::size_t>(g0.nx)},
+                  "1",
+                  "[snapshot, z, x]; times in fields/time_s");
+}
+
 void write_fields(const Group& root, const dumps::Analysis& a, const dumps::Options& o) {
   const auto& rs = a.snapshots;
   const std::size_t S = rs.size();
@@ -97,6 +127,7 @@ void write_fields(const Group& root, const dumps::Analysis& a, const dumps::Opti
     map.write_array(
         "pressure_pa", stacked(a, &Fields::pressure_pa, true), dims, "Pa", "[snapshot, z, x]");
   }
+  write_gas(fields, a);
   if (a.profile_average && a.map_average) {
     const Fields& pa = *a.profile_average;
     const Fields& ma = *a.map_average;

@@ -681,15 +681,37 @@ def fig_pressure_profile(r):
     return fig, cap
 
 
+def _gas_void_maps(r, t):
+    """The coupled run's own gas void fraction [snapshot, z, x] with x and z (per snapshot) in
+    dump coordinates, or None when the results have no /fields/gas."""
+    if not r.has("fields/gas/void_fraction"):
+        return None
+    need = "the gas void-fraction maps"
+    gx = r.ds("fields/gas/x_mm", need)
+    gz = r.ds("fields/gas/z_mm", need)
+    bottom = r.ds("fields/gas/grid_bottom_z_mm", need)
+    eps = np.asarray(r.ds("fields/gas/void_fraction", need), dtype=float)
+    if eps.shape != (len(t), len(gz), len(gx)) or len(bottom) != len(t):
+        raise Missing(f"/fields/gas/void_fraction has shape {eps.shape}, expected "
+                      f"{len(t)} × {len(gz)} × {len(gx)}")
+    return gx, [gz + b for b in bottom], eps
+
+
 def fig_void_fraction(r):
     need = "void-fraction maps (Figs. C1, 9e)"
-    x = r.ds("fields/map/x_mm", need)
-    zz = r.ds("fields/map/z_mm", need)
-    phi = np.asarray(r.ds("fields/map/solid_fraction", need), dtype=float)
     t = r.ds("fields/time_s", need)
-    if phi.shape != (len(t), len(zz), len(x)):
-        raise Missing(f"/fields/map/solid_fraction has shape {phi.shape}, expected "
-                      f"{len(t)} × {len(zz)} × {len(x)}")
+    gas = _gas_void_maps(r, t)
+    if gas is None:
+        x = r.ds("fields/map/x_mm", need)
+        zz = r.ds("fields/map/z_mm", need)
+        phi = np.asarray(r.ds("fields/map/solid_fraction", need), dtype=float)
+        if phi.shape != (len(t), len(zz), len(x)):
+            raise Missing(f"/fields/map/solid_fraction has shape {phi.shape}, expected "
+                          f"{len(t)} × {len(zz)} × {len(x)}")
+        zs, eps = [zz] * len(t), 1 - phi
+    else:
+        x, zs, eps = gas
+        zz = zs[0]
     x0, z0 = _box_origin(r)
     try:
         ix, iz, it = interface_rows(r, need)
@@ -702,7 +724,7 @@ def fig_void_fraction(r):
     fig, axes = new_figure(ncols=n, width=width, height=min(3.0 * aspect + 1.6, 7), sharey=True)
     im = None
     for ax, i in zip(axes[0], idx):
-        im = ax.pcolormesh(x, zz, 1 - phi[i], cmap="viridis", vmin=0, vmax=1, shading="nearest")
+        im = ax.pcolormesh(x, zs[i], eps[i], cmap="viridis", vmin=0, vmax=1, shading="nearest")
         if ix is not None:
             j = nearest(it, t[i])
             ax.plot(ix + x0, iz[j] + z0, color=C_INTERFACE_MAP, lw=1.6,
@@ -713,13 +735,21 @@ def fig_void_fraction(r):
         ax.set_xlabel("x (mm, dump coordinates)")
         ax.set_title(f"t = {num(t[i])} s", fontsize=10)
     axes[0][0].set_ylabel("z (mm, dump coordinates)")
+    origin = (f"white: the interface (box origin {num(x0)}, {num(z0)} mm inferred from the map "
+              f"cells)." + ("" if ix is not None else " No /interface to overlay."))
+    if gas is not None:
+        fig.colorbar(im, ax=axes[0].tolist(), label="gas void fraction ε_f (1)", shrink=0.8,
+                     aspect=30)
+        title(fig, r, "gas void fraction maps (cf. Figs. C1, 9e)")
+        cx, cz = r.attr("fields/gas", "cell_x_mm"), r.attr("fields/gas", "cell_z_mm")
+        return fig, (f"ε_f of the coupled run's gas on its own grid ({num(cx)} × {num(cz)} mm "
+                     f"cells, averaged over y; the field its drag saw), {n} of {len(t)} "
+                     f"snapshots; " + origin)
     fig.colorbar(im, ax=axes[0].tolist(), label="void fraction 1 − φ (1)", shrink=0.8, aspect=30)
     title(fig, r, "void fraction maps (cf. Figs. C1, 9e)")
     w = r.attr("fields", "width_mm")
     return fig, (f"1 − φ on the x–z map (averaged over y; {r.attr('fields', 'kernel', '')} kernel, "
-                 f"width {num(w)} mm), {n} of {len(t)} snapshots; white: the interface (box origin "
-                 f"{num(x0)}, {num(z0)} mm inferred from the map cells)."
-                 + ("" if ix is not None else " No /interface to overlay."))
+                 f"width {num(w)} mm), {n} of {len(t)} snapshots; " + origin)
 
 
 def per_file_figures(r):

@@ -42,6 +42,28 @@ struct SnapshotOptions {
   std::string render_px_per_m_name = "render resolution";  ///< how messages name it
 };
 
+/// The gas void fraction of a coupled run on its own grid, averaged over y: the x-z map of
+/// epsilon_f that the run's drag saw (the coarse-grained map is computed from the particles
+/// instead). Empty when the frame had no gas.
+struct GasVoidMap {
+  int nx = 0, nz = 0;
+  double x0_m = 0,
+         z0_m =
+             0;  ///< the grid's corner in the snapshot's coordinates (z moves with the container)
+  double dx_m = 0, dz_m = 0;          ///< cell size
+  std::vector<double> void_fraction;  ///< [z, x], x fastest, mean over the ny cells of a column
+  bool empty() const { return void_fraction.empty(); }
+  /// Same grid (cells and spacing; the corner may move with the vibration).
+  bool same_grid(const GasVoidMap& o) const {
+    return nx == o.nx && nz == o.nz && dx_m == o.dx_m && dz_m == o.dz_m && x0_m == o.x0_m;
+  }
+};
+
+/// Averages the gas void fraction over y (the ny cells of each x-z column are equal in volume,
+/// so the plain mean is the volume mean). Empty for an empty gas. InputError naming `what` for
+/// a field whose size does not match its cells.
+GasVoidMap gas_void_map(const particles::GasFields& gas, const std::string& what);
+
 /// What one snapshot contributes; small (profiles, a map, one row of z).
 struct SnapshotAnalysis {
   double time_s = 0;
@@ -57,7 +79,8 @@ struct SnapshotAnalysis {
   double interface_height_m = 0;  ///< mean over the valid columns
   double solid_fraction_bulk = 0;
   bool with_contacts = false;
-  cv::Mat grey;  ///< rendered slab (keep_render and kRender only)
+  GasVoidMap gas;  ///< the run's own gas void fraction, when the snapshot source had it
+  cv::Mat grey;    ///< rendered slab (keep_render and kRender only)
 };
 
 /// Analyses one checked frame on `region` (phases::analysis_region of the run's first

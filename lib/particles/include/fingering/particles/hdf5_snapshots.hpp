@@ -38,20 +38,7 @@ namespace fingering::particles {
 
 inline constexpr int kHdf5FormatVersion = 1;
 
-/// The gas of a coupled run on its grid at the time of a snapshot: cell-centred values, cell
-/// (i, j, k) at flat index i + nx (j + ny k) (x fastest), the grid's corner at origin_m (lab
-/// frame: the grid moves with the vibrating container). An optional group of a snapshot, so
-/// files of DEM-only runs and older readers are unaffected (format version stays 1).
-struct GasFields {
-  std::array<int, 3> cells{0, 0, 0};
-  Eigen::Vector3d origin_m = Eigen::Vector3d::Zero();
-  Eigen::Vector3d spacing_m = Eigen::Vector3d::Zero();
-  std::vector<double> void_fraction;
-  std::vector<double> pressure_pa;
-  std::vector<Eigen::Vector3d> velocity_m_per_s;  ///< interstitial
-  std::size_t size() const { return void_fraction.size(); }
-  bool empty() const { return void_fraction.empty(); }
-};
+// GasFields (the `gas/` group of a snapshot) is declared in snapshot.hpp.
 
 struct Hdf5WriteOptions {
   /// gzip level 0..9 for the datasets (0: uncompressed); shuffle is on with compression.

@@ -29,11 +29,13 @@ namespace fingering::particles {
 
 /// One step: the snapshot and its contact sets (pair rows and wall rows may come as separate
 /// sets, as LIGGGHTS dumps them to separate files). matches[k] finds the particles of
-/// contacts[k]'s rows in the snapshot.
+/// contacts[k]'s rows in the snapshot. gas: the gas of a coupled run at this step (the HDF5
+/// snapshot's `gas/` group), empty when the file has none (text dumps, DEM-only runs).
 struct Frame {
   Snapshot snapshot;
   std::vector<Contacts> contacts;
   std::vector<ContactMatch> matches;
+  GasFields gas;
 };
 
 /// Checks a frame built in code: validate_snapshot() (skipped when `snapshot_checked`: every
