@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # README's main command: sets up a fresh machine, builds the release preset, and runs the main
 # analyses on data_samples/: theory, the image front end on the sample frames, the dump front end
-# on the LIGGGHTS sample, then the report. Outputs go to out/ (ignored by git).
+# on the LIGGGHTS sample and on the generator's own sample, then the report. Outputs go to out/ (ignored by git).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -31,5 +31,11 @@ echo "== dumps: data_samples/liggghts (a real LIGGGHTS run of a shaken layered b
   --heavy-type 2 --light-type 1 --lambda-c-mm 20 \
   --out out/dumps.h5 --summary out/dumps.json --force
 echo
-echo "== report: figures and a self-contained HTML report of both analyses"
-"$bin" report out/images.h5 out/dumps.h5 --out out/report --force
+echo "== dumps: data_samples/generated (the toolkit's own coupled generator, preset small: fingers grow)"
+# Modes with lambda < 20 mm are the fingers' harmonics (data_samples/generated/README.md).
+"$bin" dumps data_samples/generated/particles.h5 --heavy-type 2 --light-type 1 --max-k-per-mm 0.05 \
+  --out out/generated.h5 --summary out/generated.json --force --quiet
+/usr/bin/python3 -c 'import json; s=json.load(open("out/generated.json")); print("k_c %.4g 1/mm, n(k_c) %.3f +- %.3f 1/s, onset %.2f s, largest mode k %.4g 1/mm" % (s["k_c_per_mm"], s["growth_rate_per_s"], s["growth_rate_stderr_per_s"], s["onset_s"], s["dominant_k_per_mm"]))'
+echo
+echo "== report: figures and a self-contained HTML report of the three analyses"
+"$bin" report out/images.h5 out/dumps.h5 out/generated.h5 --out out/report --force

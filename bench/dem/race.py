@@ -41,6 +41,8 @@ layer_height_m = {layer}
 settle_time_s = {settle}
 [output]
 compression_level = 0
+[gas]
+enabled = false
 """
 
 

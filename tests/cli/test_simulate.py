@@ -38,6 +38,8 @@ layer_height_m = 0.003
 layer_height_m = 0.003
 [insertion]
 settle_time_s = 0.04
+[gas]
+enabled = false
 """
 
 
@@ -188,22 +190,20 @@ class Simulate(unittest.TestCase):
                      "gas.viscosity_pa_s = 1.8e-05  [Pa s]", "gas.outlet_pressure_pa = 120000.0  [Pa]",
                      "gas.coupling_interval_s = 5e-04  [s]"]:
             self.assertIn(line, p.stdout)
-        self.assertIn("gas.enabled = false", run("simulate", "--print-config").stdout)
+        # The small preset (the default) is coupled too: it grows fingers (docs/generator.md).
+        self.assertIn("gas.enabled = true", run("simulate", "--print-config").stdout)
 
     def test_initial_from_own_snapshot(self):
         out = os.path.join(self.tmp, "from_initial")
         run("simulate", "--initial", os.path.join(self.full, "particles.h5"), "--set", "duration_s=0.002",
-            "--set", "snapshot_interval_s=0.001", "--out", out, "--quiet")
+            "--set", "snapshot_interval_s=0.001", "--set", "gas.enabled=false", "--out", out, "--quiet")
         with h5py.File(os.path.join(out, "particles.h5"), "r") as f:
             self.assertEqual(len(f["snapshots"]), 3)
 
 
 # The tiny bed in a 10 x 5 mm column of 5 mm gas cells (2 x 1 x 8), fluidised.
-GAS = TINY.replace("width_m = 0.012", "width_m = 0.01") + """
-[gas]
-enabled = true
-inlet_velocity_m_per_s = 1.1
-"""
+GAS = TINY.replace("width_m = 0.012", "width_m = 0.01").replace(
+    "enabled = false", "enabled = true\ninlet_velocity_m_per_s = 1.1")
 
 
 class SimulateGas(unittest.TestCase):
@@ -286,6 +286,8 @@ layer_height_m = 0.01
 layer_height_m = 0.01
 [insertion]
 settle_time_s = 0.1
+[gas]
+enabled = false
 """
 
 

@@ -34,6 +34,8 @@ layer_height_m = 0.002
 layer_height_m = 0.002
 [insertion]
 settle_time_s = 0.02
+[gas]
+enabled = false
 """
 
 
@@ -76,7 +78,8 @@ class InitialSnapshot(unittest.TestCase):
         for flag, k in (("-1", 2), ("1", 1)):
             out = os.path.join(self.tmp, f"from_{k}")
             run("simulate", "--initial", self.h5, "--initial-snapshot", flag, "--set", "duration_s=0.001",
-                "--set", "snapshot_interval_s=0.001", "--out", out, "--quiet")
+                "--set", "snapshot_interval_s=0.001", "--set", "gas.enabled=false", "--out", out,
+                "--quiet")
             ids, pos, vel = self.start_of(out)
             np.testing.assert_array_equal(ids, want[k][0])
             np.testing.assert_array_equal(pos, want[k][1])
@@ -100,7 +103,8 @@ class InitialSnapshot(unittest.TestCase):
                     out.write(f"{i} {t} {p[0]:.9g} {p[1]:.9g} {p[2] + lift:.9g} {r:.9g} 2500\n")
         out = os.path.join(self.tmp, "from_dump")
         run("simulate", "--initial", dump, "--initial-snapshot", "-1", "--set", "duration_s=0.001",
-            "--set", "snapshot_interval_s=0.001", "--out", out, "--quiet")
+            "--set", "snapshot_interval_s=0.001", "--set", "gas.enabled=false", "--set", "dt_s=1e-5",
+            "--out", out, "--quiet")
         got_ids, got_pos, _ = self.start_of(out)
         np.testing.assert_array_equal(got_ids, ids)
         np.testing.assert_allclose(got_pos[:, 2], pos[:, 2] + 0.001, atol=1e-8)

@@ -41,6 +41,8 @@ layer_height_m = 0.006
 layer_height_m = 0.006
 [insertion]
 settle_time_s = 0.15
+[gas]
+enabled = false
 """
 
 

@@ -69,7 +69,9 @@ struct Config {
   std::set<std::string> explicitly_set;
 };
 
-/// Presets: "small" (reduced bed, minutes on 2 cores) and "paper" (Section 2B).
+/// Presets: "small" (a coupled 100 x 5 mm bed that grows fingers in ~4 CPU-minutes; its values
+/// are set in preset_config, not in the struct's defaults, which stay a DEM-only test bed) and
+/// "paper" (Section 2B).
 Config preset_config(const std::string& name, const std::string& what = "preset");
 const std::vector<std::string>& preset_names();
 
