@@ -47,9 +47,8 @@ struct SnapshotOptions {
 /// instead). Empty when the frame had no gas.
 struct GasVoidMap {
   int nx = 0, nz = 0;
-  double x0_m = 0,
-         z0_m =
-             0;  ///< the grid's corner in the snapshot's coordinates (z moves with the container)
+  /// The grid's corner in the snapshot's coordinates (z moves with the container).
+  double x0_m = 0, z0_m = 0;
   double dx_m = 0, dz_m = 0;          ///< cell size
   std::vector<double> void_fraction;  ///< [z, x], x fastest, mean over the ny cells of a column
   bool empty() const { return void_fraction.empty(); }
