@@ -8,13 +8,10 @@
 //
 // Steps: 1. flags -> options (SI); 2. the snapshot source (lib/particles) and the analysis
 // (lib/dumps); 3. results.h5 and summary.json (lib/results); 4. a short account on stdout.
-#include <algorithm>
-#include <cmath>
-#include <cstdio>
 #include <filesystem>
-#include <map>
 
 #include "analysis_flags.hpp"
+#include "choice_flags.hpp"
 #include "commands.hpp"
 #include "dumps_print.hpp"
 #include "fingering/core/checks.hpp"
@@ -24,28 +21,32 @@
 #include "fingering/dumps/dumps.hpp"
 #include "fingering/particles/format.hpp"
 #include "fingering/particles/snapshot_source.hpp"
+#include "fingering/phases/phases.hpp"
 #include "fingering/results/dumps_io.hpp"
 
 namespace fingering::app {
 namespace {
 
+// The choice flags' words, for CLI11 and for the provenance (choice_flags.hpp).
+const Choices<dumps::InterfaceMethod> kInterfaceNames{
+    {"render", dumps::InterfaceMethod::kRender}, {"particles", dumps::InterfaceMethod::kParticles}};
+const Choices<coarsegrain::KernelType> kKernelNames{
+    {"heaviside", coarsegrain::KernelType::kHeaviside},
+    {"gaussian", coarsegrain::KernelType::kGaussian},
+    {"lucy", coarsegrain::KernelType::kLucy}};
+
 struct DumpsFlags {
   std::vector<std::filesystem::path> inputs;
   std::string format = "auto";
+  particles::SnapshotSourceOptions src;  // the contact files and layouts bound directly
   double dt = 0;
-  std::vector<std::filesystem::path> contacts, wall_contacts;
-  std::string contact_layout, wall_contact_layout;
-  std::vector<int> heavy_types, light_types;
-  double radius_threshold_mm = 0, density_threshold = 0;
-  dumps::InterfaceMethod interface = dumps::InterfaceMethod::kRender;
+  dumps::Options o;  // the unitless flags bound directly; lengths in mm converted below
+  double radius_threshold_mm = 0;
   double render_px_per_mm = 4;
-  int wall_px = 10;
   double column_mm = 2, bin_mm = 1;
-  coarsegrain::KernelType cg_kernel = coarsegrain::KernelType::kHeaviside;
   double cg_width_mm = 2, cg_dz_mm = 1, cg_cell_mm = 4;
-  bool cg_average = false;
   unsigned threads = 0;
-  double mu_s = 0.38, lambda_c_mm = 0, yc = 15.7, yc_error = 1.98;
+  double lambda_c_mm = 0;
   bool dt_given = false, radius_given = false, density_given = false;
   AnalysisFlags analysis;
   OutputFlags output;
@@ -65,19 +66,16 @@ void check_ranges(const DumpsFlags& f) {
                      "mm");
   }
   if (f.density_given) {
-    require_in_range(f.density_threshold,
+    require_in_range(f.o.snapshot.rule.density_threshold_kg_m3,
                      Range::above(0, 1e5),
                      "--density-threshold",
                      "a particle density",
                      "kg/m^3");
   }
-  for (int t : f.heavy_types)
-    require_count_in_range(t, 1, 1000000000, "--heavy-type", "LIGGGHTS types start at 1");
-  for (int t : f.light_types)
-    require_count_in_range(t, 1, 1000000000, "--light-type", "LIGGGHTS types start at 1");
   require_in_range(
       f.render_px_per_mm, 0.01, 1e3, "--render-px-per-mm", "rendering resolution", "px/mm");
-  require_count_in_range(f.wall_px, 0, 10000, "--wall-px", "rendered columns at each wall");
+  require_count_in_range(
+      f.o.snapshot.wall_px, 0, 10000, "--wall-px", "rendered columns at each wall");
   require_in_range(
       f.column_mm, 1e-3, 1e4, "--column-mm", "a column of the particle interface", "mm");
   require_in_range(f.bin_mm, 1e-3, 1e4, "--bin-mm", "a bin of the particle interface", "mm");
@@ -85,97 +83,77 @@ void check_ranges(const DumpsFlags& f) {
   require_in_range(f.cg_dz_mm, 1e-3, 1e3, "--cg-dz-mm", "the profile spacing", "mm");
   require_in_range(f.cg_cell_mm, 1e-3, 1e3, "--cg-cell-mm", "the map cell size", "mm");
   require_count_in_range(f.threads, 0, 1024, "--threads", "0 = one per core");
-  require_in_range(f.mu_s, Range::above(0, 10), "--mu-s", "a friction coefficient");
+  require_in_range(f.o.yield.mu_s, Range::above(0, 10), "--mu-s", "a friction coefficient");
   if (f.lambda_c_mm != 0) {
     require_in_range(f.lambda_c_mm, 1e-3, 1e6, "--lambda-c-mm", "0 = from the spectra", "mm");
   }
-  require_in_range(f.yc, Range::above(0, 1e9), "--yc", "a yield parameter");
-  require_in_range(f.yc_error, 0, 1e9, "--yc-error", "the uncertainty of Y_c");
+  require_in_range(f.o.yield.Y_c, Range::above(0, 1e9), "--yc", "a yield parameter");
+  require_in_range(f.o.yield.Y_c_error, 0, 1e9, "--yc-error", "the uncertainty of Y_c");
 }
 
 dumps::Options dumps_options(const DumpsFlags& f) {
   check_ranges(f);
-  dumps::Options o;
+  dumps::Options o = f.o;
   o.analysis = analysis_options(f.analysis);
   auto& so = o.snapshot;
-  so.rule.heavy_types = f.heavy_types;
-  so.rule.light_types = f.light_types;
   so.rule.radius_threshold_m = units::mm_to_m(f.radius_threshold_mm);
-  so.rule.density_threshold_kg_m3 = f.density_threshold;
   so.rule.names = {"--heavy-type", "--light-type", "--radius-threshold-mm", "--density-threshold"};
-  if (so.rule.heavy_types.empty() && so.rule.light_types.empty() &&
-      so.rule.radius_threshold_m <= 0 && so.rule.density_threshold_kg_m3 <= 0) {
-    throw InputError(
-        "--heavy-type/--light-type: required (or --radius-threshold-mm or "
-        "--density-threshold) to tell heavy from light particles");
-  }
-  so.interface = f.interface;
+  phases::validate(so.rule);
   so.render_px_per_m = units::per_mm_to_per_m(f.render_px_per_mm);
   so.render_px_per_m_name = "--render-px-per-mm";
-  so.wall_px = f.wall_px;
   so.column_m = units::mm_to_m(f.column_mm);
   so.bin_m = units::mm_to_m(f.bin_mm);
-  so.kernel = f.cg_kernel;
   so.cg_width_m = units::mm_to_m(f.cg_width_mm);
   so.cg_dz_m = units::mm_to_m(f.cg_dz_mm);
   so.cg_cell_m = units::mm_to_m(f.cg_cell_mm);
   so.threads = static_cast<int>(resolve_threads(f.threads));
   so.keep_render = true;
-  o.yield.mu_s = f.mu_s;
-  o.yield.Y_c = f.yc;
-  o.yield.Y_c_error = f.yc_error;
   o.lambda_c_m = units::mm_to_m(f.lambda_c_mm);
-  o.time_average = f.cg_average;
   return o;
 }
 
 particles::SnapshotSourceOptions source_options(const DumpsFlags& f) {
-  particles::SnapshotSourceOptions o;
+  particles::SnapshotSourceOptions o = f.src;
   if (f.format != "auto") o.format = particles::parse_particle_format(f.format, "--format");
   o.timestep_s = f.dt;
-  o.contact_files = f.contacts;
-  o.wall_contact_files = f.wall_contacts;
-  o.contact_layout = f.contact_layout;
-  o.wall_contact_layout = f.wall_contact_layout;
   o.names = {.contacts = "--contacts", .wall_contacts = "--wall-contacts"};
   return o;
 }
 
 nlohmann::json parameters(const DumpsFlags& f) {
   nlohmann::json p = to_json(f.analysis);
-  p.update(
-      {{"dt_s", f.dt},
-       {"format", f.format},
-       {"heavy_types", f.heavy_types},
-       {"light_types", f.light_types},
-       {"radius_threshold_mm", f.radius_threshold_mm},
-       {"density_threshold_kg_m3", f.density_threshold},
-       {"interface", f.interface == dumps::InterfaceMethod::kParticles ? "particles" : "render"},
-       {"render_px_per_mm", f.render_px_per_mm},
-       {"wall_px", f.wall_px},
-       {"cg_kernel", std::string(coarsegrain::to_string(f.cg_kernel))},
-       {"cg_width_mm", f.cg_width_mm},
-       {"cg_dz_mm", f.cg_dz_mm},
-       {"cg_cell_mm", f.cg_cell_mm},
-       {"cg_average", f.cg_average},
-       {"mu_s", f.mu_s},
-       {"Y_c", f.yc},
-       {"Y_c_error", f.yc_error}});
+  p.update({{"dt_s", f.dt},
+            {"format", f.format},
+            {"heavy_types", f.o.snapshot.rule.heavy_types},
+            {"light_types", f.o.snapshot.rule.light_types},
+            {"radius_threshold_mm", f.radius_threshold_mm},
+            {"density_threshold_kg_m3", f.o.snapshot.rule.density_threshold_kg_m3},
+            {"interface", name_of(kInterfaceNames, f.o.snapshot.interface)},
+            {"render_px_per_mm", f.render_px_per_mm},
+            {"wall_px", f.o.snapshot.wall_px},
+            {"cg_kernel", name_of(kKernelNames, f.o.snapshot.kernel)},
+            {"cg_width_mm", f.cg_width_mm},
+            {"cg_dz_mm", f.cg_dz_mm},
+            {"cg_cell_mm", f.cg_cell_mm},
+            {"cg_average", f.o.time_average},
+            {"mu_s", f.o.yield.mu_s},
+            {"Y_c", f.o.yield.Y_c},
+            {"Y_c_error", f.o.yield.Y_c_error}});
   return p;
 }
 
 int run_dumps(const DumpsFlags& f) {
   // 1. Flags and outputs first: nothing is read before they are known to be right.
   std::vector<std::filesystem::path> inputs = f.inputs;
-  inputs.insert(inputs.end(), f.contacts.begin(), f.contacts.end());
-  inputs.insert(inputs.end(), f.wall_contacts.begin(), f.wall_contacts.end());
+  inputs.insert(inputs.end(), f.src.contact_files.begin(), f.src.contact_files.end());
+  inputs.insert(inputs.end(), f.src.wall_contact_files.begin(), f.src.wall_contact_files.end());
   check_outputs(f.output, inputs);
   const dumps::Options options = dumps_options(f);
   // 2. The analysis, streaming the snapshots.
   const auto source = particles::open_snapshots(f.inputs, source_options(f));
   Progress progress("snapshots", 0, Progress::terminal_enabled(f.output.quiet));
   const dumps::Analysis a = dumps::analyse(*source, options, &progress);
-  warn_dumps(a, f.contacts.empty() ? f.wall_contacts : f.contacts);
+  warn_dumps(a, f.src.contact_files.empty() ? f.src.wall_contact_files : f.src.contact_files);
   // 3. Outputs.
   results::Provenance prov;
   prov.kind = "dumps";
@@ -204,66 +182,62 @@ void register_dumps(CLI::App& app, Runner& run, const std::vector<std::string>& 
       ->check(CLI::IsMember({"auto", "custom", "dump_custom", "hdf5"}))
       ->capture_default_str();
   cmd->add_option("--dt", f->dt, "DEM time step, s: time = step * dt (unless a time column)");
-  cmd->add_option("--contacts", f->contacts, "dump local files of compute pair/gran/local")
+  cmd->add_option("--contacts", f->src.contact_files, "dump local files of compute pair/gran/local")
       ->check(CLI::ExistingFile);
   cmd->add_option("--contact-layout",
-                  f->contact_layout,
+                  f->src.contact_layout,
                   "keywords given to compute pair/gran/local, e.g. \"pos id force\" (empty: "
                   "the compute's defaults)");
-  cmd->add_option(
-         "--wall-contacts", f->wall_contacts, "dump local files of compute wall/gran/local")
+  cmd->add_option("--wall-contacts",
+                  f->src.wall_contact_files,
+                  "dump local files of compute wall/gran/local")
       ->check(CLI::ExistingFile);
   cmd->add_option("--wall-contact-layout",
-                  f->wall_contact_layout,
+                  f->src.wall_contact_layout,
                   "keywords given to compute wall/gran/local (empty: defaults)");
-  cmd->add_option("--heavy-type", f->heavy_types, "particle types of the heavy phase");
-  cmd->add_option("--light-type", f->light_types, "particle types of the light phase");
+  cmd->add_option(
+      "--heavy-type", f->o.snapshot.rule.heavy_types, "particle types of the heavy phase");
+  cmd->add_option(
+      "--light-type", f->o.snapshot.rule.light_types, "particle types of the light phase");
   cmd->add_option(
       "--radius-threshold-mm", f->radius_threshold_mm, "or: heavy if radius below this, mm");
-  cmd->add_option(
-      "--density-threshold", f->density_threshold, "or: heavy if density above this, kg/m^3");
-  cmd->add_option("--interface",
-                  f->interface,
-                  "render (slab rendered to an image, then the image rules) or particles "
-                  "(heavy fraction crossing 0.5 per column)")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, dumps::InterfaceMethod>{
-              {"render", dumps::InterfaceMethod::kRender},
-              {"particles", dumps::InterfaceMethod::kParticles}},
-          CLI::ignore_case))
-      ->default_str("render");
+  cmd->add_option("--density-threshold",
+                  f->o.snapshot.rule.density_threshold_kg_m3,
+                  "or: heavy if density above this, kg/m^3");
+  add_choice(*cmd,
+             "--interface",
+             f->o.snapshot.interface,
+             kInterfaceNames,
+             "render (slab rendered to an image, then the image rules) or particles (heavy "
+             "fraction crossing 0.5 per column)");
   cmd->add_option("--render-px-per-mm", f->render_px_per_mm, "rendering resolution")
       ->capture_default_str();
-  cmd->add_option("--wall-px", f->wall_px, "rendered columns disregarded at each side wall")
+  cmd->add_option(
+         "--wall-px", f->o.snapshot.wall_px, "rendered columns disregarded at each side wall")
       ->capture_default_str();
   cmd->add_option("--column-mm", f->column_mm, "column width of --interface particles, mm")
       ->capture_default_str();
   cmd->add_option("--bin-mm", f->bin_mm, "bin height of --interface particles, mm")
       ->capture_default_str();
-  cmd->add_option("--cg-kernel", f->cg_kernel, "heaviside, gaussian or lucy")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, coarsegrain::KernelType>{
-              {"heaviside", coarsegrain::KernelType::kHeaviside},
-              {"gaussian", coarsegrain::KernelType::kGaussian},
-              {"lucy", coarsegrain::KernelType::kLucy}},
-          CLI::ignore_case))
-      ->default_str("heaviside");
+  add_choice(
+      *cmd, "--cg-kernel", f->o.snapshot.kernel, kKernelNames, "heaviside, gaussian or lucy");
   cmd->add_option("--cg-width-mm", f->cg_width_mm, "coarse-graining width w, mm")
       ->capture_default_str();
   cmd->add_option("--cg-dz-mm", f->cg_dz_mm, "spacing of the z profile, mm")->capture_default_str();
   cmd->add_option("--cg-cell-mm", f->cg_cell_mm, "cell size of the x-z map, mm")
       ->capture_default_str();
   cmd->add_flag("--cg-average",
-                f->cg_average,
+                f->o.time_average,
                 "also store the time average of the fields over all snapshots");
   cmd->add_option("--threads", f->threads, "coarse-graining threads (0 = all cores)");
-  cmd->add_option("--mu-s", f->mu_s, "static bulk friction mu_s for tau_y = mu_s P (Eq. 17)")
+  cmd->add_option(
+         "--mu-s", f->o.yield.mu_s, "static bulk friction mu_s for tau_y = mu_s P (Eq. 17)")
       ->capture_default_str();
   cmd->add_option("--lambda-c-mm",
                   f->lambda_c_mm,
                   "characteristic wavelength for Y, mm (default: from the spectra)");
-  cmd->add_option("--yc", f->yc, "critical yield parameter Y_c")->capture_default_str();
-  cmd->add_option("--yc-error", f->yc_error, "uncertainty of Y_c")->capture_default_str();
+  cmd->add_option("--yc", f->o.yield.Y_c, "critical yield parameter Y_c")->capture_default_str();
+  cmd->add_option("--yc-error", f->o.yield.Y_c_error, "uncertainty of Y_c")->capture_default_str();
   add_analysis_flags(*cmd, f->analysis);
   add_output_flags(*cmd, f->output);
   cmd->callback([f, &run, argv, cmd] {

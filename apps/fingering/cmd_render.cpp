@@ -23,6 +23,7 @@
 #include "fingering/particles/format.hpp"
 #include "fingering/particles/snapshot_source.hpp"
 #include "fingering/phases/frames.hpp"
+#include "fingering/phases/phases.hpp"
 
 namespace fingering::app {
 namespace {
@@ -56,10 +57,6 @@ phases::FrameRenderOptions render_options(const RenderFlags& f) {
                      "--density-threshold",
                      "a particle density",
                      "kg/m^3");
-  for (int t : f.heavy_types)
-    require_count_in_range(t, 1, 1000000000, "--heavy-type", "LIGGGHTS types start at 1");
-  for (int t : f.light_types)
-    require_count_in_range(t, 1, 1000000000, "--light-type", "LIGGGHTS types start at 1");
   require_in_range(f.px_per_mm, 0.01, 1e3, "--px-per-mm", "frame resolution", "px/mm");
   require_in_range(
       f.slab_depth_mm, 0, 1e4, "--slab-depth-mm", "0 = the whole depth of the bed", "mm");
@@ -69,12 +66,7 @@ phases::FrameRenderOptions render_options(const RenderFlags& f) {
   o.rule.radius_threshold_m = units::mm_to_m(f.radius_threshold_mm);
   o.rule.density_threshold_kg_m3 = f.density_threshold;
   o.rule.names = {"--heavy-type", "--light-type", "--radius-threshold-mm", "--density-threshold"};
-  if (o.rule.heavy_types.empty() && o.rule.light_types.empty() && o.rule.radius_threshold_m <= 0 &&
-      o.rule.density_threshold_kg_m3 <= 0) {
-    throw InputError(
-        "--heavy-type/--light-type: required (or --radius-threshold-mm or "
-        "--density-threshold) to tell heavy from light particles");
-  }
+  phases::validate(o.rule);
   o.px_per_m = units::per_mm_to_per_m(f.px_per_mm);
   o.slab_depth_m = units::mm_to_m(f.slab_depth_mm);
   o.force = f.force;

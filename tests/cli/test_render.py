@@ -155,6 +155,8 @@ layer_height_m = 0.012
 layer_height_m = 0.012
 [insertion]
 settle_time_s = 0.02
+[gas]
+enabled = false  # the small preset has it on; 12 mm is no whole number of 5 mm cells
 """
 
 

@@ -36,6 +36,8 @@ layer_height_m = 0.003
 layer_height_m = 0.003
 [insertion]
 settle_time_s = 0.01
+[gas]
+enabled = false  # the small preset has it on; 12 mm is no whole number of 5 mm cells
 """
 
 

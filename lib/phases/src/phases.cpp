@@ -22,15 +22,30 @@ std::string num(double v) {
 
 }  // namespace
 
-std::vector<std::uint8_t> classify(const particles::Snapshot& s, const PhaseRule& rule) {
+void validate(const PhaseRule& rule) {
   const bool by_type = !rule.heavy_types.empty() || !rule.light_types.empty();
   const bool by_radius = rule.radius_threshold_m > 0;
   const bool by_density = rule.density_threshold_kg_m3 > 0;
   const auto& n = rule.names;
+  if (by_type + by_radius + by_density == 0) {
+    throw InputError(n.heavy_types + "/" + n.light_types + ": required (or " + n.radius_threshold +
+                     " or " + n.density_threshold + ") to tell heavy from light particles");
+  }
   if (by_type + by_radius + by_density != 1) {
     throw InputError("phases: give exactly one of " + n.heavy_types + "/" + n.light_types + ", " +
                      n.radius_threshold + " or " + n.density_threshold);
   }
+  for (int t : rule.heavy_types)
+    require_count_in_range(t, 1, 1000000000, n.heavy_types, "LIGGGHTS types start at 1");
+  for (int t : rule.light_types)
+    require_count_in_range(t, 1, 1000000000, n.light_types, "LIGGGHTS types start at 1");
+}
+
+std::vector<std::uint8_t> classify(const particles::Snapshot& s, const PhaseRule& rule) {
+  validate(rule);
+  const bool by_type = !rule.heavy_types.empty() || !rule.light_types.empty();
+  const bool by_radius = rule.radius_threshold_m > 0;
+  const auto& n = rule.names;
   std::vector<std::uint8_t> heavy(s.size());
   if (by_type) {
     if (!s.has_type()) {

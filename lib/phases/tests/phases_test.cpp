@@ -71,9 +71,9 @@ TEST(Phases, ClassifyByTypeRadiusAndDensity) {
   EXPECT_INPUT_ERROR(classify(s, {.heavy_types = {2}, .light_types = {}}),
                      "constructed:1: particle id 1 has type 1, in neither heavy types nor light "
                      "types");
-  EXPECT_INPUT_ERROR(
-      classify(s, {}),
-      "phases: give exactly one of heavy types/light types, radius threshold or density threshold");
+  EXPECT_INPUT_ERROR(classify(s, {}),
+                     "heavy types/light types: required (or radius threshold or density "
+                     "threshold) to tell heavy from light particles");
   EXPECT_INPUT_ERROR(
       classify(s, {.heavy_types = {2}, .light_types = {1}, .radius_threshold_m = 1}),
       "phases: give exactly one of heavy types/light types, radius threshold or density threshold");

@@ -31,7 +31,13 @@ struct PhaseRule {
   } names{};
 };
 
-/// Throws InputError when the rule is ambiguous (none or several criteria), when a particle's
+/// Throws InputError when the rule has no criterion ("<heavy>/<light>: required (or <radius> or
+/// <density>) to tell heavy from light particles") or several, or a type below 1 (LIGGGHTS
+/// types start at 1), with the rule's names; callers
+/// check it before reading any snapshot, classify() again.
+void validate(const PhaseRule& rule);
+
+/// Throws InputError when the rule is ambiguous (validate()), when a particle's
 /// type is in neither list ("<source>: particle id 17 has type 3, in neither heavy types nor
 /// light types", with the rule's names), or when the snapshot lacks the column the rule needs.
 /// Returns 1 for heavy, 0 for light, per particle.
