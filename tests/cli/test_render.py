@@ -186,6 +186,38 @@ class RenderOfAGeneratedRun(unittest.TestCase):
             shutil.rmtree(tmp, ignore_errors=True)
 
 
+class GeneratedSampleWithFingers(unittest.TestCase):
+    """The toolkit's own coupled run with fingers (data_samples/generated): dumps on the
+    particles and images on the camera's view of the front grains give the same k_c and rates
+    within their errors (docs/generator.md, "images vs dumps")."""
+
+    def test_front_view_agrees_with_dumps(self):
+        src = os.path.join(os.environ["FINGERING_SOURCE_DIR"], "data_samples", "generated",
+                           "particles.h5")
+        tmp = tempfile.mkdtemp(prefix="fingering_render_gen_")
+        try:
+            j = lambda name: os.path.join(tmp, name)  # noqa: E731
+            run("dumps", src, "--heavy-type", 2, "--light-type", 1, *ANALYSIS, "--out", j("d.h5"),
+                "--summary", j("d.json"), "--quiet")
+            run("render", src, "--heavy-type", 2, "--light-type", 1, "--px-per-mm", 4,
+                "--slab-depth-mm", 1.7, "--out", j("frames"), "--quiet")
+            run("images", j("frames"), "--px-per-mm", 4, "--timestamps", j("frames/times.csv"),
+                *ANALYSIS, "--out", j("i.h5"), "--summary", j("i.json"), "--quiet")
+            d, i = summary(j("d.json")), summary(j("i.json"))
+            self.assertIsNotNone(d["k_c_per_mm"], "fingers grow in the sample")
+            self.assertEqual(d["k_c_per_mm"], i["k_c_per_mm"])
+            by_k = lambda s: {m["k_per_mm"]: m for m in s["modes"]}  # noqa: E731
+            dm, im = by_k(d), by_k(i)
+            for k in (d["k_c_per_mm"], d["dominant_k_per_mm"]):
+                self.assertIn(k, im, f"mode k = {k} grew in dumps but not in images")
+                a, b = dm[k], im[k]
+                se = math.hypot(a["growth_rate_stderr_per_s"], b["growth_rate_stderr_per_s"])
+                self.assertLessEqual(abs(a["growth_rate_per_s"] - b["growth_rate_per_s"]), 2 * se,
+                                     (k, a, b))
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
 class RenderBadInput(unittest.TestCase):
     def setUp(self):
         self.tmp = tempfile.mkdtemp(prefix="fingering_render_bad_")
