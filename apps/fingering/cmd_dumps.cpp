@@ -19,10 +19,9 @@
 #include "fingering/core/progress.hpp"
 #include "fingering/core/units.hpp"
 #include "fingering/dumps/dumps.hpp"
-#include "fingering/particles/format.hpp"
 #include "fingering/particles/snapshot_source.hpp"
-#include "fingering/phases/phases.hpp"
 #include "fingering/results/dumps_io.hpp"
+#include "particle_flags.hpp"
 
 namespace fingering::app {
 namespace {
@@ -36,18 +35,14 @@ const Choices<coarsegrain::KernelType> kKernelNames{
     {"lucy", coarsegrain::KernelType::kLucy}};
 
 struct DumpsFlags {
-  std::vector<std::filesystem::path> inputs;
-  std::string format = "auto";
+  ParticleFlags particles;               // inputs, format, dt, the heavy/light rule
   particles::SnapshotSourceOptions src;  // the contact files and layouts bound directly
-  double dt = 0;
   dumps::Options o;  // the unitless flags bound directly; lengths in mm converted below
-  double radius_threshold_mm = 0;
   double render_px_per_mm = 4;
   double column_mm = 2, bin_mm = 1;
   double cg_width_mm = 2, cg_dz_mm = 1, cg_cell_mm = 4;
   unsigned threads = 0;
   double lambda_c_mm = 0;
-  bool dt_given = false, radius_given = false, density_given = false;
   AnalysisFlags analysis;
   OutputFlags output;
   std::vector<std::string> argv;
@@ -56,22 +51,6 @@ struct DumpsFlags {
 // Bounds with their reasons (docs/reliability.md); flags whose 0 means "not given" are checked
 // only when given.
 void check_ranges(const DumpsFlags& f) {
-  if (f.dt_given)
-    require_in_range(f.dt, Range::above(0, 1), "--dt", "DEM time steps are 1e-7 to 1e-3 s", "s");
-  if (f.radius_given) {
-    require_in_range(f.radius_threshold_mm,
-                     Range::above(0, 1e3),
-                     "--radius-threshold-mm",
-                     "a particle radius",
-                     "mm");
-  }
-  if (f.density_given) {
-    require_in_range(f.o.snapshot.rule.density_threshold_kg_m3,
-                     Range::above(0, 1e5),
-                     "--density-threshold",
-                     "a particle density",
-                     "kg/m^3");
-  }
   require_in_range(
       f.render_px_per_mm, 0.01, 1e3, "--render-px-per-mm", "rendering resolution", "px/mm");
   require_count_in_range(
@@ -96,9 +75,7 @@ dumps::Options dumps_options(const DumpsFlags& f) {
   dumps::Options o = f.o;
   o.analysis = analysis_options(f.analysis);
   auto& so = o.snapshot;
-  so.rule.radius_threshold_m = units::mm_to_m(f.radius_threshold_mm);
-  so.rule.names = {"--heavy-type", "--light-type", "--radius-threshold-mm", "--density-threshold"};
-  phases::validate(so.rule);
+  so.rule = phase_rule(f.particles);
   so.render_px_per_m = units::per_mm_to_per_m(f.render_px_per_mm);
   so.render_px_per_m_name = "--render-px-per-mm";
   so.column_m = units::mm_to_m(f.column_mm);
@@ -113,22 +90,19 @@ dumps::Options dumps_options(const DumpsFlags& f) {
 }
 
 particles::SnapshotSourceOptions source_options(const DumpsFlags& f) {
-  particles::SnapshotSourceOptions o = f.src;
-  if (f.format != "auto") o.format = particles::parse_particle_format(f.format, "--format");
-  o.timestep_s = f.dt;
+  particles::SnapshotSourceOptions o = app::source_options(f.particles);
+  o.contact_files = f.src.contact_files;
+  o.wall_contact_files = f.src.wall_contact_files;
+  o.contact_layout = f.src.contact_layout;
+  o.wall_contact_layout = f.src.wall_contact_layout;
   o.names = {.contacts = "--contacts", .wall_contacts = "--wall-contacts"};
   return o;
 }
 
 nlohmann::json parameters(const DumpsFlags& f) {
   nlohmann::json p = to_json(f.analysis);
-  p.update({{"dt_s", f.dt},
-            {"format", f.format},
-            {"heavy_types", f.o.snapshot.rule.heavy_types},
-            {"light_types", f.o.snapshot.rule.light_types},
-            {"radius_threshold_mm", f.radius_threshold_mm},
-            {"density_threshold_kg_m3", f.o.snapshot.rule.density_threshold_kg_m3},
-            {"interface", name_of(kInterfaceNames, f.o.snapshot.interface)},
+  p.update(to_json(f.particles));
+  p.update({{"interface", name_of(kInterfaceNames, f.o.snapshot.interface)},
             {"render_px_per_mm", f.render_px_per_mm},
             {"wall_px", f.o.snapshot.wall_px},
             {"cg_kernel", name_of(kKernelNames, f.o.snapshot.kernel)},
@@ -144,13 +118,13 @@ nlohmann::json parameters(const DumpsFlags& f) {
 
 int run_dumps(const DumpsFlags& f) {
   // 1. Flags and outputs first: nothing is read before they are known to be right.
-  std::vector<std::filesystem::path> inputs = f.inputs;
+  std::vector<std::filesystem::path> inputs = f.particles.inputs;
   inputs.insert(inputs.end(), f.src.contact_files.begin(), f.src.contact_files.end());
   inputs.insert(inputs.end(), f.src.wall_contact_files.begin(), f.src.wall_contact_files.end());
   check_outputs(f.output, inputs);
   const dumps::Options options = dumps_options(f);
   // 2. The analysis, streaming the snapshots.
-  const auto source = particles::open_snapshots(f.inputs, source_options(f));
+  const auto source = particles::open_snapshots(f.particles.inputs, source_options(f));
   Progress progress("snapshots", 0, Progress::terminal_enabled(f.output.quiet));
   const dumps::Analysis a = dumps::analyse(*source, options, &progress);
   warn_dumps(a, f.src.contact_files.empty() ? f.src.wall_contact_files : f.src.contact_files);
@@ -172,16 +146,9 @@ void register_dumps(CLI::App& app, Runner& run, const std::vector<std::string>& 
   auto f = std::make_shared<DumpsFlags>();
   CLI::App* cmd = app.add_subcommand(
       "dumps", "particle dumps -> interface, growth, coarse-grained fields, pressure, Y(t)");
-  cmd->add_option("inputs",
-                  f->inputs,
-                  "LIGGGHTS/LAMMPS dump custom text files or fingering HDF5 snapshot files")
-      ->required()
-      ->check(CLI::ExistingFile);
-  cmd->add_option(
-         "--format", f->format, "auto, custom (LIGGGHTS dump custom; also dump_custom) or hdf5")
-      ->check(CLI::IsMember({"auto", "custom", "dump_custom", "hdf5"}))
-      ->capture_default_str();
-  cmd->add_option("--dt", f->dt, "DEM time step, s: time = step * dt (unless a time column)");
+  add_particle_flags(*cmd,
+                     f->particles,
+                     "LIGGGHTS/LAMMPS dump custom text files or fingering HDF5 snapshot files");
   cmd->add_option("--contacts", f->src.contact_files, "dump local files of compute pair/gran/local")
       ->check(CLI::ExistingFile);
   cmd->add_option("--contact-layout",
@@ -195,15 +162,6 @@ void register_dumps(CLI::App& app, Runner& run, const std::vector<std::string>& 
   cmd->add_option("--wall-contact-layout",
                   f->src.wall_contact_layout,
                   "keywords given to compute wall/gran/local (empty: defaults)");
-  cmd->add_option(
-      "--heavy-type", f->o.snapshot.rule.heavy_types, "particle types of the heavy phase");
-  cmd->add_option(
-      "--light-type", f->o.snapshot.rule.light_types, "particle types of the light phase");
-  cmd->add_option(
-      "--radius-threshold-mm", f->radius_threshold_mm, "or: heavy if radius below this, mm");
-  cmd->add_option("--density-threshold",
-                  f->o.snapshot.rule.density_threshold_kg_m3,
-                  "or: heavy if density above this, kg/m^3");
   add_choice(*cmd,
              "--interface",
              f->o.snapshot.interface,
@@ -242,9 +200,7 @@ void register_dumps(CLI::App& app, Runner& run, const std::vector<std::string>& 
   add_output_flags(*cmd, f->output);
   cmd->callback([f, &run, argv, cmd] {
     f->argv = argv;
-    f->dt_given = cmd->count("--dt") > 0;
-    f->radius_given = cmd->count("--radius-threshold-mm") > 0;
-    f->density_given = cmd->count("--density-threshold") > 0;
+    note_given(*cmd, f->particles);
     run = [f] { return run_dumps(*f); };
   });
 }

@@ -20,53 +20,28 @@
 #include "fingering/core/error.hpp"
 #include "fingering/core/progress.hpp"
 #include "fingering/core/units.hpp"
-#include "fingering/particles/format.hpp"
 #include "fingering/particles/snapshot_source.hpp"
 #include "fingering/phases/frames.hpp"
-#include "fingering/phases/phases.hpp"
+#include "particle_flags.hpp"
 
 namespace fingering::app {
 namespace {
 
 struct RenderFlags {
-  std::vector<std::filesystem::path> inputs;
-  std::string format = "auto";
-  double dt = 0;
-  std::vector<int> heavy_types, light_types;
-  double radius_threshold_mm = 0, density_threshold = 0;
+  ParticleFlags particles;  // inputs, format, dt, the heavy/light rule
   double px_per_mm = 4;
   double slab_depth_mm = 0;
   std::filesystem::path out;
   bool force = false, quiet = false;
-  bool dt_given = false, radius_given = false, density_given = false;
   std::string command_line;
 };
 
 phases::FrameRenderOptions render_options(const RenderFlags& f) {
-  if (f.dt_given)
-    require_in_range(f.dt, Range::above(0, 1), "--dt", "DEM time steps are 1e-7 to 1e-3 s", "s");
-  if (f.radius_given)
-    require_in_range(f.radius_threshold_mm,
-                     Range::above(0, 1e3),
-                     "--radius-threshold-mm",
-                     "a particle radius",
-                     "mm");
-  if (f.density_given)
-    require_in_range(f.density_threshold,
-                     Range::above(0, 1e5),
-                     "--density-threshold",
-                     "a particle density",
-                     "kg/m^3");
   require_in_range(f.px_per_mm, 0.01, 1e3, "--px-per-mm", "frame resolution", "px/mm");
   require_in_range(
       f.slab_depth_mm, 0, 1e4, "--slab-depth-mm", "0 = the whole depth of the bed", "mm");
   phases::FrameRenderOptions o;
-  o.rule.heavy_types = f.heavy_types;
-  o.rule.light_types = f.light_types;
-  o.rule.radius_threshold_m = units::mm_to_m(f.radius_threshold_mm);
-  o.rule.density_threshold_kg_m3 = f.density_threshold;
-  o.rule.names = {"--heavy-type", "--light-type", "--radius-threshold-mm", "--density-threshold"};
-  phases::validate(o.rule);
+  o.rule = phase_rule(f.particles);
   o.px_per_m = units::per_mm_to_per_m(f.px_per_mm);
   o.slab_depth_m = units::mm_to_m(f.slab_depth_mm);
   o.force = f.force;
@@ -81,16 +56,13 @@ phases::FrameRenderOptions render_options(const RenderFlags& f) {
 int run_render(const RenderFlags& f) {
   // 1. Every flag before any file is read or written.
   const phases::FrameRenderOptions options = render_options(f);
-  for (const auto& in : f.inputs) {
+  for (const auto& in : f.particles.inputs) {
     std::error_code ec;
     if (std::filesystem::equivalent(in, f.out, ec))
       throw InputError("--out " + f.out.string() + ": is an input file");
   }
-  particles::SnapshotSourceOptions so;
-  if (f.format != "auto") so.format = particles::parse_particle_format(f.format, "--format");
-  so.timestep_s = f.dt;
   // 2. The frames.
-  const auto source = particles::open_snapshots(f.inputs, so);
+  const auto source = particles::open_snapshots(f.particles.inputs, source_options(f.particles));
   Progress progress("snapshots", 0, Progress::terminal_enabled(f.quiet));
   const phases::FrameRenderSummary s = phases::render_frames(*source, f.out, options, &progress);
   // 3. The account.
@@ -130,20 +102,8 @@ void register_render(CLI::App& app, Runner& run, const std::vector<std::string>&
   auto f = std::make_shared<RenderFlags>();
   CLI::App* cmd = app.add_subcommand(
       "render", "particle snapshots -> camera-like frames + times.csv for `fingering images`");
-  cmd->add_option(
-         "inputs", f->inputs, "fingering HDF5 snapshot files or LIGGGHTS dump custom files")
-      ->required()
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--format", f->format, "auto, custom (LIGGGHTS dump custom) or hdf5")
-      ->check(CLI::IsMember({"auto", "custom", "dump_custom", "hdf5"}))
-      ->capture_default_str();
-  cmd->add_option("--dt", f->dt, "DEM time step, s: time = step * dt (dumps without a time)");
-  cmd->add_option("--heavy-type", f->heavy_types, "particle types of the heavy phase");
-  cmd->add_option("--light-type", f->light_types, "particle types of the light phase");
-  cmd->add_option(
-      "--radius-threshold-mm", f->radius_threshold_mm, "or: heavy if radius below this, mm");
-  cmd->add_option(
-      "--density-threshold", f->density_threshold, "or: heavy if density above this, kg/m^3");
+  add_particle_flags(
+      *cmd, f->particles, "fingering HDF5 snapshot files or LIGGGHTS dump custom files");
   cmd->add_option("--px-per-mm", f->px_per_mm, "frame resolution")->capture_default_str();
   cmd->add_option("--slab-depth-mm",
                   f->slab_depth_mm,
@@ -155,9 +115,7 @@ void register_render(CLI::App& app, Runner& run, const std::vector<std::string>&
   cmd->add_flag("--quiet", f->quiet, "no progress or account");
   cmd->callback([f, &run, argv, cmd] {
     for (const auto& a : argv) f->command_line += (f->command_line.empty() ? "" : " ") + a;
-    f->dt_given = cmd->count("--dt") > 0;
-    f->radius_given = cmd->count("--radius-threshold-mm") > 0;
-    f->density_given = cmd->count("--density-threshold") > 0;
+    note_given(*cmd, f->particles);
     run = [f] { return run_render(*f); };
   });
 }
