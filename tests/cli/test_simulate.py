@@ -1,6 +1,7 @@
 """End-to-end tests of `fingering simulate`: a tiny poured bed run to the end, the same run
-killed (SIGKILL, a real process) after its first checkpoint and resumed, which must give
-bit-identical snapshots; the same with the gas coupled (gas fields in particles.h5 and the XDMF
+killed (SIGKILL, a real process) after its first checkpoints and resumed, which must give
+bit-identical snapshots; killed twice while its initial state settles (light layer, then heavy
+layer) and resumed each time, bit-identical too; the same with the gas coupled (gas fields in particles.h5 and the XDMF
 file, the gas's bad input); `fingering dumps` on the result; bad input; and an exported LIGGGHTS
 deck run by Debian's liggghts (skipped when it is not installed)."""
 import os
@@ -59,33 +60,60 @@ def snapshots(path):
     return out
 
 
-def kill_resume_and_compare(test, cfg, full, part):
-    """Runs cfg into `part`, SIGKILLs it after its second checkpoint, resumes it, and checks
-    every dataset against the uninterrupted run in `full`."""
-    p = subprocess.Popen([BIN, "simulate", "--config", cfg, "--out", part, "--quiet"],
+PHASES = {0: "settling light", 1: "settling heavy", 2: "vibrating"}
+
+
+def checkpoint_phase(path):
+    """The run phase of a checkpoint (lib/dem checkpoint.hpp, version 3): "FINGDEM1", u32
+    version, u64 config hash, i64 parts, i64 snapshots, f64 dt, u64 + the log rows, u8 phase."""
+    with open(path, "rb") as f:
+        b = f.read()
+    assert b[:8] == b"FINGDEM1" and int.from_bytes(b[8:12], "little") == 3, path
+    n = int.from_bytes(b[44:52], "little")
+    return PHASES[b[52 + n]]
+
+
+def kill_when(test, args, ready):
+    """Starts `fingering simulate ARGS`, SIGKILLs it as soon as ready() holds (polled), and
+    checks it was still running then."""
+    p = subprocess.Popen([BIN, "simulate", *args, "--quiet"],
                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    ckpt = os.path.join(part, "checkpoint.bin")
     deadline = time.time() + 300
-    seen = None
-    # Wait for the second checkpoint (the first is the settled state), then kill.
-    while time.time() < deadline and p.poll() is None:
-        if os.path.exists(ckpt):
-            m = os.path.getmtime(ckpt)
-            if seen is None:
-                seen = m
-            elif m != seen:
-                break
-        time.sleep(0.01)
+    while time.time() < deadline and p.poll() is None and not ready():
+        time.sleep(0.005)
     test.assertIsNone(p.poll(), "the run ended before it could be killed")
     p.send_signal(signal.SIGKILL)
     p.wait()
-    test.assertFalse(os.path.exists(os.path.join(part, "particles.h5")))
-    run("simulate", "--resume", part, "--quiet")
+
+
+def phase_is(ckpt, phase):
+    def ready():
+        try:
+            return checkpoint_phase(ckpt) == phase
+        except (OSError, IndexError, KeyError):  # not written yet
+            return False
+    return ready
+
+
+def assert_same_snapshots(test, full, part):
     a = snapshots(os.path.join(full, "particles.h5"))
     b = snapshots(os.path.join(part, "particles.h5"))
     test.assertEqual(sorted(a), sorted(b))
     for k in a:
         test.assertTrue(np.array_equal(a[k], b[k]), k)
+
+
+def kill_resume_and_compare(test, cfg, full, part):
+    """Runs cfg into `part`, SIGKILLs it after its second checkpoint of the vibrated run,
+    resumes it, and checks every dataset against the uninterrupted run in `full`."""
+    # The second snapshot part is committed with the second vibrated-run checkpoint (the
+    # first holds t = 0, the settled state).
+    kill_when(test, ["--config", cfg, "--out", part],
+              lambda: os.path.exists(os.path.join(part, ".parts", "part_000002.h5")))
+    test.assertFalse(os.path.exists(os.path.join(part, "particles.h5")))
+    test.assertEqual(checkpoint_phase(os.path.join(part, "checkpoint.bin")), "vibrating")
+    run("simulate", "--resume", part, "--quiet")
+    assert_same_snapshots(test, full, part)
     # Resuming a finished run is refused.
     test.assertEqual(run("simulate", "--resume", part, check=False).returncode, 2)
 
@@ -141,6 +169,43 @@ class Simulate(unittest.TestCase):
 
     def test_kill_and_resume_is_bit_identical(self):
         kill_resume_and_compare(self, self.cfg, self.full, os.path.join(self.tmp, "killed"))
+
+    def test_killed_while_settling_resumes_bit_identical(self):
+        # Killed while the light layer settles, resumed, killed again while the heavy layer
+        # settles, resumed to the end: the snapshots are those of the uninterrupted run.
+        part = os.path.join(self.tmp, "killed_settling")
+        ckpt = os.path.join(part, "checkpoint.bin")
+        kill_when(self, ["--config", self.cfg, "--out", part], phase_is(ckpt, "settling light"))
+        self.assertEqual(checkpoint_phase(ckpt), "settling light")
+        self.assertFalse(os.path.exists(os.path.join(part, "particles.h5")))
+        self.assertFalse(os.path.exists(os.path.join(part, ".parts")))
+        # A corrupt settling checkpoint, and one of another config: one line, exit 2.
+        bad = os.path.join(self.tmp, "corrupt_settling")
+        shutil.copytree(part, bad)
+        with open(os.path.join(bad, "checkpoint.bin"), "r+b") as f:
+            f.seek(200)
+            c = f.read(1)
+            f.seek(200)
+            f.write(bytes([c[0] ^ 0xFF]))
+        p = run("simulate", "--resume", bad, check=False)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("corrupt", p.stderr)
+        self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+        other = os.path.join(self.tmp, "other_settling")
+        shutil.copytree(part, other)
+        with open(os.path.join(other, "config.toml")) as f:
+            text = f.read()
+        with open(os.path.join(other, "config.toml"), "w") as f:
+            f.write(text.replace("seed = 4", "seed = 5", 1))  # the checkpoint's hash differs
+        p = run("simulate", "--resume", other, check=False)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("another config", p.stderr)
+        self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+        kill_when(self, ["--resume", part], phase_is(ckpt, "settling heavy"))
+        self.assertEqual(checkpoint_phase(ckpt), "settling heavy")
+        self.assertFalse(os.path.exists(os.path.join(part, ".parts")))
+        run("simulate", "--resume", part, "--quiet")
+        assert_same_snapshots(self, self.full, part)
 
     def test_bad_input(self):
         p = run("simulate", "--config", self.cfg, "--out", self.full, check=False)

@@ -12,7 +12,8 @@ namespace fingering::dem {
 namespace {
 
 constexpr char kMagic[8] = {'F', 'I', 'N', 'G', 'D', 'E', 'M', '1'};
-constexpr std::uint32_t kVersion = 2;
+constexpr std::uint32_t kVersion = 3;
+constexpr std::uint32_t kVersionWithoutPhase = 2;  // still read: a vibrating-phase checkpoint
 
 struct Writer {
   std::string buf;
@@ -81,7 +82,8 @@ std::string read_verified(const std::filesystem::path& path) {
 
 CheckpointInfo read_header(Reader& r) {
   r.pos = sizeof kMagic;
-  if (r.pod<std::uint32_t>() != kVersion)
+  const auto version = r.pod<std::uint32_t>();
+  if (version != kVersion && version != kVersionWithoutPhase)
     throw InputError(r.where + ": checkpoint of another version");
   CheckpointInfo info;
   info.config_hash = r.pod<std::uint64_t>();
@@ -89,6 +91,15 @@ CheckpointInfo read_header(Reader& r) {
   info.snapshots_written = r.pod<std::int64_t>();
   info.dt = r.pod<double>();
   info.log_rows = r.str();
+  if (version == kVersion) {
+    const auto phase = r.pod<std::uint8_t>();
+    if (phase > static_cast<std::uint8_t>(RunPhase::kVibrating))
+      throw InputError(r.where + ": checkpoint names an unknown run phase");
+    info.phase = static_cast<RunPhase>(phase);
+    info.rng_state = r.str();
+    if ((info.phase == RunPhase::kVibrating) != info.rng_state.empty())
+      throw InputError(r.where + ": checkpoint's run phase and random state disagree");
+  }
   return info;
 }
 
@@ -115,6 +126,8 @@ void save_checkpoint(const std::filesystem::path& path,
   w.pod(info.snapshots_written);
   w.pod(info.dt);
   w.str(info.log_rows);
+  w.pod(static_cast<std::uint8_t>(info.phase));
+  w.str(info.rng_state);
   const ParticleState& s = engine.state();
   w.pod(static_cast<std::uint64_t>(s.size()));
   w.pod(engine.step_count());

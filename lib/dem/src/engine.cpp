@@ -35,6 +35,7 @@ Engine::Engine(EngineParams params, ParticleState state)
                                          params_.wall_rolling_friction);
   }
   threads_ = std::max(1, params_.threads);
+  isa_ = resolve_contact_isa(params_.contact_isa);
   buf_.resize(static_cast<std::size_t>(threads_));
   thread_walls_.resize(static_cast<std::size_t>(threads_));
   thread_counts_.resize(static_cast<std::size_t>(threads_));
@@ -110,46 +111,335 @@ void Engine::step(bool record) {
   }
 }
 
+namespace {
+
+/// Everything the contact loop reads or writes, gathered so that its builds (portable and
+/// AVX2+FMA) share one body.
+struct ContactArgs {
+  const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *radius, *mass;
+  const std::uint8_t* species;
+  const std::size_t* pair_offset;
+  const std::uint32_t* pair_j;
+  double* pair_shear;
+  const std::size_t* wall_offset;
+  const std::uint8_t* wall_id;
+  double* wall_shear;
+  const PairConstants* pair_table;  ///< species x species
+  const PairConstants* wall_table;  ///< per species
+  std::size_t species_count;
+  const Plane* planes;
+  const double* wall_pos;
+  double wall_vz;
+  bool periodic_x;
+  double width, half_width;
+  double dt;
+  // Record steps only.
+  double* pair_force;
+  std::uint8_t* pair_periodic;
+  double* wall_force;
+};
+
+/// A thread's record-step sums: force on each wall, largest overlap, contact counts.
+struct ContactTally {
+  std::array<double, 3 * kWallCount + 1> walls{};  // + max overlap
+  std::size_t contacts = 0, wall_contacts = 0;
+};
+
+/// The contact loop of one thread: pair and wall contacts of particles [i_lo, i_hi), forces and
+/// torques accumulated into B (6 per particle). Always inlined into its builds below.
+template <bool Record>
+[[gnu::always_inline]] inline void contact_block(
+    const ContactArgs& a, std::size_t i_lo, std::size_t i_hi, double* B, ContactTally& tally) {
+  const double* X = a.x;
+  const double* Y = a.y;
+  const double* Z = a.z;
+  const double* VX = a.vx;
+  const double* VY = a.vy;
+  const double* VZ = a.vz;
+  const double* WX = a.wx;
+  const double* WY = a.wy;
+  const double* WZ = a.wz;
+  const double* R = a.radius;
+  const double* M = a.mass;
+  const std::uint8_t* SP = a.species;
+  const std::size_t* poff = a.pair_offset;
+  const std::uint32_t* pj = a.pair_j;
+  double* pshear = a.pair_shear;
+  const std::size_t* woff = a.wall_offset;
+  const std::uint8_t* wid = a.wall_id;
+  double* wshear = a.wall_shear;
+  const bool px = a.periodic_x;
+  const double width = a.width, half = a.half_width;
+  const double dt = a.dt;
+  for (std::size_t i = i_lo; i < i_hi; ++i) {
+    const double xi = X[i], yi = Y[i], zi = Z[i];
+    const double vxi = VX[i], vyi = VY[i], vzi = VZ[i];
+    const double wxi = WX[i], wyi = WY[i], wzi = WZ[i];
+    const double ri = R[i], mi = M[i];
+    const PairConstants* prow = a.pair_table + SP[i] * a.species_count;
+    double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
+    for (std::size_t k = poff[i]; k < poff[i + 1]; ++k) {
+      const std::uint32_t j = pj[k];
+      double dx = xi - X[j];
+      std::uint8_t wrapped = 0;
+      if (px) {
+        if (dx > half) {
+          dx -= width;
+          wrapped = 1;
+        } else if (dx < -half) {
+          dx += width;
+          wrapped = 1;
+        }
+      }
+      const double dy = yi - Y[j], dz = zi - Z[j];
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      const double rj = R[j];
+      const double radsum = ri + rj;
+      double* sh = pshear + 3 * k;
+      if (rsq >= radsum * radsum) {
+        // Contact lost: history gone (LIGGGHTS surfacesClose). Written only when set, so that
+        // the many near-but-apart pairs leave their cache lines clean.
+        if (sh[0] != 0.0 || sh[1] != 0.0 || sh[2] != 0.0) sh[0] = sh[1] = sh[2] = 0.0;
+        continue;
+      }
+      const double r = std::sqrt(rsq);
+      const double rinv = 1.0 / r;
+      const double nx = dx * rinv, ny = dy * rinv, nz = dz * rinv;
+      const double delta = radsum - r;
+      const double ci = ri - 0.5 * delta, cj = rj - 0.5 * delta;
+      const double mj = M[j];
+      const PairConstants& pc = prow[SP[j]];
+      const ContactForce cf = hertz_mindlin(pc,
+                                            nx,
+                                            ny,
+                                            nz,
+                                            delta,
+                                            vxi - VX[j],
+                                            vyi - VY[j],
+                                            vzi - VZ[j],
+                                            ci * wxi + cj * WX[j],
+                                            ci * wyi + cj * WY[j],
+                                            ci * wzi + cj * WZ[j],
+                                            ri * rj / radsum,
+                                            mi * mj / (mi + mj),
+                                            sh,
+                                            dt);
+      double tix = -ci * cf.torx, tiy = -ci * cf.tory, tiz = -ci * cf.torz;
+      double tjx = -cj * cf.torx, tjy = -cj * cf.tory, tjz = -cj * cf.torz;
+      if (pc.rolling > 0.0) {
+        double rt[3];
+        rolling_torque(pc.rolling,
+                       cf.kn,
+                       delta,
+                       ri * rj / radsum,
+                       nx,
+                       ny,
+                       nz,
+                       wxi - WX[j],
+                       wyi - WY[j],
+                       wzi - WZ[j],
+                       rt);
+        tix -= rt[0];
+        tiy -= rt[1];
+        tiz -= rt[2];
+        tjx += rt[0];
+        tjy += rt[1];
+        tjz += rt[2];
+      }
+      fxi += cf.fx;
+      fyi += cf.fy;
+      fzi += cf.fz;
+      txi += tix;
+      tyi += tiy;
+      tzi += tiz;
+      double* bj = B + 6 * j;
+      bj[0] -= cf.fx;
+      bj[1] -= cf.fy;
+      bj[2] -= cf.fz;
+      bj[3] += tjx;
+      bj[4] += tjy;
+      bj[5] += tjz;
+      if constexpr (Record) {
+        a.pair_force[3 * k] = cf.fx;
+        a.pair_force[3 * k + 1] = cf.fy;
+        a.pair_force[3 * k + 2] = cf.fz;
+        a.pair_periodic[k] = wrapped;
+        ++tally.contacts;
+        tally.walls[3 * kWallCount] = std::max(tally.walls[3 * kWallCount], delta);
+      }
+    }
+    for (std::size_t k = woff[i]; k < woff[i + 1]; ++k) {
+      const int w = wid[k];
+      const Plane& p = a.planes[w];
+      const double pos = p.axis == 0 ? xi : (p.axis == 1 ? yi : zi);
+      const double dist = p.sign * (pos - a.wall_pos[w]);
+      double* sh = wshear + 3 * k;
+      if (dist >= ri) {
+        if (sh[0] != 0.0 || sh[1] != 0.0 || sh[2] != 0.0) sh[0] = sh[1] = sh[2] = 0.0;
+        continue;
+      }
+      const double delta = ri - dist;
+      const double nx = p.axis == 0 ? p.sign : 0.0;
+      const double ny = p.axis == 1 ? p.sign : 0.0;
+      const double nz = p.axis == 2 ? p.sign : 0.0;
+      const double ci = ri - 0.5 * delta;
+      const PairConstants& pc = a.wall_table[SP[i]];
+      const ContactForce cf = hertz_mindlin(pc,
+                                            nx,
+                                            ny,
+                                            nz,
+                                            delta,
+                                            vxi,
+                                            vyi,
+                                            vzi - a.wall_vz,
+                                            ci * wxi,
+                                            ci * wyi,
+                                            ci * wzi,
+                                            ri,
+                                            mi,
+                                            sh,
+                                            dt);
+      double tix = -ci * cf.torx, tiy = -ci * cf.tory, tiz = -ci * cf.torz;
+      if (pc.rolling > 0.0) {
+        double rt[3];
+        rolling_torque(pc.rolling, cf.kn, delta, ci, nx, ny, nz, wxi, wyi, wzi, rt);
+        tix -= rt[0];
+        tiy -= rt[1];
+        tiz -= rt[2];
+      }
+      fxi += cf.fx;
+      fyi += cf.fy;
+      fzi += cf.fz;
+      txi += tix;
+      tyi += tiy;
+      tzi += tiz;
+      if constexpr (Record) {
+        a.wall_force[3 * k] = cf.fx;
+        a.wall_force[3 * k + 1] = cf.fy;
+        a.wall_force[3 * k + 2] = cf.fz;
+        tally.walls[3 * static_cast<std::size_t>(w)] -= cf.fx;
+        tally.walls[3 * static_cast<std::size_t>(w) + 1] -= cf.fy;
+        tally.walls[3 * static_cast<std::size_t>(w) + 2] -= cf.fz;
+        tally.walls[3 * kWallCount] = std::max(tally.walls[3 * kWallCount], delta);
+        ++tally.wall_contacts;
+      }
+    }
+    double* bi = B + 6 * i;
+    bi[0] += fxi;
+    bi[1] += fyi;
+    bi[2] += fzi;
+    bi[3] += txi;
+    bi[4] += tyi;
+    bi[5] += tzi;
+  }
+}
+
+// The builds of the contact loop. The library targets plain x86-64; where the CPU has AVX2 and
+// FMA (checked once, when the engine is made) the loop runs compiled for them: three-operand
+// VEX code and fused multiply-adds. The fused products round once instead of twice, so that
+// build's results differ from the portable one's in the last bits (docs/generator.md).
+template <bool Record>
+void contact_block_portable(
+    const ContactArgs& a, std::size_t i_lo, std::size_t i_hi, double* B, ContactTally& t) {
+  contact_block<Record>(a, i_lo, i_hi, B, t);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define FINGERING_DEM_AVX2 1
+template <bool Record>
+__attribute__((target("avx2"))) void contact_block_avx2(
+    const ContactArgs& a, std::size_t i_lo, std::size_t i_hi, double* B, ContactTally& t) {
+  contact_block<Record>(a, i_lo, i_hi, B, t);
+}
+template <bool Record>
+__attribute__((target("avx2,fma"))) void contact_block_avx2_fma(
+    const ContactArgs& a, std::size_t i_lo, std::size_t i_hi, double* B, ContactTally& t) {
+  contact_block<Record>(a, i_lo, i_hi, B, t);
+}
+#endif
+
+}  // namespace
+
+ContactIsa resolve_contact_isa(ContactIsa wanted) {
+#ifdef FINGERING_DEM_AVX2
+  __builtin_cpu_init();
+  const bool avx2 = __builtin_cpu_supports("avx2") != 0;
+  const bool fma = avx2 && __builtin_cpu_supports("fma") != 0;
+  switch (wanted) {
+    case ContactIsa::kAuto:
+      return fma ? ContactIsa::kAvx2Fma : ContactIsa::kPortable;
+    case ContactIsa::kAvx2:
+      return avx2 ? wanted : ContactIsa::kPortable;
+    case ContactIsa::kAvx2Fma:
+      return fma ? wanted : ContactIsa::kPortable;
+    case ContactIsa::kPortable:
+      break;
+  }
+  return ContactIsa::kPortable;
+#else
+  (void)wanted;
+  return ContactIsa::kPortable;
+#endif
+}
+
 template <bool Record, bool Kick>
 void Engine::compute_forces() {
   const std::size_t n = s_.size();
-  const std::size_t ns = params_.species.size();
   const double dt = params_.dt;
   const double t = time();
   const ContainerGeometry& g = box_.geometry();
-  const bool px = g.periodic_x;
-  const double width = g.width, half = 0.5 * g.width;
-  const double wall_vz = box_.velocity(t);
   double wall_pos[kWallCount] = {0, 0, 0, 0, 0, 0};
   for (int w : box_.walls()) wall_pos[w] = box_.position(w, t);
   Plane planes[kWallCount];
   for (int w = 0; w < kWallCount; ++w) planes[w] = box_.plane(w);
-
   const std::size_t* poff = lists_.pair_offset.data();
   const std::uint32_t* pj = lists_.pair_j.data();
-  double* pshear = lists_.pair_shear.data();
-  const std::size_t* woff = lists_.wall_offset.data();
-  const std::uint8_t* wid = lists_.wall_id.data();
-  double* wshear = lists_.wall_shear.data();
   if constexpr (Record) {
     pair_force_.assign(3 * lists_.pairs(), 0.0);
     pair_periodic_.assign(lists_.pairs(), 0);
     wall_force_entry_.assign(3 * lists_.wall_id.size(), 0.0);
   }
-  const double* X = s_.x.data();
-  const double* Y = s_.y.data();
-  const double* Z = s_.z.data();
+  const ContactArgs args{s_.x.data(),
+                         s_.y.data(),
+                         s_.z.data(),
+                         s_.vx.data(),
+                         s_.vy.data(),
+                         s_.vz.data(),
+                         s_.wx.data(),
+                         s_.wy.data(),
+                         s_.wz.data(),
+                         s_.radius.data(),
+                         s_.mass.data(),
+                         s_.species.data(),
+                         poff,
+                         pj,
+                         lists_.pair_shear.data(),
+                         lists_.wall_offset.data(),
+                         lists_.wall_id.data(),
+                         lists_.wall_shear.data(),
+                         pair_table_.data(),
+                         wall_table_.data(),
+                         params_.species.size(),
+                         planes,
+                         wall_pos,
+                         box_.velocity(t),
+                         g.periodic_x,
+                         g.width,
+                         0.5 * g.width,
+                         dt,
+                         pair_force_.data(),
+                         pair_periodic_.data(),
+                         wall_force_entry_.data()};
+  using Block = void (*)(const ContactArgs&, std::size_t, std::size_t, double*, ContactTally&);
+  Block block = &contact_block_portable<Record>;
+#ifdef FINGERING_DEM_AVX2
+  if (isa_ == ContactIsa::kAvx2) block = &contact_block_avx2<Record>;
+  if (isa_ == ContactIsa::kAvx2Fma) block = &contact_block_avx2_fma<Record>;
+#endif
+  const double* M = s_.mass.data();
   const double* VX = s_.vx.data();
   const double* VY = s_.vy.data();
   const double* VZ = s_.vz.data();
-  const double* WX = s_.wx.data();
-  const double* WY = s_.wy.data();
-  const double* WZ = s_.wz.data();
-  const double* R = s_.radius.data();
-  const double* M = s_.mass.data();
-  const std::uint8_t* SP = s_.species.data();
-  const PairConstants* ptab = pair_table_.data();
-  const PairConstants* wtab = wall_table_.data();
 
   // Work per particle ~ its list length plus a fixed part: thread blocks of equal work (a bed
   // indexed bottom to top has fewer pairs per particle near its surface). The blocks depend on
@@ -186,173 +476,11 @@ void Engine::compute_forces() {
     std::fill(bv.begin() + static_cast<std::ptrdiff_t>(6 * i_lo),
               bv.begin() + static_cast<std::ptrdiff_t>(6 * reach),
               0.0);
-    double* B = bv.data();
-    std::array<double, 3 * kWallCount + 1> walls_acc{};
-    std::size_t n_contacts = 0, n_wall_contacts = 0;
-    for (std::size_t i = i_lo; i < i_hi; ++i) {
-      const double xi = X[i], yi = Y[i], zi = Z[i];
-      const double vxi = VX[i], vyi = VY[i], vzi = VZ[i];
-      const double wxi = WX[i], wyi = WY[i], wzi = WZ[i];
-      const double ri = R[i], mi = M[i];
-      const PairConstants* prow = ptab + SP[i] * ns;
-      double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
-      for (std::size_t k = poff[i]; k < poff[i + 1]; ++k) {
-        const std::uint32_t j = pj[k];
-        double dx = xi - X[j];
-        bool wrapped = false;
-        if (px) {
-          if (dx > half) {
-            dx -= width;
-            wrapped = true;
-          } else if (dx < -half) {
-            dx += width;
-            wrapped = true;
-          }
-        }
-        const double dy = yi - Y[j], dz = zi - Z[j];
-        const double rsq = dx * dx + dy * dy + dz * dz;
-        const double rj = R[j];
-        const double radsum = ri + rj;
-        double* sh = pshear + 3 * k;
-        if (rsq >= radsum * radsum) {
-          // Contact lost: history gone (LIGGGHTS surfacesClose). Written only when set, so that
-          // the many near-but-apart pairs leave their cache lines clean.
-          if (sh[0] != 0.0 || sh[1] != 0.0 || sh[2] != 0.0) sh[0] = sh[1] = sh[2] = 0.0;
-          continue;
-        }
-        const double r = std::sqrt(rsq);
-        const double rinv = 1.0 / r;
-        const double nx = dx * rinv, ny = dy * rinv, nz = dz * rinv;
-        const double delta = radsum - r;
-        const double ci = ri - 0.5 * delta, cj = rj - 0.5 * delta;
-        const double mj = M[j];
-        const PairConstants& pc = prow[SP[j]];
-        const ContactForce cf = hertz_mindlin(pc,
-                                              nx,
-                                              ny,
-                                              nz,
-                                              delta,
-                                              vxi - VX[j],
-                                              vyi - VY[j],
-                                              vzi - VZ[j],
-                                              ci * wxi + cj * WX[j],
-                                              ci * wyi + cj * WY[j],
-                                              ci * wzi + cj * WZ[j],
-                                              ri * rj / radsum,
-                                              mi * mj / (mi + mj),
-                                              sh,
-                                              dt);
-        double tix = -ci * cf.torx, tiy = -ci * cf.tory, tiz = -ci * cf.torz;
-        double tjx = -cj * cf.torx, tjy = -cj * cf.tory, tjz = -cj * cf.torz;
-        if (pc.rolling > 0.0) {
-          double rt[3];
-          rolling_torque(pc.rolling,
-                         cf.kn,
-                         delta,
-                         ri * rj / radsum,
-                         nx,
-                         ny,
-                         nz,
-                         wxi - WX[j],
-                         wyi - WY[j],
-                         wzi - WZ[j],
-                         rt);
-          tix -= rt[0];
-          tiy -= rt[1];
-          tiz -= rt[2];
-          tjx += rt[0];
-          tjy += rt[1];
-          tjz += rt[2];
-        }
-        fxi += cf.fx;
-        fyi += cf.fy;
-        fzi += cf.fz;
-        txi += tix;
-        tyi += tiy;
-        tzi += tiz;
-        double* bj = B + 6 * j;
-        bj[0] -= cf.fx;
-        bj[1] -= cf.fy;
-        bj[2] -= cf.fz;
-        bj[3] += tjx;
-        bj[4] += tjy;
-        bj[5] += tjz;
-        if constexpr (Record) {
-          pair_force_[3 * k] = cf.fx;
-          pair_force_[3 * k + 1] = cf.fy;
-          pair_force_[3 * k + 2] = cf.fz;
-          pair_periodic_[k] = wrapped ? 1 : 0;
-          ++n_contacts;
-          walls_acc[3 * kWallCount] = std::max(walls_acc[3 * kWallCount], delta);
-        }
-      }
-      for (std::size_t k = woff[i]; k < woff[i + 1]; ++k) {
-        const int w = wid[k];
-        const Plane& p = planes[w];
-        const double pos = p.axis == 0 ? xi : (p.axis == 1 ? yi : zi);
-        const double dist = p.sign * (pos - wall_pos[w]);
-        double* sh = wshear + 3 * k;
-        if (dist >= ri) {
-          if (sh[0] != 0.0 || sh[1] != 0.0 || sh[2] != 0.0) sh[0] = sh[1] = sh[2] = 0.0;
-          continue;
-        }
-        const double delta = ri - dist;
-        const double nx = p.axis == 0 ? p.sign : 0.0;
-        const double ny = p.axis == 1 ? p.sign : 0.0;
-        const double nz = p.axis == 2 ? p.sign : 0.0;
-        const double ci = ri - 0.5 * delta;
-        const PairConstants& pc = wtab[SP[i]];
-        const ContactForce cf = hertz_mindlin(pc,
-                                              nx,
-                                              ny,
-                                              nz,
-                                              delta,
-                                              vxi,
-                                              vyi,
-                                              vzi - wall_vz,
-                                              ci * wxi,
-                                              ci * wyi,
-                                              ci * wzi,
-                                              ri,
-                                              mi,
-                                              sh,
-                                              dt);
-        double tix = -ci * cf.torx, tiy = -ci * cf.tory, tiz = -ci * cf.torz;
-        if (pc.rolling > 0.0) {
-          double rt[3];
-          rolling_torque(pc.rolling, cf.kn, delta, ci, nx, ny, nz, wxi, wyi, wzi, rt);
-          tix -= rt[0];
-          tiy -= rt[1];
-          tiz -= rt[2];
-        }
-        fxi += cf.fx;
-        fyi += cf.fy;
-        fzi += cf.fz;
-        txi += tix;
-        tyi += tiy;
-        tzi += tiz;
-        if constexpr (Record) {
-          wall_force_entry_[3 * k] = cf.fx;
-          wall_force_entry_[3 * k + 1] = cf.fy;
-          wall_force_entry_[3 * k + 2] = cf.fz;
-          walls_acc[3 * static_cast<std::size_t>(w)] -= cf.fx;
-          walls_acc[3 * static_cast<std::size_t>(w) + 1] -= cf.fy;
-          walls_acc[3 * static_cast<std::size_t>(w) + 2] -= cf.fz;
-          walls_acc[3 * kWallCount] = std::max(walls_acc[3 * kWallCount], delta);
-          ++n_wall_contacts;
-        }
-      }
-      double* bi = B + 6 * i;
-      bi[0] += fxi;
-      bi[1] += fyi;
-      bi[2] += fzi;
-      bi[3] += txi;
-      bi[4] += tyi;
-      bi[5] += tzi;
-    }
+    ContactTally tally;
+    block(args, i_lo, i_hi, bv.data(), tally);
     if constexpr (Record) {
-      thread_walls_[tid] = walls_acc;
-      thread_counts_[tid] = {n_contacts, n_wall_contacts};
+      thread_walls_[tid] = tally.walls;
+      thread_counts_[tid] = {tally.contacts, tally.wall_contacts};
     }
     // Sum the thread buffers in thread order (deterministic for a given thread count); thread q
     // touched only [block q, reach q).

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <numbers>
 #include <random>
@@ -460,32 +461,61 @@ double stable_dt_limit(const Config& c, const ParticleState& s) {
   return 0.3 * rayleigh_min(c, &s);
 }
 
-Engine prepare_poured(const Config& c, double dt, bool quiet) {
+namespace {
+
+/// The settling phases' engine parameters: the container at rest.
+EngineParams settling_params(const Config& c, double dt) {
   EngineParams still = engine_params(c, dt);
   still.container = container_geometry(c, false);
-  std::mt19937_64 rng(static_cast<std::uint64_t>(c.seed));
-  ParticleState s;
+  return still;
+}
+
+/// Writes a checkpoint of a settling phase (nullptr: none wanted).
+using SettleCheckpoint = std::function<void(const Engine&, RunPhase, const std::mt19937_64&)>;
+
+/// Pours and settles the layers, from layer `first` on (0 light, 1 heavy). `e`: null to pour
+/// layer `first`, or its engine part-way through settling (a resumed checkpoint), whose step
+/// count is the number of settling steps done. `rng`: the pour's generator as it stands after
+/// the pours so far. Checkpoints (if `save`) every checkpoint_interval_s of settling, and right
+/// after each pour. Returns the engine at t = 0 with the vibrating container, ready to step.
+Engine pour_and_settle(const Config& c,
+                       double dt,
+                       bool quiet,
+                       std::mt19937_64& rng,
+                       std::uint8_t first,
+                       std::unique_ptr<Engine> e,
+                       const SettleCheckpoint& save) {
+  const EngineParams still = settling_params(c, dt);
   const std::int64_t settle = std::llround(c.insertion_settle_time_s / dt);
-  std::unique_ptr<Engine> e;
+  const std::int64_t ckpt_every = every(c.checkpoint_interval_s, dt);
   const SpeciesConfig* layers[2] = {&c.light, &c.heavy};
-  for (std::uint8_t sp = 0; sp < 2; ++sp) {
+  for (std::uint8_t sp = first; sp < 2; ++sp) {
     const SpeciesConfig& cfg = *layers[sp];
     if (cfg.layer_height_m <= 0.0) continue;
-    const LayerSpec spec = layer_spec(c, cfg, sp);
-    double z_start = c.container_z0_m;
-    if (e) {
-      s = e->state();
-      for (std::size_t i = 0; i < s.size(); ++i) z_start = std::max(z_start, s.z[i] + s.radius[i]);
+    const RunPhase phase = sp == 0 ? RunPhase::kSettlingLight : RunPhase::kSettlingHeavy;
+    if (sp != first || !e) {  // pour this layer on what has settled so far
+      const LayerSpec spec = layer_spec(c, cfg, sp);
+      double z_start = c.container_z0_m;
+      ParticleState s;
+      if (e) {
+        s = e->state();
+        for (std::size_t i = 0; i < s.size(); ++i)
+          z_start = std::max(z_start, s.z[i] + s.radius[i]);
+      }
+      pour_layer(s, spec, still.container, z_start, rng);
+      e = std::make_unique<Engine>(still, s);
+      e->prime();
+      if (save) save(*e, phase, rng);
     }
-    pour_layer(s, spec, still.container, z_start, rng);
-    e = std::make_unique<Engine>(still, s);
-    e->prime();
     Progress progress(sp == 0 ? "settling light layer" : "settling heavy layer",
                       static_cast<std::size_t>(settle),
                       Progress::terminal_enabled(quiet));
-    for (std::int64_t k = 0; k < settle; ++k) {
+    progress.advance(static_cast<std::size_t>(std::min(e->step_count(), settle)));
+    while (e->step_count() < settle) {
       e->step(false);
       progress.advance();
+      if (save && e->step_count() % ckpt_every == 0 && e->step_count() < settle)
+        save(*e, phase, rng);
     }
     progress.finish();
   }
@@ -495,6 +525,30 @@ Engine prepare_poured(const Config& c, double dt, bool quiet) {
   e->set_step(0);
   e->prime();
   return std::move(*e);
+}
+
+std::string rng_text(const std::mt19937_64& rng) {
+  std::ostringstream o;
+  o << rng;
+  return o.str();
+}
+
+/// Settling checkpoints into `path`: the run's header (`base`: config hash, dt) with the phase
+/// and the pour's generator.
+SettleCheckpoint settling_checkpoints(const fs::path& path, const CheckpointInfo& base) {
+  return [path, base](const Engine& e, RunPhase phase, const std::mt19937_64& rng) {
+    CheckpointInfo info = base;
+    info.phase = phase;
+    info.rng_state = rng_text(rng);
+    save_checkpoint(path, e, info);
+  };
+}
+
+}  // namespace
+
+Engine prepare_poured(const Config& c, double dt, bool quiet) {
+  std::mt19937_64 rng(static_cast<std::uint64_t>(c.seed));
+  return pour_and_settle(c, dt, quiet, rng, 0, nullptr, nullptr);
 }
 
 ParticleState read_initial(const fs::path& path, Config& c, std::int64_t index) {
@@ -621,7 +675,14 @@ RunSummary run_fresh(Config c, const RunOptions& opt) {
     if (c.gas_enabled) gas = std::make_unique<GasCoupling>(c, dt);
     return drive(e, c, opt.out_dir, info, opt, true, gas.get());
   }
-  Engine e = prepare_poured(c, dt, opt.quiet);
+  std::mt19937_64 rng(static_cast<std::uint64_t>(c.seed));
+  Engine e = pour_and_settle(c,
+                             dt,
+                             opt.quiet,
+                             rng,
+                             0,
+                             nullptr,
+                             settling_checkpoints(opt.out_dir / "checkpoint.bin", info));
   std::unique_ptr<GasCoupling> gas;
   if (c.gas_enabled) gas = std::make_unique<GasCoupling>(c, dt);
   return drive(e, c, opt.out_dir, info, opt, true, gas.get());
@@ -657,6 +718,30 @@ RunSummary run_resume(const fs::path& dir,
   const CheckpointInfo head = peek_checkpoint(ck, nullptr);
   if (head.config_hash != config_hash(c))
     throw InputError(ck.string() + ": made with another config than " + cfg_path.string());
+  if (head.phase != RunPhase::kVibrating) {
+    // Killed while the initial state was settling: continue the settling from the checkpoint
+    // (the same steps, and the heavy layer's pour from the same generator state), then run.
+    auto settling = std::make_unique<Engine>(settling_params(c, head.dt), ParticleState{});
+    const CheckpointInfo stored = load_checkpoint(ck, *settling);
+    std::mt19937_64 rng;
+    std::istringstream rng_in(stored.rng_state);
+    rng_in >> rng;
+    if (!rng_in) throw InputError(ck.string() + ": checkpoint's random state is unreadable");
+    fs::remove_all(dir / ".parts");  // none is written before the vibrated run
+    CheckpointInfo info;
+    info.config_hash = stored.config_hash;
+    info.dt = stored.dt;
+    Engine e = pour_and_settle(c,
+                               head.dt,
+                               opt.quiet,
+                               rng,
+                               stored.phase == RunPhase::kSettlingHeavy ? 1 : 0,
+                               std::move(settling),
+                               settling_checkpoints(ck, info));
+    std::unique_ptr<GasCoupling> gas;
+    if (c.gas_enabled) gas = std::make_unique<GasCoupling>(c, head.dt);
+    return drive(e, c, dir, info, opt, true, gas.get());
+  }
   Engine e(engine_params(c, head.dt), ParticleState{});
   std::unique_ptr<GasCoupling> gas;
   CheckpointInfo info;

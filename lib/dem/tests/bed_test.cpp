@@ -57,7 +57,10 @@ TEST(DemEnergy, FrictionlessElasticSpheresConserveEnergy) {
 }
 
 // A bed of ~250 heavy beads poured into a 6 x 6 mm box and settled.
-Engine settled_bed(int threads, std::uint64_t seed, std::int64_t steps) {
+Engine settled_bed(int threads,
+                   std::uint64_t seed,
+                   std::int64_t steps,
+                   ContactIsa isa = ContactIsa::kAuto) {
   EngineParams p = testing::free_space_params(0.3, 0.3, 1e-5);
   p.container.width = 0.008;
   p.container.depth = 0.006;
@@ -66,6 +69,7 @@ Engine settled_bed(int threads, std::uint64_t seed, std::int64_t steps) {
   p.gravity = 9.81;
   p.threads = threads;
   p.min_parallel_particles = 0;  // exercise the threaded force sum on this small bed
+  p.contact_isa = isa;
   ParticleState s;
   std::mt19937_64 rng(seed);
   LayerSpec spec{0, 0.58e-3, 0.1, 6000.0, 0.004, 0.6};
@@ -151,17 +155,46 @@ TEST(DemDeterminism, SameSeedAndThreadsGiveIdenticalStates) {
   EXPECT_FALSE(same_state(a.state(), c.state()));
 }
 
+TEST(DemContactIsa, BuildsAgreeAsDocumented) {
+  // The portable contact loop and its AVX2 build without FMA do the same roundings: identical
+  // states. With FMA the roundings differ (a different state, as documented) but the physics
+  // does not: after 1500 steps of the pour the positions agree to far below a nanometre.
+  const Engine p = settled_bed(1, 5, 1500, ContactIsa::kPortable);
+  EXPECT_EQ(p.contact_isa(), ContactIsa::kPortable);
+  if (resolve_contact_isa(ContactIsa::kAvx2) != ContactIsa::kAvx2) GTEST_SKIP() << "no AVX2";
+  const Engine a = settled_bed(1, 5, 1500, ContactIsa::kAvx2);
+  EXPECT_EQ(a.contact_isa(), ContactIsa::kAvx2);
+  EXPECT_TRUE(same_state(p.state(), a.state()));
+  if (resolve_contact_isa(ContactIsa::kAvx2Fma) != ContactIsa::kAvx2Fma) GTEST_SKIP() << "no FMA";
+  EXPECT_EQ(resolve_contact_isa(ContactIsa::kAuto), ContactIsa::kAvx2Fma);
+  const Engine f = settled_bed(1, 5, 1500, ContactIsa::kAvx2Fma);
+  const Engine f2 = settled_bed(1, 5, 1500, ContactIsa::kAvx2Fma);
+  EXPECT_TRUE(same_state(f.state(), f2.state()));
+  EXPECT_FALSE(same_state(p.state(), f.state()));
+  double worst = 0.0;
+  for (std::size_t i = 0; i < p.state().size(); ++i)
+    worst = std::max({worst,
+                      std::fabs(p.state().x[i] - f.state().x[i]),
+                      std::fabs(p.state().y[i] - f.state().y[i]),
+                      std::fabs(p.state().z[i] - f.state().z[i])});
+  EXPECT_LT(worst, 1e-9) << "m";  // measured 4e-17 m
+}
+
 TEST(DemCheckpoint, RestoredRunIsBitIdentical) {
   Engine a = settled_bed(2, 9, 2000);
   const auto path = std::filesystem::temp_directory_path() / "fingering_dem_ckpt_test.bin";
   CheckpointInfo info;
   info.dt = 1e-5;
   info.log_rows = "row\n";
+  info.phase = RunPhase::kSettlingHeavy;  // a settling checkpoint carries the pour's generator
+  info.rng_state = "12 34";
   save_checkpoint(path, a, info);
   for (int k = 0; k < 1500; ++k) a.step(k % 100 == 0);
   Engine b(a.params(), ParticleState{});
   const CheckpointInfo back = load_checkpoint(path, b);
   EXPECT_EQ(back.log_rows, "row\n");
+  EXPECT_EQ(back.phase, RunPhase::kSettlingHeavy);
+  EXPECT_EQ(back.rng_state, "12 34");
   EXPECT_EQ(b.step_count(), 2000);
   for (int k = 0; k < 1500; ++k) b.step(k % 100 == 0);
   EXPECT_TRUE(same_state(a.state(), b.state()));

@@ -5,9 +5,12 @@
 // later steps is recomputed. The file ends in an FNV-1a 64 checksum of everything before it,
 // and carries the hash of the effective config it was made with.
 //
-// Layout (little-endian, native doubles): "FINGDEM1", u32 version (2: with the gas section),
-// then fields in the order of save_checkpoint(); each vector as u64 length + raw elements; then
-// a u8 (1: a gas section follows, the fields of GasCheckpoint in order).
+// Layout (little-endian, native doubles): "FINGDEM1", u32 version (3: with the run phase; 2 is
+// still read, as a vibrating-phase checkpoint), then fields in the order of save_checkpoint();
+// each vector as u64 length + raw elements, each string as u64 length + bytes; then a u8 (1: a
+// gas section follows, the fields of GasCheckpoint in order). Version 3 adds, after the log
+// rows, a u8 phase (RunPhase) and a string: the pour's random generator in the standard text
+// form of std::mt19937_64 (settling phases; empty otherwise).
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -18,8 +21,21 @@
 
 namespace fingering::dem {
 
+/// Where a run stands. The initial state is made in two settling phases (pour a layer, settle
+/// it without vibration) before the vibrated run; a checkpoint of a settling phase lets
+/// `--resume` continue the settling (docs/generator.md).
+enum class RunPhase : std::uint8_t {
+  kSettlingLight = 0,  ///< the light layer (the first poured) is settling
+  kSettlingHeavy = 1,  ///< the heavy layer, poured on the settled light one, is settling
+  kVibrating = 2,      ///< the run proper (snapshots, log rows)
+};
+
 struct CheckpointInfo {
   std::uint64_t config_hash = 0;
+  RunPhase phase = RunPhase::kVibrating;
+  /// Settling phases: the state of the pour's std::mt19937_64 (its standard text form), which
+  /// the heavy layer's pour continues from. Empty in the vibrating phase.
+  std::string rng_state;
   std::int64_t part_count = 0;  ///< snapshot part files committed
   std::int64_t snapshots_written = 0;
   double dt = 0.0;

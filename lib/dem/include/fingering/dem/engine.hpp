@@ -27,6 +27,19 @@ struct SpeciesInfo {
   Material material;
 };
 
+/// Which build of the contact loop runs. The library is compiled for plain x86-64; the AVX2
+/// builds are compiled beside it and chosen at run time (docs/generator.md, determinism).
+enum class ContactIsa : std::uint8_t {
+  kAuto,      ///< kAvx2Fma where the CPU has AVX2 and FMA, else kPortable
+  kPortable,  ///< plain x86-64 (SSE2): the same results on every x86-64 machine
+  kAvx2,      ///< AVX2 encoding without fused multiply-adds: bit-identical to kPortable
+  kAvx2Fma,   ///< AVX2 with fused multiply-adds: the fastest; differs from kPortable in the last
+              ///< bits
+};
+
+/// The build that runs for `wanted` on this CPU (an AVX2 build the CPU lacks: kPortable).
+ContactIsa resolve_contact_isa(ContactIsa wanted);
+
 struct EngineParams {
   ContainerGeometry container;
   std::vector<SpeciesInfo> species;
@@ -40,6 +53,7 @@ struct EngineParams {
   /// Below this many particles the loops run serially (a parallel region costs microseconds,
   /// far more on a loaded machine); the choice is fixed per run, so determinism holds.
   std::size_t min_parallel_particles = 2000;
+  ContactIsa contact_isa = ContactIsa::kAuto;
 };
 
 struct Diagnostics {
@@ -67,6 +81,8 @@ class Engine {
   void set_container(const ContainerGeometry& g);
 
   const EngineParams& params() const { return params_; }
+  /// The build of the contact loop this engine runs (resolved from params().contact_isa).
+  ContactIsa contact_isa() const { return isa_; }
   ParticleState& state() { return s_; }
   const ParticleState& state() const { return s_; }
   NeighborList& lists() { return lists_; }
@@ -106,6 +122,7 @@ class Engine {
   std::vector<PairConstants> wall_table_;  ///< per species
   std::int64_t step_ = 0;
   int threads_ = 1;
+  ContactIsa isa_ = ContactIsa::kPortable;
   std::vector<std::vector<double>> buf_;  ///< per thread: 6 per particle (force, torque)
   std::vector<std::size_t> block_;        ///< thread q runs particles [block_[q], block_[q+1])
   std::vector<std::size_t> reach_;        ///< thread q's buffer is used for [block_[q], reach_[q])
