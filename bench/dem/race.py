@@ -8,10 +8,17 @@ binary bed (~20,000 particles, 100 x 10 mm, two 20 mm layers), same contact mode
 1. settles the bed once with fingering (cached in --work), 2. runs the vibrated bed from that
 state with fingering on 1 and 2 threads and LIGGGHTS (exported deck, same initial particles) on
 1 and 2 MPI ranks, interleaved, best of --repeats, 3. prints particle-steps/s and the ratios,
-and the paper preset's particle count with its projected wall time for 5 s simulated."""
+and the paper preset's particle count with its projected wall time for 5 s simulated.
+
+Beside the wall-clock rates it prints, for 1 thread and 1 rank, the rate per CPU-second of the
+stepping: the CPU time (user + system, getrusage of the children) of the full run less that of
+a 1-step run of the same set-up (same start-up, reading and output: fingering writes its two
+snapshots, LIGGGHTS its dumps at both steps). On a shared machine whose load leaves a process a
+fraction of a core, wall time measures the load; CPU time much less so."""
 import argparse
 import os
 import re
+import resource
 import shutil
 import subprocess
 import sys
@@ -51,6 +58,18 @@ def sh(cmd, **kw):
     return p
 
 
+def child_cpu():
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def sh_cpu(cmd, **kw):
+    """sh(), and the CPU seconds (user + system) the command and its children used."""
+    c0 = child_cpu()
+    p = sh(cmd, **kw)
+    return p, child_cpu() - c0
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--bin", required=True)
@@ -74,16 +93,23 @@ def main():
         print(f"settled the bed in {time.time() - t0:.0f} s", flush=True)
     duration = a.steps * 1e-5
     results = {}
+    cpu_rates = {}
     for rep in range(a.repeats):
         for threads in (1, 2):
             cfg = os.path.join(a.work, f"run{threads}.toml")
             with open(cfg, "w") as f:
                 f.write(BED.format(duration=duration, threads=threads, settle=a.settle, width=a.width_mm / 1e3, layer=a.layer_mm / 1e3))
             out = os.path.join(a.work, f"fingering{threads}")
-            p = sh([a.bin, "simulate", "--config", cfg, "--initial", settled, "--out", out, "--force"])
+            p, cpu = sh_cpu([a.bin, "simulate", "--config", cfg, "--initial", settled, "--out", out, "--force"])
             m = re.search(r"(\d+) particles, (\d+) steps.* ([0-9.e+]+) particle-steps/s", p.stderr)
             n, rate = int(m.group(1)), float(m.group(3))
             results.setdefault(f"fingering {threads} thread(s)", []).append(rate)
+            if threads == 1:
+                short = os.path.join(a.work, "run1_short.toml")
+                with open(short, "w") as f:
+                    f.write(BED.format(duration=1e-5, threads=1, settle=a.settle, width=a.width_mm / 1e3, layer=a.layer_mm / 1e3))
+                _, cpu0 = sh_cpu([a.bin, "simulate", "--config", short, "--initial", settled, "--out", out + "_short", "--force", "--quiet"])
+                cpu_rates.setdefault("fingering 1 thread", []).append(n * (a.steps - 1) / (cpu - cpu0))
         deck = os.path.join(a.work, "deck")
         cfg = os.path.join(a.work, "run1.toml")
         sh([a.bin, "simulate", "--config", cfg, "--initial", settled, "--export-liggghts", deck, "--force", "--quiet"])
@@ -91,11 +117,20 @@ def main():
             cmd = ["liggghts", "-in", "in.fingering", "-screen", "/dev/null", "-log", f"log.{ranks}"]
             if ranks > 1:
                 cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks)] + cmd
-            sh(cmd, cwd=deck)
+            _, cpu = sh_cpu(cmd, cwd=deck)
             log = open(os.path.join(deck, f"log.{ranks}")).read()
             loops = re.findall(r"Loop time of ([0-9.e+]+) on (\d+) procs for (\d+) steps with (\d+) atoms", log)
             t, _, s, natoms = loops[-1]
             results.setdefault(f"LIGGGHTS {ranks} rank(s)", []).append(int(natoms) * int(s) / float(t))
+            if ranks == 1:
+                # The same deck for 1 step, dumping at both steps as the full run does.
+                text = open(os.path.join(deck, "in.fingering")).read()
+                text = re.sub(r"^(dump\s+\S+\s+all\s+(?:custom|local))\s+\d+", r"\1 1", text, flags=re.M)
+                text = re.sub(r"^run\s+\d+", "run 1", text, flags=re.M)
+                with open(os.path.join(deck, "in.short"), "w") as f:
+                    f.write(text)
+                _, cpu0 = sh_cpu(["liggghts", "-in", "in.short", "-screen", "/dev/null", "-log", "log.short"], cwd=deck)
+                cpu_rates.setdefault("LIGGGHTS 1 rank", []).append(int(natoms) * (int(s) - 1) / (cpu - cpu0))
     best = {k: max(v) for k, v in results.items()}
     print(f"\nparticles: {n}, steps per run: {a.steps}, best of {a.repeats}")
     print("| code | particle-steps/s |\n| --- | --- |")
@@ -105,6 +140,9 @@ def main():
     l1, l2 = best["LIGGGHTS 1 rank(s)"], best["LIGGGHTS 2 rank(s)"]
     print(f"\nper core: fingering/LIGGGHTS = {f1 / l1:.2f} (1 core), {f2 / l2:.2f} (2 cores)")
     print(f"2-thread speed-up: fingering {f2 / f1:.2f}, LIGGGHTS {l2 / l1:.2f}")
+    fc, lc = max(cpu_rates["fingering 1 thread"]), max(cpu_rates["LIGGGHTS 1 rank"])
+    print(f"per CPU-second of stepping (1 thread / 1 rank, best of {a.repeats}): fingering {fc:.3g}, "
+          f"LIGGGHTS {lc:.3g}, ratio {fc / lc:.2f}")
     p = sh([a.bin, "simulate", "--print-config", "--preset", "paper"])
     # Particle count of the paper preset: the same formula as lib/dem insertion.cpp layer_count.
     import math

@@ -21,3 +21,8 @@ target_link_libraries(fingering_dem
 fingering_set_warnings(fingering_dem)
 
 fingering_module_tests(dem OpenMP::OpenMP_CXX)
+# The contact loop's square roots: without errno (never set for these arguments, and sqrt is
+# correctly rounded either way, so results are unchanged) std::sqrt is one instruction with no
+# call on a cold path, which otherwise clobbers every vector register and made the loop spill
+# (docs/performance.md).
+set_source_files_properties(src/engine.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

@@ -146,41 +146,25 @@ struct ContactTally {
 };
 
 /// The contact loop of one thread: pair and wall contacts of particles [i_lo, i_hi), forces and
-/// torques accumulated into B (6 per particle). Always inlined into its builds below.
+/// torques accumulated into B (6 per particle). Always inlined into its builds below. The
+/// arrays are read through `a` rather than copied into 18 local pointers, which GCC kept in
+/// registers for the whole loop and so spilled more (callgrind: 0.6 % more instructions).
 template <bool Record>
 [[gnu::always_inline]] inline void contact_block(
     const ContactArgs& a, std::size_t i_lo, std::size_t i_hi, double* B, ContactTally& tally) {
-  const double* X = a.x;
-  const double* Y = a.y;
-  const double* Z = a.z;
-  const double* VX = a.vx;
-  const double* VY = a.vy;
-  const double* VZ = a.vz;
-  const double* WX = a.wx;
-  const double* WY = a.wy;
-  const double* WZ = a.wz;
-  const double* R = a.radius;
-  const double* M = a.mass;
-  const std::uint8_t* SP = a.species;
-  const std::size_t* poff = a.pair_offset;
-  const std::uint32_t* pj = a.pair_j;
-  double* pshear = a.pair_shear;
-  const std::size_t* woff = a.wall_offset;
-  const std::uint8_t* wid = a.wall_id;
-  double* wshear = a.wall_shear;
   const bool px = a.periodic_x;
   const double width = a.width, half = a.half_width;
   const double dt = a.dt;
   for (std::size_t i = i_lo; i < i_hi; ++i) {
-    const double xi = X[i], yi = Y[i], zi = Z[i];
-    const double vxi = VX[i], vyi = VY[i], vzi = VZ[i];
-    const double wxi = WX[i], wyi = WY[i], wzi = WZ[i];
-    const double ri = R[i], mi = M[i];
-    const PairConstants* prow = a.pair_table + SP[i] * a.species_count;
+    const double xi = a.x[i], yi = a.y[i], zi = a.z[i];
+    const double vxi = a.vx[i], vyi = a.vy[i], vzi = a.vz[i];
+    const double wxi = a.wx[i], wyi = a.wy[i], wzi = a.wz[i];
+    const double ri = a.radius[i], mi = a.mass[i];
+    const PairConstants* prow = a.pair_table + a.species[i] * a.species_count;
     double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
-    for (std::size_t k = poff[i]; k < poff[i + 1]; ++k) {
-      const std::uint32_t j = pj[k];
-      double dx = xi - X[j];
+    for (std::size_t k = a.pair_offset[i]; k < a.pair_offset[i + 1]; ++k) {
+      const std::uint32_t j = a.pair_j[k];
+      double dx = xi - a.x[j];
       std::uint8_t wrapped = 0;
       if (px) {
         if (dx > half) {
@@ -191,11 +175,11 @@ template <bool Record>
           wrapped = 1;
         }
       }
-      const double dy = yi - Y[j], dz = zi - Z[j];
+      const double dy = yi - a.y[j], dz = zi - a.z[j];
       const double rsq = dx * dx + dy * dy + dz * dz;
-      const double rj = R[j];
+      const double rj = a.radius[j];
       const double radsum = ri + rj;
-      double* sh = pshear + 3 * k;
+      double* sh = a.pair_shear + 3 * k;
       if (rsq >= radsum * radsum) {
         // Contact lost: history gone (LIGGGHTS surfacesClose). Written only when set, so that
         // the many near-but-apart pairs leave their cache lines clean.
@@ -207,19 +191,19 @@ template <bool Record>
       const double nx = dx * rinv, ny = dy * rinv, nz = dz * rinv;
       const double delta = radsum - r;
       const double ci = ri - 0.5 * delta, cj = rj - 0.5 * delta;
-      const double mj = M[j];
-      const PairConstants& pc = prow[SP[j]];
+      const double mj = a.mass[j];
+      const PairConstants& pc = prow[a.species[j]];
       const ContactForce cf = hertz_mindlin(pc,
                                             nx,
                                             ny,
                                             nz,
                                             delta,
-                                            vxi - VX[j],
-                                            vyi - VY[j],
-                                            vzi - VZ[j],
-                                            ci * wxi + cj * WX[j],
-                                            ci * wyi + cj * WY[j],
-                                            ci * wzi + cj * WZ[j],
+                                            vxi - a.vx[j],
+                                            vyi - a.vy[j],
+                                            vzi - a.vz[j],
+                                            ci * wxi + cj * a.wx[j],
+                                            ci * wyi + cj * a.wy[j],
+                                            ci * wzi + cj * a.wz[j],
                                             ri * rj / radsum,
                                             mi * mj / (mi + mj),
                                             sh,
@@ -235,9 +219,9 @@ template <bool Record>
                        nx,
                        ny,
                        nz,
-                       wxi - WX[j],
-                       wyi - WY[j],
-                       wzi - WZ[j],
+                       wxi - a.wx[j],
+                       wyi - a.wy[j],
+                       wzi - a.wz[j],
                        rt);
         tix -= rt[0];
         tiy -= rt[1];
@@ -268,12 +252,12 @@ template <bool Record>
         tally.walls[3 * kWallCount] = std::max(tally.walls[3 * kWallCount], delta);
       }
     }
-    for (std::size_t k = woff[i]; k < woff[i + 1]; ++k) {
-      const int w = wid[k];
+    for (std::size_t k = a.wall_offset[i]; k < a.wall_offset[i + 1]; ++k) {
+      const int w = a.wall_id[k];
       const Plane& p = a.planes[w];
       const double pos = p.axis == 0 ? xi : (p.axis == 1 ? yi : zi);
       const double dist = p.sign * (pos - a.wall_pos[w]);
-      double* sh = wshear + 3 * k;
+      double* sh = a.wall_shear + 3 * k;
       if (dist >= ri) {
         if (sh[0] != 0.0 || sh[1] != 0.0 || sh[2] != 0.0) sh[0] = sh[1] = sh[2] = 0.0;
         continue;
@@ -283,7 +267,7 @@ template <bool Record>
       const double ny = p.axis == 1 ? p.sign : 0.0;
       const double nz = p.axis == 2 ? p.sign : 0.0;
       const double ci = ri - 0.5 * delta;
-      const PairConstants& pc = a.wall_table[SP[i]];
+      const PairConstants& pc = a.wall_table[a.species[i]];
       const ContactForce cf = hertz_mindlin(pc,
                                             nx,
                                             ny,

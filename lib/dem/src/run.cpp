@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <locale>
 #include <memory>
 #include <numbers>
 #include <random>
@@ -529,6 +530,7 @@ Engine pour_and_settle(const Config& c,
 
 std::string rng_text(const std::mt19937_64& rng) {
   std::ostringstream o;
+  o.imbue(std::locale::classic());  // plain digits whatever the global locale
   o << rng;
   return o.str();
 }
@@ -725,6 +727,7 @@ RunSummary run_resume(const fs::path& dir,
     const CheckpointInfo stored = load_checkpoint(ck, *settling);
     std::mt19937_64 rng;
     std::istringstream rng_in(stored.rng_state);
+    rng_in.imbue(std::locale::classic());
     rng_in >> rng;
     if (!rng_in) throw InputError(ck.string() + ": checkpoint's random state is unreadable");
     fs::remove_all(dir / ".parts");  // none is written before the vibrated run
