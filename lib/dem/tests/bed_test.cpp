@@ -157,8 +157,10 @@ TEST(DemDeterminism, SameSeedAndThreadsGiveIdenticalStates) {
 
 TEST(DemContactIsa, BuildsAgreeAsDocumented) {
   // The portable contact loop and its AVX2 build without FMA do the same roundings: identical
-  // states. With FMA the roundings differ (a different state, as documented) but the physics
-  // does not: after 1500 steps of the pour the positions agree to far below a nanometre.
+  // states. With FMA the roundings may differ (a different state, as documented; whether they do
+  // depends on the compiler contracting a*b+c, which the sanitizer build at -O1 does not), but
+  // the physics does not: after 1500 steps of the pour the positions agree to far below a
+  // nanometre.
   const Engine p = settled_bed(1, 5, 1500, ContactIsa::kPortable);
   EXPECT_EQ(p.contact_isa(), ContactIsa::kPortable);
   if (resolve_contact_isa(ContactIsa::kAvx2) != ContactIsa::kAvx2) GTEST_SKIP() << "no AVX2";
@@ -170,7 +172,6 @@ TEST(DemContactIsa, BuildsAgreeAsDocumented) {
   const Engine f = settled_bed(1, 5, 1500, ContactIsa::kAvx2Fma);
   const Engine f2 = settled_bed(1, 5, 1500, ContactIsa::kAvx2Fma);
   EXPECT_TRUE(same_state(f.state(), f2.state()));
-  EXPECT_FALSE(same_state(p.state(), f.state()));
   double worst = 0.0;
   for (std::size_t i = 0; i < p.state().size(); ++i)
     worst = std::max({worst,
