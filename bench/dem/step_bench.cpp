@@ -1,6 +1,7 @@
 // The DEM stepping loop alone, for load-independent profiles (valgrind --tool=callgrind; the
 // `fingering` executable cannot run under valgrind 3.19 here: a library it links uses rdtscp).
-//   fingering_dem_step_bench CONFIG.toml SETTLED.h5 STEPS [auto|portable|avx2|avx2fma]
+//   fingering_dem_step_bench CONFIG.toml SETTLED.h5 STEPS
+//   [auto|portable|avx2|avx2fma|avx2x4|avx512x8]
 // Reads the config and the initial particles as `fingering simulate --initial` does, primes the
 // engine, runs STEPS steps and prints particle-steps/s, the list builds, the build of the
 // contact loop (the last argument picks it; default auto) and a checksum of the final state (to
@@ -22,9 +23,13 @@ int main(int argc, char** argv) {
   if (isa_name == "portable") isa = ContactIsa::kPortable;
   if (isa_name == "avx2") isa = ContactIsa::kAvx2;
   if (isa_name == "avx2fma") isa = ContactIsa::kAvx2Fma;
+  if (isa_name == "avx2x4") isa = ContactIsa::kAvx2x4;
+  if (isa_name == "avx512x8") isa = ContactIsa::kAvx512x8;
   if ((argc != 4 && argc != 5) || (isa == ContactIsa::kAuto && isa_name != "auto")) {
     std::fprintf(
-        stderr, "usage: %s CONFIG.toml SETTLED.h5 STEPS [auto|portable|avx2|avx2fma]\n", argv[0]);
+        stderr,
+        "usage: %s CONFIG.toml SETTLED.h5 STEPS [auto|portable|avx2|avx2fma|avx2x4|avx512x8]\n",
+        argv[0]);
     return 2;
   }
   Config c = preset_config("small");
@@ -43,7 +48,6 @@ int main(int argc, char** argv) {
   std::uint64_t sum = 1469598103934665603ull;
   for (const auto* v : {&st.x, &st.y, &st.z, &st.vx, &st.vy, &st.vz, &st.wx, &st.wy, &st.wz})
     sum = fnv1a64(v->data(), v->size() * sizeof(double), sum);
-  const char* names[] = {"auto", "portable", "avx2", "avx2fma"};
   std::printf(
       "%zu particles, %ld steps, %.3g particle-steps/s, %lld list builds, %zu bytes/particle, "
       "contact loop %s, state checksum %016llx\n",
@@ -52,7 +56,7 @@ int main(int argc, char** argv) {
       n * static_cast<double>(steps) / secs,
       static_cast<long long>(e.lists().builds),
       e.bytes() / e.state().size(),
-      names[static_cast<int>(e.contact_isa())],
+      contact_isa_name(e.contact_isa()),
       static_cast<unsigned long long>(sum));
   return 0;
 }

@@ -7,6 +7,7 @@ add_library(fingering_dem
   src/neighbor.cpp
   src/insertion.cpp
   src/engine.cpp
+  src/contact_simd.cpp
   src/config.cpp
   src/checkpoint.cpp
   src/run.cpp
@@ -28,3 +29,6 @@ fingering_module_tests(dem OpenMP::OpenMP_CXX)
 # call on a cold path, which otherwise clobbers every vector register and made the loop spill
 # (docs/performance.md).
 set_source_files_properties(src/engine.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# The vector contact loops must round as the portable scalar loop does: no a*b+c contracted into
+# a fused multiply-add (AVX-512F has them), so that their results are bit for bit the same.
+set_source_files_properties(src/contact_simd.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")

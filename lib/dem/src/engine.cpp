@@ -7,6 +7,7 @@
 #include <numbers>
 #include <string>
 
+#include "contact_loop.hpp"
 #include "fingering/core/error.hpp"
 #include "fingering/dem/integrator.hpp"
 
@@ -35,8 +36,15 @@ Engine::Engine(EngineParams params, ParticleState state)
                                          params_.wall_rolling_friction);
   }
   threads_ = std::max(1, params_.threads);
-  isa_ = resolve_contact_isa(params_.contact_isa);
   buf_.resize(static_cast<std::size_t>(threads_));
+  scratch_d_.resize(static_cast<std::size_t>(threads_));
+  scratch_n_.resize(static_cast<std::size_t>(threads_));
+  for (const PairConstants& pc : pair_table_) rolling_ = rolling_ || pc.rolling > 0.0;
+  isa_ = resolve_contact_isa(params_.contact_isa);
+  // The vector loops do not do rolling friction between particles: the scalar AVX2 loop, which
+  // gives the same results, runs instead.
+  if (rolling_ && (isa_ == ContactIsa::kAvx2x4 || isa_ == ContactIsa::kAvx512x8))
+    isa_ = resolve_contact_isa(ContactIsa::kAvx2);
   thread_walls_.resize(static_cast<std::size_t>(threads_));
   thread_counts_.resize(static_cast<std::size_t>(threads_));
   block_.resize(static_cast<std::size_t>(threads_) + 1);
@@ -61,6 +69,8 @@ std::size_t Engine::bytes() const {
   std::size_t b = lists_.bytes();
   b += s_.size() * (19 * sizeof(double) + sizeof(std::int64_t) + 1);
   for (const auto& v : buf_) b += v.capacity() * sizeof(double);
+  for (const auto& v : scratch_d_) b += v.capacity() * sizeof(double);
+  for (const auto& v : scratch_n_) b += v.capacity() * sizeof(std::int32_t);
   b += pair_force_.capacity() * sizeof(double) + wall_force_entry_.capacity() * sizeof(double);
   b += pair_periodic_.capacity();
   return b;
@@ -113,249 +123,86 @@ void Engine::step(bool record) {
 
 namespace {
 
-/// Everything the contact loop reads or writes, gathered so that its builds (portable and
-/// AVX2+FMA) share one body.
-struct ContactArgs {
-  const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *radius, *mass;
-  const std::uint8_t* species;
-  const std::size_t* pair_offset;
-  const std::uint32_t* pair_j;
-  double* pair_shear;
-  const std::size_t* wall_offset;
-  const std::uint8_t* wall_id;
-  double* wall_shear;
-  const PairConstants* pair_table;  ///< species x species
-  const PairConstants* wall_table;  ///< per species
-  std::size_t species_count;
-  const Plane* planes;
-  const double* wall_pos;
-  double wall_vz;
-  bool periodic_x;
-  double width, half_width;
-  double dt;
-  // Record steps only.
-  double* pair_force;
-  std::uint8_t* pair_periodic;
-  double* wall_force;
-};
-
-/// A thread's record-step sums: force on each wall, largest overlap, contact counts.
-struct ContactTally {
-  std::array<double, 3 * kWallCount + 1> walls{};  // + max overlap
-  std::size_t contacts = 0, wall_contacts = 0;
-};
-
-/// The contact loop of one thread: pair and wall contacts of particles [i_lo, i_hi), forces and
-/// torques accumulated into B (6 per particle). Always inlined into its builds below. The
-/// arrays are read through `a` rather than copied into 18 local pointers, which GCC kept in
-/// registers for the whole loop and so spilled more (callgrind: 0.6 % more instructions).
-template <bool Record>
-[[gnu::always_inline]] inline void contact_block(
-    const ContactArgs& a, std::size_t i_lo, std::size_t i_hi, double* B, ContactTally& tally) {
-  const bool px = a.periodic_x;
-  const double width = a.width, half = a.half_width;
-  const double dt = a.dt;
-  for (std::size_t i = i_lo; i < i_hi; ++i) {
-    const double xi = a.x[i], yi = a.y[i], zi = a.z[i];
-    const double vxi = a.vx[i], vyi = a.vy[i], vzi = a.vz[i];
-    const double wxi = a.wx[i], wyi = a.wy[i], wzi = a.wz[i];
-    const double ri = a.radius[i], mi = a.mass[i];
-    const PairConstants* prow = a.pair_table + a.species[i] * a.species_count;
-    double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
-    for (std::size_t k = a.pair_offset[i]; k < a.pair_offset[i + 1]; ++k) {
-      const std::uint32_t j = a.pair_j[k];
-      double dx = xi - a.x[j];
-      std::uint8_t wrapped = 0;
-      if (px) {
-        if (dx > half) {
-          dx -= width;
-          wrapped = 1;
-        } else if (dx < -half) {
-          dx += width;
-          wrapped = 1;
-        }
-      }
-      const double dy = yi - a.y[j], dz = zi - a.z[j];
-      const double rsq = dx * dx + dy * dy + dz * dz;
-      const double rj = a.radius[j];
-      const double radsum = ri + rj;
-      double* sh = a.pair_shear + 3 * k;
-      if (rsq >= radsum * radsum) {
-        // Contact lost: history gone (LIGGGHTS surfacesClose). Written only when set, so that
-        // the many near-but-apart pairs leave their cache lines clean.
-        if (sh[0] != 0.0 || sh[1] != 0.0 || sh[2] != 0.0) sh[0] = sh[1] = sh[2] = 0.0;
-        continue;
-      }
-      const double r = std::sqrt(rsq);
-      const double rinv = 1.0 / r;
-      const double nx = dx * rinv, ny = dy * rinv, nz = dz * rinv;
-      const double delta = radsum - r;
-      const double ci = ri - 0.5 * delta, cj = rj - 0.5 * delta;
-      const double mj = a.mass[j];
-      const PairConstants& pc = prow[a.species[j]];
-      const ContactForce cf = hertz_mindlin(pc,
-                                            nx,
-                                            ny,
-                                            nz,
-                                            delta,
-                                            vxi - a.vx[j],
-                                            vyi - a.vy[j],
-                                            vzi - a.vz[j],
-                                            ci * wxi + cj * a.wx[j],
-                                            ci * wyi + cj * a.wy[j],
-                                            ci * wzi + cj * a.wz[j],
-                                            ri * rj / radsum,
-                                            mi * mj / (mi + mj),
-                                            sh,
-                                            dt);
-      double tix = -ci * cf.torx, tiy = -ci * cf.tory, tiz = -ci * cf.torz;
-      double tjx = -cj * cf.torx, tjy = -cj * cf.tory, tjz = -cj * cf.torz;
-      if (pc.rolling > 0.0) {
-        double rt[3];
-        rolling_torque(pc.rolling,
-                       cf.kn,
-                       delta,
-                       ri * rj / radsum,
-                       nx,
-                       ny,
-                       nz,
-                       wxi - a.wx[j],
-                       wyi - a.wy[j],
-                       wzi - a.wz[j],
-                       rt);
-        tix -= rt[0];
-        tiy -= rt[1];
-        tiz -= rt[2];
-        tjx += rt[0];
-        tjy += rt[1];
-        tjz += rt[2];
-      }
-      fxi += cf.fx;
-      fyi += cf.fy;
-      fzi += cf.fz;
-      txi += tix;
-      tyi += tiy;
-      tzi += tiz;
-      double* bj = B + 6 * j;
-      bj[0] -= cf.fx;
-      bj[1] -= cf.fy;
-      bj[2] -= cf.fz;
-      bj[3] += tjx;
-      bj[4] += tjy;
-      bj[5] += tjz;
-      if constexpr (Record) {
-        a.pair_force[3 * k] = cf.fx;
-        a.pair_force[3 * k + 1] = cf.fy;
-        a.pair_force[3 * k + 2] = cf.fz;
-        a.pair_periodic[k] = wrapped;
-        ++tally.contacts;
-        tally.walls[3 * kWallCount] = std::max(tally.walls[3 * kWallCount], delta);
-      }
-    }
-    for (std::size_t k = a.wall_offset[i]; k < a.wall_offset[i + 1]; ++k) {
-      const int w = a.wall_id[k];
-      const Plane& p = a.planes[w];
-      const double pos = p.axis == 0 ? xi : (p.axis == 1 ? yi : zi);
-      const double dist = p.sign * (pos - a.wall_pos[w]);
-      double* sh = a.wall_shear + 3 * k;
-      if (dist >= ri) {
-        if (sh[0] != 0.0 || sh[1] != 0.0 || sh[2] != 0.0) sh[0] = sh[1] = sh[2] = 0.0;
-        continue;
-      }
-      const double delta = ri - dist;
-      const double nx = p.axis == 0 ? p.sign : 0.0;
-      const double ny = p.axis == 1 ? p.sign : 0.0;
-      const double nz = p.axis == 2 ? p.sign : 0.0;
-      const double ci = ri - 0.5 * delta;
-      const PairConstants& pc = a.wall_table[a.species[i]];
-      const ContactForce cf = hertz_mindlin(pc,
-                                            nx,
-                                            ny,
-                                            nz,
-                                            delta,
-                                            vxi,
-                                            vyi,
-                                            vzi - a.wall_vz,
-                                            ci * wxi,
-                                            ci * wyi,
-                                            ci * wzi,
-                                            ri,
-                                            mi,
-                                            sh,
-                                            dt);
-      double tix = -ci * cf.torx, tiy = -ci * cf.tory, tiz = -ci * cf.torz;
-      if (pc.rolling > 0.0) {
-        double rt[3];
-        rolling_torque(pc.rolling, cf.kn, delta, ci, nx, ny, nz, wxi, wyi, wzi, rt);
-        tix -= rt[0];
-        tiy -= rt[1];
-        tiz -= rt[2];
-      }
-      fxi += cf.fx;
-      fyi += cf.fy;
-      fzi += cf.fz;
-      txi += tix;
-      tyi += tiy;
-      tzi += tiz;
-      if constexpr (Record) {
-        a.wall_force[3 * k] = cf.fx;
-        a.wall_force[3 * k + 1] = cf.fy;
-        a.wall_force[3 * k + 2] = cf.fz;
-        tally.walls[3 * static_cast<std::size_t>(w)] -= cf.fx;
-        tally.walls[3 * static_cast<std::size_t>(w) + 1] -= cf.fy;
-        tally.walls[3 * static_cast<std::size_t>(w) + 2] -= cf.fz;
-        tally.walls[3 * kWallCount] = std::max(tally.walls[3 * kWallCount], delta);
-        ++tally.wall_contacts;
-      }
-    }
-    double* bi = B + 6 * i;
-    bi[0] += fxi;
-    bi[1] += fyi;
-    bi[2] += fzi;
-    bi[3] += txi;
-    bi[4] += tyi;
-    bi[5] += tzi;
-  }
-}
+using detail::contact_block;
+using detail::ContactArgs;
+using detail::ContactTally;
 
 // The builds of the contact loop. The library targets plain x86-64; where the CPU has AVX2 and
 // FMA (checked once, when the engine is made) the loop runs compiled for them: three-operand
 // VEX code and fused multiply-adds. The fused products round once instead of twice, so that
 // build's results differ from the portable one's in the last bits (docs/generator.md).
 template <bool Record>
-void contact_block_portable(
-    const ContactArgs& a, std::size_t i_lo, std::size_t i_hi, double* B, ContactTally& t) {
+void contact_block_portable(const ContactArgs& a,
+                            std::size_t i_lo,
+                            std::size_t i_hi,
+                            double* B,
+                            ContactTally& t,
+                            const detail::ContactScratch&) {
   contact_block<Record>(a, i_lo, i_hi, B, t);
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #define FINGERING_DEM_AVX2 1
 template <bool Record>
-__attribute__((target("avx2"))) void contact_block_avx2(
-    const ContactArgs& a, std::size_t i_lo, std::size_t i_hi, double* B, ContactTally& t) {
+__attribute__((target("avx2"))) void contact_block_avx2(const ContactArgs& a,
+                                                        std::size_t i_lo,
+                                                        std::size_t i_hi,
+                                                        double* B,
+                                                        ContactTally& t,
+                                                        const detail::ContactScratch&) {
   contact_block<Record>(a, i_lo, i_hi, B, t);
 }
 template <bool Record>
-__attribute__((target("avx2,fma"))) void contact_block_avx2_fma(
-    const ContactArgs& a, std::size_t i_lo, std::size_t i_hi, double* B, ContactTally& t) {
+__attribute__((target("avx2,fma"))) void contact_block_avx2_fma(const ContactArgs& a,
+                                                                std::size_t i_lo,
+                                                                std::size_t i_hi,
+                                                                double* B,
+                                                                ContactTally& t,
+                                                                const detail::ContactScratch&) {
   contact_block<Record>(a, i_lo, i_hi, B, t);
 }
 #endif
 
 }  // namespace
 
+const char* contact_isa_name(ContactIsa isa) {
+  switch (isa) {
+    case ContactIsa::kAuto:
+      return "auto";
+    case ContactIsa::kPortable:
+      return "portable";
+    case ContactIsa::kAvx2:
+      return "avx2";
+    case ContactIsa::kAvx2Fma:
+      return "avx2fma";
+    case ContactIsa::kAvx2x4:
+      return "avx2x4";
+    case ContactIsa::kAvx512x8:
+      return "avx512x8";
+  }
+  return "?";
+}
+
 ContactIsa resolve_contact_isa(ContactIsa wanted) {
 #ifdef FINGERING_DEM_AVX2
   __builtin_cpu_init();
   const bool avx2 = __builtin_cpu_supports("avx2") != 0;
   const bool fma = avx2 && __builtin_cpu_supports("fma") != 0;
+  const bool avx512 = avx2 && __builtin_cpu_supports("avx512f") != 0;
+  const bool x4 = avx2 && detail::vector_contact_block(4, false) != nullptr;
+  const bool x8 = avx512 && detail::vector_contact_block(8, false) != nullptr;
   switch (wanted) {
     case ContactIsa::kAuto:
-      return fma ? ContactIsa::kAvx2Fma : ContactIsa::kPortable;
+      return x8 ? ContactIsa::kAvx512x8 : (x4 ? ContactIsa::kAvx2x4 : ContactIsa::kPortable);
     case ContactIsa::kAvx2:
       return avx2 ? wanted : ContactIsa::kPortable;
     case ContactIsa::kAvx2Fma:
       return fma ? wanted : ContactIsa::kPortable;
+    case ContactIsa::kAvx512x8:
+      if (x8) return wanted;
+      [[fallthrough]];
+    case ContactIsa::kAvx2x4:
+      return x4 ? ContactIsa::kAvx2x4 : ContactIsa::kPortable;
     case ContactIsa::kPortable:
       break;
   }
@@ -414,12 +261,16 @@ void Engine::compute_forces() {
                          pair_force_.data(),
                          pair_periodic_.data(),
                          wall_force_entry_.data()};
-  using Block = void (*)(const ContactArgs&, std::size_t, std::size_t, double*, ContactTally&);
+  using Block = detail::ContactBlockFn;
   Block block = &contact_block_portable<Record>;
 #ifdef FINGERING_DEM_AVX2
   if (isa_ == ContactIsa::kAvx2) block = &contact_block_avx2<Record>;
   if (isa_ == ContactIsa::kAvx2Fma) block = &contact_block_avx2_fma<Record>;
 #endif
+  // The vector loops' indices are 32-bit (beyond, the portable loop: the same results).
+  const bool vector = 3 * lists_.pairs() < (std::size_t{1} << 31) &&
+                      (isa_ == ContactIsa::kAvx2x4 || isa_ == ContactIsa::kAvx512x8);
+  if (vector) block = detail::vector_contact_block(isa_ == ContactIsa::kAvx512x8 ? 8 : 4, Record);
   const double* M = s_.mass.data();
   const double* VX = s_.vx.data();
   const double* VY = s_.vy.data();
@@ -460,8 +311,20 @@ void Engine::compute_forces() {
     std::fill(bv.begin() + static_cast<std::ptrdiff_t>(6 * i_lo),
               bv.begin() + static_cast<std::ptrdiff_t>(6 * reach),
               0.0);
+    detail::ContactScratch scratch;
+    if (vector) {
+      std::size_t longest = 0;
+      for (std::size_t i = i_lo; i < i_hi; ++i) longest = std::max(longest, poff[i + 1] - poff[i]);
+      scratch.capacity = std::max(detail::kScratchBatch, longest);
+      std::vector<double>& sd = scratch_d_[tid];
+      std::vector<std::int32_t>& sn = scratch_n_[tid];
+      sd.resize(std::max(sd.size(), detail::kScratchDoubles * (scratch.capacity + 8)));
+      sn.resize(std::max(sn.size(), detail::kScratchInts * (scratch.capacity + 8)));
+      scratch.d = sd.data();
+      scratch.n = sn.data();
+    }
     ContactTally tally;
-    block(args, i_lo, i_hi, bv.data(), tally);
+    block(args, i_lo, i_hi, bv.data(), tally, scratch);
     if constexpr (Record) {
       thread_walls_[tid] = tally.walls;
       thread_counts_[tid] = {tally.contacts, tally.wall_contacts};

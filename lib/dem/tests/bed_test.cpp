@@ -156,19 +156,22 @@ TEST(DemDeterminism, SameSeedAndThreadsGiveIdenticalStates) {
 }
 
 TEST(DemContactIsa, BuildsAgreeAsDocumented) {
-  // The portable contact loop and its AVX2 build without FMA do the same roundings: identical
-  // states. With FMA the roundings may differ (a different state, as documented; whether they do
-  // depends on the compiler contracting a*b+c, which the sanitizer build at -O1 does not), but
-  // the physics does not: after 1500 steps of the pour the positions agree to far below a
-  // nanometre.
+  // The portable contact loop, its AVX2 build without FMA and the vector loops (4 and 8
+  // contacts at a time) do the same roundings: identical states. With FMA the roundings may
+  // differ (a different state, as documented; whether they do depends on the compiler
+  // contracting a*b+c, which the sanitizer build at -O1 does not), but the physics does not:
+  // after 1500 steps of the pour the positions agree to far below a nanometre.
   const Engine p = settled_bed(1, 5, 1500, ContactIsa::kPortable);
   EXPECT_EQ(p.contact_isa(), ContactIsa::kPortable);
   if (resolve_contact_isa(ContactIsa::kAvx2) != ContactIsa::kAvx2) GTEST_SKIP() << "no AVX2";
-  const Engine a = settled_bed(1, 5, 1500, ContactIsa::kAvx2);
-  EXPECT_EQ(a.contact_isa(), ContactIsa::kAvx2);
-  EXPECT_TRUE(same_state(p.state(), a.state()));
+  for (ContactIsa isa : {ContactIsa::kAvx2, ContactIsa::kAvx2x4, ContactIsa::kAvx512x8}) {
+    if (resolve_contact_isa(isa) != isa) continue;  // a CPU without AVX-512
+    const Engine a = settled_bed(1, 5, 1500, isa);
+    EXPECT_EQ(a.contact_isa(), isa);
+    EXPECT_TRUE(same_state(p.state(), a.state())) << contact_isa_name(isa);
+  }
+  EXPECT_NE(resolve_contact_isa(ContactIsa::kAuto), ContactIsa::kPortable);
   if (resolve_contact_isa(ContactIsa::kAvx2Fma) != ContactIsa::kAvx2Fma) GTEST_SKIP() << "no FMA";
-  EXPECT_EQ(resolve_contact_isa(ContactIsa::kAuto), ContactIsa::kAvx2Fma);
   const Engine f = settled_bed(1, 5, 1500, ContactIsa::kAvx2Fma);
   const Engine f2 = settled_bed(1, 5, 1500, ContactIsa::kAvx2Fma);
   EXPECT_TRUE(same_state(f.state(), f2.state()));
@@ -179,6 +182,73 @@ TEST(DemContactIsa, BuildsAgreeAsDocumented) {
                       std::fabs(p.state().y[i] - f.state().y[i]),
                       std::fabs(p.state().z[i] - f.state().z[i])});
   EXPECT_LT(worst, 1e-9) << "m";  // measured 4e-17 m
+}
+
+// A binary bed (two materials, so the vector loops gather per-pair constants) in a container
+// periodic in x (wrapped pairs) on 2 threads, poured and stepped with record steps.
+Engine binary_periodic_bed(ContactIsa isa, double rolling, std::vector<particles::Contacts>* rec) {
+  EngineParams p = testing::free_space_params(0.3, 0.3, 1e-5);
+  p.species = {SpeciesInfo{1, 2500.0, Material{5e6, 0.2}},
+               SpeciesInfo{2, 6000.0, Material{2e7, 0.3}}};
+  p.container.width = 0.008;
+  p.container.depth = 0.004;
+  p.container.height = 0.05;
+  p.container.lid = false;
+  p.container.periodic_x = true;
+  p.gravity = 9.81;
+  p.rolling_friction = rolling;
+  p.threads = 2;
+  p.min_parallel_particles = 0;
+  p.contact_isa = isa;
+  ParticleState s;
+  std::mt19937_64 rng(21);
+  pour_layer(s, LayerSpec{0, 0.5e-3, 0.1, 2500.0, 0.003, 0.6}, p.container, 0.0, rng);
+  double top = 0.0;
+  for (std::size_t i = 0; i < s.size(); ++i) top = std::max(top, s.z[i] + s.radius[i]);
+  pour_layer(s, LayerSpec{1, 0.3e-3, 0.1, 6000.0, 0.002, 0.6}, p.container, top, rng);
+  Engine e(p, s);
+  e.prime();
+  for (int k = 1; k <= 4000; ++k) {
+    const bool record = k % 500 == 0;
+    e.step(record);
+    if (record && rec != nullptr) rec->push_back(e.contacts());
+  }
+  return e;
+}
+
+TEST(DemContactIsa, VectorLoopsGiveThePortableResultsBitForBit) {
+  std::vector<particles::Contacts> ref;
+  const Engine p = binary_periodic_bed(ContactIsa::kPortable, 0.0, &ref);
+  std::size_t wrapped = 0, contacts = 0;
+  for (const auto& c : ref) {
+    contacts += c.id_i.size();
+    for (auto w : c.periodic) wrapped += w;
+  }
+  ASSERT_GT(contacts, 1000u);  // the bed is in contact
+  ASSERT_GT(wrapped, 10u);     // and across the periodic boundary
+  for (ContactIsa isa : {ContactIsa::kAvx2x4, ContactIsa::kAvx512x8}) {
+    if (resolve_contact_isa(isa) != isa) continue;
+    std::vector<particles::Contacts> got;
+    const Engine v = binary_periodic_bed(isa, 0.0, &got);
+    EXPECT_TRUE(same_state(p.state(), v.state())) << contact_isa_name(isa);
+    ASSERT_EQ(got.size(), ref.size());
+    for (std::size_t r = 0; r < ref.size(); ++r) {
+      EXPECT_EQ(got[r].id_j, ref[r].id_j);
+      EXPECT_EQ(got[r].periodic, ref[r].periodic);
+      EXPECT_EQ(got[r].force_on_i_n, ref[r].force_on_i_n)
+          << contact_isa_name(isa) << " record " << r;
+    }
+    EXPECT_EQ(v.diagnostics().max_overlap, p.diagnostics().max_overlap);
+    EXPECT_EQ(v.diagnostics().wall_force, p.diagnostics().wall_force);
+  }
+  // Rolling friction is not vectorised: the engine runs the scalar AVX2 loop instead, with the
+  // same results.
+  if (resolve_contact_isa(ContactIsa::kAvx2x4) != ContactIsa::kAvx2x4) GTEST_SKIP() << "no AVX2";
+  const Engine pr = binary_periodic_bed(ContactIsa::kPortable, 0.05, nullptr);
+  const Engine vr = binary_periodic_bed(ContactIsa::kAvx2x4, 0.05, nullptr);
+  EXPECT_EQ(vr.contact_isa(), ContactIsa::kAvx2);
+  EXPECT_TRUE(same_state(pr.state(), vr.state()));
+  EXPECT_FALSE(same_state(pr.state(), p.state()));  // rolling friction acted
 }
 
 TEST(DemCheckpoint, RestoredRunIsBitIdentical) {

@@ -27,17 +27,22 @@ struct SpeciesInfo {
   Material material;
 };
 
-/// Which build of the contact loop runs. The library is compiled for plain x86-64; the AVX2
+/// Which build of the contact loop runs. The library is compiled for plain x86-64; the other
 /// builds are compiled beside it and chosen at run time (docs/generator.md, determinism).
 enum class ContactIsa : std::uint8_t {
-  kAuto,      ///< kAvx2Fma where the CPU has AVX2 and FMA, else kPortable
-  kPortable,  ///< plain x86-64 (SSE2): the same results on every x86-64 machine
-  kAvx2,      ///< AVX2 encoding without fused multiply-adds: bit-identical to kPortable
-  kAvx2Fma,   ///< AVX2 with fused multiply-adds: the fastest; differs from kPortable in the last
-              ///< bits
+  kAuto,      ///< the widest vector loop the CPU runs (kAvx512x8, kAvx2x4), else kPortable
+  kPortable,  ///< scalar, plain x86-64 (SSE2): the reference results
+  kAvx2,      ///< scalar, AVX2 encoding without fused multiply-adds: bit-identical to kPortable
+  kAvx2Fma,   ///< scalar, AVX2 with fused multiply-adds: differs from kPortable in the last bits
+  kAvx2x4,    ///< vector, 4 contacts at a time (AVX2): bit-identical to kPortable
+  kAvx512x8,  ///< vector, 8 contacts at a time (AVX-512F): bit-identical to kPortable
 };
 
-/// The build that runs for `wanted` on this CPU (an AVX2 build the CPU lacks: kPortable).
+/// The loop's name as `fingering simulate` prints it and the step bench takes it.
+const char* contact_isa_name(ContactIsa isa);
+
+/// The build that runs for `wanted` on this CPU (a build the CPU lacks, or a vector loop where
+/// this compiler has none: the next narrower one, down to kPortable).
 ContactIsa resolve_contact_isa(ContactIsa wanted);
 
 struct EngineParams {
@@ -124,8 +129,12 @@ class Engine {
   int threads_ = 1;
   ContactIsa isa_ = ContactIsa::kPortable;
   std::vector<std::vector<double>> buf_;  ///< per thread: 6 per particle (force, torque)
-  std::vector<std::size_t> block_;        ///< thread q runs particles [block_[q], block_[q+1])
-  std::vector<std::size_t> reach_;        ///< thread q's buffer is used for [block_[q], reach_[q])
+  /// Per thread: the vector loop's scratch (contact_loop.hpp, ContactScratch).
+  std::vector<std::vector<double>> scratch_d_;
+  std::vector<std::vector<std::int32_t>> scratch_n_;
+  bool rolling_ = false;  ///< some pair has rolling friction: the vector loops do not do it
+  std::vector<std::size_t> block_;  ///< thread q runs particles [block_[q], block_[q+1])
+  std::vector<std::size_t> reach_;  ///< thread q's buffer is used for [block_[q], reach_[q])
   // Record-step outputs.
   bool recorded_ = false;
   std::vector<double> pair_force_, wall_force_entry_;
