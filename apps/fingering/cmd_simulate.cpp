@@ -97,10 +97,11 @@ int run_simulate(const SimulateFlags& f) {
     const dem::RunSummary s = dem::run_resume(f.resume, check, opt);
     if (!f.quiet)
       std::fprintf(stderr,
-                   "simulate: resumed %s to step %lld (%zu particles)\n",
+                   "simulate: resumed %s to step %lld (%zu particles, contact loop %s)\n",
                    f.resume.c_str(),
                    static_cast<long long>(s.steps),
-                   s.particles);
+                   s.particles,
+                   s.contact_loop.c_str());
     return 0;
   }
   dem::Config c = build_config(f);
@@ -131,13 +132,14 @@ int run_simulate(const SimulateFlags& f) {
     std::fprintf(
         stderr,
         "simulate: %zu particles, %lld steps of %.3g s, %zu snapshots, %.3g particle-steps/s, "
-        "%.0f B/particle -> %s\n",
+        "%.0f B/particle, contact loop %s -> %s\n",
         s.particles,
         static_cast<long long>(s.steps),
         s.dt,
         s.snapshots,
         s.particle_steps_per_s,
         s.bytes_per_particle,
+        s.contact_loop.c_str(),
         f.out.c_str());
   if (!f.quiet && s.gas_timing.exchanges > 0)
     std::fprintf(stderr,

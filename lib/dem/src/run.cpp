@@ -359,6 +359,7 @@ RunSummary drive(Engine& e,
   sum.dt = dt;
   sum.snapshots = times.size();
   sum.bytes_per_particle = n > 0 ? static_cast<double>(e.bytes()) / static_cast<double>(n) : 0.0;
+  sum.contact_loop = contact_isa_name(e.contact_isa());
   sum.particle_steps_per_s =
       wall > 0 ? static_cast<double>(e.step_count() - first) * static_cast<double>(n) / wall : 0.0;
   sum.wall_s = wall;
