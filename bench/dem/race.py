@@ -105,6 +105,8 @@ def main():
             p, cpu = sh_cpu([a.bin, "simulate", "--config", cfg, "--initial", settled, "--out", out, "--force"])
             m = re.search(r"(\d+) particles, (\d+) steps.* ([0-9.e+]+) particle-steps/s", p.stderr)
             n, rate = int(m.group(1)), float(m.group(3))
+            loop = re.search(r"contact loop (\S+)", p.stderr)
+            contact_loop = loop.group(1) if loop else "?"
             results.setdefault(f"fingering {threads} thread(s)", []).append(rate)
             if threads == 1:
                 short = os.path.join(a.work, "run1_short.toml")
@@ -134,7 +136,7 @@ def main():
                 _, cpu0 = sh_cpu(["liggghts", "-in", "in.short", "-screen", "/dev/null", "-log", "log.short"], cwd=deck)
                 cpu_rates.setdefault("LIGGGHTS 1 rank", []).append(int(natoms) * (int(s) - 1) / (cpu - cpu0))
     best = {k: max(v) for k, v in results.items()}
-    print(f"\nparticles: {n}, steps per run: {a.steps}, best of {a.repeats}")
+    print(f"\nparticles: {n}, steps per run: {a.steps}, best of {a.repeats}, fingering's contact loop: {contact_loop}")
     print("| code | particle-steps/s |\n| --- | --- |")
     for k, v in best.items():
         print(f"| {k} | {v:.3g} |")

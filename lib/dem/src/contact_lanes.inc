@@ -121,8 +121,6 @@ void vector_block(const ContactArgs& a,
   for (std::size_t q = 0; q < kScratchDoubles; ++q) d[q] = scratch.d + q * stride;
   std::int32_t* n[kScratchInts];
   for (std::size_t q = 0; q < kScratchInts; ++q) n[q] = scratch.n + q * stride;
-  const bool px = a.periodic_x;
-  const double width = a.width, half = a.half_width;
   const std::size_t ns = a.species_count;
   bool uniform = true;
   for (std::size_t q = 1; q < ns * ns; ++q)
@@ -133,53 +131,11 @@ void vector_block(const ContactArgs& a,
   while (i < i_hi) {
     const std::size_t i0 = i;
     std::size_t m = 0;
-    // Pass 1: separations; touching entries compacted without a branch.
+    // Pass 1: separations; touching entries compacted without a branch (separations()).
     for (; i < i_hi; ++i) {
       const std::size_t k0 = a.pair_offset[i], k1 = a.pair_offset[i + 1];
       if (i > i0 && m + (k1 - k0) > scratch.capacity) break;
-      const double xi = a.x[i], yi = a.y[i], zi = a.z[i], ri = a.radius[i];
-      const std::int32_t pci = static_cast<std::int32_t>(a.species[i] * ns);
-      for (std::size_t k = k0; k < k1; ++k) {
-        const std::uint32_t j = a.pair_j[k];
-        double dx = xi - a.x[j];
-        std::int32_t wrapped = 0;
-        if (px) {
-          if (dx > half) {
-            dx -= width;
-            wrapped = 1;
-          } else if (dx < -half) {
-            dx += width;
-            wrapped = 1;
-          }
-        }
-        const double dy = yi - a.y[j], dz = zi - a.z[j];
-        const double rsq = dx * dx + dy * dy + dz * dz;
-        const double radsum = ri + a.radius[j];
-        n[kI][m] = static_cast<std::int32_t>(i);
-        n[kJ][m] = static_cast<std::int32_t>(j);
-        n[kK3][m] = static_cast<std::int32_t>(3 * k);
-        n[kPc][m] = (pci + a.species[j]) * kPcStride;
-        n[kWrap][m] = wrapped;
-        d[kDx][m] = dx;
-        d[kDy][m] = dy;
-        d[kDz][m] = dz;
-        d[kRsq][m] = rsq;
-        const bool apart = rsq >= radsum * radsum;
-        {
-          // Contact lost: history gone (LIGGGHTS surfacesClose). Cleared through a bit mask,
-          // not a branch: whether a pair touches is close to random along the list, and the
-          // mispredicted branch cost more than the whole vector contact law (22 % of a step).
-          double* sh = a.pair_shear + 3 * k;
-          const std::uint64_t keep = static_cast<std::uint64_t>(apart) - 1;  // 0 or all ones
-          for (int q = 0; q < 3; ++q) {
-            std::uint64_t bits;
-            std::memcpy(&bits, sh + q, sizeof bits);
-            bits &= keep;
-            std::memcpy(sh + q, &bits, sizeof bits);
-          }
-        }
-        m += apart ? 0 : 1;
-      }
+      m = separations(a, i, d, n, m, uniform);
     }
     // Pass 2: W contacts at a time; the last group padded with copies of the last contact
     // (computed, never written back).

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 #include "fingering/dem/contact_law.hpp"
 #include "fingering/dem/walls.hpp"
@@ -63,6 +64,13 @@ using ContactBlockFn = void (*)(
 /// Both give bit for bit the portable scalar loop's results (no fused multiply-adds, the same
 /// operations in the same order, each particle's sums in the same order).
 ContactBlockFn vector_contact_block(int lanes, bool record);
+
+/// Whether any of a spring's three doubles has a bit set (+0 is the only "unset").
+[[gnu::always_inline]] inline bool any_bits(const double* sh) {
+  std::uint64_t b[3];
+  std::memcpy(b, sh, sizeof b);
+  return (b[0] | b[1] | b[2]) != 0;
+}
 
 /// The wall contacts of particle i, added to its force and torque sums acc (in the scalar
 /// loop's order: after its pair contacts).
@@ -171,8 +179,9 @@ template <bool Record>
       double* sh = a.pair_shear + 3 * k;
       if (rsq >= radsum * radsum) {
         // Contact lost: history gone (LIGGGHTS surfacesClose). Written only when set, so that
-        // the many near-but-apart pairs leave their cache lines clean.
-        if (sh[0] != 0.0 || sh[1] != 0.0 || sh[2] != 0.0) sh[0] = sh[1] = sh[2] = 0.0;
+        // the many near-but-apart pairs leave their cache lines clean; "set" is any bit (a -0
+        // too), so that the result is the vector loops' unconditional +0.
+        if (any_bits(sh)) sh[0] = sh[1] = sh[2] = 0.0;
         continue;
       }
       const double r = std::sqrt(rsq);
