@@ -42,9 +42,9 @@ struct RunSummary {
   double bytes_per_particle = 0.0;  ///< engine memory (state, lists, buffers) at the end
   /// The contact loop that ran (contact_isa_name: avx512x8, avx2x4, avx2, portable, ...).
   std::string contact_loop;
-  double wall_s = 0.0;              ///< wall-clock time of the stepping loop (this process)
-  double simulated_s = 0.0;         ///< simulated time stepped in this process
-  double gas_s = 0.0;               ///< of wall_s: in the gas and coupling (0 without gas)
+  double wall_s = 0.0;       ///< wall-clock time of the stepping loop (this process)
+  double simulated_s = 0.0;  ///< simulated time stepped in this process
+  double gas_s = 0.0;        ///< of wall_s: in the gas and coupling (0 without gas)
   GasTiming gas_timing;
 };
 
