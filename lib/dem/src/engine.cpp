@@ -9,7 +9,6 @@
 
 #include "contact_loop.hpp"
 #include "fingering/core/error.hpp"
-#include "fingering/dem/integrator.hpp"
 
 namespace fingering::dem {
 
@@ -99,17 +98,52 @@ void Engine::step(bool record) {
   const double c_move =
       refs ? box_.offset(static_cast<double>(step_ + 1) * dt) - lists_.ref_offset : 0.0;
   double max_d2 = 0.0;
-  // First half-step fused with the largest displacement since the last list build.
-#pragma omp parallel for num_threads(threads_) if (parallel()) schedule(static) \
-    reduction(max                                                               \
+  // First half-step of velocity Verlet (engine.hpp) fused with the largest displacement
+  // since the last list build, on raw arrays so that it vectorises.
+  double* __restrict x = s_.x.data();
+  double* __restrict y = s_.y.data();
+  double* __restrict z = s_.z.data();
+  double* __restrict vx = s_.vx.data();
+  double* __restrict vy = s_.vy.data();
+  double* __restrict vz = s_.vz.data();
+  double* __restrict wx = s_.wx.data();
+  double* __restrict wy = s_.wy.data();
+  double* __restrict wz = s_.wz.data();
+  const double* __restrict fx = s_.fx.data();
+  const double* __restrict fy = s_.fy.data();
+  const double* __restrict fz = s_.fz.data();
+  const double* __restrict tx = s_.tx.data();
+  const double* __restrict ty = s_.ty.data();
+  const double* __restrict tz = s_.tz.data();
+  const double* __restrict im = s_.inv_mass.data();
+  const double* __restrict ii = s_.inv_inertia.data();
+  const double h = 0.5 * dt;
+  // Without the reference positions (before the first build) the displacement is not needed.
+  const double* rxs = refs ? rx : x;
+  const double* rys = refs ? ry : y;
+  const double* rzs = refs ? rz : z;
+#pragma omp parallel for simd num_threads(threads_) if (parallel()) schedule(static) \
+    reduction(max                                                                    \
               : max_d2)
   for (std::size_t i = 0; i < n; ++i) {
-    verlet_first_half(s_, i, dt);
-    if (refs) {
-      const double dx = s_.x[i] - rx[i], dy = s_.y[i] - ry[i], dz = s_.z[i] - rz[i] - c_move;
-      max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
-    }
+    const double a = h * im[i];
+    const double vxi = vx[i] + a * fx[i], vyi = vy[i] + a * fy[i], vzi = vz[i] + a * fz[i];
+    const double xi = x[i] + dt * vxi, yi = y[i] + dt * vyi, zi = z[i] + dt * vzi;
+    const double b = h * ii[i];
+    vx[i] = vxi;
+    vy[i] = vyi;
+    vz[i] = vzi;
+    wx[i] += b * tx[i];
+    wy[i] += b * ty[i];
+    wz[i] += b * tz[i];
+    const double dx = xi - rxs[i], dy = yi - rys[i], dz = zi - rzs[i] - c_move;
+    x[i] = xi;
+    y[i] = yi;
+    z[i] = zi;
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    max_d2 = d2 > max_d2 ? d2 : max_d2;
   }
+  if (!refs) max_d2 = 0.0;
   ++step_;
   const double t = time();
   if (!refs || 4.0 * max_d2 > params_.skin * params_.skin)
@@ -335,26 +369,55 @@ void Engine::compute_forces() {
     const double* EF = ext_force_.empty() ? nullptr : ext_force_.data();
     const double* ED = ext_damping_.data();
 #pragma omp barrier
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      double f[6] = {0, 0, 0, 0, 0, 0};
-      for (std::size_t q = 0; q < nt && block_[q] <= i; ++q) {
-        if (i >= reach_[q]) continue;
-        const double* b = buf_[q].data() + 6 * i;
-        for (int c = 0; c < 6; ++c) f[c] += b[c];
+    // This thread's share of the particles; each is summed on its own, so any split gives the
+    // same bits. The loops are split by buffer so that they vectorise.
+    const std::size_t share = (n + nt - 1) / nt;
+    const std::size_t lo = std::min(n, tid * share), hi = std::min(n, lo + share);
+    double* __restrict F[6] = {
+        s_.fx.data(), s_.fy.data(), s_.fz.data(), s_.tx.data(), s_.ty.data(), s_.tz.data()};
+    for (double* f : F) std::fill(f + lo, f + hi, 0.0);
+    for (std::size_t q = 0; q < nt; ++q) {
+      const std::size_t b0 = std::max(lo, block_[q]), b1 = std::min(hi, reach_[q]);
+      const double* __restrict b = buf_[q].data();
+#pragma omp simd
+      for (std::size_t i = b0; i < b1; ++i)
+        for (int c = 0; c < 6; ++c) F[c][i] += b[6 * i + c];
+    }
+    double* __restrict fxs = F[0];
+    double* __restrict fys = F[1];
+    double* __restrict fzs = F[2];
+#pragma omp simd
+    for (std::size_t i = lo; i < hi; ++i) fzs[i] -= M[i] * g_acc;
+    if (EF != nullptr) {  // the gas (set_external_force), with the half-step velocity
+#pragma omp simd
+      for (std::size_t i = lo; i < hi; ++i) {
+        fxs[i] += EF[3 * i] - ED[i] * VX[i];
+        fys[i] += EF[3 * i + 1] - ED[i] * VY[i];
+        fzs[i] += EF[3 * i + 2] - ED[i] * VZ[i];
       }
-      s_.fx[i] = f[0];
-      s_.fy[i] = f[1];
-      s_.fz[i] = f[2] - M[i] * g_acc;
-      s_.tx[i] = f[3];
-      s_.ty[i] = f[4];
-      s_.tz[i] = f[5];
-      if (EF != nullptr) {  // the gas (set_external_force), with the half-step velocity
-        s_.fx[i] += EF[3 * i] - ED[i] * VX[i];
-        s_.fy[i] += EF[3 * i + 1] - ED[i] * VY[i];
-        s_.fz[i] += EF[3 * i + 2] - ED[i] * VZ[i];
+    }
+    if constexpr (Kick) {
+      // Second half-step of velocity Verlet (engine.hpp).
+      double* __restrict vx = s_.vx.data();
+      double* __restrict vy = s_.vy.data();
+      double* __restrict vz = s_.vz.data();
+      double* __restrict wx = s_.wx.data();
+      double* __restrict wy = s_.wy.data();
+      double* __restrict wz = s_.wz.data();
+      const double* __restrict im = s_.inv_mass.data();
+      const double* __restrict ii = s_.inv_inertia.data();
+      const double h = 0.5 * dt;
+#pragma omp simd
+      for (std::size_t i = lo; i < hi; ++i) {
+        const double a = h * im[i];
+        vx[i] += a * fxs[i];
+        vy[i] += a * fys[i];
+        vz[i] += a * fzs[i];
+        const double bb = h * ii[i];
+        wx[i] += bb * F[3][i];
+        wy[i] += bb * F[4][i];
+        wz[i] += bb * F[5][i];
       }
-      if constexpr (Kick) verlet_second_half(s_, i, dt);
     }
   }
   if constexpr (Record) {

@@ -1,8 +1,12 @@
 #pragma once
 // The DEM engine: particles (ParticleState), the container (walls.hpp), neighbour lists with
-// contact history (neighbor.hpp), the contact law (contact_law.hpp) and velocity Verlet
-// (integrator.hpp). step() advances one time step; record steps also keep every contact's force
-// for output (snapshot(), contacts()) and the diagnostics.
+// contact history (neighbor.hpp), the contact law (contact_law.hpp) and velocity Verlet for
+// translation and rotation (as LIGGGHTS fix nve/sphere; step() and compute_forces()):
+//   first half:  v += dt/2 F/m,  w += dt/2 T/I,  x += dt v
+//   (forces at the new positions, with the half-step velocities)
+//   second half: v += dt/2 F/m,  w += dt/2 T/I
+// with I = 2/5 m r^2 and F the total force including gravity. step() advances one time step; record
+// steps also keep every contact's force for output (snapshot(), contacts()) and the diagnostics.
 //
 // Determinism: every loop over particles is independent per particle except the force sum.
 // Pair forces go into one buffer per thread (contiguous particle blocks of equal list work, fixed
