@@ -9,6 +9,9 @@ binary bed (~20,000 particles, 100 x 10 mm, two 20 mm layers), same contact mode
 state with fingering on 1 and 2 threads and LIGGGHTS (exported deck, same initial particles) on
 1 and 2 MPI ranks, interleaved, best of --repeats, 3. prints particle-steps/s and the ratios,
 and the paper preset's particle count with its projected wall time for 5 s simulated.
+The 1-thread and 1-rank runs are pinned to each CPU in turn (taskset), because a VM's host may
+give its two virtual CPUs different shares: per-core ratios are taken CPU by CPU, and the
+2-thread speed-up is printed against the fastest CPU and against the mean of both.
 
 Beside the wall-clock rates it prints, for 1 thread and 1 rank, the rate per CPU-second of the
 stepping: the CPU time (user + system, getrusage of the children) of the full run less that of
@@ -94,59 +97,85 @@ def main():
         sh([a.bin, "simulate", "--config", cfg, "--out", os.path.join(a.work, "settled"), "--force", "--quiet"])
         print(f"settled the bed in {time.time() - t0:.0f} s", flush=True)
     duration = a.steps * 1e-5
+    # One-core runs are pinned to each CPU in turn (taskset): on a VM the host may give one
+    # virtual CPU much less than the other (here up to 25 % less), and an unpinned run lands on
+    # either. Per-core ratios are then taken CPU by CPU, and the 2-thread speed-up is given
+    # against the fastest CPU and against the mean of the two (the cores it actually runs on).
+    cpus = list(range(os.cpu_count() or 1)) if shutil.which("taskset") else [None]
+    pin = lambda c: [] if c is None else ["taskset", "-c", str(c)]
     results = {}
     cpu_rates = {}
+    loop = "?"
+
+    def fingering(threads, c):
+        nonlocal loop
+        cfg = os.path.join(a.work, f"run{threads}.toml")
+        with open(cfg, "w") as f:
+            f.write(BED.format(duration=duration, threads=threads, settle=a.settle, width=a.width_mm / 1e3, layer=a.layer_mm / 1e3))
+        out = os.path.join(a.work, f"fingering{threads}")
+        p, cpu = sh_cpu(pin(c) + [a.bin, "simulate", "--config", cfg, "--initial", settled, "--out", out, "--force"])
+        m = re.search(r"(\d+) particles, (\d+) steps.* ([0-9.e+]+) particle-steps/s", p.stderr)
+        lm = re.search(r"contact loop (\S+)", p.stderr)
+        loop = lm.group(1) if lm else "?"
+        n, rate = int(m.group(1)), float(m.group(3))
+        if threads == 1:
+            short = os.path.join(a.work, "run1_short.toml")
+            with open(short, "w") as f:
+                f.write(BED.format(duration=1e-5, threads=1, settle=a.settle, width=a.width_mm / 1e3, layer=a.layer_mm / 1e3))
+            _, cpu0 = sh_cpu(pin(c) + [a.bin, "simulate", "--config", short, "--initial", settled, "--out", out + "_short", "--force", "--quiet"])
+            cpu_rates.setdefault(("fingering", c), []).append(n * (a.steps - 1) / (cpu - cpu0))
+        return n, rate
+
+    def liggghts(ranks, c, deck):
+        cmd = ["liggghts", "-in", "in.fingering", "-screen", "/dev/null", "-log", f"log.{ranks}"]
+        if ranks > 1:
+            cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks)] + cmd
+        _, cpu = sh_cpu(pin(c) + cmd, cwd=deck)
+        log = open(os.path.join(deck, f"log.{ranks}")).read()
+        loops = re.findall(r"Loop time of ([0-9.e+]+) on (\d+) procs for (\d+) steps with (\d+) atoms", log)
+        t, _, s, natoms = loops[-1]
+        if ranks == 1:
+            # The same deck for 1 step, dumping at both steps as the full run does.
+            text = open(os.path.join(deck, "in.fingering")).read()
+            text = re.sub(r"^(dump\s+\S+\s+all\s+(?:custom|local))\s+\d+", r"\1 1", text, flags=re.M)
+            text = re.sub(r"^run\s+\d+", "run 1", text, flags=re.M)
+            with open(os.path.join(deck, "in.short"), "w") as f:
+                f.write(text)
+            _, cpu0 = sh_cpu(pin(c) + ["liggghts", "-in", "in.short", "-screen", "/dev/null", "-log", "log.short"], cwd=deck)
+            cpu_rates.setdefault(("LIGGGHTS", c), []).append(int(natoms) * (int(s) - 1) / (cpu - cpu0))
+        return int(natoms) * int(s) / float(t)
+
+    deck = os.path.join(a.work, "deck")
     for rep in range(a.repeats):
-        for threads in (1, 2):
-            cfg = os.path.join(a.work, f"run{threads}.toml")
-            with open(cfg, "w") as f:
-                f.write(BED.format(duration=duration, threads=threads, settle=a.settle, width=a.width_mm / 1e3, layer=a.layer_mm / 1e3))
-            out = os.path.join(a.work, f"fingering{threads}")
-            p, cpu = sh_cpu([a.bin, "simulate", "--config", cfg, "--initial", settled, "--out", out, "--force"])
-            m = re.search(r"(\d+) particles, (\d+) steps.* ([0-9.e+]+) particle-steps/s", p.stderr)
-            n, rate = int(m.group(1)), float(m.group(3))
-            loop = re.search(r"contact loop (\S+)", p.stderr)
-            contact_loop = loop.group(1) if loop else "?"
-            results.setdefault(f"fingering {threads} thread(s)", []).append(rate)
-            if threads == 1:
-                short = os.path.join(a.work, "run1_short.toml")
-                with open(short, "w") as f:
-                    f.write(BED.format(duration=1e-5, threads=1, settle=a.settle, width=a.width_mm / 1e3, layer=a.layer_mm / 1e3))
-                _, cpu0 = sh_cpu([a.bin, "simulate", "--config", short, "--initial", settled, "--out", out + "_short", "--force", "--quiet"])
-                cpu_rates.setdefault("fingering 1 thread", []).append(n * (a.steps - 1) / (cpu - cpu0))
-        deck = os.path.join(a.work, "deck")
-        cfg = os.path.join(a.work, "run1.toml")
-        sh([a.bin, "simulate", "--config", cfg, "--initial", settled, "--export-liggghts", deck, "--force", "--quiet"])
-        for ranks in (1, 2):
-            cmd = ["liggghts", "-in", "in.fingering", "-screen", "/dev/null", "-log", f"log.{ranks}"]
-            if ranks > 1:
-                cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks)] + cmd
-            _, cpu = sh_cpu(cmd, cwd=deck)
-            log = open(os.path.join(deck, f"log.{ranks}")).read()
-            loops = re.findall(r"Loop time of ([0-9.e+]+) on (\d+) procs for (\d+) steps with (\d+) atoms", log)
-            t, _, s, natoms = loops[-1]
-            results.setdefault(f"LIGGGHTS {ranks} rank(s)", []).append(int(natoms) * int(s) / float(t))
-            if ranks == 1:
-                # The same deck for 1 step, dumping at both steps as the full run does.
-                text = open(os.path.join(deck, "in.fingering")).read()
-                text = re.sub(r"^(dump\s+\S+\s+all\s+(?:custom|local))\s+\d+", r"\1 1", text, flags=re.M)
-                text = re.sub(r"^run\s+\d+", "run 1", text, flags=re.M)
-                with open(os.path.join(deck, "in.short"), "w") as f:
-                    f.write(text)
-                _, cpu0 = sh_cpu(["liggghts", "-in", "in.short", "-screen", "/dev/null", "-log", "log.short"], cwd=deck)
-                cpu_rates.setdefault("LIGGGHTS 1 rank", []).append(int(natoms) * (int(s) - 1) / (cpu - cpu0))
+        for c in cpus:
+            n, rate = fingering(1, c)
+            results.setdefault(("fingering", 1, c), []).append(rate)
+        n, rate = fingering(2, None)
+        results.setdefault(("fingering", 2, None), []).append(rate)
+        sh([a.bin, "simulate", "--config", os.path.join(a.work, "run1.toml"), "--initial", settled, "--export-liggghts", deck, "--force", "--quiet"])
+        for c in cpus:
+            results.setdefault(("LIGGGHTS", 1, c), []).append(liggghts(1, c, deck))
+        results.setdefault(("LIGGGHTS", 2, None), []).append(liggghts(2, None, deck))
     best = {k: max(v) for k, v in results.items()}
-    print(f"\nparticles: {n}, steps per run: {a.steps}, best of {a.repeats}, fingering's contact loop: {contact_loop}")
+    where = lambda c: "" if c is None else f", CPU {c}"
+    print(f"\nparticles: {n}, steps per run: {a.steps}, best of {a.repeats}, fingering's contact loop: {loop}")
     print("| code | particle-steps/s |\n| --- | --- |")
-    for k, v in best.items():
-        print(f"| {k} | {v:.3g} |")
-    f1, f2 = best["fingering 1 thread(s)"], best["fingering 2 thread(s)"]
-    l1, l2 = best["LIGGGHTS 1 rank(s)"], best["LIGGGHTS 2 rank(s)"]
-    print(f"\nper core: fingering/LIGGGHTS = {f1 / l1:.2f} (1 core), {f2 / l2:.2f} (2 cores)")
-    print(f"2-thread speed-up: fingering {f2 / f1:.2f}, LIGGGHTS {l2 / l1:.2f}")
-    fc, lc = max(cpu_rates["fingering 1 thread"]), max(cpu_rates["LIGGGHTS 1 rank"])
-    print(f"per CPU-second of stepping (1 thread / 1 rank, best of {a.repeats}): fingering {fc:.3g}, "
-          f"LIGGGHTS {lc:.3g}, ratio {fc / lc:.2f}")
+    for (code, par, c), v in best.items():
+        unit = "thread(s)" if code == "fingering" else "rank(s)"
+        print(f"| {code} {par} {unit}{where(c)} | {v:.3g} |")
+    f1 = {c: best[("fingering", 1, c)] for c in cpus}
+    l1 = {c: best[("LIGGGHTS", 1, c)] for c in cpus}
+    f2, l2 = best[("fingering", 2, None)], best[("LIGGGHTS", 2, None)]
+    per_core = {c: f1[c] / l1[c] for c in cpus}
+    print("\nper core (1 thread vs 1 rank on the same CPU): " +
+          ", ".join(f"{per_core[c]:.2f}{where(c)}" for c in cpus) + f"; 2 cores: {f2 / l2:.2f}")
+    mean1 = sum(f1.values()) / len(f1)
+    print(f"2-thread speed-up: fingering {f2 / max(f1.values()):.2f} against the fastest CPU, "
+          f"{f2 / mean1:.2f} against the mean of the CPUs' 1-thread rates; LIGGGHTS {l2 / max(l1.values()):.2f}")
+    for c in cpus:
+        fc, lc = max(cpu_rates[("fingering", c)]), max(cpu_rates[("LIGGGHTS", c)])
+        print(f"per CPU-second of stepping{where(c)} (1 thread / 1 rank, best of {a.repeats}): "
+              f"fingering {fc:.3g}, LIGGGHTS {lc:.3g}, ratio {fc / lc:.2f}")
     p = sh([a.bin, "simulate", "--print-config", "--preset", "paper"])
     # Particle count of the paper preset: the same formula as lib/dem insertion.cpp layer_count.
     import math
