@@ -65,6 +65,30 @@ using ContactBlockFn = void (*)(
 /// operations in the same order, each particle's sums in the same order).
 ContactBlockFn vector_contact_block(int lanes, bool record);
 
+/// The separation of particle i (at xi, yi, zi) from j and its square, x wrapped across a
+/// periodic container (wrapped = 1 then). One helper for the scalar and the vector loops, so
+/// that both round alike.
+struct Separation {
+  double dx, dy, dz, rsq;
+  std::uint8_t wrapped;
+};
+[[gnu::always_inline]] inline Separation separation(
+    const ContactArgs& a, double xi, double yi, double zi, std::uint32_t j) {
+  double dx = xi - a.x[j];
+  std::uint8_t wrapped = 0;
+  if (a.periodic_x) {
+    if (dx > a.half_width) {
+      dx -= a.width;
+      wrapped = 1;
+    } else if (dx < -a.half_width) {
+      dx += a.width;
+      wrapped = 1;
+    }
+  }
+  const double dy = yi - a.y[j], dz = zi - a.z[j];
+  return {dx, dy, dz, dx * dx + dy * dy + dz * dz, wrapped};
+}
+
 /// Whether any of a spring's three doubles has a bit set (+0 is the only "unset").
 [[gnu::always_inline]] inline bool any_bits(const double* sh) {
   std::uint64_t b[3];
@@ -149,8 +173,6 @@ template <bool Record>
 template <bool Record>
 [[gnu::always_inline]] inline void contact_block(
     const ContactArgs& a, std::size_t i_lo, std::size_t i_hi, double* B, ContactTally& tally) {
-  const bool px = a.periodic_x;
-  const double width = a.width, half = a.half_width;
   const double dt = a.dt;
   for (std::size_t i = i_lo; i < i_hi; ++i) {
     const double xi = a.x[i], yi = a.y[i], zi = a.z[i];
@@ -161,19 +183,9 @@ template <bool Record>
     double acc[6] = {0, 0, 0, 0, 0, 0};
     for (std::size_t k = a.pair_offset[i]; k < a.pair_offset[i + 1]; ++k) {
       const std::uint32_t j = a.pair_j[k];
-      double dx = xi - a.x[j];
-      std::uint8_t wrapped = 0;
-      if (px) {
-        if (dx > half) {
-          dx -= width;
-          wrapped = 1;
-        } else if (dx < -half) {
-          dx += width;
-          wrapped = 1;
-        }
-      }
-      const double dy = yi - a.y[j], dz = zi - a.z[j];
-      const double rsq = dx * dx + dy * dy + dz * dz;
+      const Separation sep = separation(a, xi, yi, zi, j);
+      const double dx = sep.dx, dy = sep.dy, dz = sep.dz, rsq = sep.rsq;
+      const std::uint8_t wrapped = sep.wrapped;
       const double rj = a.radius[j];
       const double radsum = ri + rj;
       double* sh = a.pair_shear + 3 * k;

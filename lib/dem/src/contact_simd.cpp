@@ -54,39 +54,26 @@ static_assert(kDelta + 1 == kScratchDoubles && kWrap + 1 == kScratchInts);
 constexpr std::int32_t kPcStride = sizeof(PairConstants) / sizeof(double);
 static_assert(sizeof(PairConstants) % sizeof(double) == 0);
 
-/// Pass 1 for particle i, scalar (the AVX2 loop): each list entry's separation, written at
+/// Pass 1 for particle i (both vector loops): each list entry's separation, written at
 /// slot m of the scratch arrays; m advances only for touching pairs, so the touching entries
 /// end up compacted without a branch. Returns the new m.
 [[gnu::always_inline]] inline std::size_t separations_scalar(
     const ContactArgs& a, std::size_t i, double* const* d, std::int32_t* const* n, std::size_t m) {
-  const bool px = a.periodic_x;
-  const double width = a.width, half = a.half_width;
   const double xi = a.x[i], yi = a.y[i], zi = a.z[i], ri = a.radius[i];
   const std::int32_t pci = static_cast<std::int32_t>(a.species[i] * a.species_count);
   for (std::size_t k = a.pair_offset[i]; k < a.pair_offset[i + 1]; ++k) {
     const std::uint32_t j = a.pair_j[k];
-    double dx = xi - a.x[j];
-    std::int32_t wrapped = 0;
-    if (px) {
-      if (dx > half) {
-        dx -= width;
-        wrapped = 1;
-      } else if (dx < -half) {
-        dx += width;
-        wrapped = 1;
-      }
-    }
-    const double dy = yi - a.y[j], dz = zi - a.z[j];
-    const double rsq = dx * dx + dy * dy + dz * dz;
+    const Separation sep = separation(a, xi, yi, zi, j);
+    const double rsq = sep.rsq;
     const double radsum = ri + a.radius[j];
     n[kI][m] = static_cast<std::int32_t>(i);
     n[kJ][m] = static_cast<std::int32_t>(j);
     n[kK3][m] = static_cast<std::int32_t>(3 * k);
     n[kPc][m] = (pci + a.species[j]) * kPcStride;
-    n[kWrap][m] = wrapped;
-    d[kDx][m] = dx;
-    d[kDy][m] = dy;
-    d[kDz][m] = dz;
+    n[kWrap][m] = sep.wrapped;
+    d[kDx][m] = sep.dx;
+    d[kDy][m] = sep.dy;
+    d[kDz][m] = sep.dz;
     d[kRsq][m] = rsq;
     const bool apart = rsq >= radsum * radsum;
     // Contact lost: history gone (LIGGGHTS surfacesClose), cleared to +0 through a bit mask,
