@@ -28,7 +28,10 @@ fingering_module_tests(dem OpenMP::OpenMP_CXX)
 # correctly rounded either way, so results are unchanged) std::sqrt is one instruction with no
 # call on a cold path, which otherwise clobbers every vector register and made the loop spill
 # (docs/performance.md).
-set_source_files_properties(src/engine.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# Clang (the fuzz build, with sanitizers) may leave an `omp simd` loop scalar and says so with
+# -Wpass-failed, an error under -Werror: the loops are still correct, only slower there.
+set_source_files_properties(src/engine.cpp PROPERTIES COMPILE_OPTIONS
+  "-fno-math-errno;$<$<CXX_COMPILER_ID:Clang>:-Wno-pass-failed>")
 # The vector contact loops must round as the portable scalar loop does: no a*b+c contracted into
 # a fused multiply-add (AVX-512F has them), so that their results are bit for bit the same.
 set_source_files_properties(src/contact_simd.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
