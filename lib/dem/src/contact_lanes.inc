@@ -10,8 +10,7 @@
                                                  double* const* out,
                                                  const std::int32_t* const* n,
                                                  std::size_t c0,
-                                                 std::size_t valid,
-                                                 bool uniform) {
+                                                 std::size_t valid) {
   using V = S::V;
   const std::int32_t* I = n[kI] + c0;
   const std::int32_t* J = n[kJ] + c0;
@@ -36,7 +35,7 @@
   const V reff = ri * rj / radsum;
   const V meff = mi * mj / (mi + mj);
   V knf, ktf, gnf, gtf, fric;
-  if (uniform) {
+  if (a.uniform_pairs) {
     const PairConstants& pc = a.pair_table[0];
     knf = S::set1(pc.kn_factor);
     ktf = S::set1(pc.kt_factor);
@@ -121,12 +120,6 @@ void vector_block(const ContactArgs& a,
   for (std::size_t q = 0; q < kScratchDoubles; ++q) d[q] = scratch.d + q * stride;
   std::int32_t* n[kScratchInts];
   for (std::size_t q = 0; q < kScratchInts; ++q) n[q] = scratch.n + q * stride;
-  const std::size_t ns = a.species_count;
-  bool uniform = true;
-  for (std::size_t q = 1; q < ns * ns; ++q)
-    uniform =
-        uniform && std::memcmp(&a.pair_table[q], &a.pair_table[0], sizeof(PairConstants)) == 0;
-
   std::size_t i = i_lo;
   while (i < i_hi) {
     const std::size_t i0 = i;
@@ -135,7 +128,7 @@ void vector_block(const ContactArgs& a,
     for (; i < i_hi; ++i) {
       const std::size_t k0 = a.pair_offset[i], k1 = a.pair_offset[i + 1];
       if (i > i0 && m + (k1 - k0) > scratch.capacity) break;
-      m = separations(a, i, d, n, m, uniform);
+      m = separations(a, i, d, n, m);
     }
     // Pass 2: W contacts at a time; the last group padded with copies of the last contact
     // (computed, never written back).
@@ -145,8 +138,7 @@ void vector_block(const ContactArgs& a,
         for (std::size_t q = 0; q < kScratchInts; ++q) n[q][c] = n[q][m - 1];
         for (std::size_t q = kDx; q <= kRsq; ++q) d[q][c] = d[q][m - 1];
       }
-      for (std::size_t c0 = 0; c0 < m; c0 += W)
-        contact_lanes(a, d, d, n, c0, std::min(W, m - c0), uniform);
+      for (std::size_t c0 = 0; c0 < m; c0 += W) contact_lanes(a, d, d, n, c0, std::min(W, m - c0));
     }
     // Pass 3: per particle, in the scalar loop's order.
     std::size_t c = 0;

@@ -29,6 +29,7 @@ struct ContactArgs {
   const PairConstants* pair_table;  ///< species x species
   const PairConstants* wall_table;  ///< per species
   std::size_t species_count;
+  bool uniform_pairs;  ///< every entry of pair_table equal (the vector loops broadcast it)
   const Plane* planes;
   const double* wall_pos;
   double wall_vz;

@@ -57,7 +57,7 @@ static_assert(sizeof(PairConstants) % sizeof(double) == 0);
 /// Pass 1 for particle i (both vector loops): each list entry's separation, written at
 /// slot m of the scratch arrays; m advances only for touching pairs, so the touching entries
 /// end up compacted without a branch. Returns the new m.
-[[gnu::always_inline]] inline std::size_t separations_scalar(
+[[gnu::always_inline]] inline std::size_t separations(
     const ContactArgs& a, std::size_t i, double* const* d, std::int32_t* const* n, std::size_t m) {
   const double xi = a.x[i], yi = a.y[i], zi = a.z[i], ri = a.radius[i];
   const std::int32_t pci = static_cast<std::int32_t>(a.species[i] * a.species_count);
@@ -117,14 +117,6 @@ struct S {
   static V sqrt(V v) { return _mm256_sqrt_pd(v); }
   static V abs(V v) { return _mm256_andnot_pd(_mm256_set1_pd(-0.0), v); }
 };
-[[gnu::always_inline]] inline std::size_t separations(const ContactArgs& a,
-                                                      std::size_t i,
-                                                      double* const* d,
-                                                      std::int32_t* const* n,
-                                                      std::size_t m,
-                                                      bool /*uniform*/) {
-  return separations_scalar(a, i, d, n, m);
-}
 #include "contact_lanes.inc"
 }  // namespace avx2
 #pragma GCC pop_options
@@ -152,14 +144,6 @@ struct S {
   static V sqrt(V v) { return _mm512_sqrt_pd(v); }
   static V abs(V v) { return _mm512_abs_pd(v); }
 };
-[[gnu::always_inline]] inline std::size_t separations(const ContactArgs& a,
-                                                      std::size_t i,
-                                                      double* const* d,
-                                                      std::int32_t* const* n,
-                                                      std::size_t m,
-                                                      bool /*uniform*/) {
-  return separations_scalar(a, i, d, n, m);
-}
 #include "contact_lanes.inc"
 }  // namespace avx512
 #pragma GCC pop_options

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <string>
 
@@ -38,7 +39,11 @@ Engine::Engine(EngineParams params, ParticleState state)
   buf_.resize(static_cast<std::size_t>(threads_));
   scratch_d_.resize(static_cast<std::size_t>(threads_));
   scratch_n_.resize(static_cast<std::size_t>(threads_));
-  for (const PairConstants& pc : pair_table_) rolling_ = rolling_ || pc.rolling > 0.0;
+  for (const PairConstants& pc : pair_table_) {
+    rolling_ = rolling_ || pc.rolling > 0.0;
+    uniform_pairs_ =
+        uniform_pairs_ && std::memcmp(&pc, pair_table_.data(), sizeof(PairConstants)) == 0;
+  }
   isa_ = resolve_contact_isa(params_.contact_isa);
   // The vector loops do not do rolling friction between particles: the scalar AVX2 loop, which
   // gives the same results, runs instead.
@@ -285,6 +290,7 @@ void Engine::compute_forces() {
                          pair_table_.data(),
                          wall_table_.data(),
                          params_.species.size(),
+                         uniform_pairs_,
                          planes,
                          wall_pos,
                          box_.velocity(t),

@@ -136,7 +136,8 @@ class Engine {
   /// Per thread: the vector loop's scratch (contact_loop.hpp, ContactScratch).
   std::vector<std::vector<double>> scratch_d_;
   std::vector<std::vector<std::int32_t>> scratch_n_;
-  bool rolling_ = false;  ///< some pair has rolling friction: the vector loops do not do it
+  bool rolling_ = false;       ///< some pair has rolling friction: the vector loops do not do it
+  bool uniform_pairs_ = true;  ///< all species pairs share one set of contact constants
   std::vector<std::size_t> block_;  ///< thread q runs particles [block_[q], block_[q+1])
   std::vector<std::size_t> reach_;  ///< thread q's buffer is used for [block_[q], reach_[q])
   // Record-step outputs.
