@@ -114,6 +114,9 @@ fs::path scripts_dir() {
   return FINGERING_REPORT_SCRIPTS_DIR;
 }
 
+// What scripts/report/check_deps.py prints when every package imports.
+constexpr const char* kProbeAnswer = "fingering-report-deps: ok";
+
 std::string first_line(const std::string& text) {
   const auto end = text.find('\n');
   return end == std::string::npos ? text : text.substr(0, end);
@@ -138,7 +141,7 @@ int run_report(const ReportFlags& f) {
   }
   // 2. The interpreter and its packages.
   const PythonChoice py = choose_python(f);
-  const ChildResult p = run_child({py.exe, probe.string()}, true);
+  const ChildResult p = run_child({py.exe, probe.string()}, true, true);
   if (p.forwarded != 0) {
     std::fprintf(
         stderr, "fingering: error: interrupted (signal %d); nothing written\n", p.forwarded);
@@ -150,9 +153,15 @@ int run_report(const ReportFlags& f) {
                      "); install the Debian package python3, or name an interpreter with "
                      "--python or env FINGERING_PYTHON");
   }
-  if (p.exit_code != 0) {
+  // The probe answers with its token on success: an exit 0 from something that is not the probe
+  // run by a Python (a shell reading the file, a wrapper) is no answer.
+  if (p.exit_code != 0 || p.output.find(kProbeAnswer) == std::string::npos) {
+    // Exit 3: the probe's own one line (stderr is merged in: an import warning may come first).
+    if (const auto at = p.output.find("the report needs");
+        p.exit_code == 3 && at != std::string::npos) {
+      throw InputError(first_line(p.output.substr(at)));
+    }
     const std::string line = first_line(p.output);
-    if (p.exit_code == 3 && !line.empty()) throw InputError(line);
     throw InputError(
         py.from + ": '" + py.exe + "' failed the import probe (" +
         (p.signal ? "signal " + std::to_string(p.signal) : "exit " + std::to_string(p.exit_code)) +

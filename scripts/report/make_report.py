@@ -68,10 +68,16 @@ class Terminated(BaseException):
 
 
 SIGNAL = [0]  # the SIGTERM/SIGINT received, 0 for none
+# While the dependencies are imported, a signal is only recorded: an exception raised inside a
+# C extension's initialisation comes out as an ImportError or SystemError ("numpy: ImportError"),
+# which the probe would take for a missing package. Checked as soon as the imports are done.
+DEFER = [True]
 
 
 def on_signal(signum, frame):
     SIGNAL[0] = signum
+    if DEFER[0]:
+        return
     build = sys.modules.get("fingering_report.build")
     stop = getattr(build, "STOP", None)  # None while build is still being imported
     if stop is not None:
@@ -112,12 +118,16 @@ def main(argv=None):
     signal.signal(signal.SIGINT, on_signal)
     sys.unraisablehook = quiet_unraisable
     args = parse_args(sys.argv[1:] if argv is None else argv)
+    check_deps.test_pause("imports", lambda: SIGNAL[0] != 0)
     missing = check_deps.missing_packages()
+    if not SIGNAL[0] and not missing:
+        from fingering_report import build  # needs numpy, h5py, matplotlib
+        from fingering_report.results import InputError
+    DEFER[0] = False
+    if SIGNAL[0]:  # a signal is a signal, whenever it came: not a missing package
+        stopped(None)
     if missing:
         fail(check_deps.message(missing))
-    from fingering_report import build  # needs numpy, h5py, matplotlib
-    from fingering_report.results import InputError
-    build.STOP["signal"] = SIGNAL[0]  # a signal swallowed during the imports still counts
     try:
         index = build.make_report(args)
     except InputError as e:

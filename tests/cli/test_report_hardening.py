@@ -91,26 +91,90 @@ class ReportHardening(unittest.TestCase):
         self.assertEqual(p.returncode, 2, p.stderr)
         self.assertIn("is also an input", p.stderr)
 
+    def start_paused(self, out, phase):
+        """`fingering report` stopped at PHASE by the scripts' test hook (check_deps.test_pause):
+        returns once the scripts say they are there, so no sleep guesses how fast the machine is.
+        Phases: "probe" (the import probe run by fingering), "imports" (make_report.py before
+        its imports), "report" (inside the report, its temporary folder made)."""
+        ready = os.path.join(self.tmp, f"ready_{os.path.basename(out)}")
+        env = dict(os.environ, FINGERING_REPORT_TEST_PAUSE=phase, FINGERING_REPORT_TEST_READY=ready)
+        proc = subprocess.Popen([BIN, "report", self.good, "--out", out, "--quiet"], env=env,
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        deadline = time.monotonic() + 300  # a bound on a hang, not a guess of the speed
+        while not os.path.exists(ready):
+            if proc.poll() is not None:
+                self.fail(f"{phase}: exited {proc.returncode} before the pause: "
+                          f"{proc.stderr.read()}")
+            if time.monotonic() > deadline:
+                proc.kill()
+                self.fail(f"{phase}: never reached")
+            time.sleep(0.02)
+        return proc
+
     def test_signals_stop_the_child_and_leave_nothing(self):
         for sig, code in ((signal.SIGTERM, 143), (signal.SIGINT, 130)):
-            for delay in (0.5, 2.0, 4.0):  # the probe, Python start-up and imports, the report
-                out = os.path.join(self.tmp, f"rep_sig{sig}_{delay}")
-                proc = subprocess.Popen([BIN, "report", self.good, "--out", out, "--quiet"],
-                                        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-                time.sleep(delay)
-                proc.send_signal(sig)
-                _, err = proc.communicate(timeout=120)
-                if proc.returncode == 0:  # the report was done before the signal came
-                    shutil.rmtree(out)
-                    continue
-                if proc.returncode == -sig:  # before any child started: nothing to stop
+            for phase in ("probe", "imports", "report"):
+                with self.subTest(signal=sig, phase=phase):
+                    out = os.path.join(self.tmp, f"rep_sig{int(sig)}_{phase}")
+                    proc = self.start_paused(out, phase)
+                    proc.send_signal(sig)
+                    _, err = proc.communicate(timeout=300)
+                    lines = err.strip().splitlines()
+                    self.assertEqual(proc.returncode, code, err)
+                    self.assertEqual(len(lines), 1, err)
+                    self.assertIn("nothing written", lines[0])
                     self.assert_nothing_written(out)
-                    continue
-                lines = err.strip().splitlines()
-                self.assertEqual(proc.returncode, code, err)
-                self.assertEqual(len(lines), 1, err)
-                self.assertIn("nothing written", lines[0])
-                self.assert_nothing_written(out)
+
+    def test_sigkill_of_the_parent_stops_the_child(self):
+        # SIGKILL cannot be forwarded: the child learns it from PR_SET_PDEATHSIG (SIGTERM), removes
+        # its temporary folder and writes no report.
+        out = os.path.join(self.tmp, "rep_sigkill")
+        proc = self.start_paused(out, "report")
+        self.assertTrue(glob.glob(os.path.join(self.tmp, ".rep_sigkill.tmp-*")))
+        proc.kill()
+        proc.communicate(timeout=60)
+        deadline = time.monotonic() + 120
+        while subprocess.run(["pgrep", "-f", "make_report.py " + self.good],
+                             capture_output=True).returncode == 0:
+            self.assertLess(time.monotonic(), deadline, "the Python child outlived its parent")
+            time.sleep(0.05)
+        self.assert_nothing_written(out)
+
+    def test_a_signal_inside_an_extension_import_is_not_a_missing_package(self):
+        # The bug of issue 18: SIGTERM landed while numpy's C extension initialised; the handler's
+        # exception came out of numpy as an ImportError, and the probe reported numpy missing
+        # (exit 2). A stand-in numpy does just that: it signals itself and turns whatever comes
+        # out into an ImportError, as an extension's init does.
+        fake = os.path.join(self.tmp, "fake_numpy")
+        os.makedirs(os.path.join(fake, "numpy"), exist_ok=True)
+        with open(os.path.join(fake, "numpy", "__init__.py"), "w") as fh:
+            fh.write("import os, signal, time\n"
+                     "try:\n"
+                     "    os.kill(os.getpid(), signal.SIGTERM)\n"
+                     "    time.sleep(0.2)\n"
+                     "except BaseException:\n"
+                     "    raise ImportError('\\n\\nIMPORTANT: PLEASE READ THIS')\n")
+        out = os.path.join(self.tmp, "rep_ext")
+        env = dict(os.environ, PYTHONPATH=fake)
+        p = subprocess.run(["/usr/bin/python3", os.path.join(SRC, "scripts", "report",
+                                                             "make_report.py"),
+                            self.good, "--out", out, "--quiet"],
+                           env=env, capture_output=True, text=True, timeout=300)
+        lines = p.stderr.strip().splitlines()
+        self.assertEqual(p.returncode, 143, p.stderr)
+        self.assertEqual(lines, ["fingering: error: terminated; nothing written"])
+        self.assert_nothing_written(out)
+
+    def test_not_a_python_is_one_line(self):
+        out = os.path.join(self.tmp, "rep_sh")
+        p = subprocess.run([BIN, "report", self.good, "--out", out, "--python", "/bin/sh"],
+                           capture_output=True, text=True)
+        lines = p.stderr.strip().splitlines()
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertEqual(len(lines), 1, p.stderr)
+        self.assertIn("/bin/sh", lines[0])
+        self.assertIn("import probe", lines[0])
+        self.assert_nothing_written(out)
 
 
 if __name__ == "__main__":

@@ -1,14 +1,14 @@
 #include "fingering/core/subprocess.hpp"
 
-#include <spawn.h>
+#include <fcntl.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
 #include <cerrno>
 #include <csignal>
-
-extern char** environ;
+#include <cstdlib>
 
 namespace fingering {
 namespace {
@@ -54,30 +54,78 @@ class ForwardSignals {
   std::array<struct sigaction, 3> old_{};
 };
 
-// Runs argv[0] (searched on PATH when it has no slash) without a shell, so no quoting issues.
-// The child is stopped with its parent: see ForwardSignals.
+// argv[0] as execv needs it: itself when it names a path, else the first executable file of that
+// name on PATH (what posix_spawnp and the shell do). Resolved in the parent, because between fork
+// and exec only async-signal-safe calls are allowed.
+std::string resolve_program(const std::string& name) {
+  if (name.find('/') != std::string::npos) return name;
+  const char* path = std::getenv("PATH");
+  const std::string dirs = path != nullptr ? path : "/usr/local/bin:/usr/bin:/bin";
+  std::size_t begin = 0;
+  for (;;) {
+    const std::size_t colon = dirs.find(':', begin);
+    const std::string dir =
+        dirs.substr(begin, colon == std::string::npos ? std::string::npos : colon - begin);
+    const std::string candidate = (dir.empty() ? std::string(".") : dir) + "/" + name;
+    if (access(candidate.c_str(), X_OK) == 0) return candidate;
+    if (colon == std::string::npos) return name;  // not found: execv fails with ENOENT
+    begin = colon + 1;
+  }
+}
+
+// In the child, between fork and exec: async-signal-safe calls only. Reports a failed exec
+// through `error_fd` (close-on-exec, so the parent reads EOF when the exec succeeded).
+[[noreturn]] void exec_child(const char* program,
+                             char* const* argv,
+                             const sigset_t& mask,
+                             pid_t parent,
+                             int out_fd,
+                             bool merge_stderr,
+                             int error_fd) {
+  setpgid(0, 0);  // its own process group: Ctrl-C reaches it once, through us
+  // Dies with its parent, even when the parent is killed with SIGKILL and cannot forward
+  // anything (SIGTERM: the report scripts then remove their temporary folder).
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (getppid() != parent) _exit(127);  // the parent died before prctl took effect
+  if (out_fd >= 0 &&
+      (dup2(out_fd, STDOUT_FILENO) < 0 || (merge_stderr && dup2(out_fd, STDERR_FILENO) < 0))) {
+    const int e = errno;
+    (void)!write(error_fd, &e, sizeof e);
+    _exit(127);
+  }
+  // Our handlers would swallow a signal that arrives before the exec (the child's copy knows no
+  // pid to pass it on to): back to the default actions first, then unblock.
+  struct sigaction dfl {};
+  dfl.sa_handler = SIG_DFL;
+  sigemptyset(&dfl.sa_mask);
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &dfl, nullptr);
+  sigprocmask(SIG_SETMASK, &mask, nullptr);
+  execv(program, argv);
+  const int e = errno;
+  (void)!write(error_fd, &e, sizeof e);
+  _exit(127);
+}
+
 }  // namespace
 
-ChildResult run_child(const std::vector<std::string>& args, bool capture) {
+ChildResult run_child(const std::vector<std::string>& args, bool capture, bool merge_stderr) {
   std::vector<std::string> storage = args;
   std::vector<char*> argv;
   argv.reserve(storage.size() + 1);
   for (auto& a : storage) argv.push_back(a.data());
   argv.push_back(nullptr);
+  const std::string program = resolve_program(storage.at(0));
 
   ChildResult result;
   std::array<int, 2> pipe_fd = {-1, -1};
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  if (capture) {
-    if (pipe(pipe_fd.data()) != 0) {
-      posix_spawn_file_actions_destroy(&actions);
-      result.spawn_error = errno;
-      return result;
+  std::array<int, 2> error_fd = {-1, -1};
+  if ((capture && pipe2(pipe_fd.data(), O_CLOEXEC) != 0) ||
+      pipe2(error_fd.data(), O_CLOEXEC) != 0) {
+    result.spawn_error = errno;
+    for (const int fd : {pipe_fd[0], pipe_fd[1]}) {
+      if (fd >= 0) close(fd);
     }
-    posix_spawn_file_actions_adddup2(&actions, pipe_fd[1], STDOUT_FILENO);
-    posix_spawn_file_actions_addclose(&actions, pipe_fd[0]);
-    posix_spawn_file_actions_addclose(&actions, pipe_fd[1]);
+    return result;
   }
   // Block the forwarded signals until the handler knows the child's pid (no window in which a
   // signal would stop us and orphan the child); the child starts with them unblocked.
@@ -88,21 +136,43 @@ ChildResult run_child(const std::vector<std::string>& args, bool capture) {
   sigprocmask(SIG_BLOCK, &forwarded, &previous);
   child_mask = previous;
   for (const int sig : {SIGINT, SIGTERM, SIGHUP}) sigdelset(&child_mask, sig);
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  posix_spawnattr_setsigmask(&attr, &child_mask);
-  posix_spawnattr_setpgroup(&attr, 0);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETPGROUP);
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, argv[0], &actions, &attr, argv.data(), environ);
-  posix_spawnattr_destroy(&attr);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc == 0) g_child_pid = static_cast<std::sig_atomic_t>(pid);
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    // Handlers caught here are reset by exec; until then the forwarded signals stay blocked.
+    exec_child(program.c_str(),
+               argv.data(),
+               child_mask,
+               parent,
+               capture ? pipe_fd[1] : -1,
+               capture && merge_stderr,
+               error_fd[1]);
+  }
+  const int fork_errno = errno;
+  if (pid > 0) g_child_pid = static_cast<std::sig_atomic_t>(pid);
   sigprocmask(SIG_SETMASK, &previous, nullptr);
+  close(error_fd[1]);
   if (capture) close(pipe_fd[1]);
-  if (rc != 0) {
+  if (pid < 0) {
+    close(error_fd[0]);
     if (capture) close(pipe_fd[0]);
-    result.spawn_error = rc;
+    result.spawn_error = fork_errno;
+    return result;
+  }
+  // EOF when the exec succeeded (the write end closed on exec), else the child's errno.
+  int exec_errno = 0;
+  ssize_t got = 0;
+  do {
+    got = read(error_fd[0], &exec_errno, sizeof exec_errno);
+  } while (got < 0 && errno == EINTR);
+  close(error_fd[0]);
+  if (got == static_cast<ssize_t>(sizeof exec_errno)) {
+    if (capture) close(pipe_fd[0]);
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    g_child_pid = 0;
+    result.spawn_error = exec_errno;
     return result;
   }
   if (capture) {

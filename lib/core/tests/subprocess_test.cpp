@@ -40,6 +40,18 @@ TEST(Subprocess, KilledChildReportsItsSignal) {
   EXPECT_EQ(r.forwarded, 0);
 }
 
+TEST(Subprocess, MergedStderrArrivesInTheOutput) {
+  const ChildResult r = run_child({"/bin/sh", "-c", "echo out; echo err >&2"}, true, true);
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.output, "out\nerr\n");
+}
+
+TEST(Subprocess, MissingProgramOnPathIsASpawnError) {
+  const ChildResult r = run_child({"fingering-no-such-program-on-path"}, true);
+  EXPECT_EQ(r.spawn_error, ENOENT);
+  EXPECT_TRUE(r.output.empty());
+}
+
 TEST(Subprocess, MissingProgramIsASpawnError) {
   const ChildResult r = run_child({"/nonexistent/fingering-no-such-program"}, true);
   EXPECT_EQ(r.spawn_error, ENOENT);

@@ -15,6 +15,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
 
+import check_deps  # noqa: E402  (scripts/report, on sys.path: make_report.py puts it there)
 from . import figures, formatting as numbers, sweep  # noqa: E402
 from .results import InputError, Missing, open_results, split_file_value  # noqa: E402
 
@@ -279,6 +280,7 @@ def make_report(args):
         tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(out)}.tmp-", dir=os.path.dirname(out))
         try:
             os.mkdir(os.path.join(tmp, "figures"))
+            check_deps.test_pause("report")  # the signal tests stop us here (check_deps.py)
             sections, sweep_figs, all_figs = [], [], []
             with PdfPages(os.path.join(tmp, "report.pdf"), metadata={
                     "Title": args.title, "Creator": "fingering report", "CreationDate": None}) as pdf:
