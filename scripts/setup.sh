@@ -21,6 +21,8 @@ packages=(
   procps
   # the external DEM engine whose dumps we read and whose decks we export
   liggghts
+  # the paper workflow (scripts/reproduce-paper.sh, workflows/paper): Snakemake 7
+  snakemake
   # report scripts (run under Debian's /usr/bin/python3)
   python3 python3-matplotlib python3-h5py python3-numpy
 )

@@ -1,0 +1,23 @@
+# Scale `small`: the reduced-scale reproduction (the `small` preset: 100 x 5 mm, 15 + 15 mm layers,
+# with the gas), <= 2 h on 2 cores. Its numbers are in docs/paper-reproduction.md.
+scale: small
+about: "the small preset (100 / 200 mm wide, 5 mm deep, 15 + 15 mm layers, gas on), 3 seeds"
+simulate:
+  preset: small
+  config: null
+  set: {}
+widths:
+  narrow: {width_m: 0.1, paper_mm: 200}
+  wide: {width_m: 0.2, paper_mm: 400}
+friction: [0.0, 0.1, 0.3]
+restitution: [0.06, 0.3, 0.98]
+seeds: [1, 2, 3]
+# ~6k particles at 100 mm (docs/generator.md), ~12k at 200 mm: 658 B each plus the gas grid and
+# the process; 89 simulated s per wall-clock hour on 2 cores at 100 mm (docs/performance.md), so
+# 3 s take ~2 min there and ~4-5 min at 200 mm; doubled for a loaded node.
+resources:
+  narrow: {threads: 2, mem_mb: 1000, runtime_min: 10}
+  wide: {threads: 2, mem_mb: 1500, runtime_min: 20}
+dumps_args: []
+render_args: ["--px-per-mm", "4"]
+images_args: ["--px-per-mm", "4"]
