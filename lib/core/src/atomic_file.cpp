@@ -1,6 +1,9 @@
 #include "fingering/core/atomic_file.hpp"
 
+#include <dirent.h>
 #include <fcntl.h>
+#include <stdlib.h>  // mkdtemp
+#include <sys/syscall.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -23,14 +26,45 @@ constexpr int kSlots = 64;
 constexpr std::size_t kPathMax = 4096;
 struct Slot {
   std::atomic<int> state{0};
+  bool folder = false;  // a TempFolder: its files (one level) and then itself
   char path[kPathMax];
 };
 Slot g_slots[kSlots];
 static_assert(std::atomic<int>::is_always_lock_free);
 
+// Removes the files of a folder (one level: what TempFolder holds) and the folder, with raw
+// system calls only (open, getdents64, unlinkat, close, rmdir): callable from a signal handler.
+void remove_flat_folder(const char* path) {
+  const int fd = ::open(path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd >= 0) {
+    alignas(8) char buffer[4096];
+    for (;;) {
+      const long n = ::syscall(SYS_getdents64, fd, buffer, sizeof buffer);
+      if (n <= 0) break;
+      for (long off = 0; off < n;) {
+        // struct linux_dirent64: d_ino (8), d_off (8), d_reclen (2), d_type (1), d_name.
+        unsigned short reclen = 0;
+        std::memcpy(&reclen, buffer + off + 16, sizeof reclen);
+        const char* name = buffer + off + 19;
+        if (!(name[0] == '.' && (name[1] == '\0' || (name[1] == '.' && name[2] == '\0')))) {
+          ::unlinkat(fd, name, 0);
+        }
+        off += reclen;
+      }
+    }
+    ::close(fd);
+  }
+  ::rmdir(path);
+}
+
 extern "C" void on_terminating_signal(int sig) {
   for (auto& s : g_slots) {
-    if (s.state.load(std::memory_order_acquire) == 2) ::unlink(s.path);
+    if (s.state.load(std::memory_order_acquire) != 2) continue;
+    if (s.folder) {
+      remove_flat_folder(s.path);
+    } else {
+      ::unlink(s.path);
+    }
   }
   // SA_RESETHAND already restored the default action; re-raise so that the exit status says
   // which signal ended the process (the signal is blocked until this handler returns).
@@ -38,7 +72,7 @@ extern "C" void on_terminating_signal(int sig) {
   std::raise(sig);
 }
 
-int register_temp(const std::filesystem::path& p) {
+int register_temp(const std::filesystem::path& p, bool folder = false) {
   remove_temp_files_on_signal();
   const std::string& s = p.native();
   if (s.size() >= kPathMax) return -1;  // not covered; the destructor still removes it
@@ -46,6 +80,7 @@ int register_temp(const std::filesystem::path& p) {
     int expected = 0;
     if (g_slots[k].state.compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
       std::memcpy(g_slots[k].path, s.c_str(), s.size() + 1);
+      g_slots[k].folder = folder;
       g_slots[k].state.store(2, std::memory_order_release);
       return k;
     }
@@ -152,6 +187,29 @@ void write_text_atomically(const std::filesystem::path& target, const std::strin
   AtomicOutput out(target);
   out.write_all(text.data(), text.size());
   out.commit();
+}
+
+TempFolder::TempFolder(const std::filesystem::path& target) {
+  const auto parent = target.has_parent_path() ? target.parent_path() : ".";
+  std::string name = (parent / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
+  if (::mkdtemp(name.data()) == nullptr) {
+    throw InputError(target.string() + ": cannot create a folder beside it (" + os_error(errno) +
+                     ")");
+  }
+  path_ = name;
+  slot_ = register_temp(path_, true);
+}
+
+TempFolder::~TempFolder() {
+  unregister_temp(slot_);
+  std::error_code ec;
+  if (!path_.empty()) std::filesystem::remove_all(path_, ec);
+}
+
+void TempFolder::release() {
+  unregister_temp(slot_);
+  slot_ = -1;
+  path_.clear();
 }
 
 }  // namespace fingering

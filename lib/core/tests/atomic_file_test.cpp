@@ -81,6 +81,59 @@ TEST(AtomicFile, SigtermRemovesTheTemporaryFiles) {
   }
 }
 
+TEST(TempFolder, RemovedWithWhatItHoldsUnlessReleased) {
+  Scratch dir;
+  fs::path staged;
+  {
+    TempFolder f(dir.path / "frames");
+    staged = f.path();
+    EXPECT_EQ(staged.parent_path(), dir.path);
+    EXPECT_EQ(staged.filename().string().rfind(".frames.tmp-", 0), 0u) << staged;
+    std::ofstream(staged / "a.png") << "x";
+  }
+  EXPECT_FALSE(fs::exists(staged));
+  {
+    TempFolder f(dir.path / "frames");
+    staged = f.path();
+    fs::rename(staged, dir.path / "frames");  // published
+    f.release();
+  }
+  EXPECT_TRUE(fs::is_directory(dir.path / "frames"));
+  EXPECT_THROW(TempFolder(dir.path / "no-such-folder" / "frames"), InputError);
+}
+
+TEST(TempFolder, SigtermRemovesTheStagedFilesAndTheFolder) {
+  for (int sig : {SIGTERM, SIGINT}) {
+    Scratch dir;
+    int ready[2];
+    ASSERT_EQ(::pipe(ready), 0);
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      ::close(ready[0]);
+      TempFolder f(dir.path / "frames");
+      for (int k = 0; k < 300; ++k) {  // more names than one getdents64 buffer holds
+        std::ofstream(f.path() / ("staged_" + std::to_string(k) + ".png")) << "partial";
+      }
+      const char c = 'r';
+      if (::write(ready[1], &c, 1) != 1) std::_Exit(3);
+      for (;;) ::pause();
+    }
+    ::close(ready[1]);
+    char c = 0;
+    const bool got = ::read(ready[0], &c, 1) == 1;
+    ::close(ready[0]);
+    ASSERT_TRUE(got);
+    ASSERT_EQ(dir.entries().size(), 1u);
+    ::kill(pid, sig);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status));
+    EXPECT_EQ(WTERMSIG(status), sig);
+    EXPECT_TRUE(dir.entries().empty()) << dir.entries().front();
+  }
+}
+
 TEST(AtomicFile, FailuresNameTheTargetAndTheOsError) {
   Scratch dir;
   const auto missing = dir.path / "no" / "x.txt";

@@ -2,8 +2,6 @@
 // written with imaging's frame-file writer into a staging folder that is moved into place whole.
 #include "fingering/phases/frames.hpp"
 
-#include <stdlib.h>  // mkdtemp
-
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
@@ -45,31 +43,6 @@ void check_target(const fs::path& folder, const FrameRenderOptions& o) {
     throw InputError(out + ": parent folder '" + parent.string() + "' does not exist");
   }
 }
-
-// A hidden folder beside the target, removed unless release()d: the frames are built there so
-// that the target never holds a half-rendered run.
-class Staging {
- public:
-  explicit Staging(const fs::path& target) {
-    fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
-    std::string tmpl = (parent / ("." + target.filename().string() + ".render-XXXXXX")).string();
-    if (::mkdtemp(tmpl.data()) == nullptr) {
-      throw InputError(target.string() + ": cannot create a folder beside it (" +
-                       std::generic_category().message(errno) + ")");
-    }
-    path_ = tmpl;
-  }
-  Staging(const Staging&) = delete;
-  Staging& operator=(const Staging&) = delete;
-  ~Staging() {
-    std::error_code ec;
-    if (!path_.empty()) fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 // The shortest text that reads back as the same double (std::to_chars), so the image front end's
 // clock holds exactly the snapshot times (number_text's %g keeps 6 digits).
@@ -147,7 +120,7 @@ FrameRenderSummary render_frames(particles::SnapshotSource& source,
     throw InputError("render: heavy and light greys must differ");
   }
   check_target(folder, o);
-  Staging staging(folder);
+  TempFolder staging(folder);  // removed on error and on SIGINT/SIGTERM (core/atomic_file)
 
   FrameRenderSummary sum;
   struct Staged {

@@ -47,6 +47,24 @@ class AtomicOutput {
   bool committed_ = false;
 };
 
+/// A hidden folder beside `target` (".NAME.tmp-XXXXXX") in which a multi-file output is staged
+/// before it is moved into place (fingering render). Removed with what it holds when destroyed,
+/// and - its files, one level deep - when SIGINT or SIGTERM ends the process, like an
+/// AtomicOutput's temporary file. release() hands it over (after it was renamed into place).
+class TempFolder {
+ public:
+  explicit TempFolder(const std::filesystem::path& target);
+  TempFolder(const TempFolder&) = delete;
+  TempFolder& operator=(const TempFolder&) = delete;
+  ~TempFolder();
+  const std::filesystem::path& path() const { return path_; }
+  void release();
+
+ private:
+  std::filesystem::path path_;
+  int slot_ = -1;
+};
+
 /// Writes `text` to `target` atomically.
 void write_text_atomically(const std::filesystem::path& target, const std::string& text);
 
