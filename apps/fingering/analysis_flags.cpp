@@ -4,12 +4,12 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <thread>
 
 #include "choice_flags.hpp"
 #include "fingering/core/atomic_file.hpp"
 #include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
+#include "fingering/core/parallel.hpp"
 #include "fingering/core/parse.hpp"
 #include "fingering/core/units.hpp"
 
@@ -24,6 +24,8 @@ const Choices<BasisFlag> kBasisNames{{"auto", BasisFlag::kAuto},
                                      {"fft", BasisFlag::kFft}};
 const Choices<spectral::Window> kWindowNames{{"none", spectral::Window::kNone},
                                              {"hann", spectral::Window::kHann}};
+const Choices<imaging::InterfaceRule> kRuleNames{{"attached", imaging::InterfaceRule::kAttached},
+                                                 {"column", imaging::InterfaceRule::kColumn}};
 
 }  // namespace
 
@@ -66,6 +68,18 @@ void add_analysis_flags(CLI::App& cmd, AnalysisFlags& f) {
   cmd.add_option("--eta-ratio", f.eta_ratio, "eta_heavy / eta_light held fixed in the fits")
       ->capture_default_str();
 }
+
+CLI::Option* add_rule_flag(CLI::App& cmd, imaging::InterfaceRule& rule, const std::string& where) {
+  return add_choice(cmd,
+                    "--rule",
+                    rule,
+                    kRuleNames,
+                    "interface rule" + where +
+                        ": attached (boundary of the heavy region attached to the top; ignores "
+                        "specks) or column (the paper's first heavy->light change)");
+}
+
+std::string rule_name(imaging::InterfaceRule rule) { return name_of(kRuleNames, rule); }
 
 growth::AnalysisOptions analysis_options(const AnalysisFlags& f) {
   // Bounds with their reasons (docs/reliability.md).
@@ -161,9 +175,7 @@ void check_outputs(const OutputFlags& f,
   check_distinct_outputs(outputs, inputs);
 }
 
-unsigned resolve_threads(unsigned flag) {
-  return flag > 0 ? flag : std::max(1u, std::thread::hardware_concurrency());
-}
+unsigned resolve_threads(unsigned flag) { return flag > 0 ? flag : default_threads(); }
 
 void print_analysis(const growth::InterfaceAnalysis& a, const OutputFlags& f) {
   if (f.quiet) return;

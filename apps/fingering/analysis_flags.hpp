@@ -10,6 +10,7 @@
 
 #include "fingering/core/checks.hpp"
 #include "fingering/growth/interface_analysis.hpp"
+#include "fingering/imaging/interface.hpp"
 #include "fingering/results/analysis_io.hpp"
 
 namespace fingering::app {
@@ -31,6 +32,13 @@ struct AnalysisFlags {
 };
 
 void add_analysis_flags(CLI::App& cmd, AnalysisFlags& f);
+
+/// --rule: the interface rule, the one selector of both front ends (images: each thresholded
+/// frame; dumps: the rendered slab). A new rule is an enumerator in imaging/interface.hpp, its
+/// code in interface.cpp and its word in this flag's table.
+CLI::Option* add_rule_flag(CLI::App& cmd, imaging::InterfaceRule& rule, const std::string& where);
+/// The flag's word for `rule`, for the provenance.
+std::string rule_name(imaging::InterfaceRule rule);
 /// Validates and converts (InputError naming the flag).
 growth::AnalysisOptions analysis_options(const AnalysisFlags& f);
 nlohmann::json to_json(const AnalysisFlags& f);
@@ -49,7 +57,8 @@ void check_outputs(const OutputFlags& f,
                    const std::vector<std::filesystem::path>& inputs,
                    const std::vector<OutputPath>& more = {});
 
-/// Worker threads for a --threads flag: the value, or every core for 0.
+/// Threads for a --threads flag: the value, or for 0 OpenMP's default (OMP_NUM_THREADS, else
+/// every core this process may use; core/parallel.hpp).
 unsigned resolve_threads(unsigned flag);
 
 /// A short human-readable account of the analysis on stdout (unless quiet).

@@ -43,6 +43,7 @@ struct DumpsFlags {
   double cg_width_mm = 2, cg_dz_mm = 1, cg_cell_mm = 4;
   unsigned threads = 0;
   double lambda_c_mm = 0;
+  bool rule_given = false;
   AnalysisFlags analysis;
   OutputFlags output;
   std::vector<std::string> argv;
@@ -72,6 +73,10 @@ void check_ranges(const DumpsFlags& f) {
 
 dumps::Options dumps_options(const DumpsFlags& f) {
   check_ranges(f);
+  if (f.rule_given && f.o.snapshot.interface != dumps::InterfaceMethod::kRender) {
+    throw InputError(
+        "--rule: applies to --interface render (the particle interface has no image rule)");
+  }
   dumps::Options o = f.o;
   o.analysis = analysis_options(f.analysis);
   auto& so = o.snapshot;
@@ -103,6 +108,7 @@ nlohmann::json parameters(const DumpsFlags& f) {
   nlohmann::json p = to_json(f.analysis);
   p.update(to_json(f.particles));
   p.update({{"interface", name_of(kInterfaceNames, f.o.snapshot.interface)},
+            {"rule", rule_name(f.o.snapshot.interface_rule)},
             {"render_px_per_mm", f.render_px_per_mm},
             {"wall_px", f.o.snapshot.wall_px},
             {"cg_kernel", name_of(kKernelNames, f.o.snapshot.kernel)},
@@ -168,6 +174,7 @@ void register_dumps(CLI::App& app, Runner& run, const std::vector<std::string>& 
              kInterfaceNames,
              "render (slab rendered to an image, then the image rules) or particles (heavy "
              "fraction crossing 0.5 per column)");
+  add_rule_flag(*cmd, f->o.snapshot.interface_rule, " of --interface render");
   cmd->add_option("--render-px-per-mm", f->render_px_per_mm, "rendering resolution")
       ->capture_default_str();
   cmd->add_option(
@@ -200,6 +207,7 @@ void register_dumps(CLI::App& app, Runner& run, const std::vector<std::string>& 
   add_output_flags(*cmd, f->output);
   cmd->callback([f, &run, argv, cmd] {
     f->argv = argv;
+    f->rule_given = cmd->count("--rule") > 0;
     note_given(*cmd, f->particles);
     run = [f] { return run_dumps(*f); };
   });

@@ -35,8 +35,6 @@ const Choices<imaging::ThresholdMethod> kThresholdNames{
 const Choices<imaging::PreFilter> kPrefilterNames{{"none", imaging::PreFilter::kNone},
                                                   {"median", imaging::PreFilter::kMedian},
                                                   {"gaussian", imaging::PreFilter::kGaussian}};
-const Choices<imaging::InterfaceRule> kRuleNames{{"attached", imaging::InterfaceRule::kAttached},
-                                                 {"column", imaging::InterfaceRule::kColumn}};
 
 struct ImagesFlags {
   std::filesystem::path input;
@@ -120,7 +118,7 @@ nlohmann::json parameters(const ImagesFlags& f, std::size_t skipped) {
             {"prefilter", name_of(kPrefilterNames, f.x.prefilter)},
             {"open_px", f.x.open_px},
             {"close_px", f.x.close_px},
-            {"rule", name_of(kRuleNames, f.x.rule)},
+            {"rule", rule_name(f.x.rule)},
             {"skipped_frames", skipped}});
   return p;
 }
@@ -226,12 +224,7 @@ void register_images(CLI::App& app, Runner& run, const std::vector<std::string>&
   cmd->add_option("--prefilter-px", f->x.prefilter_px, "odd pre-filter kernel size, px");
   cmd->add_option("--open-px", f->x.open_px, "morphological opening size, px (0 = off)");
   cmd->add_option("--close-px", f->x.close_px, "morphological closing size, px (0 = off)");
-  add_choice(*cmd,
-             "--rule",
-             f->x.rule,
-             kRuleNames,
-             "interface rule: attached (boundary of the heavy region attached to the top; "
-             "ignores specks) or column (the paper's first heavy->light change)");
+  add_rule_flag(*cmd, f->x.rule, "");
   cmd->add_option("--threads", f->threads, "worker threads (0 = all cores)");
   cmd->add_flag("--skip-bad", f->skip_bad, "warn about unusable frames and leave them out");
   cmd->add_option("--csv-dir", f->csv_dir, "also export z(x,t) and A(k,t) as CSV here");

@@ -6,7 +6,6 @@ target_include_directories(fingering_dumps PUBLIC $<BUILD_INTERFACE:${CMAKE_CURR
 target_compile_features(fingering_dumps PUBLIC cxx_std_20)
 target_link_libraries(fingering_dumps
   PUBLIC fingering::core fingering::particles fingering::phases fingering::coarsegrain
-         fingering::growth fingering::theory opencv_core
-  PRIVATE fingering::imaging)
+         fingering::growth fingering::theory fingering::imaging opencv_core)
 fingering_set_warnings(fingering_dumps)
 fingering_module_tests(dumps)

@@ -17,7 +17,7 @@ target_compile_features(fingering_imaging PUBLIC cxx_std_20)
 # opencv_core is PUBLIC because cv::Mat appears in the public headers.
 target_link_libraries(fingering_imaging
   PUBLIC fingering::core opencv_core
-  PRIVATE opencv_imgproc opencv_imgcodecs opencv_videoio nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE opencv_imgproc opencv_imgcodecs opencv_videoio nlohmann_json::nlohmann_json
           ZLIB::ZLIB JPEG::JPEG)
 fingering_set_warnings(fingering_imaging)
 fingering_module_tests(imaging opencv_imgproc opencv_imgcodecs opencv_videoio nlohmann_json::nlohmann_json)

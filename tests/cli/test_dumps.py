@@ -108,6 +108,28 @@ print(json.dumps(dict(shape=list(phi.shape), avg_err=float(np.max(np.abs(avg - p
         self.assertEqual(info["render"][0], 3)
 
 
+    def parameters(self, path):
+        code = f"import h5py; print(h5py.File({path!r}, 'r').attrs['parameters_json'])"
+        p = subprocess.run([os.environ.get("FINGERING_PYTHON", "/usr/bin/python3"), "-c", code],
+                           capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        return json.loads(p.stdout)
+
+    def test_the_image_rule_is_the_images_flag(self):
+        # The rendered slab takes the interface rule of `fingering images`, default and words.
+        self.assertEqual(self.parameters(self.out)["rule"], "attached")
+        out = os.path.join(self.tmp, "column.h5")
+        run("dumps", os.path.join(SAMPLES, "dump.vibrated.txt"), "--dt", "1e-5",
+            "--heavy-type", 2, "--light-type", 1, "--lambda-c-mm", 20, "--rule", "COLUMN",
+            "--out", out, "--quiet")
+        self.assertEqual(self.parameters(out)["rule"], "column")
+        p = run("dumps", os.path.join(SAMPLES, "dump.vibrated.txt"), "--dt", "1e-5",
+                "--heavy-type", 2, "--light-type", 1, "--rule", "speckless", "--out", out,
+                "--force", check=False)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("--rule", p.stderr)
+
+
 class DumpsOnAConstructedGrowingInterface(unittest.TestCase):
     def test_kc_and_rate(self):
         tmp = tempfile.mkdtemp(prefix="fingering_dumps_growth_")
@@ -204,6 +226,12 @@ class DumpsBadInput(unittest.TestCase):
         path = self.small("noradius.txt", columns="id type x y z vx vy vz diamx mass")
         self.assert_fails(["dumps", path, "--heavy-type", 2, "--light-type", 1, "--out", self.out],
                           "radius")
+
+    def test_rule_only_with_the_rendered_interface(self):
+        path = self.small("ok.txt")
+        self.assert_fails(["dumps", path, "--heavy-type", 2, "--light-type", 1, "--interface",
+                           "particles", "--rule", "column", "--out", self.out],
+                          "--rule: applies to --interface render")
 
     def test_nan_in_dump(self):
         path = self.small("nan.txt")

@@ -403,6 +403,8 @@ TEST(Fields, GridOptions) {
                      "box? set GridOptions::region)");
 }
 
+// A snapshot built in code is checked by particles::check_frame, as a SnapshotSource checks
+// what it reads; coarse-graining adds only what it needs beyond that.
 TEST(Fields, BadSnapshotsNameTheirSource) {
   particles::Snapshot s = test::simple_cubic(2, 2, 2, 1e-3, 2500.0);
   s.source = "dump.100.txt:1";
@@ -411,9 +413,7 @@ TEST(Fields, BadSnapshotsNameTheirSource) {
     coarse_grain(s, nullptr, Options{});
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(),
-                 "dump.100.txt:1: particle id 4 has a non-finite position or velocity, or a mass "
-                 "or radius that is not > 0");
+    EXPECT_STREQ(e.what(), "dump.100.txt:1: mass of entry 3 must be finite and > 0, got -1.000000");
   }
   s = test::simple_cubic(2, 2, 2, 1e-3, 2500.0);
   s.source = "dump.100.txt:1";
@@ -422,8 +422,20 @@ TEST(Fields, BadSnapshotsNameTheirSource) {
     coarse_grain(s, nullptr, Options{});
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "dump.100.txt:1: snapshot column radius has 7 entries for 8 particles");
+    EXPECT_STREQ(e.what(), "dump.100.txt:1: radius has 7 entries, expected 8 (or none)");
   }
+  s = test::simple_cubic(2, 2, 2, 1e-3, 2500.0);
+  s.source = "dump.100.txt:1";
+  s.radius_m.clear();  // optional in a snapshot, needed here
+  EXPECT_INPUT_ERROR(coarse_grain(s, nullptr, Options{}),
+                     "dump.100.txt:1: the snapshot has no radius (or diameter) column, needed for "
+                     "the solid fraction");
+  s = test::simple_cubic(2, 2, 2, 1e-3, 2500.0);
+  s.source = "dump.100.txt:1";
+  s.mass_kg.clear();
+  EXPECT_INPUT_ERROR(
+      coarse_grain(s, nullptr, Options{}),
+      "dump.100.txt:1: the snapshot has no mass (or density) column, needed for the density");
   Options o;
   o.threads = 0;
   EXPECT_INPUT_ERROR(coarse_grain(test::simple_cubic(2, 2, 2, 1e-3, 2500.0), nullptr, o),

@@ -258,17 +258,19 @@ TEST(Stress, BadContactsNameTheirRow) {
     return std::string("no error");
   };
   EXPECT_EQ(message(c),
-            "pairs.txt:1: contact 1 names particle id 7, which is not in the snapshot dump.txt:1");
+            "pairs.txt:1 row 0: contact names particle id 7, which is not in the snapshot "
+            "dump.txt:1");
   c.id_j = {particles::Contacts::kWallId};
   EXPECT_EQ(message(c),
             "pairs.txt:1: contact 1 is a wall contact but the contacts have no contact points");
   c.id_j = {2};
   c.step = 200;
   EXPECT_EQ(message(c),
-            "pairs.txt:1: contacts are for step 200 but the snapshot dump.txt:1 is step 100");
+            "pairs.txt:1: contacts of step 200 do not belong to the snapshot of step 100 "
+            "(dump.txt:1)");
   c.step = 100;
   c.force_on_i_n = {Eigen::Vector3d(std::nan(""), 0, 0)};
-  EXPECT_EQ(message(c), "pairs.txt:1: contact 1 has a non-finite force");
+  EXPECT_EQ(message(c), "pairs.txt:1: force of entry 0 is NaN or inf");
   c.force_on_i_n = {Eigen::Vector3d(1, 0, 0)};
   // Across a periodic face: the centres are a box length apart unless the minimum image is used.
   s.box.hi[0] = 2e-3;

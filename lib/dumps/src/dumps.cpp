@@ -81,6 +81,7 @@ SnapshotAnalysis analyse_snapshot(const particles::Frame& frame,
     imaging::ExtractOptions eo;
     eo.px_per_m = ro.px_per_m;
     eo.wall_px = o.wall_px;
+    eo.rule = o.interface_rule;
     const auto in = imaging::interface_from_mask(mask, eo);
     r.x_m = in.x_m;
     r.z_m = in.z_m;

@@ -162,3 +162,50 @@ TEST(DumpsGas, FramesWithAndWithoutGasAreNotMixed) {
 
 }  // namespace
 }  // namespace fingering::dumps
+
+namespace fingering::dumps {
+namespace {
+
+// The image front end's rule applies to the rendered slab, chosen as in `fingering images`: a
+// light pocket (3 x 3 grains) inside the heavy layer ends the paper's column scan there, while
+// the robust rule (the default) sees through it to the interface below.
+TEST(DumpsSnapshot, TakesTheImageRuleItIsGiven) {
+  particles::Frame f = bed(0, 0.0, 0.0);
+  auto& s = f.snapshot;
+  const double r = 0.75e-3;
+  int pocket = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const Eigen::Vector3d& p = s.position_m[i];
+    if (p.x() > 30e-3 && p.x() < 34.5e-3 && p.z() > 44e-3 && p.z() < 48.5e-3) {
+      s.type[i] = 1;
+      s.mass_kg[i] = 2500.0 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+      ++pocket;
+    }
+  }
+  ASSERT_EQ(pocket, 9);
+  particles::check_frame(f);
+  SnapshotOptions o = options().snapshot;
+  EXPECT_EQ(o.interface_rule, imaging::InterfaceRule::kAttached);  // the images default
+  const SnapshotAnalysis attached = analyse_snapshot(f, s.box, o);
+  o.interface_rule = imaging::InterfaceRule::kColumn;
+  const SnapshotAnalysis column = analyse_snapshot(f, s.box, o);
+  ASSERT_EQ(attached.z_m.size(), column.z_m.size());
+  int under_pocket = 0;
+  for (std::size_t j = 0; j < attached.z_m.size(); ++j) {
+    const double x = attached.x_m[j];
+    ASSERT_TRUE(attached.valid[j] && column.valid[j]) << x;
+    // The interface lies at 30 +- 1 mm (the jitter) plus up to a grain of rendering.
+    EXPECT_NEAR(attached.z_m[j], 30e-3, 2.5e-3) << x;
+    if (x > 30.5e-3 && x < 34e-3) {
+      // The top edge of the pocket's highest grains (centres at 47.25 mm).
+      EXPECT_NEAR(column.z_m[j], 48.0e-3, 0.5e-3) << x;
+      ++under_pocket;
+    } else if (x < 29e-3 || x > 35.5e-3) {
+      EXPECT_EQ(column.z_m[j], attached.z_m[j]) << x;
+    }
+  }
+  EXPECT_GT(under_pocket, 10);  // 4 px/mm over 3.5 mm
+}
+
+}  // namespace
+}  // namespace fingering::dumps

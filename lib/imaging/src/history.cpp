@@ -6,7 +6,7 @@
 #include <optional>
 
 #include "fingering/core/error.hpp"
-#include "fingering/core/worker_pool.hpp"
+#include "fingering/core/parallel.hpp"
 
 namespace fingering::imaging {
 namespace {
@@ -54,16 +54,17 @@ struct Item {
   double time_s = 0;
 };
 
-// The loop both sources share: batches handed to the pool, results appended in frame order.
+// The loop both sources share: batches run on the threads (core/parallel.hpp), results appended
+// in frame order.
 class Collector {
  public:
   Collector(const HistoryOptions& o, Progress* progress)
-      : options_(o), pool_(std::max(1u, o.threads)), progress_(progress) {}
+      : options_(o), threads_(std::max(1u, o.threads)), progress_(progress) {}
 
   void start(cv::Size frame, int depth) {
     extract_ = resolve_calibration(options_, frame, depth);
     extractors_.clear();
-    for (unsigned t = 0; t < pool_.size(); ++t) extractors_.emplace_back(*extract_);
+    for (unsigned t = 0; t < threads_; ++t) extractors_.emplace_back(*extract_);
     out_.calibration.px_per_m = extract_->px_per_m;
     out_.calibration.roi_px = resolve_roi(*extract_, frame);
     out_.calibration.wall_px = extract_->wall_px;
@@ -71,12 +72,12 @@ class Collector {
     out_.calibration.frame_height_px = frame.height;
   }
   bool started() const { return extract_.has_value(); }
-  std::size_t batch() const { return 4 * pool_.size(); }
+  std::size_t batch() const { return 4 * std::size_t{threads_}; }
 
   void run(std::vector<Item>& items) {
     std::vector<FrameResult> results(items.size());
     const std::size_t base = seen_;
-    pool_.for_each(items.size(), [&](std::size_t i, unsigned w) {
+    parallel_for(items.size(), threads_, [&](std::size_t i, unsigned w) {
       try {
         const cv::Mat grey = items[i].read ? items[i].read() : items[i].grey;
         results[i] = process(extractors_[w], grey, items[i].name, base + i == 0, options_.names);
@@ -126,7 +127,7 @@ class Collector {
   }
 
   HistoryOptions options_;
-  WorkerPool pool_;
+  unsigned threads_;
   Progress* progress_;
   std::optional<ExtractOptions> extract_;
   std::vector<InterfaceExtractor> extractors_;

@@ -3,14 +3,13 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <thread>
 
 #include "fingering/core/atomic_file.hpp"
 #include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
+#include "fingering/core/parallel.hpp"
 #include "fingering/core/progress.hpp"
 #include "fingering/core/version.hpp"
-#include "fingering/core/worker_pool.hpp"
 #include "fingering/imaging/frame_source.hpp"
 #include "fingering/imaging/frame_writer.hpp"
 #include "fingering/imaging/synth.hpp"
@@ -196,7 +195,7 @@ void write_synth_frames(const SynthOptions& o,
   validate(o);
   check_format(o, w);
   // One frame per worker in flight, at most 256 (and no more than there are frames).
-  unsigned threads = w.threads == 0 ? std::thread::hardware_concurrency() : w.threads;
+  unsigned threads = w.threads == 0 ? default_threads() : w.threads;
   threads = std::clamp<unsigned>(
       threads, 1u, static_cast<unsigned>(std::min<std::size_t>(o.frames, 256)));
   // Bytes one frame in flight holds: the float canvas and the float noise field (4 + 4 per px),
@@ -210,8 +209,7 @@ void write_synth_frames(const SynthOptions& o,
                         "pass fewer " + w.names.threads + " or smaller " + o.names.width_px + "/" +
                             o.names.height_px);
   prepare_folder(folder, w);  // only once every check has passed
-  WorkerPool pool(threads);
-  pool.for_each(o.frames, [&](std::size_t f, unsigned) {
+  parallel_for(o.frames, threads, [&](std::size_t f, unsigned) {
     write_frame(o, folder, w.format, f);
     if (progress) progress->advance();
   });

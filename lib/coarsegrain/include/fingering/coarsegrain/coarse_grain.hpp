@@ -82,8 +82,8 @@ struct Options {
   /// the box face wraps around (needs a support below half the box size there).
   std::array<bool, 3> periodic{false, false, false};
   KineticReference kinetic_reference = KineticReference::kParticle;
-  /// Threads (>= 1). Results are bit-identical for any count: each thread owns a slab of grid
-  /// points and sums the particles in their order.
+  /// Threads (>= 1; OpenMP, core/parallel.hpp). Results are bit-identical for any count: each
+  /// thread owns a slab of grid points and sums the particles in their order.
   int threads = 1;
 };
 
@@ -142,24 +142,25 @@ struct Fields {
   bool with_contacts = false;  ///< contacts were given (contact stress)
 };
 
-/// Coarse-grains one snapshot with the contacts of the same step, given as any number of sets
-/// (e.g. the pair contacts and the wall contacts, which LIGGGHTS dumps to separate files); an
-/// empty span means no contact stress (with_contacts false). Rows are matched to particles by id.
+/// Coarse-grains one frame checked by its particles::SnapshotSource (particles::check_frame):
+/// the snapshot and every contact set of the same step, each row matched to its particles
+/// (frame.matches). An empty frame.contacts means no contact stress (with_contacts false).
 /// A row flagged `periodic` by the dump uses the minimum image of its branch vector along every
 /// axis where that is shorter, as do all rows along the axes of Options::periodic.
-/// Throws InputError, naming the snapshot's or the contact row's file and line, for inconsistent
-/// arrays, non-finite values, unknown or duplicate ids, a step mismatch, a wall contact without a
-/// contact point, or a branch vector longer than 1.5 (r_i + r_j) (1.5 r_i to a wall); and for bad
+/// What check_frame guarantees is not checked again; this throws InputError, naming the
+/// snapshot's source or the contact row's file and line, for what coarse-graining needs beyond
+/// it: no radius or mass column, a wall contact without a contact point, a branch vector longer
+/// than 1.5 (r_i + r_j) (1.5 r_i to a wall), a periodic axis of an empty box; and for bad
 /// options.
+Fields coarse_grain(const particles::Frame& frame, const Options& options);
+
+/// A snapshot and contact sets built in code (any number of sets, e.g. the pair contacts and
+/// the wall contacts, which LIGGGHTS dumps to separate files): copied into a Frame, checked with
+/// particles::check_frame (InputError naming the snapshot or the contact row: unequal columns,
+/// non-finite values, unknown or duplicate ids, a step mismatch), then coarse_grain(frame).
 Fields coarse_grain(const particles::Snapshot& snapshot,
                     std::span<const particles::Contacts> contacts,
                     const Options& options);
-
-/// A frame checked by its particles::SnapshotSource (particles::check_frame): the snapshot's
-/// arrays and every contact row's particles are not checked again. The coarse-graining checks
-/// (a needed column missing, a wall contact without a contact point, a branch vector longer
-/// than 1.5 (r_i + r_j)) still throw InputError.
-Fields coarse_grain(const particles::Frame& frame, const Options& options);
 
 /// One set of contacts, or none (nullptr).
 inline Fields coarse_grain(const particles::Snapshot& snapshot,

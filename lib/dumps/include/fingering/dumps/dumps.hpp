@@ -14,21 +14,26 @@
 #include "fingering/core/interface_history.hpp"
 #include "fingering/core/progress.hpp"
 #include "fingering/growth/interface_analysis.hpp"
+#include "fingering/imaging/interface.hpp"
 #include "fingering/particles/snapshot_source.hpp"
 #include "fingering/phases/phases.hpp"
 #include "fingering/theory/rheology.hpp"
 
 namespace fingering::dumps {
 
-/// How z(x) is found in a snapshot.
+/// What z(x) is found in: a picture of the snapshot, to which the interface rule applies, or
+/// the particles' volume fractions.
 enum class InterfaceMethod {
-  kRender,     ///< the slab rendered to an image, then the image front end's rules (the paper)
+  kRender,     ///< the slab rendered to an image, then the image front end's rule (the paper)
   kParticles,  ///< per column, where the heavy volume fraction crosses 0.5
 };
 
 struct SnapshotOptions {
   phases::PhaseRule rule;
   InterfaceMethod interface = InterfaceMethod::kRender;
+  /// kRender: the interface rule applied to the rendered slab, the same selector as the image
+  /// front end's (imaging::ExtractOptions::rule), with its default.
+  imaging::InterfaceRule interface_rule = imaging::ExtractOptions{}.rule;
   double render_px_per_m = 4000;  ///< kRender resolution (4 px/mm)
   int wall_px = 10;               ///< kRender: rendered columns disregarded at each side wall
   double column_m = 2e-3;         ///< kParticles column width

@@ -1,6 +1,6 @@
 #pragma once
 // The image front end's frame loop: every selected frame of a folder or a video decoded and its
-// interface extracted on the toolkit's worker pool (core/worker_pool.hpp), results in frame
+// interface extracted on the toolkit's threads (core/parallel.hpp: OpenMP), results in frame
 // order, at most a small batch of frames in memory; then z(x, t) for the shared analysis.
 //
 // **Example**:

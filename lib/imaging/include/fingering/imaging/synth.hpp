@@ -163,7 +163,7 @@ cv::Mat render_frame(const SynthOptions& o, std::size_t frame);
 struct SynthWriteOptions {
   std::string format = "png";  ///< png, tiff, jpg or bmp (16-bit: png or tiff)
   bool force = false;          ///< allow a non-empty folder (our frame_* and truth.json go first)
-  unsigned threads = 0;        ///< 0: std::thread::hardware_concurrency()
+  unsigned threads = 0;        ///< 0: default_threads() (core/parallel.hpp)
   std::string command_line;    ///< recorded in truth.json
   /// How messages name the settings (the CLI passes its flags, e.g. "--out").
   struct Names {
