@@ -84,6 +84,9 @@ void fail(const std::string& file, const std::string& what) {
 bool Handle::reset() noexcept {
   bool ok = true;
   if (id_ >= 0 && close_ != nullptr) ok = close_(id_) >= 0;
+  // A failed close is reported by the return value; left on the error stack, it would become
+  // the reason of the next, unrelated message.
+  if (!ok) H5Eclear2(H5E_DEFAULT);
   id_ = H5I_INVALID_HID;
   return ok;
 }

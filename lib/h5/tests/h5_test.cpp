@@ -82,7 +82,7 @@ TEST_F(H5, HandleClosesWhatItOwnsOnceAndMovesOwnership) {
   EXPECT_TRUE(h.reset());          // nothing left to close
   Handle stale(second, H5Sclose);  // already closed by h
   EXPECT_FALSE(stale.reset());
-  EXPECT_EQ(stack_reason().empty(), true);  // reset() leaves no error for the next message
+  EXPECT_EQ(H5Eget_num(H5E_DEFAULT), 0);  // reset() leaves no error for the next message
 }
 
 TEST_F(H5, CommitWritesTheWholeFileAtOnceAndItReadsBack) {
@@ -194,7 +194,7 @@ TEST_F(H5, ErrorsNameTheFileAndTheObject) {
   // Every message is one line, and the error stack is cleared for the next one.
   for (const std::string& m : {twice, no_dataset, no_group, no_attr})
     EXPECT_EQ(m.find('\n'), std::string::npos) << m;
-  EXPECT_EQ(stack_reason(), "");
+  EXPECT_EQ(H5Eget_num(H5E_DEFAULT), 0);
 }
 
 TEST_F(H5, InputFilesThatAreNotHdf5OrMissingSaySo) {

@@ -61,7 +61,7 @@ class Handle {
 
   hid_t get() const { return id_; }
   bool valid() const { return id_ >= 0; }
-  /// Closes now; false if HDF5 reported an error while closing.
+  /// Closes now; false if HDF5 reported an error while closing (the error stack is cleared).
   bool reset() noexcept;
 
  private:
