@@ -1,6 +1,6 @@
 #pragma once
 // Kernel formulas as inline templates on (kernel, kept dimensions D), so that the grid loops in
-// coarse_grain.cpp are compiled once per combination with no dispatch in the inner loop.
+// accumulate.cpp are compiled once per combination with no dispatch in the inner loop.
 // Formulas and conventions: fingering/coarsegrain/kernel.hpp and docs/coarse-graining.md.
 #include <algorithm>
 #include <array>
