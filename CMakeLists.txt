@@ -13,6 +13,7 @@ option(FINGERING_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 # The fuzz preset: clang, libFuzzer + ASan + UBSan, only the fuzz targets of tests/fuzz and the
 # libraries they read with (scripts/fuzz.sh builds and runs it).
 option(FINGERING_FUZZ "Build only the libFuzzer targets (clang)" OFF)
+include(GNUInstallDirs)          # cmake --install: bin/, share/fingering/, share/man/ (README "Install")
 
 include(FingeringDependencies)   # every find_package, with the Debian package to install
 include(FingeringWarnings)       # fingering_set_warnings(target)
@@ -65,7 +66,24 @@ if(FINGERING_FUZZ)
   return()
 endif()
 add_subdirectory(apps/fingering)
+# The Python package (python/, docs/python.md): on by default when Debian's pybind11 is there; not
+# under the sanitizers (an ASan extension cannot be loaded into a plain python3).
+# Built for FINGERING_PYTHON (FindPython mode, so no other python3 on PATH is consulted).
+set(PYBIND11_FINDPYTHON ON)
+set(Python_EXECUTABLE ${FINGERING_PYTHON})
+find_package(pybind11 CONFIG QUIET)
+if(pybind11_FOUND AND NOT FINGERING_SANITIZE)
+  set(python_module_default ON)
+else()
+  set(python_module_default OFF)
+endif()
+option(FINGERING_PYTHON_MODULE "Build the Python package fingering (pybind11)" ${python_module_default})
+if(FINGERING_PYTHON_MODULE)
+  fingering_require(pybind11_FOUND "pybind11" "pybind11-dev python3-pybind11")
+  add_subdirectory(python)
+endif()
 add_subdirectory(bench)  # benchmark programs: built, never run by ctest (bench/README.md)
 if(FINGERING_BUILD_TESTS)
   add_subdirectory(tests)
+  add_subdirectory(tests/python)  # the Python package, the notebooks, an install (tests/python)
 endif()

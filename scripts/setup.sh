@@ -23,6 +23,10 @@ packages=(
   liggghts
   # report scripts (run under Debian's /usr/bin/python3)
   python3 python3-matplotlib python3-h5py python3-numpy
+  # the Python package (python/, docs/python.md), its notebooks' test (examples/), the venv of
+  # the install test, and the man page of `cmake --install`
+  pybind11-dev python3-pybind11 python3-nbclient python3-nbformat python3-ipykernel python3-venv
+  help2man
 )
 if [[ "${1:-}" == "--bench" ]]; then
   packages+=(python3-opencv python3-scipy python3-pandas hyperfine time bc)

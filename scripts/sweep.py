@@ -17,10 +17,13 @@ Bad input is found by `fingering simulate` before anything is written (one line,
 failed run or report stops the driver with its exit code. A run whose `fingering dumps` fails is
 left out of the report (named at the end, and the driver exits with that code). Extra `fingering dumps` flags go
 after `--dumps-args` (e.g. --dumps-args --render-px-per-mm 8). The executable is --bin, else
-$FINGERING_BIN, else `fingering` on the PATH.
+$FINGERING_BIN, else `fingering` on the PATH, else this checkout's build tree
+(build/release, then build/ci, build/dev: apps/fingering/fingering); none of them is one line
+and exit 2.
 """
 import argparse
 import os
+import shutil
 import subprocess
 import sys
 import tomllib
@@ -33,6 +36,37 @@ def read_sweep(folder):
     key = lines[0].split("=", 1)[1].strip()
     values = lines[1].split("=", 1)[1].split()
     return key, values
+
+
+BUILD_PRESETS = ("release", "ci", "dev")
+
+
+def die(message):
+    """Bad input: one line, exit 2 (as the toolkit's own commands)."""
+    print("sweep.py: error: " + message, file=sys.stderr)
+    sys.exit(2)
+
+
+def find_bin(given):
+    """The fingering executable: --bin, $FINGERING_BIN, the PATH, this checkout's build tree."""
+    def runnable(path):
+        return os.path.isfile(path) and os.access(path, os.X_OK)
+    for what, value in (("--bin", given), ("env FINGERING_BIN", os.environ.get("FINGERING_BIN"))):
+        if value:
+            path = value if os.sep in value else (shutil.which(value) or value)
+            if not runnable(path):
+                die(f"{what}: '{value}' is not an executable file")
+            return path
+    on_path = shutil.which("fingering")
+    if on_path:
+        return on_path
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    for preset in BUILD_PRESETS:
+        path = os.path.join(root, "build", preset, "apps", "fingering", "fingering")
+        if runnable(path):
+            return path
+    die("the fingering executable was not found (give --bin PATH, set FINGERING_BIN, put it "
+        "on the PATH, or build it: cmake --preset release && cmake --build --preset release)")
 
 
 def step(cmd, quiet, stop=True):
@@ -55,13 +89,15 @@ def main(argv):
     ap.add_argument("--set", action="append", default=[], dest="sets")
     ap.add_argument("--force", action="store_true")
     ap.add_argument("--quiet", action="store_true")
-    ap.add_argument("--bin", default=os.environ.get("FINGERING_BIN", "fingering"))
+    ap.add_argument("--bin", help="the fingering executable (default: env FINGERING_BIN, the "
+                    "PATH, then this checkout's build/release, build/ci, build/dev)")
     ap.add_argument("--dumps-args", nargs=argparse.REMAINDER, default=[])
     a = ap.parse_args(argv)
     if bool(a.sweep) == bool(a.resume) or (a.sweep and not a.out) or (a.resume and a.out):
         print("sweep.py: error: give --sweep KEY=V1,V2,... --out DIR, or --resume DIR",
               file=sys.stderr)
         return 2
+    a.bin = find_bin(a.bin)
     q = ["--quiet"] if a.quiet else []
     # 1. The runs.
     if a.sweep:

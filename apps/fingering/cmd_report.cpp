@@ -107,9 +107,18 @@ PythonChoice choose_python(const ReportFlags& f) {
   return {"python3", "PATH"};
 }
 
+// The report scripts: env FINGERING_REPORT_SCRIPTS_DIR, else beside an installed executable
+// (<prefix>/bin/fingering -> <prefix>/share/fingering/report, `cmake --install`), else the source
+// tree this executable was built from.
 fs::path scripts_dir() {
   if (const char* env = std::getenv("FINGERING_REPORT_SCRIPTS_DIR"); env != nullptr && *env) {
     return env;
+  }
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = exe.parent_path().parent_path() / "share/fingering/report";
+    if (fs::exists(installed / "make_report.py", ec)) return installed;
   }
   return FINGERING_REPORT_SCRIPTS_DIR;
 }
