@@ -16,12 +16,14 @@ BIN = os.environ["FINGERING_BIN"]
 SRC = os.environ["FINGERING_SOURCE_DIR"]
 
 
-def growing_interface(n_per_s=1.5, m=6, L_mm=200.0, columns=200, frames=60, dt=0.05, seed=1):
+def growing_interface(n_per_s=1.5, m=6, L_mm=200.0, columns=200, frames=80, dt=0.05, seed=1):
     """z(x, t) = 50 mm + A0 e^{n t} cos(pi m x / L) + white noise: wall mode m, k = m / (2L)."""
     rng = np.random.default_rng(seed)
     x = (np.arange(columns) + 0.5) * L_mm / columns
     t = np.arange(frames) * dt
-    A0 = 0.01  # mm; noise 0.02 mm rms: the mode leaves the plateau after ~1 s
+    # Noise 0.02 mm rms puts ~0.02 sqrt(2/N) = 0.002 mm in each mode: A0 = 0.0005 mm leaves
+    # that plateau after ln(4)/n ~ 0.9 s and grows ~5 e-folds more.
+    A0 = 0.0005
     z = 50 + A0 * np.exp(n_per_s * t)[:, None] * np.cos(math.pi * m * x / L_mm)[None, :]
     z += rng.normal(0, 0.02, z.shape)
     return z, x, t, L_mm
@@ -59,8 +61,10 @@ class GroundTruth(unittest.TestCase):
 
     def test_missing_columns_are_interpolated(self):
         z, x, t, L = growing_interface()
+        # Columns missing in every frame (a column missing later would end the linear regime:
+        # the interface leaving the region, docs/theory.md).
         z[:, 10] = np.nan
-        z[5, 50:53] = np.nan
+        z[:, 120:123] = np.nan
         r = fingering.analyse_interface(z, x, t, basis="wall", box_width_mm=L)
         self.assertAlmostEqual(r.k_c_per_mm, 0.015, places=12)
         self.assertLess(abs(r.growth_rate_per_s - 1.5), 3 * r.growth_rate_stderr_per_s)
@@ -89,13 +93,26 @@ class SameAsTheCli(unittest.TestCase):
         r = fingering.analyse_interface(z, x, t, basis="box", box_width_mm=L, max_k_per_mm=0.05)
         s = r.summary()
         # Every analysis key the library writes, with the CLI's value. z is stored in mm (the
-        # file's z_m * 1e3); read back it is the same z to the last bit on this sample, so the
-        # numbers are equal, not just close.
+        # run's z_m * 1e3) and a double does not always survive * 1e3 / 1e3, so numbers agree to
+        # round-off (1e-6 relative: the eta fit's optimiser stops on a tolerance, the rest agrees to
+        # ~1e-15); texts, counts and flags exactly.
+        def same(a, b, key):
+            if isinstance(a, float) and isinstance(b, float):
+                self.assertLessEqual(abs(a - b), 1e-6 * max(abs(a), abs(b)), key)
+            elif isinstance(a, list) and isinstance(b, list):
+                self.assertEqual(len(a), len(b), key)
+                for x, y in zip(a, b):
+                    same(x, y, key)
+            elif isinstance(a, dict) and isinstance(b, dict):
+                self.assertEqual(sorted(a), sorted(b), key)
+                for k in a:
+                    same(a[k], b[k], key + "." + k)
+            else:
+                self.assertEqual(a, b, key)
         for key, value in s.items():
             self.assertIn(key, cli)
-            self.assertEqual(value, cli[key], key)
-        self.assertEqual(r.k_c_per_mm, cli["k_c_per_mm"])
-        self.assertEqual(r.growth_rate_stderr_per_s, cli["growth_rate_stderr_per_s"])
+            same(value, cli[key], key)
+        self.assertEqual(r.k_c_per_mm, cli["k_c_per_mm"])  # a mode's k: exact
 
 
 class Errors(unittest.TestCase):
@@ -103,7 +120,7 @@ class Errors(unittest.TestCase):
         z, x, t, L = growing_interface()
         with self.assertRaises(fingering.InputError) as e:
             fingering.analyse_interface(z, x, t[:-1])
-        self.assertEqual(str(e.exception), "t_s: 59 times for 60 frames (rows of z_mm)")
+        self.assertEqual(str(e.exception), "t_s: 79 times for 80 frames (rows of z_mm)")
         with self.assertRaisesRegex(fingering.InputError, "^x_mm: 199 positions for 200 columns"):
             fingering.analyse_interface(z, x[1:], t, box_width_mm=L)
         with self.assertRaisesRegex(fingering.InputError, "^z_mm: expected a 2-D array"):

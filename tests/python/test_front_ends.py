@@ -47,7 +47,8 @@ class SameFiles(unittest.TestCase):
             if k == "summary_json":
                 continue  # compared below, without the run's time and command line
             self.assertEqual(a_attrs[k], b_attrs[k], k)
-        cli, py = json.load(open(cli_json)), json.load(open(py_json))
+        with open(cli_json) as a_f, open(py_json) as b_f:
+            cli, py = json.load(a_f), json.load(b_f)
         for s in (cli, py):
             for k in RUN_KEYS:
                 s.pop(k, None)
@@ -72,7 +73,8 @@ class SameFiles(unittest.TestCase):
                              (summary["frames"], len(r.interface["x_mm"])))
             self.assertEqual(r.parameters["basis"], "box")
             # The sample's truth (data_samples/frames/truth.json): its dominant mode is k_c.
-            truth = json.load(open(os.path.join(FRAMES, "truth.json")))["dominant_mode"]
+            with open(os.path.join(FRAMES, "truth.json")) as f:
+                truth = json.load(f)["dominant_mode"]
             self.assertAlmostEqual(summary["k_c_per_mm"], truth["k_per_mm"], places=9)
             self.assertLess(abs(summary["growth_rate_per_s"] - truth["n_per_s"]),
                             4 * summary["growth_rate_stderr_per_s"])

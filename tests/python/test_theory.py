@@ -132,7 +132,9 @@ class Errors(unittest.TestCase):
         self.assertEqual(p.returncode, 2)
         with self.assertRaises(fingering.InputError) as e:
             theory.eq8(0.01, eta=1, rho_heavy=2000)
-        self.assertIn(str(e.exception), p.stderr)
+        # The library's line; the CLI names its flags where Python names the keywords.
+        self.assertIn("stable, no mode grows", p.stderr)
+        self.assertTrue(str(e.exception).startswith("rho_heavy = 2000 <= rho_light = 2500"))
         self.assertNotIn("\n", str(e.exception))
 
     def test_version(self):
