@@ -1,6 +1,11 @@
 # Bash completion for fingering (installed as <prefix>/share/bash-completion/completions/fingering).
 # Subcommands and flags are read from `fingering [SUBCOMMAND ...] --help` when completing, so the
 # completion follows the executable it completes; file names are completed everywhere else.
+# The names under "Subcommands:" of a --help text (CLI11's layout), one a line.
+_fingering_subcommands() {
+  awk 'tolower($0) ~ /^subcommands:/ { on = 1; next } on && /^  [a-z]/ { print $1 } on && /^$/ { on = 0 }'
+}
+
 _fingering() {
   local cur prev words cword
   _init_completion 2>/dev/null || {
@@ -14,7 +19,7 @@ _fingering() {
     w="${words[i]}"
     [[ "$w" == -* ]] && break
     help=$("$bin" "${path[@]}" --help 2>/dev/null) || break
-    if grep -qE "^  ${w}( |$)" <<<"$(sed -n '/^SUBCOMMANDS:/,$p' <<<"$help")"; then
+    if _fingering_subcommands <<<"$help" | grep -qxF -- "$w"; then
       path+=("$w")
     else
       break
@@ -26,7 +31,7 @@ _fingering() {
     return 0
   fi
   local subs
-  subs=$(sed -n '/^SUBCOMMANDS:/,$p' <<<"$help" | grep -oE '^  [a-z][a-z0-9-]*' | tr -d ' ')
+  subs=$(_fingering_subcommands <<<"$help")
   if [[ -n "$subs" && ${#path[@]} -eq $((cword - 1)) ]]; then
     COMPREPLY=($(compgen -W "$subs" -- "$cur"))
     return 0

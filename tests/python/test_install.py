@@ -61,7 +61,8 @@ class Installed(unittest.TestCase):
     def test_report_uses_the_installed_scripts(self):
         scripts = os.path.join(self.prefix, "share", "fingering", "report")
         probe = os.path.join(scripts, "check_deps.py")
-        saved = open(probe).read()
+        with open(probe) as f:
+            saved = f.read()
         try:
             # A probe that names itself: the installed scripts are the ones run.
             with open(probe, "w") as f:
