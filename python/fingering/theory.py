@@ -11,8 +11,8 @@ Example::
     >>> import numpy as np, fingering
     >>> k = np.linspace(0.005, 0.1, 20)
     >>> c = fingering.theory.dispersion(k, "eq8", eta=1.98)
-    >>> c.n_per_s.shape, round(c.lambda_max_mm, 1)
-    ((20,), 66.7)
+    >>> c.n_per_s.shape, round(c.lambda_max_mm, 1)  # Eq. (8)'s maximum; Eq. (12) gives 66.7
+    ((20,), 63.9)
 """
 from __future__ import annotations
 
