@@ -6,6 +6,7 @@
 //   fingering simulate fluidisation --species light --out fl.h5 --summary fl.json
 //   fingering simulate fluidisation --species heavy --velocities 0.3,0.6,1.5,1.8 --out fh.h5
 //   fingering simulate fluidisation --config my_particles.toml --set light.diameter_m=2e-3 ...
+//   fingering simulate fluidisation --species heavy --print-config > column.toml
 //
 // Steps: 1. the config: the fluidisation column, then --config, then each --set, then the
 // species; the outputs checked; 2. the sweep (lib/dem); 3. results.h5 + summary.json
@@ -20,6 +21,7 @@
 #include "choice_flags.hpp"
 #include "commands.hpp"
 #include "fingering/core/checks.hpp"
+#include "fingering/core/error.hpp"
 #include "fingering/core/parse.hpp"
 #include "fingering/dem/config.hpp"
 #include "fingering/dem/fluidisation.hpp"
@@ -37,6 +39,7 @@ struct FluidisationFlags {
   std::filesystem::path config;
   std::vector<std::string> sets;
   OutputFlags output;
+  bool print_config = false;
   std::vector<std::string> argv;
 };
 
@@ -46,6 +49,12 @@ int run_fluidisation(const FluidisationFlags& f) {
   for (const std::string& s : f.sets) dem::apply_set(c, s, "--set");
   c = dem::single_species(c, f.species);
   dem::validate(c);
+  if (f.print_config) {
+    std::fputs(dem::to_flat_toml(c).c_str(), stdout);
+    return 0;
+  }
+  if (f.output.out.empty())
+    throw InputError("--out: a results file is required (or --print-config)");
   dem::FluidisationOptions o;
   o.velocities_m_per_s = parse_double_list(f.velocities, "--velocities");
   o.velocities_name = "--velocities";
@@ -104,6 +113,11 @@ void register_fluidisation(CLI::App& simulate, Runner& run, const std::vector<st
       ->check(CLI::ExistingFile);
   cmd->add_option("--set", f->sets, "key=value override (repeatable), e.g. light.diameter_m=2e-3");
   add_output_flags(*cmd, f->output);
+  // --print-config needs no results file; run_fluidisation asks for --out otherwise.
+  cmd->get_option("--out")->required(false);
+  cmd->add_flag("--print-config",
+                f->print_config,
+                "print the column's config (after --species) as TOML, loadable with --config");
   cmd->callback([f, &run, argv] {
     f->argv = argv;
     run = [f] { return run_fluidisation(*f); };

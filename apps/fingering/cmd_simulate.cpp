@@ -106,7 +106,7 @@ int run_simulate(const SimulateFlags& f) {
   }
   dem::Config c = build_config(f);
   if (f.print_config) {
-    std::fputs(dem::describe(c).c_str(), stdout);
+    std::fputs(dem::to_flat_toml(c).c_str(), stdout);
     return 0;
   }
   if (!f.export_dir.empty()) {
@@ -184,7 +184,9 @@ void register_simulate(CLI::App& app, Runner& run) {
       "--export-liggghts", flags->export_dir, "write a LIGGGHTS 3.8 deck of the set-up here");
   sub->add_option(
       "--sweep", flags->sweep, "key=v1,v2,...: one run per value into --out DIR/<key>=<value>/");
-  sub->add_flag("--print-config", flags->print_config, "print every key: value, unit, meaning");
+  sub->add_flag("--print-config",
+                flags->print_config,
+                "print every key as TOML (value, unit, meaning), loadable with --config");
   sub->add_flag(
       "--force", flags->force, "overwrite an existing folder; accept dt above the stability limit");
   sub->add_flag("--quiet", flags->quiet, "no progress line");

@@ -9,6 +9,7 @@ import os
 import shutil
 import subprocess
 import tempfile
+import tomllib
 import unittest
 
 import h5py
@@ -106,6 +107,38 @@ class Fluidisation(unittest.TestCase):
         p = run("simulate", "fluidisation", "--out", self.h5, check=False)
         self.assertEqual(p.returncode, 2)
         self.assertIn("--force", p.stderr)
+
+
+class FluidisationPrintConfig(unittest.TestCase):
+    """--print-config prints the column's config (after --species) as TOML that --config loads
+    back unchanged; it runs nothing and needs no --out."""
+
+    def test_round_trip_for_each_species(self):
+        tmp = tempfile.mkdtemp(prefix="fingering_fluidcfg_")
+        try:
+            for species in ("light", "heavy"):
+                with self.subTest(species=species):
+                    args = ["simulate", "fluidisation", "--species", species]
+                    first = run(*args, "--set", "gas.cell_size_m=0.003", "--print-config").stdout
+                    table = tomllib.loads(first)
+                    self.assertEqual(table["heavy"]["layer_height_m"], 0.0)
+                    self.assertEqual(table["gas"]["cell_size_m"], 0.003)
+                    self.assertTrue(table["container"]["periodic_x"])
+                    # The heavy column's bed is the heavy grains, in the light slot.
+                    self.assertEqual(table["light"]["diameter_m"],
+                                     0.00116 if species == "heavy" else 0.0017)
+                    path = os.path.join(tmp, f"{species}.toml")
+                    with open(path, "w") as f:
+                        f.write(first)
+                    again = run(*args, "--config", path, "--print-config").stdout
+                    self.assertEqual(first, again)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+    def test_without_print_config_out_is_required(self):
+        p = run("simulate", "fluidisation", check=False)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("--out", p.stderr)
 
 
 if __name__ == "__main__":

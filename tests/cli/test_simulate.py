@@ -10,6 +10,7 @@ import signal
 import subprocess
 import tempfile
 import time
+import tomllib
 import unittest
 
 import h5py
@@ -248,12 +249,14 @@ class Simulate(unittest.TestCase):
 
     def test_print_config(self):
         p = run("simulate", "--print-config", "--preset", "paper")
-        self.assertIn("container.width_m = 0.2  [m]", p.stdout)
-        self.assertIn("heavy.diameter_m = 0.00116  [m]", p.stdout)
-        for line in ["gas.enabled = true", "gas.inlet_velocity_m_per_s = 1.13  [m/s]",
-                     "gas.cell_size_m = 0.005  [m]", "gas.density_kg_per_m3 = 1.2  [kg/m^3]",
-                     "gas.viscosity_pa_s = 1.8e-05  [Pa s]", "gas.outlet_pressure_pa = 120000.0  [Pa]",
-                     "gas.coupling_interval_s = 5e-04  [s]"]:
+        self.assertIn('preset = "paper"\n', p.stdout)
+        self.assertIn("container.width_m = 0.2  # [m]", p.stdout)
+        self.assertIn("heavy.diameter_m = 0.00116  # [m]", p.stdout)
+        for line in ["gas.enabled = true", "gas.inlet_velocity_m_per_s = 1.13  # [m/s]",
+                     "gas.cell_size_m = 0.005  # [m]", "gas.density_kg_per_m3 = 1.2  # [kg/m^3]",
+                     "gas.viscosity_pa_s = 1.8e-05  # [Pa s]",
+                     "gas.outlet_pressure_pa = 120000.0  # [Pa]",
+                     "gas.coupling_interval_s = 5e-04  # [s]"]:
             self.assertIn(line, p.stdout)
         # The small preset (the default) is coupled too: it grows fingers (docs/generator.md).
         self.assertIn("gas.enabled = true", run("simulate", "--print-config").stdout)
@@ -264,6 +267,61 @@ class Simulate(unittest.TestCase):
             "--set", "snapshot_interval_s=0.001", "--set", "gas.enabled=false", "--out", out, "--quiet")
         with h5py.File(os.path.join(out, "particles.h5"), "r") as f:
             self.assertEqual(len(f["snapshots"]), 3)
+
+
+class PrintConfig(unittest.TestCase):
+    """--print-config prints a config file: TOML that --config loads back to the same values."""
+
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="fingering_printcfg_")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def round_trip(self, *args):
+        """Prints with `args`, loads the printout with --config alone: the same printout."""
+        first = run(*args, "--print-config").stdout
+        # Valid TOML to an independent parser, every key of the printout in it.
+        table = tomllib.loads(first)
+        flat = {}
+        for k, v in table.items():
+            if isinstance(v, dict):
+                flat.update({f"{k}.{k2}": v2 for k2, v2 in v.items()})
+            else:
+                flat[k] = v
+        printed = dict(line.split(" = ", 1) for line in first.splitlines() if " = " in line)
+        self.assertEqual(sorted(flat), sorted(printed))
+        path = os.path.join(self.tmp, "run.toml")
+        with open(path, "w") as f:
+            f.write(first)
+        # Over the default preset: every value must come from the file.
+        again = run("simulate", "--config", path, "--print-config").stdout
+        self.assertEqual(first, again)
+        return table
+
+    def test_every_preset_round_trips(self):
+        for preset in ("small", "paper"):
+            with self.subTest(preset=preset):
+                other = "paper" if preset == "small" else "small"
+                first = run("simulate", "--preset", preset, "--set", "contact.friction=0.123456789",
+                            "--print-config").stdout
+                path = os.path.join(self.tmp, f"{preset}.toml")
+                with open(path, "w") as f:
+                    f.write(first)
+                again = run("simulate", "--preset", other, "--config", path, "--print-config").stdout
+                # Loaded over the other preset, so that every value must come from the file (its
+                # preset line too: informative, it names where the values came from).
+                self.assertEqual(first, again)
+                self.assertIn("contact.friction = 0.123456789  #", again)
+                self.round_trip("simulate", "--preset", preset)
+
+    def test_a_config_file_round_trips(self):
+        cfg = os.path.join(self.tmp, "tiny.toml")
+        with open(cfg, "w") as f:
+            f.write(TINY)
+        table = self.round_trip("simulate", "--config", cfg)
+        self.assertEqual(table["container"]["width_m"], 0.012)
+        self.assertEqual(table["seed"], 4)
 
 
 # The tiny bed in a 10 x 5 mm column of 5 mm gas cells (2 x 1 x 8), fluidised.

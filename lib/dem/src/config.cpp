@@ -485,9 +485,15 @@ std::string describe(const Config& in) {
   Config c = in;
   std::ostringstream out;
   for_each_field(c, [&](const FieldInfo& i, Ref r) {
-    out << i.key << " = " << value_text(r) << "  [" << i.unit << "]  " << i.meaning << "\n";
+    out << i.key << " = " << value_text(r) << "  # [" << i.unit << "] " << i.meaning << "\n";
   });
   return out.str();
+}
+
+std::string to_flat_toml(const Config& c) {
+  return "# fingering simulate: configuration (SI units; TOML, loads back as a config file)\n"
+         "preset = \"" +
+         c.preset + "\"\n" + describe(c);
 }
 
 }  // namespace fingering::dem

@@ -725,7 +725,7 @@ RunSummary run_resume(const fs::path& dir,
       if (la != lb) {
         throw InputError(opt.names.resume + " " + dir.string() +
                          ": the given config differs from " + cfg_path.string() + " (" +
-                         la.substr(0, la.find("  [")) + " vs " + lb.substr(0, lb.find("  [")) +
+                         la.substr(0, la.find("  #")) + " vs " + lb.substr(0, lb.find("  #")) +
                          ")");
       }
     }

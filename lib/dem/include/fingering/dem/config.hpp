@@ -85,8 +85,11 @@ void validate(const Config& c);
 
 /// The effective config as TOML, every key with unit and meaning in a comment.
 std::string to_toml(const Config& c);
-/// One line per key: "key = value  [unit]  meaning".
+/// One line per key, valid TOML with dotted keys: "key = value  # [unit] meaning".
 std::string describe(const Config& c);
+/// The preset line, then describe(): a whole config file that loads back to `c` (its values;
+/// the keys all count as set), and one "key = value" per line to read with grep.
+std::string to_flat_toml(const Config& c);
 /// All known key names.
 std::vector<std::string> known_keys();
 /// The closest known key (edit distance), for messages.
