@@ -26,8 +26,9 @@ if(FINGERING_FUZZ)
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
   set(FINGERING_BUILD_TESTS OFF)
-  # dem links the gas and its coupling (coupling: coarsegrain), as in the full build.
-  set(FINGERING_MODULES core h5 particles imaging coarsegrain gas coupling dem)
+  # The config's target links simulate: the engine (dem), the gas and its coupling (coupling:
+  # coarsegrain), as in the full build.
+  set(FINGERING_MODULES core h5 particles imaging coarsegrain gas coupling dem simulate)
 endif()
 
 if(FINGERING_SANITIZE)

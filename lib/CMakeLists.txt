@@ -1,9 +1,12 @@
-# One library target per module; see docs/architecture.md for who owns what. Order matters:
-# a module comes after the modules it links.
+# One library target per module; see docs/architecture.md for who owns what. A module comes after
+# the modules it links: the analysis chain (core .. dumps), the gas and its coupling, results (the
+# analyses' files, and the fluidisation curve's, a coupling value type), then the generator: the
+# engine (dem) and the run around it (simulate).
 # FINGERING_MODULES (set by the fuzz build) limits the list to the modules a build needs.
 if(NOT DEFINED FINGERING_MODULES)
   set(FINGERING_MODULES
-    core h5 theory spectral growth imaging particles coarsegrain gas coupling phases dumps results dem)
+    core h5 theory spectral growth imaging particles coarsegrain phases dumps gas coupling results
+    dem simulate)
 endif()
 foreach(module ${FINGERING_MODULES})
   add_subdirectory(${module})

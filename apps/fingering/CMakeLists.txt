@@ -5,7 +5,7 @@ add_executable(fingering main.cpp analysis_flags.cpp particle_flags.cpp theory_f
 target_link_libraries(fingering PRIVATE
   fingering::core fingering::theory fingering::spectral fingering::growth fingering::imaging
   fingering::particles fingering::coarsegrain fingering::phases fingering::dumps fingering::results
-  fingering::dem CLI11::CLI11 nlohmann_json::nlohmann_json)
+  fingering::simulate CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(fingering PRIVATE
   FINGERING_REPORT_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts/report"
   FINGERING_PYTHON_DEFAULT="${FINGERING_PYTHON}")

@@ -1,5 +1,5 @@
 // fingering simulate fluidisation: the fluidisation curve of one species in the coupled
-// generator (lib/dem fluidisation, docs/gas.md "Minimum fluidisation"): a settled bed, the
+// generator (lib/simulate fluidisation, docs/gas.md "Minimum fluidisation"): a settled bed, the
 // inlet velocity stepped up, the pressure drop against the bed's weight, and U_mf beside the
 // drag law's and Wen-Yu's. `fingering report` draws the curve.
 //
@@ -9,7 +9,7 @@
 //   fingering simulate fluidisation --species heavy --print-config > column.toml
 //
 // Steps: 1. the config: the fluidisation column, then --config, then each --set, then the
-// species; the outputs checked; 2. the sweep (lib/dem); 3. results.h5 + summary.json
+// species; the outputs checked; 2. the sweep (lib/simulate); 3. results.h5 + summary.json
 // (lib/results); 4. one line per point.
 #include <cstdio>
 #include <filesystem>
@@ -23,18 +23,18 @@
 #include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
 #include "fingering/core/parse.hpp"
-#include "fingering/dem/config.hpp"
-#include "fingering/dem/fluidisation.hpp"
 #include "fingering/results/fluidisation_io.hpp"
+#include "fingering/simulate/config.hpp"
+#include "fingering/simulate/fluidisation.hpp"
 
 namespace fingering::app {
 namespace {
 
-const Choices<dem::Species> kSpeciesNames{{"light", dem::Species::kLight},
-                                          {"heavy", dem::Species::kHeavy}};
+const Choices<simulate::Species> kSpeciesNames{{"light", simulate::Species::kLight},
+                                               {"heavy", simulate::Species::kHeavy}};
 
 struct FluidisationFlags {
-  dem::Species species = dem::Species::kLight;
+  simulate::Species species = simulate::Species::kLight;
   std::string velocities = "0.3,0.6,1.3,1.6";
   std::filesystem::path config;
   std::vector<std::string> sets;
@@ -44,25 +44,25 @@ struct FluidisationFlags {
 };
 
 int run_fluidisation(const FluidisationFlags& f) {
-  dem::Config c = dem::fluidisation_column();
-  if (!f.config.empty()) dem::load_toml_file(c, f.config);
-  for (const std::string& s : f.sets) dem::apply_set(c, s, "--set");
-  c = dem::single_species(c, f.species);
-  dem::validate(c);
+  simulate::Config c = simulate::fluidisation_column();
+  if (!f.config.empty()) simulate::load_toml_file(c, f.config);
+  for (const std::string& s : f.sets) simulate::apply_set(c, s, "--set");
+  c = simulate::single_species(c, f.species);
+  simulate::validate(c);
   if (f.print_config) {
-    std::fputs(dem::to_flat_toml(c).c_str(), stdout);
+    std::fputs(simulate::to_flat_toml(c).c_str(), stdout);
     return 0;
   }
   if (f.output.out.empty())
     throw InputError("--out: a results file is required (or --print-config)");
-  dem::FluidisationOptions o;
+  simulate::FluidisationOptions o;
   o.velocities_m_per_s = parse_double_list(f.velocities, "--velocities");
   o.velocities_name = "--velocities";
   std::vector<std::filesystem::path> inputs;
   if (!f.config.empty()) inputs.push_back(f.config);
   check_outputs(f.output, inputs);
 
-  const dem::FluidisationCurve r = dem::fluidisation_curve(c, o, f.output.quiet);
+  const simulate::FluidisationCurve r = simulate::fluidisation_curve(c, o, f.output.quiet);
 
   results::Provenance prov;
   prov.kind = "fluidisation";
@@ -70,7 +70,7 @@ int run_fluidisation(const FluidisationFlags& f) {
   if (!f.config.empty()) prov.inputs = {f.config.string()};
   prov.parameters = {{"species", name_of(kSpeciesNames, f.species)},
                      {"velocities_m_per_s", o.velocities_m_per_s},
-                     {"config_toml", dem::to_toml(c)}};
+                     {"config_toml", simulate::to_toml(c)}};
   results::write_fluidisation({f.output.out, f.output.summary}, prov, r);
   if (f.output.quiet) return 0;
   const double W = r.weight_per_area_pa;
@@ -79,7 +79,7 @@ int run_fluidisation(const FluidisationFlags& f) {
               1e3 * r.diameter_m,
               r.density_kg_per_m3,
               W);
-  for (const dem::FluidisationPoint& p : r.points)
+  for (const simulate::FluidisationPoint& p : r.points)
     std::printf(
         "U = %-6.3g m/s %-9s  dp = %8.2f Pa = %.3f W/A  (distributor %.3f, momentum %.3f)\n",
         p.u_m_per_s,

@@ -1,5 +1,5 @@
-// fingering simulate: the toolkit's DEM engine (lib/dem, docs/generator.md) on the paper's
-// shaken binary bed. Writes a run folder that `fingering dumps` reads as it is.
+// fingering simulate: the toolkit's DEM engine (lib/dem driven by lib/simulate, docs/generator.md)
+// on the paper's shaken binary bed. Writes a run folder that `fingering dumps` reads as it is.
 //
 //   fingering simulate --preset small --out runs/small
 //   fingering simulate --config run.toml --set contact.friction=0.1 --out runs/mu01
@@ -21,10 +21,10 @@
 
 #include "commands.hpp"
 #include "fingering/core/error.hpp"
-#include "fingering/dem/config.hpp"
-#include "fingering/dem/liggghts_export.hpp"
-#include "fingering/dem/run.hpp"
-#include "fingering/dem/sweep.hpp"
+#include "fingering/simulate/config.hpp"
+#include "fingering/simulate/liggghts_export.hpp"
+#include "fingering/simulate/run.hpp"
+#include "fingering/simulate/sweep.hpp"
 
 namespace fingering::app {
 namespace {
@@ -44,16 +44,16 @@ struct SimulateFlags {
   bool quiet = false;
 };
 
-dem::Config build_config(const SimulateFlags& f) {
-  dem::Config c = dem::preset_config(f.preset.empty() ? "small" : f.preset, "--preset");
-  if (!f.config.empty()) dem::load_toml_file(c, f.config);
-  for (const std::string& s : f.sets) dem::apply_set(c, s, "--set");
-  dem::validate(c);
+simulate::Config build_config(const SimulateFlags& f) {
+  simulate::Config c = simulate::preset_config(f.preset.empty() ? "small" : f.preset, "--preset");
+  if (!f.config.empty()) simulate::load_toml_file(c, f.config);
+  for (const std::string& s : f.sets) simulate::apply_set(c, s, "--set");
+  simulate::validate(c);
   return c;
 }
 
-int finish_sweep(const std::filesystem::path& dir, const dem::RunOptions& opt) {
-  const dem::SweepSummary s = dem::run_sweep(dir, opt, "--sweep");
+int finish_sweep(const std::filesystem::path& dir, const simulate::RunOptions& opt) {
+  const simulate::SweepSummary s = simulate::run_sweep(dir, opt, "--sweep");
   if (!opt.quiet)
     std::fprintf(stderr,
                  "simulate: sweep of %s over %zu values complete in %s (%zu were already)\n",
@@ -64,21 +64,22 @@ int finish_sweep(const std::filesystem::path& dir, const dem::RunOptions& opt) {
   return 0;
 }
 
-// --sweep key=v1,v2,...: one run folder per value (lib/dem sweep.hpp), then its runs.
-int run_sweep(const SimulateFlags& f, const dem::RunOptions& opt) {
+// --sweep key=v1,v2,...: one run folder per value (lib/simulate sweep.hpp), then its runs.
+int run_sweep(const SimulateFlags& f, const simulate::RunOptions& opt) {
   if (!f.initial.empty() || !f.export_dir.empty() || f.print_config || !f.resume.empty())
     throw InputError(
         "--sweep: takes no --initial, --export-liggghts, --print-config or --resume (resume a "
         "sweep with --resume DIR alone)");
   if (f.out.empty()) throw InputError("--sweep: needs --out DIR (one run folder per value)");
-  dem::prepare_sweep(build_config(f), dem::parse_sweep(f.sweep, "--sweep"), f.out, opt, "--sweep");
+  simulate::prepare_sweep(
+      build_config(f), simulate::parse_sweep(f.sweep, "--sweep"), f.out, opt, "--sweep");
   return finish_sweep(f.out, opt);
 }
 
 int run_simulate(const SimulateFlags& f) {
   if (f.initial_snapshot != 0 && f.initial.empty())
     throw InputError("--initial-snapshot: needs --initial FILE");
-  dem::RunOptions opt;
+  simulate::RunOptions opt;
   opt.force = f.force;
   opt.quiet = f.quiet;
   opt.names = {.out = "--out", .resume = "--resume", .force = "--force"};
@@ -92,9 +93,9 @@ int run_simulate(const SimulateFlags& f) {
                          ": a sweep resumes from its own configs");
       return finish_sweep(f.resume, opt);
     }
-    std::optional<dem::Config> check;
+    std::optional<simulate::Config> check;
     if (!f.preset.empty() || !f.config.empty() || !f.sets.empty()) check = build_config(f);
-    const dem::RunSummary s = dem::run_resume(f.resume, check, opt);
+    const simulate::RunSummary s = simulate::run_resume(f.resume, check, opt);
     if (!f.quiet)
       std::fprintf(stderr,
                    "simulate: resumed %s to step %lld (%zu particles, contact loop %s)\n",
@@ -104,19 +105,19 @@ int run_simulate(const SimulateFlags& f) {
                    s.contact_loop.c_str());
     return 0;
   }
-  dem::Config c = build_config(f);
+  simulate::Config c = build_config(f);
   if (f.print_config) {
-    std::fputs(dem::to_flat_toml(c).c_str(), stdout);
+    std::fputs(simulate::to_flat_toml(c).c_str(), stdout);
     return 0;
   }
   if (!f.export_dir.empty()) {
-    dem::export_liggghts(c,
-                         f.export_dir,
-                         f.initial.empty() ? std::nullopt : std::optional(f.initial),
-                         f.force,
-                         f.initial_snapshot,
-                         "--export-liggghts",
-                         "--force");
+    simulate::export_liggghts(c,
+                              f.export_dir,
+                              f.initial.empty() ? std::nullopt : std::optional(f.initial),
+                              f.force,
+                              f.initial_snapshot,
+                              "--export-liggghts",
+                              "--force");
     if (!f.quiet)
       std::fprintf(stderr, "simulate: LIGGGHTS deck written to %s\n", f.export_dir.c_str());
     if (f.out.empty()) return 0;
@@ -127,7 +128,7 @@ int run_simulate(const SimulateFlags& f) {
   opt.out_dir = f.out;
   if (!f.initial.empty()) opt.initial = f.initial;
   opt.initial_snapshot = f.initial_snapshot;
-  const dem::RunSummary s = dem::run_fresh(c, opt);
+  const simulate::RunSummary s = simulate::run_fresh(c, opt);
   if (!f.quiet)
     std::fprintf(
         stderr,

@@ -11,13 +11,15 @@
 #include <cstdlib>
 #include <string>
 
-#include "fingering/dem/checkpoint.hpp"
-#include "fingering/dem/config.hpp"
 #include "fingering/dem/engine.hpp"
-#include "fingering/dem/run.hpp"
+#include "fingering/simulate/checkpoint.hpp"
+#include "fingering/simulate/config.hpp"
+#include "fingering/simulate/initial.hpp"
+#include "fingering/simulate/setup.hpp"
 
 int main(int argc, char** argv) {
   using namespace fingering::dem;
+  using namespace fingering::simulate;
   const std::string isa_name = argc == 5 ? argv[4] : "auto";
   ContactIsa isa = ContactIsa::kAuto;
   if (isa_name == "portable") isa = ContactIsa::kPortable;
@@ -34,7 +36,9 @@ int main(int argc, char** argv) {
   }
   Config c = preset_config("small");
   load_toml_file(c, argv[1]);
-  ParticleState s = read_initial(argv[2], c);
+  InitialState initial = read_initial(argv[2], c);
+  initial.box.apply(c);
+  ParticleState s = std::move(initial.particles);
   const long steps = std::atol(argv[3]);
   EngineParams p = engine_params(c, c.dt_s);
   p.contact_isa = isa;

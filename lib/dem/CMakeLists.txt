@@ -1,5 +1,7 @@
 # dem: the particle engine of `fingering simulate` (Hertz-Mindlin DEM as LIGGGHTS 3.8's
-# `hertz tangential history`), its configuration, checkpoints and run driver. docs/generator.md.
+# `hertz tangential history`): state, contact law, neighbour lists, walls, insertion, the
+# integrator and the engine's own save/restore. It knows no config, gas or run folder: lib/simulate
+# drives it. docs/generator.md.
 add_library(fingering_dem
   src/state.cpp
   src/contact_law.cpp
@@ -7,20 +9,15 @@ add_library(fingering_dem
   src/neighbor.cpp
   src/insertion.cpp
   src/engine.cpp
-  src/contact_simd.cpp
-  src/config.cpp
-  src/checkpoint.cpp
-  src/run.cpp
-  src/liggghts_export.cpp
-  src/gas_coupling.cpp
-  src/fluidisation.cpp
-  src/sweep.cpp)
+  src/engine_save.cpp
+  src/contact_simd.cpp)
 add_library(fingering::dem ALIAS fingering_dem)
 target_include_directories(fingering_dem PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_compile_features(fingering_dem PUBLIC cxx_std_20)
+# particles for its value types (Snapshot, Contacts in engine.hpp).
 target_link_libraries(fingering_dem
-  PUBLIC fingering::core fingering::particles fingering::coupling fingering::gas
-  PRIVATE OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus)
+  PUBLIC fingering::core fingering::particles
+  PRIVATE OpenMP::OpenMP_CXX)
 fingering_set_warnings(fingering_dem)
 
 fingering_module_tests(dem OpenMP::OpenMP_CXX)

@@ -1,12 +1,13 @@
-// libFuzzer target: the TOML config of `fingering simulate --config` (dem::load_toml_text, then
-// dem::validate), the same path as load_toml_file after the read. Only InputError may come out.
+// libFuzzer target: the TOML config of `fingering simulate --config` (simulate::load_toml_text,
+// then simulate::validate), the same path as load_toml_file after the read. Only InputError may
+// come out.
 //
 // Beyond "no crash", what a config that was accepted must satisfy (an abort otherwise, so
 // libFuzzer keeps the input):
 // - every number finite: the engine sizes grids and loops from them (an inf duration or width
 //   would run forever or ask for unbounded memory), and --set already refuses inf and nan;
 // - the effective config.toml written for the run (to_toml) reads back to the same config, as
-//   --resume relies on.
+//   --resume relies on; so does the --print-config text (to_flat_toml).
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -14,13 +15,13 @@
 #include <string>
 
 #include "fingering/core/error.hpp"
-#include "fingering/dem/config.hpp"
+#include "fingering/simulate/config.hpp"
 
 namespace {
 
-bool all_finite(const fingering::dem::Config& c) {
+bool all_finite(const fingering::simulate::Config& c) {
   // describe() prints every key's value; a non-finite double prints as inf or nan.
-  const std::string text = fingering::dem::describe(c);
+  const std::string text = fingering::simulate::describe(c);
   return text.find(" = inf") == std::string::npos && text.find(" = -inf") == std::string::npos &&
          text.find(" = nan") == std::string::npos && text.find(" = -nan") == std::string::npos;
 }
@@ -36,25 +37,35 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // Config files are a few kB; longer inputs only slow the search down.
   if (size > 16384) return 0;
   const std::string text(reinterpret_cast<const char*>(data), size);
-  fingering::dem::Config c;
+  fingering::simulate::Config c;
   try {
-    fingering::dem::load_toml_text(c, text, "fuzz.toml");
+    fingering::simulate::load_toml_text(c, text, "fuzz.toml");
   } catch (const fingering::InputError&) {
     return 0;
   }
-  if (!all_finite(c)) fail("a non-finite value was accepted", fingering::dem::describe(c));
-  const std::string effective = fingering::dem::to_toml(c);
-  fingering::dem::Config back = fingering::dem::preset_config("paper");
+  if (!all_finite(c)) fail("a non-finite value was accepted", fingering::simulate::describe(c));
+  const std::string effective = fingering::simulate::to_toml(c);
+  fingering::simulate::Config back = fingering::simulate::preset_config("paper");
   try {
-    fingering::dem::load_toml_text(back, effective, "config.toml");
+    fingering::simulate::load_toml_text(back, effective, "config.toml");
   } catch (const fingering::InputError& e) {
     fail("the effective config does not read back", std::string(e.what()) + "\n" + effective);
   }
-  if (fingering::dem::to_toml(back) != effective) {
+  if (fingering::simulate::to_toml(back) != effective) {
     fail("the effective config reads back different", effective);
   }
+  const std::string printed = fingering::simulate::to_flat_toml(c);
+  fingering::simulate::Config again = fingering::simulate::preset_config("small");
   try {
-    fingering::dem::validate(c);
+    fingering::simulate::load_toml_text(again, printed, "print-config.toml");
+  } catch (const fingering::InputError& e) {
+    fail("the printed config does not read back", std::string(e.what()) + "\n" + printed);
+  }
+  if (fingering::simulate::to_flat_toml(again) != printed) {
+    fail("the printed config reads back different", printed);
+  }
+  try {
+    fingering::simulate::validate(c);
   } catch (const fingering::InputError&) {
   }
   return 0;

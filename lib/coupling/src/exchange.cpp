@@ -11,24 +11,18 @@ namespace fingering::coupling {
 
 Coupler::Coupler(const gas::Grid& grid, const CouplerOptions& options)
     : options_(options), deposition_(grid, options.deposition) {
-  if (!(options.min_void_fraction > 0.0 && options.min_void_fraction < 1.0)) {
-    std::ostringstream msg;
-    msg << "minimum void fraction = " << options.min_void_fraction
-        << ": expected a value in (0, 1)";
-    throw InputError(msg.str());
-  }
-  if (!(options.fluid_density_kg_per_m3 > 0.0) || !(options.fluid_viscosity_pa_s > 0.0))
-    throw InputError("coupling: expected a gas density > 0 kg/m^3 and viscosity > 0 Pa s");
+  // The options come from a checked config (gas::validate): out of range is a caller's bug.
+  FINGERING_ASSERT(options.min_void_fraction > 0.0 && options.min_void_fraction < 1.0,
+                   "minimum void fraction in (0, 1)");
+  FINGERING_ASSERT(options.fluid_density_kg_per_m3 > 0.0 && options.fluid_viscosity_pa_s > 0.0,
+                   "gas density and viscosity > 0");
 }
 
 void Coupler::check(const ParticleView& p) const {
   const std::size_t n = p.position_m.size();
-  if (p.radius_m.size() != n || (!p.velocity_m_per_s.empty() && p.velocity_m_per_s.size() != n)) {
-    std::ostringstream msg;
-    msg << "coupling: " << n << " positions but " << p.radius_m.size() << " radii and "
-        << p.velocity_m_per_s.size() << " velocities; expected one of each per particle";
-    throw InputError(msg.str());
-  }
+  FINGERING_ASSERT(
+      p.radius_m.size() == n && (p.velocity_m_per_s.empty() || p.velocity_m_per_s.size() == n),
+      "one radius and one velocity per particle position");
   for (std::size_t i = 0; i < n; ++i) {
     if (!(p.radius_m[i] > 0.0) || !p.position_m[i].allFinite()) {
       std::ostringstream msg;
@@ -64,7 +58,7 @@ VoidFraction Coupler::void_fraction(const ParticleView& p) const {
 VoidFraction Coupler::void_fraction(const ParticleView& p, const ParticleWeights& pw) const {
   const gas::Grid& g = deposition_.grid();
   const std::size_t n = p.position_m.size();
-  if (pw.offset.size() != n + 1) throw InputError("coupling: weights of other particles");
+  FINGERING_ASSERT(pw.offset.size() == n + 1, "weights of these particles");
   VoidFraction out;
   out.solid_volume_m3 = gas::CellField::Zero(Eigen::Index(g.cells()));
   double* solid = out.solid_volume_m3.data();
@@ -93,10 +87,10 @@ ParticleForces Coupler::exchange(const ParticleView& p,
                                  const ParticleWeights& pw) const {
   const gas::Grid& g = deposition_.grid();
   const Eigen::Index N = Eigen::Index(g.cells());
-  if (u_gas.rows() != N || grad_p.rows() != N || eps_field.size() != N)
-    throw InputError("coupling: gas fields must have one row per cell of the grid");
+  FINGERING_ASSERT(u_gas.rows() == N && grad_p.rows() == N && eps_field.size() == N,
+                   "gas fields with one row per cell of the grid");
   const std::size_t n = p.position_m.size();
-  if (pw.offset.size() != n + 1) throw InputError("coupling: weights of other particles");
+  FINGERING_ASSERT(pw.offset.size() == n + 1, "weights of these particles");
   ParticleForces out;
   out.drag_coefficient_kg_per_s.resize(n);
   out.gas_velocity_m_per_s.resize(n);

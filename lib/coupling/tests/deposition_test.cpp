@@ -178,9 +178,8 @@ TEST(Exchange, RejectsMismatchedParticleArrays) {
   const Coupler coupler(grid, CouplerOptions{});
   std::vector<Eigen::Vector3d> x(3, Eigen::Vector3d(0.01, 0.005, 0.01));
   std::vector<double> r(2, 1e-3);
-  EXPECT_INPUT_ERROR(
-      coupler.void_fraction({x, {}, r}),
-      "coupling: 3 positions but 2 radii and 0 velocities; expected one of each per particle");
+  // Arrays of different lengths are the caller's bug: an assertion, not bad input.
+  EXPECT_THROW(coupler.void_fraction({x, {}, r}), std::logic_error);
   r.push_back(-1e-3);
   EXPECT_INPUT_ERROR(coupler.void_fraction({x, {}, r}),
                      "coupling: particle 2 has radius -0.001 m or a non-finite position; expected "

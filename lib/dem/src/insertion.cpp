@@ -5,18 +5,8 @@
 #include <numbers>
 
 #include "fingering/core/error.hpp"
-#include "fingering/dem/config.hpp"
 
 namespace fingering::dem {
-
-LayerSpec layer_spec(const Config& c, const SpeciesConfig& s, std::uint8_t species) {
-  return LayerSpec{species,
-                   0.5 * s.diameter_m,
-                   s.size_spread,
-                   s.density_kg_per_m3,
-                   s.layer_height_m,
-                   c.insertion_packing_fraction};
-}
 
 double layer_count_estimate(const LayerSpec& spec, const ContainerGeometry& g) {
   // E[r^3] for r uniform in R (1 +- s): R^3 (1 + s^2).

@@ -3,8 +3,6 @@
 #include <cmath>
 #include <numbers>
 
-#include "fingering/dem/config.hpp"
-
 namespace fingering::dem {
 
 const char* wall_name(int wall) {
@@ -40,21 +38,6 @@ double Container::velocity(double t) const {
 double Container::position(int wall, double t) const {
   const Plane& p = plane(wall);
   return p.axis == 2 ? p.rest + offset(t) : p.rest;
-}
-
-ContainerGeometry container_geometry(const Config& c, bool vibrating) {
-  ContainerGeometry g;
-  g.x0 = c.container_x0_m;
-  g.y0 = c.container_y0_m;
-  g.z0 = c.container_z0_m;
-  g.width = c.container_width_m;
-  g.depth = c.container_depth_m;
-  g.height = c.container_height_m;
-  g.periodic_x = c.container_periodic_x;
-  g.lid = c.container_lid;
-  g.amplitude = vibrating ? c.vibration_amplitude_m : 0.0;
-  g.frequency = vibrating ? c.vibration_frequency_hz : 0.0;
-  return g;
 }
 
 }  // namespace fingering::dem

@@ -1,6 +1,6 @@
 // Validation on many-particle systems: energy conservation of frictionless elastic spheres,
 // a settled bed whose weight the walls carry, neighbour lists against brute force, determinism
-// and checkpoint restore.
+// and the engine's save/restore.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,7 +9,7 @@
 #include <random>
 
 #include "fingering/core/error.hpp"
-#include "fingering/dem/checkpoint.hpp"
+#include "fingering/dem/bytes.hpp"
 #include "fingering/dem/engine.hpp"
 #include "fingering/dem/insertion.hpp"
 #include "fingering/testing/input_error.hpp"
@@ -251,38 +251,34 @@ TEST(DemContactIsa, VectorLoopsGiveThePortableResultsBitForBit) {
   EXPECT_FALSE(same_state(pr.state(), p.state()));  // rolling friction acted
 }
 
-TEST(DemCheckpoint, RestoredRunIsBitIdentical) {
+TEST(DemSave, RestoredEngineIsBitIdentical) {
   Engine a = settled_bed(2, 9, 2000);
-  const auto path = std::filesystem::temp_directory_path() / "fingering_dem_ckpt_test.bin";
-  CheckpointInfo info;
-  info.dt = 1e-5;
-  info.log_rows = "row\n";
-  info.phase = RunPhase::kSettlingHeavy;  // a settling checkpoint carries the pour's generator
-  info.rng_state = "12 34";
-  save_checkpoint(path, a, info);
+  ByteWriter w;
+  a.save(w);
   for (int k = 0; k < 1500; ++k) a.step(k % 100 == 0);
   Engine b(a.params(), ParticleState{});
-  const CheckpointInfo back = load_checkpoint(path, b);
-  EXPECT_EQ(back.log_rows, "row\n");
-  EXPECT_EQ(back.phase, RunPhase::kSettlingHeavy);
-  EXPECT_EQ(back.rng_state, "12 34");
+  ByteReader r{w.buf, 0, "saved"};
+  b.restore(r);
+  EXPECT_TRUE(r.at_end());
   EXPECT_EQ(b.step_count(), 2000);
   for (int k = 0; k < 1500; ++k) b.step(k % 100 == 0);
   EXPECT_TRUE(same_state(a.state(), b.state()));
-  // A flipped byte is caught by the checksum.
-  {
-    std::FILE* f = std::fopen(path.c_str(), "r+b");
-    ASSERT_NE(f, nullptr);
-    std::fseek(f, 200, SEEK_SET);
-    const int c = std::fgetc(f);
-    std::fseek(f, 200, SEEK_SET);
-    std::fputc(c ^ 0x5a, f);
-    std::fclose(f);
-  }
+  EXPECT_EQ(a.lists().builds, b.lists().builds);
+  // Cut short, the stream is refused with the reader's name.
+  const std::string cut = w.buf.substr(0, w.buf.size() / 2);
+  ByteReader short_r{cut, 0, "saved"};
   Engine c(a.params(), ParticleState{});
-  EXPECT_INPUT_ERROR(load_checkpoint(path, c),
-                     path.string() + ": checkpoint is corrupt (checksum mismatch)");
-  std::filesystem::remove(path);
+  EXPECT_INPUT_ERROR(c.restore(short_r), "saved: checkpoint is truncated");
+  // A species the engine does not have is refused.
+  ByteWriter w1;
+  {
+    Engine d = settled_bed(1, 9, 10);
+    d.state().species[0] = 7;
+    d.save(w1);
+  }
+  ByteReader r1{w1.buf, 0, "saved"};
+  Engine f(a.params(), ParticleState{});
+  EXPECT_INPUT_ERROR(f.restore(r1), "saved: checkpoint names an unknown species");
 }
 
 }  // namespace

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -14,39 +13,30 @@ namespace {
 
 using Index3 = std::array<int, 3>;
 
+// The solver's inputs come from the coupling (fields on the same grid, void fractions clamped
+// to (0, 1]) and from a checked config (gas::validate): a mismatch is a caller's bug, an
+// assertion, not bad input.
 void check_size(Eigen::Index rows, std::size_t expected, const char* what) {
-  if (static_cast<std::size_t>(rows) != expected) {
-    std::ostringstream msg;
-    msg << "gas solver: " << what << " has " << rows << " values, expected one per cell ("
-        << expected << ")";
-    throw InputError(msg.str());
-  }
+  FINGERING_ASSERT(static_cast<std::size_t>(rows) == expected,
+                   std::string(what) + ": one value per cell");
 }
 
 void check_void_fraction(const CellField& eps, std::size_t cells) {
   check_size(eps.size(), cells, "void fraction");
-  for (Eigen::Index c = 0; c < eps.size(); ++c) {
-    if (!(eps[c] > 0.0 && eps[c] <= 1.0)) {
-      std::ostringstream msg;
-      msg << "gas solver: void fraction " << eps[c] << " in cell " << c
-          << ", expected a value in (0, 1]";
-      throw InputError(msg.str());
-    }
-  }
+  FINGERING_ASSERT((eps > 0.0).all() && (eps <= 1.0).all(), "void fractions in (0, 1]");
 }
 
 }  // namespace
 
 Solver::Solver(const Grid& grid, const SolverOptions& options, const CellField& void_fraction)
     : grid_(grid), options_(options), eps_(void_fraction) {
-  if (!(options.density_kg_per_m3 > 0.0) || !std::isfinite(options.density_kg_per_m3))
-    throw InputError("gas solver: expected a finite density > 0 kg/m^3");
-  if (!(options.viscosity_pa_s > 0.0) || !std::isfinite(options.viscosity_pa_s))
-    throw InputError("gas solver: expected a finite viscosity > 0 Pa s");
-  for (int a = 0; a < 3; ++a) {
-    if (grid.n[std::size_t(a)] < 1 || !(grid.spacing_m[a] > 0.0))
-      throw InputError("gas solver: expected at least one cell of positive size along every axis");
-  }
+  FINGERING_ASSERT(options.density_kg_per_m3 > 0.0 && std::isfinite(options.density_kg_per_m3),
+                   "a finite gas density > 0");
+  FINGERING_ASSERT(options.viscosity_pa_s > 0.0 && std::isfinite(options.viscosity_pa_s),
+                   "a finite gas viscosity > 0");
+  for (int a = 0; a < 3; ++a)
+    FINGERING_ASSERT(grid.n[std::size_t(a)] >= 1 && grid.spacing_m[a] > 0.0,
+                     "at least one cell of positive size along every axis");
   check_void_fraction(void_fraction, grid.cells());
   p_ = CellField::Constant(static_cast<Eigen::Index>(grid.cells()), options.outlet_pressure_pa);
   for (int a = 0; a < 3; ++a)
@@ -67,10 +57,8 @@ Solver::FaceKind Solver::face_kind(int axis, int i) const {
 StepReport Solver::step(const StepInput& in) {
   const Grid& g = grid_;
   const std::size_t N = g.cells();
-  if (!(in.dt_s > 0.0) || !std::isfinite(in.dt_s))
-    throw InputError("gas solver: expected a finite dt > 0 s");
-  if (in.void_fraction == nullptr)
-    throw InputError("gas solver: the step needs a void fraction field");
+  FINGERING_ASSERT(in.dt_s > 0.0 && std::isfinite(in.dt_s), "a finite dt > 0");
+  FINGERING_ASSERT(in.void_fraction != nullptr, "the step needs a void fraction field");
   const CellField& eps1 = *in.void_fraction;
   check_void_fraction(eps1, N);
   const CellField zeros = CellField::Zero(static_cast<Eigen::Index>(N));
@@ -79,8 +67,9 @@ StepReport Solver::step(const StepInput& in) {
   const CellVectorField zeros3 = CellVectorField::Zero(static_cast<Eigen::Index>(N), 3);
   const CellVectorField& S = in.explicit_force != nullptr ? *in.explicit_force : zeros3;
   check_size(S.rows(), N, "explicit force");
-  if (!std::isfinite(in.inlet_velocity_m_per_s) || !in.body_acceleration_m_per_s2.allFinite())
-    throw InputError("gas solver: expected a finite inlet velocity and body acceleration");
+  FINGERING_ASSERT(
+      std::isfinite(in.inlet_velocity_m_per_s) && in.body_acceleration_m_per_s2.allFinite(),
+      "a finite inlet velocity and body acceleration");
 
   const double dt = in.dt_s;
   const double rho = options_.density_kg_per_m3;
@@ -390,7 +379,7 @@ void Solver::restore(const CellField& void_fraction,
                      const std::array<Eigen::ArrayXd, 3>& face_velocity) {
   bool ok = void_fraction.size() == eps_.size() && pressure_pa.size() == p_.size();
   for (std::size_t a = 0; a < 3; ++a) ok = ok && face_velocity[a].size() == u_[a].size();
-  if (!ok) throw InputError("gas state: arrays do not match the grid");
+  FINGERING_ASSERT(ok, "gas state arrays of this grid");
   eps_ = void_fraction;
   p_ = pressure_pa;
   u_ = face_velocity;

@@ -13,9 +13,9 @@ nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::js
 
 }  // namespace
 
-nlohmann::json fluidisation_summary(const dem::FluidisationCurve& c) {
+nlohmann::json fluidisation_summary(const coupling::FluidisationCurve& c) {
   nlohmann::json points = nlohmann::json::array();
-  for (const dem::FluidisationPoint& p : c.points) {
+  for (const coupling::FluidisationPoint& p : c.points) {
     points.push_back({{"u_m_per_s", p.u_m_per_s},
                       {"fixed_bed", p.fixed_bed},
                       {"pressure_drop_pa", p.pressure_drop_pa},
@@ -39,11 +39,11 @@ nlohmann::json fluidisation_summary(const dem::FluidisationCurve& c) {
 
 void write_fluidisation(const OutputPaths& paths,
                         const Provenance& provenance,
-                        const dem::FluidisationCurve& c) {
+                        const coupling::FluidisationCurve& c) {
   const nlohmann::json summary = fluidisation_summary(c);
   std::vector<double> u, dp, per_weight, bottom, rate;
   std::vector<std::int64_t> fixed;
-  for (const dem::FluidisationPoint& p : c.points) {
+  for (const coupling::FluidisationPoint& p : c.points) {
     u.push_back(p.u_m_per_s);
     dp.push_back(p.pressure_drop_pa);
     per_weight.push_back(p.pressure_drop_pa / c.weight_per_area_pa);

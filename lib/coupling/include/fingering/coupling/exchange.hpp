@@ -66,12 +66,14 @@ struct CouplerOptions {
 
 class Coupler {
  public:
-  /// Throws InputError for bad deposition options or min_void_fraction outside (0, 1).
+  /// Throws InputError for bad deposition options; min_void_fraction outside (0, 1) or a gas
+  /// density or viscosity <= 0 is the caller's bug (an assertion).
   Coupler(const gas::Grid& grid, const CouplerOptions& options);
 
   const Deposition& deposition() const { return deposition_; }
 
-  /// Step 1. Throws InputError when the spans differ in length or a radius is not positive.
+  /// Step 1. Spans of different lengths are the caller's bug (an assertion); InputError when a
+  /// radius is not positive or a position not finite.
   VoidFraction void_fraction(const ParticleView& particles) const;
   /// The weights of every particle (checks the particles as void_fraction does).
   ParticleWeights weights(const ParticleView& particles) const;

@@ -25,6 +25,9 @@
 
 namespace fingering::dem {
 
+struct ByteWriter;
+struct ByteReader;
+
 struct SpeciesInfo {
   int type = 1;  ///< LIGGGHTS atom type written to snapshots
   double density = 2500.0;
@@ -108,6 +111,13 @@ class Engine {
   particles::Contacts contacts() const;
   /// Bytes held by the engine (state, lists, buffers).
   std::size_t bytes() const;
+
+  /// The hot state (particles, forces, lists with their contact springs, clock) into `w`;
+  /// restore() into an engine made with the same parameters continues bit for bit. The
+  /// external force is its setter's to save (the gas coupling's restart). InputError naming
+  /// r.where for arrays of unequal length or lists that do not fit the particles.
+  void save(ByteWriter& w) const;
+  void restore(ByteReader& r);
 
   /// External per-particle force, linear in the particle's own velocity, added at every force
   /// evaluation until replaced: f_i = force[3i..3i+2] - damping[i] v_i (N). The gas coupling

@@ -22,12 +22,6 @@ struct LayerSpec {
   double packing_fraction = 0.6;
 };
 
-struct Config;
-struct SpeciesConfig;
-/// The layer a species of the config pours (its diameter, spread, density, layer height, and
-/// the config's packing fraction).
-LayerSpec layer_spec(const Config& c, const SpeciesConfig& s, std::uint8_t species);
-
 /// Particles in a settled layer of the spec over the container's floor, in double and unrounded
 /// (finite for any finite sizes: what a memory check wants before anything is counted).
 double layer_count_estimate(const LayerSpec& spec, const ContainerGeometry& g);

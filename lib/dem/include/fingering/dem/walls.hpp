@@ -24,11 +24,6 @@ struct ContainerGeometry {
   double frequency = 0.0;  ///< Hz
 };
 
-struct Config;
-/// The container of a config: its box and walls, vibrating as configured, or at rest (the
-/// pouring and settling before the vibration starts).
-ContainerGeometry container_geometry(const Config& c, bool vibrating);
-
 struct Plane {
   int axis = 0;       ///< 0, 1, 2
   double sign = 1.0;  ///< +1: the wall's normal points to +axis (particles above it)

@@ -68,11 +68,12 @@ struct StepReport {
 class Solver {
  public:
   /// Gas at rest at uniform outlet pressure in the void fraction `void_fraction` (grid.cells()
-  /// values in (0, 1]). Throws InputError for non-positive density or viscosity or a wrong size.
+  /// values in (0, 1]). Non-positive density or viscosity or a wrong size is the caller's bug
+  /// (FINGERING_ASSERT: std::logic_error); gas::validate checks a config's values first.
   Solver(const Grid& grid, const SolverOptions& options, const CellField& void_fraction);
 
-  /// Advances by input.dt_s. Throws InputError for a non-positive dt, fields of the wrong size or
-  /// a void fraction outside (0, 1].
+  /// Advances by input.dt_s. A non-positive dt, fields of the wrong size or a void fraction
+  /// outside (0, 1] are the caller's bug (an assertion).
   StepReport step(const StepInput& input);
 
   const Grid& grid() const { return grid_; }
@@ -93,8 +94,8 @@ class Solver {
   double stable_dt_s(double safety = 0.5) const;
   /// Puts back a state taken from void_fraction(), pressure_pa() and face_velocity(0..2) (a
   /// checkpoint): everything later steps depend on, so a restored solver continues bit for bit
-  /// (the factorisation is redone each step, its ordering is deterministic). Throws InputError
-  /// for arrays of the wrong size.
+  /// (the factorisation is redone each step, its ordering is deterministic). Arrays of the wrong
+  /// size are the caller's bug (an assertion; a checkpoint's are checked when it is read).
   void restore(const CellField& void_fraction,
                const CellField& pressure_pa,
                const std::array<Eigen::ArrayXd, 3>& face_velocity);

@@ -4,7 +4,7 @@
 // numbers as attributes (docs/formats.md). The report draws it (Fig. "fluidisation").
 #include <nlohmann/json.hpp>
 
-#include "fingering/dem/fluidisation.hpp"
+#include "fingering/coupling/fluidisation_curve.hpp"
 #include "fingering/results/analysis_io.hpp"
 #include "fingering/results/outputs.hpp"
 
@@ -12,10 +12,10 @@ namespace fingering::results {
 
 /// The summary keys: particles, diameter_mm, density_kg_m3, weight_per_area_pa, the void
 /// fractions, the four U_mf (null where not found) and the points.
-nlohmann::json fluidisation_summary(const dem::FluidisationCurve& c);
+nlohmann::json fluidisation_summary(const coupling::FluidisationCurve& c);
 
 void write_fluidisation(const OutputPaths& paths,
                         const Provenance& provenance,
-                        const dem::FluidisationCurve& curve);
+                        const coupling::FluidisationCurve& curve);
 
 }  // namespace fingering::results

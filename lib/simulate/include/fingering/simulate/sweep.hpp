@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "fingering/dem/config.hpp"
-#include "fingering/dem/run.hpp"
+#include "fingering/simulate/config.hpp"
+#include "fingering/simulate/run.hpp"
 
-namespace fingering::dem {
+namespace fingering::simulate {
 
 struct Sweep {
   std::string key;
@@ -49,4 +49,4 @@ SweepSummary run_sweep(const std::filesystem::path& dir,
                        RunOptions options,
                        const std::string& what = "sweep");
 
-}  // namespace fingering::dem
+}  // namespace fingering::simulate

@@ -10,21 +10,24 @@
 //   4. the force handed to the engine as an external force linear in v_p (Engine::
 //      set_external_force), so the drag uses the current velocity on every DEM step until the
 //      next exchange, with K_p, u_f and grad p frozen.
-// It knows no contacts; the engine knows no gas.
+// It knows no contacts; the engine knows no gas. It is one of the driver's hooks (driver.hpp):
+// before a step at a coupling step it exchanges; and it saves its state into the run's
+// checkpoint (Restartable).
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
 #include <vector>
 
 #include "fingering/coupling/exchange.hpp"
-#include "fingering/dem/checkpoint.hpp"
-#include "fingering/dem/config.hpp"
 #include "fingering/dem/engine.hpp"
 #include "fingering/gas/options.hpp"
 #include "fingering/gas/solver.hpp"
 #include "fingering/particles/hdf5_snapshots.hpp"
+#include "fingering/simulate/checkpoint.hpp"
+#include "fingering/simulate/config.hpp"
+#include "fingering/simulate/driver.hpp"
 
-namespace fingering::dem {
+namespace fingering::simulate {
 
 /// The gas keys of a config as gas::GasOptions.
 gas::GasOptions gas_options(const Config& c);
@@ -41,39 +44,50 @@ struct GasTiming {
   double total_s() const { return void_fraction_s + gas_step_s + exchange_s; }
 };
 
-class GasCoupling {
+class GasCoupling : public Hook, public Restartable {
  public:
   GasCoupling(const Config& c, double dt);
+
+  /// Hook: the first exchange before the first step, and the forces at t0 again with the gas in.
+  void start(dem::Engine& e) override;
+  /// Hook: exchange() when due().
+  void before_step(dem::Engine& e) override;
 
   /// Steps between exchanges (coupling_interval_s / dt).
   std::int64_t interval_steps() const { return every_; }
   /// True when the engine stands at a coupling step not yet exchanged.
-  bool due(const Engine& e) const {
+  bool due(const dem::Engine& e) const {
     return e.step_count() % every_ == 0 && e.step_count() != last_step_;
   }
+  /// True when the last exchange was at the engine's current step.
+  bool exchanged_now(const dem::Engine& e) const { return e.step_count() == last_step_; }
   /// Changes the inlet velocity from the next exchange on (a fluidisation sweep).
   void set_inlet_velocity(double u_m_per_s) { options_.inlet_velocity_m_per_s = u_m_per_s; }
   /// Steps 1-4 above at the engine's current time.
-  void exchange(Engine& e);
+  void exchange(dem::Engine& e);
 
   /// The gas on its grid now, the grid placed where the container is at the engine's time;
   /// empty before the first exchange.
-  particles::GasFields fields(const Engine& e) const;
+  particles::GasFields fields(const dem::Engine& e) const;
   const gas::Solver* solver() const { return solver_.get(); }
   const gas::Grid& grid() const { return grid_; }
   const GasTiming& timing() const { return timing_; }
 
-  GasCheckpoint checkpoint(const Engine& e) const;
-  /// Puts back a checkpoint's gas state (and the engine's external force).
-  void restore(const GasCheckpoint& g, Engine& e);
+  /// Restartable: everything later steps depend on, in this order: the last exchange's step;
+  /// void fraction and pressure per cell (empty: no exchange yet); the face velocities of each
+  /// axis; K_sl per cell; the explicit force (3 per cell, row-major); the engine's external
+  /// force (3 per particle) and damping (1 per particle).
+  void save(dem::ByteWriter& w, const dem::Engine& e) const override;
+  /// Puts the state back (and the engine's external force).
+  void restore(dem::ByteReader& r, dem::Engine& e) override;
 
  private:
-  void gather(const Engine& e);
+  void gather(const dem::Engine& e);
   Eigen::Vector3d body_acceleration(double t) const;
 
   gas::GasOptions options_;
   gas::SolverOptions solver_options_;
-  ContainerGeometry geometry_;
+  dem::ContainerGeometry geometry_;
   double gravity_ = 9.81;
   double dt_ = 0.0;
   std::int64_t every_ = 1;
@@ -88,4 +102,4 @@ class GasCoupling {
   GasTiming timing_;
 };
 
-}  // namespace fingering::dem
+}  // namespace fingering::simulate

@@ -10,15 +10,18 @@
 #include <vector>
 
 #include "fingering/coupling/drag.hpp"
-#include "fingering/dem/fluidisation.hpp"
-#include "fingering/dem/gas_coupling.hpp"
-#include "fingering/dem/run.hpp"
 #include "fingering/particles/hdf5_snapshots.hpp"
+#include "fingering/simulate/fluidisation.hpp"
+#include "fingering/simulate/gas_coupling.hpp"
+#include "fingering/simulate/initial.hpp"
+#include "fingering/simulate/run.hpp"
 
-namespace fingering::dem {
+namespace fingering::simulate {
 namespace {
 
 namespace fs = std::filesystem;
+using dem::Engine;
+using dem::ParticleState;
 
 // The fluidisation column (fluidisation_column(): the paper's light particles, 10 mm deep,
 // periodic in x, frictionless front and back walls, 2.5 mm cells, no vibration), U swept over
@@ -126,4 +129,4 @@ TEST(GasRun, DisabledGasLeavesTheDemRunBitIdentical) {
 }
 
 }  // namespace
-}  // namespace fingering::dem
+}  // namespace fingering::simulate

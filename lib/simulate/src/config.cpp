@@ -1,4 +1,4 @@
-#include "fingering/dem/config.hpp"
+#include "fingering/simulate/config.hpp"
 
 #include <toml++/toml.h>
 
@@ -14,7 +14,7 @@
 #include "fingering/core/error.hpp"
 #include "fingering/core/parse.hpp"
 
-namespace fingering::dem {
+namespace fingering::simulate {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -496,4 +496,4 @@ std::string to_flat_toml(const Config& c) {
          c.preset + "\"\n" + describe(c);
 }
 
-}  // namespace fingering::dem
+}  // namespace fingering::simulate

@@ -1,4 +1,4 @@
-#include "fingering/dem/liggghts_export.hpp"
+#include "fingering/simulate/liggghts_export.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,10 +11,13 @@
 #include "fingering/core/atomic_file.hpp"
 #include "fingering/core/error.hpp"
 #include "fingering/dem/insertion.hpp"
-#include "fingering/dem/run.hpp"
+#include "fingering/simulate/initial.hpp"
+#include "fingering/simulate/setup.hpp"
 
-namespace fingering::dem {
+namespace fingering::simulate {
 namespace fs = std::filesystem;
+using dem::ContainerGeometry;
+using dem::ParticleState;
 namespace {
 
 std::string num(double v) {
@@ -60,7 +63,7 @@ double insertion_height(const Config& c, const SpeciesConfig& s) {
   ContainerGeometry g;
   g.width = c.container_width_m;
   g.depth = c.container_depth_m;
-  const std::size_t n = layer_count(layer_spec(c, s, 0), g);
+  const std::size_t n = dem::layer_count(layer_spec(c, s, 0), g);
   const double r = 0.5 * s.diameter_m;
   const double v = 4.0 / 3.0 * std::numbers::pi * r * r * r * (1.0 + s.size_spread * s.size_spread);
   const double area =
@@ -81,7 +84,11 @@ void export_liggghts(Config c,
   if (!((c.light.type == 1 && c.heavy.type == 2) || (c.light.type == 2 && c.heavy.type == 1)))
     throw InputError(what + ": light.type and heavy.type must be 1 and 2 (the walls are type 3)");
   std::optional<ParticleState> parts;
-  if (initial) parts = read_initial(*initial, c, initial_snapshot);
+  if (initial) {
+    InitialState read = read_initial(*initial, c, initial_snapshot);
+    read.box.apply(c);
+    parts = std::move(read.particles);
+  }
   if (fs::exists(dir) && !force)
     throw InputError(what + " " + dir.string() + ": exists (pass " + force_name + " to overwrite)");
   std::error_code ec;
@@ -228,7 +235,7 @@ void export_liggghts(Config c,
       ContainerGeometry g;
       g.width = W;
       g.depth = D;
-      const std::size_t n = layer_count(layer_spec(c, s, 0), g);
+      const std::size_t n = dem::layer_count(layer_spec(c, s, 0), g);
       const double r = 0.5 * s.diameter_m;
       const double radii[3] = {r * (1 - s.size_spread), r, r * (1 + s.size_spread)};
       for (int k = 0; k < 3; ++k)
@@ -270,4 +277,4 @@ void export_liggghts(Config c,
   write_text_atomically(dir / "in.fingering", in.str());
 }
 
-}  // namespace fingering::dem
+}  // namespace fingering::simulate

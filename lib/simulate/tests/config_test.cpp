@@ -1,4 +1,4 @@
-#include "fingering/dem/config.hpp"
+#include "fingering/simulate/config.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include "fingering/core/error.hpp"
 #include "fingering/testing/input_error.hpp"
 
-namespace fingering::dem {
+namespace fingering::simulate {
 namespace {
 
 std::string message_of(const std::function<void()>& f) {
@@ -107,4 +107,4 @@ TEST(DemConfig, EffectiveTomlRoundTrips) {
 }
 
 }  // namespace
-}  // namespace fingering::dem
+}  // namespace fingering::simulate

@@ -1,4 +1,4 @@
-#include "fingering/dem/fluidisation.hpp"
+#include "fingering/simulate/fluidisation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,10 +7,13 @@
 
 #include "fingering/core/error.hpp"
 #include "fingering/coupling/drag.hpp"
-#include "fingering/dem/gas_coupling.hpp"
-#include "fingering/dem/run.hpp"
+#include "fingering/simulate/driver.hpp"
+#include "fingering/simulate/gas_coupling.hpp"
+#include "fingering/simulate/initial.hpp"
 
-namespace fingering::dem {
+namespace fingering::simulate {
+using dem::Engine;
+using dem::ParticleState;
 namespace {
 
 // Inlet pressure: the two lowest cell layers, averaged over x and y, extrapolated to z = 0.
@@ -42,6 +45,49 @@ double grid_void_fraction(const GasCoupling& gas, double top_m, double fallback)
       for (int i = 0; i < g.n[0]; ++i, ++count) sum += eps[Eigen::Index(g.cell(i, j, k))];
   return count > 0 ? sum / count : fallback;
 }
+
+/// One hold of the sweep, sampled on the coupling steps from step `from` of the hold on (added
+/// after the gas, so that it reads the gas just exchanged): the pressure drop and the force on
+/// the distributor, window sums, and the bed's z momentum at the window's start.
+class HoldSampler : public Hook {
+ public:
+  HoldSampler(const GasCoupling& gas,
+              const Config& c,
+              std::int64_t hold_start,
+              std::int64_t from,
+              double area)
+      : gas_(gas), c_(c), start_(hold_start), from_(from), area_(area) {}
+  void before_step(Engine& e) override {
+    const std::int64_t k = e.step_count() - start_;
+    if (k == from_) momentum_start = bed_momentum(e.state());
+    sample_ = gas_.exchanged_now(e) && k >= from_;
+    if (sample_) {
+      pressure_drop_pa += inlet_pressure(gas_) - c_.gas_outlet_pressure_pa -
+                          c_.gas_density_kg_per_m3 * c_.gravity_m_per_s2 * c_.container_height_m;
+      ++samples;
+    }
+  }
+  bool records(std::int64_t) const override { return sample_; }
+  bool after_step(Engine& e) override {
+    if (sample_) distributor_pa -= e.diagnostics().wall_force[4][2] / area_;
+    return false;
+  }
+  static double bed_momentum(const ParticleState& s) {
+    double p = 0.0;
+    for (std::size_t i = 0; i < s.size(); ++i) p += s.mass[i] * s.vz[i];
+    return p;
+  }
+
+  int samples = 0;
+  double pressure_drop_pa = 0.0, distributor_pa = 0.0, momentum_start = 0.0;
+
+ private:
+  const GasCoupling& gas_;
+  const Config& c_;
+  std::int64_t start_, from_;
+  double area_;
+  bool sample_ = false;
+};
 
 }  // namespace
 
@@ -123,11 +169,6 @@ FluidisationCurve fluidisation_curve(const Config& c, const FluidisationOptions&
                                                                          c.gravity_m_per_s2);
 
   GasCoupling gas(c, dt);
-  auto bed_momentum = [&] {
-    double p = 0.0;
-    for (std::size_t i = 0; i < s.size(); ++i) p += s.mass[i] * s.vz[i];
-    return p;
-  };
   // A fluidised bed bubbles, so its pressure drop swings by tens of percent; the mean over a
   // window equals the weight up to the change of the bed's momentum over the window (Newton for
   // the bed, walls frictionless), which is reported beside it.
@@ -140,31 +181,19 @@ FluidisationCurve fluidisation_curve(const Config& c, const FluidisationOptions&
     const std::int64_t hold =
         std::llround((pt.fixed_bed ? o.fixed_hold_s : o.fluidised_hold_s) / dt);
     const std::int64_t from = pt.fixed_bed ? hold / 2 : std::llround(o.fluidised_skip_s / dt);
-    int samples = 0;
-    double p_start = 0.0;
-    for (std::int64_t k = 0; k < hold; ++k) {
-      if (k == from) p_start = bed_momentum();
-      const bool sample = gas.due(e) && k >= from;
-      if (gas.due(e)) {
-        gas.exchange(e);
-        if (sample) {
-          pt.pressure_drop_pa +=
-              inlet_pressure(gas) - c.gas_outlet_pressure_pa -
-              c.gas_density_kg_per_m3 * c.gravity_m_per_s2 * c.container_height_m;
-          ++samples;
-        }
-      }
-      e.step(sample);
-      if (sample) pt.distributor_pa -= e.diagnostics().wall_force[4][2] / area;
-    }
-    if (samples == 0)
+    HoldSampler sampler(gas, c, e.step_count(), from, area);
+    Driver driver;
+    driver.add(gas);
+    driver.add(sampler);
+    driver.run(e, e.step_count() + hold);
+    if (sampler.samples == 0)
       throw InputError(o.velocities_name + ": a hold at " + std::to_string(u) +
                        " m/s has no coupling step to average (longer holds or a shorter "
                        "gas.coupling_interval_s)");
-    pt.pressure_drop_pa /= samples;
-    pt.distributor_pa /= samples;
-    pt.momentum_rate_pa =
-        (bed_momentum() - p_start) / (static_cast<double>(hold - from) * dt) / area;
+    pt.pressure_drop_pa = sampler.pressure_drop_pa / sampler.samples;
+    pt.distributor_pa = sampler.distributor_pa / sampler.samples;
+    pt.momentum_rate_pa = (HoldSampler::bed_momentum(s) - sampler.momentum_start) /
+                          (static_cast<double>(hold - from) * dt) / area;
     if (first)
       r.bed_void_fraction_grid =
           grid_void_fraction(gas, c.light.layer_height_m, r.bed_void_fraction_top);
@@ -195,4 +224,4 @@ FluidisationCurve fluidisation_curve(const Config& c, const FluidisationOptions&
   return r;
 }
 
-}  // namespace fingering::dem
+}  // namespace fingering::simulate

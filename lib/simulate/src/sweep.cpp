@@ -1,4 +1,4 @@
-#include "fingering/dem/sweep.hpp"
+#include "fingering/simulate/sweep.hpp"
 
 #include <cstdio>
 #include <fstream>
@@ -8,7 +8,7 @@
 #include "fingering/core/atomic_file.hpp"
 #include "fingering/core/error.hpp"
 
-namespace fingering::dem {
+namespace fingering::simulate {
 
 Sweep parse_sweep(const std::string& text, const std::string& what) {
   const auto eq = text.find('=');
@@ -100,4 +100,4 @@ SweepSummary run_sweep(const std::filesystem::path& dir, RunOptions opt, const s
   return summary;
 }
 
-}  // namespace fingering::dem
+}  // namespace fingering::simulate

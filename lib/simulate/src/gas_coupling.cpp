@@ -1,4 +1,4 @@
-#include "fingering/dem/gas_coupling.hpp"
+#include "fingering/simulate/gas_coupling.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -7,8 +7,11 @@
 
 #include "fingering/core/error.hpp"
 #include "fingering/gas/grid.hpp"
+#include "fingering/simulate/setup.hpp"
 
-namespace fingering::dem {
+namespace fingering::simulate {
+using dem::Engine;
+using dem::ParticleState;
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -166,53 +169,76 @@ particles::GasFields GasCoupling::fields(const Engine& e) const {
   return g;
 }
 
-GasCheckpoint GasCoupling::checkpoint(const Engine& e) const {
-  GasCheckpoint g;
-  g.last_exchange_step = last_step_;
-  if (solver_) {
-    const auto& eps = solver_->void_fraction();
-    const auto& p = solver_->pressure_pa();
-    g.void_fraction.assign(eps.data(), eps.data() + eps.size());
-    g.pressure_pa.assign(p.data(), p.data() + p.size());
-    for (int a = 0; a < 3; ++a) {
-      const Eigen::ArrayXd& u = solver_->face_velocity(a);
-      g.face_velocity[std::size_t(a)].assign(u.data(), u.data() + u.size());
-    }
-  }
-  g.drag_coefficient.assign(drag_coefficient_.data(),
-                            drag_coefficient_.data() + drag_coefficient_.size());
-  g.explicit_force.resize(std::size_t(explicit_force_.rows()) * 3);
-  for (Eigen::Index c = 0; c < explicit_force_.rows(); ++c)
-    for (Eigen::Index a = 0; a < 3; ++a)
-      g.explicit_force[std::size_t(3 * c + a)] = explicit_force_(c, a);
-  g.external_force = e.external_force();
-  g.external_damping = e.external_damping();
-  return g;
+void GasCoupling::start(Engine& e) {
+  exchange(e);
+  e.prime();
 }
 
-void GasCoupling::restore(const GasCheckpoint& g, Engine& e) {
+void GasCoupling::before_step(Engine& e) {
+  if (due(e)) exchange(e);
+}
+
+void GasCoupling::save(dem::ByteWriter& w, const Engine& e) const {
+  w.pod(last_step_);
+  std::vector<double> eps, p;
+  std::array<std::vector<double>, 3> face;
+  if (solver_) {
+    const auto& ev = solver_->void_fraction();
+    const auto& pv = solver_->pressure_pa();
+    eps.assign(ev.data(), ev.data() + ev.size());
+    p.assign(pv.data(), pv.data() + pv.size());
+    for (int a = 0; a < 3; ++a) {
+      const Eigen::ArrayXd& u = solver_->face_velocity(a);
+      face[std::size_t(a)].assign(u.data(), u.data() + u.size());
+    }
+  }
+  w.vec(eps);
+  w.vec(p);
+  for (const auto& u : face) w.vec(u);
+  w.vec(std::vector<double>(drag_coefficient_.data(),
+                            drag_coefficient_.data() + drag_coefficient_.size()));
+  std::vector<double> explicit_force(std::size_t(explicit_force_.rows()) * 3);
+  for (Eigen::Index c = 0; c < explicit_force_.rows(); ++c)
+    for (Eigen::Index a = 0; a < 3; ++a)
+      explicit_force[std::size_t(3 * c + a)] = explicit_force_(c, a);
+  w.vec(explicit_force);
+  w.vec(e.external_force());
+  w.vec(e.external_damping());
+}
+
+void GasCoupling::restore(dem::ByteReader& r, Engine& e) {
+  const std::int64_t last = r.pod<std::int64_t>();
+  std::vector<double> eps_in, p_in, drag, explicit_force, force, damping;
+  std::array<std::vector<double>, 3> face;
+  r.vec(eps_in);
+  r.vec(p_in);
+  for (auto& u : face) r.vec(u);
+  r.vec(drag);
+  r.vec(explicit_force);
+  r.vec(force);
+  r.vec(damping);
+  const std::size_t n = e.state().size();
+  if (!force.empty() && (force.size() != 3 * n || damping.size() != n))
+    throw InputError(r.where + ": checkpoint gas arrays differ in length");
   const std::size_t N = grid_.cells();
-  if (g.drag_coefficient.size() != N || g.explicit_force.size() != 3 * N ||
-      (!g.void_fraction.empty() && (g.void_fraction.size() != N || g.pressure_pa.size() != N)))
+  if (drag.size() != N || explicit_force.size() != 3 * N ||
+      (!eps_in.empty() && (eps_in.size() != N || p_in.size() != N)))
     throw InputError("checkpoint: the gas state does not match the grid of gas.cell_size_m");
-  last_step_ = g.last_exchange_step;
-  drag_coefficient_ = Eigen::Map<const gas::CellField>(g.drag_coefficient.data(), Eigen::Index(N));
+  last_step_ = last;
+  drag_coefficient_ = Eigen::Map<const gas::CellField>(drag.data(), Eigen::Index(N));
   for (std::size_t c = 0; c < N; ++c)
     for (std::size_t a = 0; a < 3; ++a)
-      explicit_force_(Eigen::Index(c), Eigen::Index(a)) = g.explicit_force[3 * c + a];
-  if (!g.void_fraction.empty()) {
-    const gas::CellField eps =
-        Eigen::Map<const gas::CellField>(g.void_fraction.data(), Eigen::Index(N));
-    const gas::CellField p =
-        Eigen::Map<const gas::CellField>(g.pressure_pa.data(), Eigen::Index(N));
+      explicit_force_(Eigen::Index(c), Eigen::Index(a)) = explicit_force[3 * c + a];
+  if (!eps_in.empty()) {
+    const gas::CellField eps = Eigen::Map<const gas::CellField>(eps_in.data(), Eigen::Index(N));
+    const gas::CellField p = Eigen::Map<const gas::CellField>(p_in.data(), Eigen::Index(N));
     std::array<Eigen::ArrayXd, 3> u;
     for (std::size_t a = 0; a < 3; ++a)
-      u[a] = Eigen::Map<const Eigen::ArrayXd>(g.face_velocity[a].data(),
-                                              Eigen::Index(g.face_velocity[a].size()));
+      u[a] = Eigen::Map<const Eigen::ArrayXd>(face[a].data(), Eigen::Index(face[a].size()));
     solver_ = std::make_unique<gas::Solver>(grid_, solver_options_, eps);
     solver_->restore(eps, p, u);
   }
-  e.set_external_force(g.external_force, g.external_damping);
+  e.set_external_force(std::move(force), std::move(damping));
 }
 
-}  // namespace fingering::dem
+}  // namespace fingering::simulate

@@ -16,9 +16,9 @@
 #include <optional>
 #include <string>
 
-#include "fingering/dem/config.hpp"
+#include "fingering/simulate/config.hpp"
 
-namespace fingering::dem {
+namespace fingering::simulate {
 
 void export_liggghts(Config c,
                      const std::filesystem::path& dir,
@@ -28,4 +28,4 @@ void export_liggghts(Config c,
                      const std::string& what = "export_dir",
                      const std::string& force_name = "force");
 
-}  // namespace fingering::dem
+}  // namespace fingering::simulate

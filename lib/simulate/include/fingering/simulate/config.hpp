@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace fingering::dem {
+namespace fingering::simulate {
 
 struct SpeciesConfig {
   int type = 1;
@@ -95,4 +95,4 @@ std::vector<std::string> known_keys();
 /// The closest known key (edit distance), for messages.
 std::string closest_key(const std::string& key);
 
-}  // namespace fingering::dem
+}  // namespace fingering::simulate

@@ -1,0 +1,64 @@
+#pragma once
+// Where a run's snapshots go: the writing side of particles::SnapshotSource. A sink takes the
+// frames of a run as they come, makes what it has so far durable at each checkpoint (so that a
+// killed run loses nothing before its last checkpoint), and assembles the output at the end.
+//
+// Hdf5RunSink is the run folder's (run.hpp): while running, snapshots go to
+// DIR/.parts/part_NNNNNN.h5 (one per checkpoint interval, committed with each checkpoint);
+// finish() merges them into DIR/particles.h5 (layout: particles/hdf5_snapshots.hpp) and writes
+// the XDMF sidecar DIR/particles.xdmf that lets ParaView/VisIt read it (the one place the
+// sidecar names particles.h5's datasets).
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "fingering/particles/hdf5_snapshots.hpp"
+#include "fingering/particles/snapshot.hpp"
+
+namespace fingering::simulate {
+
+class SnapshotSink {
+ public:
+  virtual ~SnapshotSink() = default;
+  /// One frame (gas: nullptr or empty for none).
+  virtual void write(const particles::Snapshot& s,
+                     const particles::Contacts& contacts,
+                     const particles::GasFields* gas) = 0;
+  /// Makes every frame written so far durable.
+  virtual void commit() = 0;
+};
+
+class Hdf5RunSink : public SnapshotSink {
+ public:
+  /// `committed`: parts already committed (a resumed run's checkpoint count).
+  Hdf5RunSink(std::filesystem::path dir,
+              particles::Hdf5WriteOptions options,
+              std::int64_t committed);
+  ~Hdf5RunSink() override;
+
+  void write(const particles::Snapshot& s,
+             const particles::Contacts& contacts,
+             const particles::GasFields* gas) override;
+  void commit() override;
+  std::int64_t committed() const { return committed_; }
+
+  /// A resumed run: removes parts written after the checkpoint (their steps will be run again);
+  /// InputError "<what>: snapshot part ... is missing" when a committed one is gone.
+  void drop_uncommitted(const std::string& what);
+
+  /// Merges the committed parts into particles.h5, writes particles.xdmf, removes the parts;
+  /// returns the number of snapshots. A merge that fails leaves the parts (`retry`: how the
+  /// message says to try again).
+  std::size_t finish(const std::string& retry);
+
+  static std::string part_name(std::int64_t k);
+
+ private:
+  std::filesystem::path dir_, parts_;
+  particles::Hdf5WriteOptions options_;
+  std::int64_t committed_ = 0;
+  std::unique_ptr<particles::Hdf5SnapshotWriter> open_;
+};
+
+}  // namespace fingering::simulate

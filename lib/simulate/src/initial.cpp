@@ -1,0 +1,254 @@
+// The initial state of a run: layers poured and settled (the settling steps through the same
+// driver as the run, with a progress bar and the settling checkpoints as its hooks), or an
+// --initial file read through particles::open_snapshots.
+#include "fingering/simulate/initial.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <locale>
+#include <numbers>
+#include <sstream>
+
+#include "fingering/core/error.hpp"
+#include "fingering/core/progress.hpp"
+#include "fingering/dem/insertion.hpp"
+#include "fingering/particles/format.hpp"
+#include "fingering/particles/snapshot_source.hpp"
+#include "fingering/simulate/driver.hpp"
+#include "fingering/simulate/gas_coupling.hpp"
+#include "fingering/simulate/setup.hpp"
+
+namespace fingering::simulate {
+namespace fs = std::filesystem;
+using dem::Engine;
+using dem::ParticleState;
+
+namespace {
+
+/// Saves a settling checkpoint every `every` steps before `last`.
+class SettleCheckpointHook : public Hook {
+ public:
+  SettleCheckpointHook(const SettleCheckpoint& save,
+                       RunPhase phase,
+                       const std::mt19937_64& rng,
+                       std::int64_t every,
+                       std::int64_t last)
+      : save_(save), phase_(phase), rng_(rng), every_(every), last_(last) {}
+  bool after_step(Engine& e) override {
+    if (e.step_count() % every_ == 0 && e.step_count() < last_) save_(e, phase_, rng_);
+    return false;
+  }
+
+ private:
+  const SettleCheckpoint& save_;
+  RunPhase phase_;
+  const std::mt19937_64& rng_;
+  std::int64_t every_, last_;
+};
+
+class AdvanceProgress : public Hook {
+ public:
+  explicit AdvanceProgress(Progress& p) : p_(p) {}
+  bool after_step(Engine&) override {
+    p_.advance();
+    return false;
+  }
+
+ private:
+  Progress& p_;
+};
+
+std::string rng_text(const std::mt19937_64& rng) {
+  std::ostringstream o;
+  o.imbue(std::locale::classic());  // plain digits whatever the global locale
+  o << rng;
+  return o.str();
+}
+
+}  // namespace
+
+Engine pour_and_settle(const Config& c,
+                       double dt,
+                       bool quiet,
+                       std::mt19937_64& rng,
+                       std::uint8_t first,
+                       std::unique_ptr<Engine> e,
+                       const SettleCheckpoint& save) {
+  const dem::EngineParams still = settling_params(c, dt);
+  const std::int64_t settle = std::llround(c.insertion_settle_time_s / dt);
+  const std::int64_t ckpt_every = steps_per(c.checkpoint_interval_s, dt);
+  const SpeciesConfig* layers[2] = {&c.light, &c.heavy};
+  for (std::uint8_t sp = first; sp < 2; ++sp) {
+    const SpeciesConfig& cfg = *layers[sp];
+    if (cfg.layer_height_m <= 0.0) continue;
+    const RunPhase phase = sp == 0 ? RunPhase::kSettlingLight : RunPhase::kSettlingHeavy;
+    if (sp != first || !e) {  // pour this layer on what has settled so far
+      const dem::LayerSpec spec = layer_spec(c, cfg, sp);
+      double z_start = c.container_z0_m;
+      ParticleState s;
+      if (e) {
+        s = e->state();
+        for (std::size_t i = 0; i < s.size(); ++i)
+          z_start = std::max(z_start, s.z[i] + s.radius[i]);
+      }
+      dem::pour_layer(s, spec, still.container, z_start, rng);
+      e = std::make_unique<Engine>(still, s);
+      e->prime();
+      if (save) save(*e, phase, rng);
+    }
+    Progress progress(sp == 0 ? "settling light layer" : "settling heavy layer",
+                      static_cast<std::size_t>(settle),
+                      Progress::terminal_enabled(quiet));
+    progress.advance(static_cast<std::size_t>(std::min(e->step_count(), settle)));
+    Driver driver;
+    AdvanceProgress bar(progress);
+    driver.add(bar);
+    SettleCheckpointHook checkpoints(save, phase, rng, ckpt_every, settle);
+    if (save) driver.add(checkpoints);
+    driver.run(*e, settle);
+    progress.finish();
+  }
+  if (!e)
+    throw InputError("light.layer_height_m, heavy.layer_height_m: both are 0, nothing to simulate");
+  e->set_container(container_geometry(c, true));
+  e->set_step(0);
+  e->prime();
+  return std::move(*e);
+}
+
+SettleCheckpoint settling_checkpoints(const fs::path& path, const CheckpointInfo& base) {
+  return [path, base](const Engine& e, RunPhase phase, const std::mt19937_64& rng) {
+    CheckpointInfo info = base;
+    info.phase = phase;
+    info.rng_state = rng_text(rng);
+    save_checkpoint(path, e, info);
+  };
+}
+
+Engine prepare_poured(const Config& c, double dt, bool quiet) {
+  std::mt19937_64 rng(static_cast<std::uint64_t>(c.seed));
+  return pour_and_settle(c, dt, quiet, rng, 0, nullptr, nullptr);
+}
+
+double checked_poured_dt(const Config& c, bool force, const std::string& force_name) {
+  validate(c);
+  require_bed_fits(c);
+  const double dt = choose_dt(c, nullptr, force, force_name);
+  if (c.gas_enabled) validate_gas(c, dt, largest_diameter(c, nullptr));
+  return dt;
+}
+
+namespace {
+
+/// Snapshot `index` of the file (>= 0 from the first, < 0 from the last), read in one pass.
+particles::Snapshot pick_snapshot(const fs::path& path, std::int64_t index) {
+  if (particles::detect_format(path) == particles::ParticleFormat::kDumpLocal)
+    throw InputError(path.string() +
+                     ": a dump local holds contacts, not particles (expected a dump custom or HDF5 "
+                     "snapshot file)");
+  const auto source = particles::open_snapshots({path});
+  // From the end: the last |index| frames are kept while the file streams by.
+  const std::size_t keep = index < 0 ? static_cast<std::size_t>(-index) : 1;
+  std::deque<particles::Snapshot> kept;
+  std::int64_t n = 0;
+  particles::Frame f;
+  while ((index < 0 || n <= index) && source->next(f)) {
+    ++n;
+    kept.push_back(std::move(f.snapshot));
+    if (kept.size() > keep) kept.pop_front();
+    f = particles::Frame{};
+  }
+  if (n == 0) throw InputError(path.string() + ": no snapshots");
+  if (index < 0 ? n + index < 0 : index >= n)
+    throw InputError(path.string() + ": snapshot " + std::to_string(index) +
+                     " requested, the file has " + std::to_string(n) + " (0 to " +
+                     std::to_string(n - 1) + ", or -1 to -" + std::to_string(n) + ")");
+  return std::move(index < 0 ? kept.front() : kept.back());
+}
+
+/// The container the box of the file gives, where the config did not set it.
+InitialBox box_of(const particles::Snapshot& snap, const Config& c, const std::string& w) {
+  InitialBox b;
+  auto pick = [&](const char* key, double config_value, double file_value) {
+    return c.explicitly_set.count(key) ? config_value : file_value;
+  };
+  b.x0_m = pick("container.x0_m", c.container_x0_m, snap.box.lo.x());
+  b.y0_m = pick("container.y0_m", c.container_y0_m, snap.box.lo.y());
+  b.z0_m = pick("container.z0_m", c.container_z0_m, snap.box.lo.z());
+  b.width_m = pick("container.width_m", c.container_width_m, snap.box.hi.x() - snap.box.lo.x());
+  b.depth_m = pick("container.depth_m", c.container_depth_m, snap.box.hi.y() - snap.box.lo.y());
+  b.height_m = pick("container.height_m", c.container_height_m, snap.box.hi.z() - snap.box.lo.z());
+  b.periodic_x = c.explicitly_set.count("container.periodic_x") ? c.container_periodic_x
+                                                                : snap.box.periodic[0];
+  if (!(b.width_m > 0) || !(b.depth_m > 0) || !(b.height_m > 0))
+    throw InputError(w + ": the box is empty; set container.width_m, depth_m and height_m");
+  return b;
+}
+
+}  // namespace
+
+void InitialBox::apply(Config& c) const {
+  c.container_x0_m = x0_m;
+  c.container_y0_m = y0_m;
+  c.container_z0_m = z0_m;
+  c.container_width_m = width_m;
+  c.container_depth_m = depth_m;
+  c.container_height_m = height_m;
+  c.container_periodic_x = periodic_x;
+}
+
+InitialState read_initial(const fs::path& path, const Config& config, std::int64_t index) {
+  const particles::Snapshot snap = pick_snapshot(path, index);
+  const std::string w = snap.source.empty() ? path.string() : snap.source;
+  if (!snap.has_type()) throw InputError(w + ": the particles have no type column");
+  if (!snap.has_radius()) throw InputError(w + ": the particles have no radius or diameter column");
+  if (!snap.has_mass() && !snap.has_density())
+    throw InputError(w + ": the particles have neither mass nor density");
+  InitialState out;
+  out.box = box_of(snap, config, w);
+  Config c = config;
+  out.box.apply(c);
+  ParticleState& s = out.particles;
+  for (std::size_t i = 0; i < snap.size(); ++i) {
+    std::uint8_t sp = 0;
+    if (snap.type[i] == c.light.type)
+      sp = 0;
+    else if (snap.type[i] == c.heavy.type)
+      sp = 1;
+    else
+      throw InputError(w + ": particle " + std::to_string(snap.id[i]) + " has type " +
+                       std::to_string(snap.type[i]) + ", expected light.type " +
+                       std::to_string(c.light.type) + " or heavy.type " +
+                       std::to_string(c.heavy.type));
+    const double r = snap.radius_m[i];
+    const double m = snap.has_mass()
+                         ? snap.mass_kg[i]
+                         : snap.density_kg_per_m3[i] * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    const Eigen::Vector3d& p = snap.position_m[i];
+    const bool inside =
+        p.x() >= c.container_x0_m - (c.container_periodic_x ? 1e300 : 0.0) &&
+        p.x() <= c.container_x0_m + c.container_width_m + (c.container_periodic_x ? 1e300 : 0.0) &&
+        p.y() >= c.container_y0_m && p.y() <= c.container_y0_m + c.container_depth_m &&
+        p.z() >= c.container_z0_m &&
+        (!c.container_lid || p.z() <= c.container_z0_m + c.container_height_m);
+    if (!inside)
+      throw InputError(w + ": particle " + std::to_string(snap.id[i]) +
+                       " lies outside the container");
+    s.push(snap.id[i], sp, p.x(), p.y(), p.z(), r, m);
+    if (snap.has_velocity()) {
+      s.vx[i] = snap.velocity_m_per_s[i].x();
+      s.vy[i] = snap.velocity_m_per_s[i].y();
+      s.vz[i] = snap.velocity_m_per_s[i].z();
+    }
+    if (snap.has_omega()) {
+      s.wx[i] = snap.omega_rad_per_s[i].x();
+      s.wy[i] = snap.omega_rad_per_s[i].y();
+      s.wz[i] = snap.omega_rad_per_s[i].z();
+    }
+  }
+  if (s.size() == 0) throw InputError(w + ": no particles");
+  return out;
+}
+
+}  // namespace fingering::simulate

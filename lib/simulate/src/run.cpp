@@ -1,0 +1,275 @@
+#include "fingering/simulate/run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <locale>
+#include <memory>
+#include <random>
+#include <sstream>
+
+#include "fingering/core/atomic_file.hpp"
+#include "fingering/core/error.hpp"
+#include "fingering/core/progress.hpp"
+#include "fingering/simulate/checkpoint.hpp"
+#include "fingering/simulate/driver.hpp"
+#include "fingering/simulate/initial.hpp"
+#include "fingering/simulate/setup.hpp"
+#include "fingering/simulate/snapshot_sink.hpp"
+#include "run_hooks.hpp"
+
+namespace fingering::simulate {
+namespace fs = std::filesystem;
+using dem::Engine;
+using dem::ParticleState;
+namespace {
+
+std::uint64_t config_hash(const Config& c) {
+  const std::string t = to_toml(c);
+  return fnv1a64(t.data(), t.size());
+}
+
+/// Largest overlap relative to the smaller radius, and where (for the --initial check).
+std::pair<double, std::string> worst_overlap(const Engine& e) {
+  const ParticleState& s = e.state();
+  const dem::NeighborList& l = e.lists();
+  const dem::ContainerGeometry& g = e.container().geometry();
+  double worst = 0.0;
+  std::string where;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    for (std::size_t k = l.pair_offset[i]; k < l.pair_offset[i + 1]; ++k) {
+      const std::uint32_t j = l.pair_j[k];
+      double dx = s.x[i] - s.x[j];
+      if (g.periodic_x) dx -= g.width * std::round(dx / g.width);
+      const double dy = s.y[i] - s.y[j], dz = s.z[i] - s.z[j];
+      const double delta = s.radius[i] + s.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double f = delta / std::min(s.radius[i], s.radius[j]);
+      if (f > worst) {
+        worst = f;
+        where = "particles " + std::to_string(s.id[i]) + " and " + std::to_string(s.id[j]);
+      }
+    }
+    for (std::size_t k = l.wall_offset[i]; k < l.wall_offset[i + 1]; ++k) {
+      const int w = l.wall_id[k];
+      const dem::Plane& p = e.container().plane(w);
+      const double pos = p.axis == 0 ? s.x[i] : (p.axis == 1 ? s.y[i] : s.z[i]);
+      const double delta = s.radius[i] - p.sign * (pos - e.container().position(w, e.time()));
+      const double f = delta / s.radius[i];
+      if (f > worst) {
+        worst = f;
+        where = "particle " + std::to_string(s.id[i]) + " and wall " + dem::wall_name(w);
+      }
+    }
+  }
+  return {worst, where};
+}
+
+/// Steps the engine to the end of the run (the driver, with the gas, log, snapshot and
+/// checkpoint hooks), then merges the snapshots. `fresh`: the run begins at the engine's state
+/// (the hooks' start: the first exchange, log row, snapshot and checkpoint); else it resumes.
+RunSummary drive(Engine& e,
+                 const Config& c,
+                 const fs::path& dir,
+                 CheckpointInfo info,
+                 const RunOptions& opt,
+                 bool fresh,
+                 GasCoupling* gas) {
+  const double dt = info.dt;
+  const std::int64_t total = std::llround(c.duration_s / dt);
+  particles::Hdf5WriteOptions wopt;
+  wopt.compression_level = static_cast<int>(c.output_compression_level);
+  wopt.creator = "fingering simulate";
+  Hdf5RunSink sink(dir, wopt, info.part_count);
+  if (!fresh) sink.drop_uncommitted(opt.names.resume + " " + dir.string());
+  const std::size_t n = e.state().size();
+
+  Driver driver;
+  if (gas) driver.add(*gas);
+  LogHook log(info, steps_per(c.log_interval_s, dt), total, e);
+  driver.add(log);
+  SnapshotHook snapshots(
+      info,
+      sink,
+      steps_per(c.snapshot_interval_s, dt),
+      total,
+      gas ? SnapshotHook::GasFieldsOf([gas](const Engine& en) { return gas->fields(en); })
+          : SnapshotHook::GasFieldsOf());
+  driver.add(snapshots);
+  CheckpointHook checkpoints(
+      info, sink, log, gas, dir, steps_per(c.checkpoint_interval_s, dt), total);
+  driver.add(checkpoints);
+  if (fresh) driver.start(e);
+  Progress progress("simulate steps",
+                    static_cast<std::size_t>(total - e.step_count()),
+                    Progress::terminal_enabled(opt.quiet));
+  ProgressHook bar(progress);
+  driver.add(bar);
+  StopAfterHook stop(opt.stop_after_steps);
+  driver.add(stop);
+
+  const auto t_start = std::chrono::steady_clock::now();
+  const std::int64_t first = e.step_count();
+  const bool complete = driver.run(e, total);
+  progress.finish();
+  if (!complete) {
+    RunSummary partial;
+    partial.particles = n;
+    partial.steps = e.step_count();
+    partial.dt = dt;
+    return partial;
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  checkpoints.save(e);
+  RunSummary sum;
+  sum.snapshots = sink.finish(opt.names.resume + " " + dir.string());
+  sum.particles = n;
+  sum.steps = e.step_count();
+  sum.dt = dt;
+  sum.bytes_per_particle = n > 0 ? static_cast<double>(e.bytes()) / static_cast<double>(n) : 0.0;
+  sum.contact_loop = dem::contact_isa_name(e.contact_isa());
+  sum.particle_steps_per_s =
+      wall > 0 ? static_cast<double>(e.step_count() - first) * static_cast<double>(n) / wall : 0.0;
+  sum.wall_s = wall;
+  sum.simulated_s = static_cast<double>(e.step_count() - first) * dt;
+  if (gas) {
+    sum.gas_s = gas->timing().total_s();
+    sum.gas_timing = gas->timing();
+  }
+  return sum;
+}
+
+void prepare_dir(const fs::path& dir, bool force, const RunOptions::Names& names) {
+  const std::string out = names.out + " " + dir.string();
+  if (dir.empty()) throw InputError(names.out + ": an output folder is required");
+  if (fs::exists(dir)) {
+    if (!force) throw InputError(out + ": exists (pass " + names.force + " to overwrite)");
+    if (!fs::is_directory(dir)) throw InputError(out + ": exists and is not a folder");
+    for (const char* name :
+         {"particles.h5", "particles.xdmf", "log.csv", "checkpoint.bin", "config.toml", ".parts"})
+      fs::remove_all(dir / name);
+  }
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(out + ": cannot create the folder (" + ec.message() + ")");
+  const fs::path probe = dir / ".write_probe";
+  std::ofstream f(probe);
+  if (!f) throw InputError(out + ": folder is not writable");
+  f.close();
+  fs::remove(probe);
+}
+
+}  // namespace
+
+RunSummary run_fresh(Config c, const RunOptions& opt) {
+  validate(c);
+  std::optional<ParticleState> initial;
+  if (opt.initial) {
+    InitialState read = read_initial(*opt.initial, c, opt.initial_snapshot);
+    read.box.apply(c);
+    initial = std::move(read.particles);
+  } else {
+    require_bed_fits(c);
+  }
+  const ParticleState* particles = initial ? &*initial : nullptr;
+  const double dt = choose_dt(c, particles, opt.force, opt.names.force);
+  if (c.gas_enabled) validate_gas(c, dt, largest_diameter(c, particles));
+  prepare_dir(opt.out_dir, opt.force, opt.names);
+  const std::string cfg_text = to_toml(c);
+  write_text_atomically(opt.out_dir / "config.toml", cfg_text);
+  CheckpointInfo info;
+  info.config_hash = fnv1a64(cfg_text.data(), cfg_text.size());
+  info.dt = dt;
+  std::unique_ptr<Engine> e;
+  if (initial) {
+    e = std::make_unique<Engine>(engine_params(c, dt), std::move(*initial));
+    e->prime();
+    const auto [worst, where] = worst_overlap(*e);
+    if (worst > c.insertion_max_overlap_fraction) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.3g", worst);
+      throw InputError(opt.initial->string() + ": " + where + " overlap by " + buf +
+                       " of the smaller radius (more than insertion.max_overlap_fraction = " +
+                       std::to_string(c.insertion_max_overlap_fraction) + ")");
+    }
+  } else {
+    std::mt19937_64 rng(static_cast<std::uint64_t>(c.seed));
+    e = std::make_unique<Engine>(
+        pour_and_settle(c,
+                        dt,
+                        opt.quiet,
+                        rng,
+                        0,
+                        nullptr,
+                        settling_checkpoints(opt.out_dir / "checkpoint.bin", info)));
+  }
+  std::unique_ptr<GasCoupling> gas;
+  if (c.gas_enabled) gas = std::make_unique<GasCoupling>(c, dt);
+  return drive(*e, c, opt.out_dir, info, opt, true, gas.get());
+}
+
+RunSummary run_resume(const fs::path& dir,
+                      const std::optional<Config>& check,
+                      const RunOptions& opt) {
+  const fs::path cfg_path = dir / "config.toml";
+  if (!fs::exists(cfg_path))
+    throw InputError(opt.names.resume + " " + dir.string() +
+                     ": no config.toml (not a simulate run folder)");
+  if (fs::exists(dir / "particles.h5"))
+    throw InputError(opt.names.resume + " " + dir.string() +
+                     ": the run is already complete (particles.h5 exists)");
+  Config c;
+  load_toml_file(c, cfg_path);
+  if (check) {
+    std::istringstream a(describe(*check)), b(describe(c));
+    std::string la, lb;
+    while (std::getline(a, la) && std::getline(b, lb)) {
+      if (la != lb) {
+        throw InputError(opt.names.resume + " " + dir.string() +
+                         ": the given config differs from " + cfg_path.string() + " (" +
+                         la.substr(0, la.find("  #")) + " vs " + lb.substr(0, lb.find("  #")) +
+                         ")");
+      }
+    }
+  }
+  const fs::path ck = dir / "checkpoint.bin";
+  if (!fs::exists(ck))
+    throw InputError(opt.names.resume + " " + dir.string() + ": no checkpoint.bin to resume from");
+  const CheckpointInfo head = peek_checkpoint(ck, nullptr);
+  if (head.config_hash != config_hash(c))
+    throw InputError(ck.string() + ": made with another config than " + cfg_path.string());
+  if (head.phase != RunPhase::kVibrating) {
+    // Killed while the initial state was settling: continue the settling from the checkpoint
+    // (the same steps, and the heavy layer's pour from the same generator state), then run.
+    auto settling = std::make_unique<Engine>(settling_params(c, head.dt), ParticleState{});
+    const CheckpointInfo stored = load_checkpoint(ck, *settling);
+    std::mt19937_64 rng;
+    std::istringstream rng_in(stored.rng_state);
+    rng_in.imbue(std::locale::classic());
+    rng_in >> rng;
+    if (!rng_in) throw InputError(ck.string() + ": checkpoint's random state is unreadable");
+    fs::remove_all(dir / ".parts");  // none is written before the vibrated run
+    CheckpointInfo info;
+    info.config_hash = stored.config_hash;
+    info.dt = stored.dt;
+    Engine e = pour_and_settle(c,
+                               head.dt,
+                               opt.quiet,
+                               rng,
+                               stored.phase == RunPhase::kSettlingHeavy ? 1 : 0,
+                               std::move(settling),
+                               settling_checkpoints(ck, info));
+    std::unique_ptr<GasCoupling> gas;
+    if (c.gas_enabled) gas = std::make_unique<GasCoupling>(c, head.dt);
+    return drive(e, c, dir, info, opt, true, gas.get());
+  }
+  Engine e(engine_params(c, head.dt), ParticleState{});
+  std::unique_ptr<GasCoupling> gas;
+  if (c.gas_enabled) gas = std::make_unique<GasCoupling>(c, head.dt);
+  // Parts committed after the checkpoint belong to steps that will be run again (drive).
+  const CheckpointInfo info = load_checkpoint(ck, e, gas.get());
+  return drive(e, c, dir, info, opt, false, gas.get());
+}
+
+}  // namespace fingering::simulate
