@@ -4,6 +4,7 @@
 # snapshots, log, checkpoints —, resume, sweeps, the fluidisation curve and the LIGGGHTS export.
 add_library(fingering_simulate
   src/config.cpp
+  src/presets.cpp
   src/setup.cpp
   src/driver.cpp
   src/checkpoint.cpp

@@ -6,7 +6,9 @@
 #include <numbers>
 
 #include "fingering/core/error.hpp"
+#include "fingering/core/parse.hpp"
 #include "fingering/coupling/drag.hpp"
+#include "fingering/gas/options.hpp"
 #include "fingering/simulate/driver.hpp"
 #include "fingering/simulate/gas_coupling.hpp"
 #include "fingering/simulate/initial.hpp"
@@ -130,8 +132,9 @@ FluidisationCurve fluidisation_curve(const Config& c, const FluidisationOptions&
     throw InputError(o.velocities_name + ": give at least one inlet velocity");
   for (std::size_t i = 0; i < o.velocities_m_per_s.size(); ++i) {
     const double u = o.velocities_m_per_s[i];
-    if (!(u > 0.0 && u <= 50.0))
-      throw InputError(o.velocities_name + ": velocities in (0, 50] m/s expected, got " +
+    if (!(u > 0.0 && u <= gas::kMaxInletVelocity_m_per_s))
+      throw InputError(o.velocities_name + ": velocities in (0, " +
+                       number_text(gas::kMaxInletVelocity_m_per_s) + "] m/s expected, got " +
                        std::to_string(u));
     if (i > 0 && !(u > o.velocities_m_per_s[i - 1]))
       throw InputError(o.velocities_name + ": velocities must increase (a fluidisation sweep)");

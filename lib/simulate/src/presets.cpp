@@ -1,0 +1,58 @@
+// The presets of `fingering simulate` (config.hpp): values over the struct's defaults.
+#include "fingering/core/error.hpp"
+#include "fingering/simulate/config.hpp"
+
+namespace fingering::simulate {
+
+const std::vector<std::string>& preset_names() {
+  static const std::vector<std::string> names = {"small", "paper"};
+  return names;
+}
+
+Config preset_config(const std::string& name, const std::string& what) {
+  Config c;
+  if (name == "small") {
+    // A reduced coupled bed that grows fingers in minutes (docs/generator.md, "The small
+    // preset"): 100 mm wide, so the wall modes k = m / (2 L) put the paper's lambda_c = 66.7 mm
+    // at m = 3 and resolve m = 1..8 above the particle scale; one 5 mm gas cell deep (the paper
+    // has two); layers of 15 mm (K h = 1.4 at lambda_c: the instability is not cut off by the
+    // layer depth); 7184 particles, 20 x 1 x 10 cells. U = 1.45 m/s sits where the paper's
+    // 1.13 m/s sits relative to this coupled model's U_mf (light fluidised, heavy not:
+    // docs/gas.md). dt = 2e-5 s is 0.19 Rayleigh times of the smallest heavy particle and t_c / 18
+    // of a heavy pair at 0.1 m/s: half the cost of the paper's 1e-5 s. The struct defaults stay the
+    // DEM-only 40 x 6 x 60 mm bed that unit tests build on.
+    c.preset = "small";
+    c.duration_s = 3.0;
+    c.dt_s = 2e-5;
+    c.snapshot_interval_s = 0.1;
+    c.checkpoint_interval_s = 0.2;
+    c.log_interval_s = 0.02;
+    c.container_width_m = 0.1;
+    c.container_depth_m = 0.005;
+    c.container_height_m = 0.05;
+    c.light.layer_height_m = 0.015;
+    c.heavy.layer_height_m = 0.015;
+    c.gas_enabled = true;
+    c.gas_inlet_velocity_m_per_s = 1.45;
+    return c;
+  }
+  if (name == "paper") {
+    // Section 2B of the paper: 200 x 10 x 200 mm, two 100 mm layers, A = 1 mm, f = 10 Hz.
+    c.preset = "paper";
+    c.duration_s = 5.0;
+    c.snapshot_interval_s = 0.02;
+    c.checkpoint_interval_s = 0.1;
+    c.log_interval_s = 0.01;
+    c.container_width_m = 0.2;
+    c.container_depth_m = 0.01;
+    c.container_height_m = 0.2;
+    c.light.layer_height_m = 0.1;
+    c.heavy.layer_height_m = 0.1;
+    c.insertion_settle_time_s = 0.4;
+    c.gas_enabled = true;  // the paper's bed is fluidised at U = 1.13 m/s
+    return c;
+  }
+  throw InputError(what + ": unknown preset '" + name + "' (expected small or paper)");
+}
+
+}  // namespace fingering::simulate
