@@ -39,6 +39,8 @@
 #include <string>
 #include <vector>
 
+#include "fingering/growth/gls.hpp"
+
 namespace fingering::growth {
 
 struct FitOptions {
@@ -57,13 +59,6 @@ struct FitOptions {
   double max_correlation = 0.98;         ///< cap on the estimated lag-one correlation of the noise
   std::optional<double> window_start_s;  ///< user override of the fit window
   std::optional<double> window_end_s;
-};
-
-/// Time correlation of a mode's noise (Eq. G3): an AR(1) process plus white noise,
-/// corr(e_i, e_j) = correlated_fraction * rho^{|t_i - t_j| / dt} for i != j.
-struct NoiseCorrelation {
-  double rho = 0;                  ///< AR(1) correlation per median frame step
-  double correlated_fraction = 1;  ///< w: the AR(1) part's share of the variance
 };
 
 enum class ModeStatus { kGrew, kNoGrowth, kTooFewPoints };
@@ -116,15 +111,5 @@ ModeFit fit_mode(std::span<const double> time_s,
                  const FitOptions& options = {},
                  std::optional<double> linear_end_s = std::nullopt,
                  std::optional<NoiseCorrelation> noise_correlation = std::nullopt);
-
-/// Time correlation of the noise per median frame step, pooled over noise-only segments
-/// (power[i] over [0, ends[i]), power = A^2 less any fitted signal power): detrended by a line
-/// per segment; for Gaussian noise with
-/// corr(lag k) = w rho^k its lag-k correlation is w^2 rho^2k (Eq. G3b), fitted over lags 1-6
-/// with the short-series bias inverted (G3a). Returns rho = 0 when the segments are too short.
-NoiseCorrelation pooled_noise_correlation(std::span<const double> time_s,
-                                          const std::vector<std::span<const double>>& power,
-                                          const std::vector<std::size_t>& ends,
-                                          double max_correlation);
 
 }  // namespace fingering::growth

@@ -1,0 +1,99 @@
+#pragma once
+// The steps of fit_mode (exponential_fit.hpp, steps 1-5 of its method), one function each so each
+// can be tested on its own: the cut at the end of the linear regime, the plateau (hinge fit and
+// noise statistics), the fit window, the GLS growth fit with its propagated errors, and the onset.
+#include <cstddef>
+#include <optional>
+#include <span>
+
+#include "fingering/growth/exponential_fit.hpp"
+#include "fingering/growth/gls.hpp"
+
+namespace fingering::growth::steps {
+
+/// Step 1: the series is used on [0, end): end is the first sample with A >= the amplitude limit
+/// per wavelength (reached_nonlinear) or at or after linear_end_s, else the series' length.
+struct LinearCut {
+  std::size_t end = 0;
+  bool reached_nonlinear = false;
+};
+LinearCut cut_linear(std::span<const double> t,
+                     std::span<const double> a,
+                     double k_per_m,
+                     const FitOptions& o,
+                     std::optional<double> linear_end_s);
+
+/// Step 2a: the hinge fit on ln A over [0, end): the breakpoint b in [min_plateau, end -
+/// min_points] that minimises the squared residual of a constant over [0, b) and a line over
+/// [b, end). 0 when [0, end) is too short for both.
+std::size_t hinge_breakpoint(std::span<const double> t,
+                             std::span<const double> a,
+                             std::size_t end,
+                             std::size_t min_plateau,
+                             std::size_t min_points);
+
+/// Step 2b: the plateau [0, samples): its level P (mean A), noise power P2 (mean A^2), their
+/// standard errors for correlated noise, and the noise model the fit starts from.
+struct Plateau {
+  std::size_t samples = 0;
+  double level_m = 0, level_stderr_m = 0;
+  double power_m2 = 0, power_stderr_m2 = 0;
+  double end_s = 0;  ///< time of the first sample after the plateau (the last sample if none)
+  detail::Corr floor;
+};
+Plateau fit_plateau(std::span<const double> t,
+                    std::span<const double> a,
+                    std::size_t cut_end,
+                    const FitOptions& o,
+                    std::optional<NoiseCorrelation> noise_correlation);
+
+/// Step 3: the fit window [begin, end) (sample indices): from the first sample from which A
+/// stays above onset_factor * P up to the cut, or the user's window.
+struct Window {
+  std::size_t begin = 0, end = 0;
+  bool user = false;
+  std::size_t count() const { return end > begin ? end - begin : 0; }
+};
+/// The first index i in (plateau_samples, last] from which a[i..last) all exceed factor * level.
+std::size_t window_start(std::span<const double> a,
+                         double factor,
+                         double level,
+                         std::size_t plateau_samples,
+                         std::size_t last);
+Window choose_window(std::span<const double> t,
+                     std::span<const double> a,
+                     const Plateau& p,
+                     std::size_t cut_end,
+                     const FitOptions& o);
+
+/// Step 4: the GLS fit on the window, the rate's error propagated from P2 (refits at P2 +- its
+/// standard error) and the spread over the alternative windows (onset factor x 1.5 and / 1.5,
+/// one sample shorter; not for a user window).
+struct Growth {
+  detail::Gls gls;
+  double n_plateau_err = 0;
+  double window_spread = 0;
+};
+Growth fit_growth(std::span<const double> t,
+                  std::span<const double> a,
+                  const Plateau& p,
+                  const Window& w,
+                  std::size_t cut_end,
+                  const FitOptions& o);
+
+/// Step 5: the onset t_on = (ln P - ln A0) / n where the plateau level P meets the exponential
+/// A0 e^{nt}, and its delta-method standard error from var(ln A0), cov(ln A0, n), var(n) and
+/// var(ln P).
+struct Onset {
+  double onset_s = 0;
+  double stderr_s = 0;
+};
+Onset plateau_onset(double plateau_m,
+                    double var_ln_plateau,
+                    double ln_a0,
+                    double var_ln_a0,
+                    double cov_ln_a0_n,
+                    double n_per_s,
+                    double var_n);
+
+}  // namespace fingering::growth::steps

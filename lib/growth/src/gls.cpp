@@ -1,0 +1,397 @@
+#include "fingering/growth/gls.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <utility>
+#include <vector>
+
+namespace fingering::growth {
+namespace detail {
+
+Line fit_line(std::span<const double> x, std::span<const double> y) {
+  const auto n = static_cast<double>(x.size());
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    sx += x[i];
+    sy += y[i];
+    sxx += x[i] * x[i];
+    sxy += x[i] * y[i];
+  }
+  Line l;
+  const double d = n * sxx - sx * sx;
+  l.slope = d != 0 ? (n * sxy - sx * sy) / d : 0.0;
+  l.intercept = (sy - l.slope * sx) / n;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double r = y[i] - (l.intercept + l.slope * x[i]);
+    l.sse += r * r;
+  }
+  return l;
+}
+
+namespace {
+
+// One GLS fit at a fixed correlation model, starting from (c, n). Returns false when it cannot
+// proceed.
+bool gls_at(const GlsInput& in,
+            const Corr& corr,
+            double& c,
+            double& n,
+            double& s2,
+            double cov[3],
+            std::vector<double>* std_resid,
+            double bias[2]) {
+  const std::size_t N = in.t.size();
+  std::vector<double> e(N), j0(N), j1(N);
+  // Kalman filter gains of x_i = phi_i x_{i-1} + eta_i (var x = w), e_i = x_i + white (var
+  // 1 - w); they do not depend on the data, so they are computed once per model.
+  std::vector<double> phi(N, 0.0), gain(N), sd(N);
+  {
+    const double w = std::clamp(corr.w, 0.0, 1.0), white = 1.0 - w;
+    double p = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+      double pp = w;
+      if (i > 0) {
+        phi[i] = corr.rho > 0 ? std::pow(corr.rho, (in.t[i] - in.t[i - 1]) / in.dt) : 0.0;
+        pp = phi[i] * phi[i] * p + w * (1.0 - phi[i] * phi[i]);
+      }
+      const double f = std::max(pp + white, 1e-300);
+      gain[i] = pp / f;
+      sd[i] = std::sqrt(f);
+      p = pp * (1.0 - gain[i]);
+    }
+  }
+  auto whiten = [&](std::vector<double>& v) {
+    double m = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+      const double pred = i > 0 ? phi[i] * m : 0.0;
+      const double innov = v[i] - pred;
+      m = pred + gain[i] * innov;
+      v[i] = innov / sd[i];
+    }
+  };
+  auto evaluate = [&](double cc, double nn) {
+    double sse = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+      const double f = std::exp(2 * cc + 2 * nn * in.t[i]);
+      const double fw =
+          in.weights_from
+              ? std::exp(2 * in.weights_from->first + 2 * in.weights_from->second * in.t[i])
+              : f;
+      const double d = std::sqrt(fw + in.q);
+      const double y = in.a[i] * in.a[i] - in.p2_sub;
+      e[i] = (y - f) / d;
+      j0[i] = 2 * f / d;
+      j1[i] = 2 * in.t[i] * f / d;
+    }
+    if (std_resid) *std_resid = e;
+    whiten(e);
+    whiten(j0);
+    whiten(j1);
+    for (double v : e) sse += v * v;
+    return sse;
+  };
+  double sse = evaluate(c, n);
+  for (int iter = 0; iter < 100; ++iter) {
+    double a00 = 0, a01 = 0, a11 = 0, b0 = 0, b1 = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+      a00 += j0[i] * j0[i];
+      a01 += j0[i] * j1[i];
+      a11 += j1[i] * j1[i];
+      b0 += j0[i] * e[i];
+      b1 += j1[i] * e[i];
+    }
+    const double det = a00 * a11 - a01 * a01;
+    if (!(det > 0) || !std::isfinite(det)) return false;
+    const double dc = (a11 * b0 - a01 * b1) / det, dn = (a00 * b1 - a01 * b0) / det;
+    double step = 1.0, trial = 0;
+    for (int h = 0; h < 30; ++h, step *= 0.5) {
+      trial = evaluate(c + step * dc, n + step * dn);
+      if (std::isfinite(trial) && trial <= sse * (1 + 1e-12)) break;
+    }
+    if (!std::isfinite(trial)) return false;
+    c += step * dc;
+    n += step * dn;
+    const bool done = std::abs(step * dn) < 1e-11 * (1 + std::abs(n)) &&
+                      std::abs(step * dc) < 1e-11 * (1 + std::abs(c));
+    sse = trial;
+    if (done) break;
+  }
+  sse = evaluate(c, n);
+  double a00 = 0, a01 = 0, a11 = 0;
+  for (std::size_t i = 0; i < N; ++i) {
+    a00 += j0[i] * j0[i];
+    a01 += j0[i] * j1[i];
+    a11 += j1[i] * j1[i];
+  }
+  const double det = a00 * a11 - a01 * a01;
+  if (!(det > 0)) return false;
+  s2 = sse / static_cast<double>(N - 2);
+  cov[0] = s2 * a11 / det;   // var c
+  cov[1] = -s2 * a01 / det;  // cov c n
+  cov[2] = s2 * a00 / det;   // var n
+  // Second-order bias of the estimate (Eq. G6): the model is curved in (c, n), so a symmetric
+  // error of (c, n) raises the fitted curve, E[f(c^, n^)] - f ~ 1/2 tr(H_i Cov), and the fit
+  // pays for it with a biased slope, b = -1/2 (J'J)^-1 J' W q, q_i = tr(H_i Cov) standardised
+  // and whitened like the residuals (Box 1971, for a fixed covariance model). H_i of
+  // exp(2c + 2nt) is 4 f [[1, t], [t, t^2]]. The weights make late samples count most, so the
+  // design is skewed to early times and the bias in n is positive, of the order var(n) / n.
+  std::vector<double> qv(N);
+  for (std::size_t i = 0; i < N; ++i) {
+    const double f = std::exp(2 * c + 2 * n * in.t[i]);
+    const double fw =
+        in.weights_from
+            ? std::exp(2 * in.weights_from->first + 2 * in.weights_from->second * in.t[i])
+            : f;
+    const double ti = in.t[i];
+    qv[i] = 4 * f / std::sqrt(fw + in.q) * (cov[0] + 2 * ti * cov[1] + ti * ti * cov[2]);
+  }
+  whiten(qv);
+  double q0 = 0, q1 = 0;
+  for (std::size_t i = 0; i < N; ++i) {
+    q0 += j0[i] * qv[i];
+    q1 += j1[i] * qv[i];
+  }
+  bias[0] = -0.5 * (a11 * q0 - a01 * q1) / det;
+  bias[1] = -0.5 * (a00 * q1 - a01 * q0) / det;
+  return std::isfinite(c) && std::isfinite(n) && std::isfinite(bias[0]) && std::isfinite(bias[1]);
+}
+
+}  // namespace
+
+double lag1(const std::vector<double>& e) {
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    den += e[i] * e[i];
+    if (i > 0) num += e[i] * e[i - 1];
+  }
+  return den > 0 ? num / den : 0.0;
+}
+
+LagTraces lag_traces(double rho, std::size_t N, std::size_t K) {
+  const auto n = static_cast<double>(N);
+  std::vector<double> q0(N, 1.0 / std::sqrt(n)), q1(N);
+  double mean = 0.5 * (n - 1), norm = 0;
+  for (std::size_t i = 0; i < N; ++i) {
+    q1[i] = static_cast<double>(i) - mean;
+    norm += q1[i] * q1[i];
+  }
+  for (double& v : q1) v /= std::sqrt(norm);
+  auto Rmul = [&](const std::vector<double>& q) {
+    std::vector<double> f(N), b(N), out(N);
+    for (std::size_t i = 0; i < N; ++i) f[i] = q[i] + (i ? rho * f[i - 1] : 0.0);
+    for (std::size_t i = N; i-- > 0;) b[i] = q[i] + (i + 1 < N ? rho * b[i + 1] : 0.0);
+    for (std::size_t i = 0; i < N; ++i) out[i] = f[i] + b[i] - q[i];
+    return out;
+  };
+  auto Lmul = [&](const std::vector<double>& q, std::size_t k) {
+    std::vector<double> out(N, 0.0);
+    for (std::size_t i = 0; i < N; ++i) {
+      if (i >= k) out[i] += 0.5 * q[i - k];
+      if (i + k < N) out[i] += 0.5 * q[i + k];
+    }
+    return out;
+  };
+  auto dot = [&](const std::vector<double>& a, const std::vector<double>& b) {
+    double d = 0;
+    for (std::size_t i = 0; i < N; ++i) d += a[i] * b[i];
+    return d;
+  };
+  const std::vector<double>* Q[2] = {&q0, &q1};
+  const std::vector<double> RQ[2] = {Rmul(q0), Rmul(q1)};
+  LagTraces out;
+  out.den = n;
+  for (int a = 0; a < 2; ++a) out.den -= dot(*Q[a], RQ[a]);
+  for (std::size_t k = 1; k <= K; ++k) {
+    const std::vector<double> LQ[2] = {Lmul(q0, k), Lmul(q1, k)};
+    double tr = k < N ? (n - static_cast<double>(k)) * std::pow(rho, static_cast<double>(k)) : 0.0;
+    for (int a = 0; a < 2; ++a) {
+      tr -= 2 * dot(LQ[a], RQ[a]);  // tr(P L R) + tr(L P R)
+      for (int b = 0; b < 2; ++b) tr += dot(*Q[a], LQ[b]) * dot(*Q[b], RQ[a]);
+    }
+    out.num.push_back(tr);
+  }
+  return out;
+}
+
+double expected_lag1(double rho, std::size_t N) {
+  const LagTraces tr = lag_traces(rho, N, 1);
+  return tr.den > 0 ? tr.num[0] / tr.den : 0.0;
+}
+
+// The AR(1) correlation whose expected lag-one estimate (line removed, N samples) is r.
+double unbiased_lag1(double r, std::size_t N, double max_rho) {
+  if (N < 4 || !(r > expected_lag1(0.0, N))) return 0.0;
+  if (r >= expected_lag1(max_rho, N)) return max_rho;
+  double lo = 0.0, hi = max_rho;
+  for (int it = 0; it < 40; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (expected_lag1(mid, N) < r ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+Gls fit_gls(const GlsInput& in,
+            double max_rho,
+            std::optional<Corr> fixed,
+            std::optional<std::pair<double, double>> start,
+            Corr floor) {
+  Gls g;
+  const std::size_t N = in.t.size();
+  if (N < 3) return g;
+  double c = 0, n = 0;
+  if (start) {
+    c = start->first;
+    n = start->second;
+  } else {
+    // Log-linear start on the points with Y > 0.
+    std::vector<double> tt, ly;
+    for (std::size_t i = 0; i < N; ++i) {
+      const double y = in.a[i] * in.a[i] - in.p2_sub;
+      if (y > 0) {
+        tt.push_back(in.t[i]);
+        ly.push_back(0.5 * std::log(y));
+      }
+    }
+    if (tt.size() < 3) return g;
+    const Line l = fit_line(tt, ly);
+    c = l.intercept;
+    n = l.slope;
+  }
+  double s2 = 0, cov[3] = {0, 0, 0}, bias[2] = {0, 0};
+  std::vector<double> resid;
+  Corr corr{0.0, 1.0};
+  if (!gls_at(in, corr, c, n, s2, cov, &resid, bias)) return g;
+  // White-noise errors (rho = 0), reported beside the calibrated ones.
+  g.n_err_white = std::sqrt(std::max(0.0, cov[2]));
+  // Under correlated noise the variance weights stay those of this white-noise fit (Eq. G2a).
+  // Refreshed with the correlated fit's own iterate, the weights follow that fit's error and
+  // the fit feeds back on itself: measured, rates biased low by 0.6-0.8 % at tau = 0.4-1 s
+  // (docs/calibration.md). The white-noise fit's rate is unbiased there (only its errors are
+  // wrong), so weights taken from it are not tied to the correlated fit's error.
+  GlsInput in_fixed = in;
+  in_fixed.weights_from = std::make_pair(c, n);
+  auto positive = [](const Corr& x) { return x.rho > 0 && x.w > 0; };
+  if (fixed) {
+    corr = *fixed;
+    if (positive(corr) && !gls_at(in_fixed, corr, c, n, s2, cov, &resid, bias)) return g;
+  } else {
+    // Iterate an AR(1) rho with the fit. The lag-one autocorrelation of regression residuals is
+    // biased low for a short series (trend and level are fitted); inverted exactly (G3a) and
+    // kept in [0, max_rho]: a negative estimate is noise, not anti-correlation. `floor` is the
+    // model from the noise-only samples; the one with the larger long-run variance is used.
+    floor.rho = std::min(floor.rho, max_rho);
+    corr = floor;
+    if (positive(corr) && !gls_at(in_fixed, corr, c, n, s2, cov, &resid, bias)) return g;
+    for (int it = 0; it < 6; ++it) {
+      const double r = lag1(resid);
+      Corr next{std::clamp(unbiased_lag1(r, N, max_rho), 0.0, max_rho), 1.0};
+      if (long_run_factor(next) <= long_run_factor(floor)) next = floor;
+      if (std::abs(next.rho - corr.rho) < 1e-3 && std::abs(next.w - corr.w) < 1e-3) break;
+      corr = next;
+      if (!gls_at(in_fixed, corr, c, n, s2, cov, &resid, bias)) return g;
+    }
+  }
+  g.ok = true;
+  // The second-order (curvature) bias of the last fit removed (Eq. G6). Measured on the
+  // calibration set it was +0.1 to +0.3 % under AR(1) noise (larger where the window ends at a
+  // low signal-to-noise ratio, the rate's error being larger there) and the correction takes
+  // 0.1-0.25 % off (docs/calibration.md).
+  g.c = c - bias[0];
+  g.n = n - bias[1];
+  g.bias_n = bias[1];
+  g.var_c = std::max(0.0, cov[0]);
+  g.cov_cn = cov[1];
+  g.var_n = std::max(0.0, cov[2]);
+  g.corr = corr;
+  return g;
+}
+
+double median_step(std::span<const double> t) {
+  std::vector<double> d;
+  for (std::size_t i = 1; i < t.size(); ++i) d.push_back(t[i] - t[i - 1]);
+  if (d.empty()) return 1.0;
+  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+  return d[d.size() / 2];
+}
+
+}  // namespace detail
+
+using detail::fit_line;
+using detail::lag_traces;
+using detail::LagTraces;
+using detail::Line;
+
+NoiseCorrelation pooled_noise_correlation(std::span<const double> t,
+                                          const std::vector<std::span<const double>>& power,
+                                          const std::vector<std::size_t>& ends,
+                                          double max_correlation) {
+  // Lags 1..kLags of the detrended A^2: lag one alone cannot tell an AR(1) process from an
+  // AR(1) process plus white noise (pixel-level noise on the interface), and the white part
+  // hides most of the long-run correlation that the rate's error depends on.
+  constexpr std::size_t kLags = 6;
+  std::vector<double> num(kLags, 0.0);
+  double den = 0, segments = 0, samples = 0;
+  for (std::size_t k = 0; k < power.size(); ++k) {
+    const std::size_t b = std::min(ends[k], power[k].size());
+    if (b < 8) continue;
+    const std::span<const double> sq = power[k].subspan(0, b);
+    const Line trend = fit_line(t.subspan(0, b), sq);
+    std::vector<double> d(b);
+    for (std::size_t i = 0; i < b; ++i) d[i] = sq[i] - (trend.intercept + trend.slope * t[i]);
+    double var = 0;
+    for (double v : d) var += v * v;
+    if (!(var > 0)) continue;
+    // Weighted by each segment's noise power: the loud modes are those whose noise matters for a
+    // growing mode's fit (a mode with only the white pixel-level noise says little about it).
+    for (std::size_t lag = 1; lag <= kLags; ++lag) {
+      for (std::size_t i = lag; i < b; ++i) num[lag - 1] += d[i] * d[i - lag];
+    }
+    den += var;
+    segments += 1;
+    samples += static_cast<double>(b);
+  }
+  NoiseCorrelation out;
+  if (segments == 0) return out;
+  std::vector<double> r(kLags);
+  for (std::size_t lag = 0; lag < kLags; ++lag) r[lag] = num[lag] / den;
+  const auto mean_len = static_cast<std::size_t>(std::lround(samples / segments));
+  // For Gaussian noise with corr(eps_i, eps_j) = w rho^|i-j| (i != j), A^2 has the correlation
+  // matrix (1 - W) I + W R(phi), W = w^2, phi = rho^2 (Eq. G3b). Its expected lag-k estimates
+  // after a line is removed (G3a, for the mean segment length) are linear-fractional in W; (W, phi)
+  // are fitted to the observed r_1..r_6 by least squares on a grid (rho in steps of 0.002).
+  const LagTraces white = lag_traces(0.0, mean_len, kLags);
+  double best = std::numeric_limits<double>::infinity();
+  for (int step = 1;; ++step) {
+    const double rho = 0.002 * step;
+    if (rho > max_correlation + 1e-12) break;
+    const LagTraces ar = lag_traces(rho * rho, mean_len, kLags);
+    for (int wi = 1; wi <= 100; ++wi) {
+      const double W = 0.01 * wi;
+      const double d = (1 - W) * white.den + W * ar.den;
+      if (!(d > 0)) continue;
+      double sse = 0;
+      for (std::size_t lag = 0; lag < kLags; ++lag) {
+        const double e = ((1 - W) * white.num[lag] + W * ar.num[lag]) / d - r[lag];
+        sse += e * e;
+      }
+      if (sse < best) {
+        best = sse;
+        out.rho = rho;
+        out.correlated_fraction = std::sqrt(W);
+      }
+    }
+  }
+  // White noise (W = 0) unless the correlated model fits significantly better: with W near 0,
+  // rho is not identified, and a small W at a rho near the cap would still inflate the errors
+  // (long-run factor 1 + 2 w rho / (1 - rho)). Each r_k of white noise has a variance of about
+  // 1 / (pooled samples); two fitted parameters: chi^2_2 at 99 % is 9.21.
+  double sse0 = 0;
+  for (std::size_t lag = 0; lag < kLags; ++lag)
+    sse0 += std::pow(white.num[lag] / white.den - r[lag], 2);
+  if ((sse0 - best) * samples < 9.21) out = NoiseCorrelation{};
+  return out;
+}
+
+}  // namespace fingering::growth
