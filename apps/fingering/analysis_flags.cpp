@@ -171,7 +171,7 @@ void print_analysis(const growth::InterfaceAnalysis& a, const OutputFlags& f) {
   std::printf("spectrum               %s\n", a.spectrum_description.c_str());
   const auto* kc = a.growth.kc();
   if (!kc) {
-    std::printf("result                 no mode grew (%s)\n", a.theory.note.c_str());
+    std::printf("result                 %s\n", a.theory.note.c_str());
     return;
   }
   std::printf("k_c                    %.5g 1/mm (lambda_c %.4g mm)\n",
@@ -183,9 +183,12 @@ void print_analysis(const growth::InterfaceAnalysis& a, const OutputFlags& f) {
               kc->window_start_s,
               kc->window_end_s,
               kc->window_points);
-  std::printf("onset                  %.4g +- %.2g s\n", kc->onset_s, kc->onset_stderr_s);
-  std::printf("dominant mode constant %s (k_c largest in %.0f%% of its window)\n",
-              a.growth.dominant_constant ? "yes" : "no",
+  std::printf("onset                  %.4g +- %.2g s%s%s\n",
+              kc->onset_s,
+              kc->onset_stderr_s,
+              kc->onset_note.empty() ? "" : "  note: ",
+              kc->onset_note.c_str());
+  std::printf("k_c is largest         in %.0f%% of its fit window\n",
               100 * a.growth.dominant_is_kc_fraction);
   std::printf("modes that grew        %zu\n", a.dispersion.size());
   for (const auto& p : a.dispersion) {
@@ -193,6 +196,15 @@ void print_analysis(const growth::InterfaceAnalysis& a, const OutputFlags& f) {
                 units::per_m_to_per_mm(p.k_per_m),
                 p.n_per_s,
                 p.n_stderr_per_s);
+  }
+  for (std::size_t i = 0; i < a.growth.modes.size(); ++i) {
+    const auto& mf = a.growth.modes[i];
+    if (mf.status != growth::ModeStatus::kGrew || a.growth.independent(i)) continue;
+    std::printf("  not k_c: k %.5g 1/mm  n %.4g +- %.2g 1/s  %s\n",
+                units::per_m_to_per_mm(mf.k_per_m),
+                mf.n_per_s,
+                mf.n_stderr_per_s,
+                a.growth.mode_label(i).c_str());
   }
   if (a.growth.dominant_disagrees) {
     std::printf("warning                the largest-amplitude mode is k = %.5g 1/mm, not k_c\n",

@@ -33,8 +33,11 @@ double chi2_at(const std::vector<DispersionPoint>& pts,
 
 std::vector<DispersionPoint> dispersion_data(const GrowthAnalysis& analysis) {
   std::vector<DispersionPoint> pts;
-  for (const auto& m : analysis.modes) {
-    if (m.status == ModeStatus::kGrew) pts.push_back({m.k_per_m, m.n_per_s, m.n_stderr_per_s});
+  // Only independent modes of the linear regime: a harmonic or a late burst is not a point of
+  // the dispersion relation.
+  for (std::size_t i = 0; i < analysis.modes.size(); ++i) {
+    const auto& m = analysis.modes[i];
+    if (analysis.independent(i)) pts.push_back({m.k_per_m, m.n_per_s, m.n_stderr_per_s});
   }
   std::sort(
       pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.k_per_m < b.k_per_m; });

@@ -282,6 +282,33 @@ Onset plateau_onset(double plateau_m,
   return o;
 }
 
+OnsetAboveNoise onset_above_noise(const ModeFit& f,
+                                  double noise_power_m2,
+                                  double noise_power_stderr_m2) {
+  OnsetAboveNoise out;
+  const double p2 = f.plateau_power_m2;
+  double s2 = p2 - noise_power_m2;
+  double var_s2 = f.plateau_power_stderr_m2 * f.plateau_power_stderr_m2 +
+                  noise_power_stderr_m2 * noise_power_stderr_m2;
+  if (!(s2 > 0)) {
+    out.resolved = false;
+    s2 = p2;
+    var_s2 = f.plateau_power_stderr_m2 * f.plateau_power_stderr_m2;
+  }
+  out.plateau_signal_m = std::sqrt(s2);
+  // ln P_s = ln(P_s^2) / 2: var(ln P_s) = var(P_s^2) / (4 P_s^4).
+  const double var_ln = var_s2 / (4 * s2 * s2);
+  const double var_c = f.a0_m > 0 ? std::pow(f.a0_stderr_m / f.a0_m, 2) : 0.0;
+  out.onset = plateau_onset(out.plateau_signal_m,
+                            var_ln,
+                            std::log(f.a0_m),
+                            var_c,
+                            f.ln_a0_n_cov,
+                            f.n_per_s,
+                            f.n_stderr_per_s * f.n_stderr_per_s);
+  return out;
+}
+
 }  // namespace steps
 
 ModeFit fit_mode(std::span<const double> t,
@@ -358,16 +385,14 @@ ModeFit fit_mode(std::span<const double> t,
   fit.window_end_s = tw.back();
   fit.window_points = count;
   fit.efolds = e.n * (tw.back() - tw.front());
-  // 5. Onset: the plateau line meets the exponential; delta-method error from (c, n) and ln P.
-  const steps::Onset on = steps::plateau_onset(p.level_m,
-                                               std::pow(fit.plateau_stderr_m / p.level_m, 2),
-                                               e.c,
-                                               e.var_c,
-                                               e.cov_cn,
-                                               e.n,
-                                               fit.n_stderr_per_s * fit.n_stderr_per_s);
-  fit.onset_s = on.onset_s;
-  fit.onset_stderr_s = on.stderr_s;
+  fit.plateau_power_m2 = p.power_m2;
+  fit.plateau_power_stderr_m2 = p.power_stderr_m2;
+  fit.ln_a0_n_cov = e.cov_cn;
+  // 5. Onset: the plateau meets the exponential (the measurement noise is not known here).
+  const steps::OnsetAboveNoise on = steps::onset_above_noise(fit, 0.0, 0.0);
+  fit.plateau_signal_m = on.plateau_signal_m;
+  fit.onset_s = on.onset.onset_s;
+  fit.onset_stderr_s = on.onset.stderr_s;
   const double p2_sub = o.subtract_plateau ? p.power_m2 : 0.0;
   double rms = 0;
   std::size_t used = 0;

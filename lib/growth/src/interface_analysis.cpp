@@ -125,13 +125,18 @@ InterfaceAnalysis analyse_interfaces(const InterfaceHistory& h, const AnalysisOp
     for (std::size_t m = 0; m < modes; ++m) out.spectra.amplitude_m[m][t] = s.amplitude_m[m];
   }
   out.edge_end_s = edge_end(h, o.edge_margin_fraction);
-  out.growth = analyse_growth(
-      out.spectra, o.fit, out.edge_end_s, "the interface nears the top or bottom of the region");
+  out.growth = analyse_growth(out.spectra,
+                              o.fit,
+                              out.edge_end_s,
+                              "the interface nears the top or bottom of the region",
+                              o.kc);
   out.dispersion = dispersion_data(out.growth);
 
   TheoryComparison& th = out.theory;
   if (!out.growth.kc()) {
-    th.note = "no mode grew: no characteristic wavenumber, no viscosity";
+    th.note = out.growth.kc_note.empty()
+                  ? "no mode grew: no characteristic wavenumber, no viscosity"
+                  : out.growth.kc_note + ": no k_c, no viscosity";
     return out;
   }
   th.available = true;

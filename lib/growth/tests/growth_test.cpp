@@ -165,6 +165,122 @@ TEST(GrowthAnalysis, PicksFastestModeAsKcAndChecksDominance) {
   }
 }
 
+// A mode and its second harmonic: the wall mode m = 3 grows at n, and the harmonic at 2k (m = 6)
+// has the amplitude a_3^2 / (100 mm), so it grows at 2n once it leaves the noise. Beside them the
+// band m = 2, 4 grows at its own, slower rates. The harmonic's rate is the largest, yet it is
+// not an independent mode: k_c is m = 3, and m = 6 is labelled a harmonic of it.
+TEST(GrowthAnalysis, SecondHarmonicIsNotKc) {
+  const auto t = times(0.04, 150);
+  const double L = 0.1, p = 2e-4;
+  AmplitudeHistory h;
+  h.time_s = t;
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const double n3 = 1.5;
+  for (int m = 1; m <= 12; ++m) {
+    h.k_per_m.push_back(m / (2 * L));
+    std::vector<double> a(t.size());
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const double e3 = p * std::exp(n3 * (t[i] - 2.0));
+      double s = 0;
+      if (m == 2) s = p * std::exp(1.1 * (t[i] - 2.0));
+      if (m == 3) s = e3;
+      if (m == 4) s = p * std::exp(1.3 * (t[i] - 2.0));
+      if (m == 6) s = e3 * e3 / 0.1;
+      const double x = s + p * g(rng), y = p * g(rng);
+      a[i] = std::hypot(x, y);
+    }
+    h.amplitude_m.push_back(a);
+  }
+  const GrowthAnalysis ga = analyse_growth(h);
+  ASSERT_EQ(ga.modes[5].status, ModeStatus::kGrew) << ga.modes[5].note;
+  EXPECT_NEAR(ga.modes[5].n_per_s, 2 * n3, 0.15 * n3);  // the harmonic does grow at 2n
+  EXPECT_GT(ga.modes[5].n_per_s - 2 * ga.modes[5].n_stderr_per_s,
+            ga.modes[2].n_per_s - 2 * ga.modes[2].n_stderr_per_s);  // and would win the ranking
+  ASSERT_TRUE(ga.kc_index.has_value());
+  EXPECT_EQ(*ga.kc_index, 2u);  // m = 3
+  EXPECT_EQ(ga.roles[5].exclusion, KcExclusion::kHarmonic);
+  ASSERT_TRUE(ga.roles[5].harmonic_of.has_value());
+  EXPECT_EQ(*ga.roles[5].harmonic_of, 2u);
+  EXPECT_EQ(ga.roles[5].harmonic_order, 2);
+  EXPECT_EQ(ga.mode_label(5), "harmonic of k = 0.015 1/mm (h = 2)");
+  EXPECT_FALSE(ga.independent(5));
+  EXPECT_TRUE(ga.independent(2));
+}
+
+// A late artefact: a high-k mode flat until the last 16 samples before the interface nears the
+// region's edge (edge_end_s), then "growing" at 5.5 1/s. It is significant and its rate is the
+// largest, but its growth is seen only at the end of the linear regime: not k_c.
+TEST(GrowthAnalysis, LateBurstNearTheEdgeIsNotKc) {
+  const auto t = times(0.04, 150);
+  const double p = 2e-4, edge = 4.0;  // sample 100
+  AmplitudeHistory h;
+  h.time_s = t;
+  const std::vector<double> rates = {1.0, 1.4, 1.2, 0, 0, 0, 0, 0, 0, 0};
+  for (std::size_t m = 0; m < rates.size(); ++m) {
+    h.k_per_m.push_back(static_cast<double>(m + 1) / 0.2);
+    if (rates[m] > 0) {
+      h.amplitude_m.push_back(
+          series(t, p, p * std::exp(-rates[m] * 1.0), rates[m], 0.05, static_cast<unsigned>(m)));
+    } else {
+      h.amplitude_m.push_back(series(t, p, 1e-12, 0.1, 0.05, static_cast<unsigned>(m + 50)));
+    }
+  }
+  // Mode 9: flat until sample 84, then e^{5.5 (t - t_84)} (below 0.4 lambda until the edge).
+  for (std::size_t i = 84; i < t.size(); ++i) {
+    h.amplitude_m[8][i] *= std::exp(5.5 * (t[i] - t[84]));
+  }
+  const GrowthAnalysis ga = analyse_growth(h, {}, edge, "edge");
+  ASSERT_EQ(ga.modes[8].status, ModeStatus::kGrew) << ga.modes[8].note;
+  EXPECT_EQ(ga.roles[8].exclusion, KcExclusion::kLate);
+  EXPECT_GT(ga.modes[8].n_per_s - 2 * ga.modes[8].n_stderr_per_s,
+            ga.modes[1].n_per_s - 2 * ga.modes[1].n_stderr_per_s);
+  ASSERT_TRUE(ga.kc_index.has_value());
+  EXPECT_EQ(*ga.kc_index, 1u);
+  EXPECT_EQ(ga.mode_label(8), "late (growth only at the end of the linear regime)");
+}
+
+// The onset with the measurement noise taken out: modes whose own plateau p is constant, plus
+// detection noise of the same power N2 in every mode (white in x); the measured plateau power
+// is p^2 + N2. With N2 estimated from the modes above the band, the onset is where p meets the
+// exponential (the truth), not where sqrt(p^2 + N2) does (later by ln(1 + N2/p^2) / 2n).
+TEST(GrowthAnalysis, OnsetIsTakenAboveTheMeasurementNoise) {
+  const auto t = times(0.04, 150);
+  const double p = 1.5e-4, sd = 1.5e-4 / std::sqrt(2.0), n = 1.7, ton = 3.0;
+  AmplitudeHistory h;
+  h.time_s = t;
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0.0, sd);
+  double sum = 0, sum_raw = 0;
+  int count = 0;
+  for (int rep = 0; rep < 20; ++rep) {
+    h.k_per_m.clear();
+    h.amplitude_m.clear();
+    for (int m = 1; m <= 16; ++m) {
+      h.k_per_m.push_back(m / 0.2);
+      std::vector<double> a(t.size());
+      for (std::size_t i = 0; i < t.size(); ++i) {
+        const double s = m == 3 ? std::sqrt(p * p + std::pow(p * std::exp(n * (t[i] - ton)), 2))
+                                : (m == 2 ? p : 0.0);
+        a[i] = std::hypot(s + g(rng), g(rng));
+      }
+      h.amplitude_m.push_back(a);
+    }
+    const GrowthAnalysis ga = analyse_growth(h);
+    ASSERT_TRUE(ga.noise_floor.known) << ga.noise_floor.note;
+    EXPECT_NEAR(ga.noise_floor.power_m2, 2 * sd * sd, 0.3 * 2 * sd * sd);
+    const ModeFit& f = ga.modes[2];
+    ASSERT_EQ(f.status, ModeStatus::kGrew);
+    sum += f.onset_s;
+    // Without the noise floor: the onset at sqrt(P2) (fit_mode alone).
+    sum_raw += fit_mode(t, h.amplitude_m[2], h.k_per_m[2]).onset_s;
+    ++count;
+  }
+  const double late = std::log(2.0) / (2 * n);  // N2 = p^2: ln(1 + 1) / 2n = 0.20 s
+  EXPECT_NEAR(sum_raw / count - ton, late, 0.08);
+  EXPECT_NEAR(sum / count, ton, 0.06);
+}
+
 TEST(GrowthAnalysis, RejectsMalformedHistory) {
   AmplitudeHistory h;
   h.time_s = {0.0, 1.0, 0.5};

@@ -120,8 +120,11 @@ void write_analysis(const Group& root,
     std::vector<double> ne_white, ne_plateau, rho, rho_w, spread, onset_e, efolds, plateau_e;
     std::vector<std::int64_t> pts;
     std::vector<std::string> status, note;
-    for (const auto& f : a.growth.modes) {
+    std::vector<double> plateau_signal;
+    for (std::size_t mi = 0; mi < a.growth.modes.size(); ++mi) {
+      const auto& f = a.growth.modes[mi];
       const bool grew = f.status == ModeStatus::kGrew;
+      plateau_signal.push_back(grew ? units::m_to_mm(f.plateau_signal_m) : kNaN);
       k.push_back(units::per_m_to_per_mm(f.k_per_m));
       n.push_back(grew ? f.n_per_s : kNaN);
       ne.push_back(grew ? f.n_stderr_per_s : kNaN);
@@ -140,11 +143,15 @@ void write_analysis(const Group& root,
       plateau_e.push_back(units::m_to_mm(f.plateau_stderr_m));
       plateau.push_back(units::m_to_mm(f.plateau_m));
       pts.push_back(static_cast<std::int64_t>(f.window_points));
-      status.push_back(growth::to_string(f.status));
+      status.push_back(a.growth.mode_label(mi));
       note.push_back(f.note);
     }
     g.write("k_per_mm", k, "1/mm");
-    g.write_strings("status", status, "grew | no growth | too few points");
+    g.write_strings("status",
+                    status,
+                    "grew | no growth | too few points | harmonic of k = K 1/mm (h = H) | late "
+                    "(growth only at the end of the linear regime) | grew (outside the band); "
+                    "k_c is the fastest 'grew'");
     g.write_strings("note", note);
     g.write("growth_rate_per_s", n, "1/s", "n in A = A0 exp(n t)");
     g.write("growth_rate_stderr_per_s", ne, "1/s");
@@ -152,7 +159,11 @@ void write_analysis(const Group& root,
     g.write("window_start_s", t0, "s");
     g.write("window_end_s", t1, "s");
     g.write("plateau_mm", plateau, "mm", "noise plateau level P");
-    g.write("onset_s", onset, "s", "ln(P / A0) / n");
+    g.write("onset_s", onset, "s", "ln(P_s / A0) / n, P_s = plateau_signal_mm");
+    g.write("plateau_signal_mm",
+            plateau_signal,
+            "mm",
+            "the interface's own plateau: sqrt(P2 - N2), the measurement noise N2 removed");
     g.write("rms_log_residual", rms, "1");
     g.write("growth_rate_stderr_white_per_s",
             ne_white,
@@ -198,6 +209,11 @@ void write_analysis(const Group& root,
       }
     }
     if (a.edge_end_s) g.attr("edge_end_s", *a.edge_end_s);
+    g.attr("noise_floor_mm",
+           a.growth.noise_floor.known ? units::m_to_mm(std::sqrt(a.growth.noise_floor.power_m2))
+                                      : kNaN);
+    g.attr("noise_floor_modes", static_cast<std::int64_t>(a.growth.noise_floor.modes));
+    g.attr("k_c_rule", std::string(growth::kc_rule_description()));
   }
   {
     Group g = root.group("theory");
@@ -267,6 +283,11 @@ nlohmann::json analysis_summary(const growth::InterfaceAnalysis& a,
   j["noise_correlation"] = number_or_null(kc, kc ? kc->noise_correlation : 0);
   j["noise_correlated_fraction"] = number_or_null(kc, kc ? kc->noise_correlated_fraction : 0);
   j["plateau_mm"] = number_or_null(kc, kc ? units::m_to_mm(kc->plateau_m) : 0);
+  j["plateau_signal_mm"] = number_or_null(kc, kc ? units::m_to_mm(kc->plateau_signal_m) : 0);
+  j["noise_floor_mm"] =
+      number_or_null(a.growth.noise_floor.known,
+                     units::m_to_mm(std::sqrt(std::max(0.0, a.growth.noise_floor.power_m2))));
+  j["k_c_rule"] = growth::kc_rule_description();
   j["error_method"] = growth::fit_method_description();
   j["spectrum_basis_name"] = spectral::to_string(a.basis);
   j["dominant_mode_constant"] = a.growth.dominant_constant;
@@ -285,14 +306,23 @@ nlohmann::json analysis_summary(const growth::InterfaceAnalysis& a,
     const auto& f = a.growth.modes[i];
     const bool grew = f.status == ModeStatus::kGrew;
     neighbours.push_back({{"k_per_mm", units::per_m_to_per_mm(f.k_per_m)},
-                          {"status", growth::to_string(f.status)},
+                          {"status", a.growth.mode_label(i)},
                           {"growth_rate_per_s", number_or_null(grew, f.n_per_s)},
                           {"growth_rate_stderr_per_s", number_or_null(grew, f.n_stderr_per_s)}});
   }
   j["k_c_neighbours"] = neighbours;
-  nlohmann::json modes = nlohmann::json::array();
-  for (const auto& f : a.growth.modes) {
+  nlohmann::json modes = nlohmann::json::array(), excluded = nlohmann::json::array();
+  for (std::size_t i = 0; i < a.growth.modes.size(); ++i) {
+    const auto& f = a.growth.modes[i];
     if (f.status != ModeStatus::kGrew) continue;
+    if (!a.growth.independent(i)) {
+      excluded.push_back({{"k_per_mm", units::per_m_to_per_mm(f.k_per_m)},
+                          {"status", a.growth.mode_label(i)},
+                          {"growth_rate_per_s", f.n_per_s},
+                          {"growth_rate_stderr_per_s", f.n_stderr_per_s},
+                          {"fit_window_s", {f.window_start_s, f.window_end_s}}});
+      continue;
+    }
     modes.push_back({{"k_per_mm", units::per_m_to_per_mm(f.k_per_m)},
                      {"growth_rate_per_s", f.n_per_s},
                      {"growth_rate_stderr_per_s", f.n_stderr_per_s},
@@ -301,6 +331,7 @@ nlohmann::json analysis_summary(const growth::InterfaceAnalysis& a,
                      {"fit_window_s", {f.window_start_s, f.window_end_s}}});
   }
   j["modes"] = modes;
+  j["excluded_modes"] = excluded;
   const auto& th = a.theory;
   j["eta_from_lambda_pa_s"] = number_or_null(th.available, th.eta_from_lambda_pa_s);
   j["eta_from_lambda_stderr_pa_s"] = number_or_null(th.available, th.eta_from_lambda_stderr_pa_s);
@@ -320,6 +351,7 @@ nlohmann::json analysis_summary(const growth::InterfaceAnalysis& a,
   }
   std::string note = th.available ? th.puzzle : th.note;
   if (th.available && !th.fitted.note.empty()) note += "; " + th.fitted.note;
+  if (kc) note += std::string("; k_c rule: ") + growth::kc_rule_description();
   if (a.growth.dominant_disagrees) {
     note += "; the largest-amplitude mode over k_c's window is not k_c (dominant_k_per_mm)";
   }

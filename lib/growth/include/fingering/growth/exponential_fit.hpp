@@ -26,8 +26,12 @@
 //     the least-squares rate has a second-order bias of order var(n) / n (positive: +0.1 to
 //     +0.3 % under AR(1) noise); it is estimated from the fit's own covariance and taken off
 //     (Eq. G6 of docs/theory.md).
-//  5. Onset: intersection of the plateau line with the fit, t_on = ln(P / A0) / n, with its
-//     standard error from the covariance of (ln A0, n) and the error of ln P.
+//  5. Onset: intersection of the plateau line with the fit, t_on = ln(P_s / A0) / n, with its
+//     standard error from the covariance of (ln A0, n) and the error of ln P_s. P_s is the
+//     interface's own plateau: sqrt(P2 - N2), the measured noise power less the measurement
+//     noise N2 of the mode (in quadrature: the two are incoherent). fit_mode alone does not know
+//     N2 and uses sqrt(P2); analyse_growth estimates N2 from the modes above the grown band and
+//     redoes this step (onset_above_noise, mode_fit_steps.hpp).
 // A mode whose amplitude never exceeds min_growth_factor * P, or whose fitted rate is not
 // significant (n < min_significance standard errors) or spans less than min_efolds e-folds over
 // its window, is reported as NoGrowth (harmonics and noise that cross the plateau late and
@@ -94,9 +98,17 @@ struct ModeFit {
   double efolds = 0;     ///< n (t1 - t0)
   double plateau_m = 0;  ///< plateau level P, m
   double plateau_stderr_m = 0;
-  double plateau_end_s = 0;  ///< end of the plateau from the hinge fit
-  double onset_s = 0;        ///< ln(P / A0) / n
+  double plateau_end_s = 0;     ///< end of the plateau from the hinge fit
+  double plateau_power_m2 = 0;  ///< noise power P2 (mean A^2 over the plateau), m^2
+  double plateau_power_stderr_m2 = 0;
+  /// The interface's own plateau sqrt(P2 - N2) the onset uses (N2: the measurement noise power
+  /// subtracted, noise_floor_m = sqrt(N2); 0 when not known), m.
+  double plateau_signal_m = 0;
+  double noise_floor_m = 0;
+  double onset_s = 0;  ///< ln(plateau_signal / A0) / n
   double onset_stderr_s = 0;
+  std::string onset_note;          ///< e.g. the plateau is within the noise floor (an upper bound)
+  double ln_a0_n_cov = 0;          ///< cov(ln A0, n) of the fit, 1/s
   double rms_log_residual = 0;     ///< rms of ln(A_c / fit) on the window (goodness of fit)
   bool reached_nonlinear = false;  ///< A reached max_amplitude_per_wavelength * lambda
 };

@@ -4,16 +4,30 @@
 // its neighbours, and whether the dominant (largest-amplitude) mode agrees with it. Shared by the
 // image and the particle-dump front ends.
 //
-// k_c is the fastest of the modes with status Grew, i.e. whose rate exceeds min_significance
-// calibrated standard errors over a window of at least min_points samples and min_efolds
-// e-foldings (FitOptions), ranked by n - 2 s.e. (the fastest with confidence). The linear regime of
-// the whole interface ends at the first of: any mode reaching max_amplitude_per_wavelength of its
+// k_c is an independent mode of the linear regime: of the modes with status Grew (their rate
+// exceeds min_significance calibrated standard errors over a window of at least min_points
+// samples and min_efolds e-foldings, FitOptions), those that are
+//  - not a harmonic: k ~ h k_i (within one mode spacing) with n ~ h n_i (within harmonic_sigmas
+//    combined standard errors), h = 2 or 3, of a mode i that grew and is larger at the end of the
+//    linear regime (a nonlinear harmonic a_h ~ a_i^h grows at h n_i);
+//  - not late: their growth is not seen only in the last late_fraction of the linear regime
+//    (a short burst as the interface nears the region's edge or the regime's end);
+//  - inside the band: the cluster of such modes (split where k jumps by more than band_gap_ratio)
+//    that holds the largest of them;
+// the fastest, ranked by n - 2 s.e. (the fastest with confidence). The linear regime of the whole
+// interface ends at the first of: any mode reaching max_amplitude_per_wavelength of its
 // wavelength (mode coupling then feeds harmonics), and `edge_end_s` (from the interface: it nears
 // the top or bottom of the region).
+//
+// The onset of every mode that grew is taken where the interface's own plateau meets the
+// exponential: the measurement noise N2 of a mode, estimated as the median power of the modes
+// above the grown band that did not grow (detection noise white in x is the same in every mode),
+// is taken out of the plateau's power in quadrature (exponential_fit.hpp, step 5).
 #include <cstddef>
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fingering/growth/exponential_fit.hpp"
@@ -25,6 +39,33 @@ struct AmplitudeHistory {
   std::vector<double> time_s;
   std::vector<double> k_per_m;
   std::vector<std::vector<double>> amplitude_m;
+};
+
+/// The k_c rules' parameters (see above).
+struct KcRules {
+  int max_harmonic_order = 3;
+  double harmonic_sigmas = 2.0;
+  double late_fraction = 0.2;
+  double band_gap_ratio = 2.0;
+  std::size_t min_noise_modes = 3;  ///< fewest modes above the band to estimate the noise floor
+};
+
+/// Why a mode that grew is not a candidate for k_c.
+enum class KcExclusion { kNone, kHarmonic, kLate, kOutsideBand };
+
+struct ModeRole {
+  KcExclusion exclusion = KcExclusion::kNone;
+  std::optional<std::size_t> harmonic_of;  ///< the mode i it is a harmonic of
+  int harmonic_order = 0;                  ///< h: k ~ h k_i, n ~ h n_i
+};
+
+/// The measurement noise power per mode, subtracted from the plateaus before the onset.
+struct NoiseFloor {
+  bool known = false;
+  double power_m2 = 0;
+  double power_stderr_m2 = 0;
+  std::size_t modes = 0;  ///< modes it was estimated from
+  std::string note;       ///< why not known
 };
 
 struct GrowthAnalysis {
@@ -50,16 +91,36 @@ struct GrowthAnalysis {
   /// variance), pooled over the noise-only segments of all modes (a floor for every mode's fit).
   NoiseCorrelation noise_correlation;
 
+  /// Per mode (as modes): whether and why a mode that grew is not a k_c candidate.
+  std::vector<ModeRole> roles;
+  /// The band of grown modes k_c lies in, [first, last] in 1/m (0, 0 when none grew).
+  std::pair<double, double> band_k_per_m{0.0, 0.0};
+  NoiseFloor noise_floor;
+  /// Why there is no k_c although modes grew (all excluded), or empty.
+  std::string kc_note;
+
+  /// "grew", "no growth", "too few points", "harmonic of k = 0.03 1/mm (h = 2)", "late (growth
+  /// only at the end of the linear regime)", "grew (outside the band)": what files and reports
+  /// call mode m.
+  std::string mode_label(std::size_t m) const;
+  /// True when mode m grew and is an independent mode of the linear regime (not a harmonic, not
+  /// late): the modes of n(k).
+  bool independent(std::size_t m) const;
+
   const ModeFit* kc() const { return kc_index ? &modes[*kc_index] : nullptr; }
   /// k_c's neighbours in k (index - 1, index + 1), where they exist.
   std::vector<std::size_t> kc_neighbours() const;
 };
+
+/// The k_c rule in one sentence, for files and reports.
+const char* kc_rule_description();
 
 /// Throws InputError when the history is malformed (length mismatch, times not increasing,
 /// negative or non-finite amplitudes), naming what is wrong.
 GrowthAnalysis analyse_growth(const AmplitudeHistory& history,
                               const FitOptions& options = {},
                               std::optional<double> edge_end_s = std::nullopt,
-                              const std::string& edge_reason = "");
+                              const std::string& edge_reason = "",
+                              const KcRules& rules = {});
 
 }  // namespace fingering::growth

@@ -26,6 +26,7 @@ struct AnalysisOptions {
   /// than in the first frame).
   double edge_margin_fraction = 0.1;
   FitOptions fit;
+  KcRules kc;  ///< which grown mode may be k_c (growth_analysis.hpp)
   EtaFitOptions eta_fit;
   theory::Bed bed;  ///< densities, φ, g for the theory comparison (viscosities unused)
   /// Only modes with k <= this are fitted and reported (0 = all the spectrum gives), 1/m.

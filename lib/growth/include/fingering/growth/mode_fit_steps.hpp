@@ -96,4 +96,18 @@ Onset plateau_onset(double plateau_m,
                     double n_per_s,
                     double var_n);
 
+/// Step 5 with the measurement noise taken out of the plateau: P_s^2 = P2 - noise_power (the
+/// noise of the detection and the interface's own plateau are incoherent, so their powers add),
+/// var(P_s^2) = var(P2) + var(noise_power), and the onset where P_s meets the fit's exponential.
+/// When P2 does not exceed the noise power the plateau is the noise floor: the onset is taken at
+/// sqrt(P2) and resolved is false (it is then an upper bound).
+struct OnsetAboveNoise {
+  Onset onset;
+  double plateau_signal_m = 0;
+  bool resolved = true;
+};
+OnsetAboveNoise onset_above_noise(const ModeFit& f,
+                                  double noise_power_m2,
+                                  double noise_power_stderr_m2);
+
 }  // namespace fingering::growth::steps
