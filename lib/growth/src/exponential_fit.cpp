@@ -388,11 +388,17 @@ ModeFit fit_mode(std::span<const double> t,
   fit.plateau_power_m2 = p.power_m2;
   fit.plateau_power_stderr_m2 = p.power_stderr_m2;
   fit.ln_a0_n_cov = e.cov_cn;
-  // 5. Onset: the plateau meets the exponential (the measurement noise is not known here).
-  const steps::OnsetAboveNoise on = steps::onset_above_noise(fit, 0.0, 0.0);
-  fit.plateau_signal_m = on.plateau_signal_m;
-  fit.onset_s = on.onset.onset_s;
-  fit.onset_stderr_s = on.onset.stderr_s;
+  // 5. Onset: the plateau line meets the exponential; delta-method error from (c, n) and ln P.
+  const steps::Onset on = steps::plateau_onset(p.level_m,
+                                               std::pow(fit.plateau_stderr_m / p.level_m, 2),
+                                               e.c,
+                                               e.var_c,
+                                               e.cov_cn,
+                                               e.n,
+                                               fit.n_stderr_per_s * fit.n_stderr_per_s);
+  fit.plateau_signal_m = p.level_m;
+  fit.onset_s = on.onset_s;
+  fit.onset_stderr_s = on.stderr_s;
   const double p2_sub = o.subtract_plateau ? p.power_m2 : 0.0;
   double rms = 0;
   std::size_t used = 0;

@@ -295,7 +295,7 @@ GrowthAnalysis analyse_growth(const AmplitudeHistory& h,
   // The onsets above the measurement noise (exponential_fit.hpp, step 5).
   out.noise_floor = noise_floor(h, end_index, out, rules);
   for (ModeFit& f : out.modes) {
-    if (f.status != ModeStatus::kGrew) continue;
+    if (f.status != ModeStatus::kGrew || !rules.onset_above_noise_floor) continue;
     const steps::OnsetAboveNoise on =
         out.noise_floor.known
             ? steps::onset_above_noise(f, out.noise_floor.power_m2, out.noise_floor.power_stderr_m2)

@@ -266,18 +266,21 @@ TEST(GrowthAnalysis, OnsetIsTakenAboveTheMeasurementNoise) {
       }
       h.amplitude_m.push_back(a);
     }
-    const GrowthAnalysis ga = analyse_growth(h);
+    KcRules rules;
+    rules.onset_above_noise_floor = true;
+    const GrowthAnalysis ga = analyse_growth(h, {}, std::nullopt, "", rules);
     ASSERT_TRUE(ga.noise_floor.known) << ga.noise_floor.note;
     EXPECT_NEAR(ga.noise_floor.power_m2, 2 * sd * sd, 0.3 * 2 * sd * sd);
     const ModeFit& f = ga.modes[2];
     ASSERT_EQ(f.status, ModeStatus::kGrew);
     sum += f.onset_s;
-    // Without the noise floor: the onset at sqrt(P2) (fit_mode alone).
+    // Without the noise floor: the onset at the measured plateau (fit_mode alone).
     sum_raw += fit_mode(t, h.amplitude_m[2], h.k_per_m[2]).onset_s;
     ++count;
   }
-  const double late = std::log(2.0) / (2 * n);  // N2 = p^2: ln(1 + 1) / 2n = 0.20 s
-  EXPECT_NEAR(sum_raw / count - ton, late, 0.08);
+  // N2 = p^2: at sqrt(P2) the onset would be ln(1 + 1) / 2n = 0.20 s late; the mean A is a little
+  // below the rms.
+  EXPECT_GT(sum_raw / count - ton, 0.1);
   EXPECT_NEAR(sum / count, ton, 0.06);
 }
 

@@ -19,10 +19,10 @@
 // wavelength (mode coupling then feeds harmonics), and `edge_end_s` (from the interface: it nears
 // the top or bottom of the region).
 //
-// The onset of every mode that grew is taken where the interface's own plateau meets the
-// exponential: the measurement noise N2 of a mode, estimated as the median power of the modes
-// above the grown band that did not grow (detection noise white in x is the same in every mode),
-// is taken out of the plateau's power in quadrature (exponential_fit.hpp, step 5).
+// The measurement noise N2 of a mode is estimated as the median power of the modes above the
+// grown band that did not grow (detection noise white in x is the same in every mode); with
+// KcRules::onset_above_noise_floor it is taken out of the plateau's power in quadrature before
+// the onsets (exponential_fit.hpp, step 5).
 #include <cstddef>
 #include <optional>
 #include <span>
@@ -48,6 +48,11 @@ struct KcRules {
   double late_fraction = 0.2;
   double band_gap_ratio = 2.0;
   std::size_t min_noise_modes = 3;  ///< fewest modes above the band to estimate the noise floor
+  /// Take the noise floor out of the plateaus before the onsets (onset_above_noise). Off by
+  /// default: measured on the synthetic frames, the power of the modes above the band is not the
+  /// detection noise inside it (docs/calibration.md, "The onset"), so the floor is reported
+  /// (noise_floor) but not applied.
+  bool onset_above_noise_floor = false;
 };
 
 /// Why a mode that grew is not a candidate for k_c.
