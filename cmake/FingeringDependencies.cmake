@@ -28,8 +28,11 @@ fingering_require(NLopt_FOUND "NLopt" "libnlopt-cxx-dev")
 find_package(OpenCV QUIET COMPONENTS core imgproc imgcodecs videoio)
 fingering_require(OpenCV_FOUND "OpenCV (core, imgproc, imgcodecs, videoio)" "libopencv-dev")
 
-find_package(ZLIB QUIET)  # crc32 for the PNG structure check (lib/imaging)
+find_package(ZLIB QUIET)  # crc32 for the PNG check (lib/imaging); gzip dumps (lib/particles)
 fingering_require(ZLIB_FOUND "zlib" "zlib1g-dev")
+
+pkg_check_modules(ZSTD QUIET IMPORTED_TARGET libzstd)  # zstd-compressed dumps (lib/particles)
+fingering_require(ZSTD_FOUND "zstd (libzstd.pc)" "libzstd-dev")
 
 find_package(JPEG QUIET)  # libjpeg(-turbo) with our error manager (lib/imaging jpeg_decode)
 fingering_require(JPEG_FOUND "libjpeg" "libjpeg-dev")

@@ -10,7 +10,7 @@ packages=(
   g++ cmake ninja-build pkg-config
   # libraries (find_package / pkg-config in CMakeLists.txt)
   libopencv-dev libfftw3-dev libgsl-dev libnlopt-cxx-dev libhdf5-dev libeigen3-dev
-  libcli11-dev nlohmann-json3-dev libgtest-dev zlib1g-dev libjpeg-dev
+  libcli11-dev nlohmann-json3-dev libgtest-dev zlib1g-dev libzstd-dev libjpeg-dev
   libtomlplusplus-dev
   # the fuzz build (scripts/fuzz.sh): clang with libFuzzer and the sanitizer runtimes, and
   # LLVM's OpenMP runtime (clang's -fopenmp links libomp; lib/dem uses OpenMP)

@@ -14,11 +14,13 @@ target_include_directories(fingering_particles
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE src)
 target_compile_features(fingering_particles PUBLIC cxx_std_20)
-# Eigen is public (Snapshot holds Eigen vectors); HDF5 stays private (the lib/h5 layer).
-target_link_libraries(fingering_particles PUBLIC fingering::core Eigen3::Eigen PRIVATE fingering::h5)
+# Eigen is public (Snapshot holds Eigen vectors); HDF5 stays private (the lib/h5 layer); zlib and
+# zstd decompress dumps (line_reader.cpp).
+target_link_libraries(fingering_particles PUBLIC fingering::core Eigen3::Eigen PRIVATE fingering::h5
+  ZLIB::ZLIB PkgConfig::ZSTD)
 fingering_set_warnings(fingering_particles)
 
-fingering_module_tests(particles HDF5::HDF5)
+fingering_module_tests(particles HDF5::HDF5 ZLIB::ZLIB PkgConfig::ZSTD)
 if(TARGET fingering_particles_tests)
   # The number-parser tests reach into the private header src/line_reader.hpp.
   target_include_directories(fingering_particles_tests PRIVATE src)

@@ -150,11 +150,7 @@ Plan make_plan(const std::vector<std::string>& names,
 
 struct DumpCustomReader::Impl {
   Impl(const std::filesystem::path& path, DumpCustomOptions o)
-      : in(path, o.block_bytes), options(o) {
-    std::error_code ec;
-    file_bytes = std::filesystem::file_size(path, ec);
-    if (ec) file_bytes = std::numeric_limits<std::uintmax_t>::max();
-  }
+      : in(path, o.block_bytes), options(o), file_bytes(in.size_bound()) {}
   LineReader in;
   DumpCustomOptions options;
   std::uintmax_t file_bytes = 0;

@@ -35,6 +35,46 @@ std::int64_t integer_after(LineReader& in, std::string_view item) {
 
 }  // namespace
 
+}  // namespace fingering::particles::detail
+
+namespace fingering::particles {
+
+const std::vector<std::string>& unit_styles() {
+  static const std::vector<std::string> kStyles = {
+      "si", "cgs", "real", "metal", "electron", "micro", "nano"};
+  return kStyles;
+}
+
+UnitScale unit_style(std::string_view name, std::string_view what) {
+  // CODATA 2018 / SI 2019 values (exact N_A); LAMMPS' own constants differ in the last digits.
+  constexpr double kGramPerMole = 1e-3 / 6.02214076e23;  // kg, one particle of 1 g/mol
+  constexpr double kBohr = 5.29177210903e-11;            // m
+  const auto scale = [&](double l, double m, double t) {
+    return UnitScale{.length_m = l, .mass_kg = m, .time_s = t, .style = std::string(name)};
+  };
+  if (name == "si") return scale(1.0, 1.0, 1.0);
+  if (name == "cgs") return scale(1e-2, 1e-3, 1.0);
+  if (name == "real") return scale(1e-10, kGramPerMole, 1e-15);
+  if (name == "metal") return scale(1e-10, kGramPerMole, 1e-12);
+  if (name == "electron") return scale(kBohr, kGramPerMole, 1e-15);
+  if (name == "micro") return scale(1e-6, 1e-15, 1e-6);
+  if (name == "nano") return scale(1e-9, 1e-21, 1e-9);
+  if (name == "lj") {
+    throw InputError(std::string(what) +
+                     ": 'lj' units are reduced (multiples of the run's own sigma, mass and "
+                     "epsilon) and have no fixed size in SI; rerun with a physical unit style "
+                     "or convert the dump to SI");
+  }
+  std::string list;
+  for (const auto& s : unit_styles()) list += (list.empty() ? "" : ", ") + s;
+  throw InputError(std::string(what) + ": unknown LAMMPS unit style '" + std::string(name) +
+                   "' (expected " + list + "; lj has no SI size)");
+}
+
+}  // namespace fingering::particles
+
+namespace fingering::particles::detail {
+
 void validate_units(const UnitScale& units, const std::string& what) {
   for (double v : {units.length_m, units.mass_kg, units.time_s}) {
     if (!std::isfinite(v) || v <= 0.0) {
@@ -83,7 +123,11 @@ bool read_dump_header(LineReader& in,
       out.time_s = t * units.time_s;
     } else if (name == "UNITS") {
       const std::string_view v = value_line(in, name);
-      if (v != "si" && units.is_identity()) {
+      if (!units.style.empty() && v != units.style) {
+        in.fail("dump written with 'units " + std::string(v) + "' but read as 'units " +
+                units.style + "'");
+      }
+      if (units.style.empty() && v != "si" && units.is_identity()) {
         in.fail("dump written with 'units " + std::string(v) +
                 "'; values are read as SI (LIGGGHTS 'units si') unless a unit scale is given");
       }

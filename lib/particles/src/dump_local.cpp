@@ -127,11 +127,7 @@ std::string ContactLayout::describe() const {
 
 struct DumpLocalReader::Impl {
   Impl(const std::filesystem::path& path, DumpLocalOptions o)
-      : in(path, o.block_bytes), options(o) {
-    std::error_code ec;
-    file_bytes = std::filesystem::file_size(path, ec);
-    if (ec) file_bytes = std::numeric_limits<std::uintmax_t>::max();
-  }
+      : in(path, o.block_bytes), options(o), file_bytes(in.size_bound()) {}
   LineReader in;
   DumpLocalOptions options;
   std::uintmax_t file_bytes = 0;

@@ -30,12 +30,10 @@ ParticleFormat detect_format(const std::filesystem::path& path) {
     if (std::memcmp(head.data(), kSignature.data(), 8) == 0) return ParticleFormat::kHdf5;
   }
 
-  // Text: scan the first header (within 64 KiB) for the item that tells the two dumps apart.
-  f.clear();
-  f.seekg(0);
-  std::string head(64 * 1024, '\0');
-  f.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(f.gcount()));
+  // Text, plain or compressed (gzip, zstd: by their magic bytes): scan the first header (within
+  // 64 KiB of the content) for the item that tells the two dumps apart.
+  f.close();
+  const std::string head = detail::read_prefix(path, 64 * 1024);
   std::string_view rest(head);
   bool saw_item = false;
   while (!rest.empty()) {
@@ -55,9 +53,13 @@ ParticleFormat detect_format(const std::filesystem::path& path) {
       return ParticleFormat::kDumpLocal;
     }
   }
+  const std::string_view packed = detail::compression_name(detail::compression_of(path));
   throw InputError(p +
                    ": not a particle file (expected a LIGGGHTS/LAMMPS text dump starting with "
-                   "'ITEM: TIMESTEP', or an HDF5 snapshot file)");
+                   "'ITEM: TIMESTEP' (plain, gzip or zstd), or an HDF5 snapshot file" +
+                   (packed.empty() ? std::string(")")
+                                   : "; this is " + std::string(packed) +
+                                         "-compressed, but the content is not a dump)"));
 }
 
 ParticleFormat parse_particle_format(std::string_view name, std::string_view flag) {

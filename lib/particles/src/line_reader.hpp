@@ -4,6 +4,11 @@
 // buffer grows only for a line longer than a block, so memory stays at one block per reader.
 // Numbers are parsed with std::from_chars (no locale, no iostream), which is what makes the dump
 // readers run at hundreds of MB/s on one core.
+//
+// Compression is recognised by content (the first bytes), never by the file name: gzip
+// (1f 8b, also several concatenated members, as `cat a.gz b.gz` makes) through zlib, zstd
+// (28 b5 2f fd) through libzstd; anything else is read as it is. Corrupt or truncated compressed
+// data is an InputError naming the file.
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -17,6 +22,29 @@
 #include "fingering/core/error.hpp"
 
 namespace fingering::particles::detail {
+
+enum class Compression { kNone, kGzip, kZstd };
+
+/// What the first bytes of a file say (kNone also for a file shorter than a magic number).
+Compression compression_of(const std::filesystem::path& path);
+
+/// "gzip", "zstd" or "" (none).
+std::string_view compression_name(Compression c);
+
+/// Bytes of the file as they are read (decompressed), one read() at a time; throws InputError
+/// naming the file for a read error and for corrupt or truncated compressed data.
+class ByteSource {
+ public:
+  virtual ~ByteSource() = default;
+  /// Up to `n` bytes into `dst`; 0 only at the end of the (decompressed) data.
+  virtual std::size_t read(char* dst, std::size_t n) = 0;
+};
+
+/// Opens `path` with the decoder its first bytes ask for.
+std::unique_ptr<ByteSource> open_bytes(const std::filesystem::path& path);
+
+/// Up to `max` leading bytes of the decompressed content (what format detection looks at).
+std::string read_prefix(const std::filesystem::path& path, std::size_t max);
 
 class LineReader {
  public:
@@ -33,6 +61,10 @@ class LineReader {
   /// 1-based number of the line returned last (0 before the first).
   std::int64_t line_number() const { return line_; }
   const std::string& path() const { return path_; }
+  /// An upper bound on the bytes the decompressed content can hold (the file size for a plain
+  /// file; the size times the format's largest expansion for a compressed one): what header
+  /// counts are checked against before memory is allocated for them.
+  std::uintmax_t size_bound() const { return size_bound_; }
   /// "<path>:<line>" of the line returned last.
   std::string where() const { return where(line_); }
   std::string where(std::int64_t line) const { return path_ + ":" + std::to_string(line); }
@@ -44,11 +76,9 @@ class LineReader {
  private:
   bool refill();  // moves the unread tail to the front and reads more; false at EOF
 
-  struct FileCloser {
-    void operator()(std::FILE* f) const { std::fclose(f); }
-  };
-  std::unique_ptr<std::FILE, FileCloser> file_;
+  std::unique_ptr<ByteSource> source_;
   std::string path_;
+  std::uintmax_t size_bound_ = 0;
   std::vector<char> buf_;
   std::size_t block_;
   std::size_t pos_ = 0;         // start of unread data

@@ -25,9 +25,11 @@ using ContactsByStep = std::map<std::int64_t, Contacts>;
 
 ContactsByStep read_contacts(const std::vector<std::filesystem::path>& files,
                              const std::string& layout,
-                             ContactKind kind) {
+                             ContactKind kind,
+                             const UnitScale& units) {
   ContactsByStep by_step;
   DumpLocalOptions o;
+  o.units = units;
   o.layout = ContactLayout::from_keywords(layout, kind);
   for (const auto& f : files) {
     DumpLocalReader reader(f, o);
@@ -47,9 +49,12 @@ class FileSource final : public SnapshotSource {
  public:
   FileSource(std::vector<std::filesystem::path> paths, SnapshotSourceOptions o)
       : paths_(std::move(paths)), options_(std::move(o)) {
-    pairs_ = read_contacts(options_.contact_files, options_.contact_layout, ContactKind::kPair);
-    walls_ = read_contacts(
-        options_.wall_contact_files, options_.wall_contact_layout, ContactKind::kWall);
+    pairs_ = read_contacts(
+        options_.contact_files, options_.contact_layout, ContactKind::kPair, options_.units);
+    walls_ = read_contacts(options_.wall_contact_files,
+                           options_.wall_contact_layout,
+                           ContactKind::kWall,
+                           options_.units);
   }
 
   bool next(Frame& frame) override {
@@ -103,10 +108,15 @@ class FileSource final : public SnapshotSource {
                          ": an HDF5 snapshot file carries its own contacts; contact dump files "
                          "go with text dumps only");
       }
+      if (!options_.units.is_identity()) {
+        throw InputError(path.string() + ": an HDF5 snapshot file is in SI; " +
+                         options_.names.units + " applies to text dumps only");
+      }
       hdf5_ = std::make_unique<Hdf5SnapshotReader>(path);
     } else {
       DumpCustomOptions o;
       o.timestep_s = options_.timestep_s;
+      o.units = options_.units;
       text_ = std::make_unique<DumpCustomReader>(path, o);
     }
     open_ = true;

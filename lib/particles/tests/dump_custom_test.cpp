@@ -316,7 +316,7 @@ TEST(DumpCustom, UnitScaleConvertsEveryQuantity) {
   ScratchDir dir;
   const Truth t = make_truth(20, 6);
   const auto path = dir.write("u.dump", dump_text(t, kAll));
-  const UnitScale cgs{.length_m = 1e-2, .mass_kg = 1e-3, .time_s = 1.0};
+  const UnitScale cgs{.length_m = 1e-2, .mass_kg = 1e-3, .time_s = 1.0, .style = ""};
   const auto s = read_dump_custom(path, with_units(cgs))[0];
   for (std::size_t i = 0; i < s.size(); ++i) {
     EXPECT_NEAR((s.position_m[i] - 1e-2 * t.x[i]).norm(), 0.0, 1e-18);
@@ -327,7 +327,7 @@ TEST(DumpCustom, UnitScaleConvertsEveryQuantity) {
   }
   EXPECT_NEAR(s.box.hi[0], 1e-2 * t.box.hi[0], 1e-18);
   // A time unit scales omega and the time item.
-  const UnitScale ms{.length_m = 1.0, .mass_kg = 1.0, .time_s = 1e-3};
+  const UnitScale ms{.length_m = 1.0, .mass_kg = 1.0, .time_s = 1e-3, .style = ""};
   const auto s2 = read_dump_custom(
       dir.write("t.dump", dump_text(t, kAll, "pp pp ff", "ITEM: TIME\n2.5\n")), with_units(ms))[0];
   EXPECT_NEAR(s2.omega_rad_per_s[0][0], t.w[0][0] * 1e3, 1e-9);

@@ -14,7 +14,9 @@
 // triclinic header (xy xz yz) is rejected with a message.
 //
 // Units: LIGGGHTS runs with "units si", so values are taken as SI unless a UnitScale says how
-// large the dump's length, mass and time units are.
+// large the dump's length, mass and time units are (unit_style() gives the scale of each LAMMPS
+// `units` style with a fixed size in SI). A dump that names its units (ITEM: UNITS, written by
+// dump_modify units yes) must agree with the scale: another style is an InputError.
 //
 // Streaming: the reader holds one block of the file (4 MiB) and one snapshot; next() parses the
 // next snapshot with std::from_chars. Every error is an InputError naming "file:line" and what
@@ -31,6 +33,8 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "fingering/particles/snapshot.hpp"
@@ -44,8 +48,21 @@ struct UnitScale {
   double length_m = 1.0;
   double mass_kg = 1.0;
   double time_s = 1.0;
+  /// The LAMMPS style these numbers are ("cgs"), empty when they were given as numbers: then
+  /// an ITEM: UNITS other than "si" is accepted only with a non-identity scale.
+  std::string style;
   bool is_identity() const { return length_m == 1.0 && mass_kg == 1.0 && time_s == 1.0; }
 };
+
+/// The LAMMPS `units` styles with a fixed size in SI (LAMMPS' units doc): si, cgs (cm, g, s),
+/// real (Angstrom, g/mol, fs), metal (Angstrom, g/mol, ps), electron (Bohr, amu, fs), micro
+/// (um, pg, us), nano (nm, ag, ns). g/mol is one atom's mass, 1e-3 kg / N_A.
+const std::vector<std::string>& unit_styles();
+
+/// The scale of a style in unit_styles(); InputError naming `what` otherwise: `lj` (reduced
+/// units, whose size is the simulation's own sigma, m and epsilon) with that reason, anything
+/// else with the list of styles.
+UnitScale unit_style(std::string_view name, std::string_view what);
 
 struct DumpCustomOptions {
   /// DEM time step, s: time_s = step * timestep_s when the dump has no time of its own

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "fingering/particles/checks.hpp"
+#include "fingering/particles/dump_custom.hpp"
 #include "fingering/particles/format.hpp"
 #include "fingering/particles/snapshot.hpp"
 
@@ -60,6 +61,9 @@ struct SnapshotSourceOptions {
   std::optional<ParticleFormat> format;
   /// DEM time step for text dumps without a time (time = step * dt), s; 0 = unknown.
   double timestep_s = 0.0;
+  /// Units of the text dumps (snapshots and contacts); HDF5 snapshot files are SI, and a
+  /// non-identity scale given with one is an InputError.
+  UnitScale units;
   /// `dump local` files of compute pair/gran/local and compute wall/gran/local, with the
   /// keywords the compute was given (empty: its defaults). Text snapshots only: HDF5 snapshot
   /// files carry their own contacts.
@@ -68,6 +72,7 @@ struct SnapshotSourceOptions {
   /// How messages name the contact settings (the CLI passes its flags, e.g. "--contacts").
   struct Names {
     std::string contacts = "contact_files", wall_contacts = "wall_contact_files";
+    std::string units = "units";
   } names{};
 };
 
