@@ -148,6 +148,7 @@ void add_output_flags(CLI::App& cmd, OutputFlags& f) {
   cmd.add_option("--summary", f.summary, "summary JSON file to write");
   cmd.add_flag("--force", f.force, "overwrite existing output files");
   cmd.add_flag("--quiet", f.quiet, "no progress bar and no report on stdout");
+  add_progress_flag(cmd, f.progress);
 }
 
 void check_outputs(const OutputFlags& f,

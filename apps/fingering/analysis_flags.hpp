@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "fingering/core/checks.hpp"
+#include "fingering/core/progress.hpp"
 #include "fingering/growth/interface_analysis.hpp"
 #include "fingering/results/analysis_io.hpp"
 
@@ -40,6 +41,7 @@ struct OutputFlags {
   std::filesystem::path summary;  // summary.json
   bool force = false;
   bool quiet = false;
+  ProgressMode progress = ProgressMode::kAuto;  // --progress
 };
 
 void add_output_flags(CLI::App& cmd, OutputFlags& f);

@@ -6,6 +6,8 @@
 #include <map>
 #include <string>
 
+#include "fingering/core/progress.hpp"
+
 namespace fingering::app {
 
 template <typename Enum>
@@ -29,6 +31,21 @@ CLI::Option* add_choice(CLI::App& cmd,
   return cmd.add_option(flag, value, help)
       ->transform(CLI::CheckedTransformer(names, CLI::ignore_case))
       ->default_str(name_of(names, value));
+}
+
+/// --progress auto|bar|lines|none (auto: a bar on a terminal, lines in a batch job); the
+/// command then draws with Progress(label, total, Progress::resolve(mode, quiet)).
+inline CLI::Option* add_progress_flag(CLI::App& cmd, ProgressMode& mode) {
+  static const Choices<ProgressMode> kNames{{"auto", ProgressMode::kAuto},
+                                            {"bar", ProgressMode::kBar},
+                                            {"lines", ProgressMode::kLines},
+                                            {"none", ProgressMode::kNone}};
+  return add_choice(cmd,
+                    "--progress",
+                    mode,
+                    kNames,
+                    "auto (a bar on a terminal, a line every 10 s in a batch job), bar, lines "
+                    "or none");
 }
 
 }  // namespace fingering::app

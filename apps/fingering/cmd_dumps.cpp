@@ -95,7 +95,8 @@ particles::SnapshotSourceOptions source_options(const DumpsFlags& f) {
   o.wall_contact_files = f.src.wall_contact_files;
   o.contact_layout = f.src.contact_layout;
   o.wall_contact_layout = f.src.wall_contact_layout;
-  o.names = {.contacts = "--contacts", .wall_contacts = "--wall-contacts"};
+  o.names.contacts = "--contacts";
+  o.names.wall_contacts = "--wall-contacts";  // names.units: --units, set above
   return o;
 }
 
@@ -125,7 +126,7 @@ int run_dumps(const DumpsFlags& f) {
   const dumps::Options options = dumps_options(f);
   // 2. The analysis, streaming the snapshots.
   const auto source = particles::open_snapshots(f.particles.inputs, source_options(f));
-  Progress progress("snapshots", 0, Progress::terminal_enabled(f.output.quiet));
+  Progress progress("snapshots", 0, Progress::resolve(f.output.progress, f.output.quiet));
   const dumps::Analysis a = dumps::analyse(*source, options, &progress);
   warn_dumps(a, f.src.contact_files.empty() ? f.src.wall_contact_files : f.src.contact_files);
   // 3. Outputs.

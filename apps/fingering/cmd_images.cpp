@@ -44,6 +44,7 @@ struct ImagesFlags {
   double width_mm = 0;
   double fps = 0;
   std::filesystem::path timestamps;
+  std::string time_column;
   std::size_t start = 0, step = 1;
   long stop = -1;
   std::string roi;
@@ -112,6 +113,7 @@ nlohmann::json parameters(const ImagesFlags& f, std::size_t skipped) {
             {"width_mm", f.width_mm},
             {"fps", f.fps},
             {"timestamps", f.timestamps.string()},
+            {"time_column", f.time_column},
             {"roi", f.roi},
             {"wall_px", f.x.wall_px},
             {"heavy", name_of(kHeavyNames, f.x.heavy)},
@@ -146,6 +148,7 @@ int run_images(const ImagesFlags& f) {
   if (f.stop >= 0) sel.stop = static_cast<std::size_t>(f.stop);
   imaging::TimeBase time;
   time.timestamps = f.timestamps;
+  time.timestamps_column = f.time_column;
   time.names = {.fps = "--fps", .timestamps = "--timestamps"};
   if (f.fps_given) time.fps = f.fps;
 
@@ -155,7 +158,8 @@ int run_images(const ImagesFlags& f) {
       f.input, sel, time, {.allow_short = f.skip_bad, .allow_short_name = "--skip-bad"});
   // Frames are processed in parallel here; OpenCV's own pool would only oversubscribe the cores.
   cv::setNumThreads(1);
-  Progress progress("frames", frames.expected_frames(), Progress::terminal_enabled(f.output.quiet));
+  Progress progress(
+      "frames", frames.expected_frames(), Progress::resolve(f.output.progress, f.output.quiet));
   imaging::ExtractedHistory e = imaging::extract_history(frames, ho, &progress);
   for (const auto& w : e.warnings) {
     std::fprintf(stderr, "fingering: warning: %s; frame skipped\n", w.c_str());
@@ -204,13 +208,22 @@ void register_images(CLI::App& app, Runner& run, const std::vector<std::string>&
   auto f = std::make_shared<ImagesFlags>();
   CLI::App* cmd = app.add_subcommand(
       "images", "frames or a video of the bed -> interface, spectra, growth rates, theory");
-  cmd->add_option("input", f->input, "folder of frames (PNG, TIFF, JPEG, BMP) or a video file")
+  cmd->add_option(
+         "input",
+         f->input,
+         "folder of frames (PNG, TIFF, JPEG, BMP), a multi-page TIFF stack or a video file")
       ->required();
   cmd->add_option("--px-per-mm", f->px_per_mm, "calibration, pixels per mm");
   cmd->add_option("--width-mm", f->width_mm, "or: physical wall-to-wall width of the region, mm");
   cmd->add_option("--fps", f->fps, "frame rate, frames per second");
-  cmd->add_option(
-      "--timestamps", f->timestamps, "or: CSV with one time in s per frame of the folder");
+  cmd->add_option("--timestamps",
+                  f->timestamps,
+                  "or: CSV with one time per frame: one column, or a header row such as "
+                  "frame,time_s (unit suffix _s, _ms, _us or _ns)");
+  cmd->add_option("--time-column",
+                  f->time_column,
+                  "the --timestamps column with the time (default: the one named time, t or "
+                  "timestamp, with an optional unit suffix)");
   cmd->add_option("--start", f->start, "first frame index (natural order)");
   cmd->add_option("--stop", f->stop, "stop before this frame index");
   cmd->add_option("--step", f->step, "use every n-th frame");

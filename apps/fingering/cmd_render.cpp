@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "choice_flags.hpp"
 #include "commands.hpp"
 #include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
@@ -33,6 +34,7 @@ struct RenderFlags {
   double slab_depth_mm = 0;
   std::filesystem::path out;
   bool force = false, quiet = false;
+  ProgressMode progress = ProgressMode::kAuto;
   std::string command_line;
 };
 
@@ -63,7 +65,7 @@ int run_render(const RenderFlags& f) {
   }
   // 2. The frames.
   const auto source = particles::open_snapshots(f.particles.inputs, source_options(f.particles));
-  Progress progress("snapshots", 0, Progress::terminal_enabled(f.quiet));
+  Progress progress("snapshots", 0, Progress::resolve(f.progress, f.quiet));
   const phases::FrameRenderSummary s = phases::render_frames(*source, f.out, options, &progress);
   // 3. The account.
   if (f.quiet) return 0;
@@ -113,6 +115,7 @@ void register_render(CLI::App& app, Runner& run, const std::vector<std::string>&
       ->required();
   cmd->add_flag("--force", f->force, "write into a non-empty folder (replaces our files there)");
   cmd->add_flag("--quiet", f->quiet, "no progress or account");
+  add_progress_flag(*cmd, f->progress);
   cmd->callback([f, &run, argv, cmd] {
     for (const auto& a : argv) f->command_line += (f->command_line.empty() ? "" : " ") + a;
     note_given(*cmd, f->particles);

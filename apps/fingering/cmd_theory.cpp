@@ -145,6 +145,7 @@ void register_theory(CLI::App& app, Runner& run) {
     CLI::App* cmd = theory->add_subcommand(
         "viscosity", "granular viscosity from the characteristic wavelength (Eq. 12, and Eq. 8)");
     cmd->add_option("--lambda-mm", f->lambda_mm, "characteristic wavelength lambda_c = 1/k_c, mm")
+        ->type_name("NUMBER")
         ->required();
     cmd->add_option("--eta-ratio", f->eta_ratio, "eta_heavy/eta_light (1: equal viscosities)")
         ->capture_default_str();
@@ -155,15 +156,21 @@ void register_theory(CLI::App& app, Runner& run) {
     auto f = std::make_shared<DispersionFlags>();
     CLI::App* cmd = theory->add_subcommand("dispersion", "growth rate n(k) and the fastest mode");
     cmd->add_option("--model", f->model, "eq8 | eq10 | inviscid | chandrasekhar")
+        ->type_name("{eq8,eq10,inviscid,chandrasekhar}")
         ->capture_default_str();
-    cmd->add_option("--eta", f->eta, "viscosity of both layers, Pa s");
-    cmd->add_option("--eta-heavy", f->eta_heavy, "viscosity of the heavy (upper) layer, Pa s");
-    cmd->add_option("--eta-light", f->eta_light, "viscosity of the light (lower) layer, Pa s");
+    cmd->add_option("--eta", f->eta, "viscosity of both layers, Pa s")->type_name("NUMBER");
+    cmd->add_option("--eta-heavy", f->eta_heavy, "viscosity of the heavy (upper) layer, Pa s")
+        ->type_name("NUMBER");
+    cmd->add_option("--eta-light", f->eta_light, "viscosity of the light (lower) layer, Pa s")
+        ->type_name("NUMBER");
     cmd->add_option("--surface-tension",
                     f->surface_tension,
-                    "interfacial tension, N/m (chandrasekhar and inviscid only)");
-    cmd->add_option("--k-per-mm", f->k_list, "wavenumbers k (cycles per mm), K1,K2,...");
-    cmd->add_option("--k-range-per-mm", f->k_range, "wavenumbers MIN:MAX:COUNT, cycles per mm");
+                    "interfacial tension, N/m (chandrasekhar and inviscid only)")
+        ->type_name("NUMBER");
+    cmd->add_option("--k-per-mm", f->k_list, "wavenumbers k (cycles per mm), K1,K2,...")
+        ->type_name("K1,K2,...");
+    cmd->add_option("--k-range-per-mm", f->k_range, "wavenumbers MIN:MAX:COUNT, cycles per mm")
+        ->type_name("MIN:MAX:COUNT");
     add_bed_flags(cmd, *f);
     cmd->callback([f, &run] { run = [f] { return run_dispersion(*f); }; });
   }
@@ -172,13 +179,17 @@ void register_theory(CLI::App& app, Runner& run) {
     CLI::App* cmd =
         theory->add_subcommand("yield", "yield stress (Eq. 17) and yield parameter Y (Eq. 18)");
     cmd->add_option("--pressure-pa", f->pressure_pa, "granular pressure at the interface, Pa")
+        ->type_name("NUMBER")
         ->required();
-    cmd->add_option("--lambda-mm", f->lambda_mm, "characteristic wavelength, mm")->required();
+    cmd->add_option("--lambda-mm", f->lambda_mm, "characteristic wavelength, mm")
+        ->type_name("NUMBER")
+        ->required();
     cmd->add_option("--mu-s", f->mu_s, "static friction coefficient mu_s")->capture_default_str();
     cmd->add_option(
-        "--critical",
-        f->critical,
-        "critical yield parameter Y_c: also print the pressure where Y = Y_c (paper: 15.7)");
+           "--critical",
+           f->critical,
+           "critical yield parameter Y_c: also print the pressure where Y = Y_c (paper: 15.7)")
+        ->type_name("NUMBER");
     add_bed_flags(cmd, *f);
     cmd->callback([f, &run] { run = [f] { return run_yield(*f); }; });
   }
@@ -187,6 +198,7 @@ void register_theory(CLI::App& app, Runner& run) {
     CLI::App* cmd = theory->add_subcommand(
         "correlation", "viscosity correlation of ref. [26]: eta_air exp(k0 + k1 rate + k2 phi)");
     cmd->add_option("--shear-rate", f->shear_rate, "shear rate, 1/s (paper: n(k_c) = 1.67)")
+        ->type_name("NUMBER")
         ->required();
     cmd->add_option("--phi", f->phi, "solid fraction, in (0, 1]")->capture_default_str();
     cmd->add_flag("--json", f->json, "print one JSON object instead of a table");

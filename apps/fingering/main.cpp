@@ -6,6 +6,7 @@
 //   fingering images data_samples/frames --px-per-mm 2 --fps 50 --out r.h5 --summary s.json
 //   fingering dumps data_samples/liggghts/dump.*.txt --out d.h5 --summary d.json
 //   fingering report r.h5 d.h5 --out report/
+//   fingering help dumps
 //
 // Exit codes: 0 success, 2 bad input (flag, file or line named on stderr), 1 internal error.
 #include <csignal>
@@ -17,6 +18,7 @@
 #include "commands.hpp"
 #include "fingering/core/error.hpp"
 #include "fingering/core/version.hpp"
+#include "help_format.hpp"
 
 int main(int argc, char** argv) {
   using namespace fingering;
@@ -24,6 +26,8 @@ int main(int argc, char** argv) {
   // write() fails with EFBIG instead and the writer reports it in one line (exit 2).
   std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"fingering: Rayleigh-Taylor-like fingering in binary granular beds", "fingering"};
+  // Before the subcommands: they take the formatter (NUMBER, choices as words) from here.
+  app.formatter(app::make_help_formatter());
   app.set_version_flag("--version", kVersion);
   app.require_subcommand(1);
   app::Runner run;
@@ -37,6 +41,7 @@ int main(int argc, char** argv) {
   app::register_simulate(app, run);
   app::register_fluidisation(*app.get_subcommand("simulate"), run, args);
   app::register_render(app, run, args);
+  app::register_help(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -46,8 +51,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    // One line naming the flag; usage is one --help away.
-    std::fprintf(stderr, "fingering: error: %s (see --help)\n", e.what());
+    // One line naming the flag; a mistyped flag or subcommand named with the nearest one (it is
+    // the cause even where CLI11 first reports a required flag missing); usage is one --help
+    // away.
+    const std::string unknown = app::unknown_argument(app, args);
+    std::fprintf(stderr,
+                 "fingering: error: %s (see --help)\n",
+                 unknown.empty() ? e.what() : unknown.c_str());
     return 2;
   } catch (const InputError& e) {
     std::fprintf(stderr, "fingering: error: %s\n", e.what());

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <mutex>
 #include <opencv2/core/utils/logger.hpp>
@@ -190,14 +191,57 @@ cv::Mat decode_frame(const std::filesystem::path& file) {
   return to_grey(image, file.string());
 }
 
+namespace {
+
+bool is_tiff_content(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  char head[4] = {};
+  if (!in.read(head, 4)) return false;
+  return std::memcmp(head, "II*\0", 4) == 0 || std::memcmp(head, "MM\0*", 4) == 0;
+}
+
+}  // namespace
+
+std::size_t tiff_page_count(const std::filesystem::path& file) {
+  if (!is_tiff_content(file)) return 0;
+  silence_opencv_log();
+  std::size_t n = 0;
+  try {
+    n = cv::imcount(file.string(), cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception&) {
+    n = 0;
+  }
+  if (n == 0) throw InputError(file.string() + ": cannot read TIFF pages (corrupt TIFF?)");
+  return n;
+}
+
+cv::Mat decode_tiff_page(const std::filesystem::path& file, std::size_t page) {
+  const std::string what = file.string() + " page " + std::to_string(page);
+  silence_opencv_log();
+  std::vector<cv::Mat> pages;
+  bool ok = false;
+  try {
+    ok = cv::imreadmulti(file.string(), pages, static_cast<int>(page), 1, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception&) {
+    ok = false;
+  }
+  if (!ok || pages.size() != 1 || pages[0].empty()) {
+    throw InputError(what + ": cannot decode image");
+  }
+  return to_grey(pages[0], what);
+}
+
 SourceKind classify_source(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) return SourceKind::kFolder;
   if (!std::filesystem::exists(path, ec)) {
     throw InputError(path.string() + ": no such folder or video file");
   }
+  // By content: a camera's stack may be named .tif, .tiff or anything else.
+  if (is_tiff_content(path) && tiff_page_count(path) > 1) return SourceKind::kStack;
   if (is_image_file(path)) {
-    throw InputError(path.string() + ": is a single image; pass the folder that holds the frames");
+    throw InputError(path.string() + ": is a single image; pass the folder that holds the frames" +
+                     (is_tiff_content(path) ? " (a TIFF stack has more than one page)" : ""));
   }
   return SourceKind::kVideo;
 }
@@ -227,11 +271,20 @@ std::vector<std::filesystem::path> list_frame_files(const std::filesystem::path&
 }
 
 FolderSource::FolderSource(const std::filesystem::path& folder, const FrameSelection& selection)
-    : files_(list_frame_files(folder)) {
+    : input_(folder) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(folder, ec) && std::filesystem::exists(folder, ec)) {
+    const std::size_t pages = tiff_page_count(folder);
+    if (pages == 0) throw InputError(folder.string() + ": not a folder of frames or a TIFF stack");
+    files_.assign(pages, folder);
+    stack_ = true;
+  } else {
+    files_ = list_frame_files(folder);
+  }
   check_selection(selection);
   if (selection.start >= files_.size()) {
-    throw InputError(selection.names.start + " " + std::to_string(selection.start) +
-                     ": the folder '" + folder.string() + "' has only " +
+    throw InputError(selection.names.start + " " + std::to_string(selection.start) + ": the " +
+                     (stack_ ? "stack" : "folder") + " '" + folder.string() + "' has only " +
                      std::to_string(files_.size()) + " frames (indices 0.." +
                      std::to_string(files_.size() - 1) + ")");
   }
@@ -243,8 +296,8 @@ FolderSource::FolderSource(const std::filesystem::path& folder, const FrameSelec
   std::string first_error;
   for (std::size_t i : selected_) {
     try {
-      const cv::Mat grey = decode_frame(files_[i]);
-      reference_ = files_[i];
+      const cv::Mat grey = decode(i);
+      reference_ = file_name(i);
       size_ = grey.size();
       depth_ = grey.depth();
       return;
@@ -255,16 +308,34 @@ FolderSource::FolderSource(const std::filesystem::path& folder, const FrameSelec
   throw InputError(first_error + " (and no other selected frame decodes either)");
 }
 
+cv::Mat FolderSource::decode(std::size_t file_index) const {
+  return stack_ ? decode_tiff_page(files_[file_index], file_index)
+                : decode_frame(files_[file_index]);
+}
+
+std::string FolderSource::file_name(std::size_t file_index) const {
+  return stack_ ? files_[file_index].string() + " page " + std::to_string(file_index)
+                : files_[file_index].string();
+}
+
+std::string FolderSource::frame_name(std::size_t i) const {
+  // Absolute, so a report made elsewhere can still find the frames.
+  const std::string abs = std::filesystem::absolute(path(i)).lexically_normal().string();
+  return stack_ ? abs + " page " + std::to_string(index(i)) : abs;
+}
+
 cv::Mat FolderSource::read(std::size_t i) const {
-  const std::filesystem::path& file = path(i);
-  cv::Mat grey = decode_frame(file);
+  const std::size_t k = index(i);
+  cv::Mat grey = decode(k);
+  const std::string name = file_name(k);
+  const std::string like = stack_ ? reference_.string() : reference_.filename().string();
   if (grey.size() != size_) {
-    throw InputError(file.string() + ": frame is " + size_text(grey.size()) + ", expected " +
-                     size_text(size_) + " like " + reference_.filename().string());
+    throw InputError(name + ": frame is " + size_text(grey.size()) + ", expected " +
+                     size_text(size_) + " like " + like);
   }
   if (grey.depth() != depth_) {
-    throw InputError(file.string() + ": frame is " + depth_text(grey.depth()) + ", expected " +
-                     depth_text(depth_) + " like " + reference_.filename().string());
+    throw InputError(name + ": frame is " + depth_text(grey.depth()) + ", expected " +
+                     depth_text(depth_) + " like " + like);
   }
   return grey;
 }

@@ -164,14 +164,14 @@ ExtractedHistory extract_history(const FolderSource& source,
   for (std::size_t i = 0; i < source.size(); ++i) {
     Item it;
     it.read = [&source, i] { return source.read(i); };
-    // Absolute, so a report made elsewhere can still find the frames.
-    it.name = std::filesystem::absolute(source.path(i)).lexically_normal().string();
+    it.name = source.frame_name(i);  // absolute, so a report made elsewhere finds the frames
     it.time_s = clock.time_s(source.index(i));
     items.push_back(std::move(it));
     if (items.size() == c.batch()) c.run(items);
   }
   if (!items.empty()) c.run(items);
-  return c.finish(source.path(0).parent_path().string());
+  return c.finish(source.is_stack() ? source.input().string()
+                                    : source.path(0).parent_path().string());
 }
 
 ExtractedHistory extract_history(VideoReader& source,
@@ -211,13 +211,13 @@ FrameInput open_frames(const std::filesystem::path& input,
                      ": give one time base, not both");
   }
   FrameInput in;
-  if (classify_source(input) == SourceKind::kFolder) {
+  if (classify_source(input) != SourceKind::kVideo) {  // a folder or a TIFF stack
     in.folder.emplace(input, selection);
   } else {
     in.video = std::make_unique<VideoReader>(input, selection, video);
   }
   if (!time.timestamps.empty()) {
-    in.clock = FrameClock::from_csv(time.timestamps);
+    in.clock = FrameClock::from_csv(time.timestamps, time.timestamps_column);
     if (in.folder) in.clock->require_frames(in.folder->total());
   } else if (time.fps) {
     in.clock = FrameClock::from_fps(*time.fps, time.names.fps);

@@ -1,6 +1,7 @@
 #pragma once
-// Frame sources: a folder of still frames (random access, safe to decode in parallel) or one
-// video file (sequential only, because cv::VideoCapture seeks unreliably in compressed streams).
+// Frame sources: a folder of still frames or a multi-page TIFF stack (as high-speed cameras save
+// them; both random access, safe to decode in parallel), or one video file (sequential only,
+// because cv::VideoCapture seeks unreliably in compressed streams).
 //
 // Every frame comes out as ONE channel, CV_8U or CV_16U. 16-bit frames stay 16-bit (no scaling),
 // so thresholds are in the frame's own grey units (0..255 or 0..65535). Colour frames are
@@ -50,33 +51,51 @@ cv::Mat decode_frame(const std::filesystem::path& file);
 /// of the same depth. `what` names the image in errors.
 cv::Mat to_grey(const cv::Mat& image, const std::string& what);
 
-enum class SourceKind { kFolder, kVideo };
+enum class SourceKind { kFolder, kStack, kVideo };
 
-/// A folder is a kFolder source; any other existing file is tried as a video, except a single
-/// still image (InputError: pass the folder that holds the frames). Missing path: InputError.
+/// A folder is a kFolder source; a TIFF file (by content: "II*\0" or "MM\0*") with more than one
+/// page a kStack; any other existing file is tried as a video, except a single still image
+/// (InputError: pass the folder that holds the frames). Missing path: InputError.
 SourceKind classify_source(const std::filesystem::path& path);
+
+/// Pages of a TIFF file (cv::imcount), 0 for a file that is not TIFF by content. Throws
+/// InputError "<path>: cannot read TIFF pages" for a TIFF that OpenCV cannot open.
+std::size_t tiff_page_count(const std::filesystem::path& file);
+
+/// Decodes page `page` (from 0) of a TIFF stack to one channel, like decode_frame. Throws
+/// InputError "<path> page <n>: cannot decode image".
+cv::Mat decode_tiff_page(const std::filesystem::path& file, std::size_t page);
 
 /// The image files of one folder in natural name order (frame_2 before frame_10; hidden files
 /// starting with '.' are skipped). Throws InputError when the folder is missing or holds no
 /// image file.
 std::vector<std::filesystem::path> list_frame_files(const std::filesystem::path& folder);
 
-/// A folder of frames with random access. The constructor lists and sorts the files, applies the
-/// selection and decodes the first decodable selected frame, whose size and depth every other
-/// frame must match. read() is const and thread-safe (decode frame i in any order, from any
-/// thread).
+/// A folder of frames, or the pages of a multi-page TIFF stack, with random access. The
+/// constructor lists and sorts the files (or counts the pages), applies the selection and decodes
+/// the first decodable selected frame, whose size and depth every other frame must match. read()
+/// is const and thread-safe (decode frame i in any order, from any thread). A stack's page i is
+/// what frame i of a folder is: its index for FrameClock, one timestamp per page.
 class FolderSource {
  public:
-  /// Throws InputError for an empty folder, an invalid or empty selection (naming --start,
-  /// --stop or --step), or when no selected frame decodes (the first decode error).
+  /// `folder`: a folder of frames or a TIFF stack file (classify_source() says which). Throws
+  /// InputError for an empty folder, an invalid or empty selection (naming --start, --stop or
+  /// --step), or when no selected frame decodes (the first decode error).
   explicit FolderSource(const std::filesystem::path& folder, const FrameSelection& selection = {});
 
   std::size_t size() const { return selected_.size(); }  ///< selected frames
   std::size_t total() const { return files_.size(); }    ///< image files in the folder
   /// Index in the sorted list (what FrameClock::time_s wants) of selected frame i.
   std::size_t index(std::size_t i) const { return selected_.at(i); }
+  /// The file of selected frame i (for a stack: the stack file).
   const std::filesystem::path& path(std::size_t i) const { return files_.at(selected_.at(i)); }
+  /// Every file in sorted order (for a stack: the stack file once per page).
   const std::vector<std::filesystem::path>& all_files() const { return files_; }
+  bool is_stack() const { return stack_; }
+  /// What results name selected frame i by: its absolute path, or "<absolute stack> page <n>".
+  std::string frame_name(std::size_t i) const;
+  /// The folder, or the stack file.
+  const std::filesystem::path& input() const { return input_; }
 
   cv::Size frame_size() const { return size_; }
   int depth() const { return depth_; }  ///< CV_8U or CV_16U
@@ -91,8 +110,12 @@ class FolderSource {
   std::vector<std::filesystem::path> files_;
   std::vector<std::size_t> selected_;
   std::filesystem::path reference_;
+  std::filesystem::path input_;
   cv::Size size_;
   int depth_ = -1;
+  bool stack_ = false;
+  cv::Mat decode(std::size_t file_index) const;
+  std::string file_name(std::size_t file_index) const;  // for messages
 };
 
 struct VideoOptions {
@@ -150,18 +173,22 @@ class VideoReader {
   cv::Size size_;
 };
 
-/// Frame times in s. From a frame rate (t = index / fps) or from a CSV of timestamps: one time in
-/// s per line and per frame of the full sorted list (not just the selected ones), an optional
-/// header line (a first line that is not a number), blank lines ignored, times strictly
-/// increasing. Errors name "<csv>:<line>".
+/// Frame times in s. From a frame rate (t = index / fps) or from a CSV of timestamps: one time
+/// per line and per frame of the full sorted list (not just the selected ones), blank lines
+/// ignored, times strictly increasing. Either one column with an optional header line (a first
+/// line that is not a number), or a table (fields separated by ',', ';' or tabs) whose header
+/// row names its columns ("frame,time_s"): the time is the column named `column`, or else the
+/// one column named time, t or timestamp; other columns are ignored. A unit suffix on the time
+/// column's name (_s, _ms, _us, _ns) scales the times to s. Errors name "<csv>:<line>".
 class FrameClock {
  public:
   /// Throws InputError "<what> <v>: expected a value in (0, 1e+06] frames/s (a camera frame
   /// rate)" for a rate that is not finite, not positive or above a million; `what` names where
   /// the rate came from (the CLI passes "--fps", or the video's path for its own rate).
   static FrameClock from_fps(double fps, const std::string& what = "fps");
-  /// Throws InputError "<csv>:<line>: ..." for bad lines, or "<csv>: no timestamps".
-  static FrameClock from_csv(const std::filesystem::path& csv);
+  /// Throws InputError "<csv>:<line>: ..." for bad lines (a table without a header, no or
+  /// several time columns, a row with another number of fields), or "<csv>: no timestamps".
+  static FrameClock from_csv(const std::filesystem::path& csv, const std::string& column = "");
 
   /// Time of the frame with this index in the full sorted list / video. Throws InputError
   /// "<csv>: no timestamp for frame <index> (the file has <n>)".

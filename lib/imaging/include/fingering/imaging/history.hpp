@@ -78,6 +78,7 @@ ExtractedHistory extract_history(VideoReader& source,
 struct TimeBase {
   std::optional<double> fps{};
   std::filesystem::path timestamps{};  ///< empty: none
+  std::string timestamps_column{};     ///< the CSV's time column; empty: found by its name
   /// How messages name the two (the CLI passes its flags, "--fps" and "--timestamps").
   struct Names {
     std::string fps = "fps", timestamps = "timestamps";
