@@ -111,7 +111,7 @@ def write_avi(path, jpegs, width, height, fps, header_frames=None):
 
 # ---------------------------------------------------------------- the promise
 
-OURS = re.compile(r"^fingering: (error|warning): ")
+OURS = re.compile(r"^fingering: (error|warning|progress): ")
 
 
 class Sweep(unittest.TestCase):

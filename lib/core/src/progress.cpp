@@ -125,7 +125,7 @@ void Progress::draw(bool final_line) {
   const std::size_t total = total_.load();
   const std::string status = status_text(done, total, now_s() - start_s_);
   if (mode_ == ProgressMode::kLines) {
-    std::fprintf(options_.out, "fingering: %s %s\n", label_.c_str(), status.c_str());
+    std::fprintf(options_.out, "fingering: progress: %s %s\n", label_.c_str(), status.c_str());
     drew_ = true;
     drawn_done_ = done;
   } else {

@@ -53,11 +53,11 @@ TEST(Progress, LinesAtTheIntervalWithTheEtaOfTheWholeRun) {
   const std::string s = cap.text();
   // Lines at t = 10, 20, ... 50 s (every 20 steps); the end adds none (it was just said).
   EXPECT_EQ(s,
-            "fingering: simulate steps 20/100 (20 %), 2.00/s, ETA 40.0 s\n"
-            "fingering: simulate steps 40/100 (40 %), 2.00/s, ETA 30.0 s\n"
-            "fingering: simulate steps 60/100 (60 %), 2.00/s, ETA 20.0 s\n"
-            "fingering: simulate steps 80/100 (80 %), 2.00/s, ETA 10.0 s\n"
-            "fingering: simulate steps 100/100 (100 %), 2.00/s, done in 50.0 s\n");
+            "fingering: progress: simulate steps 20/100 (20 %), 2.00/s, ETA 40.0 s\n"
+            "fingering: progress: simulate steps 40/100 (40 %), 2.00/s, ETA 30.0 s\n"
+            "fingering: progress: simulate steps 60/100 (60 %), 2.00/s, ETA 20.0 s\n"
+            "fingering: progress: simulate steps 80/100 (80 %), 2.00/s, ETA 10.0 s\n"
+            "fingering: progress: simulate steps 100/100 (100 %), 2.00/s, done in 50.0 s\n");
 }
 
 TEST(Progress, ShortRunsStaySilentInLinesMode) {
@@ -113,8 +113,8 @@ TEST(Progress, TotalKnownLaterAndNoneDrawsNothing) {
     none.advance(4);
   }
   EXPECT_EQ(cap.text(),
-            "fingering: snapshots 1, 1.00/s\n"
-            "fingering: snapshots 2/4 (50 %), 1.00/s, ETA 2.0 s\n");
+            "fingering: progress: snapshots 1, 1.00/s\n"
+            "fingering: progress: snapshots 2/4 (50 %), 1.00/s, ETA 2.0 s\n");
 }
 
 TEST(Progress, ModesByName) {

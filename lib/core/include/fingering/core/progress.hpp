@@ -1,10 +1,10 @@
 #pragma once
 // Progress of long work on stderr, in one of two forms:
 //   bar   (a terminal): one line redrawn in place, at most ~10 times a second,
-//         "frames [#########.....] 120/500  43.1/s  ETA 8.8 s";
+//         "frames [#######.......] 120/500 (24 %), 43.1/s, ETA 8.8 s";
 //   lines (a batch job, `> out 2> err`): a whole line every line_interval_s (10 s by default),
-//         "fingering: frames 120/500 (24 %), 43.1/s, ETA 8.8 s", and a last line at the end
-//         when any was printed (short runs stay silent);
+//         "fingering: progress: frames 120/500 (24 %), 43.1/s, ETA 8.8 s", and a last line at the
+//         end when any was printed (short runs stay silent);
 // or nothing (--quiet, or the user's choice). With an unknown total (0: snapshots streaming
 // from files) both show the count and the rate, never a fraction or an ETA; set_total() gives
 // the total when it becomes known. Safe to advance from many threads.
