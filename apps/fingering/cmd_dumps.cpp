@@ -11,6 +11,7 @@
 #include <filesystem>
 
 #include "analysis_flags.hpp"
+#include "basis_warning.hpp"
 #include "choice_flags.hpp"
 #include "commands.hpp"
 #include "dumps_print.hpp"
@@ -128,6 +129,7 @@ int run_dumps(const DumpsFlags& f) {
   Progress progress("snapshots", 0, Progress::terminal_enabled(f.output.quiet));
   const dumps::Analysis a = dumps::analyse(*source, options, &progress);
   warn_dumps(a, f.src.contact_files.empty() ? f.src.wall_contact_files : f.src.contact_files);
+  warn_if_other_basis(a.history, a.growth.basis, a.growth.edge_end_s);
   // 3. Outputs.
   results::Provenance prov;
   prov.kind = "dumps";

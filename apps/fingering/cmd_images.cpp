@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "analysis_flags.hpp"
+#include "basis_warning.hpp"
 #include "choice_flags.hpp"
 #include "commands.hpp"
 #include "fingering/core/checks.hpp"
@@ -175,6 +176,7 @@ int run_images(const ImagesFlags& f) {
 
   // 3. The shared analysis.
   const growth::InterfaceAnalysis a = growth::analyse_interfaces(e.history, analysis);
+  warn_if_other_basis(e.history, a.basis, a.edge_end_s);
 
   // 4. Outputs.
   results::Provenance prov;

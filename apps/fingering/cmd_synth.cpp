@@ -39,6 +39,8 @@ struct SynthFlags {
   int wall_px = 4;
   double z0_mm = -1.0;
   std::string modes;
+  std::string basis = "wall";
+  bool basis_given = false;
   std::uint64_t seed = 1;
   int bit_depth = 8;
   bool overhang = false;
@@ -65,7 +67,11 @@ std::string command_line(const SynthFlags& f) {
                   std::to_string(f.wall_px) + " --seed " + std::to_string(f.seed) +
                   " --bit-depth " + std::to_string(f.bit_depth) + " --format " + f.format +
                   " --heavy " + f.heavy;
-  if (!f.modes.empty()) s += " --modes \"" + f.modes + "\"";
+  if (!f.modes.empty()) {
+    s += " --modes \"" + f.modes + "\"";
+  } else {
+    s += " --basis " + f.basis;
+  }
   if (f.overhang) s += " --overhang";
   if (f.z0_mm >= 0) s += " --z0-mm " + std::to_string(f.z0_mm);
   if (f.fluct_mm > 0) {
@@ -111,7 +117,14 @@ int run_synth(const SynthFlags& f) {
   o.px_per_m = units::per_mm_to_per_m(f.px_per_mm);
   o.wall_px = f.wall_px;
   o.z0_m = f.z0_mm >= 0.0 ? units::mm_to_m(f.z0_mm) : -1.0;
-  o.modes = f.modes.empty() ? imaging::paper_like_modes(f.seed)
+  // --basis picks the default modes' family; --modes spells each mode's own (the w prefix).
+  if (f.basis_given && !f.modes.empty()) {
+    throw InputError(
+        "--basis: chooses the default modes; with --modes, prefix w marks a wall mode");
+  }
+  const imaging::ModeBasis basis =
+      f.basis == "box" ? imaging::ModeBasis::kBox : imaging::ModeBasis::kWall;
+  o.modes = f.modes.empty() ? imaging::paper_like_modes(f.seed, 1.7, 3.0, 3.0, 1.5e-4, basis)
                             : imaging::parse_modes(f.modes, f.seed, "--modes");
   o.seed = f.seed;
   o.bit_depth = f.bit_depth;
@@ -176,14 +189,17 @@ int run_synth(const SynthFlags& f) {
         units::per_m_to_per_mm(d.k_per_m(L)),
         d.n_per_s,
         d.onset_s());
-    std::printf("analyse with: fingering images %s --px-per-mm %g --fps %g --roi %d,%d,%d,%d\n",
+    // The basis the modes live in: the images default (wall) needs no flag.
+    const std::string family = imaging::modes_basis_name(o.modes);
+    std::printf("analyse with: fingering images %s --px-per-mm %g --fps %g --roi %d,%d,%d,%d%s\n",
                 f.out.string().c_str(),
                 f.px_per_mm,
                 f.fps,
                 roi.x,
                 roi.y,
                 roi.width,
-                roi.height);
+                roi.height,
+                family == "box" ? " --basis box" : "");
   }
   return 0;
 }
@@ -213,8 +229,15 @@ void register_synth(CLI::App& app, Runner& run) {
   cmd->add_option("--modes",
                   f->modes,
                   "m:n:A0_mm:plateau_mm[:phase_rad],... (m may be non-integer; prefix w for a "
-                  "side-wall mode cos(m pi x/L), e.g. w5:1.5:0.004:0.5; default: modes "
-                  "2..6 with an Eq. (10)-shaped n(k), n = 1.7/s at mode 3, onsets 3.0-3.6 s)");
+                  "side-wall mode cos(m pi x/L), e.g. w5:1.5:0.004:0.5; default: see --basis)");
+  cmd->add_option("--basis",
+                  f->basis,
+                  "family of the default modes: wall (side-wall modes w3,w4,w6,...,w12, the "
+                  "bed between walls that images analyses by default) or box (periodic modes "
+                  "2..6, analyse with --basis box); Eq. (10)-shaped n(k), k_c = 3/L with "
+                  "n = 1.7/s, onsets 3.0-3.6 s")
+      ->check(CLI::IsMember({"wall", "box"}))
+      ->capture_default_str();
   cmd->add_option("--fluct-mm",
                   f->fluct_mm,
                   "rms of AR(1) interface fluctuations in wall modes 1..J, mm (0: none)")
@@ -242,7 +265,10 @@ void register_synth(CLI::App& app, Runner& run) {
   cmd->add_flag(
       "--force", f->force, "write into a non-empty folder (replaces frame_* and truth.json)");
   cmd->add_flag("--quiet", f->quiet, "no progress bar, no summary");
-  cmd->callback([f, &run]() { run = [f]() { return run_synth(*f); }; });
+  cmd->callback([f, &run, cmd]() {
+    f->basis_given = cmd->count("--basis") > 0;
+    run = [f]() { return run_synth(*f); };
+  });
 }
 
 }  // namespace fingering::app

@@ -17,6 +17,8 @@ void register_images(CLI::App& app, Runner& run, const std::vector<std::string>&
 void register_dumps(CLI::App& app, Runner& run, const std::vector<std::string>& argv);
 void register_synth(CLI::App& app, Runner& run);
 void register_report(CLI::App& app, Runner& run);
+/// Replicate results files combined; records argv in the ensemble JSON.
+void register_ensemble(CLI::App& app, Runner& run, const std::vector<std::string>& argv);
 void register_simulate(CLI::App& app, Runner& run);
 /// `simulate fluidisation`, under the simulate subcommand.
 void register_fluidisation(CLI::App& simulate, Runner& run, const std::vector<std::string>& argv);

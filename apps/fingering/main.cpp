@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   app::register_images(app, run, args);
   app::register_dumps(app, run, args);
   app::register_report(app, run);
+  app::register_ensemble(app, run, args);
   app::register_simulate(app, run);
   app::register_fluidisation(*app.get_subcommand("simulate"), run, args);
   app::register_render(app, run, args);

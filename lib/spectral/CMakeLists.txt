@@ -1,4 +1,4 @@
-add_library(fingering_spectral src/spectrum.cpp)
+add_library(fingering_spectral src/spectrum.cpp src/basis_check.cpp)
 add_library(fingering::spectral ALIAS fingering_spectral)
 target_include_directories(fingering_spectral PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(fingering_spectral PUBLIC fingering::core PRIVATE PkgConfig::FFTW3 Eigen3::Eigen)

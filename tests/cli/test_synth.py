@@ -200,5 +200,90 @@ class SynthFramesTest(unittest.TestCase):
         self.assertFalse(os.path.exists(self.out))  # nothing written for bad flags
 
 
+class DefaultsAgreeTest(unittest.TestCase):
+    """`synth frames` defaults -> `images` defaults recover the truth (issue 19, item 1): the
+    default interface is a bed between side walls, in the wall basis `images` analyses by
+    default. The frames are drawn at 2 px/mm (408 x 320 px) instead of 4 px/mm to keep the test
+    fast; the interface (modes, rates, onsets, plateaus, L = 200 mm, 160 mm high) is the
+    default's."""
+
+    SEEDS = (1, 2, 3)
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="fingering_cli_defaults_")
+        cls.runs = {}
+        for seed in cls.SEEDS:
+            cls.runs[seed] = cls.analyse(cls.synthesise(f"wall{seed}", "--seed", seed))
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    @classmethod
+    def synthesise(cls, name, *extra):
+        frames = os.path.join(cls.tmp, name)
+        r = run("synth", "frames", "--out", frames, "--width-px", "408", "--height-px", "320",
+                "--px-per-mm", "2", *map(str, extra), "--quiet")
+        assert r.returncode == 0, r.stderr
+        return frames
+
+    @classmethod
+    def analyse(cls, frames, *extra):
+        summary = frames + ".json"
+        r = run("images", frames, "--px-per-mm", "2", "--fps", "25", "--roi", "4,0,400,320",
+                *extra, "--out", frames + ".h5", "--summary", summary, "--quiet", "--force")
+        assert r.returncode == 0, r.stderr
+        with open(summary) as f, open(os.path.join(frames, "truth.json")) as t:
+            return json.load(f), json.load(t), r.stderr
+
+    def test_truth_says_wall_and_images_recovers_it(self):
+        for seed, (s, truth, stderr) in self.runs.items():
+            with self.subTest(seed=seed):
+                self.assertEqual(truth["basis"], "wall")
+                self.assertTrue(all(m["wall"] for m in truth["modes"]))
+                self.assertEqual(s["spectrum_basis_name"], "wall")
+                true_k = {round(m["k_per_mm"], 9): m for m in truth["modes"]}
+                grown = [round(m["k_per_mm"], 9) for m in s["modes"]]
+                # No false grown modes: every mode that grew is one of the truth's ...
+                self.assertEqual([k for k in grown if k not in true_k], [], grown)
+                # ... and k_c is the truth's fastest mode, its rate within 3 s.e.
+                self.assertAlmostEqual(s["k_c_per_mm"], truth["dominant_mode"]["k_per_mm"], 9)
+                self.assertLess(abs(s["growth_rate_per_s"] - truth["dominant_mode"]["n_per_s"]),
+                                3 * s["growth_rate_stderr_per_s"])
+                self.assertNotIn("warning", stderr)
+
+    def test_the_other_basis_is_named_in_one_warning_line(self):
+        # The wall frames analysed as periodic: w3 leaks into every box mode.
+        frames = os.path.join(self.tmp, "wall1")
+        _, _, stderr = self.analyse(frames, "--basis", "box")
+        lines = [ln for ln in stderr.splitlines() if "basis" in ln]
+        self.assertEqual(len(lines), 1, stderr)
+        self.assertIn("side-wall modes", lines[0])
+        self.assertTrue(lines[0].endswith("analyse with --basis wall"), lines[0])
+        # Box frames (synth --basis box, the old default) in the default wall basis: the issue's
+        # "modes that grew 13"; now one warning naming --basis box, and with it the truth.
+        box = self.synthesise("box1", "--basis", "box")
+        s, truth, stderr = self.analyse(box)
+        self.assertEqual(truth["basis"], "box")
+        lines = [ln for ln in stderr.splitlines() if "basis" in ln]
+        self.assertEqual(len(lines), 1, stderr)
+        self.assertIn("looks periodic", lines[0])
+        self.assertTrue(lines[0].endswith("analyse with --basis box"), lines[0])
+        s, _, stderr = self.analyse(box, "--basis", "box")
+        self.assertNotIn("warning", stderr)
+        true_k = {round(m["k_per_mm"], 9) for m in truth["modes"]}
+        self.assertEqual([m["k_per_mm"] for m in s["modes"]
+                          if round(m["k_per_mm"], 9) not in true_k], [])
+        self.assertAlmostEqual(s["k_c_per_mm"], truth["dominant_mode"]["k_per_mm"], 9)
+
+    def test_basis_with_modes_is_refused(self):
+        r = run("synth", "frames", "--out", os.path.join(self.tmp, "x"), "--basis", "box",
+                "--modes", "3:1.7:0.001:0.2", "--quiet")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("--basis", r.stderr)
+        self.assertFalse(os.path.exists(os.path.join(self.tmp, "x")))
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -55,24 +55,40 @@ double paper_like_rate(double m, double n_c, double m_c) {
   return n_c * (-0.5 * x * x + std::sqrt(0.25 * x * x * x * x + 2.0 * x));
 }
 
-std::vector<SynthMode> paper_like_modes(
-    std::uint64_t seed, double n_c, double m_c, double onset_c_s, double plateau_m) {
+std::vector<SynthMode> paper_like_modes(std::uint64_t seed,
+                                        double n_c,
+                                        double m_c,
+                                        double onset_c_s,
+                                        double plateau_m,
+                                        ModeBasis basis) {
   // One A0 for every mode (a white initial perturbation): faster modes reach their plateau
   // crossing earlier, so the onset order follows n(k).
   const double a0 = plateau_m * std::exp(-n_c * onset_c_s);
   std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ull);
   std::uniform_real_distribution<double> phase(0.0, kTwoPi);
+  const bool wall = basis == ModeBasis::kWall;
+  // Wall mode w(2m) has the k of box mode m; w3 (k = 1.5 / L) is the wall bed's own.
+  const std::vector<double> numbers = wall ? std::vector<double>{3.0, 4.0, 6.0, 8.0, 10.0, 12.0}
+                                           : std::vector<double>{2.0, 3.0, 4.0, 5.0, 6.0};
   std::vector<SynthMode> modes;
-  for (double m : {2.0, 3.0, 4.0, 5.0, 6.0}) {
+  for (double m : numbers) {
     SynthMode mode;
     mode.m = m;
-    mode.n_per_s = paper_like_rate(m, n_c, m_c);
+    mode.wall = wall;
+    mode.n_per_s = paper_like_rate(wall ? 0.5 * m : m, n_c, m_c);
     mode.a0_m = a0;
     mode.plateau_m = plateau_m;
     mode.phase_rad = phase(rng);
     modes.push_back(mode);
   }
   return modes;
+}
+
+std::string modes_basis_name(const std::vector<SynthMode>& modes) {
+  const auto walls =
+      std::count_if(modes.begin(), modes.end(), [](const SynthMode& m) { return m.wall; });
+  if (walls == static_cast<long>(modes.size())) return "wall";
+  return walls == 0 ? "box" : "mixed";
 }
 
 std::vector<SynthMode> parse_modes(const std::string& text,

@@ -124,7 +124,8 @@ std::string truth_json(const SynthOptions& o, const SynthWriteOptions& w) {
   j["units"] = {
       {"length", "mm"}, {"k", "cycles per mm"}, {"n", "1/s"}, {"time", "s"}, {"phase", "rad"}};
   j["model"] =
-      "z(x,t) = z0 + sum_m a_m(t) cos(2 pi m x / L + phase_m), a_m(t) = sqrt(plateau_m^2 + "
+      "z(x,t) = z0 + sum_m a_m(t) cos(2 pi m x / L + phase_m) (wall modes: a_m(t) "
+      "sign(cos phase_m) cos(pi m x / L)), a_m(t) = sqrt(plateau_m^2 + "
       "(A0_m exp(n_m t))^2), onset_m = ln(plateau_m / A0_m) / n_m; x from the left side wall "
       "(left edge of box_roi_px), z above the bottom edge of the frame, L = box_width_mm; heavy "
       "above z";
@@ -166,6 +167,8 @@ std::string truth_json(const SynthOptions& o, const SynthWriteOptions& w) {
                      {"onset_s", m.onset_s()}});
   }
   j["modes"] = modes;
+  // The basis the modes live in, i.e. the --basis that analyses them without leakage.
+  j["basis"] = modes_basis_name(o.modes);
   j["dominant_mode"] = {{"index", dominant},
                         {"m", o.modes[dominant].m},
                         {"k_per_mm", o.modes[dominant].k_per_m(L) / mm},

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -88,16 +89,46 @@ TEST(SynthModel, PaperLikeRatesFollowEquationTen) {
   EXPECT_LT(paper_like_rate(2.9), 1.7);
   EXPECT_LT(paper_like_rate(3.1), 1.7);
 
-  const std::vector<SynthMode> modes = paper_like_modes(5);
+  // The box family: modes 2..6, k_c at mode 3, onsets 3.0 (k_c) .. 3.7 s.
+  const std::vector<SynthMode> modes = paper_like_modes(5, 1.7, 3.0, 3.0, 1.5e-4, ModeBasis::kBox);
   ASSERT_EQ(modes.size(), 5u);
   EXPECT_DOUBLE_EQ(modes[1].m, 3.0);
   EXPECT_NEAR(modes[1].onset_s(), 3.0, 1e-12);
   for (const SynthMode& m : modes) {
+    EXPECT_FALSE(m.wall);
     EXPECT_GE(m.onset_s(), 3.0 - 1e-12);
     EXPECT_LE(m.onset_s(), 3.7);
     EXPECT_LE(m.n_per_s, 1.7);
   }
   EXPECT_NE(paper_like_modes(6)[0].phase_rad, modes[0].phase_rad);
+  EXPECT_EQ(modes_basis_name(modes), "box");
+}
+
+TEST(SynthModel, DefaultModesAreWallModesWithTheBoxModesKc) {
+  // The default (a bed between side walls): wall modes whose k are the box modes' 2..6 plus the
+  // odd w3 that no periodic interface has; k_c and n(k_c) as in the box family.
+  const std::vector<SynthMode> wall = paper_like_modes(5);
+  const std::vector<SynthMode> box = paper_like_modes(5, 1.7, 3.0, 3.0, 1.5e-4, ModeBasis::kBox);
+  ASSERT_EQ(wall.size(), 6u);
+  EXPECT_EQ(modes_basis_name(wall), "wall");
+  EXPECT_DOUBLE_EQ(wall[0].m, 3.0);
+  const double L = 0.2;
+  for (std::size_t i = 1; i < wall.size(); ++i) {
+    EXPECT_TRUE(wall[i].wall);
+    EXPECT_DOUBLE_EQ(wall[i].k_per_m(L), box[i - 1].k_per_m(L)) << "mode " << wall[i].m;
+    EXPECT_DOUBLE_EQ(wall[i].n_per_s, box[i - 1].n_per_s) << "mode " << wall[i].m;
+  }
+  // k_c: w6 (k = 3 / L) is the fastest, onset 3.0 s; w3 (k = 1.5 / L) grows at f(1/2) n_c.
+  const auto fastest =
+      std::max_element(wall.begin(), wall.end(), [](const SynthMode& a, const SynthMode& b) {
+        return a.n_per_s < b.n_per_s;
+      });
+  EXPECT_DOUBLE_EQ(fastest->m, 6.0);
+  EXPECT_NEAR(fastest->onset_s(), 3.0, 1e-12);
+  EXPECT_NEAR(wall[0].n_per_s, 1.7 * (-0.125 + std::sqrt(1.0 / 64.0 + 1.0)), 1e-12);
+  std::vector<SynthMode> mixed = wall;
+  mixed[0].wall = false;
+  EXPECT_EQ(modes_basis_name(mixed), "mixed");
 }
 
 TEST(SynthModel, TruthIsTheCosineSumAtColumnCentres) {

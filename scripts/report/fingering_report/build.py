@@ -15,8 +15,17 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
 
-from . import figures, formatting as numbers, sweep  # noqa: E402
+from . import dumps, fluidisation, formatting as numbers, images, sweep  # noqa: E402
 from .results import InputError, Missing, open_results, split_file_value  # noqa: E402
+
+# One module per result kind, each with per_file_figures(r), summary_rows(r) and key_numbers(r);
+# the builder dispatches on the file's kind and no kind module imports another kind's.
+KINDS = {"images": images, "dumps": dumps, "fluidisation": fluidisation}
+
+
+def kind_of(r):
+    """The module for r's kind (open_results accepts only these kinds)."""
+    return KINDS[r.kind]
 
 MARKER = ".fingering-report"  # marks a folder this script wrote (so --force may replace it)
 PNG_DPI = 110
@@ -237,10 +246,10 @@ def file_section(r, figs):
     if puzzle:
         out.append(f'<div class="note puzzle"><b>Theory vs measurement:</b> {esc(puzzle)}</div>')
     out.append("<h3>Numbers (summary)</h3>")
-    out.append(html_table(numbers.summary_rows(r)))
+    out.append(html_table(kind_of(r).summary_rows(r)))
     out.append(modes_table(r))
     out.append("<h3>Figures</h3>")
-    key = numbers.key_numbers(r)
+    key = kind_of(r).key_numbers(r)
     out += [html_figure(f, key) for f in figs]
     out.append("<details><summary>parameters_json (every effective option)</summary><pre>"
                + esc(json.dumps(r.parameters, indent=1, sort_keys=True)) + "</pre></details>")
@@ -285,7 +294,7 @@ def make_report(args):
                 lines = []
                 for r in results:
                     lines.append(f"{r.name} ({r.kind}): {r.abspath}")
-                    lines += [f"    {k}: {v}" for k, v in numbers.summary_rows(r)]
+                    lines += [f"    {k}: {v}" for k, v in kind_of(r).summary_rows(r)]
                     lines += [f"    NOTE: {n}" for n in r.notes]
                     lines.append("")
                 lines += [f"NOTE: {n}" for n in global_notes]
@@ -299,7 +308,7 @@ def make_report(args):
                 for r in results:
                     log(f"report: {r.path}")
                     figs = []
-                    for name, heading, fn in figures.per_file_figures(r):
+                    for name, heading, fn in kind_of(r).per_file_figures(r):
                         figs.append(render(f"{r.id}_{name}", heading, lambda fn=fn: fn(r), tmp, pdf,
                                            args.strict, warn))
                     all_figs += figs

@@ -5,6 +5,7 @@ import numpy as np
 
 from .formatting import num, with_unit
 from .results import finite
+from .style import new_figure, title
 
 
 def summary_rows(r):
@@ -34,7 +35,6 @@ def key_numbers(r):
 
 
 def fig_fluidisation(r):
-    from .figures import new_figure, title  # the report's figure style (figures imports us)
     u = r.ds("fluidisation/u_m_per_s", "the fluidisation curve")
     dp = r.ds("fluidisation/pressure_drop_pa", "the fluidisation curve")
     fixed = r.ds("fluidisation/fixed_bed", "the fluidisation curve").astype(bool)
@@ -82,6 +82,6 @@ def fig_fluidisation(r):
     return fig, caption
 
 
-def per_file_figures():
+def per_file_figures(r):
     return [("fluidisation", "Fluidisation curve (pressure drop vs U)", fig_fluidisation)]
 

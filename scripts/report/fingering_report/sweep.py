@@ -15,9 +15,11 @@ import numpy as np
 
 import matplotlib.pyplot as plt
 
-from .figures import ModeFit, measured_dispersion, new_figure
+from . import ensemble
+from .growth import ModeFit, measured_dispersion
 from .formatting import num, pm
 from .results import Missing, _scalar, finite
+from .style import new_figure
 
 
 def _find(obj, key):
@@ -142,12 +144,18 @@ def forms_sweep(results, key, overrides):
 
 
 def _positions(results):
-    """x positions and tick labels: numbers when every value is one, else categories."""
+    """x positions and tick labels: numbers when every value is one, else categories (one per
+    distinct value, so that replicates of a value share its position)."""
     vals = [r.sweep_value for r in results]
     if vals and all(finite(v) for v in vals):
         return [float(v) for v in vals], None
-    labels = [str(v) if v is not None else r.name for v, r in zip(vals, results)]
-    return list(range(len(results))), labels
+    labels, xs = [], []
+    for v, r in zip(vals, results):
+        text = str(v) if v is not None else r.name
+        if text not in labels:
+            labels.append(text)
+        xs.append(labels.index(text))
+    return xs, labels
 
 
 def _axis(ax, label, ticks):
@@ -175,56 +183,114 @@ def paper_values(key):
     return PAPER_SWEEPS.get(key or "", (None, None))
 
 
+def _mode_spacing(r):
+    """Δk at k_c (the spectrum's resolution there), mm⁻¹, or NaN."""
+    k = r.ds_opt("growth/k_per_mm")
+    i = r.kc_index()
+    if k is None or i is None or len(k) < 2 or i >= len(k):
+        return float("nan")
+    j = i + 1 if i + 1 < len(k) else i - 1
+    return abs(float(k[j]) - float(k[i]))
+
+
+def sweep_points(results):
+    """Per sweep position with a k_c: (x, [results], ensemble.Group), ascending x; and the
+    positions where no file has a k_c, with their files. Several files at one value are
+    replicates (other seeds or runs of the same system)."""
+    xs, _ = _positions(results)
+    by_x = {}
+    for x, r in zip(xs, results):
+        by_x.setdefault(x, []).append(r)
+    points, empty = [], []
+    for x in sorted(by_x):
+        grew = [r for r in by_x[x] if finite(r.s("growth_rate_per_s")) and finite(r.s("lambda_c_mm"))]
+        if not grew:
+            empty.append((x, by_x[x]))
+            continue
+        rows = [(float(r.s("growth_rate_per_s")), r.s("growth_rate_stderr_per_s"),
+                 float(r.s("lambda_c_mm")), _mode_spacing(r)) for r in grew]
+        points.append((x, grew, ensemble.Group(rows)))
+    return points, empty
+
+
 def fig_sweep_kc(results, label, key=None):
     """n(k_c) ± s.e. and λ_c against the swept parameter (Figs. 7, 8a), with the paper's values
-    when the key is one the paper swept."""
-    xs, ticks = _positions(results)
-    rows = [(x, r) for x, r in zip(xs, results) if finite(r.s("growth_rate_per_s"))]
+    when the key is one the paper swept. A value with replicates shows their mean ± the s.e. of
+    their spread (the ensemble error) and each replicate faintly; a value where no mode grew is
+    a dotted line across both panels, never a point at n = 0 or λ_c = 0."""
+    _, ticks = _positions(results)
+    points, empty = sweep_points(results)
     skipped = [r.name for r in results if not finite(r.s("growth_rate_per_s"))]
     paper, paper_src = paper_values(key)
     if paper and ticks is not None:
         paper = None  # the paper's values need a numeric axis
-    if not rows and not paper:
+    if not points and not paper:
         raise Missing("no file of the sweep has a mode that grew")
-    rows.sort(key=lambda p: p[0])
-    x = np.array([p[0] for p in rows])
-    n = np.array([p[1].s("growth_rate_per_s") for p in rows], dtype=float)
-    e = np.array([p[1].s("growth_rate_stderr_per_s") or 0 for p in rows], dtype=float)
-    lam = np.array([p[1].s("lambda_c_mm") for p in rows], dtype=float)
+    x = np.array([p[0] for p in points], dtype=float)
+    n = np.array([g.n_mean for _, _, g in points], dtype=float)
+    # One file: its fit's s.e.; replicates: the s.e. of their spread.
+    e = np.array([g.n_se if g.count > 1 else (rs[0].s("growth_rate_stderr_per_s") or 0)
+                  for _, rs, g in points], dtype=float)
+    lam = np.array([g.lambda_mean for _, _, g in points], dtype=float)
+    le = np.array([g.lambda_error if g.count > 1 else 0 for _, _, g in points], dtype=float)
+    replicated = any(g.count > 1 for _, _, g in points)
     fig, axes = new_figure(nrows=2, width=7.5, height=6.2, sharex=True)
     a, b = axes[0][0], axes[1][0]
-    if rows:
+    if points:
         a.errorbar(x, n, yerr=e, fmt="s-", color="#1f77b4", ms=6, capsize=3,
-                   label="n(k_c) ± s.e.")
-    none = [(x, r) for x, r in zip(xs, results) if not finite(r.s("growth_rate_per_s"))]
-    if none:  # files where nothing grew: marked on the axis, so the sweep shows every file
+                   label="mean n(k_c) ± ensemble s.e." if replicated else "n(k_c) ± s.e.")
+        b.errorbar(x, lam, yerr=le, fmt="o-", color="#d62728", ms=6, capsize=3,
+                   label="mean λ_c ± error" if replicated else "λ_c")
+    if replicated:
+        rx = [p[0] for p in points for _ in p[1]]
+        a.plot(rx, [r.s("growth_rate_per_s") for p in points for r in p[1]], ".", color="0.55",
+               ms=5, label="replicates")
+        b.plot(rx, [r.s("lambda_c_mm") for p in points for r in p[1]], ".", color="0.55", ms=5)
+    for i, (ex, _) in enumerate(empty):  # no point: a line at the value, named in the legend
         for ax in (a, b):
-            ax.plot([p[0] for p in none], [0] * len(none), "x", color="0.4", ms=9, mew=2,
-                    clip_on=False, label="no mode grew")
-    top = float(np.nanmax(n + e)) if rows else 0.0
+            ax.axvline(ex, color="0.5", ls=":", lw=1.2, label="no mode grew" if i == 0 else None)
+    top = float(np.nanmax(n + e)) if points else 1.0
     if paper:
         px, pn = zip(*paper)
         a.plot(px, pn, "D--", color="#ff7f0e", mfc="none", ms=7, lw=1,
                label="paper, 200 mm bed")
         top = max(top, max(pn))
-    if none or paper:
+    if empty or paper or replicated:
         a.legend(fontsize=8, loc="upper right")
     a.set_ylabel("growth rate n(k_c) (s⁻¹)")
     a.set_ylim(0, 1.25 * top)
     a.set_title("(a) growth rate of the characteristic mode", fontsize=10)
-    b.plot(x, lam, "o-", color="#d62728", ms=6, label="λ_c")
     b.set_ylabel("characteristic wavelength λ_c (mm)")
-    b.set_ylim(0, 1.25 * float(np.nanmax(lam)) if rows else 1.0)
+    b.set_ylim(0, 1.25 * float(np.nanmax(lam + le)) if points else 1.0)
     b.set_title("(b) characteristic wavelength λ_c = 1/k_c", fontsize=10)
+    if ticks is None and empty:  # keep the no-growth lines inside the axis
+        lo = min([p[0] for p in points] + [v for v, _ in empty])
+        hi = max([p[0] for p in points] + [v for v, _ in empty])
+        pad = 0.08 * (hi - lo) if hi > lo else 1.0
+        b.set_xlim(lo - pad, hi + pad)
     _axis(b, label, ticks)
     fig.suptitle(f"sweep of {len(results)} results files: n(k_c) and λ_c against {label} "
                  "(cf. Figs. 7, 8a)", fontsize=11)
-    cap = "; ".join(
-        f"{label} = {_v(r)}: n(k_c) = "
-        f"{pm(r.s('growth_rate_per_s'), r.s('growth_rate_stderr_per_s'), 's⁻¹')}, "
-        f"λ_c = {num(r.s('lambda_c_mm'))} mm" for _, r in rows) + ("." if rows else "")
+    parts = []
+    for _, rs, g in points:
+        if g.count == 1:
+            r = rs[0]
+            parts.append(f"{label} = {_v(r)}: n(k_c) = "
+                         f"{pm(r.s('growth_rate_per_s'), r.s('growth_rate_stderr_per_s'), 's⁻¹')}, "
+                         f"λ_c = {num(r.s('lambda_c_mm'))} mm")
+            continue
+        chi = (f", χ²/dof {num(g.chi2_reduced, 3)} (p {num(g.p_value, 2)}"
+               f"{': the spread exceeds the fit errors' if g.spread_exceeds else ''})"
+               if finite(g.chi2_reduced) else "")
+        parts.append(f"{label} = {_v(rs[0])}: {g.count} replicates, mean n(k_c) = "
+                     f"{pm(g.n_mean, g.n_se, 's⁻¹')} (ensemble s.e.){chi}, "
+                     f"λ_c = {pm(g.lambda_mean, g.lambda_error, 'mm')}")
+    cap = "; ".join(parts) + ("." if parts else "")
+    if replicated:
+        cap += (" Grey dots: the replicates; a value's error bar is the s.e. of their spread "
+                "(λ_c's with the spectrum's resolution in quadrature), as `fingering ensemble`.")
     if skipped:
-        cap += " No mode grew in: " + ", ".join(skipped) + "."
+        cap += " No mode grew in: " + ", ".join(skipped) + " (dotted where no file of a value grew)."
     if paper:
         cap += f" Open diamonds: {paper_src}."
     return fig, cap.strip()

@@ -53,16 +53,28 @@ struct SynthMode {
   }
 };
 
-/// Modes 2..6 with an Eq. (10)-shaped n(k) peaking at mode `m_c` with n(k_c) = n_c:
+/// Which family the default modes belong to: kWall (a bed between side walls, the images'
+/// and dumps' default basis) or kBox (a periodic x: cos(2 pi m x / L + phi_m)).
+enum class ModeBasis { kWall, kBox };
+
+/// The default modes, with an Eq. (10)-shaped n(k) peaking at k_c = m_c / L (the box mode number
+/// m_c, so k_c does not depend on the basis) with n(k_c) = n_c:
 /// n^2 + B K^2 n - G K = 0 with B = n_c / K_c^2 and G = 2 n_c^2 / K_c, which puts dn/dK = 0 at
-/// K_c. One A0 for all modes, chosen so mode m_c has its onset at `onset_c_s`; all plateaus
-/// `plateau_m`; phases uniform in [0, 2 pi) from `seed`. Defaults resemble the paper: L = 200 mm
-/// gives k_c = 3 / 200 mm = 0.015 mm^-1, n(k_c) = 1.7 s^-1, onsets 3.0 s (mode 3) to 3.6 s.
+/// K_c. kWall: side-wall modes w3, w4, w6, w8, w10, w12 (k = m / 2L: the box modes 2..6 plus
+/// the odd mode w3, which no periodic interface has, so a wall interface is told from a periodic
+/// one); kBox: box modes 2..6. One A0 for all modes, chosen so the k_c mode has its onset at
+/// `onset_c_s`; all plateaus `plateau_m`; phases uniform in [0, 2 pi) from `seed` (a wall mode
+/// takes the sign of cos(phase)). Defaults resemble the paper: L = 200 mm gives
+/// k_c = 0.015 mm^-1, n(k_c) = 1.7 s^-1, onsets 3.0 s (k_c) to 3.4 s (w3) or 3.6 s (box 2).
 std::vector<SynthMode> paper_like_modes(std::uint64_t seed,
                                         double n_c = 1.7,
                                         double m_c = 3.0,
                                         double onset_c_s = 3.0,
-                                        double plateau_m = 1.5e-4);
+                                        double plateau_m = 1.5e-4,
+                                        ModeBasis basis = ModeBasis::kWall);
+
+/// "wall" when every mode is a wall mode, "box" when none is, "mixed" otherwise (truth.json).
+std::string modes_basis_name(const std::vector<SynthMode>& modes);
 
 /// Modes from the text "m:n:A0_mm:plateau_mm[:phase_rad],..." (the CLI's --modes): m the mode
 /// number ("w5": the side-wall mode cos(5 pi x / L)), n in 1/s, A0 and the plateau in mm, the
@@ -72,7 +84,8 @@ std::vector<SynthMode> parse_modes(const std::string& text,
                                    std::uint64_t seed,
                                    const std::string& what = "modes");
 
-/// n(m) of paper_like_modes: n_c * f(m / m_c), f(x) = -x^2/2 + sqrt(x^4/4 + 2x).
+/// n(m) of paper_like_modes (m a box mode number, m / 2 for a wall mode): n_c * f(m / m_c), f(x) =
+/// -x^2/2 + sqrt(x^4/4 + 2x).
 double paper_like_rate(double m, double n_c = 1.7, double m_c = 3.0);
 
 struct SynthOptions {
