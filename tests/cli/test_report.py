@@ -63,7 +63,7 @@ class ReportEndToEnd(unittest.TestCase):
             "--wall-contacts", os.path.join(lig, "wall.vibrated.local"), "--heavy-type", 2,
             "--light-type", 1, "--lambda-c-mm", 20, "--out", cls.dumps, "--summary",
             os.path.join(t, "dumps.json"), "--quiet")
-        # A 100 mm wide synthetic bed (modes m = 2..6 of the box, so k_c doubles).
+        # A 100 mm wide synthetic bed (synth's default wall modes, so k_c doubles).
         frames = os.path.join(t, "narrow")
         run("synth", "frames", "--out", frames, "--frames", 50, "--fps", 10, "--width-px", 208,
             "--height-px", 160, "--px-per-mm", 2, "--quiet")
