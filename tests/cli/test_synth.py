@@ -121,15 +121,19 @@ class SynthFramesTest(unittest.TestCase):
         self.assertEqual(geo["box_roi_px"], [4, 0, 200, 120])
         self.assertAlmostEqual(geo["box_width_mm"], 100.0)
         self.assertAlmostEqual(geo["px_per_mm"], 2.0)
-        # Default modes: 2..6, mode 3 fastest at 1.7/s with its onset at 3 s; k = m / L.
+        # Default modes: wall modes w3, w4, w6..w12 (a bed between side walls), w6 (k = 3 / L)
+        # fastest at 1.7/s with its onset at 3 s; k = m / 2L.
+        self.assertEqual(truth["basis"], "wall")
+        self.assertIn("--basis wall", truth["command"])
         modes = truth["modes"]
-        self.assertEqual([m["m"] for m in modes], [2, 3, 4, 5, 6])
+        self.assertEqual([m["m"] for m in modes], [3, 4, 6, 8, 10, 12])
+        self.assertTrue(all(m["wall"] for m in modes))
         fastest = max(modes, key=lambda m: m["n_per_s"])
-        self.assertEqual(fastest["m"], 3)
+        self.assertEqual(fastest["m"], 6)
         self.assertAlmostEqual(fastest["n_per_s"], 1.7)
         self.assertAlmostEqual(fastest["onset_s"], 3.0)
         for m in modes:
-            self.assertAlmostEqual(m["k_per_mm"], m["m"] / 100.0)
+            self.assertAlmostEqual(m["k_per_mm"], m["m"] / 200.0)
             # The onset is where the plateau meets the exponential.
             self.assertAlmostEqual(m["A0_mm"] * 2.718281828459045 ** (m["n_per_s"] * m["onset_s"]),
                                    m["plateau_mm"], places=9)
