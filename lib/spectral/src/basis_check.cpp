@@ -61,13 +61,13 @@ BasisCheck check_basis_profile(const std::vector<double>& x_m,
   out.floor_rms_m = std::sqrt(floor_sq);
   // Too little signal above the floor to tell one leakage from the other.
   if (!(variance > 10.0 * floor_sq)) return out;
-  // A residual variance from n samples scatters by ~sqrt(2 / n) of itself: "at the floor" and
-  // "significantly above it" are measured in that unit.
-  const double tol = std::sqrt(2.0 / static_cast<double>(n));
   for (int m = 1; m <= top; ++m) {
     const double w = residual_rms(x, z, box_width_m, m, true);
     const double b = residual_rms(x, z, box_width_m, m, false);
-    if (std::min(w, b) * std::min(w, b) > floor_sq * (1.0 + 3.0 * tol)) continue;
+    // "At the floor": within 1.5 of its variance, since a grain-scale roughness of an extracted
+    // interface falls only slowly with M beyond the modes that carry the signal (808 x 640 px
+    // frames of box modes: 1.19 mm at M = 6, 1.09 mm at 15, floor 0.98 mm).
+    if (std::min(w, b) * std::min(w, b) > 1.5 * floor_sq) continue;
     out.decided = true;
     out.modes = m;
     out.wall_rms_m = w;
