@@ -126,6 +126,14 @@ fs::path scripts_dir() {
 // What scripts/report/check_deps.py prints when every package imports.
 constexpr const char* kProbeAnswer = "fingering-report-deps: ok";
 
+std::string last_line(const std::string& text) {
+  const auto end = text.find_last_not_of("\n");
+  if (end == std::string::npos) return "";
+  const auto begin = text.rfind('\n', end);
+  return text.substr(begin == std::string::npos ? 0 : begin + 1,
+                     end + 1 - (begin == std::string::npos ? 0 : begin + 1));
+}
+
 std::string first_line(const std::string& text) {
   const auto end = text.find('\n');
   return end == std::string::npos ? text : text.substr(0, end);
@@ -165,11 +173,9 @@ int run_report(const ReportFlags& f) {
   // The probe answers with its token on success: an exit 0 from something that is not the probe
   // run by a Python (a shell reading the file, a wrapper) is no answer.
   if (p.exit_code != 0 || p.output.find(kProbeAnswer) == std::string::npos) {
-    // Exit 3: the probe's own one line (stderr is merged in: an import warning may come first).
-    if (const auto at = p.output.find("the report needs");
-        p.exit_code == 3 && at != std::string::npos) {
-      throw InputError(first_line(p.output.substr(at)));
-    }
+    // Exit 3: the probe's own one line, its last (stderr is merged in: an import warning may
+    // come first).
+    if (p.exit_code == 3 && !last_line(p.output).empty()) throw InputError(last_line(p.output));
     const std::string line = first_line(p.output);
     throw InputError(
         py.from + ": '" + py.exe + "' failed the import probe (" +

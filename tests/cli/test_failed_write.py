@@ -19,7 +19,7 @@ LIGGGHTS = os.path.join(SRC, "data_samples", "liggghts")
 
 def images_args(out, summary):
     return ["images", FRAMES, "--px-per-mm", 2, "--fps", 10, "--roi", "4,0,400,240",
-            "--max-k-per-mm", 0.05, "--out", out, "--summary", summary, "--quiet"]
+            "--max-k-per-mm", 0.05, "--basis", "box", "--out", out, "--summary", summary, "--quiet"]
 
 
 def dumps_args(out, summary):
