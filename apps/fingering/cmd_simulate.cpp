@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "fingering/core/atomic_file.hpp"
 #include "fingering/core/error.hpp"
 #include "fingering/simulate/config.hpp"
 #include "fingering/simulate/liggghts_export.hpp"
@@ -52,7 +53,21 @@ simulate::Config build_config(const SimulateFlags& f) {
   return c;
 }
 
+// What Ctrl-C (or a batch system's SIGTERM) prints: the checkpoints are kept, the run continues
+// with --resume (issue 22: no silent exit).
+void note_interrupt(const std::filesystem::path& dir, bool sweep) {
+  set_interrupt_note(
+      (sweep ? "the sweep in " + dir.string() +
+                   " stopped; kept: its finished runs and the "
+                   "checkpoints of the one in progress"
+             : "the run in " + dir.string() +
+                   " stopped; kept: the checkpoints written so far (none yet before the first "
+                   "checkpoint_interval_s: then start again with --force)") +
+      "; continue with: fingering simulate --resume " + dir.string());
+}
+
 int finish_sweep(const std::filesystem::path& dir, const simulate::RunOptions& opt) {
+  note_interrupt(dir, true);
   const simulate::SweepSummary s = simulate::run_sweep(dir, opt, "--sweep");
   if (!opt.quiet)
     std::fprintf(stderr,
@@ -95,6 +110,7 @@ int run_simulate(const SimulateFlags& f) {
     }
     std::optional<simulate::Config> check;
     if (!f.preset.empty() || !f.config.empty() || !f.sets.empty()) check = build_config(f);
+    note_interrupt(f.resume, false);
     const simulate::RunSummary s = simulate::run_resume(f.resume, check, opt);
     if (!f.quiet)
       std::fprintf(stderr,
@@ -128,6 +144,7 @@ int run_simulate(const SimulateFlags& f) {
   opt.out_dir = f.out;
   if (!f.initial.empty()) opt.initial = f.initial;
   opt.initial_snapshot = f.initial_snapshot;
+  note_interrupt(f.out, false);
   const simulate::RunSummary s = simulate::run_fresh(c, opt);
   if (!f.quiet)
     std::fprintf(

@@ -173,6 +173,29 @@ class Simulate(unittest.TestCase):
     def test_kill_and_resume_is_bit_identical(self):
         kill_resume_and_compare(self, self.cfg, self.full, os.path.join(self.tmp, "killed"))
 
+    def test_ctrl_c_says_what_is_kept_and_how_to_resume(self):
+        # SIGINT/SIGTERM (Ctrl-C, a batch system's time limit): one line naming the run, what
+        # is kept and the resume command; the exit status still says which signal it was.
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            part = os.path.join(self.tmp, f"interrupted{int(sig)}")
+            p = subprocess.Popen([BIN, "simulate", "--config", self.cfg, "--out", part, "--quiet"],
+                                 stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+            second = os.path.join(part, ".parts", "part_000002.h5")
+            deadline = time.time() + 300
+            while time.time() < deadline and p.poll() is None and not os.path.exists(second):
+                time.sleep(0.005)
+            self.assertIsNone(p.poll(), "the run ended before it could be interrupted")
+            p.send_signal(sig)
+            _, err = p.communicate(timeout=300)
+            self.assertEqual(p.returncode, -sig, err)
+            lines = err.strip().splitlines()
+            self.assertEqual(len(lines), 1, err)
+            self.assertTrue(lines[0].startswith(f"fingering: interrupted: the run in {part} "), err)
+            self.assertTrue(lines[0].endswith(f"continue with: fingering simulate --resume {part}"),
+                            err)
+            run("simulate", "--resume", part, "--quiet")
+            assert_same_snapshots(self, self.full, part)
+
     def test_killed_while_settling_resumes_bit_identical(self):
         # Killed while the light layer settles, resumed, killed again while the heavy layer
         # settles, resumed to the end: the snapshots are those of the uninterrupted run.

@@ -6,6 +6,7 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <csignal>
@@ -57,7 +58,16 @@ void remove_flat_folder(const char* path) {
   ::rmdir(path);
 }
 
+// The line printed when SIGINT/SIGTERM ends the process (set_interrupt_note): written whole
+// before the handler is armed with it, then only read, by the handler.
+constexpr std::size_t kNoteMax = 2048;
+char g_note[kNoteMax];
+std::atomic<std::size_t> g_note_size{0};
+
 extern "C" void on_terminating_signal(int sig) {
+  if (const std::size_t n = g_note_size.load(std::memory_order_acquire); n > 0) {
+    (void)!::write(STDERR_FILENO, g_note, n);
+  }
   for (auto& s : g_slots) {
     if (s.state.load(std::memory_order_acquire) != 2) continue;
     if (s.folder) {
@@ -108,6 +118,17 @@ void remove_temp_files_on_signal() {
     sa.sa_flags = SA_RESETHAND;
     ::sigaction(sig, &sa, nullptr);
   }
+}
+
+void set_interrupt_note(const std::string& text) {
+  remove_temp_files_on_signal();
+  g_note_size.store(0, std::memory_order_release);  // not armed while it is rewritten
+  if (text.empty()) return;
+  const std::string line = "fingering: interrupted: " + text + "\n";
+  const std::size_t n = std::min(line.size(), kNoteMax);
+  std::memcpy(g_note, line.data(), n);
+  if (n == kNoteMax) g_note[n - 1] = '\n';
+  g_note_size.store(n, std::memory_order_release);
 }
 
 void check_can_write(const std::filesystem::path& target,

@@ -73,4 +73,10 @@ void write_text_atomically(const std::filesystem::path& target, const std::strin
 /// signal's default action. A signal the process ignores (SIG_IGN) or handles itself stays so.
 void remove_temp_files_on_signal();
 
+/// The one line (after "fingering: interrupted: ") that the handlers above print when SIGINT or
+/// SIGTERM ends the process: what was stopped, what is kept, how to continue (fingering simulate
+/// says its --resume command). Empty: nothing is printed. Not thread-safe against itself: set it
+/// from the main thread, before the work it describes.
+void set_interrupt_note(const std::string& text);
+
 }  // namespace fingering
