@@ -5,7 +5,7 @@
 #   scripts/reproduce-paper.sh --scale tiny|small|paper --out DIR [--slurm] [--cores N]
 #                              [--bin FINGERING] [-- any snakemake option]
 #
-#   --scale   tiny: every rule in minutes (CI); small: the reduced-scale reproduction (<= 2 h on
+#   --scale   tiny: every rule in minutes (CI); small: the reduced-scale reproduction (aimed at <= 2 h on
 #             2 cores); paper: the paper's sizes (a cluster)
 #   --out     the folder of the runs, results, DIR/paper_comparison.json and DIR/report/index.html
 #   --slurm   submit each rule with sbatch (workflows/profiles/slurm; edit its config.yaml for

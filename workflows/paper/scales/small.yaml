@@ -1,5 +1,5 @@
 # Scale `small`: the reduced-scale reproduction (the `small` preset: 100 x 5 mm, 15 + 15 mm layers,
-# with the gas), <= 2 h on 2 cores. Its numbers are in docs/paper-reproduction.md.
+# with the gas), aimed at <= 2 h on 2 cores (projected 1.3 h; not yet run to the end).
 scale: small
 about: "the small preset (100 / 200 mm wide, 5 mm deep, 15 + 15 mm layers, gas on), 3 seeds"
 simulate:
