@@ -125,7 +125,7 @@ def value_of(point, y_name):
     return f, se, what, e.get("replicates", len(point.summaries)), e.get("replicates_with_growth", 0)
 
 
-def compare(paper, points, base, width_of):
+def compare(paper, points, width_of):
     """The figures' entries: each paper point at the workflow point that stands for it."""
     by = {(p.width, p.mu, p.e): p for p in points.values()}
     wide = next((k for k, v in width_of.items() if v == 400), None)
@@ -164,7 +164,7 @@ def compare(paper, points, base, width_of):
     return out
 
 
-def cross_check(points, base, seed):
+def cross_check(base, seed):
     """The base run's first seed through both front ends: images on its rendered frames."""
     images = load(os.path.join("results", "images_base.json"))
     dumps = load(os.path.join("results", f"{base}_seed{seed}.json"))
@@ -273,8 +273,8 @@ def main(argv):
               "verdict_rule": "agrees within errors when |fingering - paper| <= 2 sqrt(se_f^2 + "
                               "se_p^2) (se_f: the ensemble s.e. over seeds, or one replicate's "
                               "fit s.e.); Fig. 12: Y at onset >= Y_c within 2 sigma",
-              "figures": compare(paper, points, a.base, width_of),
-              "cross_check": cross_check(points, a.base, a.seeds[0])}
+              "figures": compare(paper, points, width_of),
+              "cross_check": cross_check(a.base, a.seeds[0])}
     write_atomic(a.out, json.dumps(result, indent=1, sort_keys=False, allow_nan=False) + "\n")
     write_atomic(a.html, page(result, os.path.dirname(os.path.abspath(a.html))))
     return 0
