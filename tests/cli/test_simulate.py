@@ -254,6 +254,19 @@ class Simulate(unittest.TestCase):
             self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
             self.assertIn("the poured bed of", p.stderr)
             self.assertFalse(os.path.exists(out))
+        # A count of steps derived from a ratio of times must fit (issue 23 #2): llround of
+        # 1e305 wrapped to 0 steps (exit 0) or to a snapshot every step. Refused up front, in one
+        # line naming the key, before the folder exists.
+        for key, value in (("duration_s", "1e300"), ("dt_s", "1e-300"),
+                           ("snapshot_interval_s", "1e300"), ("checkpoint_interval_s", "1e300"),
+                           ("log_interval_s", "1e300"), ("insertion.settle_time_s", "1e300")):
+            out = os.path.join(self.tmp, "overflow")
+            p = run("simulate", "--config", self.cfg, "--set", f"{key}={value}", "--force",
+                    "--out", out, check=False)
+            self.assertEqual(p.returncode, 2, (key, p.stderr))
+            self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+            self.assertIn("at most 2^53", p.stderr)
+            self.assertFalse(os.path.exists(out), key)
         # A corrupt checkpoint, and a resume with another config.
         bad = os.path.join(self.tmp, "corrupt")
         shutil.copytree(self.full, bad)

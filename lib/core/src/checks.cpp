@@ -197,4 +197,14 @@ void check_distinct_outputs(const std::vector<OutputPath>& outputs,
   }
 }
 
+std::int64_t step_count(double seconds, double dt, const std::string& name) {
+  constexpr double kMaxSteps = 9007199254740992.0;  // 2^53
+  const double steps = seconds / dt;
+  if (!std::isfinite(steps) || steps < 0 || std::round(steps) > kMaxSteps) {
+    throw InputError(name + " = " + number(seconds) + " s is " + number(steps) + " steps of dt = " +
+                     number(dt) + " s: expected a finite count of at most 2^53 = 9.0e15 steps");
+  }
+  return std::llround(steps);
+}
+
 }  // namespace fingering

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "fingering/core/error.hpp"
 #include "fingering/core/stderr_capture.hpp"
@@ -70,6 +71,26 @@ TEST(RequireCountInRange, Integers) {
   EXPECT_EQ(require_count_in_range(5, 1, 10, "--frames", ""), 5);
   EXPECT_EQ(error_of([] { require_count_in_range(0, 1, 1000000, "--frames", "frames of a run"); }),
             "--frames 0: expected an integer in [1, 1000000] (frames of a run)");
+}
+
+TEST(StepCount, RoundsAndRefusesWhatDoesNotFit) {
+  EXPECT_EQ(step_count(3.0, 2e-5, "duration_s"), 150000);
+  EXPECT_EQ(step_count(0.0, 1e-5, "duration_s"), 0);
+  EXPECT_EQ(step_count(1e-5 * 2.5000001, 1e-5, "x"), 3);
+  // llround of these is undefined or wraps: 1e300 s would have been 0 steps (or negative).
+  for (const auto& [seconds, dt] : {std::pair{1e300, 1e-5},
+                                    std::pair{1.0, 1e-300},
+                                    std::pair{std::nan(""), 1e-5},
+                                    std::pair{1.0, 0.0},
+                                    std::pair{-1.0, 1e-5}}) {
+    try {
+      step_count(seconds, dt, "duration_s");
+      ADD_FAILURE() << seconds << " / " << dt << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("duration_s = ", 0), 0u) << e.what();
+      EXPECT_NE(std::string(e.what()).find("at most 2^53"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(MemoryBudget, DefaultLimitIsHalfThePhysicalMemoryAtMost8GiB) {

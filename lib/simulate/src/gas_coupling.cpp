@@ -5,6 +5,7 @@
 #include <numbers>
 #include <span>
 
+#include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
 #include "fingering/gas/grid.hpp"
 #include "fingering/simulate/setup.hpp"
@@ -54,7 +55,8 @@ GasCoupling::GasCoupling(const Config& c, double dt)
       geometry_(container_geometry(c, true)),
       gravity_(c.gravity_m_per_s2),
       dt_(dt),
-      every_(std::max<std::int64_t>(1, std::llround(c.gas_coupling_interval_s / dt))),
+      every_(std::max<std::int64_t>(
+          1, step_count(c.gas_coupling_interval_s, dt, "gas.coupling_interval_s"))),
       grid_(gas::make_grid(extent(c), c.gas_cell_size_m, c.container_periodic_x)),
       coupler_(grid_, coupler_options(c)) {
   solver_options_.density_kg_per_m3 = c.gas_density_kg_per_m3;

@@ -10,6 +10,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
 #include "fingering/core/progress.hpp"
 #include "fingering/dem/insertion.hpp"
@@ -76,8 +77,8 @@ Engine pour_and_settle(const Config& c,
                        std::unique_ptr<Engine> e,
                        const SettleCheckpoint& save) {
   const dem::EngineParams still = settling_params(c, dt);
-  const std::int64_t settle = std::llround(c.insertion_settle_time_s / dt);
-  const std::int64_t ckpt_every = steps_per(c.checkpoint_interval_s, dt);
+  const std::int64_t settle = step_count(c.insertion_settle_time_s, dt, "insertion.settle_time_s");
+  const std::int64_t ckpt_every = steps_per(c.checkpoint_interval_s, dt, "checkpoint_interval_s");
   const SpeciesConfig* layers[2] = {&c.light, &c.heavy};
   for (std::uint8_t sp = first; sp < 2; ++sp) {
     const SpeciesConfig& cfg = *layers[sp];

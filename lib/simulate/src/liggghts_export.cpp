@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "fingering/core/atomic_file.hpp"
+#include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
 #include "fingering/dem/insertion.hpp"
 #include "fingering/simulate/initial.hpp"
@@ -215,7 +216,8 @@ void export_liggghts(Config c,
      << "compute         rke all erotate/sphere\nthermo_style    custom step atoms ke c_rke "
         "cpu\nthermo          1000\n"
      << "thermo_modify   lost ignore norm no\n\n";
-  const auto settle = static_cast<long long>(std::llround(c.insertion_settle_time_s / dt));
+  const auto settle =
+      static_cast<long long>(step_count(c.insertion_settle_time_s, dt, "insertion.settle_time_s"));
   if (!parts) {
     const SpeciesConfig* layers[2] = {&c.light, &c.heavy};
     double zstart = z0;
@@ -259,8 +261,9 @@ void export_liggghts(Config c,
     }
   }
   const double period = c.vibration_frequency_hz > 0 ? 1.0 / c.vibration_frequency_hz : 1.0;
-  const auto every = std::max<long long>(1, std::llround(c.snapshot_interval_s / dt));
-  const auto steps = static_cast<long long>(std::llround(c.duration_s / dt));
+  const auto every =
+      std::max<long long>(1, step_count(c.snapshot_interval_s, dt, "snapshot_interval_s"));
+  const auto steps = static_cast<long long>(step_count(c.duration_s, dt, "duration_s"));
   in << "# Vibration z(t) = A sin(2 pi f t) of every wall, and the dumps `fingering dumps` "
         "reads.\n";
   if (A > 0 && c.vibration_frequency_hz > 0)

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "fingering/core/atomic_file.hpp"
+#include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
 #include "fingering/core/progress.hpp"
 #include "fingering/simulate/checkpoint.hpp"
@@ -76,7 +77,7 @@ RunSummary drive(Engine& e,
                  bool fresh,
                  GasCoupling* gas) {
   const double dt = info.dt;
-  const std::int64_t total = std::llround(c.duration_s / dt);
+  const std::int64_t total = step_count(c.duration_s, dt, "duration_s");
   particles::Hdf5WriteOptions wopt;
   wopt.compression_level = static_cast<int>(c.output_compression_level);
   wopt.creator = "fingering simulate";
@@ -86,18 +87,23 @@ RunSummary drive(Engine& e,
 
   Driver driver;
   if (gas) driver.add(*gas);
-  LogHook log(info, steps_per(c.log_interval_s, dt), total, e);
+  LogHook log(info, steps_per(c.log_interval_s, dt, "log_interval_s"), total, e);
   driver.add(log);
   SnapshotHook snapshots(
       info,
       sink,
-      steps_per(c.snapshot_interval_s, dt),
+      steps_per(c.snapshot_interval_s, dt, "snapshot_interval_s"),
       total,
       gas ? SnapshotHook::GasFieldsOf([gas](const Engine& en) { return gas->fields(en); })
           : SnapshotHook::GasFieldsOf());
   driver.add(snapshots);
-  CheckpointHook checkpoints(
-      info, sink, log, gas, dir, steps_per(c.checkpoint_interval_s, dt), total);
+  CheckpointHook checkpoints(info,
+                             sink,
+                             log,
+                             gas,
+                             dir,
+                             steps_per(c.checkpoint_interval_s, dt, "checkpoint_interval_s"),
+                             total);
   driver.add(checkpoints);
   if (fresh) driver.start(e);
   Progress progress("simulate steps",
@@ -175,6 +181,7 @@ RunSummary run_fresh(Config c, const RunOptions& opt) {
   const ParticleState* particles = initial ? &*initial : nullptr;
   const double dt = choose_dt(c, particles, opt.force, opt.names.force);
   if (c.gas_enabled) validate_gas(c, dt, largest_diameter(c, particles));
+  check_step_counts(c, dt);
   prepare_dir(opt.out_dir, opt.force, opt.names);
   const std::string cfg_text = to_toml(c);
   write_text_atomically(opt.out_dir / "config.toml", cfg_text);

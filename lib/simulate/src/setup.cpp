@@ -62,8 +62,17 @@ dem::EngineParams settling_params(const Config& c, double dt) {
   return still;
 }
 
-std::int64_t steps_per(double interval_s, double dt) {
-  return std::max<std::int64_t>(1, std::llround(interval_s / dt));
+std::int64_t steps_per(double interval_s, double dt, const std::string& name) {
+  return std::max<std::int64_t>(1, step_count(interval_s, dt, name));
+}
+
+void check_step_counts(const Config& c, double dt) {
+  step_count(c.duration_s, dt, "duration_s");
+  step_count(c.insertion_settle_time_s, dt, "insertion.settle_time_s");
+  steps_per(c.log_interval_s, dt, "log_interval_s");
+  steps_per(c.snapshot_interval_s, dt, "snapshot_interval_s");
+  steps_per(c.checkpoint_interval_s, dt, "checkpoint_interval_s");
+  if (c.gas_enabled) steps_per(c.gas_coupling_interval_s, dt, "gas.coupling_interval_s");
 }
 
 namespace {

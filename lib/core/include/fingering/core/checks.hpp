@@ -24,6 +24,11 @@
 
 namespace fingering {
 
+/// round(seconds / dt): a number of time steps, for the setting `name` (a config key). An
+/// InputError when the ratio is not finite, is negative, or exceeds 2^53 (the counts a run steps
+/// through exactly): `duration_s = 1e300` must not wrap to 0 steps (or below) in std::llround.
+std::int64_t step_count(double seconds, double dt, const std::string& name);
+
 /// An interval of accepted values; each end is closed (inclusive) or open.
 struct Range {
   double lo;

@@ -24,7 +24,12 @@ dem::EngineParams engine_params(const Config& c, double dt);
 dem::EngineParams settling_params(const Config& c, double dt);
 
 /// Steps per interval (at least 1).
-std::int64_t steps_per(double interval_s, double dt);
+std::int64_t steps_per(double interval_s, double dt, const std::string& name);
+
+/// Every step count the run derives from a ratio of times (duration, settling, the log,
+/// snapshot, checkpoint and coupling intervals), computed once so that one that does not fit is
+/// refused before the run folder is made.
+void check_step_counts(const Config& c, double dt);
 
 /// Largest stable time step the engine accepts without forcing: 0.3 x the Rayleigh time of the
 /// smallest particle (LIGGGHTS' check/timestep/gran rule of thumb).
