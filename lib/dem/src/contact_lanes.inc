@@ -34,6 +34,8 @@
   const V wrz = ci * S::gather(a.wz, I) + cj * S::gather(a.wz, J);
   const V reff = ri * rj / radsum;
   const V meff = mi * mj / (mi + mj);
+  // One normal-force floor for every pair (EngineParams::limit_force): no gather needed.
+  const V fn_floor = S::set1(a.pair_table[0].fn_floor);
   V knf, ktf, gnf, gtf, fric;
   if (a.uniform_pairs) {
     const PairConstants& pc = a.pair_table[0];
@@ -59,7 +61,8 @@
   const V gamman = gnf * sqrt_sm;
   const V gammat = gtf * sqrt_sm;
   const V vn = vrx * nx + vry * ny + vrz * nz;
-  const V fn = kn * delta - gamman * vn;
+  V fn = kn * delta - gamman * vn;
+  fn = fn < fn_floor ? fn_floor : fn;
   const V vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
   const V vtrx = vtx - (nz * wry - ny * wrz);
   const V vtry = vty - (nx * wrz - nz * wrx);

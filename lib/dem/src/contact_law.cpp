@@ -5,8 +5,12 @@
 
 namespace fingering::dem {
 
-PairConstants make_pair_constants(
-    const Material& a, const Material& b, double restitution, double friction, double rolling) {
+PairConstants make_pair_constants(const Material& a,
+                                  const Material& b,
+                                  double restitution,
+                                  double friction,
+                                  double rolling,
+                                  bool limit_force) {
   PairConstants pc;
   const double ea = a.youngs_modulus_pa, eb = b.youngs_modulus_pa;
   const double na = a.poisson_ratio, nb = b.poisson_ratio;
@@ -17,6 +21,7 @@ PairConstants make_pair_constants(
   pc.damp = -2.0 * beta;
   pc.friction = friction;
   pc.rolling = rolling;
+  if (limit_force) pc.fn_floor = 0.0;
   const double sqrt_five_sixths = std::sqrt(5.0 / 6.0);
   pc.kn_factor = 4.0 / 3.0 * pc.e_star;
   pc.kt_factor = 8.0 * pc.g_star;

@@ -27,13 +27,15 @@ Engine::Engine(EngineParams params, ParticleState state)
                                                     params_.species[b].material,
                                                     params_.restitution,
                                                     params_.friction,
-                                                    params_.rolling_friction);
+                                                    params_.rolling_friction,
+                                                    params_.limit_force);
     }
     wall_table_[a] = make_pair_constants(params_.species[a].material,
                                          params_.wall_material,
                                          params_.wall_restitution,
                                          params_.wall_friction,
-                                         params_.wall_rolling_friction);
+                                         params_.wall_rolling_friction,
+                                         params_.limit_force);
   }
   threads_ = std::max(1, params_.threads);
   buf_.resize(static_cast<std::size_t>(threads_));

@@ -186,7 +186,10 @@ TEST(DemContactIsa, BuildsAgreeAsDocumented) {
 
 // A binary bed (two materials, so the vector loops gather per-pair constants) in a container
 // periodic in x (wrapped pairs) on 2 threads, poured and stepped with record steps.
-Engine binary_periodic_bed(ContactIsa isa, double rolling, std::vector<particles::Contacts>* rec) {
+Engine binary_periodic_bed(ContactIsa isa,
+                           double rolling,
+                           std::vector<particles::Contacts>* rec,
+                           bool limit_force = false) {
   EngineParams p = testing::free_space_params(0.3, 0.3, 1e-5);
   p.species = {SpeciesInfo{1, 2500.0, Material{5e6, 0.2}},
                SpeciesInfo{2, 6000.0, Material{2e7, 0.3}}};
@@ -197,6 +200,7 @@ Engine binary_periodic_bed(ContactIsa isa, double rolling, std::vector<particles
   p.container.periodic_x = true;
   p.gravity = 9.81;
   p.rolling_friction = rolling;
+  p.limit_force = limit_force;
   p.threads = 2;
   p.min_parallel_particles = 0;
   p.contact_isa = isa;
@@ -240,6 +244,14 @@ TEST(DemContactIsa, VectorLoopsGiveThePortableResultsBitForBit) {
     }
     EXPECT_EQ(v.diagnostics().max_overlap, p.diagnostics().max_overlap);
     EXPECT_EQ(v.diagnostics().wall_force, p.diagnostics().wall_force);
+  }
+  // limitForce clips the normal force in the vector lanes exactly as in the scalar law.
+  const Engine pl = binary_periodic_bed(ContactIsa::kPortable, 0.0, nullptr, true);
+  EXPECT_FALSE(same_state(pl.state(), p.state()));  // the clipping acted
+  for (ContactIsa isa : {ContactIsa::kAvx2x4, ContactIsa::kAvx512x8}) {
+    if (resolve_contact_isa(isa) != isa) continue;
+    const Engine vl = binary_periodic_bed(isa, 0.0, nullptr, true);
+    EXPECT_TRUE(same_state(pl.state(), vl.state())) << contact_isa_name(isa) << " limit_force";
   }
   // Rolling friction is not vectorised: the engine runs the scalar AVX2 loop instead, with the
   // same results.

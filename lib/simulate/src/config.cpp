@@ -101,6 +101,12 @@ void for_each_field(Config& c, F&& f) {
               0,
               kInf},
     Ref{&c.contact_rolling_friction});
+  f(
+      FieldInfo{
+          "contact.limit_force",
+          "bool",
+          "clip the normal force at 0, particles and walls (LIGGGHTS limitForce; off as there)"},
+      Ref{&c.contact_limit_force});
   f(FieldInfo{"wall.youngs_modulus_pa", "Pa", "Young's modulus of the walls", 0, kInf, true},
     Ref{&c.wall_youngs_modulus_pa});
   f(FieldInfo{"wall.poisson_ratio", "1", "Poisson ratio of the walls", -1, 0.5, true},

@@ -146,6 +146,9 @@ void export_liggghts(Config c,
   const bool rolling = c.contact_rolling_friction > 0 || c.wall_rolling_friction > 0;
   const std::string model =
       std::string("model hertz tangential history") + (rolling ? " rolling_friction cdt" : "");
+  // A model keyword follows every model_type/model_name pair (gran_model_hertz); in the wall fix
+  // after its mesh list (LIGGGHTS 3.8 refuses it before `mesh`).
+  const std::string limit = c.contact_limit_force ? " limitForce on" : "";
   std::ostringstream in;
   in << "# LIGGGHTS-PUBLIC 3.8 deck exported by `fingering simulate --export-liggghts` (preset "
      << c.preset << ")\n"
@@ -199,8 +202,8 @@ void export_liggghts(Config c,
   if (rolling)
     in << "fix             m5 all property/global coefficientRollingFriction peratomtypepair "
        << matrix3(c.contact_rolling_friction, c.wall_rolling_friction) << "\n";
-  in << "\npair_style      gran " << model << "\npair_coeff      * *\ntimestep        " << num(dt)
-     << "\n\n";
+  in << "\npair_style      gran " << model << limit << "\npair_coeff      * *\ntimestep        "
+     << num(dt) << "\n\n";
   std::string names;
   for (const Quad& q : walls) {
     in << "fix             " << q.name << " all mesh/surface/planar file " << q.name
@@ -208,7 +211,7 @@ void export_liggghts(Config c,
     names += " " + q.name;
   }
   in << "fix             walls all wall/gran " << model << " mesh n_meshes " << walls.size()
-     << " meshes" << names << "\n"
+     << " meshes" << names << limit << "\n"
      << "fix             integr all nve/sphere\n"
      << "fix             grav all gravity " << num(c.gravity_m_per_s2) << " vector 0.0 0.0 -1.0\n\n"
      << "compute         cpp all pair/gran/local pos id force\ncompute         cwd all "

@@ -49,6 +49,7 @@ dem::EngineParams engine_params(const Config& c, double dt) {
   p.wall_restitution = c.wall_restitution;
   p.wall_friction = c.wall_friction;
   p.wall_rolling_friction = c.wall_rolling_friction;
+  p.limit_force = c.contact_limit_force;
   p.gravity = c.gravity_m_per_s2;
   p.dt = dt;
   p.skin = c.skin_m;

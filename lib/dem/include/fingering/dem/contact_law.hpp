@@ -7,6 +7,7 @@
 // src/rolling_model_cdt.h, src/global_properties.cpp); docs/generator.md lists them with sources.
 // Walls are particles of infinite radius: R* = R_i, m* = m_i, contact radius of j = 0.
 #include <cmath>
+#include <limits>
 
 namespace fingering::dem {
 
@@ -20,9 +21,14 @@ struct Material {
 struct PairConstants {
   double e_star = 0.0;    ///< E* = 1 / [(1-nu_i^2)/E_i + (1-nu_j^2)/E_j]
   double g_star = 0.0;    ///< G* = 1 / [2(2-nu_i)(1+nu_i)/E_i + 2(2-nu_j)(1+nu_j)/E_j]
-  double damp = 0.0;      ///< -2 sqrt(5/6) beta, beta = ln e / sqrt(ln^2 e + pi^2) (>= 0)
+  double damp = 0.0;      ///< -2 beta, beta = ln e / sqrt(ln^2 e + pi^2) (>= 0); gamma = damp
+                          ///< sqrt(5/6) sqrt(S m*) (the sqrt(5/6) is in gn/gt_factor)
   double friction = 0.0;  ///< Coulomb coefficient mu
   double rolling = 0.0;   ///< rolling friction coefficient (cdt), 0: off
+  /// Least normal force: 0 with LIGGGHTS' `limitForce on` (a damped contact that separates fast
+  /// pulls back at its end: clipped, and the Coulomb limit mu |F_n| of that step is 0), -inf
+  /// with its default `limitForce off` (no clipping; F_n < -inf is never true).
+  double fn_floor = -std::numeric_limits<double>::infinity();
   // Factors of the hot loop, so that a contact needs two square roots for its stiffness and
   // damping instead of three (k_n, k_t scale with sqrt(R* delta); gamma_n, gamma_t with
   // sqrt(sqrt(R* delta) m*)).
@@ -32,8 +38,12 @@ struct PairConstants {
   double gt_factor = 0.0;  ///< damp sqrt(5/6) sqrt(8 G*)
 };
 
-PairConstants make_pair_constants(
-    const Material& a, const Material& b, double restitution, double friction, double rolling);
+PairConstants make_pair_constants(const Material& a,
+                                  const Material& b,
+                                  double restitution,
+                                  double friction,
+                                  double rolling,
+                                  bool limit_force = false);
 
 /// Result of one contact evaluation: force on i (normal + tangential), the vector
 /// tor = n x F_t (torque on i is -c_i tor, on j -c_j tor) and the normal force magnitude.
@@ -73,9 +83,10 @@ struct ContactForce {
   const double kt = pc.kt_factor * sqrtval;
   const double gamman = pc.gn_factor * sqrt_sm;
   const double gammat = pc.gt_factor * sqrt_sm;
-  // Normal: Hertz spring + dashpot (no clipping, as LIGGGHTS' default limitForce off).
+  // Normal: Hertz spring + dashpot, clipped at fn_floor (LIGGGHTS' limitForce; off: -inf).
   const double vn = vrx * nx + vry * ny + vrz * nz;
-  const double fn = kn * delta - gamman * vn;
+  double fn = kn * delta - gamman * vn;
+  if (fn < pc.fn_floor) fn = pc.fn_floor;
   // Relative tangential velocity at the contact point.
   const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
   const double vtrx = vtx - (nz * wry - ny * wrz);

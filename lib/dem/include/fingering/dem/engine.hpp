@@ -58,6 +58,9 @@ struct EngineParams {
   Material wall_material;
   double restitution = 0.3, friction = 0.3, rolling_friction = 0.0;
   double wall_restitution = 0.3, wall_friction = 0.3, wall_rolling_friction = 0.0;
+  /// LIGGGHTS' limitForce for particle and wall contacts alike: the normal force is clipped at 0
+  /// (contact_law.hpp, PairConstants::fn_floor). Off by default, as in LIGGGHTS.
+  bool limit_force = false;
   double gravity = 9.81;  ///< magnitude, along -z
   double dt = 1e-5;
   double skin = 2e-4;
