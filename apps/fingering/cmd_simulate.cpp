@@ -42,6 +42,7 @@ struct SimulateFlags {
   std::string sweep;
   bool print_config = false;
   bool force = false;
+  bool unstable_dt = false;
   bool quiet = false;
 };
 
@@ -96,8 +97,10 @@ int run_simulate(const SimulateFlags& f) {
     throw InputError("--initial-snapshot: needs --initial FILE");
   simulate::RunOptions opt;
   opt.force = f.force;
+  opt.unstable_dt = f.unstable_dt;
   opt.quiet = f.quiet;
-  opt.names = {.out = "--out", .resume = "--resume", .force = "--force"};
+  opt.names = {
+      .out = "--out", .resume = "--resume", .force = "--force", .unstable_dt = "--unstable-dt"};
   if (!f.sweep.empty()) return run_sweep(f, opt);
   if (!f.resume.empty()) {
     if (!f.out.empty() || !f.initial.empty() || !f.export_dir.empty() || f.print_config)
@@ -205,8 +208,10 @@ void register_simulate(CLI::App& app, Runner& run) {
   sub->add_flag("--print-config",
                 flags->print_config,
                 "print every key as TOML (value, unit, meaning), loadable with --config");
-  sub->add_flag(
-      "--force", flags->force, "overwrite an existing folder; accept dt above the stability limit");
+  sub->add_flag("--force", flags->force, "overwrite an existing run (or sweep) folder");
+  sub->add_flag("--unstable-dt",
+                flags->unstable_dt,
+                "accept dt_s above the stability limit (0.3 Rayleigh times of the smallest grain)");
   sub->add_flag("--quiet", flags->quiet, "no progress line");
   // Runs after a subcommand's callback (simulate fluidisation), which has then set `run`.
   sub->callback([flags, &run, sub] {

@@ -117,6 +117,13 @@ class SimulateSweep(unittest.TestCase):
         self.assert_refused(["--sweep", "contact.friction"], "key=v1,v2")
         self.assert_refused(["--sweep", "contact.friction=0,,1"], "empty")
         self.assert_refused(["--sweep", "contact.friction =0,1"], "not a config key")
+        # Every value is checked as its run would check it, before anything is written (issue 23
+        # #4): the second dt is far above the stability limit, and --force (overwrite) does not
+        # waive that; a duration whose step count overflows; a bed too large for memory.
+        self.assert_refused(["--sweep", "dt_s=1e-5,5e-4"], "dt_s = 0.0005", "--unstable-dt")
+        self.assert_refused(["--sweep", "dt_s=1e-5,5e-4", "--force"], "stability limit")
+        self.assert_refused(["--sweep", "duration_s=0.001,1e300"], "duration_s", "2^53")
+        self.assert_refused(["--sweep", "container.width_m=0.01,1e4"], "the poured bed of")
 
     def test_existing_folder_needs_force(self):
         p = run("simulate", "--config", self.cfg, "--sweep", "contact.friction=0,0.3",

@@ -179,7 +179,7 @@ RunSummary run_fresh(Config c, const RunOptions& opt) {
     require_bed_fits(c);
   }
   const ParticleState* particles = initial ? &*initial : nullptr;
-  const double dt = choose_dt(c, particles, opt.force, opt.names.force);
+  const double dt = choose_dt(c, particles, opt.unstable_dt, opt.names.unstable_dt);
   if (c.gas_enabled) validate_gas(c, dt, largest_diameter(c, particles));
   check_step_counts(c, dt);
   prepare_dir(opt.out_dir, opt.force, opt.names);

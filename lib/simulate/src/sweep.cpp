@@ -7,6 +7,8 @@
 
 #include "fingering/core/atomic_file.hpp"
 #include "fingering/core/error.hpp"
+#include "fingering/simulate/initial.hpp"
+#include "fingering/simulate/setup.hpp"
 
 namespace fingering::simulate {
 
@@ -40,7 +42,10 @@ void prepare_sweep(const Config& base,
   for (const auto& v : sw.values) {
     Config c = base;
     apply_set(c, sw.key + "=" + v, what);
-    validate(c);
+    // Everything the run will check before its folder is made, for every value now: a bad
+    // value must not leave a half-made sweep (issue 23 #4).
+    const double dt = checked_poured_dt(c, options.unstable_dt, options.names.unstable_dt);
+    check_step_counts(c, dt);
     configs.push_back(to_toml(c));
   }
   if (std::filesystem::exists(dir) && !options.force)
@@ -93,7 +98,9 @@ SweepSummary run_sweep(const std::filesystem::path& dir, RunOptions opt, const s
       Config c = preset_config("small");
       load_toml_file(c, opt.out_dir / "config.toml");
       RunOptions fresh = opt;
-      fresh.force = true;  // our own folder, started but killed before its first checkpoint
+      // Our own folder, started but killed before its first checkpoint: overwrite it (and
+      // only that: the dt check stays as the sweep was made).
+      fresh.force = true;
       run_fresh(c, fresh);
     }
   }

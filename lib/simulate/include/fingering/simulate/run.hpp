@@ -25,13 +25,14 @@ struct RunOptions {
   std::filesystem::path out_dir;
   std::optional<std::filesystem::path> initial;
   std::int64_t initial_snapshot = 0;  ///< which snapshot of `initial`: 0 first, -1 last
-  bool force = false;  ///< overwrite an existing run folder; accept dt above the limit
+  bool force = false;                 ///< overwrite an existing run folder (nothing else)
+  bool unstable_dt = false;           ///< accept dt_s above the stability limit (choose_dt)
   bool quiet = false;
   /// Stop (as if killed) after this many steps of the vibrated run; 0: never (tests).
   std::int64_t stop_after_steps = 0;
   /// How messages name the settings (the command passes its flags, e.g. "--out").
   struct Names {
-    std::string out = "out_dir", resume = "resume", force = "force";
+    std::string out = "out_dir", resume = "resume", force = "force", unstable_dt = "unstable_dt";
   } names{};
 };
 
