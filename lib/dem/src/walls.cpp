@@ -1,5 +1,6 @@
 #include "fingering/dem/walls.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -26,12 +27,19 @@ Container::Container(const ContainerGeometry& g) : g_(g) {
 
 double Container::offset(double t) const {
   if (g_.amplitude == 0.0 || g_.frequency == 0.0) return 0.0;
-  return g_.amplitude * std::sin(2.0 * std::numbers::pi * g_.frequency * t);
+  const double s = std::sin(2.0 * std::numbers::pi * g_.frequency * t);
+  if (g_.ramp > 0.0 && t < g_.ramp) return g_.amplitude * (std::max(t, 0.0) / g_.ramp) * s;
+  return g_.amplitude * s;
 }
 
 double Container::velocity(double t) const {
   if (g_.amplitude == 0.0 || g_.frequency == 0.0) return 0.0;
   const double w = 2.0 * std::numbers::pi * g_.frequency;
+  if (g_.ramp > 0.0 && t < g_.ramp) {
+    // d/dt [A (t / T) sin(w t)] = A / T sin(w t) + A (t / T) w cos(w t).
+    const double u = std::max(t, 0.0) / g_.ramp;
+    return g_.amplitude * (std::sin(w * t) / g_.ramp + u * w * std::cos(w * t));
+  }
   return g_.amplitude * w * std::cos(w * t);
 }
 

@@ -85,6 +85,12 @@ void for_each_field(Config& c, F&& f) {
     Ref{&c.vibration_amplitude_m});
   f(FieldInfo{"vibration.frequency_hz", "Hz", "vibration frequency f", 0, kInf},
     Ref{&c.vibration_frequency_hz});
+  f(FieldInfo{"vibration.ramp_s",
+              "s",
+              "amplitude grows linearly from 0 over this time (0: full amplitude at t = 0)",
+              0,
+              kInf},
+    Ref{&c.vibration_ramp_s});
   f(FieldInfo{"contact.youngs_modulus_pa", "Pa", "Young's modulus of the particles", 0, kInf, true},
     Ref{&c.contact_youngs_modulus_pa});
   f(FieldInfo{"contact.poisson_ratio", "1", "Poisson ratio of the particles", -1, 0.5, true},

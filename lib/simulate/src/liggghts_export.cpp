@@ -11,6 +11,7 @@
 #include "fingering/core/atomic_file.hpp"
 #include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
+#include "fingering/core/parse.hpp"
 #include "fingering/dem/insertion.hpp"
 #include "fingering/simulate/initial.hpp"
 #include "fingering/simulate/setup.hpp"
@@ -84,6 +85,10 @@ void export_liggghts(Config c,
   validate(c);
   if (!((c.light.type == 1 && c.heavy.type == 2) || (c.light.type == 2 && c.heavy.type == 1)))
     throw InputError(what + ": light.type and heavy.type must be 1 and 2 (the walls are type 3)");
+  if (c.vibration_ramp_s > 0)
+    throw InputError(what + ": vibration.ramp_s = " + number_text(c.vibration_ramp_s) +
+                     " has no LIGGGHTS equivalent (move/mesh wiggle starts at full amplitude); "
+                     "export with vibration.ramp_s = 0");
   std::optional<ParticleState> parts;
   if (initial) {
     InitialState read = read_initial(*initial, c, initial_snapshot);

@@ -24,6 +24,7 @@ dem::ContainerGeometry container_geometry(const Config& c, bool vibrating) {
   g.lid = c.container_lid;
   g.amplitude = vibrating ? c.vibration_amplitude_m : 0.0;
   g.frequency = vibrating ? c.vibration_frequency_hz : 0.0;
+  g.ramp = vibrating ? c.vibration_ramp_s : 0.0;
   return g;
 }
 

@@ -22,6 +22,11 @@ struct ContainerGeometry {
   bool lid = false;
   double amplitude = 0.0;  ///< m
   double frequency = 0.0;  ///< Hz
+  /// The amplitude grows linearly from 0 to `amplitude` over the first `ramp` seconds (0: the
+  /// full amplitude at once, when the container starts at A 2 pi f). The position is continuous;
+  /// the velocity jumps by A / ramp sin(2 pi f ramp) at t = ramp (0 for a whole number of
+  /// half periods).
+  double ramp = 0.0;  ///< s
 };
 
 struct Plane {

@@ -44,7 +44,9 @@ struct Config {
   // particle-particle contact
   double contact_youngs_modulus_pa = 5e6, contact_poisson_ratio = 0.2;
   double contact_restitution = 0.3, contact_friction = 0.3, contact_rolling_friction = 0.0;
-  bool contact_limit_force = false;  ///< LIGGGHTS' limitForce, for particle and wall contacts
+  bool contact_limit_force = false;
+  double vibration_ramp_s = 0.0;  ///< amplitude ramp at the start of the vibrated run  ///<
+                                  ///< LIGGGHTS' limitForce, for particle and wall contacts
   // particle-wall contact
   double wall_youngs_modulus_pa = 5e6, wall_poisson_ratio = 0.2;
   double wall_restitution = 0.3, wall_friction = 0.3, wall_rolling_friction = 0.0;
