@@ -294,6 +294,20 @@ class Simulate(unittest.TestCase):
                      "gas.outlet_pressure_pa = 120000.0  # [Pa]",
                      "gas.coupling_interval_s = 5e-04  # [s]"]:
             self.assertIn(line, p.stdout)
+        # Issue 20: the paper's window (fit 3-6 s, Fig. 2 at 6.4 s) is covered, and the gas domain
+        # (the container) leaves room above the settled bed: a 20 mm copy of it settles to a top
+        # at 208.8 mm and stays below 210.0 mm (docs/paper-reproduction.md), so the top cell
+        # must start above that.
+        vals = {}
+        for line in p.stdout.splitlines():
+            if "=" in line and not line.startswith("#"):
+                k, v = line.split("#")[0].split("=", 1)
+                vals[k.strip()] = v.strip()
+        self.assertGreaterEqual(float(vals["duration_s"]), 7.0)
+        top_cell = float(vals["container.height_m"]) - float(vals["gas.cell_size_m"])
+        self.assertGreater(top_cell, 0.2100 + 0.02)
+        self.assertEqual(float(vals["light.layer_height_m"]), 0.1)
+        self.assertEqual(float(vals["heavy.layer_height_m"]), 0.1)
         # The small preset (the default) is coupled too: it grows fingers (docs/generator.md).
         self.assertIn("gas.enabled = true", run("simulate", "--print-config").stdout)
 

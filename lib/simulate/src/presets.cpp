@@ -16,11 +16,12 @@ Config preset_config(const std::string& name, const std::string& what) {
     // preset"): 100 mm wide, so the wall modes k = m / (2 L) put the paper's lambda_c = 66.7 mm
     // at m = 3 and resolve m = 1..8 above the particle scale; one 5 mm gas cell deep (the paper
     // has two); layers of 15 mm (K h = 1.4 at lambda_c: the instability is not cut off by the
-    // layer depth); 7184 particles, 20 x 1 x 10 cells. U = 1.45 m/s sits where the paper's
-    // 1.13 m/s sits relative to this coupled model's U_mf (light fluidised, heavy not:
-    // docs/gas.md). dt = 2e-5 s is 0.19 Rayleigh times of the smallest heavy particle and t_c / 18
-    // of a heavy pair at 0.1 m/s: half the cost of the paper's 1e-5 s. The struct defaults stay the
-    // DEM-only 40 x 6 x 60 mm bed that unit tests build on.
+    // layer depth); 7184 particles, 20 x 1 x 10 cells. U = 1.45 m/s: at 1.13 m/s this bed stays
+    // rigid, because the DEM packing is looser than the paper's (eps 0.42-0.43, not 0.40) and U_mf
+    // at its own eps is higher (docs/generator.md, "What was tried"). dt = 2e-5 s is 0.21 Rayleigh
+    // times of the smallest heavy particle and t_c / 18 of a heavy pair at 0.1 m/s: half the cost
+    // of the paper's 1e-5 s. The struct defaults stay the DEM-only 40 x 6 x 60 mm bed that unit
+    // tests build on.
     c.preset = "small";
     c.duration_s = 3.0;
     c.dt_s = 2e-5;
@@ -37,19 +38,26 @@ Config preset_config(const std::string& name, const std::string& what) {
     return c;
   }
   if (name == "paper") {
-    // Section 2B of the paper: 200 x 10 x 200 mm, two 100 mm layers, A = 1 mm, f = 10 Hz.
+    // Section 2B of the paper: 200 x 10 mm, two 100 mm layers, A = 1 mm, f = 10 Hz, U = 1.13
+    // m/s (the struct's gas default). The container (= the gas domain) is 250 mm tall: a 20 mm
+    // wide copy of this bed settles to a top at 208.8 mm and stays at 206.3-210.0 mm over 1.7 s
+    // of the coupled, vibrated run (docs/paper-reproduction.md, "Headroom"), so the 200 mm of
+    // the paper's filling height put particles above the outlet; at 250 mm the top gas cell
+    // (245-250 mm) is 35 mm above every particle. 7 s covers the paper's fit window (3-6 s) and
+    // its Fig. 2 (6.4 s). Snapshots every 0.05 s (141; ~7 GB at full scale, against ~18 GB at
+    // 0.02 s): 60 samples in the fit window.
     c.preset = "paper";
-    c.duration_s = 5.0;
-    c.snapshot_interval_s = 0.02;
+    c.duration_s = 7.0;
+    c.snapshot_interval_s = 0.05;
     c.checkpoint_interval_s = 0.1;
     c.log_interval_s = 0.01;
     c.container_width_m = 0.2;
     c.container_depth_m = 0.01;
-    c.container_height_m = 0.2;
+    c.container_height_m = 0.25;
     c.light.layer_height_m = 0.1;
     c.heavy.layer_height_m = 0.1;
     c.insertion_settle_time_s = 0.4;
-    c.gas_enabled = true;  // the paper's bed is fluidised at U = 1.13 m/s
+    c.gas_enabled = true;
     return c;
   }
   throw InputError(what + ": unknown preset '" + name + "' (expected small or paper)");

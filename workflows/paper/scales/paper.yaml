@@ -1,4 +1,4 @@
-# Scale `paper`: the paper's sizes (Section 2B: 200 x 10 x 200 mm, 100 + 100 mm layers; the
+# Scale `paper`: the paper's sizes (Section 2B: 200 x 10 mm, 100 + 100 mm layers, in a 250 mm gas domain; the
 # sweeps at l_x = 400 mm), 3 seeds per point: ~20 runs of 0.2-0.4 M particles, for a cluster.
 scale: paper
 about: "the paper preset at l_x = 200 and 400 mm, 3 seeds per point (a cluster: hours per run)"
