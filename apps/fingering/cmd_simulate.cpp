@@ -112,7 +112,18 @@ int run_simulate(const SimulateFlags& f) {
       return finish_sweep(f.resume, opt);
     }
     std::optional<simulate::Config> check;
-    if (!f.preset.empty() || !f.config.empty() || !f.sets.empty()) check = build_config(f);
+    if (f.preset.empty() && f.config.empty() && !f.sets.empty() &&
+        std::filesystem::exists(f.resume / "config.toml")) {
+      // --set alone states values of the run's own config (issue 23 #13: built on the small
+      // preset, `--set seed=<its seed>` was refused for its duration_s).
+      simulate::Config c;
+      simulate::load_toml_file(c, f.resume / "config.toml");
+      for (const std::string& s : f.sets) simulate::apply_set(c, s, "--set");
+      simulate::validate(c);
+      check = c;
+    } else if (!f.preset.empty() || !f.config.empty() || !f.sets.empty()) {
+      check = build_config(f);
+    }
     note_interrupt(f.resume, false);
     const simulate::RunSummary s = simulate::run_resume(f.resume, check, opt);
     if (!f.quiet)

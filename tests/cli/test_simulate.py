@@ -282,6 +282,16 @@ class Simulate(unittest.TestCase):
         p = run("simulate", "--resume", bad, "--config", self.cfg, "--set", "contact.friction=0.1", check=False)
         self.assertEqual(p.returncode, 2)
         self.assertIn("differs", p.stderr)
+        # --set alone is checked against the run's own config (issue 23 #13): its own seed is
+        # not a difference (the corrupt checkpoint is what stops it), another seed is, by name.
+        p = run("simulate", "--resume", bad, "--set", "seed=4", check=False)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("corrupt", p.stderr)
+        self.assertNotIn("duration_s", p.stderr)
+        p = run("simulate", "--resume", bad, "--set", "seed=5", check=False)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("differs", p.stderr)
+        self.assertIn("seed = 5", p.stderr)
 
     def test_print_config(self):
         p = run("simulate", "--print-config", "--preset", "paper")
