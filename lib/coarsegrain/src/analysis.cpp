@@ -124,7 +124,9 @@ BulkSolidFraction solid_fraction_bulk(const Fields& fields, const BulkOptions& o
   if (count == 0)
     throw InputError("bulk solid fraction: no grid point is left between z = " + mm(out.z_lo_m) +
                      " and " + mm(out.z_hi_m) + " (free surface at " + mm(out.free_surface_m) +
-                     ") after the wall and surface margins; use smaller margins or a finer grid");
+                     ") after the margins of " + mm(options.wall_margin_m[2]) +
+                     " above the floor and " + mm(options.surface_margin_m) +
+                     " below the free surface: the bed is too shallow for a bulk value");
   out.points = count;
   out.mean = sum / static_cast<double>(count);
   out.stddev = std::sqrt(std::max(0.0, sum2 / static_cast<double>(count) - out.mean * out.mean));

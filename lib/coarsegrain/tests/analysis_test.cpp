@@ -48,7 +48,8 @@ TEST(Analysis, BulkSolidFractionOfAPartlyFilledBox) {
   EXPECT_INPUT_ERROR(
       solid_fraction_bulk(f, b),
       "bulk solid fraction: no grid point is left between z = 5 mm and -10.0001 mm (free surface "
-      "at 29.9999 mm) after the wall and surface margins; use smaller margins or a finer grid");
+      "at 29.9999 mm) after the margins of 5 mm above the floor and 40 mm below the free surface: "
+      "the bed is too shallow for a bulk value");
 }
 
 TEST(Analysis, ProfilesNeedAZAxis) {
