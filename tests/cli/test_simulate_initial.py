@@ -120,6 +120,20 @@ class InitialSnapshot(unittest.TestCase):
             self.assertIn("snapshot", p.stderr)
             self.assertFalse(os.path.exists(out))
 
+    def test_empty_snapshot(self):
+        # A dump with no atoms is named as such (issue 23 #13: it said "no type column").
+        empty = os.path.join(self.tmp, "empty.dump")
+        with open(empty, "w") as f:
+            f.write("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n0\nITEM: BOX BOUNDS ff ff ff\n"
+                    "0 0.01\n0 0.004\n0 0.04\nITEM: ATOMS id type x y z radius mass\n")
+        out = os.path.join(self.tmp, "empty_run")
+        p = run("simulate", "--config", self.cfg, "--initial", empty, "--out", out, "--quiet",
+                check=False)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+        self.assertIn("no particles", p.stderr)
+        self.assertFalse(os.path.exists(out))
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -202,6 +202,7 @@ void InitialBox::apply(Config& c) const {
 InitialState read_initial(const fs::path& path, const Config& config, std::int64_t index) {
   const particles::Snapshot snap = pick_snapshot(path, index);
   const std::string w = snap.source.empty() ? path.string() : snap.source;
+  if (snap.size() == 0) throw InputError(w + ": the snapshot has no particles");
   if (!snap.has_type()) throw InputError(w + ": the particles have no type column");
   if (!snap.has_radius()) throw InputError(w + ": the particles have no radius or diameter column");
   if (!snap.has_mass() && !snap.has_density())
