@@ -267,6 +267,14 @@ class Simulate(unittest.TestCase):
             self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
             self.assertIn("at most 2^53", p.stderr)
             self.assertFalse(os.path.exists(out), key)
+        # A layer that holds no particle is refused, not run with 0 particles (issue 23 #12).
+        out = os.path.join(self.tmp, "empty_bed")
+        p = run("simulate", "--config", self.cfg, "--set", "insertion.packing_fraction=1e-300",
+                "--out", out, check=False)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+        self.assertIn("light.layer_height_m", p.stderr)
+        self.assertFalse(os.path.exists(out))
         # A corrupt checkpoint, and a resume with another config.
         bad = os.path.join(self.tmp, "corrupt")
         shutil.copytree(self.full, bad)

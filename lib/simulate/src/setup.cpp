@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <tuple>
 
 #include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
@@ -141,8 +142,20 @@ double choose_dt(const Config& c,
 // 1 KiB per particle covers the engine's state, lists and buffers (measured: ~650 B).
 void require_bed_fits(const Config& c) {
   const dem::ContainerGeometry g = container_geometry(c, false);
-  const double n = dem::layer_count_estimate(layer_spec(c, c.light, 0), g) +
-                   dem::layer_count_estimate(layer_spec(c, c.heavy, 1), g);
+  const double n_light = dem::layer_count_estimate(layer_spec(c, c.light, 0), g);
+  const double n_heavy = dem::layer_count_estimate(layer_spec(c, c.heavy, 1), g);
+  // A layer asked for (height > 0) must hold a particle: insertion.packing_fraction = 1e-300
+  // made a run of 0 particles with exit 0 (issue 23 #12).
+  for (const auto& [name, layer, count] :
+       {std::tuple{"light", &c.light, n_light}, std::tuple{"heavy", &c.heavy, n_heavy}}) {
+    if (layer->layer_height_m > 0 && !(count >= 1.0))
+      throw InputError(std::string(name) +
+                       ".layer_height_m = " + number_text(layer->layer_height_m) + " m holds " +
+                       number_text(count) + " particles at insertion.packing_fraction = " +
+                       number_text(c.insertion_packing_fraction) +
+                       ": expected at least one (or a height of 0 for no layer)");
+  }
+  const double n = n_light + n_heavy;
   require_memory_budget(1024.0 * n,
                         default_memory_limit_bytes(),
                         "the poured bed of " + number_text(n) + " particles",
