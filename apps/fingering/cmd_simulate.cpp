@@ -147,9 +147,15 @@ int run_simulate(const SimulateFlags& f) {
                               f.force,
                               f.initial_snapshot,
                               "--export-liggghts",
-                              "--force");
+                              "--force",
+                              f.unstable_dt,
+                              "--unstable-dt");
     if (!f.quiet)
       std::fprintf(stderr, "simulate: LIGGGHTS deck written to %s\n", f.export_dir.c_str());
+    if (c.gas_enabled)  // said even with --quiet: the deck is not the run the config describes
+      std::fprintf(stderr,
+                   "simulate: note: the gas (gas.enabled = true) is not in the deck: LIGGGHTS "
+                   "alone runs the DEM only\n");
     if (f.out.empty()) return 0;
   }
   if (f.out.empty())

@@ -301,6 +301,45 @@ class Simulate(unittest.TestCase):
         self.assertIn("differs", p.stderr)
         self.assertIn("seed = 5", p.stderr)
 
+    def test_export_matches_the_run_and_says_what_it_leaves_out(self):
+        # Issue 23 #10. dt_s = 0: the deck's step is the one the run takes (it was 1e-5).
+        deck = os.path.join(self.tmp, "deck_auto")
+        run("simulate", "--config", self.cfg, "--set", "dt_s=0", "--export-liggghts", deck, "--quiet")
+        with open(os.path.join(deck, "in.fingering")) as f:
+            text = f.read()
+        step = float(text.split("timestep", 1)[1].split()[0])
+        out = os.path.join(self.tmp, "auto_run")
+        p = run("simulate", "--config", self.cfg, "--set", "dt_s=0", "--set", "duration_s=1e-4",
+                "--out", out)
+        ran = float(p.stderr.split(" steps of ", 1)[1].split()[0])
+        self.assertAlmostEqual(step / ran, 1.0, places=2)
+        self.assertNotIn("hard_particles", text)
+        # A Young's modulus above LIGGGHTS' 1e9 Pa guard needs `hard_particles yes`.
+        deck = os.path.join(self.tmp, "deck_hard")
+        run("simulate", "--config", self.cfg, "--set", "contact.youngs_modulus_pa=2e9",
+            "--set", "dt_s=0", "--export-liggghts", deck, "--quiet")
+        with open(os.path.join(deck, "in.fingering")) as f:
+            self.assertIn("hard_particles  yes", f.read())
+        # A dt above the stability limit is refused as for the run (and accepted when asked);
+        # an existing deck is untouched by the refused export.
+        p = run("simulate", "--config", self.cfg, "--set", "dt_s=5e-4", "--export-liggghts", deck,
+                "--force", check=False)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+        self.assertIn("--unstable-dt", p.stderr)
+        with open(os.path.join(deck, "in.fingering")) as f:
+            self.assertIn("hard_particles  yes", f.read())
+        self.assertEqual([n for n in os.listdir(self.tmp) if ".tmp-" in n], [])
+        run("simulate", "--config", self.cfg, "--set", "dt_s=5e-4", "--unstable-dt",
+            "--export-liggghts", os.path.join(self.tmp, "deck_unstable"), "--quiet")
+        # A config with the gas: the deck and stderr say the gas is not in it.
+        deck = os.path.join(self.tmp, "deck_gas")
+        p = run("simulate", "--preset", "small", "--export-liggghts", deck, "--quiet")
+        self.assertIn("gas", p.stderr)
+        self.assertIn("DEM only", p.stderr)
+        with open(os.path.join(deck, "in.fingering")) as f:
+            self.assertIn("is NOT exported", f.read())
+
     def test_print_config(self):
         p = run("simulate", "--print-config", "--preset", "paper")
         self.assertIn('preset = "paper"\n', p.stdout)

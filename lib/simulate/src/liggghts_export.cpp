@@ -81,7 +81,9 @@ void export_liggghts(Config c,
                      bool force,
                      std::int64_t initial_snapshot,
                      const std::string& what,
-                     const std::string& force_name) {
+                     const std::string& force_name,
+                     bool unstable_dt,
+                     const std::string& unstable_dt_name) {
   validate(c);
   if (!((c.light.type == 1 && c.heavy.type == 2) || (c.light.type == 2 && c.heavy.type == 1)))
     throw InputError(what + ": light.type and heavy.type must be 1 and 2 (the walls are type 3)");
@@ -97,17 +99,27 @@ void export_liggghts(Config c,
   }
   if (fs::exists(dir) && !force)
     throw InputError(what + " " + dir.string() + ": exists (pass " + force_name + " to overwrite)");
+  if (fs::exists(dir) && !fs::is_directory(dir))
+    throw InputError(what + " " + dir.string() + ": exists and is not a folder");
+  // The step the run would take (dt_s = 0 was exported as 1e-5 where simulate takes the
+  // automatic step; a dt above the limit went out unchecked).
+  const double dt = choose_dt(c, parts ? &*parts : nullptr, unstable_dt, unstable_dt_name);
   std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw InputError(what + " " + dir.string() + ": cannot create the folder");
+  if (dir.has_parent_path()) fs::create_directories(dir.parent_path(), ec);
+  TempFolder stage(dir);
+  const fs::path& out = stage.path();
 
-  const double dt = c.dt_s > 0 ? c.dt_s : 1e-5;
   const double x0 = c.container_x0_m, y0 = c.container_y0_m, z0 = c.container_z0_m;
   const double W = c.container_width_m, D = c.container_depth_m, H = c.container_height_m;
   const double A = c.vibration_amplitude_m;
   const double pour_top = z0 + 1.1 * (c.light.layer_height_m + c.heavy.layer_height_m) +
                           insertion_height(c, c.heavy) + insertion_height(c, c.light);
-  const double ztop = std::max(z0 + H, parts ? z0 + H : pour_top) + A + 0.002;
+  // The box must hold every given particle too: one above a lidless container would be lost.
+  double parts_top = z0 + H;
+  if (parts)
+    for (std::size_t i = 0; i < parts->size(); ++i)
+      parts_top = std::max(parts_top, parts->z[i] + parts->radius[i]);
+  const double ztop = std::max(z0 + H, parts ? parts_top : pour_top) + A + 0.002;
   const double m = 1e-3;  // box margin around the walls
   // Walls (mesh planes), slightly larger than the container so corners stay closed.
   std::vector<Quad> walls;
@@ -146,7 +158,7 @@ void export_liggghts(Config c,
                     {x0 + W + m, y0 + D, zh},
                     {x0 - m, y0 + D, zh}},
                    {0, -1, 0}});
-  for (const Quad& q : walls) write_text_atomically(dir / (q.name + ".stl"), stl(q));
+  for (const Quad& q : walls) write_text_atomically(out / (q.name + ".stl"), stl(q));
 
   const bool rolling = c.contact_rolling_friction > 0 || c.wall_rolling_friction > 0;
   const std::string model =
@@ -161,7 +173,14 @@ void export_liggghts(Config c,
         "in.fingering ...)\n"
      << "# Same contact model, walls, vibration and time step as the toolkit's engine "
         "(docs/generator.md).\n\n"
+     << (c.gas_enabled
+             ? "# The gas (gas.enabled = true in the config) is NOT exported: LIGGGHTS alone "
+               "has no gas phase (CFDEM couples one); this deck is the DEM only.\n\n"
+             : "")
      << "atom_style      granular\natom_modify     map array\n"
+     << (std::max(c.contact_youngs_modulus_pa, c.wall_youngs_modulus_pa) > 1e9
+             ? "hard_particles  yes  # a Young's modulus above LIGGGHTS' 1e9 Pa guard\n"
+             : "")
      << "boundary        " << (c.container_periodic_x ? "p" : "f") << " f f\n"
      << "newton          off\ncommunicate     single vel yes\nunits           si\n\n";
   const double bx0 = c.container_periodic_x ? x0 : x0 - m,
@@ -185,7 +204,7 @@ void export_liggghts(Config c,
       data << parts->id[i] << " " << num(parts->vx[i]) << " " << num(parts->vy[i]) << " "
            << num(parts->vz[i]) << " " << num(parts->wx[i]) << " " << num(parts->wy[i]) << " "
            << num(parts->wz[i]) << "\n";
-    write_text_atomically(dir / "data.particles", data.str());
+    write_text_atomically(out / "data.particles", data.str());
     in << "read_data       data.particles\n";
   } else {
     in << "region          domain block " << num(bx0) << " " << num(bx1) << " " << num(y0 - m)
@@ -285,7 +304,14 @@ void export_liggghts(Config c,
   in << "\ndump            dwall all local " << every << " wall.*.local";
   for (int k = 1; k <= 25; ++k) in << " c_cwd[" << k << "]";
   in << "\nrun             " << steps << "\n";
-  write_text_atomically(dir / "in.fingering", in.str());
+  write_text_atomically(out / "in.fingering", in.str());
+  // Into place: an earlier deck (force) goes only now that the new one is complete.
+  if (fs::exists(dir)) fs::remove_all(dir, ec);
+  fs::rename(out, dir, ec);
+  if (ec)
+    throw InputError(what + " " + dir.string() + ": cannot move the deck into place (" +
+                     ec.message() + ")");
+  stage.release();
 }
 
 }  // namespace fingering::simulate

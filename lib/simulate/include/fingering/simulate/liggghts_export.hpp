@@ -11,6 +11,11 @@
 // (compute pair/gran/local pos id force) and wall.<step>.local (wall/gran/local, default).
 // Poured layers use fix insert/pack with three discrete radii per species (-spread, 0,
 // +spread; number fractions 1/4, 1/2, 1/4) since particletemplate/sphere takes one radius.
+// The time step is the run's (choose_dt: dt_s, or with dt_s = 0 the same automatic step), refused
+// above the stability limit unless `unstable_dt`; `hard_particles yes` when a Young's modulus
+// exceeds LIGGGHTS' 1e9 Pa guard; the gas is not exported (the deck says so; the caller tells the
+// user). The files are staged in a hidden folder beside DIR and moved into place at the end, so
+// a failed write leaves no partial deck.
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -26,6 +31,8 @@ void export_liggghts(Config c,
                      bool force,
                      std::int64_t initial_snapshot = 0,
                      const std::string& what = "export_dir",
-                     const std::string& force_name = "force");
+                     const std::string& force_name = "force",
+                     bool unstable_dt = false,
+                     const std::string& unstable_dt_name = "unstable_dt");
 
 }  // namespace fingering::simulate
