@@ -267,6 +267,15 @@ class Simulate(unittest.TestCase):
             self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
             self.assertIn("at most 2^53", p.stderr)
             self.assertFalse(os.path.exists(out), key)
+        # The container's motion must be resolved by dt, not only the contacts (issue 23 #12).
+        for value, needle in (("1e9", "steps of dt"), ("2000", "per step")):
+            out = os.path.join(self.tmp, "shaken")
+            p = run("simulate", "--config", self.cfg, "--set", f"vibration.frequency_hz={value}",
+                    "--out", out, check=False)
+            self.assertEqual(p.returncode, 2, p.stderr)
+            self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+            self.assertIn(needle, p.stderr)
+            self.assertFalse(os.path.exists(out))
         # A layer that holds no particle is refused, not run with 0 particles (issue 23 #12).
         out = os.path.join(self.tmp, "empty_bed")
         p = run("simulate", "--config", self.cfg, "--set", "insertion.packing_fraction=1e-300",

@@ -117,12 +117,59 @@ double largest_diameter(const Config& c, const dem::ParticleState* s) {
   return d;
 }
 
+// The Rayleigh time bounds dt for contacts at rest; the container's own motion must be resolved
+// too: vibration.frequency_hz = 1e9 passed the dt check and moved the walls metres per step
+// (issue 23 #12). At least 20 steps per period, and a wall step of at most 1 % of the smallest
+// radius (the paper's bed: 10^4 steps per period and 0.12 %).
+void check_wall_motion(const Config& c,
+                       const dem::ParticleState* s,
+                       double dt,
+                       bool force,
+                       const std::string& force_name) {
+  const double a = c.vibration_amplitude_m, f = c.vibration_frequency_hz;
+  if (force || a == 0.0 || f == 0.0) return;
+  double r_min = std::numeric_limits<double>::infinity();
+  if (s != nullptr && s->size() > 0) {
+    for (double r : s->radius) r_min = std::min(r_min, r);
+  } else {
+    for (const SpeciesConfig* sp : {&c.light, &c.heavy})
+      if (sp->layer_height_m > 0)
+        r_min = std::min(r_min, 0.5 * sp->diameter_m * (1 - sp->size_spread));
+  }
+  const double per_step = a * 2.0 * std::numbers::pi * f * dt;
+  char buf[320];
+  if (f * dt > 0.05) {
+    std::snprintf(buf,
+                  sizeof buf,
+                  "vibration.frequency_hz = %g Hz leaves %.3g steps of dt = %g s per period: "
+                  "expected at least 20 (a lower frequency or dt_s; %s to run anyway)",
+                  f,
+                  1.0 / (f * dt),
+                  dt,
+                  force_name.c_str());
+    throw InputError(buf);
+  }
+  if (per_step > 0.01 * r_min) {
+    std::snprintf(buf,
+                  sizeof buf,
+                  "vibration.amplitude_m = %g m at %g Hz moves the walls up to %.3g m per step of "
+                  "%g s: expected at most 1 %% of the smallest radius, %.3g m (%s to run anyway)",
+                  a,
+                  f,
+                  per_step,
+                  dt,
+                  0.01 * r_min,
+                  force_name.c_str());
+    throw InputError(buf);
+  }
+}
+
 double choose_dt(const Config& c,
                  const dem::ParticleState* s,
                  bool force,
                  const std::string& force_name) {
   const double tr = rayleigh_min(c, s);
-  if (c.dt_s == 0.0) return c.dt_safety * tr;
+  const double dt = c.dt_s == 0.0 ? c.dt_safety * tr : c.dt_s;
   if (c.dt_s > 0.3 * tr && !force) {
     char buf[256];
     std::snprintf(buf,
@@ -134,7 +181,8 @@ double choose_dt(const Config& c,
                   force_name.c_str());
     throw InputError(buf);
   }
-  return c.dt_s;
+  check_wall_motion(c, s, dt, force, force_name);
+  return dt;
 }
 
 // The bed to pour must fit in memory: estimated in double from the layers (a container of
