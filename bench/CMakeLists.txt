@@ -31,5 +31,5 @@ fingering_set_warnings(fingering_bench_gas_exchange)
 
 # The DEM stepping loop alone (bench/dem/step_bench.cpp; profiles under callgrind).
 add_executable(fingering_dem_step_bench dem/step_bench.cpp)
-target_link_libraries(fingering_dem_step_bench PRIVATE fingering::simulate)
+target_link_libraries(fingering_dem_step_bench PRIVATE fingering::dem)
 fingering_set_warnings(fingering_dem_step_bench)

@@ -9,7 +9,10 @@ add_library(fingering_dem
   src/neighbor.cpp
   src/insertion.cpp
   src/engine.cpp
+  src/engine_forces.cpp
+  src/engine_output.cpp
   src/engine_save.cpp
+  src/settings.cpp
   src/contact_simd.cpp)
 add_library(fingering::dem ALIAS fingering_dem)
 target_include_directories(fingering_dem PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
@@ -27,7 +30,8 @@ fingering_module_tests(dem OpenMP::OpenMP_CXX)
 # (docs/performance.md).
 # Clang (the fuzz build, with sanitizers) may leave an `omp simd` loop scalar and says so with
 # -Wpass-failed, an error under -Werror: the loops are still correct, only slower there.
-set_source_files_properties(src/engine.cpp PROPERTIES COMPILE_OPTIONS
+set_source_files_properties(src/engine.cpp src/engine_forces.cpp src/engine_output.cpp
+  PROPERTIES COMPILE_OPTIONS
   "-fno-math-errno;$<$<CXX_COMPILER_ID:Clang>:-Wno-pass-failed>")
 # The vector contact loops must round as the portable scalar loop does: no a*b+c contracted into
 # a fused multiply-add (AVX-512F has them), so that their results are bit for bit the same.

@@ -55,15 +55,6 @@ CheckpointInfo read_header(dem::ByteReader& r) {
 
 }  // namespace
 
-std::uint64_t fnv1a64(const void* data, std::size_t size, std::uint64_t h) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < size; ++i) {
-    h ^= p[i];
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
 void save_checkpoint(const std::filesystem::path& path,
                      const dem::Engine& engine,
                      const CheckpointInfo& info,

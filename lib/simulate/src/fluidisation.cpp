@@ -64,8 +64,8 @@ class HoldSampler : public Hook {
     if (k == from_) momentum_start = bed_momentum(e.state());
     sample_ = gas_.exchanged_now(e) && k >= from_;
     if (sample_) {
-      pressure_drop_pa += inlet_pressure(gas_) - c_.gas_outlet_pressure_pa -
-                          c_.gas_density_kg_per_m3 * c_.gravity_m_per_s2 * c_.container_height_m;
+      pressure_drop_pa += inlet_pressure(gas_) - c_.gas.outlet_pressure_pa -
+                          c_.gas.density_kg_per_m3 * c_.engine.gravity_m_per_s2 * c_.container.height;
       ++samples;
     }
   }
@@ -96,17 +96,17 @@ class HoldSampler : public Hook {
 Config fluidisation_column() {
   Config c;
   c.preset = "custom";
-  c.container_width_m = 0.015;
-  c.container_depth_m = 0.01;
-  c.container_height_m = 0.08;
-  c.container_periodic_x = true;
-  c.vibration_amplitude_m = 0.0;
-  c.wall_friction = 0.0;
+  c.container.width = 0.015;
+  c.container.depth = 0.01;
+  c.container.height = 0.08;
+  c.container.periodic_x = true;
+  c.container.amplitude = 0.0;
+  c.wall.friction = 0.0;
   c.light.layer_height_m = 0.01;
   c.heavy.layer_height_m = 0.0;
-  c.insertion_settle_time_s = 0.08;
-  c.gas_enabled = true;
-  c.gas_cell_size_m = 2.5e-3;
+  c.insertion.settle_time_s = 0.08;
+  c.gas.enabled = true;
+  c.gas.cell_size_m = 2.5e-3;
   return c;
 }
 
@@ -123,7 +123,7 @@ Config single_species(Config c, Species s) {
 }
 
 FluidisationCurve fluidisation_curve(const Config& c, const FluidisationOptions& o, bool quiet) {
-  if (!c.gas_enabled) throw InputError("gas.enabled: a fluidisation curve needs the gas on");
+  if (!c.gas.enabled) throw InputError("gas.enabled: a fluidisation curve needs the gas on");
   if (c.heavy.layer_height_m != 0.0)
     throw InputError("heavy.layer_height_m: a fluidisation curve is of one species (set it to 0)");
   if (!(c.light.layer_height_m > 0.0))
@@ -142,7 +142,7 @@ FluidisationCurve fluidisation_curve(const Config& c, const FluidisationOptions&
   const double dt = checked_poured_dt(c, false);
   Engine e = prepare_poured(c, dt, quiet);
   const ParticleState& s = e.state();
-  const double area = c.container_width_m * c.container_depth_m;
+  const double area = c.container.width * c.container.depth;
   FluidisationCurve r;
   r.particles = s.size();
   r.diameter_m = c.light.diameter_m;
@@ -151,7 +151,7 @@ FluidisationCurve fluidisation_curve(const Config& c, const FluidisationOptions&
   for (std::size_t i = 0; i < s.size(); ++i) {
     const double v = 4.0 / 3.0 * std::numbers::pi * std::pow(s.radius[i], 3);
     solid_volume += v;
-    buoyant_weight += (s.mass[i] - c.gas_density_kg_per_m3 * v) * c.gravity_m_per_s2;
+    buoyant_weight += (s.mass[i] - c.gas.density_kg_per_m3 * v) * c.engine.gravity_m_per_s2;
     top = std::max(top, s.z[i] + s.radius[i]);
   }
   r.weight_per_area_pa = buoyant_weight / area;
@@ -160,16 +160,16 @@ FluidisationCurve fluidisation_curve(const Config& c, const FluidisationOptions&
     return coupling::minimum_fluidisation_velocity(r.diameter_m,
                                                    r.density_kg_per_m3,
                                                    eps,
-                                                   c.gas_density_kg_per_m3,
-                                                   c.gas_viscosity_pa_s,
-                                                   c.gravity_m_per_s2);
+                                                   c.gas.density_kg_per_m3,
+                                                   c.gas.viscosity_pa_s,
+                                                   c.engine.gravity_m_per_s2);
   };
   r.u_mf_koch_hill_04_m_per_s = u_mf(0.4);
   r.u_mf_wen_yu_m_per_s = coupling::wen_yu_minimum_fluidisation_velocity(r.diameter_m,
                                                                          r.density_kg_per_m3,
-                                                                         c.gas_density_kg_per_m3,
-                                                                         c.gas_viscosity_pa_s,
-                                                                         c.gravity_m_per_s2);
+                                                                         c.gas.density_kg_per_m3,
+                                                                         c.gas.viscosity_pa_s,
+                                                                         c.engine.gravity_m_per_s2);
 
   GasCoupling gas(c, dt);
   // A fluidised bed bubbles, so its pressure drop swings by tens of percent; the mean over a

@@ -22,46 +22,32 @@ double seconds_since(Clock::time_point t0) {
 }
 
 Eigen::Vector3d extent(const Config& c) {
-  return {c.container_width_m, c.container_depth_m, c.container_height_m};
+  return {c.container.width, c.container.depth, c.container.height};
 }
 
-coupling::CouplerOptions coupler_options(const Config& c) {
+coupling::CouplerOptions coupler_options(const gas::GasOptions& g) {
   coupling::CouplerOptions o;
-  o.fluid_density_kg_per_m3 = c.gas_density_kg_per_m3;
-  o.fluid_viscosity_pa_s = c.gas_viscosity_pa_s;
+  o.fluid_density_kg_per_m3 = g.density_kg_per_m3;
+  o.fluid_viscosity_pa_s = g.viscosity_pa_s;
   return o;
 }
 
 }  // namespace
 
-gas::GasOptions gas_options(const Config& c) {
-  gas::GasOptions o;
-  o.enabled = c.gas_enabled;
-  o.inlet_velocity_m_per_s = c.gas_inlet_velocity_m_per_s;
-  o.cell_size_m = c.gas_cell_size_m;
-  o.density_kg_per_m3 = c.gas_density_kg_per_m3;
-  o.viscosity_pa_s = c.gas_viscosity_pa_s;
-  o.outlet_pressure_pa = c.gas_outlet_pressure_pa;
-  o.coupling_interval_s = c.gas_coupling_interval_s;
-  return o;
-}
-
 void validate_gas(const Config& c, double dt, double largest_particle_diameter_m) {
-  gas::validate(gas_options(c), extent(c), largest_particle_diameter_m, dt);
+  gas::validate(c.gas, extent(c), largest_particle_diameter_m, dt);
 }
 
 GasCoupling::GasCoupling(const Config& c, double dt)
-    : options_(gas_options(c)),
-      geometry_(container_geometry(c, true)),
-      gravity_(c.gravity_m_per_s2),
+    : options_(c.gas),
+      solver_options_(gas::solver_options(c.gas)),
+      geometry_(c.container),
+      gravity_(c.engine.gravity_m_per_s2),
       dt_(dt),
       every_(std::max<std::int64_t>(
-          1, step_count(c.gas_coupling_interval_s, dt, "gas.coupling_interval_s"))),
-      grid_(gas::make_grid(extent(c), c.gas_cell_size_m, c.container_periodic_x)),
-      coupler_(grid_, coupler_options(c)) {
-  solver_options_.density_kg_per_m3 = c.gas_density_kg_per_m3;
-  solver_options_.viscosity_pa_s = c.gas_viscosity_pa_s;
-  solver_options_.outlet_pressure_pa = c.gas_outlet_pressure_pa;
+          1, step_count(c.gas.coupling_interval_s, dt, "gas.coupling_interval_s"))),
+      grid_(gas::make_grid(extent(c), c.gas.cell_size_m, c.container.periodic_x)),
+      coupler_(grid_, coupler_options(c.gas)) {
   const auto N = Eigen::Index(grid_.cells());
   drag_coefficient_ = gas::CellField::Zero(N);
   explicit_force_ = gas::CellVectorField::Zero(N, 3);

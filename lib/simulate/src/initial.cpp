@@ -77,8 +77,8 @@ Engine pour_and_settle(const Config& c,
                        std::unique_ptr<Engine> e,
                        const SettleCheckpoint& save) {
   const dem::EngineParams still = settling_params(c, dt);
-  const std::int64_t settle = step_count(c.insertion_settle_time_s, dt, "insertion.settle_time_s");
-  const std::int64_t ckpt_every = steps_per(c.checkpoint_interval_s, dt, "checkpoint_interval_s");
+  const std::int64_t settle = step_count(c.insertion.settle_time_s, dt, "insertion.settle_time_s");
+  const std::int64_t ckpt_every = steps_per(c.run.checkpoint_interval_s, dt, "checkpoint_interval_s");
   const SpeciesConfig* layers[2] = {&c.light, &c.heavy};
   for (std::uint8_t sp = first; sp < 2; ++sp) {
     const SpeciesConfig& cfg = *layers[sp];
@@ -86,7 +86,7 @@ Engine pour_and_settle(const Config& c,
     const RunPhase phase = sp == 0 ? RunPhase::kSettlingLight : RunPhase::kSettlingHeavy;
     if (sp != first || !e) {  // pour this layer on what has settled so far
       const dem::LayerSpec spec = layer_spec(c, cfg, sp);
-      double z_start = c.container_z0_m;
+      double z_start = c.container.z0;
       ParticleState s;
       if (e) {
         s = e->state();
@@ -112,7 +112,7 @@ Engine pour_and_settle(const Config& c,
   }
   if (!e)
     throw InputError("light.layer_height_m, heavy.layer_height_m: both are 0, nothing to simulate");
-  e->set_container(container_geometry(c, true));
+  e->set_container(c.container);
   e->set_step(0);
   e->prime();
   return std::move(*e);
@@ -128,7 +128,7 @@ SettleCheckpoint settling_checkpoints(const fs::path& path, const CheckpointInfo
 }
 
 Engine prepare_poured(const Config& c, double dt, bool quiet) {
-  std::mt19937_64 rng(static_cast<std::uint64_t>(c.seed));
+  std::mt19937_64 rng(static_cast<std::uint64_t>(c.run.seed));
   return pour_and_settle(c, dt, quiet, rng, 0, nullptr, nullptr);
 }
 
@@ -136,7 +136,7 @@ double checked_poured_dt(const Config& c, bool force, const std::string& force_n
   validate(c);
   require_bed_fits(c);
   const double dt = choose_dt(c, nullptr, force, force_name);
-  if (c.gas_enabled) validate_gas(c, dt, largest_diameter(c, nullptr));
+  if (c.gas.enabled) validate_gas(c, dt, largest_diameter(c, nullptr));
   return dt;
 }
 
@@ -174,13 +174,13 @@ InitialBox box_of(const particles::Snapshot& snap, const Config& c, const std::s
   auto pick = [&](const char* key, double config_value, double file_value) {
     return c.explicitly_set.count(key) ? config_value : file_value;
   };
-  b.x0_m = pick("container.x0_m", c.container_x0_m, snap.box.lo.x());
-  b.y0_m = pick("container.y0_m", c.container_y0_m, snap.box.lo.y());
-  b.z0_m = pick("container.z0_m", c.container_z0_m, snap.box.lo.z());
-  b.width_m = pick("container.width_m", c.container_width_m, snap.box.hi.x() - snap.box.lo.x());
-  b.depth_m = pick("container.depth_m", c.container_depth_m, snap.box.hi.y() - snap.box.lo.y());
-  b.height_m = pick("container.height_m", c.container_height_m, snap.box.hi.z() - snap.box.lo.z());
-  b.periodic_x = c.explicitly_set.count("container.periodic_x") ? c.container_periodic_x
+  b.x0_m = pick("container.x0_m", c.container.x0, snap.box.lo.x());
+  b.y0_m = pick("container.y0_m", c.container.y0, snap.box.lo.y());
+  b.z0_m = pick("container.z0_m", c.container.z0, snap.box.lo.z());
+  b.width_m = pick("container.width_m", c.container.width, snap.box.hi.x() - snap.box.lo.x());
+  b.depth_m = pick("container.depth_m", c.container.depth, snap.box.hi.y() - snap.box.lo.y());
+  b.height_m = pick("container.height_m", c.container.height, snap.box.hi.z() - snap.box.lo.z());
+  b.periodic_x = c.explicitly_set.count("container.periodic_x") ? c.container.periodic_x
                                                                 : snap.box.periodic[0];
   if (!(b.width_m > 0) || !(b.depth_m > 0) || !(b.height_m > 0))
     throw InputError(w + ": the box is empty; set container.width_m, depth_m and height_m");
@@ -190,13 +190,13 @@ InitialBox box_of(const particles::Snapshot& snap, const Config& c, const std::s
 }  // namespace
 
 void InitialBox::apply(Config& c) const {
-  c.container_x0_m = x0_m;
-  c.container_y0_m = y0_m;
-  c.container_z0_m = z0_m;
-  c.container_width_m = width_m;
-  c.container_depth_m = depth_m;
-  c.container_height_m = height_m;
-  c.container_periodic_x = periodic_x;
+  c.container.x0 = x0_m;
+  c.container.y0 = y0_m;
+  c.container.z0 = z0_m;
+  c.container.width = width_m;
+  c.container.depth = depth_m;
+  c.container.height = height_m;
+  c.container.periodic_x = periodic_x;
 }
 
 InitialState read_initial(const fs::path& path, const Config& config, std::int64_t index) {
@@ -228,11 +228,11 @@ InitialState read_initial(const fs::path& path, const Config& config, std::int64
                          : snap.density_kg_per_m3[i] * 4.0 / 3.0 * std::numbers::pi * r * r * r;
     const Eigen::Vector3d& p = snap.position_m[i];
     const bool inside =
-        p.x() >= c.container_x0_m - (c.container_periodic_x ? 1e300 : 0.0) &&
-        p.x() <= c.container_x0_m + c.container_width_m + (c.container_periodic_x ? 1e300 : 0.0) &&
-        p.y() >= c.container_y0_m && p.y() <= c.container_y0_m + c.container_depth_m &&
-        p.z() >= c.container_z0_m &&
-        (!c.container_lid || p.z() <= c.container_z0_m + c.container_height_m);
+        p.x() >= c.container.x0 - (c.container.periodic_x ? 1e300 : 0.0) &&
+        p.x() <= c.container.x0 + c.container.width + (c.container.periodic_x ? 1e300 : 0.0) &&
+        p.y() >= c.container.y0 && p.y() <= c.container.y0 + c.container.depth &&
+        p.z() >= c.container.z0 &&
+        (!c.container.lid || p.z() <= c.container.z0 + c.container.height);
     if (!inside)
       throw InputError(w + ": particle " + std::to_string(snap.id[i]) +
                        " lies outside the container");

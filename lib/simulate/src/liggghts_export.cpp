@@ -62,13 +62,13 @@ std::string matrix3(double pp, double pw) {
 double insertion_height(const Config& c, const SpeciesConfig& s) {
   const double rm = 0.5 * s.diameter_m * (1 + s.size_spread);
   ContainerGeometry g;
-  g.width = c.container_width_m;
-  g.depth = c.container_depth_m;
+  g.width = c.container.width;
+  g.depth = c.container.depth;
   const std::size_t n = dem::layer_count(layer_spec(c, s, 0), g);
   const double r = 0.5 * s.diameter_m;
   const double v = 4.0 / 3.0 * std::numbers::pi * r * r * r * (1.0 + s.size_spread * s.size_spread);
   const double area =
-      std::max(c.container_width_m - 2 * rm, rm) * std::max(c.container_depth_m - 2 * rm, rm);
+      std::max(c.container.width - 2 * rm, rm) * std::max(c.container.depth - 2 * rm, rm);
   return std::max(3.0 * s.layer_height_m, static_cast<double>(n) * v / (0.15 * area));
 }
 
@@ -96,10 +96,10 @@ void export_liggghts(Config c,
   fs::create_directories(dir, ec);
   if (ec) throw InputError(what + " " + dir.string() + ": cannot create the folder");
 
-  const double dt = c.dt_s > 0 ? c.dt_s : 1e-5;
-  const double x0 = c.container_x0_m, y0 = c.container_y0_m, z0 = c.container_z0_m;
-  const double W = c.container_width_m, D = c.container_depth_m, H = c.container_height_m;
-  const double A = c.vibration_amplitude_m;
+  const double dt = c.run.dt_s > 0 ? c.run.dt_s : 1e-5;
+  const double x0 = c.container.x0, y0 = c.container.y0, z0 = c.container.z0;
+  const double W = c.container.width, D = c.container.depth, H = c.container.height;
+  const double A = c.container.amplitude;
   const double pour_top = z0 + 1.1 * (c.light.layer_height_m + c.heavy.layer_height_m) +
                           insertion_height(c, c.heavy) + insertion_height(c, c.light);
   const double ztop = std::max(z0 + H, parts ? z0 + H : pour_top) + A + 0.002;
@@ -113,14 +113,14 @@ void export_liggghts(Config c,
                     {x0 + W + m, y0 + D + m, z0},
                     {x0 - m, y0 + D + m, z0}},
                    {0, 0, 1}});
-  if (c.container_lid)
+  if (c.container.lid)
     walls.push_back({"wall_lid",
                      {{x0 - m, y0 - m, z0 + H},
                       {x0 + W + m, y0 - m, z0 + H},
                       {x0 + W + m, y0 + D + m, z0 + H},
                       {x0 - m, y0 + D + m, z0 + H}},
                      {0, 0, -1}});
-  if (!c.container_periodic_x) {
+  if (!c.container.periodic_x) {
     walls.push_back(
         {"wall_x_lo",
          {{x0, y0 - m, zl}, {x0, y0 + D + m, zl}, {x0, y0 + D + m, zh}, {x0, y0 - m, zh}},
@@ -143,7 +143,7 @@ void export_liggghts(Config c,
                    {0, -1, 0}});
   for (const Quad& q : walls) write_text_atomically(dir / (q.name + ".stl"), stl(q));
 
-  const bool rolling = c.contact_rolling_friction > 0 || c.wall_rolling_friction > 0;
+  const bool rolling = c.contact.rolling_friction > 0 || c.wall.rolling_friction > 0;
   const std::string model =
       std::string("model hertz tangential history") + (rolling ? " rolling_friction cdt" : "");
   std::ostringstream in;
@@ -154,10 +154,10 @@ void export_liggghts(Config c,
      << "# Same contact model, walls, vibration and time step as the toolkit's engine "
         "(docs/generator.md).\n\n"
      << "atom_style      granular\natom_modify     map array\n"
-     << "boundary        " << (c.container_periodic_x ? "p" : "f") << " f f\n"
+     << "boundary        " << (c.container.periodic_x ? "p" : "f") << " f f\n"
      << "newton          off\ncommunicate     single vel yes\nunits           si\n\n";
-  const double bx0 = c.container_periodic_x ? x0 : x0 - m,
-               bx1 = c.container_periodic_x ? x0 + W : x0 + W + m;
+  const double bx0 = c.container.periodic_x ? x0 : x0 - m,
+               bx1 = c.container.periodic_x ? x0 + W : x0 + W + m;
   if (parts) {
     std::ostringstream data;
     data << "fingering simulate --export-liggghts: initial particles\n\n"
@@ -184,21 +184,21 @@ void export_liggghts(Config c,
        << " " << num(y0 + D + m) << " " << num(z0 - A - m) << " " << num(ztop)
        << " units box\ncreate_box      3 domain\n";
   }
-  in << "neighbor        " << num(c.skin_m) << " bin\nneigh_modify    delay 0\n\n"
+  in << "neighbor        " << num(c.engine.skin_m) << " bin\nneigh_modify    delay 0\n\n"
      << "# Materials: types 1, 2 particles, type 3 the walls\n"
      << "fix             m1 all property/global youngsModulus peratomtype "
-     << num(c.contact_youngs_modulus_pa) << " " << num(c.contact_youngs_modulus_pa) << " "
-     << num(c.wall_youngs_modulus_pa) << "\n"
+     << num(c.contact.youngs_modulus_pa) << " " << num(c.contact.youngs_modulus_pa) << " "
+     << num(c.wall.youngs_modulus_pa) << "\n"
      << "fix             m2 all property/global poissonsRatio peratomtype "
-     << num(c.contact_poisson_ratio) << " " << num(c.contact_poisson_ratio) << " "
-     << num(c.wall_poisson_ratio) << "\n"
+     << num(c.contact.poisson_ratio) << " " << num(c.contact.poisson_ratio) << " "
+     << num(c.wall.poisson_ratio) << "\n"
      << "fix             m3 all property/global coefficientRestitution peratomtypepair "
-     << matrix3(c.contact_restitution, c.wall_restitution) << "\n"
+     << matrix3(c.contact.restitution, c.wall.restitution) << "\n"
      << "fix             m4 all property/global coefficientFriction peratomtypepair "
-     << matrix3(c.contact_friction, c.wall_friction) << "\n";
+     << matrix3(c.contact.friction, c.wall.friction) << "\n";
   if (rolling)
     in << "fix             m5 all property/global coefficientRollingFriction peratomtypepair "
-       << matrix3(c.contact_rolling_friction, c.wall_rolling_friction) << "\n";
+       << matrix3(c.contact.rolling_friction, c.wall.rolling_friction) << "\n";
   in << "\npair_style      gran " << model << "\npair_coeff      * *\ntimestep        " << num(dt)
      << "\n\n";
   std::string names;
@@ -210,18 +210,18 @@ void export_liggghts(Config c,
   in << "fix             walls all wall/gran " << model << " mesh n_meshes " << walls.size()
      << " meshes" << names << "\n"
      << "fix             integr all nve/sphere\n"
-     << "fix             grav all gravity " << num(c.gravity_m_per_s2) << " vector 0.0 0.0 -1.0\n\n"
+     << "fix             grav all gravity " << num(c.engine.gravity_m_per_s2) << " vector 0.0 0.0 -1.0\n\n"
      << "compute         cpp all pair/gran/local pos id force\ncompute         cwd all "
         "wall/gran/local\n"
      << "compute         rke all erotate/sphere\nthermo_style    custom step atoms ke c_rke "
         "cpu\nthermo          1000\n"
      << "thermo_modify   lost ignore norm no\n\n";
   const auto settle =
-      static_cast<long long>(step_count(c.insertion_settle_time_s, dt, "insertion.settle_time_s"));
+      static_cast<long long>(step_count(c.insertion.settle_time_s, dt, "insertion.settle_time_s"));
   if (!parts) {
     const SpeciesConfig* layers[2] = {&c.light, &c.heavy};
     double zstart = z0;
-    long long seed = 10007 + 2 * (c.seed % 100000);
+    long long seed = 10007 + 2 * (c.run.seed % 100000);
     auto next_seed = [&] {
       // LIGGGHTS wants primes above 10000 for its seeds.
       for (seed += 1;; ++seed) {
@@ -260,13 +260,13 @@ void export_liggghts(Config c,
       zstart += s.layer_height_m;
     }
   }
-  const double period = c.vibration_frequency_hz > 0 ? 1.0 / c.vibration_frequency_hz : 1.0;
+  const double period = c.container.frequency > 0 ? 1.0 / c.container.frequency : 1.0;
   const auto every =
-      std::max<long long>(1, step_count(c.snapshot_interval_s, dt, "snapshot_interval_s"));
-  const auto steps = static_cast<long long>(step_count(c.duration_s, dt, "duration_s"));
+      std::max<long long>(1, step_count(c.run.snapshot_interval_s, dt, "snapshot_interval_s"));
+  const auto steps = static_cast<long long>(step_count(c.run.duration_s, dt, "duration_s"));
   in << "# Vibration z(t) = A sin(2 pi f t) of every wall, and the dumps `fingering dumps` "
         "reads.\n";
-  if (A > 0 && c.vibration_frequency_hz > 0)
+  if (A > 0 && c.container.frequency > 0)
     for (const Quad& q : walls)
       in << "fix             mv_" << q.name << " all move/mesh mesh " << q.name
          << " wiggle amplitude 0. 0. " << num(A) << " period " << num(period) << "\n";

@@ -22,34 +22,34 @@ Config preset_config(const std::string& name, const std::string& what) {
     // of a heavy pair at 0.1 m/s: half the cost of the paper's 1e-5 s. The struct defaults stay the
     // DEM-only 40 x 6 x 60 mm bed that unit tests build on.
     c.preset = "small";
-    c.duration_s = 3.0;
-    c.dt_s = 2e-5;
-    c.snapshot_interval_s = 0.1;
-    c.checkpoint_interval_s = 0.2;
-    c.log_interval_s = 0.02;
-    c.container_width_m = 0.1;
-    c.container_depth_m = 0.005;
-    c.container_height_m = 0.05;
+    c.run.duration_s = 3.0;
+    c.run.dt_s = 2e-5;
+    c.run.snapshot_interval_s = 0.1;
+    c.run.checkpoint_interval_s = 0.2;
+    c.run.log_interval_s = 0.02;
+    c.container.width = 0.1;
+    c.container.depth = 0.005;
+    c.container.height = 0.05;
     c.light.layer_height_m = 0.015;
     c.heavy.layer_height_m = 0.015;
-    c.gas_enabled = true;
-    c.gas_inlet_velocity_m_per_s = 1.45;
+    c.gas.enabled = true;
+    c.gas.inlet_velocity_m_per_s = 1.45;
     return c;
   }
   if (name == "paper") {
     // Section 2B of the paper: 200 x 10 x 200 mm, two 100 mm layers, A = 1 mm, f = 10 Hz.
     c.preset = "paper";
-    c.duration_s = 5.0;
-    c.snapshot_interval_s = 0.02;
-    c.checkpoint_interval_s = 0.1;
-    c.log_interval_s = 0.01;
-    c.container_width_m = 0.2;
-    c.container_depth_m = 0.01;
-    c.container_height_m = 0.2;
+    c.run.duration_s = 5.0;
+    c.run.snapshot_interval_s = 0.02;
+    c.run.checkpoint_interval_s = 0.1;
+    c.run.log_interval_s = 0.01;
+    c.container.width = 0.2;
+    c.container.depth = 0.01;
+    c.container.height = 0.2;
     c.light.layer_height_m = 0.1;
     c.heavy.layer_height_m = 0.1;
-    c.insertion_settle_time_s = 0.4;
-    c.gas_enabled = true;  // the paper's bed is fluidised at U = 1.13 m/s
+    c.insertion.settle_time_s = 0.4;
+    c.gas.enabled = true;  // the paper's bed is fluidised at U = 1.13 m/s
     return c;
   }
   throw InputError(what + ": unknown preset '" + name + "' (expected small or paper)");

@@ -77,9 +77,9 @@ RunSummary drive(Engine& e,
                  bool fresh,
                  GasCoupling* gas) {
   const double dt = info.dt;
-  const std::int64_t total = step_count(c.duration_s, dt, "duration_s");
+  const std::int64_t total = step_count(c.run.duration_s, dt, "duration_s");
   particles::Hdf5WriteOptions wopt;
-  wopt.compression_level = static_cast<int>(c.output_compression_level);
+  wopt.compression_level = static_cast<int>(c.output.compression_level);
   wopt.creator = "fingering simulate";
   Hdf5RunSink sink(dir, wopt, info.part_count);
   if (!fresh) sink.drop_uncommitted(opt.names.resume + " " + dir.string());
@@ -87,12 +87,12 @@ RunSummary drive(Engine& e,
 
   Driver driver;
   if (gas) driver.add(*gas);
-  LogHook log(info, steps_per(c.log_interval_s, dt, "log_interval_s"), total, e);
+  LogHook log(info, steps_per(c.run.log_interval_s, dt, "log_interval_s"), total, e);
   driver.add(log);
   SnapshotHook snapshots(
       info,
       sink,
-      steps_per(c.snapshot_interval_s, dt, "snapshot_interval_s"),
+      steps_per(c.run.snapshot_interval_s, dt, "snapshot_interval_s"),
       total,
       gas ? SnapshotHook::GasFieldsOf([gas](const Engine& en) { return gas->fields(en); })
           : SnapshotHook::GasFieldsOf());
@@ -102,7 +102,7 @@ RunSummary drive(Engine& e,
                              log,
                              gas,
                              dir,
-                             steps_per(c.checkpoint_interval_s, dt, "checkpoint_interval_s"),
+                             steps_per(c.run.checkpoint_interval_s, dt, "checkpoint_interval_s"),
                              total);
   driver.add(checkpoints);
   if (fresh) driver.start(e);
@@ -180,7 +180,7 @@ RunSummary run_fresh(Config c, const RunOptions& opt) {
   }
   const ParticleState* particles = initial ? &*initial : nullptr;
   const double dt = choose_dt(c, particles, opt.force, opt.names.force);
-  if (c.gas_enabled) validate_gas(c, dt, largest_diameter(c, particles));
+  if (c.gas.enabled) validate_gas(c, dt, largest_diameter(c, particles));
   check_step_counts(c, dt);
   prepare_dir(opt.out_dir, opt.force, opt.names);
   const std::string cfg_text = to_toml(c);
@@ -193,15 +193,15 @@ RunSummary run_fresh(Config c, const RunOptions& opt) {
     e = std::make_unique<Engine>(engine_params(c, dt), std::move(*initial));
     e->prime();
     const auto [worst, where] = worst_overlap(*e);
-    if (worst > c.insertion_max_overlap_fraction) {
+    if (worst > c.insertion.max_overlap_fraction) {
       char buf[64];
       std::snprintf(buf, sizeof buf, "%.3g", worst);
       throw InputError(opt.initial->string() + ": " + where + " overlap by " + buf +
                        " of the smaller radius (more than insertion.max_overlap_fraction = " +
-                       std::to_string(c.insertion_max_overlap_fraction) + ")");
+                       std::to_string(c.insertion.max_overlap_fraction) + ")");
     }
   } else {
-    std::mt19937_64 rng(static_cast<std::uint64_t>(c.seed));
+    std::mt19937_64 rng(static_cast<std::uint64_t>(c.run.seed));
     e = std::make_unique<Engine>(
         pour_and_settle(c,
                         dt,
@@ -212,7 +212,7 @@ RunSummary run_fresh(Config c, const RunOptions& opt) {
                         settling_checkpoints(opt.out_dir / "checkpoint.bin", info)));
   }
   std::unique_ptr<GasCoupling> gas;
-  if (c.gas_enabled) gas = std::make_unique<GasCoupling>(c, dt);
+  if (c.gas.enabled) gas = std::make_unique<GasCoupling>(c, dt);
   return drive(*e, c, opt.out_dir, info, opt, true, gas.get());
 }
 
@@ -268,12 +268,12 @@ RunSummary run_resume(const fs::path& dir,
                                std::move(settling),
                                settling_checkpoints(ck, info));
     std::unique_ptr<GasCoupling> gas;
-    if (c.gas_enabled) gas = std::make_unique<GasCoupling>(c, head.dt);
+    if (c.gas.enabled) gas = std::make_unique<GasCoupling>(c, head.dt);
     return drive(e, c, dir, info, opt, true, gas.get());
   }
   Engine e(engine_params(c, head.dt), ParticleState{});
   std::unique_ptr<GasCoupling> gas;
-  if (c.gas_enabled) gas = std::make_unique<GasCoupling>(c, head.dt);
+  if (c.gas.enabled) gas = std::make_unique<GasCoupling>(c, head.dt);
   // Parts committed after the checkpoint belong to steps that will be run again (drive).
   const CheckpointInfo info = load_checkpoint(ck, e, gas.get());
   return drive(e, c, dir, info, opt, false, gas.get());

@@ -12,53 +12,28 @@
 
 namespace fingering::simulate {
 
-dem::ContainerGeometry container_geometry(const Config& c, bool vibrating) {
-  dem::ContainerGeometry g;
-  g.x0 = c.container_x0_m;
-  g.y0 = c.container_y0_m;
-  g.z0 = c.container_z0_m;
-  g.width = c.container_width_m;
-  g.depth = c.container_depth_m;
-  g.height = c.container_height_m;
-  g.periodic_x = c.container_periodic_x;
-  g.lid = c.container_lid;
-  g.amplitude = vibrating ? c.vibration_amplitude_m : 0.0;
-  g.frequency = vibrating ? c.vibration_frequency_hz : 0.0;
-  return g;
-}
-
 dem::LayerSpec layer_spec(const Config& c, const SpeciesConfig& s, std::uint8_t species) {
   return dem::LayerSpec{species,
                         0.5 * s.diameter_m,
                         s.size_spread,
                         s.density_kg_per_m3,
                         s.layer_height_m,
-                        c.insertion_packing_fraction};
+                        c.insertion.packing_fraction};
 }
 
 dem::EngineParams engine_params(const Config& c, double dt) {
-  dem::EngineParams p;
-  p.container = container_geometry(c, true);
-  dem::Material m{c.contact_youngs_modulus_pa, c.contact_poisson_ratio};
-  p.species = {dem::SpeciesInfo{c.light.type, c.light.density_kg_per_m3, m},
-               dem::SpeciesInfo{c.heavy.type, c.heavy.density_kg_per_m3, m}};
-  p.wall_material = dem::Material{c.wall_youngs_modulus_pa, c.wall_poisson_ratio};
-  p.restitution = c.contact_restitution;
-  p.friction = c.contact_friction;
-  p.rolling_friction = c.contact_rolling_friction;
-  p.wall_restitution = c.wall_restitution;
-  p.wall_friction = c.wall_friction;
-  p.wall_rolling_friction = c.wall_rolling_friction;
-  p.gravity = c.gravity_m_per_s2;
-  p.dt = dt;
-  p.skin = c.skin_m;
-  p.threads = static_cast<int>(c.threads);
-  return p;
+  return dem::engine_params(
+      c.engine,
+      c.container,
+      c.contact,
+      c.wall,
+      {{c.light.type, c.light.density_kg_per_m3}, {c.heavy.type, c.heavy.density_kg_per_m3}},
+      dt);
 }
 
 dem::EngineParams settling_params(const Config& c, double dt) {
   dem::EngineParams still = engine_params(c, dt);
-  still.container = container_geometry(c, false);
+  still.container = dem::at_rest(c.container);
   return still;
 }
 
@@ -67,12 +42,12 @@ std::int64_t steps_per(double interval_s, double dt, const std::string& name) {
 }
 
 void check_step_counts(const Config& c, double dt) {
-  step_count(c.duration_s, dt, "duration_s");
-  step_count(c.insertion_settle_time_s, dt, "insertion.settle_time_s");
-  steps_per(c.log_interval_s, dt, "log_interval_s");
-  steps_per(c.snapshot_interval_s, dt, "snapshot_interval_s");
-  steps_per(c.checkpoint_interval_s, dt, "checkpoint_interval_s");
-  if (c.gas_enabled) steps_per(c.gas_coupling_interval_s, dt, "gas.coupling_interval_s");
+  step_count(c.run.duration_s, dt, "duration_s");
+  step_count(c.insertion.settle_time_s, dt, "insertion.settle_time_s");
+  steps_per(c.run.log_interval_s, dt, "log_interval_s");
+  steps_per(c.run.snapshot_interval_s, dt, "snapshot_interval_s");
+  steps_per(c.run.checkpoint_interval_s, dt, "checkpoint_interval_s");
+  if (c.gas.enabled) steps_per(c.gas.coupling_interval_s, dt, "gas.coupling_interval_s");
 }
 
 namespace {
@@ -119,26 +94,26 @@ double choose_dt(const Config& c,
                  bool force,
                  const std::string& force_name) {
   const double tr = rayleigh_min(c, s);
-  if (c.dt_s == 0.0) return c.dt_safety * tr;
-  if (c.dt_s > 0.3 * tr && !force) {
+  if (c.run.dt_s == 0.0) return c.run.dt_safety * tr;
+  if (c.run.dt_s > 0.3 * tr && !force) {
     char buf[256];
     std::snprintf(buf,
                   sizeof buf,
                   "dt_s = %g s is above the stability limit 0.3 x Rayleigh time = %g s of the "
                   "smallest particle (pass %s to run anyway, or dt_s = 0 for automatic)",
-                  c.dt_s,
+                  c.run.dt_s,
                   0.3 * tr,
                   force_name.c_str());
     throw InputError(buf);
   }
-  return c.dt_s;
+  return c.run.dt_s;
 }
 
 // The bed to pour must fit in memory: estimated in double from the layers (a container of
 // 1e300 m would otherwise overflow the count, a 10 km layer pour for days before failing).
 // 1 KiB per particle covers the engine's state, lists and buffers (measured: ~650 B).
 void require_bed_fits(const Config& c) {
-  const dem::ContainerGeometry g = container_geometry(c, false);
+  const dem::ContainerGeometry g = dem::at_rest(c.container);
   const double n = dem::layer_count_estimate(layer_spec(c, c.light, 0), g) +
                    dem::layer_count_estimate(layer_spec(c, c.heavy, 1), g);
   require_memory_budget(1024.0 * n,

@@ -71,10 +71,10 @@ TEST(DemConfig, TypesAndRangesAreChecked) {
   EXPECT_NE(message_of([&] { apply_set(c, "contact.restitution=1.5"); }).find("outside"),
             std::string::npos);
   apply_set(c, "contact.friction=0.1");
-  EXPECT_EQ(c.contact_friction, 0.1);
+  EXPECT_EQ(c.contact.friction, 0.1);
   load_toml_text(c, "duration_s = 2\n[vibration]\nfrequency_hz = 25.0\n", "b.toml");
-  EXPECT_EQ(c.duration_s, 2.0);
-  EXPECT_EQ(c.vibration_frequency_hz, 25.0);
+  EXPECT_EQ(c.run.duration_s, 2.0);
+  EXPECT_EQ(c.container.frequency, 25.0);
 }
 
 // Found by tests/fuzz/fuzz_dem_config (tests/fuzz/regressions/dem_config/): TOML's inf and nan
@@ -101,7 +101,7 @@ TEST(DemConfig, EffectiveTomlRoundTrips) {
   Config b = preset_config("small");
   load_toml_text(b, to_toml(a), "config.toml");
   EXPECT_EQ(to_toml(a), to_toml(b));
-  EXPECT_EQ(b.container_width_m, 0.2);
+  EXPECT_EQ(b.container.width, 0.2);
   EXPECT_EQ(b.light.diameter_m, 1.70e-3);
   EXPECT_EQ(b.heavy.density_kg_per_m3, 6000.0);
 }

@@ -92,16 +92,16 @@ TEST(GasRun, DISABLED_FluidisationOfTheHeavySpecies) {
 
 TEST(GasRun, DisabledGasLeavesTheDemRunBitIdentical) {
   Config c;
-  c.container_width_m = 0.012;
-  c.container_depth_m = 0.005;
-  c.container_height_m = 0.04;
+  c.container.width = 0.012;
+  c.container.depth = 0.005;
+  c.container.height = 0.04;
   c.light.layer_height_m = 0.003;
   c.heavy.layer_height_m = 0.003;
-  c.insertion_settle_time_s = 0.02;
-  c.duration_s = 0.01;
-  c.snapshot_interval_s = 0.01;
-  c.checkpoint_interval_s = 0.01;
-  c.gas_enabled = false;
+  c.insertion.settle_time_s = 0.02;
+  c.run.duration_s = 0.01;
+  c.run.snapshot_interval_s = 0.01;
+  c.run.checkpoint_interval_s = 0.01;
+  c.gas.enabled = false;
   const fs::path dir = fs::temp_directory_path() / "fingering_gas_off_test";
   fs::remove_all(dir);
   RunOptions opt;
@@ -113,8 +113,8 @@ TEST(GasRun, DisabledGasLeavesTheDemRunBitIdentical) {
   const particles::Snapshot last = in.read(1);
   EXPECT_FALSE(in.has_gas(1));
   // The plain DEM loop, no GasCoupling anywhere.
-  Engine e = prepare_poured(c, c.dt_s, true);
-  const std::int64_t total = std::llround(c.duration_s / c.dt_s);
+  Engine e = prepare_poured(c, c.run.dt_s, true);
+  const std::int64_t total = std::llround(c.run.duration_s / c.run.dt_s);
   while (e.step_count() < total) e.step(e.step_count() + 1 == total);
   const ParticleState& s = e.state();
   ASSERT_EQ(last.size(), s.size());

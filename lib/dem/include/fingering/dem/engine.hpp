@@ -27,6 +27,9 @@ namespace fingering::dem {
 
 struct ByteWriter;
 struct ByteReader;
+namespace detail {
+struct ContactArgs;  // contact_loop.hpp
+}
 
 struct SpeciesInfo {
   int type = 1;  ///< LIGGGHTS atom type written to snapshots
@@ -129,8 +132,14 @@ class Engine {
   const std::vector<double>& external_damping() const { return ext_damping_; }
 
  private:
+  // engine_forces.cpp: the contact blocks on every thread, then each thread's share summed
+  // (sum_forces: buffers in thread order, gravity, the external force, the Verlet kick).
   template <bool Record, bool Kick>
   void compute_forces();
+  template <bool Kick>
+  void sum_forces(std::size_t tid, std::size_t nt);
+  void reduce_diagnostics();  ///< record steps: the threads' wall forces and counts
+  detail::ContactArgs contact_args(const Plane* planes, const double* wall_pos, double t);
   bool parallel() const { return threads_ > 1 && s_.size() >= params_.min_parallel_particles; }
 
   EngineParams params_;

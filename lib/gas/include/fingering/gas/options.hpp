@@ -1,8 +1,12 @@
 #pragma once
 // The gas of the CFD-DEM generator as a user configures it: plain values with the paper's
-// defaults (Section 2B) and the checks that turn bad values into one-line InputErrors naming the
-// future config key (docs/gas.md lists the keys gas.* and the fields they map to).
+// defaults (Section 2B), their settings keys gas.* (core/settings.hpp; declared here once, the
+// run's config holds this struct as its [gas] section) and the checks that turn bad values into
+// one-line InputErrors naming the key (docs/gas.md lists the keys).
 #include <Eigen/Core>
+
+#include "fingering/core/settings.hpp"
+#include "fingering/gas/solver.hpp"
 
 namespace fingering::gas {
 
@@ -21,6 +25,42 @@ struct GasOptions {
 /// which needs a Mach number well below 0.3; 50 m/s is Ma 0.15 in air and ~50 times U_mf of the
 /// paper's particles, so anything above is a typo (mm/s given as m/s) rather than a bed.
 inline constexpr double kMaxInletVelocity_m_per_s = 50.0;
+
+/// The keys gas.*. They take any number: validate() checks them with reasons (docs/gas.md).
+template <class F>
+void for_each_field(GasOptions& o, F&& f) {
+  using core::FieldInfo;
+  using core::FieldRef;
+  f(FieldInfo{"gas.enabled", "bool", "couple the locally averaged gas (CFD-DEM, docs/gas.md)"},
+    FieldRef{&o.enabled});
+  f(FieldInfo{"gas.inlet_velocity_m_per_s",
+              "m/s",
+              "superficial gas velocity U at the distributor, relative to the container"},
+    FieldRef{&o.inlet_velocity_m_per_s});
+  f(FieldInfo{"gas.cell_size_m",
+              "m",
+              "cubic CFD cell; must divide the container and exceed the largest particle"},
+    FieldRef{&o.cell_size_m});
+  f(FieldInfo{"gas.density_kg_per_m3", "kg/m^3", "gas density rho_f"},
+    FieldRef{&o.density_kg_per_m3});
+  f(FieldInfo{"gas.viscosity_pa_s", "Pa s", "gas dynamic viscosity mu_f"},
+    FieldRef{&o.viscosity_pa_s});
+  f(FieldInfo{"gas.outlet_pressure_pa", "Pa", "fixed (absolute) pressure at the top"},
+    FieldRef{&o.outlet_pressure_pa});
+  f(FieldInfo{"gas.coupling_interval_s",
+              "s",
+              "CFD step = time between exchanges; a whole multiple of dt_s"},
+    FieldRef{&o.coupling_interval_s});
+}
+
+/// The solver's options for this gas (its density, viscosity and outlet pressure; no-slip walls).
+inline SolverOptions solver_options(const GasOptions& o) {
+  SolverOptions s;
+  s.density_kg_per_m3 = o.density_kg_per_m3;
+  s.viscosity_pa_s = o.viscosity_pa_s;
+  s.outlet_pressure_pa = o.outlet_pressure_pa;
+  return s;
+}
 
 /// Checks `options` for a container of `container_extent_m` (width, depth, height), whose
 /// largest particle has diameter `largest_particle_diameter_m`, run with DEM step `dem_dt_s`.

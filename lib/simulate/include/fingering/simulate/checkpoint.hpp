@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "fingering/core/hash.hpp"
 #include "fingering/dem/bytes.hpp"
 #include "fingering/dem/engine.hpp"
 
@@ -54,7 +55,7 @@ class Restartable {
   virtual void restore(dem::ByteReader& r, dem::Engine& e) = 0;
 };
 
-std::uint64_t fnv1a64(const void* data, std::size_t size, std::uint64_t h = 1469598103934665603ull);
+using core::fnv1a64;
 
 void save_checkpoint(const std::filesystem::path& path,
                      const dem::Engine& engine,

@@ -1,18 +1,35 @@
 #pragma once
-// Configuration of `fingering simulate`: one flat table of keys (TOML sections are the part
-// before the first dot), each with type, unit, default, allowed range and meaning. Loaded from
-// TOML (toml++), overridden by "--set key=value", printed by --print-config and written as the
-// run's effective config.toml. All values SI.
+// Configuration of `fingering simulate`: a struct of sections, each declaring its keys (TOML
+// sections are the part before the first dot) with type, unit, default, allowed range and
+// meaning beside its struct (core/settings.hpp). Loaded from TOML, overridden by
+// "--set key=value", printed by --print-config and written as the run's effective config.toml.
+// All values SI.
 //
 // Unknown keys, wrong types and values out of range are InputError naming the file or flag and
 // the key (for an unknown key also the closest known one).
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "fingering/core/settings.hpp"
+#include "fingering/dem/settings.hpp"
+#include "fingering/gas/options.hpp"
+
 namespace fingering::simulate {
+
+/// The run's own keys (the file's top level, before the engine's): its times and seed.
+struct RunSettings {
+  double duration_s = 0.5;
+  double dt_s = 1e-5;  ///< 0: derived from the Rayleigh time x dt_safety
+  double dt_safety = 0.15;
+  double snapshot_interval_s = 0.05;
+  double checkpoint_interval_s = 0.1;
+  double log_interval_s = 0.005;
+  std::int64_t seed = 1;
+};
 
 struct SpeciesConfig {
   int type = 1;
@@ -22,52 +39,144 @@ struct SpeciesConfig {
   double layer_height_m = 0.01;  ///< settled layer height to pour (0: none)
 };
 
+/// How the layers are poured and an --initial file is accepted (insertion.*).
+struct InsertionSettings {
+  double packing_fraction = 0.6;
+  double settle_time_s = 0.15;
+  double max_overlap_fraction = 0.1;
+};
+
+/// The run folder's files (output.*).
+struct OutputSettings {
+  std::int64_t compression_level = 1;
+};
+
+/// The whole configuration: one section per owner. The engine's sections (threads, gravity and
+/// skin; container and vibration; contact; wall) are declared in lib/dem (dem/settings.hpp), the
+/// gas's in lib/gas (gas/options.hpp), the run's own below; each key once, beside its struct.
 struct Config {
   std::string preset = "small";
-  double duration_s = 0.5;
-  double dt_s = 1e-5;  ///< 0: derived from the Rayleigh time x dt_safety
-  double dt_safety = 0.15;
-  double snapshot_interval_s = 0.05;
-  double checkpoint_interval_s = 0.1;
-  double log_interval_s = 0.005;
-  std::int64_t seed = 1;
-  std::int64_t threads = 1;
-  double gravity_m_per_s2 = 9.81;
-  double skin_m = 2e-4;
-  // container
-  double container_width_m = 0.04, container_depth_m = 0.006, container_height_m = 0.06;
-  double container_x0_m = 0.0, container_y0_m = 0.0, container_z0_m = 0.0;
-  bool container_periodic_x = false;
-  bool container_lid = false;
-  // vibration
-  double vibration_amplitude_m = 1e-3, vibration_frequency_hz = 10.0;
-  // particle-particle contact
-  double contact_youngs_modulus_pa = 5e6, contact_poisson_ratio = 0.2;
-  double contact_restitution = 0.3, contact_friction = 0.3, contact_rolling_friction = 0.0;
-  // particle-wall contact
-  double wall_youngs_modulus_pa = 5e6, wall_poisson_ratio = 0.2;
-  double wall_restitution = 0.3, wall_friction = 0.3, wall_rolling_friction = 0.0;
+  RunSettings run;
+  dem::EngineSettings engine;  ///< threads, gravity, neighbour skin (top-level keys)
+  /// container.* and vibration.* (the DEM-only test bed of 40 x 6 x 60 mm, A = 1 mm, f = 10 Hz).
+  dem::ContainerGeometry container{0.0, 0.0, 0.0, 0.04, 0.006, 0.06, false, false, 1e-3, 10.0};
+  dem::ParticleContact contact;
+  dem::WallContact wall;
   // species: light (bottom layer) and heavy (top layer)
   SpeciesConfig light{1, 1.70e-3, 0.1, 2500.0, 0.01};
   SpeciesConfig heavy{2, 1.16e-3, 0.1, 6000.0, 0.01};
-  // initial state
-  double insertion_packing_fraction = 0.6;
-  double insertion_settle_time_s = 0.15;
-  double insertion_max_overlap_fraction = 0.1;
-  // output
-  std::int64_t output_compression_level = 1;
-  // gas (docs/gas.md; paper's values; off unless set, so DEM-only runs stay as they were)
-  bool gas_enabled = false;
-  double gas_inlet_velocity_m_per_s = 1.13;  ///< superficial, relative to the container
-  double gas_cell_size_m = 5e-3;
-  double gas_density_kg_per_m3 = 1.2;
-  double gas_viscosity_pa_s = 1.8e-5;
-  double gas_outlet_pressure_pa = 1.2e5;
-  double gas_coupling_interval_s = 5e-4;
+  InsertionSettings insertion;
+  OutputSettings output;
+  /// The gas (docs/gas.md; paper's values; off unless set, so DEM-only runs stay as they were).
+  gas::GasOptions gas{false};
 
   /// Keys given explicitly (file or --set), e.g. to know whether the container was set.
   std::set<std::string> explicitly_set;
 };
+
+template <class F>
+void for_each_field(RunSettings& r, F&& f) {
+  using core::FieldInfo;
+  using core::FieldRef;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  f(
+      FieldInfo{
+          "duration_s", "s", "simulated time after the initial state (vibration on)", 0, inf, true},
+      FieldRef{&r.duration_s});
+  f(
+      FieldInfo{
+          "dt_s", "s", "time step; 0: Rayleigh time of the smallest particle x dt_safety", 0, inf},
+      FieldRef{&r.dt_s});
+  f(FieldInfo{"dt_safety", "1", "fraction of the Rayleigh time used when dt_s = 0", 0, 1, true},
+    FieldRef{&r.dt_safety});
+  f(FieldInfo{"snapshot_interval_s", "s", "time between snapshots in particles.h5", 0, inf, true},
+    FieldRef{&r.snapshot_interval_s});
+  f(
+      FieldInfo{
+          "checkpoint_interval_s", "s", "time between checkpoints (for --resume)", 0, inf, true},
+      FieldRef{&r.checkpoint_interval_s});
+  f(FieldInfo{"log_interval_s", "s", "time between rows of log.csv", 0, inf, true},
+    FieldRef{&r.log_interval_s});
+  f(FieldInfo{"seed", "1", "seed of the initial state (sizes, positions)", 0, 9.0e18},
+    FieldRef{&r.seed});
+}
+
+/// The keys of one species: light.* (`light`) or heavy.*.
+template <class F>
+void for_each_species_field(SpeciesConfig& sp, bool light, F&& f) {
+  using core::FieldInfo;
+  using core::FieldRef;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  f(
+      FieldInfo{
+          light ? "light.type" : "heavy.type", "1", "atom type written to the snapshots", 1, 255},
+      FieldRef{&sp.type});
+  f(FieldInfo{light ? "light.diameter_m" : "heavy.diameter_m", "m", "mean diameter", 0, inf, true},
+    FieldRef{&sp.diameter_m});
+  f(FieldInfo{light ? "light.size_spread" : "heavy.size_spread",
+              "1",
+              "radii uniform in d/2 (1 +- spread)",
+              0,
+              0.5},
+    FieldRef{&sp.size_spread});
+  f(FieldInfo{light ? "light.density_kg_per_m3" : "heavy.density_kg_per_m3",
+              "kg/m^3",
+              "particle density",
+              0,
+              inf,
+              true},
+    FieldRef{&sp.density_kg_per_m3});
+  f(FieldInfo{light ? "light.layer_height_m" : "heavy.layer_height_m",
+              "m",
+              light ? "settled height of the bottom (light) layer; 0: none"
+                    : "settled height of the top (heavy) layer; 0: none",
+              0,
+              inf},
+    FieldRef{&sp.layer_height_m});
+}
+
+template <class F>
+void for_each_field(InsertionSettings& s, F&& f) {
+  using core::FieldInfo;
+  using core::FieldRef;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  f(FieldInfo{"insertion.packing_fraction",
+              "1",
+              "solid fraction assumed to count the particles of a layer",
+              0,
+              0.74,
+              true},
+    FieldRef{&s.packing_fraction});
+  f(FieldInfo{"insertion.settle_time_s", "s", "settling time after pouring each layer", 0, inf},
+    FieldRef{&s.settle_time_s});
+  f(FieldInfo{"insertion.max_overlap_fraction",
+              "1",
+              "largest overlap / smaller radius accepted in an --initial file",
+              0,
+              1},
+    FieldRef{&s.max_overlap_fraction});
+}
+
+template <class F>
+void for_each_field(OutputSettings& s, F&& f) {
+  f(core::FieldInfo{"output.compression_level", "1", "gzip level of particles.h5 (0..9)", 0, 9},
+    core::FieldRef{&s.compression_level});
+}
+
+/// Every key of the config, section by section, in the order of the files it writes.
+template <class F>
+void for_each_field(Config& c, F&& f) {
+  for_each_field(c.run, f);
+  dem::for_each_field(c.engine, f);
+  dem::for_each_field(c.container, f);
+  dem::for_each_field(c.contact, f);
+  dem::for_each_field(c.wall, f);
+  for_each_species_field(c.light, true, f);
+  for_each_species_field(c.heavy, false, f);
+  for_each_field(c.insertion, f);
+  for_each_field(c.output, f);
+  gas::for_each_field(c.gas, f);
+}
 
 /// Presets: "small" (a coupled 100 x 5 mm bed that grows fingers in ~4 CPU-minutes; its values
 /// are set in preset_config, not in the struct's defaults, which stay a DEM-only test bed) and

@@ -29,8 +29,6 @@
 
 namespace fingering::simulate {
 
-/// The gas keys of a config as gas::GasOptions.
-gas::GasOptions gas_options(const Config& c);
 /// gas::validate for a config run with DEM step dt and largest particle diameter d_max
 /// (InputError, one line naming the key and why).
 void validate_gas(const Config& c, double dt, double largest_particle_diameter_m);

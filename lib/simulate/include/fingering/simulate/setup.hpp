@@ -1,5 +1,5 @@
 #pragma once
-// What a config makes of the engine (lib/dem): the container, the layers to pour, the engine's
+// What a config makes of the engine (lib/dem): the layers to pour, the engine's
 // parameters, and the checks of a run before anything is made (the bed against the memory limit,
 // the time step against the stability limit). The one place that reads the config's container,
 // contact and species keys for the engine.
@@ -12,9 +12,6 @@
 
 namespace fingering::simulate {
 
-/// The container of a config: its box and walls, vibrating as configured, or at rest (the
-/// pouring and settling before the vibration starts).
-dem::ContainerGeometry container_geometry(const Config& c, bool vibrating);
 /// The layer a species of the config pours (its diameter, spread, density, layer height, and
 /// the config's packing fraction).
 dem::LayerSpec layer_spec(const Config& c, const SpeciesConfig& s, std::uint8_t species);

@@ -1,0 +1,147 @@
+#pragma once
+// The engine's settings keys (core/settings.hpp), declared once beside the structs they set: the
+// threads, gravity and neighbour skin (top-level keys), the container and its vibration
+// (container.*, vibration.*), and the contact of particles with particles (contact.*) and with
+// the walls (wall.*). The run's config (lib/simulate) holds them as its sections, the step bench
+// reads them alone; engine_params() makes the engine's parameters of them. A contact-model key
+// is added here, carried by engine_params() and read where the pair constants are made
+// (Engine's constructor, contact_law.cpp).
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "fingering/core/settings.hpp"
+#include "fingering/dem/contact_law.hpp"
+#include "fingering/dem/engine.hpp"
+#include "fingering/dem/walls.hpp"
+
+namespace fingering::dem {
+
+/// How the engine runs: threads, gravity and the neighbour-list skin (top-level keys).
+struct EngineSettings {
+  std::int64_t threads = 1;
+  double gravity_m_per_s2 = 9.81;
+  double skin_m = 2e-4;
+};
+
+/// One contact's material and dissipation (Hertz-Mindlin with the Coulomb limit and cdt
+/// rolling friction; contact_law.hpp).
+struct ContactSettings {
+  double youngs_modulus_pa = 5e6;
+  double poisson_ratio = 0.2;
+  double restitution = 0.3;
+  double friction = 0.3;
+  double rolling_friction = 0.0;  ///< 0: off
+  Material material() const { return Material{youngs_modulus_pa, poisson_ratio}; }
+};
+/// Particle-particle contact (keys contact.*).
+struct ParticleContact : ContactSettings {};
+/// Particle-wall contact (keys wall.*).
+struct WallContact : ContactSettings {};
+
+/// The container at rest: its box, vibration off (the pouring and settling before a run).
+inline ContainerGeometry at_rest(ContainerGeometry g) {
+  g.amplitude = 0.0;
+  g.frequency = 0.0;
+  return g;
+}
+
+/// A species of the engine: its atom type and density (all share the particles' contact).
+struct SpeciesType {
+  int type = 1;
+  double density_kg_per_m3 = 2500.0;
+};
+
+/// The engine's parameters of its settings: the container as given (vibrating), species in
+/// order (index = ParticleState::species) with the material of `contact`, and the time step.
+EngineParams engine_params(const EngineSettings& engine,
+                           const ContainerGeometry& container,
+                           const ParticleContact& contact,
+                           const WallContact& wall,
+                           const std::vector<SpeciesType>& species,
+                           double dt);
+
+template <class F>
+void for_each_field(EngineSettings& e, F&& f) {
+  using core::FieldInfo;
+  using core::FieldRef;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  f(
+      FieldInfo{
+          "threads", "1", "OpenMP threads (results are bit-identical for the same count)", 1, 1024},
+      FieldRef{&e.threads});
+  f(
+      FieldInfo{
+          "gravity_m_per_s2", "m/s^2", "gravitational acceleration (magnitude, along -z)", 0, inf},
+      FieldRef{&e.gravity_m_per_s2});
+  f(FieldInfo{"skin_m", "m", "neighbour-list skin", 0, inf, true}, FieldRef{&e.skin_m});
+}
+
+template <class F>
+void for_each_field(ContainerGeometry& g, F&& f) {
+  using core::FieldInfo;
+  using core::FieldRef;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  f(FieldInfo{"container.width_m", "m", "inner size along x", 0, inf, true}, FieldRef{&g.width});
+  f(FieldInfo{"container.depth_m", "m", "inner size along y (front to back)", 0, inf, true},
+    FieldRef{&g.depth});
+  f(
+      FieldInfo{
+          "container.height_m", "m", "inner height (lid position when lid = true)", 0, inf, true},
+      FieldRef{&g.height});
+  f(
+      FieldInfo{
+          "container.x0_m", "m", "x of the left wall (with --initial: the file's box unless set)"},
+      FieldRef{&g.x0});
+  f(FieldInfo{"container.y0_m", "m", "y of the front wall"}, FieldRef{&g.y0});
+  f(FieldInfo{"container.z0_m", "m", "z of the bottom at rest"}, FieldRef{&g.z0});
+  f(FieldInfo{"container.periodic_x", "bool", "periodic along x (no side walls)"},
+    FieldRef{&g.periodic_x});
+  f(FieldInfo{"container.lid", "bool", "a lid at z0 + height"}, FieldRef{&g.lid});
+  f(FieldInfo{"vibration.amplitude_m", "m", "container motion z(t) = A sin(2 pi f t)", 0, inf},
+    FieldRef{&g.amplitude});
+  f(FieldInfo{"vibration.frequency_hz", "Hz", "vibration frequency f", 0, inf},
+    FieldRef{&g.frequency});
+}
+
+template <class F>
+void for_each_field(ParticleContact& c, F&& f) {
+  using core::FieldInfo;
+  using core::FieldRef;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  f(FieldInfo{"contact.youngs_modulus_pa", "Pa", "Young's modulus of the particles", 0, inf, true},
+    FieldRef{&c.youngs_modulus_pa});
+  f(FieldInfo{"contact.poisson_ratio", "1", "Poisson ratio of the particles", -1, 0.5, true},
+    FieldRef{&c.poisson_ratio});
+  f(
+      FieldInfo{
+          "contact.restitution", "1", "particle-particle coefficient of restitution", 0, 1, true},
+      FieldRef{&c.restitution});
+  f(FieldInfo{"contact.friction", "1", "particle-particle Coulomb friction mu_p", 0, inf},
+    FieldRef{&c.friction});
+  f(FieldInfo{"contact.rolling_friction",
+              "1",
+              "particle-particle rolling friction (LIGGGHTS cdt), 0: off",
+              0,
+              inf},
+    FieldRef{&c.rolling_friction});
+}
+
+template <class F>
+void for_each_field(WallContact& c, F&& f) {
+  using core::FieldInfo;
+  using core::FieldRef;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  f(FieldInfo{"wall.youngs_modulus_pa", "Pa", "Young's modulus of the walls", 0, inf, true},
+    FieldRef{&c.youngs_modulus_pa});
+  f(FieldInfo{"wall.poisson_ratio", "1", "Poisson ratio of the walls", -1, 0.5, true},
+    FieldRef{&c.poisson_ratio});
+  f(FieldInfo{"wall.restitution", "1", "particle-wall coefficient of restitution", 0, 1, true},
+    FieldRef{&c.restitution});
+  f(FieldInfo{"wall.friction", "1", "particle-wall Coulomb friction", 0, inf},
+    FieldRef{&c.friction});
+  f(FieldInfo{"wall.rolling_friction", "1", "particle-wall rolling friction (cdt), 0: off", 0, inf},
+    FieldRef{&c.rolling_friction});
+}
+
+}  // namespace fingering::dem
