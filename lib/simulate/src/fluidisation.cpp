@@ -64,8 +64,9 @@ class HoldSampler : public Hook {
     if (k == from_) momentum_start = bed_momentum(e.state());
     sample_ = gas_.exchanged_now(e) && k >= from_;
     if (sample_) {
-      pressure_drop_pa += inlet_pressure(gas_) - c_.gas.outlet_pressure_pa -
-                          c_.gas.density_kg_per_m3 * c_.engine.gravity_m_per_s2 * c_.container.height;
+      pressure_drop_pa +=
+          inlet_pressure(gas_) - c_.gas.outlet_pressure_pa -
+          c_.gas.density_kg_per_m3 * c_.engine.gravity_m_per_s2 * c_.container.height;
       ++samples;
     }
   }

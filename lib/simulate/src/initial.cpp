@@ -78,7 +78,8 @@ Engine pour_and_settle(const Config& c,
                        const SettleCheckpoint& save) {
   const dem::EngineParams still = settling_params(c, dt);
   const std::int64_t settle = step_count(c.insertion.settle_time_s, dt, "insertion.settle_time_s");
-  const std::int64_t ckpt_every = steps_per(c.run.checkpoint_interval_s, dt, "checkpoint_interval_s");
+  const std::int64_t ckpt_every =
+      steps_per(c.run.checkpoint_interval_s, dt, "checkpoint_interval_s");
   const SpeciesConfig* layers[2] = {&c.light, &c.heavy};
   for (std::uint8_t sp = first; sp < 2; ++sp) {
     const SpeciesConfig& cfg = *layers[sp];

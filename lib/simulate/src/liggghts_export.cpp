@@ -210,7 +210,8 @@ void export_liggghts(Config c,
   in << "fix             walls all wall/gran " << model << " mesh n_meshes " << walls.size()
      << " meshes" << names << "\n"
      << "fix             integr all nve/sphere\n"
-     << "fix             grav all gravity " << num(c.engine.gravity_m_per_s2) << " vector 0.0 0.0 -1.0\n\n"
+     << "fix             grav all gravity " << num(c.engine.gravity_m_per_s2)
+     << " vector 0.0 0.0 -1.0\n\n"
      << "compute         cpp all pair/gran/local pos id force\ncompute         cwd all "
         "wall/gran/local\n"
      << "compute         rke all erotate/sphere\nthermo_style    custom step atoms ke c_rke "
