@@ -72,39 +72,12 @@ double insertion_height(const Config& c, const SpeciesConfig& s) {
   return std::max(3.0 * s.layer_height_m, static_cast<double>(n) * v / (0.15 * area));
 }
 
-}  // namespace
-
-void export_liggghts(Config c,
-                     const fs::path& dir,
-                     const std::optional<fs::path>& initial,
-                     bool force,
-                     std::int64_t initial_snapshot,
-                     const std::string& what,
-                     const std::string& force_name) {
-  validate(c);
-  if (!((c.light.type == 1 && c.heavy.type == 2) || (c.light.type == 2 && c.heavy.type == 1)))
-    throw InputError(what + ": light.type and heavy.type must be 1 and 2 (the walls are type 3)");
-  std::optional<ParticleState> parts;
-  if (initial) {
-    InitialState read = read_initial(*initial, c, initial_snapshot);
-    read.box.apply(c);
-    parts = std::move(read.particles);
-  }
-  if (fs::exists(dir) && !force)
-    throw InputError(what + " " + dir.string() + ": exists (pass " + force_name + " to overwrite)");
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw InputError(what + " " + dir.string() + ": cannot create the folder");
-
-  const double dt = c.run.dt_s > 0 ? c.run.dt_s : 1e-5;
+/// The container's walls as mesh planes, slightly larger than the container so corners stay
+/// closed; the side walls reach from below the lowest bottom to `ztop` - `m`.
+std::vector<Quad> container_walls(const Config& c, double ztop, double m) {
   const double x0 = c.container.x0, y0 = c.container.y0, z0 = c.container.z0;
   const double W = c.container.width, D = c.container.depth, H = c.container.height;
   const double A = c.container.amplitude;
-  const double pour_top = z0 + 1.1 * (c.light.layer_height_m + c.heavy.layer_height_m) +
-                          insertion_height(c, c.heavy) + insertion_height(c, c.light);
-  const double ztop = std::max(z0 + H, parts ? z0 + H : pour_top) + A + 0.002;
-  const double m = 1e-3;  // box margin around the walls
-  // Walls (mesh planes), slightly larger than the container so corners stay closed.
   std::vector<Quad> walls;
   const double zl = z0 - A - m, zh = ztop - m;
   walls.push_back({"wall_bottom",
@@ -141,6 +114,115 @@ void export_liggghts(Config c,
                     {x0 + W + m, y0 + D, zh},
                     {x0 - m, y0 + D, zh}},
                    {0, -1, 0}});
+  return walls;
+}
+
+/// The LIGGGHTS data file of the initial particles (box [bx0, bx1] x the container's y and z).
+std::string data_file(
+    const Config& c, const ParticleState& p, double bx0, double bx1, double ztop, double m) {
+  const double y0 = c.container.y0, z0 = c.container.z0;
+  const double D = c.container.depth, A = c.container.amplitude;
+  const ParticleState* parts = &p;
+  std::ostringstream data;
+  data << "fingering simulate --export-liggghts: initial particles\n\n"
+       << parts->size() << " atoms\n3 atom types\n\n"
+       << num(bx0) << " " << num(bx1) << " xlo xhi\n"
+       << num(y0 - m) << " " << num(y0 + D + m) << " ylo yhi\n"
+       << num(z0 - A - m) << " " << num(ztop) << " zlo zhi\n\nAtoms\n\n";
+  for (std::size_t i = 0; i < parts->size(); ++i) {
+    const double r = parts->radius[i];
+    const double rho = parts->mass[i] / (4.0 / 3.0 * std::numbers::pi * r * r * r);
+    const int type = parts->species[i] == 0 ? c.light.type : c.heavy.type;
+    data << parts->id[i] << " " << type << " " << num(2 * r) << " " << num(rho) << " "
+         << num(parts->x[i]) << " " << num(parts->y[i]) << " " << num(parts->z[i]) << "\n";
+  }
+  data << "\nVelocities\n\n";
+  for (std::size_t i = 0; i < parts->size(); ++i)
+    data << parts->id[i] << " " << num(parts->vx[i]) << " " << num(parts->vy[i]) << " "
+         << num(parts->vz[i]) << " " << num(parts->wx[i]) << " " << num(parts->wy[i]) << " "
+         << num(parts->wz[i]) << "\n";
+  return data.str();
+}
+
+/// The pours of the layers (insert/pack per species, then `settle` steps each).
+void write_pours(std::ostream& in, const Config& c, long long settle) {
+  const double x0 = c.container.x0, y0 = c.container.y0, z0 = c.container.z0;
+  const double W = c.container.width, D = c.container.depth;
+  const SpeciesConfig* layers[2] = {&c.light, &c.heavy};
+  double zstart = z0;
+  long long seed = 10007 + 2 * (c.run.seed % 100000);
+  auto next_seed = [&] {
+    // LIGGGHTS wants primes above 10000 for its seeds.
+    for (seed += 1;; ++seed) {
+      bool prime = seed > 10000;
+      for (long long d = 2; prime && d * d <= seed; ++d) prime = seed % d != 0;
+      if (prime) return seed;
+    }
+  };
+  for (int sp = 0; sp < 2; ++sp) {
+    const SpeciesConfig& s = *layers[sp];
+    if (s.layer_height_m <= 0) continue;
+    const std::string tag = sp == 0 ? "L" : "H";
+    ContainerGeometry g;
+    g.width = W;
+    g.depth = D;
+    const std::size_t n = dem::layer_count(layer_spec(c, s, 0), g);
+    const double r = 0.5 * s.diameter_m;
+    const double radii[3] = {r * (1 - s.size_spread), r, r * (1 + s.size_spread)};
+    for (int k = 0; k < 3; ++k)
+      in << "fix             pt" << tag << k << " all particletemplate/sphere " << next_seed()
+         << " atom_type " << s.type << " density constant " << num(s.density_kg_per_m3)
+         << " radius constant " << num(radii[k]) << "\n";
+    in << "fix             pd" << tag << " all particledistribution/discrete/numberbased "
+       << next_seed() << " 3 pt" << tag << "0 0.25 pt" << tag << "1 0.5 pt" << tag << "2 0.25\n";
+    const double rm = radii[2];
+    const double z_lo = zstart + (sp == 0 ? 0.0 : 0.1 * s.layer_height_m);
+    in << "region          ins" << tag << " block " << num(x0 + rm) << " " << num(x0 + W - rm)
+       << " " << num(y0 + rm) << " " << num(y0 + D - rm) << " " << num(z_lo + rm) << " "
+       << num(z_lo + insertion_height(c, s)) << " units box\n"
+       << "fix             ins" << tag << " all insert/pack seed " << next_seed()
+       << " distributiontemplate pd" << tag
+       << " maxattempt 500 insert_every once overlapcheck yes all_in yes vel constant 0. 0. 0. "
+          "region ins"
+       << tag << " particles_in_region " << n << "\n"
+       << "run             " << settle << "\nunfix           ins" << tag << "\n\n";
+    zstart += s.layer_height_m;
+  }
+}
+
+}  // namespace
+
+void export_liggghts(Config c,
+                     const fs::path& dir,
+                     const std::optional<fs::path>& initial,
+                     bool force,
+                     std::int64_t initial_snapshot,
+                     const std::string& what,
+                     const std::string& force_name) {
+  validate(c);
+  if (!((c.light.type == 1 && c.heavy.type == 2) || (c.light.type == 2 && c.heavy.type == 1)))
+    throw InputError(what + ": light.type and heavy.type must be 1 and 2 (the walls are type 3)");
+  std::optional<ParticleState> parts;
+  if (initial) {
+    InitialState read = read_initial(*initial, c, initial_snapshot);
+    read.box.apply(c);
+    parts = std::move(read.particles);
+  }
+  if (fs::exists(dir) && !force)
+    throw InputError(what + " " + dir.string() + ": exists (pass " + force_name + " to overwrite)");
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(what + " " + dir.string() + ": cannot create the folder");
+
+  const double dt = c.run.dt_s > 0 ? c.run.dt_s : 1e-5;
+  const double x0 = c.container.x0, y0 = c.container.y0, z0 = c.container.z0;
+  const double W = c.container.width, D = c.container.depth, H = c.container.height;
+  const double A = c.container.amplitude;
+  const double pour_top = z0 + 1.1 * (c.light.layer_height_m + c.heavy.layer_height_m) +
+                          insertion_height(c, c.heavy) + insertion_height(c, c.light);
+  const double ztop = std::max(z0 + H, parts ? z0 + H : pour_top) + A + 0.002;
+  const double m = 1e-3;  // box margin around the walls
+  const std::vector<Quad> walls = container_walls(c, ztop, m);
   for (const Quad& q : walls) write_text_atomically(dir / (q.name + ".stl"), stl(q));
 
   const bool rolling = c.contact.rolling_friction > 0 || c.wall.rolling_friction > 0;
@@ -159,25 +241,7 @@ void export_liggghts(Config c,
   const double bx0 = c.container.periodic_x ? x0 : x0 - m,
                bx1 = c.container.periodic_x ? x0 + W : x0 + W + m;
   if (parts) {
-    std::ostringstream data;
-    data << "fingering simulate --export-liggghts: initial particles\n\n"
-         << parts->size() << " atoms\n3 atom types\n\n"
-         << num(bx0) << " " << num(bx1) << " xlo xhi\n"
-         << num(y0 - m) << " " << num(y0 + D + m) << " ylo yhi\n"
-         << num(z0 - A - m) << " " << num(ztop) << " zlo zhi\n\nAtoms\n\n";
-    for (std::size_t i = 0; i < parts->size(); ++i) {
-      const double r = parts->radius[i];
-      const double rho = parts->mass[i] / (4.0 / 3.0 * std::numbers::pi * r * r * r);
-      const int type = parts->species[i] == 0 ? c.light.type : c.heavy.type;
-      data << parts->id[i] << " " << type << " " << num(2 * r) << " " << num(rho) << " "
-           << num(parts->x[i]) << " " << num(parts->y[i]) << " " << num(parts->z[i]) << "\n";
-    }
-    data << "\nVelocities\n\n";
-    for (std::size_t i = 0; i < parts->size(); ++i)
-      data << parts->id[i] << " " << num(parts->vx[i]) << " " << num(parts->vy[i]) << " "
-           << num(parts->vz[i]) << " " << num(parts->wx[i]) << " " << num(parts->wy[i]) << " "
-           << num(parts->wz[i]) << "\n";
-    write_text_atomically(dir / "data.particles", data.str());
+    write_text_atomically(dir / "data.particles", data_file(c, *parts, bx0, bx1, ztop, m));
     in << "read_data       data.particles\n";
   } else {
     in << "region          domain block " << num(bx0) << " " << num(bx1) << " " << num(y0 - m)
@@ -219,48 +283,7 @@ void export_liggghts(Config c,
      << "thermo_modify   lost ignore norm no\n\n";
   const auto settle =
       static_cast<long long>(step_count(c.insertion.settle_time_s, dt, "insertion.settle_time_s"));
-  if (!parts) {
-    const SpeciesConfig* layers[2] = {&c.light, &c.heavy};
-    double zstart = z0;
-    long long seed = 10007 + 2 * (c.run.seed % 100000);
-    auto next_seed = [&] {
-      // LIGGGHTS wants primes above 10000 for its seeds.
-      for (seed += 1;; ++seed) {
-        bool prime = seed > 10000;
-        for (long long d = 2; prime && d * d <= seed; ++d) prime = seed % d != 0;
-        if (prime) return seed;
-      }
-    };
-    for (int sp = 0; sp < 2; ++sp) {
-      const SpeciesConfig& s = *layers[sp];
-      if (s.layer_height_m <= 0) continue;
-      const std::string tag = sp == 0 ? "L" : "H";
-      ContainerGeometry g;
-      g.width = W;
-      g.depth = D;
-      const std::size_t n = dem::layer_count(layer_spec(c, s, 0), g);
-      const double r = 0.5 * s.diameter_m;
-      const double radii[3] = {r * (1 - s.size_spread), r, r * (1 + s.size_spread)};
-      for (int k = 0; k < 3; ++k)
-        in << "fix             pt" << tag << k << " all particletemplate/sphere " << next_seed()
-           << " atom_type " << s.type << " density constant " << num(s.density_kg_per_m3)
-           << " radius constant " << num(radii[k]) << "\n";
-      in << "fix             pd" << tag << " all particledistribution/discrete/numberbased "
-         << next_seed() << " 3 pt" << tag << "0 0.25 pt" << tag << "1 0.5 pt" << tag << "2 0.25\n";
-      const double rm = radii[2];
-      const double z_lo = zstart + (sp == 0 ? 0.0 : 0.1 * s.layer_height_m);
-      in << "region          ins" << tag << " block " << num(x0 + rm) << " " << num(x0 + W - rm)
-         << " " << num(y0 + rm) << " " << num(y0 + D - rm) << " " << num(z_lo + rm) << " "
-         << num(z_lo + insertion_height(c, s)) << " units box\n"
-         << "fix             ins" << tag << " all insert/pack seed " << next_seed()
-         << " distributiontemplate pd" << tag
-         << " maxattempt 500 insert_every once overlapcheck yes all_in yes vel constant 0. 0. 0. "
-            "region ins"
-         << tag << " particles_in_region " << n << "\n"
-         << "run             " << settle << "\nunfix           ins" << tag << "\n\n";
-      zstart += s.layer_height_m;
-    }
-  }
+  if (!parts) write_pours(in, c, settle);
   const double period = c.container.frequency > 0 ? 1.0 / c.container.frequency : 1.0;
   const auto every =
       std::max<long long>(1, step_count(c.run.snapshot_interval_s, dt, "snapshot_interval_s"));
