@@ -63,65 +63,22 @@ std::string matrix3(double pp, double pw) {
 double insertion_height(const Config& c, const SpeciesConfig& s) {
   const double rm = 0.5 * s.diameter_m * (1 + s.size_spread);
   ContainerGeometry g;
-  g.width = c.container_width_m;
-  g.depth = c.container_depth_m;
+  g.width = c.container.width;
+  g.depth = c.container.depth;
   const std::size_t n = dem::layer_count(layer_spec(c, s, 0), g);
   const double r = 0.5 * s.diameter_m;
   const double v = 4.0 / 3.0 * std::numbers::pi * r * r * r * (1.0 + s.size_spread * s.size_spread);
   const double area =
-      std::max(c.container_width_m - 2 * rm, rm) * std::max(c.container_depth_m - 2 * rm, rm);
+      std::max(c.container.width - 2 * rm, rm) * std::max(c.container.depth - 2 * rm, rm);
   return std::max(3.0 * s.layer_height_m, static_cast<double>(n) * v / (0.15 * area));
 }
 
-}  // namespace
-
-void export_liggghts(Config c,
-                     const fs::path& dir,
-                     const std::optional<fs::path>& initial,
-                     bool force,
-                     std::int64_t initial_snapshot,
-                     const std::string& what,
-                     const std::string& force_name,
-                     bool unstable_dt,
-                     const std::string& unstable_dt_name) {
-  validate(c);
-  if (!((c.light.type == 1 && c.heavy.type == 2) || (c.light.type == 2 && c.heavy.type == 1)))
-    throw InputError(what + ": light.type and heavy.type must be 1 and 2 (the walls are type 3)");
-  if (c.vibration_ramp_s > 0)
-    throw InputError(what + ": vibration.ramp_s = " + number_text(c.vibration_ramp_s) +
-                     " has no LIGGGHTS equivalent (move/mesh wiggle starts at full amplitude); "
-                     "export with vibration.ramp_s = 0");
-  std::optional<ParticleState> parts;
-  if (initial) {
-    InitialState read = read_initial(*initial, c, initial_snapshot);
-    read.box.apply(c);
-    parts = std::move(read.particles);
-  }
-  if (fs::exists(dir) && !force)
-    throw InputError(what + " " + dir.string() + ": exists (pass " + force_name + " to overwrite)");
-  if (fs::exists(dir) && !fs::is_directory(dir))
-    throw InputError(what + " " + dir.string() + ": exists and is not a folder");
-  // The step the run would take (dt_s = 0 was exported as 1e-5 where simulate takes the
-  // automatic step; a dt above the limit went out unchecked).
-  const double dt = choose_dt(c, parts ? &*parts : nullptr, unstable_dt, unstable_dt_name);
-  std::error_code ec;
-  if (dir.has_parent_path()) fs::create_directories(dir.parent_path(), ec);
-  TempFolder stage(dir);
-  const fs::path& out = stage.path();
-
-  const double x0 = c.container_x0_m, y0 = c.container_y0_m, z0 = c.container_z0_m;
-  const double W = c.container_width_m, D = c.container_depth_m, H = c.container_height_m;
-  const double A = c.vibration_amplitude_m;
-  const double pour_top = z0 + 1.1 * (c.light.layer_height_m + c.heavy.layer_height_m) +
-                          insertion_height(c, c.heavy) + insertion_height(c, c.light);
-  // The box must hold every given particle too: one above a lidless container would be lost.
-  double parts_top = z0 + H;
-  if (parts)
-    for (std::size_t i = 0; i < parts->size(); ++i)
-      parts_top = std::max(parts_top, parts->z[i] + parts->radius[i]);
-  const double ztop = std::max(z0 + H, parts ? parts_top : pour_top) + A + 0.002;
-  const double m = 1e-3;  // box margin around the walls
-  // Walls (mesh planes), slightly larger than the container so corners stay closed.
+/// The container's walls as mesh planes, slightly larger than the container so corners stay
+/// closed; the side walls reach from below the lowest bottom to `ztop` - `m`.
+std::vector<Quad> container_walls(const Config& c, double ztop, double m) {
+  const double x0 = c.container.x0, y0 = c.container.y0, z0 = c.container.z0;
+  const double W = c.container.width, D = c.container.depth, H = c.container.height;
+  const double A = c.container.amplitude;
   std::vector<Quad> walls;
   const double zl = z0 - A - m, zh = ztop - m;
   walls.push_back({"wall_bottom",
@@ -130,14 +87,14 @@ void export_liggghts(Config c,
                     {x0 + W + m, y0 + D + m, z0},
                     {x0 - m, y0 + D + m, z0}},
                    {0, 0, 1}});
-  if (c.container_lid)
+  if (c.container.lid)
     walls.push_back({"wall_lid",
                      {{x0 - m, y0 - m, z0 + H},
                       {x0 + W + m, y0 - m, z0 + H},
                       {x0 + W + m, y0 + D + m, z0 + H},
                       {x0 - m, y0 + D + m, z0 + H}},
                      {0, 0, -1}});
-  if (!c.container_periodic_x) {
+  if (!c.container.periodic_x) {
     walls.push_back(
         {"wall_x_lo",
          {{x0, y0 - m, zl}, {x0, y0 + D + m, zl}, {x0, y0 + D + m, zh}, {x0, y0 - m, zh}},
@@ -158,14 +115,139 @@ void export_liggghts(Config c,
                     {x0 + W + m, y0 + D, zh},
                     {x0 - m, y0 + D, zh}},
                    {0, -1, 0}});
+  return walls;
+}
+
+/// The LIGGGHTS data file of the initial particles (box [bx0, bx1] x the container's y and z).
+std::string data_file(
+    const Config& c, const ParticleState& p, double bx0, double bx1, double ztop, double m) {
+  const double y0 = c.container.y0, z0 = c.container.z0;
+  const double D = c.container.depth, A = c.container.amplitude;
+  const ParticleState* parts = &p;
+  std::ostringstream data;
+  data << "fingering simulate --export-liggghts: initial particles\n\n"
+       << parts->size() << " atoms\n3 atom types\n\n"
+       << num(bx0) << " " << num(bx1) << " xlo xhi\n"
+       << num(y0 - m) << " " << num(y0 + D + m) << " ylo yhi\n"
+       << num(z0 - A - m) << " " << num(ztop) << " zlo zhi\n\nAtoms\n\n";
+  for (std::size_t i = 0; i < parts->size(); ++i) {
+    const double r = parts->radius[i];
+    const double rho = parts->mass[i] / (4.0 / 3.0 * std::numbers::pi * r * r * r);
+    const int type = parts->species[i] == 0 ? c.light.type : c.heavy.type;
+    data << parts->id[i] << " " << type << " " << num(2 * r) << " " << num(rho) << " "
+         << num(parts->x[i]) << " " << num(parts->y[i]) << " " << num(parts->z[i]) << "\n";
+  }
+  data << "\nVelocities\n\n";
+  for (std::size_t i = 0; i < parts->size(); ++i)
+    data << parts->id[i] << " " << num(parts->vx[i]) << " " << num(parts->vy[i]) << " "
+         << num(parts->vz[i]) << " " << num(parts->wx[i]) << " " << num(parts->wy[i]) << " "
+         << num(parts->wz[i]) << "\n";
+  return data.str();
+}
+
+/// The pours of the layers (insert/pack per species, then `settle` steps each).
+void write_pours(std::ostream& in, const Config& c, long long settle) {
+  const double x0 = c.container.x0, y0 = c.container.y0, z0 = c.container.z0;
+  const double W = c.container.width, D = c.container.depth;
+  const SpeciesConfig* layers[2] = {&c.light, &c.heavy};
+  double zstart = z0;
+  long long seed = 10007 + 2 * (c.run.seed % 100000);
+  auto next_seed = [&] {
+    // LIGGGHTS wants primes above 10000 for its seeds.
+    for (seed += 1;; ++seed) {
+      bool prime = seed > 10000;
+      for (long long d = 2; prime && d * d <= seed; ++d) prime = seed % d != 0;
+      if (prime) return seed;
+    }
+  };
+  for (int sp = 0; sp < 2; ++sp) {
+    const SpeciesConfig& s = *layers[sp];
+    if (s.layer_height_m <= 0) continue;
+    const std::string tag = sp == 0 ? "L" : "H";
+    ContainerGeometry g;
+    g.width = W;
+    g.depth = D;
+    const std::size_t n = dem::layer_count(layer_spec(c, s, 0), g);
+    const double r = 0.5 * s.diameter_m;
+    const double radii[3] = {r * (1 - s.size_spread), r, r * (1 + s.size_spread)};
+    for (int k = 0; k < 3; ++k)
+      in << "fix             pt" << tag << k << " all particletemplate/sphere " << next_seed()
+         << " atom_type " << s.type << " density constant " << num(s.density_kg_per_m3)
+         << " radius constant " << num(radii[k]) << "\n";
+    in << "fix             pd" << tag << " all particledistribution/discrete/numberbased "
+       << next_seed() << " 3 pt" << tag << "0 0.25 pt" << tag << "1 0.5 pt" << tag << "2 0.25\n";
+    const double rm = radii[2];
+    const double z_lo = zstart + (sp == 0 ? 0.0 : 0.1 * s.layer_height_m);
+    in << "region          ins" << tag << " block " << num(x0 + rm) << " " << num(x0 + W - rm)
+       << " " << num(y0 + rm) << " " << num(y0 + D - rm) << " " << num(z_lo + rm) << " "
+       << num(z_lo + insertion_height(c, s)) << " units box\n"
+       << "fix             ins" << tag << " all insert/pack seed " << next_seed()
+       << " distributiontemplate pd" << tag
+       << " maxattempt 500 insert_every once overlapcheck yes all_in yes vel constant 0. 0. 0. "
+          "region ins"
+       << tag << " particles_in_region " << n << "\n"
+       << "run             " << settle << "\nunfix           ins" << tag << "\n\n";
+    zstart += s.layer_height_m;
+  }
+}
+
+}  // namespace
+
+void export_liggghts(Config c,
+                     const fs::path& dir,
+                     const std::optional<fs::path>& initial,
+                     bool force,
+                     std::int64_t initial_snapshot,
+                     const std::string& what,
+                     const std::string& force_name,
+                     bool unstable_dt,
+                     const std::string& unstable_dt_name) {
+  validate(c);
+  if (!((c.light.type == 1 && c.heavy.type == 2) || (c.light.type == 2 && c.heavy.type == 1)))
+    throw InputError(what + ": light.type and heavy.type must be 1 and 2 (the walls are type 3)");
+  if (c.container.ramp > 0)
+    throw InputError(what + ": vibration.ramp_s = " + number_text(c.container.ramp) +
+                     " has no LIGGGHTS equivalent (move/mesh wiggle starts at full amplitude); "
+                     "export with vibration.ramp_s = 0");
+  std::optional<ParticleState> parts;
+  if (initial) {
+    InitialState read = read_initial(*initial, c, initial_snapshot);
+    read.box.apply(c);
+    parts = std::move(read.particles);
+  }
+  if (fs::exists(dir) && !force)
+    throw InputError(what + " " + dir.string() + ": exists (pass " + force_name + " to overwrite)");
+  if (fs::exists(dir) && !fs::is_directory(dir))
+    throw InputError(what + " " + dir.string() + ": exists and is not a folder");
+  // The step the run would take (dt_s = 0 was exported as 1e-5 where simulate takes the
+  // automatic step; a dt above the limit went out unchecked).
+  const double dt = choose_dt(c, parts ? &*parts : nullptr, unstable_dt, unstable_dt_name);
+  std::error_code ec;
+  if (dir.has_parent_path()) fs::create_directories(dir.parent_path(), ec);
+  TempFolder stage(dir);
+  const fs::path& out = stage.path();
+
+  const double x0 = c.container.x0, y0 = c.container.y0, z0 = c.container.z0;
+  const double W = c.container.width, D = c.container.depth, H = c.container.height;
+  const double A = c.container.amplitude;
+  const double pour_top = z0 + 1.1 * (c.light.layer_height_m + c.heavy.layer_height_m) +
+                          insertion_height(c, c.heavy) + insertion_height(c, c.light);
+  // The box must hold every given particle too: one above a lidless container would be lost.
+  double parts_top = z0 + H;
+  if (parts)
+    for (std::size_t i = 0; i < parts->size(); ++i)
+      parts_top = std::max(parts_top, parts->z[i] + parts->radius[i]);
+  const double ztop = std::max(z0 + H, parts ? parts_top : pour_top) + A + 0.002;
+  const double m = 1e-3;  // box margin around the walls
+  const std::vector<Quad> walls = container_walls(c, ztop, m);
   for (const Quad& q : walls) write_text_atomically(out / (q.name + ".stl"), stl(q));
 
-  const bool rolling = c.contact_rolling_friction > 0 || c.wall_rolling_friction > 0;
+  const bool rolling = c.contact.rolling_friction > 0 || c.wall.rolling_friction > 0;
   const std::string model =
       std::string("model hertz tangential history") + (rolling ? " rolling_friction cdt" : "");
   // A model keyword follows every model_type/model_name pair (gran_model_hertz); in the wall fix
   // after its mesh list (LIGGGHTS 3.8 refuses it before `mesh`).
-  const std::string limit = c.contact_limit_force ? " limitForce on" : "";
+  const std::string limit = c.contact.limit_force ? " limitForce on" : "";
   std::ostringstream in;
   in << "# LIGGGHTS-PUBLIC 3.8 deck exported by `fingering simulate --export-liggghts` (preset "
      << c.preset << ")\n"
@@ -173,59 +255,41 @@ void export_liggghts(Config c,
         "in.fingering ...)\n"
      << "# Same contact model, walls, vibration and time step as the toolkit's engine "
         "(docs/generator.md).\n\n"
-     << (c.gas_enabled
+     << (c.gas.enabled
              ? "# The gas (gas.enabled = true in the config) is NOT exported: LIGGGHTS alone "
                "has no gas phase (CFDEM couples one); this deck is the DEM only.\n\n"
              : "")
      << "atom_style      granular\natom_modify     map array\n"
-     << (std::max(c.contact_youngs_modulus_pa, c.wall_youngs_modulus_pa) > 1e9
+     << (std::max(c.contact.youngs_modulus_pa, c.wall.youngs_modulus_pa) > 1e9
              ? "hard_particles  yes  # a Young's modulus above LIGGGHTS' 1e9 Pa guard\n"
              : "")
-     << "boundary        " << (c.container_periodic_x ? "p" : "f") << " f f\n"
+     << "boundary        " << (c.container.periodic_x ? "p" : "f") << " f f\n"
      << "newton          off\ncommunicate     single vel yes\nunits           si\n\n";
-  const double bx0 = c.container_periodic_x ? x0 : x0 - m,
-               bx1 = c.container_periodic_x ? x0 + W : x0 + W + m;
+  const double bx0 = c.container.periodic_x ? x0 : x0 - m,
+               bx1 = c.container.periodic_x ? x0 + W : x0 + W + m;
   if (parts) {
-    std::ostringstream data;
-    data << "fingering simulate --export-liggghts: initial particles\n\n"
-         << parts->size() << " atoms\n3 atom types\n\n"
-         << num(bx0) << " " << num(bx1) << " xlo xhi\n"
-         << num(y0 - m) << " " << num(y0 + D + m) << " ylo yhi\n"
-         << num(z0 - A - m) << " " << num(ztop) << " zlo zhi\n\nAtoms\n\n";
-    for (std::size_t i = 0; i < parts->size(); ++i) {
-      const double r = parts->radius[i];
-      const double rho = parts->mass[i] / (4.0 / 3.0 * std::numbers::pi * r * r * r);
-      const int type = parts->species[i] == 0 ? c.light.type : c.heavy.type;
-      data << parts->id[i] << " " << type << " " << num(2 * r) << " " << num(rho) << " "
-           << num(parts->x[i]) << " " << num(parts->y[i]) << " " << num(parts->z[i]) << "\n";
-    }
-    data << "\nVelocities\n\n";
-    for (std::size_t i = 0; i < parts->size(); ++i)
-      data << parts->id[i] << " " << num(parts->vx[i]) << " " << num(parts->vy[i]) << " "
-           << num(parts->vz[i]) << " " << num(parts->wx[i]) << " " << num(parts->wy[i]) << " "
-           << num(parts->wz[i]) << "\n";
-    write_text_atomically(out / "data.particles", data.str());
+    write_text_atomically(out / "data.particles", data_file(c, *parts, bx0, bx1, ztop, m));
     in << "read_data       data.particles\n";
   } else {
     in << "region          domain block " << num(bx0) << " " << num(bx1) << " " << num(y0 - m)
        << " " << num(y0 + D + m) << " " << num(z0 - A - m) << " " << num(ztop)
        << " units box\ncreate_box      3 domain\n";
   }
-  in << "neighbor        " << num(c.skin_m) << " bin\nneigh_modify    delay 0\n\n"
+  in << "neighbor        " << num(c.engine.skin_m) << " bin\nneigh_modify    delay 0\n\n"
      << "# Materials: types 1, 2 particles, type 3 the walls\n"
      << "fix             m1 all property/global youngsModulus peratomtype "
-     << num(c.contact_youngs_modulus_pa) << " " << num(c.contact_youngs_modulus_pa) << " "
-     << num(c.wall_youngs_modulus_pa) << "\n"
+     << num(c.contact.youngs_modulus_pa) << " " << num(c.contact.youngs_modulus_pa) << " "
+     << num(c.wall.youngs_modulus_pa) << "\n"
      << "fix             m2 all property/global poissonsRatio peratomtype "
-     << num(c.contact_poisson_ratio) << " " << num(c.contact_poisson_ratio) << " "
-     << num(c.wall_poisson_ratio) << "\n"
+     << num(c.contact.poisson_ratio) << " " << num(c.contact.poisson_ratio) << " "
+     << num(c.wall.poisson_ratio) << "\n"
      << "fix             m3 all property/global coefficientRestitution peratomtypepair "
-     << matrix3(c.contact_restitution, c.wall_restitution) << "\n"
+     << matrix3(c.contact.restitution, c.wall.restitution) << "\n"
      << "fix             m4 all property/global coefficientFriction peratomtypepair "
-     << matrix3(c.contact_friction, c.wall_friction) << "\n";
+     << matrix3(c.contact.friction, c.wall.friction) << "\n";
   if (rolling)
     in << "fix             m5 all property/global coefficientRollingFriction peratomtypepair "
-       << matrix3(c.contact_rolling_friction, c.wall_rolling_friction) << "\n";
+       << matrix3(c.contact.rolling_friction, c.wall.rolling_friction) << "\n";
   in << "\npair_style      gran " << model << limit << "\npair_coeff      * *\ntimestep        "
      << num(dt) << "\n\n";
   std::string names;
@@ -237,63 +301,23 @@ void export_liggghts(Config c,
   in << "fix             walls all wall/gran " << model << " mesh n_meshes " << walls.size()
      << " meshes" << names << limit << "\n"
      << "fix             integr all nve/sphere\n"
-     << "fix             grav all gravity " << num(c.gravity_m_per_s2) << " vector 0.0 0.0 -1.0\n\n"
+     << "fix             grav all gravity " << num(c.engine.gravity_m_per_s2)
+     << " vector 0.0 0.0 -1.0\n\n"
      << "compute         cpp all pair/gran/local pos id force\ncompute         cwd all "
         "wall/gran/local\n"
      << "compute         rke all erotate/sphere\nthermo_style    custom step atoms ke c_rke "
         "cpu\nthermo          1000\n"
      << "thermo_modify   lost ignore norm no\n\n";
   const auto settle =
-      static_cast<long long>(step_count(c.insertion_settle_time_s, dt, "insertion.settle_time_s"));
-  if (!parts) {
-    const SpeciesConfig* layers[2] = {&c.light, &c.heavy};
-    double zstart = z0;
-    long long seed = 10007 + 2 * (c.seed % 100000);
-    auto next_seed = [&] {
-      // LIGGGHTS wants primes above 10000 for its seeds.
-      for (seed += 1;; ++seed) {
-        bool prime = seed > 10000;
-        for (long long d = 2; prime && d * d <= seed; ++d) prime = seed % d != 0;
-        if (prime) return seed;
-      }
-    };
-    for (int sp = 0; sp < 2; ++sp) {
-      const SpeciesConfig& s = *layers[sp];
-      if (s.layer_height_m <= 0) continue;
-      const std::string tag = sp == 0 ? "L" : "H";
-      ContainerGeometry g;
-      g.width = W;
-      g.depth = D;
-      const std::size_t n = dem::layer_count(layer_spec(c, s, 0), g);
-      const double r = 0.5 * s.diameter_m;
-      const double radii[3] = {r * (1 - s.size_spread), r, r * (1 + s.size_spread)};
-      for (int k = 0; k < 3; ++k)
-        in << "fix             pt" << tag << k << " all particletemplate/sphere " << next_seed()
-           << " atom_type " << s.type << " density constant " << num(s.density_kg_per_m3)
-           << " radius constant " << num(radii[k]) << "\n";
-      in << "fix             pd" << tag << " all particledistribution/discrete/numberbased "
-         << next_seed() << " 3 pt" << tag << "0 0.25 pt" << tag << "1 0.5 pt" << tag << "2 0.25\n";
-      const double rm = radii[2];
-      const double z_lo = zstart + (sp == 0 ? 0.0 : 0.1 * s.layer_height_m);
-      in << "region          ins" << tag << " block " << num(x0 + rm) << " " << num(x0 + W - rm)
-         << " " << num(y0 + rm) << " " << num(y0 + D - rm) << " " << num(z_lo + rm) << " "
-         << num(z_lo + insertion_height(c, s)) << " units box\n"
-         << "fix             ins" << tag << " all insert/pack seed " << next_seed()
-         << " distributiontemplate pd" << tag
-         << " maxattempt 500 insert_every once overlapcheck yes all_in yes vel constant 0. 0. 0. "
-            "region ins"
-         << tag << " particles_in_region " << n << "\n"
-         << "run             " << settle << "\nunfix           ins" << tag << "\n\n";
-      zstart += s.layer_height_m;
-    }
-  }
-  const double period = c.vibration_frequency_hz > 0 ? 1.0 / c.vibration_frequency_hz : 1.0;
+      static_cast<long long>(step_count(c.insertion.settle_time_s, dt, "insertion.settle_time_s"));
+  if (!parts) write_pours(in, c, settle);
+  const double period = c.container.frequency > 0 ? 1.0 / c.container.frequency : 1.0;
   const auto every =
-      std::max<long long>(1, step_count(c.snapshot_interval_s, dt, "snapshot_interval_s"));
-  const auto steps = static_cast<long long>(step_count(c.duration_s, dt, "duration_s"));
+      std::max<long long>(1, step_count(c.run.snapshot_interval_s, dt, "snapshot_interval_s"));
+  const auto steps = static_cast<long long>(step_count(c.run.duration_s, dt, "duration_s"));
   in << "# Vibration z(t) = A sin(2 pi f t) of every wall, and the dumps `fingering dumps` "
         "reads.\n";
-  if (A > 0 && c.vibration_frequency_hz > 0)
+  if (A > 0 && c.container.frequency > 0)
     for (const Quad& q : walls)
       in << "fix             mv_" << q.name << " all move/mesh mesh " << q.name
          << " wiggle amplitude 0. 0. " << num(A) << " period " << num(period) << "\n";

@@ -23,23 +23,23 @@ Config preset_config(const std::string& name, const std::string& what) {
     // of the paper's 1e-5 s. The struct defaults stay the DEM-only 40 x 6 x 60 mm bed that unit
     // tests build on.
     c.preset = "small";
-    c.duration_s = 3.0;
-    c.dt_s = 2e-5;
-    c.snapshot_interval_s = 0.1;
-    c.checkpoint_interval_s = 0.2;
-    c.log_interval_s = 0.02;
-    c.container_width_m = 0.1;
-    c.container_depth_m = 0.005;
-    c.container_height_m = 0.05;
+    c.run.duration_s = 3.0;
+    c.run.dt_s = 2e-5;
+    c.run.snapshot_interval_s = 0.1;
+    c.run.checkpoint_interval_s = 0.2;
+    c.run.log_interval_s = 0.02;
+    c.container.width = 0.1;
+    c.container.depth = 0.005;
+    c.container.height = 0.05;
     c.light.layer_height_m = 0.015;
     c.heavy.layer_height_m = 0.015;
-    c.gas_enabled = true;
-    c.gas_inlet_velocity_m_per_s = 1.45;
+    c.gas.enabled = true;
+    c.gas.inlet_velocity_m_per_s = 1.45;
     return c;
   }
   if (name == "paper") {
     // Section 2B of the paper: 200 x 10 mm, two 100 mm layers, A = 1 mm, f = 10 Hz, U = 1.13
-    // m/s (the struct's gas default). The container (= the gas domain) is 250 mm tall: a 20 mm
+    // m/s (the gas section's default). The container (= the gas domain) is 250 mm tall: a 20 mm
     // wide copy of this bed settles to a top at 208.8 mm and stays at 206.3-210.0 mm over 1.7 s
     // of the coupled, vibrated run (docs/paper-reproduction.md, "Headroom"), so the 200 mm of
     // the paper's filling height put particles above the outlet; at 250 mm the top gas cell
@@ -47,17 +47,17 @@ Config preset_config(const std::string& name, const std::string& what) {
     // its Fig. 2 (6.4 s). Snapshots every 0.05 s (141; ~7 GB at full scale, against ~18 GB at
     // 0.02 s): 60 samples in the fit window.
     c.preset = "paper";
-    c.duration_s = 7.0;
-    c.snapshot_interval_s = 0.05;
-    c.checkpoint_interval_s = 0.1;
-    c.log_interval_s = 0.01;
-    c.container_width_m = 0.2;
-    c.container_depth_m = 0.01;
-    c.container_height_m = 0.25;
+    c.run.duration_s = 7.0;
+    c.run.snapshot_interval_s = 0.05;
+    c.run.checkpoint_interval_s = 0.1;
+    c.run.log_interval_s = 0.01;
+    c.container.width = 0.2;
+    c.container.depth = 0.01;
+    c.container.height = 0.25;
     c.light.layer_height_m = 0.1;
     c.heavy.layer_height_m = 0.1;
-    c.insertion_settle_time_s = 0.4;
-    c.gas_enabled = true;
+    c.insertion.settle_time_s = 0.4;
+    c.gas.enabled = true;
     return c;
   }
   throw InputError(what + ": unknown preset '" + name + "' (expected small or paper)");
