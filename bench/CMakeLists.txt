@@ -33,3 +33,10 @@ fingering_set_warnings(fingering_bench_gas_exchange)
 add_executable(fingering_dem_step_bench dem/step_bench.cpp)
 target_link_libraries(fingering_dem_step_bench PRIVATE fingering::simulate)
 fingering_set_warnings(fingering_dem_step_bench)
+
+# Calibration of the onset and of k_c over synthetic interfaces (docs/calibration.md, "The onset
+# and k_c"); the cases are shared with lib/growth/tests/onset_calibration_test.cpp.
+add_executable(fingering_bench_onset_kc calibration/onset_kc.cpp)
+target_include_directories(fingering_bench_onset_kc PRIVATE ${PROJECT_SOURCE_DIR}/lib/growth/tests)
+target_link_libraries(fingering_bench_onset_kc PRIVATE fingering::growth)
+fingering_set_warnings(fingering_bench_onset_kc)

@@ -46,10 +46,15 @@ int run_ensemble(const EnsembleFlags& f) {
   if (f.quiet) return 0;
   std::printf("replicates             %zu (a mode grew in %zu)\n", e.replicates, e.n.count);
   if (e.n.count >= 2) {
-    std::printf("n(k_c)                 %.4g +- %.2g 1/s (mean +- s.e. of the spread, sd %.2g)\n",
-                e.n.mean,
-                e.n.se,
-                e.n.sd);
+    std::printf(
+        "n(k_c)                 %.4g +- %.2g 1/s (mean +- s.e. of the spread, sd %.2g; 95 %%: "
+        "+- %.2g = t_%zu %.3g s.e.)\n",
+        e.n.mean,
+        e.n.se,
+        e.n.sd,
+        e.n.half_width_95,
+        e.n.count - 1,
+        e.n.t95);
     if (std::isfinite(e.chi2)) {
       std::printf("fit errors alone       %.4g +- %.2g 1/s; chi2 %.3g / %zu dof, p %.3g%s\n",
                   e.n_weighted_mean_per_s,

@@ -6,6 +6,6 @@ add_library(fingering::ensemble ALIAS fingering_ensemble)
 target_include_directories(fingering_ensemble PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(fingering_ensemble
   PUBLIC fingering::core nlohmann_json::nlohmann_json
-  PRIVATE fingering::h5)
+  PRIVATE fingering::h5 GSL::gsl)
 fingering_set_warnings(fingering_ensemble)
 fingering_module_tests(ensemble HDF5::HDF5)

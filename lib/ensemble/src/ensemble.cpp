@@ -1,6 +1,8 @@
 // Replicates combined: the statistics of ensemble.hpp.
 #include "fingering/ensemble/ensemble.hpp"
 
+#include <gsl/gsl_cdf.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -65,7 +67,14 @@ Spread spread_of(const std::vector<double>& values) {
   for (double v : values) ss += (v - s.mean) * (v - s.mean);
   s.sd = std::sqrt(ss / static_cast<double>(values.size() - 1));
   s.se = s.sd / std::sqrt(static_cast<double>(values.size()));
+  s.t95 = student_t95(values.size() - 1);
+  s.half_width_95 = s.t95 * s.se;
   return s;
+}
+
+double student_t95(std::size_t dof) {
+  if (dof == 0) return kNaN;
+  return gsl_cdf_tdist_Pinv(0.975, static_cast<double>(dof));
 }
 
 double chi2_p_value(double chi2, std::size_t dof) {

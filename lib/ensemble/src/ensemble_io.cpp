@@ -32,7 +32,9 @@ nlohmann::json spread_json(const Spread& s, double scale) {
   return {{"count", s.count},
           {"mean", number_or_null(s.mean, scale)},
           {"sd", number_or_null(s.sd, scale)},
-          {"stderr", number_or_null(s.se, scale)}};
+          {"stderr", number_or_null(s.se, scale)},
+          {"t95", number_or_null(s.t95)},
+          {"half_width_95", number_or_null(s.half_width_95, scale)}};
 }
 
 }  // namespace

@@ -105,8 +105,9 @@ TEST(Ensemble, KcDistributionAndReplicatesWithoutGrowth) {
 
 // Many drawn ensembles of N replicates: n_i = n_true + tau z_i + sigma e_i, reported s.e. sigma.
 struct Drawn {
-  double flagged = 0;  // fraction with spread_exceeds_fit_errors
-  double covered = 0;  // fraction with |mean - n_true| <= 2 se (spread's s.e.)
+  double flagged = 0;    // fraction with spread_exceeds_fit_errors
+  double covered = 0;    // fraction with |mean - n_true| <= 2 se (spread's s.e.)
+  double covered_t = 0;  // fraction with |mean - n_true| <= half_width_95 (t_{N-1} se)
   double p_below_half = 0;
 };
 
@@ -122,10 +123,12 @@ Drawn draw(double tau, double sigma, int replicates, int trials, unsigned seed) 
     const Ensemble e = combine(reps);
     d.flagged += e.spread_exceeds_fit_errors ? 1 : 0;
     d.covered += std::abs(e.n.mean - 4.0) <= 2.0 * e.n.se ? 1 : 0;
+    d.covered_t += std::abs(e.n.mean - 4.0) <= e.n.half_width_95 ? 1 : 0;
     d.p_below_half += e.p_value < 0.5 ? 1 : 0;
   }
   d.flagged /= trials;
   d.covered /= trials;
+  d.covered_t /= trials;
   d.p_below_half /= trials;
   return d;
 }
@@ -135,13 +138,36 @@ TEST(Ensemble, DrawnEnsemblesFlagExtraSpreadAndCoverTheTruth) {
   const Drawn honest = draw(0.0, 0.2, 10, 4000, 11);
   EXPECT_NEAR(honest.flagged, 0.05, 0.012);
   EXPECT_NEAR(honest.p_below_half, 0.5, 0.03);
-  // mean +- 2 s.e. of the spread with 10 replicates: t_9 gives 92.4 % coverage.
+  // mean +- 2 s.e. of the spread with 10 replicates: t_9 gives 92.4 % coverage; the Student-t
+  // half-width (t_9(0.975) = 2.262 s.e.) gives 95 %.
   EXPECT_NEAR(honest.covered, 0.924, 0.015);
+  EXPECT_NEAR(honest.covered_t, 0.95, 0.012);
   // Realisations differ by tau = 0.5 (2.5 sigma): flagged nearly always; the spread's s.e. still
   // covers the truth, where the fit errors alone (0.2 / sqrt(10)) would not.
   const Drawn spread = draw(0.5, 0.2, 10, 4000, 12);
   EXPECT_GT(spread.flagged, 0.95);
   EXPECT_NEAR(spread.covered, 0.924, 0.015);
+  EXPECT_NEAR(spread.covered_t, 0.95, 0.012);
+}
+
+TEST(Ensemble, StudentTFactorMatchesTablesAndCoversForSmallN) {
+  // Table values of t_nu(0.975).
+  EXPECT_NEAR(student_t95(1), 12.706204736, 1e-6);
+  EXPECT_NEAR(student_t95(2), 4.302652730, 1e-6);
+  EXPECT_NEAR(student_t95(9), 2.262157163, 1e-6);
+  EXPECT_NEAR(student_t95(30), 2.042272456, 1e-6);
+  EXPECT_TRUE(std::isnan(student_t95(0)));
+  const Spread s = spread_of({1.0, 2.0, 4.0});
+  EXPECT_NEAR(s.t95, student_t95(2), 1e-15);
+  EXPECT_NEAR(s.half_width_95, student_t95(2) * s.se, 1e-15);
+  EXPECT_TRUE(std::isnan(spread_of({1.0}).half_width_95));
+  // 2 and 3 replicates, where +-2 s.e. covers far less than 95 % (70.5 % and 81.6 %: the
+  // probability that |t_1| <= 2 and |t_2| <= 2).
+  for (int n : {2, 3}) {
+    const Drawn d = draw(0.0, 0.2, n, 4000, 20 + n);
+    EXPECT_NEAR(d.covered, n == 2 ? 0.705 : 0.816, 0.02) << n;
+    EXPECT_NEAR(d.covered_t, 0.95, 0.012) << n;
+  }
 }
 
 }  // namespace

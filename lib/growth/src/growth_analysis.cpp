@@ -231,6 +231,18 @@ GrowthAnalysis analyse_growth(const AmplitudeHistory& h,
     }
   }
 
+  const bool components = !h.cos_m.empty();
+  if (components && (h.cos_m.size() != h.amplitude_m.size() ||
+                     (!h.sin_m.empty() && h.sin_m.size() != h.amplitude_m.size()))) {
+    throw InputError("growth analysis: the mode components do not match the amplitude series");
+  }
+  for (std::size_t m = 0; components && m < h.cos_m.size(); ++m) {
+    if (h.cos_m[m].size() != T || (!h.sin_m.empty() && h.sin_m[m].size() != T)) {
+      throw InputError("growth analysis: mode " + std::to_string(m + 1) +
+                       " has components of the wrong length");
+    }
+  }
+
   GrowthAnalysis out;
   // The interface leaves the linear regime when its first mode reaches 0.4 lambda (the paper
   // bounds every fit by A < 0.4 lambda_c); from then on mode coupling feeds harmonics, which must
@@ -295,7 +307,10 @@ GrowthAnalysis analyse_growth(const AmplitudeHistory& h,
   // The onsets above the measurement noise (exponential_fit.hpp, step 5).
   out.noise_floor = noise_floor(h, end_index, out, rules);
   for (ModeFit& f : out.modes) {
-    if (f.status != ModeStatus::kGrew || !rules.onset_above_noise_floor) continue;
+    if (f.status != ModeStatus::kGrew || !rules.onset_above_noise_floor ||
+        (components && rules.onset_coherent_plateau)) {
+      continue;
+    }
     const steps::OnsetAboveNoise on =
         out.noise_floor.known
             ? steps::onset_above_noise(f, out.noise_floor.power_m2, out.noise_floor.power_stderr_m2)
@@ -307,6 +322,28 @@ GrowthAnalysis analyse_growth(const AmplitudeHistory& h,
     if (!on.resolved) {
       f.onset_note = "the plateau is within the measurement noise: the onset is an upper bound";
     }
+  }
+  // The onsets on the coherent plateau (mode_fit_steps.hpp, coherent_plateau).
+  for (std::size_t m = 0; components && rules.onset_coherent_plateau && m < out.modes.size(); ++m) {
+    ModeFit& f = out.modes[m];
+    if (f.status != ModeStatus::kGrew) continue;
+    const std::size_t b = static_cast<std::size_t>(
+        std::lower_bound(h.time_s.begin(), h.time_s.end(), f.plateau_end_s) - h.time_s.begin());
+    const std::span<const double> sin_series =
+        h.sin_m.empty() ? std::span<const double>() : std::span<const double>(h.sin_m[m]);
+    std::vector<double> rise(b);
+    for (std::size_t i = 0; i < b; ++i)
+      rise[i] = std::pow(f.a0_m * std::exp(f.n_per_s * h.time_s[i]), 2);
+    const steps::CoherentPlateau c =
+        steps::coherent_plateau(h.cos_m[m], sin_series, b, out.noise_correlation, rise);
+    const steps::OnsetAboveNoise on = steps::onset_on_coherent_plateau(f, c);
+    f.noise_floor_m = std::sqrt(std::max(0.0, c.noise_power_m2));
+    f.plateau_signal_m = on.plateau_signal_m;
+    f.onset_s = on.onset.onset_s;
+    f.onset_stderr_s = on.onset.stderr_s;
+    f.onset_note = on.resolved ? ""
+                               : "the plateau's coherent part is within its noise: the onset is "
+                                 "taken on the measured plateau (an upper bound)";
   }
   std::size_t grew = 0;
   for (std::size_t m = 0; m < out.modes.size(); ++m) {

@@ -115,6 +115,8 @@ InterfaceAnalysis analyse_interfaces(const InterfaceHistory& h, const AnalysisOp
   out.spectra.time_s = h.time_s;
   out.spectra.k_per_m.assign(k_all.begin(), k_all.begin() + static_cast<std::ptrdiff_t>(modes));
   out.spectra.amplitude_m.assign(modes, std::vector<double>(T));
+  out.spectra.cos_m.assign(modes, std::vector<double>(T));
+  out.spectra.sin_m.assign(modes, std::vector<double>(T));
   out.mean_height_m.resize(T);
   out.filled_columns.resize(T);
   std::vector<double> z;
@@ -122,7 +124,11 @@ InterfaceAnalysis analyse_interfaces(const InterfaceHistory& h, const AnalysisOp
     out.filled_columns[t] = fill_invalid(h, t, z);
     const auto s = analyzer.analyse(z);
     out.mean_height_m[t] = s.mean_m;
-    for (std::size_t m = 0; m < modes; ++m) out.spectra.amplitude_m[m][t] = s.amplitude_m[m];
+    for (std::size_t m = 0; m < modes; ++m) {
+      out.spectra.amplitude_m[m][t] = s.amplitude_m[m];
+      out.spectra.cos_m[m][t] = s.cos_m[m];
+      out.spectra.sin_m[m][t] = s.sin_m[m];
+    }
   }
   out.edge_end_s = edge_end(h, o.edge_margin_fraction);
   out.growth = analyse_growth(out.spectra,

@@ -163,7 +163,8 @@ void write_analysis(const Group& root,
     g.write("plateau_signal_mm",
             plateau_signal,
             "mm",
-            "the interface's own plateau: sqrt(P2 - N2), the measurement noise N2 removed");
+            "the interface's own plateau: its coherent part (docs/theory.md, G7), the incoherent "
+            "noise removed");
     g.write("rms_log_residual", rms, "1");
     g.write("growth_rate_stderr_white_per_s",
             ne_white,

@@ -254,6 +254,8 @@ Spectrum SpectrumAnalyzer::analyse(std::span<const double> z_m) const {
   out.k_per_m = s.k;
   out.amplitude_m.resize(static_cast<std::size_t>(s.modes));
   out.raw_abs_m.resize(static_cast<std::size_t>(s.modes));
+  out.cos_m.assign(static_cast<std::size_t>(s.modes), 0.0);
+  out.sin_m.assign(static_cast<std::size_t>(s.modes), 0.0);
   const double nd = static_cast<double>(n);
 
   if (s.use_fft) {
@@ -274,6 +276,8 @@ Spectrum SpectrumAnalyzer::analyse(std::span<const double> z_m) const {
       const double factor = (2 * m == static_cast<int>(n)) ? 1.0 : 2.0;
       out.raw_abs_m[mi - 1] = abs;
       out.amplitude_m[mi - 1] = factor * abs / nd;
+      out.cos_m[mi - 1] = factor * spec[mi][0] / s.coherent_gain / nd;
+      out.sin_m[mi - 1] = -factor * spec[mi][1] / s.coherent_gain / nd;
     }
     return out;
   }
@@ -286,12 +290,15 @@ Spectrum SpectrumAnalyzer::analyse(std::span<const double> z_m) const {
       const double a = std::abs(c(m));
       out.amplitude_m[static_cast<std::size_t>(m - 1)] = a;
       out.raw_abs_m[static_cast<std::size_t>(m - 1)] = 0.5 * nd * a;
+      out.cos_m[static_cast<std::size_t>(m - 1)] = c(m);
     }
     return out;
   }
   for (int m = 1; m <= s.modes; ++m) {
     const double a = std::hypot(c(2 * m - 1), c(2 * m));
     out.amplitude_m[static_cast<std::size_t>(m - 1)] = a;
+    out.cos_m[static_cast<std::size_t>(m - 1)] = c(2 * m - 1);
+    out.sin_m[static_cast<std::size_t>(m - 1)] = c(2 * m);
     out.raw_abs_m[static_cast<std::size_t>(m - 1)] = 0.5 * nd * a;
   }
   return out;

@@ -3,7 +3,10 @@
 // numbers (docs/user-guide.md, "Replicates"). One run's fit error is right for that realisation;
 // the physicist comparing with the paper needs the spread over realisations:
 //  * n(k_c): the plain mean over the replicates that grew, with the standard error of their
-//    spread, s / sqrt(N) (s the sample standard deviation): the ensemble error;
+//    spread, s / sqrt(N) (s the sample standard deviation): the ensemble error; the 95 %
+//    interval is mean +- t s / sqrt(N) with t the Student-t quantile t_{N-1}(0.975) (12.7 for
+//    N = 2, 2.26 for N = 10): +-2 s.e. covers only 92.4 % at N = 10 and 70 % at N = 2, since s
+//    is itself estimated from N values;
 //  * chi^2 = sum_i (n_i - n_w)^2 / sigma_i^2 around the inverse-variance weighted mean n_w, with
 //    N - 1 degrees of freedom and its p-value P(chi^2_{N-1} >= chi^2): a small p says the spread
 //    exceeds what the fit errors sigma_i explain (realisations differ, not only their noise);
@@ -42,6 +45,10 @@ struct Spread {
   double mean = kNaN;
   double sd = kNaN;  ///< sample standard deviation (N - 1); NaN for N < 2
   double se = kNaN;  ///< standard error of the mean: sd / sqrt(N)
+  /// Student-t quantile t_{N-1}(0.975): the factor that makes mean +- t95 se a 95 % interval
+  /// (NaN for N < 2; 1.96 as N grows).
+  double t95 = kNaN;
+  double half_width_95 = kNaN;  ///< t95 * se
 };
 
 struct KcCount {
@@ -70,8 +77,12 @@ struct Ensemble {
   std::string note;                       ///< one plain sentence on the result
 };
 
-/// Mean, sample sd and sd / sqrt(N) (NaN sd and s.e. for fewer than 2 values).
+/// Mean, sample sd, sd / sqrt(N) and the 95 % half-width t_{N-1}(0.975) sd / sqrt(N) (NaN sd,
+/// s.e. and half-width for fewer than 2 values).
 Spread spread_of(const std::vector<double>& values);
+
+/// t_dof(0.975), the two-sided 95 % Student-t quantile; NaN for dof 0.
+double student_t95(std::size_t dof);
 
 /// P(chi^2_dof >= chi2): the regularised upper incomplete gamma Q(dof / 2, chi2 / 2).
 /// NaN for dof 0 or a negative or non-finite chi2.

@@ -19,6 +19,12 @@
 // wavelength (mode coupling then feeds harmonics), and `edge_end_s` (from the interface: it nears
 // the top or bottom of the region).
 //
+// The onset is taken where the fit's exponential meets the interface's own plateau: with the
+// modes' signed components known (AmplitudeHistory::cos_m, sin_m), the coherent part of the
+// plateau, |mean component|^2 less the variance of that mean (steps::coherent_plateau); the
+// incoherent noise (detection, fluctuations), which biases the measured plateau and so the onset
+// late, averages out of it.
+//
 // The measurement noise N2 of a mode is estimated as the median power of the modes above the
 // grown band that did not grow (detection noise white in x is the same in every mode); with
 // KcRules::onset_above_noise_floor it is taken out of the plateau's power in quadrature before
@@ -39,6 +45,10 @@ struct AmplitudeHistory {
   std::vector<double> time_s;
   std::vector<double> k_per_m;
   std::vector<std::vector<double>> amplitude_m;
+  /// Optional: each mode's signed components [mode][time] (spectral::Spectrum::cos_m, sin_m;
+  /// sin_m all zero or empty for wall modes). Empty when only amplitudes are known: the onset
+  /// then uses the plateau as measured.
+  std::vector<std::vector<double>> cos_m, sin_m;
 };
 
 /// The k_c rules' parameters (see above).
@@ -53,6 +63,11 @@ struct KcRules {
   /// detection noise inside it (docs/calibration.md, "The onset"), so the floor is reported
   /// (noise_floor) but not applied.
   bool onset_above_noise_floor = false;
+  /// The onset from the coherent plateau (steps::coherent_plateau): the mean of the mode's signed
+  /// components over its plateau, less the variance of that mean, measures the interface's own
+  /// (frozen) perturbation without the incoherent noise. Needs AmplitudeHistory::cos_m; takes
+  /// precedence over onset_above_noise_floor. Calibrated in docs/calibration.md ("The onset").
+  bool onset_coherent_plateau = true;
 };
 
 /// Why a mode that grew is not a candidate for k_c.

@@ -110,4 +110,32 @@ OnsetAboveNoise onset_above_noise(const ModeFit& f,
                                   double noise_power_m2,
                                   double noise_power_stderr_m2);
 
+/// The coherent plateau of a mode: its components x_j(t) (j = cos, sin; one for wall modes) over
+/// the plateau's samples [0, b) are a frozen perturbation of fixed direction u and amplitude
+/// a_i = sqrt(S^2 + f_i) (f_i = A0^2 e^{2 n t_i}, the growth's own rise in the plateau's last
+/// samples; `rise_power_m2`, may be empty) plus zero-mean noise. The mean xbar_j has
+/// var(xbar_j) = sigma_j^2 g / b, g = 1 + 2 sum_{k<b} (1 - k/b) w rho^k (the noise model
+/// corr(lag k) = w rho^k, Eq. G3), so R^2 = sum_j (xbar_j^2 - var(xbar_j)) is unbiased for the
+/// squared mean amplitude, and S solves mean_i sqrt(S^2 + f_i) = R. sigma_j^2 is the residual
+/// variance about xbar_j a_i / mean(a), scaled by b / (b - g) (the mean takes g of the b samples'
+/// variance). var(R^2) = sum_j (4 xbar_j^2 + 2 var(xbar_j)) var(xbar_j) (Gaussian noise),
+/// propagated to S^2 through dR/dS. resolved is false when R^2 is not above 2 of its standard
+/// errors or S is 0: the plateau is then within the noise (docs/theory.md, G7).
+struct CoherentPlateau {
+  double power_m2 = 0;  ///< S^2
+  double power_stderr_m2 = 0;
+  double noise_power_m2 = 0;  ///< sum_j sigma_j^2: the incoherent part
+  bool resolved = false;
+};
+CoherentPlateau coherent_plateau(std::span<const double> cos_m,
+                                 std::span<const double> sin_m,
+                                 std::size_t samples,
+                                 const NoiseCorrelation& noise,
+                                 std::span<const double> rise_power_m2 = {});
+
+/// Step 5 on the coherent plateau: the onset where sqrt(S^2) meets the fit's exponential, with
+/// var(ln S) = var(S^2) / (4 S^4) in its error. An unresolved plateau (S^2 within 2 s.e. of 0)
+/// keeps the fit's onset on the measured plateau and resolved false.
+OnsetAboveNoise onset_on_coherent_plateau(const ModeFit& f, const CoherentPlateau& c);
+
 }  // namespace fingering::growth::steps

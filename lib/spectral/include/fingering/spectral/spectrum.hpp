@@ -53,7 +53,13 @@ struct Spectrum {
   std::vector<double> k_per_m;      ///< cycles per metre, k_m = m / L (wall modes: m / (2 L))
   std::vector<double> amplitude_m;  ///< cosine amplitude of mode m (>= 0), m
   std::vector<double> raw_abs_m;    ///< |Z_m| of Eq. 7 (N/2 * amplitude for BoxModes), m
-  double mean_m = 0.0;              ///< removed mean height, m
+  /// The mode's signed components (c, s), amplitude = hypot(c, s): the coefficients of the cosine
+  /// and the sine (box modes, the FFT's real and minus imaginary part), (c, 0) for wall modes.
+  /// A mode whose shape and phase do not change has constant components while its amplitude
+  /// does: their mean over time separates a frozen perturbation from incoherent noise
+  /// (lib/growth, the onset's coherent plateau).
+  std::vector<double> cos_m, sin_m;
+  double mean_m = 0.0;  ///< removed mean height, m
 };
 
 /// Computes spectra of many profiles sampled at the same positions. Construct once (the FFTW plan

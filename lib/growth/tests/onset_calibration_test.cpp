@@ -1,0 +1,100 @@
+// The onset on the coherent plateau (mode_fit_steps.hpp, coherent_plateau; docs/calibration.md
+// "The onset and k_c"): the estimator against constructed series with a known frozen part, the
+// analysis of a history with components against its truth, and a small version of the
+// calibration tool (bench/calibration/onset_kc.cpp) on the interfaces of onset_cases.hpp.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "fingering/growth/interface_analysis.hpp"
+#include "fingering/growth/mode_fit_steps.hpp"
+#include "onset_cases.hpp"
+
+namespace fingering::growth {
+namespace {
+
+// A frozen perturbation S = (3, -4) (|S| = 5) under complex noise of 4 per component, white and
+// AR(1) (rho 0.8, w 1): the coherent power is unbiased (mean over 4000 series within 3 of its
+// standard errors of 25) and its quoted s.e. is the spread's; the incoherent power is 2 x 16.
+TEST(CoherentPlateau, IsUnbiasedAndItsErrorIsTheSpread) {
+  for (double rho : {0.0, 0.8}) {
+    std::mt19937_64 rng(rho > 0 ? 7 : 8);
+    std::normal_distribution<double> g(0.0, 1.0);
+    const std::size_t b = 60, reps = 4000;
+    double sum = 0, sum2 = 0, sum_se2 = 0, sum_noise = 0;
+    for (std::size_t r = 0; r < reps; ++r) {
+      std::vector<double> c(b), s(b);
+      double e1 = 4 * g(rng), e2 = 4 * g(rng);
+      for (std::size_t i = 0; i < b; ++i) {
+        if (i > 0) {
+          e1 = rho * e1 + std::sqrt(1 - rho * rho) * 4 * g(rng);
+          e2 = rho * e2 + std::sqrt(1 - rho * rho) * 4 * g(rng);
+        }
+        c[i] = 3 + e1;
+        s[i] = -4 + e2;
+      }
+      const auto cp = steps::coherent_plateau(c, s, b, {rho, 1.0});
+      sum += cp.power_m2;
+      sum2 += cp.power_m2 * cp.power_m2;
+      sum_se2 += cp.power_stderr_m2 * cp.power_stderr_m2;
+      sum_noise += cp.noise_power_m2;
+    }
+    const double mean = sum / reps, sd = std::sqrt(sum2 / reps - mean * mean);
+    EXPECT_NEAR(mean, 25.0, 3 * sd / std::sqrt(reps)) << rho;
+    EXPECT_NEAR(std::sqrt(sum_se2 / reps) / sd, 1.0, 0.1) << rho;
+    EXPECT_NEAR(sum_noise / reps, 32.0, 1.0) << rho;
+  }
+  // A wall mode: one component, the sine absent.
+  const std::vector<double> c = {1.0, 1.2, 0.8, 1.1, 0.9, 1.0};
+  const auto one = steps::coherent_plateau(c, {}, c.size(), {});
+  const double v = 0.1 / 5 / 6;  // sample variance 0.02 (sum of squares 0.1 over 5), over 6
+  EXPECT_NEAR(one.power_m2, 1.0 - v, 1e-12);
+  EXPECT_NEAR(one.noise_power_m2, 0.02, 1e-12);
+  EXPECT_TRUE(one.resolved);
+}
+
+// The calibration's cases, 4 interfaces per basis with white noise: every grown mode of the
+// truth has its onset within 2 s.e. of the truth (the measured plateau puts it 0.1-0.5 s late),
+// k_c is the truth's peak, the nonlinear harmonic is labelled as such, nothing else grows.
+TEST(OnsetCalibration, SmallSampleRecoversTheTruth) {
+  namespace oc = onset_cases;
+  std::size_t fits = 0, covered = 0;
+  double late_measured = 0;
+  for (bool wall : {true, false}) {
+    AnalysisOptions o;
+    o.spectrum.max_mode = wall ? 40 : 20;
+    AnalysisOptions measured = o;
+    measured.kc.onset_coherent_plateau = false;
+    for (std::uint64_t s = 0; s < 4; ++s) {
+      const oc::Case c = oc::make_case(wall, 0.0, 3000000 + 7919 * s + (wall ? 0 : 300009));
+      const InterfaceAnalysis a = analyse_interfaces(c.history, o);
+      const InterfaceAnalysis b = analyse_interfaces(c.history, measured);
+      ASSERT_NE(a.growth.kc(), nullptr) << wall << s;
+      EXPECT_EQ(oc::kc_verdict(c, true, a.growth.kc()->k_per_m), oc::KcVerdict::kPeak) << wall << s;
+      for (std::size_t i = 0; i < a.growth.modes.size(); ++i) {
+        const ModeFit& f = a.growth.modes[i];
+        // The rates do not depend on where the onset is taken.
+        EXPECT_EQ(f.n_per_s, b.growth.modes[i].n_per_s);
+        EXPECT_EQ(f.n_stderr_per_s, b.growth.modes[i].n_stderr_per_s);
+        if (f.status != ModeStatus::kGrew) continue;
+        const oc::TrueMode* t = oc::truth_of(c, f.k_per_m);
+        if (!t) {
+          EXPECT_EQ(oc::mode_number(c, f.k_per_m), 2 * c.m_c) << wall << s << " k " << f.k_per_m;
+          EXPECT_EQ(a.growth.roles[i].exclusion, KcExclusion::kHarmonic) << wall << s;
+          continue;
+        }
+        ++fits;
+        if (std::abs(f.onset_s - t->onset_s) <= 2 * f.onset_stderr_s) ++covered;
+        late_measured += b.growth.modes[i].onset_s - t->onset_s;
+      }
+    }
+  }
+  ASSERT_GE(fits, 20u);
+  EXPECT_GE(static_cast<double>(covered) / static_cast<double>(fits), 0.85);
+  EXPECT_GT(late_measured / static_cast<double>(fits), 0.1);
+}
+
+}  // namespace
+}  // namespace fingering::growth
