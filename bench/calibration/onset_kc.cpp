@@ -2,9 +2,10 @@
 // and k_c"): the cases of lib/growth/tests/onset_cases.hpp through the whole analysis
 // (analyse_interfaces), once with the onset on the coherent plateau (the default) and once on the
 // plateau as measured. Prints one table row per basis and noise model: coverage and bias of
-// onset +- 2 s.e. for every grown mode of the truth, how often k_c is the truth's peak, a
-// neighbour, a harmonic or an artefact, the false grown modes, and that the rates are the same
-// either way. Run once by hand (not a ctest):
+// onset +- 2 s.e. for every grown mode of the truth whose coherent plateau is resolved (the
+// others' onsets are upper bounds: how often truth <= bound + 2 s.e.), how often k_c is the truth's
+// peak, a neighbour, a harmonic or an artefact, the false grown modes, and that the rates are the
+// same either way. Run once by hand (not a ctest):
 //   build/ci/bench/fingering_bench_onset_kc [interfaces per row, default 40] [first seed]
 #include <cmath>
 #include <cstdio>
@@ -21,17 +22,24 @@ using namespace fingering::growth;
 namespace oc = onset_cases;
 
 struct OnsetTally {
-  std::size_t fits = 0, covered = 0, unresolved = 0;
+  std::size_t fits = 0, covered = 0, unresolved = 0, bound_holds = 0;
   double sum_e = 0, sum_e2 = 0, sum_z2 = 0;
   void add(double e, double se, bool resolved) {
+    if (!resolved) {
+      // An upper bound: it holds when the truth is below it + 2 s.e.
+      ++unresolved;
+      if (e >= -2 * se) ++bound_holds;
+      return;
+    }
     ++fits;
     if (std::abs(e) <= 2 * se) ++covered;
     sum_e += e;
     sum_e2 += e * e;
     sum_z2 += (e / se) * (e / se);
-    if (!resolved) ++unresolved;
   }
-  double bias() const { return fits ? sum_e / static_cast<double>(fits) : std::numeric_limits<double>::quiet_NaN(); }
+  double bias() const {
+    return fits ? sum_e / static_cast<double>(fits) : std::numeric_limits<double>::quiet_NaN();
+  }
   double bias_se() const {
     const double f = static_cast<double>(fits), b = bias();
     return std::sqrt(std::max(0.0, sum_e2 / f - b * b) / f);
@@ -51,7 +59,9 @@ void tally(const oc::Case& c, const InterfaceAnalysis& a, OnsetTally& t, OnsetTa
     const oc::TrueMode* truth = oc::truth_of(c, f.k_per_m);
     if (!truth || !a.growth.independent(i) || !(f.onset_stderr_s > 0)) continue;
     t.add(f.onset_s - truth->onset_s, f.onset_stderr_s, f.onset_note.empty());
-    if (kc && a.growth.kc_index == i) kc->add(f.onset_s - truth->onset_s, f.onset_stderr_s, true);
+    if (kc && a.growth.kc_index == i) {
+      kc->add(f.onset_s - truth->onset_s, f.onset_stderr_s, f.onset_note.empty());
+    }
   }
 }
 
@@ -73,7 +83,8 @@ int main(int argc, char** argv) {
                         {false, 1.0, "AR(1) tau 1 s"}};
   std::printf(
       "| basis | noise | interfaces | onset fits | coherent: coverage of +-2 s.e. | bias (+- s.e.) "
-      "| rms z | unresolved | k_c onset: coverage, bias | measured plateau: coverage | bias (+- "
+      "| rms z | unresolved (bound holds) | k_c onset: coverage, bias | measured plateau: coverage "
+      "| bias (+- "
       "s.e.) | k_c peak / neighbour / harmonic / artefact / none | false grown | harmonic grew "
       "(labelled) | max rate change |\n");
   for (std::size_t r = 0; r < 6; ++r) {
@@ -108,13 +119,15 @@ int main(int argc, char** argv) {
       }
     }
     const auto pct = [](std::size_t a, std::size_t b) {
-      return b ? 100.0 * static_cast<double>(a) / static_cast<double>(b) : std::numeric_limits<double>::quiet_NaN();
+      return b ? 100.0 * static_cast<double>(a) / static_cast<double>(b)
+               : std::numeric_limits<double>::quiet_NaN();
     };
     const OnsetTally& co = row.coherent;
     const OnsetTally& me = row.measured;
     const OnsetTally& ck = row.coherent_kc;
     std::printf(
-        "| %s | %s | %zu | %zu | %.1f %% | %+.3f s (+- %.3f) | %.2f | %zu | %.1f %%, %+.3f s | "
+        "| %s | %s | %zu | %zu | %.1f %% | %+.3f s (+- %.3f) | %.2f | %zu (%zu) | %.1f %%, %+.3f s "
+        "| "
         "%.1f %% | %+.3f s (+- %.3f) | %zu / %zu / %zu / %zu / %zu | %zu | %zu (%zu) | %.1e |\n",
         sp.wall ? "wall" : "box",
         sp.name,
@@ -125,6 +138,7 @@ int main(int argc, char** argv) {
         co.bias_se(),
         std::sqrt(co.sum_z2 / static_cast<double>(co.fits)),
         co.unresolved,
+        co.bound_holds,
         pct(ck.covered, ck.fits),
         ck.bias(),
         pct(me.covered, me.fits),

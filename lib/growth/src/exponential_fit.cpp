@@ -389,16 +389,42 @@ CoherentPlateau coherent_plateau(std::span<const double> cos_m,
   const double var_r = r2 > 0 ? var_r2 / (4 * r2) : 0.0;
   const double var_s = slope > 0 ? var_r / (slope * slope) : 0.0;
   out.power_stderr_m2 = std::sqrt(4 * out.power_m2 * var_s);
-  out.resolved = r2 > 2.0 * std::sqrt(var_r2) && s_amp > 0;
+  // Resolved: R^2 above 2 s.e., and the mean worth at least 8 independent samples (b / g >= 8);
+  // with fewer the slow noise's own mean is not known well enough (its variance rests on the
+  // pooled (w, rho) alone), measured: under AR(1) noise with tau 0.4-1 s the few plateaus
+  // resolved with b / g of 1-4 had onsets 0.2-0.5 s off (docs/calibration.md).
+  out.effective_samples = bd / g;
+  out.resolved = r2 > 2.0 * std::sqrt(var_r2) && s_amp > 0 && out.effective_samples >= 8.0;
+  const double s_up = solve(std::sqrt(std::max(0.0, r2) + 2.0 * std::sqrt(var_r2)));
+  out.upper_power_m2 = s_up * s_up;
   return out;
 }
 
 OnsetAboveNoise onset_on_coherent_plateau(const ModeFit& f, const CoherentPlateau& c) {
   OnsetAboveNoise out;
-  if (!c.resolved || !(f.a0_m > 0)) {
+  if (!(f.a0_m > 0)) {
     out.resolved = false;
     out.plateau_signal_m = f.plateau_signal_m;
     out.onset = {f.onset_s, f.onset_stderr_s};
+    return out;
+  }
+  if (!c.resolved) {
+    // The frozen part is within its noise: the onset at its upper bound (S^2 + 2 s.e.), or on
+    // the measured plateau where that is lower, is an upper bound of the onset.
+    out.resolved = false;
+    out.plateau_signal_m = std::sqrt(c.upper_power_m2);
+    if (!(out.plateau_signal_m > 0) || out.plateau_signal_m >= f.plateau_signal_m) {
+      out.plateau_signal_m = f.plateau_signal_m;
+      out.onset = {f.onset_s, f.onset_stderr_s};
+      return out;
+    }
+    out.onset = plateau_onset(out.plateau_signal_m,
+                              0.0,
+                              std::log(f.a0_m),
+                              std::pow(f.a0_stderr_m / f.a0_m, 2),
+                              f.ln_a0_n_cov,
+                              f.n_per_s,
+                              f.n_stderr_per_s * f.n_stderr_per_s);
     return out;
   }
   out.plateau_signal_m = std::sqrt(c.power_m2);

@@ -343,7 +343,7 @@ GrowthAnalysis analyse_growth(const AmplitudeHistory& h,
     f.onset_stderr_s = on.onset.stderr_s;
     f.onset_note = on.resolved ? ""
                                : "the plateau's coherent part is within its noise: the onset is "
-                                 "taken on the measured plateau (an upper bound)";
+                                 "an upper bound";
   }
   std::size_t grew = 0;
   for (std::size_t m = 0; m < out.modes.size(); ++m) {

@@ -125,6 +125,9 @@ struct CoherentPlateau {
   double power_m2 = 0;  ///< S^2
   double power_stderr_m2 = 0;
   double noise_power_m2 = 0;  ///< sum_j sigma_j^2: the incoherent part
+  /// S^2 for R^2 + 2 s.e.: an upper bound of the frozen power (for an unresolved plateau).
+  double upper_power_m2 = 0;
+  double effective_samples = 0;  ///< b / g
   bool resolved = false;
 };
 CoherentPlateau coherent_plateau(std::span<const double> cos_m,
@@ -135,7 +138,8 @@ CoherentPlateau coherent_plateau(std::span<const double> cos_m,
 
 /// Step 5 on the coherent plateau: the onset where sqrt(S^2) meets the fit's exponential, with
 /// var(ln S) = var(S^2) / (4 S^4) in its error. An unresolved plateau (S^2 within 2 s.e. of 0)
-/// keeps the fit's onset on the measured plateau and resolved false.
+/// gives resolved false and an upper bound of the onset: at sqrt(upper_power_m2), or on the
+/// measured plateau (the fit's onset) where that is lower; its error is the fit's alone.
 OnsetAboveNoise onset_on_coherent_plateau(const ModeFit& f, const CoherentPlateau& c);
 
 }  // namespace fingering::growth::steps
