@@ -46,17 +46,33 @@ TEST(CoherentPlateau, IsUnbiasedAndItsErrorIsTheSpread) {
     EXPECT_NEAR(std::sqrt(sum_se2 / reps) / sd, 1.0, 0.1) << rho;
     EXPECT_NEAR(sum_noise / reps, 32.0, 1.0) << rho;
   }
-  // A wall mode: one component, the sine absent.
-  const std::vector<double> c = {1.0, 1.2, 0.8, 1.1, 0.9, 1.0};
+  // A wall mode: one component, the sine absent; white (g = 1).
+  const std::vector<double> c = {1.0, 1.2, 0.8, 1.1, 0.9, 1.0, 1.2, 0.8, 1.1, 0.9};
   const auto one = steps::coherent_plateau(c, {}, c.size(), {});
-  const double v = 0.1 / 5 / 6;  // sample variance 0.02 (sum of squares 0.1 over 5), over 6
+  const double v = 0.2 / 9 / 10;  // sample variance 0.2 / 9 over 10 samples
   EXPECT_NEAR(one.power_m2, 1.0 - v, 1e-12);
-  EXPECT_NEAR(one.noise_power_m2, 0.02, 1e-12);
+  EXPECT_NEAR(one.noise_power_m2, 0.2 / 9, 1e-12);
+  EXPECT_NEAR(one.effective_samples, 10.0, 1e-12);
   EXPECT_TRUE(one.resolved);
+  // The same samples as 6 of them: fewer than 8 effective samples, an upper bound only.
+  const auto six = steps::coherent_plateau(c, {}, 6, {});
+  EXPECT_FALSE(six.resolved);
+  EXPECT_GT(six.upper_power_m2, six.power_m2);
+  // The growth's rise in the plateau's last samples: a(t) = sqrt(S^2 + f_i) exactly, S = 2,
+  // recovered (no noise: the model's mean amplitude meets R at S).
+  std::vector<double> rise(40), x(40);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    rise[i] = std::pow(0.5 * std::exp(0.1 * static_cast<double>(i)), 2);
+    x[i] = std::sqrt(4.0 + rise[i]) + (i % 2 ? 1e-9 : -1e-9);
+  }
+  const auto risen = steps::coherent_plateau(x, {}, x.size(), {}, rise);
+  EXPECT_NEAR(risen.power_m2, 4.0, 1e-6);
+  EXPECT_GT(steps::coherent_plateau(x, {}, x.size(), {}).power_m2, 4.5);  // the rise ignored
 }
 
 // The calibration's cases, 4 interfaces per basis with white noise: every grown mode of the
-// truth has its onset within 2 s.e. of the truth (the measured plateau puts it 0.1-0.5 s late),
+// truth has its onset within 2 s.e. of the truth in >= 85 % (the measured plateau puts it
+// 0.1-0.5 s late), or, where the plateau is not resolved, below the upper bound + 2 s.e.;
 // k_c is the truth's peak, the nonlinear harmonic is labelled as such, nothing else grows.
 TEST(OnsetCalibration, SmallSampleRecoversTheTruth) {
   namespace oc = onset_cases;
@@ -85,13 +101,17 @@ TEST(OnsetCalibration, SmallSampleRecoversTheTruth) {
           EXPECT_EQ(a.growth.roles[i].exclusion, KcExclusion::kHarmonic) << wall << s;
           continue;
         }
+        if (!f.onset_note.empty()) {  // an upper bound: the truth is below it
+          EXPECT_LE(t->onset_s, f.onset_s + 2 * f.onset_stderr_s) << wall << s;
+          continue;
+        }
         ++fits;
         if (std::abs(f.onset_s - t->onset_s) <= 2 * f.onset_stderr_s) ++covered;
         late_measured += b.growth.modes[i].onset_s - t->onset_s;
       }
     }
   }
-  ASSERT_GE(fits, 20u);
+  ASSERT_GE(fits, 16u);
   EXPECT_GE(static_cast<double>(covered) / static_cast<double>(fits), 0.85);
   EXPECT_GT(late_measured / static_cast<double>(fits), 0.1);
 }

@@ -279,6 +279,8 @@ nlohmann::json analysis_summary(const growth::InterfaceAnalysis& a,
       kc ? nlohmann::json::array({kc->window_start_s, kc->window_end_s}) : nlohmann::json(nullptr);
   j["onset_s"] = number_or_null(kc, kc ? kc->onset_s : 0);
   j["onset_stderr_s"] = number_or_null(kc, kc ? kc->onset_stderr_s : 0);
+  // Empty, or why the onset is only an upper bound (the plateau's coherent part is not resolved).
+  j["onset_note"] = kc ? kc->onset_note : std::string();
   j["fit_points"] = kc ? nlohmann::json(kc->window_points) : nlohmann::json(nullptr);
   j["efolds"] = number_or_null(kc, kc ? kc->efolds : 0);
   j["noise_correlation"] = number_or_null(kc, kc ? kc->noise_correlation : 0);

@@ -29,9 +29,10 @@
 //  5. Onset: intersection of the plateau line with the fit, t_on = ln(P_s / A0) / n, with its
 //     standard error from the covariance of (ln A0, n) and the error of ln P_s. P_s is the
 //     interface's own plateau: sqrt(P2 - N2), the measured noise power less the measurement
-//     noise N2 of the mode (in quadrature: the two are incoherent). fit_mode alone does not know
-//     N2 and uses sqrt(P2); analyse_growth estimates N2 from the modes above the grown band and
-//     redoes this step (onset_above_noise, mode_fit_steps.hpp).
+//     noise N2 of the mode (in quadrature: the two are incoherent). fit_mode alone sees only the
+//     amplitude and uses the measured plateau P; analyse_growth, given the mode's signed
+//     components, redoes this step on the plateau's coherent part (coherent_plateau and
+//     onset_on_coherent_plateau, mode_fit_steps.hpp; Eq. G7 of docs/theory.md).
 // A mode whose amplitude never exceeds min_growth_factor * P, or whose fitted rate is not
 // significant (n < min_significance standard errors) or spans less than min_efolds e-folds over
 // its window, is reported as NoGrowth (harmonics and noise that cross the plateau late and
@@ -101,11 +102,12 @@ struct ModeFit {
   double plateau_end_s = 0;     ///< end of the plateau from the hinge fit
   double plateau_power_m2 = 0;  ///< noise power P2 (mean A^2 over the plateau), m^2
   double plateau_power_stderr_m2 = 0;
-  /// The interface's own plateau sqrt(P2 - N2) the onset uses (N2: the measurement noise power
-  /// subtracted, noise_floor_m = sqrt(N2); 0 when not known), m.
+  /// The interface's own plateau the onset uses: the coherent part (analyse_growth with
+  /// components), sqrt(P2 - N2) (the floor above the band, when that is chosen) or the measured
+  /// P; noise_floor_m the incoherent rms (or sqrt(N2)) taken out, 0 when none, m.
   double plateau_signal_m = 0;
   double noise_floor_m = 0;
-  double onset_s = 0;  ///< ln(plateau_signal / A0) / n
+  double onset_s = 0;  ///< ln(plateau_signal / A0) / n (an upper bound when onset_note says so)
   double onset_stderr_s = 0;
   std::string onset_note;          ///< e.g. the plateau is within the noise floor (an upper bound)
   double ln_a0_n_cov = 0;          ///< cov(ln A0, n) of the fit, 1/s
