@@ -409,22 +409,13 @@ OnsetAboveNoise onset_on_coherent_plateau(const ModeFit& f, const CoherentPlatea
     return out;
   }
   if (!c.resolved) {
-    // The frozen part is within its noise: the onset at its upper bound (S^2 + 2 s.e.), or on
-    // the measured plateau where that is lower, is an upper bound of the onset.
+    // The frozen part is within its noise: the onset on the measured plateau (the paper's
+    // construction, as before) is an upper bound. Not the tighter bound at S^2 + 2 s.e.: where the
+    // plateau is all noise (a bed started flat) that bound runs to the start of the record and
+    // beyond, and Y at the onset with it.
     out.resolved = false;
-    out.plateau_signal_m = std::sqrt(c.upper_power_m2);
-    if (!(out.plateau_signal_m > 0) || out.plateau_signal_m >= f.plateau_signal_m) {
-      out.plateau_signal_m = f.plateau_signal_m;
-      out.onset = {f.onset_s, f.onset_stderr_s};
-      return out;
-    }
-    out.onset = plateau_onset(out.plateau_signal_m,
-                              0.0,
-                              std::log(f.a0_m),
-                              std::pow(f.a0_stderr_m / f.a0_m, 2),
-                              f.ln_a0_n_cov,
-                              f.n_per_s,
-                              f.n_stderr_per_s * f.n_stderr_per_s);
+    out.plateau_signal_m = f.plateau_signal_m;
+    out.onset = {f.onset_s, f.onset_stderr_s};
     return out;
   }
   out.plateau_signal_m = std::sqrt(c.power_m2);

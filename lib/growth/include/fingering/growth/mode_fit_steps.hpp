@@ -138,8 +138,7 @@ CoherentPlateau coherent_plateau(std::span<const double> cos_m,
 
 /// Step 5 on the coherent plateau: the onset where sqrt(S^2) meets the fit's exponential, with
 /// var(ln S) = var(S^2) / (4 S^4) in its error. An unresolved plateau (S^2 within 2 s.e. of 0)
-/// gives resolved false and an upper bound of the onset: at sqrt(upper_power_m2), or on the
-/// measured plateau (the fit's onset) where that is lower; its error is the fit's alone.
+/// gives resolved false and keeps the fit's onset on the measured plateau: an upper bound.
 OnsetAboveNoise onset_on_coherent_plateau(const ModeFit& f, const CoherentPlateau& c);
 
 }  // namespace fingering::growth::steps
