@@ -2,7 +2,8 @@
 """Figures and a self-contained HTML report (plus report.pdf) from fingering results.h5 files.
 
   /usr/bin/python3 scripts/report/make_report.py results.h5 [more.h5 ...] --out DIR
-      [--sweep-key KEY] [--sweep-label TEXT] [--force] [--quiet]
+      [--sweep-key KEY] [--sweep-label TEXT] [--style paper|screen] [--dpi N]
+      [--vector svg,pdf,eps|none] [--force] [--quiet]
 
 Reads only results.h5 files (docs/formats.md); `fingering report` calls this script. Writes
 DIR/index.html (figures embedded as base64 PNG), DIR/report.pdf, DIR/figures/*.png and *.svg.
@@ -54,6 +55,15 @@ def parse_args(argv):
                         "resolved (repeatable; default: as recorded, then the folders above the "
                         "results file)")
     p.add_argument("--title", default="Fingering report", help="report title")
+    p.add_argument("--style", choices=("paper", "screen"), default="paper",
+                   help="figure style: paper (serif, no grid, ticks inside; default) or screen "
+                        "(sans-serif with a light grid)")
+    p.add_argument("--dpi", type=int, default=None, metavar="N",
+                   help="PNG resolution in dots per inch (default: 300 for --style paper, 110 "
+                        "for screen)")
+    p.add_argument("--vector", default="svg", metavar="FORMATS",
+                   help="vector files beside each PNG: a comma list of svg, pdf, eps, or none "
+                        "(default: svg)")
     p.add_argument("--force", action="store_true", help="replace an existing report in DIR")
     p.add_argument("--quiet", action="store_true", help="print only where the report is")
     p.add_argument("--strict", action="store_true",
@@ -138,6 +148,11 @@ def main(argv=None):
         if SIGNAL[0]:  # a write cut short by the stop
             stopped(e)
         fail(os_error_line(e, args.out))
+    if not args.quiet:  # every path written; the last line stays the page (scripts read it)
+        folder = os.path.dirname(index)
+        figures = os.path.join(folder, "figures")
+        print(f"report: wrote {os.path.join(folder, 'report.pdf')}, {figures}/ "
+              f"({len(os.listdir(figures))} files)")
     print(f"report: {index}")
     return 0
 

@@ -22,6 +22,16 @@ SAMPLES = os.path.join(os.environ.get("FINGERING_SOURCE_DIR",
                        "data_samples")
 
 
+def pm_text(value, error):
+    """value ± error as the report rounds it (docs/reports.md): the error to 2 significant
+    digits, the value to the same decimal place; computed here with Decimal."""
+    from decimal import ROUND_HALF_EVEN, Decimal
+    e = Decimal(format(error, ".1e"))
+    q = Decimal(1).scaleb(e.adjusted() - 1)
+    return (f"{Decimal(value).quantize(q, rounding=ROUND_HALF_EVEN)} ± "
+            f"{e.quantize(q, rounding=ROUND_HALF_EVEN)}")
+
+
 def run(*args, check=True):
     p = subprocess.run([BIN, *map(str, args)], capture_output=True, text=True, timeout=600)
     if check and p.returncode != 0:
@@ -219,11 +229,10 @@ class ReportReplicates(unittest.TestCase):
         self.assertAlmostEqual(e["growth_rate_per_s"]["mean"], n.mean(), 12)
         cap = self.caption()
         mean, se = e["growth_rate_per_s"]["mean"], e["growth_rate_per_s"]["stderr"]
-        self.assertIn(f"3 replicates, mean n(k_c) = {mean:.4g} ± {se:.2g} s⁻¹ (ensemble s.e.)",
-                      cap)
+        self.assertIn(f"3 replicates, mean n(k_c) = {pm_text(mean, se)} s⁻¹ (ensemble s.e.)", cap)
         self.assertIn(f"χ²/dof {e['chi2_reduced']:.3g}", cap)
         lam, lerr = e["lambda_c_mm"]["mean"], e["lambda_c_error_mm"]
-        self.assertIn(f"λ_c = {lam:.4g} ± {lerr:.2g} mm", cap)
+        self.assertIn(f"λ_c = {pm_text(lam, lerr)} mm", cap)
 
     def test_no_mode_grew_is_no_point_at_zero(self):
         cap = self.caption()

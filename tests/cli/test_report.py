@@ -7,7 +7,9 @@ form a sweep over the box width (found in the generator's truth.json; a dumps fi
 get no sweep figures.
 The tests check every figure file (PNG signature and size, SVG parses as XML), that index.html is
 self-contained, embeds every figure and shows the summary's numbers in the report's format
-(4 significant digits, standard errors with 2), that a file missing groups gives visible notes
+(4 significant digits; a value with its standard error rounded to the error's 2 significant
+digits), that the PNGs carry 300 dpi, that no title names a file, that the synthetic run shows its
+truth and the dispersion fit its band, that a file missing groups gives visible notes
 instead of a traceback, and that bad input exits 2 with one line and leaves nothing behind.
 Standard library plus h5py (a Debian dependency of the report) for making partial files.
 """
@@ -45,6 +47,31 @@ def run(*args, check=True, env=None, cmd=None):
 
 def g4(x):
     return format(x, ".4g")
+
+
+def pm_text(value, error):
+    """value ± error as the report prints it, computed independently with Decimal: the error to
+    2 significant digits, the value to the same decimal place (half-even on the exact binary
+    value, as Python's own formatting rounds)."""
+    from decimal import ROUND_HALF_EVEN, Decimal
+    e = Decimal(format(error, ".1e"))
+    q = Decimal(1).scaleb(e.adjusted() - 1)
+    return (f"{Decimal(value).quantize(q, rounding=ROUND_HALF_EVEN)} ± "
+            f"{e.quantize(q, rounding=ROUND_HALF_EVEN)}")
+
+
+def png_dpi(path):
+    """The resolution in the PNG's pHYs chunk (dots per inch, rounded), or None without one."""
+    with open(path, "rb") as f:
+        data = f.read()
+    pos = 8
+    while pos + 8 <= len(data):
+        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        if kind == b"pHYs":
+            x, y, unit = struct.unpack(">IIB", data[pos + 8:pos + 17])
+            return round(x * 0.0254) if unit == 1 and x == y else None
+        pos += 12 + length
+    return None
 
 
 class ReportEndToEnd(unittest.TestCase):
@@ -146,12 +173,51 @@ class ReportEndToEnd(unittest.TestCase):
     # ---- HTML -----------------------------------------------------------------------------
 
     def test_html_embeds_and_links_every_figure(self):
-        embedded = set(re.findall(r'src="data:image/png;base64,([A-Za-z0-9+/=]+)"', self.html))
         for name in self.expected_figures():
             for ext in ("png", "svg"):
                 self.assertIn(f'href="figures/{name}.{ext}"', self.html)
-            with open(os.path.join(self.out, "figures", name + ".png"), "rb") as f:
-                self.assertIn(base64.b64encode(f.read()).decode("ascii"), embedded, name)
+            # index.html embeds a 110-dpi copy of each figure; the file keeps the paper's 300.
+            m = re.search(rf'<figure id="{name}"[^>]*><img[^>]*src="data:image/png;base64,'
+                          r'([A-Za-z0-9+/=]+)"', self.html)
+            self.assertIsNotNone(m, name)
+            embedded = os.path.join(self.tmp, "embedded.png")
+            with open(embedded, "wb") as f:
+                f.write(base64.b64decode(m.group(1)))
+            self.assertEqual(png_dpi(embedded), 110, name)
+
+    def test_png_files_are_300_dpi_by_default(self):
+        for name in self.expected_figures():
+            self.assertEqual(png_dpi(os.path.join(self.out, "figures", name + ".png")), 300, name)
+
+    def test_titles_name_no_file(self):
+        # The SVGs store text as paths, each with its text in a comment: every title and label.
+        names = ["images.h5", "narrow.h5", "dumps.h5", "frame_0000.jpg", "frame_0063.jpg"]
+        for svg in glob.glob(os.path.join(self.out, "figures", "*.svg")):
+            with open(svg, encoding="utf-8") as f:
+                texts = re.findall(r"<!-- (.*?) -->", f.read())
+            self.assertTrue(texts, svg)
+            for text in texts:
+                for name in names:
+                    self.assertNotIn(name, text, f"{os.path.basename(svg)}: {text}")
+        # The file goes in the caption instead.
+        caption = re.search(r'<figure id="01_images_growth_kc".*?<figcaption>(.*?)</figcaption>',
+                            self.html, re.S).group(1)
+        self.assertIn("File images.h5 (images).", caption)
+
+    def test_synthetic_runs_show_the_truth(self):
+        # The sample frames were made by `fingering synth frames` (truth.json beside them).
+        for name in ("growth_kc", "dispersion"):
+            caption = re.search(rf'<figure id="01_images_{name}".*?<figcaption>(.*?)'
+                                r"</figcaption>", self.html, re.S).group(1)
+            self.assertIn("truth.json beside the frames", caption, name)
+        with open(os.path.join(self.out, "figures", "01_images_dispersion.svg"),
+                  encoding="utf-8") as f:
+            self.assertIn("<!-- truth n(k) (generator) -->", f.read())
+
+    def test_dispersion_fit_has_a_band(self):
+        caption = re.search(r'<figure id="01_images_dispersion".*?<figcaption>(.*?)</figcaption>',
+                            self.html, re.S).group(1)
+        self.assertIn("Shaded: Eq. (8) with the fitted η ± its standard error", caption)
 
     def test_html_is_self_contained(self):
         # Every image is embedded; no script, stylesheet or image is loaded from elsewhere.
@@ -164,8 +230,7 @@ class ReportEndToEnd(unittest.TestCase):
             s = self.summaries[key]
             self.assertIsNotNone(s["k_c_per_mm"])
             for text in (f"{g4(s['k_c_per_mm'])} mm⁻¹", f"{g4(s['lambda_c_mm'])} mm",
-                         f"{g4(s['growth_rate_per_s'])} ± "
-                         f"{format(s['growth_rate_stderr_per_s'], '.2g')} s⁻¹",
+                         f"{pm_text(s['growth_rate_per_s'], s['growth_rate_stderr_per_s'])} s⁻¹",
                          f"{g4(s['fit_window_s'][0])}–{g4(s['fit_window_s'][1])} s",
                          f"{g4(s['onset_s'])} s",
                          f"{g4(s['eta_from_lambda_pa_s'])} Pa·s",
@@ -173,7 +238,7 @@ class ReportEndToEnd(unittest.TestCase):
                 self.assertIn(text, self.html, f"{key}: {text}")
         d = self.summaries["dumps"]
         self.assertIn(f"<td class=\"num\">{g4(d['solid_fraction_bulk'])}</td>", self.html)
-        self.assertIn(f"{g4(d['Y_c'])} ± {g4(d['Y_c_error'])}", self.html)
+        self.assertIn(pm_text(d["Y_c"], d["Y_c_error"]), self.html)
 
     def test_captions_carry_the_key_numbers(self):
         s = self.summaries["images"]

@@ -2,6 +2,7 @@
 import base64
 import datetime
 import html
+import io
 import json
 import os
 import re
@@ -16,7 +17,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
 
 import check_deps  # noqa: E402  (scripts/report, on sys.path: make_report.py puts it there)
-from . import dumps, fluidisation, formatting as numbers, images, sweep  # noqa: E402
+from . import dumps, fluidisation, formatting as numbers, images, style, sweep  # noqa: E402
 from .results import InputError, Missing, open_results, split_file_value  # noqa: E402
 
 # One module per result kind, each with per_file_figures(r), summary_rows(r) and key_numbers(r);
@@ -29,11 +30,8 @@ def kind_of(r):
     return KINDS[r.kind]
 
 MARKER = ".fingering-report"  # marks a folder this script wrote (so --force may replace it)
-PNG_DPI = 110
-
-# Reproducible SVGs (no random ids, no date) with text as paths: no font needed to view them.
-matplotlib.rcParams.update({"svg.hashsalt": "fingering-report", "svg.fonttype": "path",
-                            "axes.grid": True, "grid.alpha": 0.25, "font.size": 9.5})
+VECTOR_FORMATS = ("svg", "pdf", "eps")
+HTML_DPI = 110  # the resolution of the figures embedded in index.html (the files keep --dpi)
 
 
 # ---- output folder --------------------------------------------------------------------------
@@ -97,8 +95,18 @@ class Figure:
         self.png = png
 
 
-def render(name, heading, make, outdir, pdf, strict, log):
-    """Calls make() -> (fig, caption); saves PNG and SVG and a PDF page."""
+class Output:
+    """How figures are written: PNG resolution (dots per inch, also recorded in the PNG's pHYs
+    chunk) and the vector formats beside each PNG."""
+
+    def __init__(self, dpi, vector):
+        self.dpi = dpi
+        self.vector = vector
+
+
+def render(name, heading, make, outdir, pdf, strict, log, output, source=None):
+    """Calls make() -> (fig, caption); saves the PNG, the vector files and a PDF page. `source`
+    (the results file's name) goes into the caption and the PDF page's footer, not the title."""
     try:
         fig, caption = make()
     except Missing as e:
@@ -111,18 +119,35 @@ def render(name, heading, make, outdir, pdf, strict, log):
         return Figure(name, heading, error=f"{type(e).__name__}: {e}")
     try:
         png = os.path.join(outdir, "figures", name + ".png")
-        svg = os.path.join(outdir, "figures", name + ".svg")
-        fig.savefig(png, dpi=PNG_DPI, metadata={"Software": "fingering report"})
+        fig.savefig(png, dpi=output.dpi, metadata={"Software": "fingering report"})
         # The layout is settled now; keeping it saves a third of the time per figure.
         fig.set_layout_engine("none")
-        fig.savefig(svg, metadata={"Date": None, "Creator": "fingering report"})
-        pdf.savefig(fig)
-        with open(png, "rb") as f:
-            data = f.read()
+        files = ["figures/" + name + ".png"]
+        for ext in output.vector:
+            meta = {"Creator": "fingering report"}
+            meta.update({"Date": None} if ext == "svg" else
+                        {"CreationDate": None} if ext == "pdf" else {})
+            fig.savefig(os.path.join(outdir, "figures", f"{name}.{ext}"),
+                        metadata=meta if ext != "eps" else None)
+            files.append(f"figures/{name}.{ext}")
+        footer = fig.text(0.995, 0.002, source, fontsize=6, color="0.4", ha="right",
+                          va="bottom") if source else None
+        pdf.savefig(fig)  # report.pdf's pages name their file (the figure files do not)
+        if footer is not None:
+            footer.remove()
+        if output.dpi > HTML_DPI:
+            # index.html embeds a screen copy: a page of 300-dpi figures would weigh megabytes.
+            buf = io.BytesIO()
+            fig.savefig(buf, format="png", dpi=HTML_DPI, metadata={"Software": "fingering report"})
+            data = buf.getvalue()
+        else:
+            with open(png, "rb") as f:
+                data = f.read()
     finally:
         plt.close(fig)
-    return Figure(name, heading, caption=caption, png=data,
-                  files=["figures/" + name + ".png", "figures/" + name + ".svg"])
+    if source:
+        caption = f"File {source}. {caption}"
+    return Figure(name, heading, caption=caption, png=data, files=files)
 
 
 def sweep_text(v):
@@ -238,7 +263,8 @@ def file_section(r, figs):
                            f"{r.root_attr('created_utc', '?')}"],
             ["command line", r.root_attr("command_line", "n/a")]]
     if r.sweep_value is not None:
-        prov.append(["swept value", f"{r.sweep_value} (from {r.sweep_source})"])
+        prov.append(["swept value",
+                     f"{numbers.value_text(r.sweep_value)} (from {r.sweep_source})"])
     out.append(html_table(prov, cls="text"))
     for n in r.notes:
         out.append(f'<div class="note">{esc(r.name)}: {esc(n)}</div>')
@@ -266,8 +292,23 @@ def page(title, body):
 
 # ---- the report -----------------------------------------------------------------------------
 
+def output_of(args):
+    """The figures' PNG resolution and vector formats from --dpi, --style and --vector."""
+    dpi = args.dpi if args.dpi is not None else style.DEFAULT_DPI[args.style]
+    if not 20 <= dpi <= 2400:
+        raise InputError(f"--dpi {dpi}: expected 20 to 2400 dots per inch")
+    vector = [] if args.vector == "none" else [v for v in args.vector.split(",") if v]
+    for v in vector:
+        if v not in VECTOR_FORMATS:
+            raise InputError(f"--vector {args.vector}: expected a comma list of "
+                             f"{', '.join(VECTOR_FORMATS)}, or none")
+    return Output(dpi, vector)
+
+
 def make_report(args):
     log = (lambda m: None) if args.quiet else (lambda m: print(m, file=sys.stderr))
+    output = output_of(args)
+    style.apply(args.style)
     warn = lambda m: print(m, file=sys.stderr)  # noqa: E731
     # 1. Validate every input and the output folder before writing anything.
     pairs = [split_file_value(a) for a in args.results]
@@ -305,14 +346,14 @@ def make_report(args):
                     for name, heading, fn in sweep.sweep_figures():
                         log(f"report: sweep figure {name}")
                         f = render(name, heading, lambda fn=fn: fn(results, label, args.sweep_key), tmp, pdf,
-                                   args.strict, warn)
+                                   args.strict, warn, output)
                         sweep_figs.append(f)
                 for r in results:
                     log(f"report: {r.path}")
                     figs = []
                     for name, heading, fn in kind_of(r).per_file_figures(r):
                         figs.append(render(f"{r.id}_{name}", heading, lambda fn=fn: fn(r), tmp, pdf,
-                                           args.strict, warn))
+                                           args.strict, warn, output, r.label()))
                     all_figs += figs
                     sections.append(file_section(r, figs))
             all_figs += sweep_figs

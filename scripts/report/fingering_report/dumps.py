@@ -6,7 +6,7 @@ import numpy as np
 from . import growth
 from .formatting import num, pm, with_unit
 from .results import Missing, finite
-from .style import C_INTERFACE_MAP, C_ONSET, new_figure, title
+from .style import C_INTERFACE_MAP, C_ONSET, log_ticks, new_figure, title
 
 def _box_origin(r):
     """(x0, z0) of the box in the fields' coordinates, in mm.
@@ -55,7 +55,7 @@ def fig_yield(r):
         a.plot(t[~ok], np.full((~ok).sum(), 0.03), "|", color="0.45", ms=14, mew=1.5,
                transform=a.get_xaxis_transform(), clip_on=False, label="no contact forces: no Y")
     if finite(yc):
-        a.axhline(yc, color=C_ONSET, ls="-.", lw=1.3, label=f"Y_c = {pm(yc, yce, digits=4)}")
+        a.axhline(yc, color=C_ONSET, ls="-.", lw=1.3, label=f"Y_c = {pm(yc, yce)}")
         if finite(yce):
             a.axhspan(yc - yce, yc + yce, color=C_ONSET, alpha=0.12)
     if finite(onset):
@@ -67,6 +67,7 @@ def fig_yield(r):
     a.set_xlabel("time t (s)")
     a.set_ylabel("yield parameter Y (dimensionless)")
     a.set_title("(a) Y = Δρ φ g λ_c / (μ_s P), Eq. (18)", fontsize=10)
+    log_ticks(a)
     a.legend(fontsize=8, loc="best")
     if P is not None:
         P = np.asarray(P, dtype=float)
@@ -224,7 +225,7 @@ def summary_rows(r):
     return growth.summary_rows(r, "snapshots", s.get("snapshots", s.get("frames"))) + [
         ("bulk solid fraction φ", num(s.get("solid_fraction_bulk"))),
         ("Y at onset (Eq. 18)", num(s.get("yield_at_onset"))),
-        ("critical Y_c", pm(s.get("Y_c"), s.get("Y_c_error"), digits=4)),
+        ("critical Y_c", pm(s.get("Y_c"), s.get("Y_c_error"))),
         ("λ_c used for Y", with_unit(s.get("lambda_c_for_yield_mm"), "mm")),
         ("yield note", s.get("yield_note") or ""),
     ] + growth.note_rows(r)

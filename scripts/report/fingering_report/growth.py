@@ -17,7 +17,9 @@ import numpy as np  # noqa: E402
 
 from .formatting import NA, chi2, num, pm, window, with_unit, yes_no  # noqa: E402
 from .results import Missing, finite  # noqa: E402
-from .style import C_FIT, C_INTERFACE, C_ONSET, C_PLATEAU, C_WINDOW, new_figure, title  # noqa: E402
+from . import theory  # noqa: E402
+from .style import (C_FIT, C_INTERFACE, C_ONSET, C_PLATEAU, C_TRUTH, C_WINDOW,  # noqa: E402
+                    log_ticks, new_figure, title)
 
 def pick_indices(n, count):
     """Up to `count` indices spread over 0..n-1, first and last included."""
@@ -175,8 +177,7 @@ def _snapshot_frames(r):
         ax.set_aspect("equal")
         ax.set_xlabel("x from the left wall (mm)")
         ax.set_ylabel("z above the region bottom (mm)")
-        name = os.path.basename(recorded) if recorded else ""
-        ax.set_title(f"t = {num(t[i])} s  {name}", fontsize=10)
+        ax.set_title(f"t = {num(t[i])} s", fontsize=10)  # the frame's file is in the caption
         ax.legend(loc="lower right", fontsize=8, framealpha=0.8)
     title(fig, r, "frame with the detected interface (cf. Fig. 2)")
     shown = [text for kind, text in notes if kind == "shown"]
@@ -261,6 +262,7 @@ def fig_interface_spectra(r):
     positive = A[np.isfinite(A) & (A > 0)]
     if positive.size:
         b.set_yscale("log")
+        log_ticks(b)
     b.set_xlabel("wavenumber k (mm⁻¹)")
     b.set_ylabel("amplitude A(k) (mm)")
     b.set_title("(b) amplitude spectra", fontsize=10)
@@ -350,7 +352,19 @@ def growth_panel(ax, r, m, t, A, kc=False, compact=False):
                        label="onset" if compact else f"onset {num(m.onset)} s")
             if has_plateau:
                 ax.plot([m.onset], [m.plateau], "D", color=C_ONSET, ms=6)
+    truth = r.true_mode(m.k)
+    if truth is not None and all(finite(truth.get(k)) for k in ("A0_mm", "n_per_s", "plateau_mm")):
+        # A synthetic run: the amplitude the generator drew (truth.json's model).
+        tt = np.linspace(t[0], t[-1], 400)
+        true_a = np.sqrt(truth["plateau_mm"] ** 2
+                         + (truth["A0_mm"] * np.exp(truth["n_per_s"] * tt)) ** 2)
+        keep = (true_a >= lo / 3) & (true_a <= hi * 3)
+        ax.semilogy(np.where(keep, tt, np.nan), true_a, ":", color=C_TRUTH, lw=1.6,
+                    label="truth (generator)" if compact
+                    else f"truth: n = {num(truth['n_per_s'])} s⁻¹, onset "
+                         f"{num(truth.get('onset_s'))} s")
     ax.set_ylim(lo / 2, hi * 2)
+    log_ticks(ax)
     ax.set_xlim(t[0] - 0.02 * (t[-1] - t[0]), t[-1] + 0.02 * (t[-1] - t[0]))
     ax.set_xlabel("time t (s)")
     ax.set_ylabel("amplitude A (mm)")
@@ -383,6 +397,7 @@ def fig_growth_kc(r):
             ax.semilogy(t[ok], A[j][ok], "o-", color=c, ms=3, lw=1, label=f"k = {num(k[j])} mm⁻¹")
         ax.set_xlabel("time t (s)")
         ax.set_ylabel("amplitude A (mm)")
+        log_ticks(ax)
         ax.legend(fontsize=8, ncol=2)
         title(fig, r, "mode amplitudes against time (no mode grew)")
         notes = r.ds_opt("growth/note") or []
@@ -395,8 +410,15 @@ def fig_growth_kc(r):
     title(fig, r, "growth of the characteristic mode (cf. Fig. 5)")
     corr = r.attr("growth", "plateau_correction")
     extra = " The plateau is removed in quadrature before the fit." if corr else ""
+    truth = r.true_mode(m.k)
+    if truth is not None:
+        _, where = r.truth()
+        extra += (f" Purple dotted: the generator's amplitude of this mode (n = "
+                  f"{num(truth.get('n_per_s'))} s⁻¹, onset {num(truth.get('onset_s'))} s; "
+                  f"{os.path.basename(where)} beside the frames).")
     return fig, (f"A(k_c, t) on a log axis; green: A₀ e^(nt) fitted on {window([m.t0, m.t1])} "
-                 f"(n = {pm(m.n, m.n_err, 's⁻¹')}), dashed: its extension; grey: the plateau "
+                 f"(n = {pm(m.n, m.n_err, 's⁻¹')}; shaded: n ± s.e. about the window's centre), "
+                 f"dashed: its extension; grey: the plateau "
                  f"{num(m.plateau)} mm; red: onset {num(m.onset)} s (plateau ∩ exponential)."
                  + extra)
 
@@ -422,7 +444,12 @@ def fig_growth_modes(r):
         growth_panel(ax, r, m, t, A[i], kc=(i == ic), compact=True)
         rows.append(f"k = {num(m.k)} mm⁻¹: n = {pm(m.n, m.n_err, 's⁻¹')}, onset {num(m.onset)} s")
     # One legend for all panels: in a spare grid cell when there is one, else in the first panel.
-    handles, labels = axes.ravel()[0].get_legend_handles_labels()
+    handles, labels = [], []
+    for ax in axes.ravel()[:n]:  # every label any panel has (the truth only where it is known)
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
     spare = axes.ravel()[n:]
     if len(spare):
         spare[0].set_visible(True)
@@ -498,6 +525,22 @@ def fig_dispersion(r):
         drawn.append(lab)
         if np.nanmin(y) > 1.6 * top:
             above.append(label.split(":")[0])
+    band, no_band = theory.band_of(r)
+    if band is not None:
+        bk, blo, bhi, eta, eta_err = band
+        for ax in (a, b):
+            ax.fill_between(bk, blo, bhi, color="#1f77b4", alpha=0.2, lw=0,
+                            label=f"Eq. (8) with η ± s.e. = {pm(eta, eta_err, 'Pa·s')}")
+    truth, where = r.truth()
+    true_modes = [m for m in (truth or {}).get("modes", [])
+                  if finite(m.get("k_per_mm")) and finite(m.get("n_per_s"))]
+    if true_modes:
+        tk = np.array([m["k_per_mm"] for m in true_modes])
+        tn = np.array([m["n_per_s"] for m in true_modes])
+        for ax in (a, b):
+            ax.plot(tk, tn, "s", mfc="none", mec=C_TRUTH, ms=7, mew=1.3, zorder=4,
+                    label="truth n(k) (generator)")
+        top = max(top, float(np.nanmax(tn)))
     kc = r.s("k_c_per_mm")
     for ax in (a, b):
         if finite(kc):
@@ -520,10 +563,19 @@ def fig_dispersion(r):
             ys.append(y[np.isfinite(y) & (y > 0)])
     allv = np.concatenate([v for v in ys if len(v)]) if any(len(v) for v in ys) else np.array([1.0])
     b.set_ylim(max(allv.min(), 1e-3 * allv.max()) / 1.5, allv.max() * 1.5)
+    log_ticks(b)
     b.set_title("(b) every curve, log scale", fontsize=10)
     title(fig, r, "dispersion relation n(k): data and theory (cf. Figs. 6, 8b)")
     cap = (f"{len(k)} modes grew. Curves from /theory: " + ("; ".join(drawn) if drawn else "none")
            + ".")
+    if band is not None:
+        cap += (f" Shaded: Eq. (8) with the fitted η ± its standard error "
+                f"({pm(band[3], band[4], 'Pa·s')}).")
+    elif drawn:
+        cap += f" No band on the fitted curve: {no_band}."
+    if true_modes:
+        cap += (f" Open squares: the generator's n(k) ({os.path.basename(where)} beside the "
+                "frames).")
     if missing:
         note = r.attr("theory", "note", "")
         cap += " Not in the file: " + ", ".join(missing) + (f" ({note})" if note else "") + "."

@@ -231,6 +231,34 @@ class Results:
                 dirs.append(d)
         return dirs
 
+    def truth(self):
+        """The generator's truth.json beside the analysed frames (`fingering synth frames`), as
+        (dict, path), or (None, None) for real data. Read once."""
+        if not hasattr(self, "_truth"):
+            self._truth = (None, None)
+            for d in self.input_dirs():
+                p = self.resolve(os.path.join(d, "truth.json"), beside=False)
+                if not p:
+                    continue
+                try:
+                    with open(p, encoding="utf-8") as f:
+                        t = json.load(f)
+                except (OSError, ValueError):
+                    continue
+                if isinstance(t, dict) and t.get("format") == "fingering-synth-truth":
+                    self._truth = (t, p)
+                    break
+        return self._truth
+
+    def true_mode(self, k_per_mm):
+        """The generator's mode at wavenumber k (mm⁻¹) of a synthetic run, or None."""
+        t, _ = self.truth()
+        for m in (t or {}).get("modes", []):
+            km = m.get("k_per_mm")
+            if finite(km) and finite(k_per_mm) and abs(km - k_per_mm) <= 1e-6 * max(km, 1e-12):
+                return m
+        return None
+
     def resolve_frame(self, recorded):
         """A frame path recorded in the file -> an existing path, or None.
 

@@ -19,7 +19,7 @@ from . import ensemble
 from .growth import ModeFit, measured_dispersion
 from .formatting import num, pm
 from .results import Missing, _scalar, finite
-from .style import new_figure
+from .style import log_ticks, new_figure
 
 
 def _find(obj, key):
@@ -329,6 +329,7 @@ def fig_sweep_growth(results, label, key=None):
         raise Missing("no file of the sweep has a k_c whose growth could be drawn")
     ax.set_xlabel("time t (s)")
     ax.set_ylabel("amplitude A(k_c) (mm)")
+    log_ticks(ax)
     ax.legend(fontsize=7.5, loc="upper left")
     fig.suptitle(f"sweep: growth of k_c in each file against time, by {label} (cf. Fig. 10)",
                  fontsize=11)
