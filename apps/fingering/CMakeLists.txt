@@ -11,6 +11,16 @@ target_compile_definitions(fingering PRIVATE
   FINGERING_REPORT_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts/report"
   FINGERING_PYTHON_DEFAULT="${FINGERING_PYTHON}")
 fingering_set_warnings(fingering)
+# The source commit, refreshed at every build (cmake/source_commit.cmake; the file is rewritten
+# only when the commit changes).
+set(FINGERING_SOURCE_COMMIT_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/source_commit.cpp)
+add_custom_target(fingering_source_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${FINGERING_SOURCE_COMMIT_CPP}
+    -P ${PROJECT_SOURCE_DIR}/cmake/source_commit.cmake
+  BYPRODUCTS ${FINGERING_SOURCE_COMMIT_CPP} VERBATIM)
+target_sources(fingering PRIVATE ${FINGERING_SOURCE_COMMIT_CPP})
+target_include_directories(fingering PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(fingering fingering_source_commit)
 
 # ---- cmake --install (README "Install") ------------------------------------------------------
 # <prefix>/bin/fingering finds its report scripts at ../share/fingering/report (cmd_report.cpp,

@@ -178,6 +178,18 @@ void check_outputs(const OutputFlags& f,
 
 unsigned resolve_threads(unsigned flag) { return flag > 0 ? flag : default_threads(); }
 
+void print_written(const OutputFlags& f, const std::vector<std::filesystem::path>& more_dirs) {
+  if (f.quiet) return;
+  std::string list = f.out.string();
+  if (!f.summary.empty()) list += ", " + f.summary.string();
+  for (const auto& d : more_dirs) {
+    std::string name = d.string();
+    if (!name.empty() && name.back() != '/') name += '/';
+    list += ", " + name;
+  }
+  std::printf("wrote                  %s\n", list.c_str());
+}
+
 void print_analysis(const growth::InterfaceAnalysis& a, const OutputFlags& f) {
   if (f.quiet) return;
   std::printf("frames analysed        %zu\n", a.spectra.time_s.size());

@@ -65,5 +65,8 @@ unsigned resolve_threads(unsigned flag);
 
 /// A short human-readable account of the analysis on stdout (unless quiet).
 void print_analysis(const growth::InterfaceAnalysis& a, const OutputFlags& f);
+/// The account's last line, every file the command wrote: "wrote  out.h5, summary.json, csv/"
+/// (results.h5, summary.json when given, then `more`; a folder ends in '/'), unless quiet.
+void print_written(const OutputFlags& f, const std::vector<std::filesystem::path>& more_dirs = {});
 
 }  // namespace fingering::app

@@ -23,6 +23,7 @@
 #include "fingering/particles/snapshot_source.hpp"
 #include "fingering/results/dumps_io.hpp"
 #include "particle_flags.hpp"
+#include "source_commit.hpp"
 
 namespace fingering::app {
 namespace {
@@ -141,6 +142,7 @@ int run_dumps(const DumpsFlags& f) {
   results::Provenance prov;
   prov.kind = "dumps";
   prov.command_line = f.argv;
+  prov.source_commit = source_commit();
   prov.inputs = source->inputs();
   prov.parameters = parameters(f);
   results::write_dumps({f.output.out, f.output.summary}, prov, a, options);

@@ -26,6 +26,7 @@
 #include "fingering/results/fluidisation_io.hpp"
 #include "fingering/simulate/config.hpp"
 #include "fingering/simulate/fluidisation.hpp"
+#include "source_commit.hpp"
 
 namespace fingering::app {
 namespace {
@@ -67,6 +68,7 @@ int run_fluidisation(const FluidisationFlags& f) {
   results::Provenance prov;
   prov.kind = "fluidisation";
   prov.command_line = f.argv;
+  prov.source_commit = source_commit();
   if (!f.config.empty()) prov.inputs = {f.config.string()};
   prov.parameters = {{"species", name_of(kSpeciesNames, f.species)},
                      {"velocities_m_per_s", o.velocities_m_per_s},
@@ -96,7 +98,7 @@ int run_fluidisation(const FluidisationFlags& f) {
       r.bed_void_fraction_grid,
       r.u_mf_koch_hill_04_m_per_s,
       r.u_mf_wen_yu_m_per_s);
-  std::printf("wrote                  %s\n", f.output.out.c_str());
+  print_written(f.output);
   return 0;
 }
 

@@ -22,6 +22,7 @@
 #include "fingering/core/units.hpp"
 #include "fingering/imaging/history.hpp"
 #include "fingering/results/images_io.hpp"
+#include "source_commit.hpp"
 
 namespace fingering::app {
 namespace {
@@ -184,6 +185,7 @@ int run_images(const ImagesFlags& f) {
   results::Provenance prov;
   prov.kind = "images";
   prov.command_line = f.argv;
+  prov.source_commit = source_commit();
   prov.inputs = e.frame_files;
   prov.parameters = parameters(f, e.skipped);
   results::write_images({f.output.out, f.output.summary}, prov, e, a, analysis, extra);
@@ -198,7 +200,9 @@ int run_images(const ImagesFlags& f) {
     }
   }
   print_analysis(a, f.output);
-  if (!f.output.quiet) std::printf("wrote                  %s\n", f.output.out.c_str());
+  print_written(f.output,
+                f.csv_dir.empty() ? std::vector<std::filesystem::path>{}
+                                  : std::vector<std::filesystem::path>{f.csv_dir});
   return 0;
 }
 

@@ -70,12 +70,13 @@ int run_render(const RenderFlags& f) {
   // 3. The account.
   if (f.quiet) return 0;
   const double mm = 1e3;
-  std::printf("render: %zu frames of %dx%d px at %g px/mm -> %s\n",
+  std::printf("render: %zu frames of %dx%d px at %g px/mm -> %s (and %s)\n",
               s.frames,
               s.width_px,
               s.height_px,
               f.px_per_mm,
-              f.out.c_str());
+              f.out.c_str(),
+              (f.out / "times.csv").c_str());
   std::printf(
       "  region x %.4g..%.4g mm (box width %.4g mm), z %.4g..%.4g mm; slab %.4g mm "
       "behind the front wall (y = %.4g mm)\n",

@@ -42,6 +42,9 @@ struct ReportFlags {
   std::string title;
   std::vector<std::string> frames_roots;
   std::string python;
+  std::string style;
+  std::string vector;
+  int dpi = 0;  // 0: the style's default
   bool force = false;
   bool quiet = false;
 };
@@ -192,6 +195,9 @@ int run_report(const ReportFlags& f) {
   if (!f.sweep_label.empty()) args.insert(args.end(), {"--sweep-label", f.sweep_label});
   if (!f.title.empty()) args.insert(args.end(), {"--title", f.title});
   for (const auto& root : f.frames_roots) args.insert(args.end(), {"--frames-root", root});
+  if (!f.style.empty()) args.insert(args.end(), {"--style", f.style});
+  if (f.dpi != 0) args.insert(args.end(), {"--dpi", std::to_string(f.dpi)});
+  if (!f.vector.empty()) args.insert(args.end(), {"--vector", f.vector});
   if (f.force) args.emplace_back("--force");
   if (f.quiet) args.emplace_back("--quiet");
   std::fflush(stdout);
@@ -242,6 +248,16 @@ void register_report(CLI::App& app, Runner& run) {
                   f->python,
                   "Python 3 with numpy, h5py, matplotlib (default: env FINGERING_PYTHON, else "
                   "the build's " FINGERING_PYTHON_DEFAULT ")");
+  cmd->add_option("--style",
+                  f->style,
+                  "figure style: paper (serif, no grid, ticks inside; default) or screen")
+      ->check(CLI::IsMember({"paper", "screen"}));
+  cmd->add_option("--dpi", f->dpi, "PNG resolution in dots per inch (default: 300, screen: 110)")
+      ->check(CLI::Range(20, 2400));
+  cmd->add_option("--vector",
+                  f->vector,
+                  "vector files beside each PNG: comma list of svg, pdf, eps, or none (default: "
+                  "svg)");
   cmd->add_flag("--force", f->force, "replace an existing report in --out");
   cmd->add_flag("--quiet", f->quiet, "print only where the report is");
   cmd->callback([f, &run]() { run = [f]() { return run_report(*f); }; });

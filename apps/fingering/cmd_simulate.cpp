@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "choice_flags.hpp"
 #include "commands.hpp"
 #include "fingering/core/atomic_file.hpp"
 #include "fingering/core/error.hpp"
@@ -43,6 +44,7 @@ struct SimulateFlags {
   bool print_config = false;
   bool force = false;
   bool quiet = false;
+  ProgressMode progress = ProgressMode::kAuto;  // --progress
 };
 
 simulate::Config build_config(const SimulateFlags& f) {
@@ -64,6 +66,19 @@ void note_interrupt(const std::filesystem::path& dir, bool sweep) {
                    " stopped; kept: the checkpoints written so far (none yet before the first "
                    "checkpoint_interval_s: then start again with --force)") +
       "; continue with: fingering simulate --resume " + dir.string());
+}
+
+// The account's last line: every file of the run folder (docs/generator.md, "Output folder"),
+// the ones there at the end, each as a path.
+void print_run_files(const std::filesystem::path& dir) {
+  std::string list;
+  for (const char* name :
+       {"config.toml", "particles.h5", "particles.xdmf", "log.csv", "checkpoint.bin"}) {
+    std::error_code ec;
+    if (!std::filesystem::exists(dir / name, ec)) continue;
+    list += (list.empty() ? "" : ", ") + (dir / name).string();
+  }
+  if (!list.empty()) std::fprintf(stderr, "simulate: wrote %s\n", list.c_str());
 }
 
 int finish_sweep(const std::filesystem::path& dir, const simulate::RunOptions& opt) {
@@ -97,6 +112,7 @@ int run_simulate(const SimulateFlags& f) {
   simulate::RunOptions opt;
   opt.force = f.force;
   opt.quiet = f.quiet;
+  opt.progress = f.progress;
   opt.names = {.out = "--out", .resume = "--resume", .force = "--force"};
   if (!f.sweep.empty()) return run_sweep(f, opt);
   if (!f.resume.empty()) {
@@ -119,6 +135,7 @@ int run_simulate(const SimulateFlags& f) {
                    static_cast<long long>(s.steps),
                    s.particles,
                    s.contact_loop.c_str());
+    if (!f.quiet) print_run_files(f.resume);
     return 0;
   }
   simulate::Config c = build_config(f);
@@ -171,6 +188,7 @@ int run_simulate(const SimulateFlags& f) {
                  s.gas_timing.exchange_s,
                  static_cast<long long>(s.gas_timing.exchanges),
                  s.wall_s > 0 ? 3600.0 * s.simulated_s / s.wall_s : 0.0);
+  if (!f.quiet) print_run_files(f.out);
   return 0;
 }
 
@@ -208,6 +226,7 @@ void register_simulate(CLI::App& app, Runner& run) {
   sub->add_flag(
       "--force", flags->force, "overwrite an existing folder; accept dt above the stability limit");
   sub->add_flag("--quiet", flags->quiet, "no progress line");
+  add_progress_flag(*sub, flags->progress);
   // Runs after a subcommand's callback (simulate fluidisation), which has then set `run`.
   sub->callback([flags, &run, sub] {
     if (sub->get_subcommands().empty()) run = [flags] { return run_simulate(*flags); };

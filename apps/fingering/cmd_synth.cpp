@@ -18,6 +18,7 @@
 #include <string_view>
 #include <vector>
 
+#include "choice_flags.hpp"
 #include "commands.hpp"
 #include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
@@ -55,6 +56,7 @@ struct SynthFlags {
   unsigned threads = 0;
   bool force = false;
   bool quiet = false;
+  ProgressMode progress = ProgressMode::kAuto;  // --progress
 };
 
 // The command with every value spelled out (recorded in truth.json), so a frame set can be
@@ -162,7 +164,7 @@ int run_synth(const SynthFlags& f) {
              .threads = "--threads"};
 
   // 2. Frames in parallel (each from its own seeded stream), then truth.json.
-  Progress progress("frames", o.frames, Progress::terminal_enabled(f.quiet));
+  Progress progress("frames", o.frames, Progress::resolve(f.progress, f.quiet));
   imaging::write_synth_frames(o, f.out, w, &progress);
   progress.finish();
 
@@ -265,6 +267,7 @@ void register_synth(CLI::App& app, Runner& run) {
   cmd->add_flag(
       "--force", f->force, "write into a non-empty folder (replaces frame_* and truth.json)");
   cmd->add_flag("--quiet", f->quiet, "no progress bar, no summary");
+  add_progress_flag(*cmd, f->progress);
   cmd->callback([f, &run, cmd]() {
     f->basis_given = cmd->count("--basis") > 0;
     run = [f]() { return run_synth(*f); };

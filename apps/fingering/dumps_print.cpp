@@ -57,7 +57,7 @@ void print_dumps(const dumps::Analysis& a, const dumps::Options& o, const Output
   } else if (!a.yield.available) {
     std::printf("yield parameter        %s\n", a.yield.note.c_str());
   }
-  std::printf("wrote                  %s\n", out.out.c_str());
+  print_written(out);
 }
 
 }  // namespace fingering::app

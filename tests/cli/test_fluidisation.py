@@ -6,6 +6,7 @@ the program's sum) and drawn by `fingering report`; and its bad input."""
 import json
 import math
 import os
+import re
 import shutil
 import subprocess
 import tempfile
@@ -66,6 +67,11 @@ class Fluidisation(unittest.TestCase):
     def test_results_file_holds_the_curve(self):
         with h5py.File(self.h5, "r") as f:
             self.assertEqual(f.attrs["kind"], "fluidisation")
+            # summary.json's provenance is results.h5's (docs/formats.md).
+            for key in ("toolkit_version", "command_line", "created_utc", "source_commit"):
+                v = f.attrs[key]
+                self.assertEqual(self.s["provenance"][key],
+                                 v.decode() if isinstance(v, bytes) else v, key)
             g = f["fluidisation"]
             np.testing.assert_allclose(g["u_m_per_s"][()], [0.3, 0.6, 1.3])
             self.assertEqual(g["pressure_drop_pa"].attrs["units"], "Pa")
@@ -87,6 +93,14 @@ class Fluidisation(unittest.TestCase):
             html = f.read()
         self.assertIn("U_mf Wen–Yu", html)
         self.assertNotIn("could not be drawn", html)
+        # U_mf from a fit with a degree of freedom left (two fixed-bed points: one parameter,
+        # Ergun's shape from the gas), so it has an error; it lies between the last fixed-bed
+        # velocity and the fluidised one.
+        m = re.search(r"U_mf = ([0-9.]+) ± ([0-9.]+) m/s \(fixed-bed fit, c \(U \+ r U²\)", html)
+        self.assertIsNotNone(m, "no fitted U_mf with its error in the report")
+        u_mf, err = float(m.group(1)), float(m.group(2))
+        self.assertGreater(err, 0)
+        self.assertTrue(0.6 < u_mf < 1.3, u_mf)
 
     def test_bad_input_is_one_line_and_writes_nothing(self):
         out = os.path.join(self.tmp, "bad.h5")

@@ -30,8 +30,9 @@ TOLERANCES = {
     "eta_from_dispersion_fit_pa_s": {"rel": 1e-4, "abs": 0},
     "eta_fit_chi2_reduced": {"rel": 1e-3, "abs": 0},
 }
-# Keys that describe the run rather than measure it.
-IGNORED = {"input"}
+# Keys that describe the run rather than measure it (provenance: version, command line, time and
+# source commit, different at every run; test_provenance checks them).
+IGNORED = {"input", "provenance"}
 
 
 def run_command(command, tmp):

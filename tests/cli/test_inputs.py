@@ -33,8 +33,9 @@ def summary_of(tmp, name, *args):
         return json.load(f)
 
 
-def assert_same_summary(test, a, b, rel=0.0, ignored=("input",)):
-    """Every key of a in b with the same value (numbers within rel), except the input names."""
+def assert_same_summary(test, a, b, rel=0.0, ignored=("input", "provenance")):
+    """Every key of a in b with the same value (numbers within rel), except the input names and
+    the provenance (another time and command line)."""
     test.assertEqual(sorted(k for k in a if k not in ignored), sorted(k for k in b if k not in ignored))
 
     def same(x, y, where):

@@ -52,6 +52,10 @@ class SameFiles(unittest.TestCase):
         for s in (cli, py):
             for k in RUN_KEYS:
                 s.pop(k, None)
+        # summary.json's provenance: the same toolkit and source, another time and command line.
+        a_prov, b_prov = cli.pop("provenance"), py.pop("provenance")
+        for k in ("toolkit_version", "source_commit"):
+            self.assertEqual(a_prov[k], b_prov[k], k)
         self.assertEqual(cli, py)
         return py
 

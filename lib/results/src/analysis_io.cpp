@@ -51,15 +51,29 @@ std::string join_command_line(const std::vector<std::string>& argv) {
   return s;
 }
 
+Provenance stamped_provenance(const Provenance& p) {
+  Provenance out = p;
+  if (out.created_utc.empty()) out.created_utc = utc_now();
+  return out;
+}
+
 void write_provenance(const Group& root, const Provenance& p) {
   root.attr("format", std::string("fingering-results"));
   root.attr("format_version", static_cast<std::int64_t>(kFormatVersion));
   root.attr("toolkit_version", std::string(kVersion));
   root.attr("kind", p.kind);
   root.attr("command_line", join_command_line(p.command_line));
-  root.attr("created_utc", utc_now());
+  root.attr("created_utc", p.created_utc.empty() ? utc_now() : p.created_utc);
+  root.attr("source_commit", p.source_commit);
   root.write_strings("inputs", p.inputs, "input files in analysis order");
   root.attr("parameters_json", p.parameters.dump());
+}
+
+nlohmann::json provenance_json(const Provenance& p) {
+  return {{"toolkit_version", kVersion},
+          {"command_line", join_command_line(p.command_line)},
+          {"created_utc", p.created_utc},
+          {"source_commit", p.source_commit}};
 }
 
 Group write_interface(const Group& root, const InterfaceHistory& h) {

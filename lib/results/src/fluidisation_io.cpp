@@ -40,7 +40,9 @@ nlohmann::json fluidisation_summary(const coupling::FluidisationCurve& c) {
 void write_fluidisation(const OutputPaths& paths,
                         const Provenance& provenance,
                         const coupling::FluidisationCurve& c) {
-  const nlohmann::json summary = fluidisation_summary(c);
+  const Provenance stamped = stamped_provenance(provenance);
+  nlohmann::json summary = fluidisation_summary(c);
+  summary["provenance"] = provenance_json(stamped);
   std::vector<double> u, dp, per_weight, bottom, rate;
   std::vector<std::int64_t> fixed;
   for (const coupling::FluidisationPoint& p : c.points) {
@@ -54,7 +56,7 @@ void write_fluidisation(const OutputPaths& paths,
   {
     H5Writer writer(paths.results);
     const Group root = writer.root();
-    write_provenance(root, provenance);
+    write_provenance(root, stamped);
     const Group g = root.group("fluidisation");
     g.write("u_m_per_s", u, "m/s", "superficial inlet velocity of each hold");
     g.write("pressure_drop_pa",

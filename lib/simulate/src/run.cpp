@@ -108,7 +108,7 @@ RunSummary drive(Engine& e,
   if (fresh) driver.start(e);
   Progress progress("simulate steps",
                     static_cast<std::size_t>(total - e.step_count()),
-                    Progress::terminal_enabled(opt.quiet));
+                    Progress::resolve(opt.progress, opt.quiet));
   ProgressHook bar(progress);
   driver.add(bar);
   StopAfterHook stop(opt.stop_after_steps);
@@ -205,7 +205,7 @@ RunSummary run_fresh(Config c, const RunOptions& opt) {
     e = std::make_unique<Engine>(
         pour_and_settle(c,
                         dt,
-                        opt.quiet,
+                        opt.quiet || opt.progress == ProgressMode::kNone,
                         rng,
                         0,
                         nullptr,
@@ -262,7 +262,7 @@ RunSummary run_resume(const fs::path& dir,
     info.dt = stored.dt;
     Engine e = pour_and_settle(c,
                                head.dt,
-                               opt.quiet,
+                               opt.quiet || opt.progress == ProgressMode::kNone,
                                rng,
                                stored.phase == RunPhase::kSettlingHeavy ? 1 : 0,
                                std::move(settling),

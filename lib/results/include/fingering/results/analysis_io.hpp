@@ -15,15 +15,24 @@ namespace fingering::results {
 inline constexpr int kFormatVersion = 1;
 
 struct Provenance {
-  std::string kind;                       ///< "images" or "dumps"
+  std::string kind;                       ///< "images", "dumps" or "fluidisation"
   std::vector<std::string> command_line;  ///< argv
   std::vector<std::string> inputs;        ///< every input file, in analysis order
   nlohmann::json parameters;              ///< effective options, stored as JSON text
+  /// The source the executable was built from (git commit, "-dirty" with uncommitted changes,
+  /// "unknown" outside a git checkout); the caller knows it, the library does not.
+  std::string source_commit = "unknown";
+  std::string created_utc;  ///< ISO 8601 UTC; empty: now (stamped_provenance)
 };
 
-/// Root attributes (format, version, toolkit version, kind, command line, UTC time), /inputs and
-/// /parameters.
+/// p with created_utc set to now when empty, so results.h5 and summary.json carry one time.
+Provenance stamped_provenance(const Provenance& p);
+/// Root attributes (format, version, toolkit version, kind, command line, UTC time, source
+/// commit), /inputs and /parameters.
 void write_provenance(const Group& root, const Provenance& p);
+/// summary.json's "provenance" object: the same toolkit_version, command_line, created_utc and
+/// source_commit as results.h5's root attributes.
+nlohmann::json provenance_json(const Provenance& p);
 /// /interface: x_mm, time_s, z_mm (T x N), valid (T x N).
 Group write_interface(const Group& root, const InterfaceHistory& h);
 /// /spectra, /growth and /theory from the shared analysis. Only stores: every number, including

@@ -16,6 +16,7 @@
 #include <optional>
 #include <string>
 
+#include "fingering/core/progress.hpp"
 #include "fingering/simulate/config.hpp"
 #include "fingering/simulate/gas_coupling.hpp"
 
@@ -27,6 +28,10 @@ struct RunOptions {
   std::int64_t initial_snapshot = 0;  ///< which snapshot of `initial`: 0 first, -1 last
   bool force = false;  ///< overwrite an existing run folder; accept dt above the limit
   bool quiet = false;
+  /// How the steps' progress is drawn (Progress::resolve with quiet: kAuto is a bar on a
+  /// terminal, lines in a batch job). The settling phases follow kAuto, or draw nothing with
+  /// kNone.
+  ProgressMode progress = ProgressMode::kAuto;
   /// Stop (as if killed) after this many steps of the vibrated run; 0: never (tests).
   std::int64_t stop_after_steps = 0;
   /// How messages name the settings (the command passes its flags, e.g. "--out").
