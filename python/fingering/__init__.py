@@ -9,7 +9,9 @@ The toolkit's analyses with NumPy in and out (docs/python.md):
 - :func:`images`, :func:`dumps` -- the two front ends with the command line's options as
   keywords; they run the ``fingering`` executable, so the files they write are the CLI's, bit for
   bit;
-- :func:`read_results` -- a results.h5 file as NumPy arrays and its summary as a dict.
+- :func:`read_results` -- a results.h5 file as NumPy arrays and its summary as a dict;
+- :mod:`fingering.simulate` -- ``fingering simulate``'s configuration read, changed and
+  written (:class:`fingering.simulate.Config`), and runs through the executable.
 
 Units are the command line's: mm, cycles per mm, s, Pa s. Bad input raises
 :class:`InputError` (a ``ValueError``) with the command line's one-line message.
@@ -20,12 +22,14 @@ from . import theory
 from .interface import InterfaceResult, analyse_interface
 from .cli import ExecutableNotFound, dumps, find_executable, images, run
 from .results import Results, read_results
+from . import simulate
 
 __all__ = [
     "__version__",
     "InputError",
     "ExecutableNotFound",
     "theory",
+    "simulate",
     "analyse_interface",
     "InterfaceResult",
     "images",

@@ -7,7 +7,7 @@ set(python_env
   "FINGERING_BUILD_DIR=${PROJECT_BINARY_DIR}")
 if(TARGET fingering_python)
   list(APPEND python_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
-  foreach(name test_theory test_analyse_interface test_front_ends test_notebooks)
+  foreach(name test_theory test_analyse_interface test_front_ends test_simulate test_notebooks)
     add_test(NAME python.${name}
       COMMAND ${FINGERING_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.py
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
