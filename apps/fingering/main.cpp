@@ -17,6 +17,7 @@
 
 #include "commands.hpp"
 #include "fingering/core/error.hpp"
+#include "fingering/core/parse.hpp"
 #include "fingering/core/version.hpp"
 #include "help_format.hpp"
 
@@ -58,19 +59,21 @@ int main(int argc, char** argv) {
     const std::string unknown = app::unknown_argument(app, args);
     std::fprintf(stderr,
                  "fingering: error: %s (see --help)\n",
-                 unknown.empty() ? e.what() : unknown.c_str());
+                 one_line(unknown.empty() ? e.what() : unknown).c_str());
     return 2;
   } catch (const InputError& e) {
-    std::fprintf(stderr, "fingering: error: %s\n", e.what());
+    // One line whatever user text the message quotes (a newline in a --set value or a TOML key).
+    std::fprintf(stderr, "fingering: error: %s\n", one_line(e.what()).c_str());
     return 2;
   }
   try {
     return run ? run() : 2;
   } catch (const InputError& e) {
-    std::fprintf(stderr, "fingering: error: %s\n", e.what());
+    // One line whatever user text the message quotes (a newline in a --set value or a TOML key).
+    std::fprintf(stderr, "fingering: error: %s\n", one_line(e.what()).c_str());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "fingering: internal error: %s\n", e.what());
+    std::fprintf(stderr, "fingering: internal error: %s\n", one_line(e.what()).c_str());
     return 1;
   }
 }

@@ -276,6 +276,14 @@ class Simulate(unittest.TestCase):
             self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
             self.assertIn(needle, p.stderr)
             self.assertFalse(os.path.exists(out))
+        # User text with a newline is quoted on one line (issue 23 #11): a --set value, a key.
+        for setting in ("contact.friction=0.1\nx", "contact.fric\ntion=0.1"):
+            out = os.path.join(self.tmp, "newline")
+            p = run("simulate", "--config", self.cfg, "--set", setting, "--out", out, check=False)
+            self.assertEqual(p.returncode, 2, p.stderr)
+            self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+            self.assertIn("\\n", p.stderr)
+            self.assertFalse(os.path.exists(out))
         # A layer that holds no particle is refused, not run with 0 particles (issue 23 #12).
         out = os.path.join(self.tmp, "empty_bed")
         p = run("simulate", "--config", self.cfg, "--set", "insertion.packing_fraction=1e-300",

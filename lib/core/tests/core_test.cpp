@@ -30,6 +30,13 @@ TEST(Parse, AcceptsNumbersAndRejectsJunkWithTheFlagName) {
   EXPECT_INPUT_ERROR(parse_double("", "--eta"), "--eta: expected a finite number, got ''");
 }
 
+TEST(Parse, OneLineEscapesControlCharacters) {
+  EXPECT_EQ(one_line("contact.friction=0.1"), "contact.friction=0.1");
+  EXPECT_EQ(one_line("a\nb\rc\td"), "a\\nb\\rc\\td");
+  EXPECT_EQ(one_line(std::string("x\x01y\x7f", 4)), "x\\x01y\\x7f");
+  EXPECT_EQ(one_line("gr\xc3\xa9s"), "gr\xc3\xa9s");  // UTF-8 stays as it is
+}
+
 TEST(Parse, ListsAndRanges) {
   EXPECT_EQ(parse_double_list("1,2.5,3", "--k"), (std::vector<double>{1, 2.5, 3}));
   const auto r = parse_range("0.01:0.05:5", "--k-range");

@@ -71,7 +71,7 @@ std::string rng_text(const std::mt19937_64& rng) {
 
 Engine pour_and_settle(const Config& c,
                        double dt,
-                       bool quiet,
+                       ProgressMode progress_mode,
                        std::mt19937_64& rng,
                        std::uint8_t first,
                        std::unique_ptr<Engine> e,
@@ -101,7 +101,7 @@ Engine pour_and_settle(const Config& c,
     }
     Progress progress(sp == 0 ? "settling light layer" : "settling heavy layer",
                       static_cast<std::size_t>(settle),
-                      Progress::terminal_enabled(quiet));
+                      Progress::resolve(progress_mode, false));
     progress.advance(static_cast<std::size_t>(std::min(e->step_count(), settle)));
     Driver driver;
     AdvanceProgress bar(progress);
@@ -130,7 +130,8 @@ SettleCheckpoint settling_checkpoints(const fs::path& path, const CheckpointInfo
 
 Engine prepare_poured(const Config& c, double dt, bool quiet) {
   std::mt19937_64 rng(static_cast<std::uint64_t>(c.run.seed));
-  return pour_and_settle(c, dt, quiet, rng, 0, nullptr, nullptr);
+  return pour_and_settle(
+      c, dt, quiet ? ProgressMode::kNone : ProgressMode::kAuto, rng, 0, nullptr, nullptr);
 }
 
 double checked_poured_dt(const Config& c, bool force, const std::string& force_name) {

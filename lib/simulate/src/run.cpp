@@ -205,7 +205,7 @@ RunSummary run_fresh(Config c, const RunOptions& opt) {
     e = std::make_unique<Engine>(
         pour_and_settle(c,
                         dt,
-                        opt.quiet || opt.progress == ProgressMode::kNone,
+                        Progress::resolve(opt.progress, opt.quiet),
                         rng,
                         0,
                         nullptr,
@@ -262,7 +262,7 @@ RunSummary run_resume(const fs::path& dir,
     info.dt = stored.dt;
     Engine e = pour_and_settle(c,
                                head.dt,
-                               opt.quiet || opt.progress == ProgressMode::kNone,
+                               Progress::resolve(opt.progress, opt.quiet),
                                rng,
                                stored.phase == RunPhase::kSettlingHeavy ? 1 : 0,
                                std::move(settling),

@@ -21,6 +21,10 @@ std::vector<double> parse_range(std::string_view text, std::string_view what);
 /// std::to_string's fixed "0.500000".
 std::string number_text(double v);
 
+/// `text` with its control characters written as escapes (\n, \r, \t, \xHH), so that a message
+/// that quotes user text - a key, a value, a file name - stays one line (issue 23 #11).
+std::string one_line(std::string_view text);
+
 /// Parses "a,b,c,d" into exactly `count` integers.
 std::vector<long> parse_int_list(std::string_view text, std::size_t count, std::string_view what);
 

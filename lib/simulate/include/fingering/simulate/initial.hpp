@@ -9,6 +9,7 @@
 #include <random>
 #include <string>
 
+#include "fingering/core/progress.hpp"
 #include "fingering/dem/engine.hpp"
 #include "fingering/simulate/checkpoint.hpp"
 #include "fingering/simulate/config.hpp"
@@ -25,7 +26,7 @@ using SettleCheckpoint = std::function<void(const dem::Engine&, RunPhase, const 
 /// after each pour. Returns the engine at t = 0 with the vibrating container, ready to step.
 dem::Engine pour_and_settle(const Config& c,
                             double dt,
-                            bool quiet,
+                            ProgressMode progress,
                             std::mt19937_64& rng,
                             std::uint8_t first,
                             std::unique_ptr<dem::Engine> e,
