@@ -1,6 +1,6 @@
 configure_file(src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/fingering/core/version.hpp @ONLY)
 add_library(fingering_core src/atomic_file.cpp src/checks.cpp src/stderr_capture.cpp src/parse.cpp
-  src/progress.cpp src/natural_sort.cpp src/subprocess.cpp src/parallel.cpp)
+  src/progress.cpp src/natural_sort.cpp src/subprocess.cpp src/parallel.cpp src/folder_lock.cpp)
 add_library(fingering::core ALIAS fingering_core)
 target_include_directories(fingering_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -271,6 +271,7 @@ class Simulate(unittest.TestCase):
         bad = os.path.join(self.tmp, "corrupt")
         shutil.copytree(self.full, bad)
         os.remove(os.path.join(bad, "particles.h5"))
+        os.remove(os.path.join(bad, "complete"))  # the completion marker (issue 23 #6)
         with open(os.path.join(bad, "checkpoint.bin"), "r+b") as f:
             f.seek(300)
             c = f.read(1)

@@ -2,6 +2,9 @@
 // bit for bit (nothing that influences later steps is recomputed). The layout is the body of a
 // run checkpoint (lib/simulate checkpoint.hpp): u64 particle count, i64 step, the particle
 // arrays, then the neighbour lists with their contact springs.
+#include <algorithm>
+#include <cmath>
+
 #include "fingering/core/error.hpp"
 #include "fingering/dem/bytes.hpp"
 #include "fingering/dem/engine.hpp"
@@ -54,21 +57,41 @@ void Engine::save(ByteWriter& w) const {
   w.pod(lists_.builds);
 }
 
+// A checkpoint is input: its checksum only proves it was not damaged, not that its writer was
+// this program (anyone can recompute it). Everything the loops index with is checked here, so
+// that a crafted file is an InputError and never an out-of-range read, a loop that does not end
+// (a decreasing offset is a huge unsigned count) or a particle without mass.
 void Engine::restore(ByteReader& r) {
   const std::string& where = r.where;
+  const auto bad = [&where](const char* what) {
+    return InputError(where + ": checkpoint " + what);
+  };
   const auto n = r.pod<std::uint64_t>();
-  set_step(r.pod<std::int64_t>());
+  const auto step = r.pod<std::int64_t>();
+  if (step < 0) throw bad("has a negative step count");
+  set_step(step);
   r.vec(s_.id);
   r.vec(s_.species);
   for (auto* v : particle_arrays(s_)) {
     r.vec(*v);
-    if (v->size() != n) throw InputError(where + ": checkpoint arrays differ in length");
+    if (v->size() != n) throw bad("arrays differ in length");
+    for (double x : *v)
+      if (!std::isfinite(x)) throw bad("holds a value that is NaN or inf");
   }
-  if (s_.id.size() != n || s_.species.size() != n)
-    throw InputError(where + ": checkpoint arrays differ in length");
+  if (s_.id.size() != n || s_.species.size() != n) throw bad("arrays differ in length");
   for (std::uint8_t sp : s_.species)
-    if (sp >= params_.species.size())
-      throw InputError(where + ": checkpoint names an unknown species");
+    if (sp >= params_.species.size()) throw bad("names an unknown species");
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(s_.radius[i] > 0.0 && s_.mass[i] > 0.0 && s_.inv_mass[i] > 0.0 &&
+          s_.inv_inertia[i] > 0.0))
+      throw bad("holds a particle without a positive radius and mass");
+  {
+    std::vector<std::int64_t> ids = s_.id;
+    std::sort(ids.begin(), ids.end());
+    if (!ids.empty() && ids.front() < 0) throw bad("holds a negative particle id");
+    if (std::adjacent_find(ids.begin(), ids.end()) != ids.end())
+      throw bad("holds a particle id twice");
+  }
   NeighborList& l = lists_;
   r.vec(l.pair_offset);
   r.vec(l.pair_j);
@@ -81,16 +104,41 @@ void Engine::restore(ByteReader& r) {
   r.vec(l.ref_z);
   l.ref_offset = r.pod<double>();
   l.builds = r.pod<std::int64_t>();
-  const bool ok = l.pair_offset.size() == n + 1 && l.wall_offset.size() == n + 1 &&
-                  l.pair_offset.back() == l.pair_j.size() &&
-                  l.pair_shear.size() == 3 * l.pair_j.size() &&
-                  l.wall_offset.back() == l.wall_id.size() &&
-                  l.wall_shear.size() == 3 * l.wall_id.size() && l.ref_x.size() == n;
-  if (!ok) throw InputError(where + ": checkpoint lists are inconsistent");
-  for (std::uint32_t j : l.pair_j)
-    if (j >= n) throw InputError(where + ": checkpoint lists are inconsistent");
-  for (std::uint8_t wall : l.wall_id)
-    if (wall >= kWallCount) throw InputError(where + ": checkpoint lists are inconsistent");
+  const bool sizes_ok =
+      l.pair_offset.size() == n + 1 && l.wall_offset.size() == n + 1 &&
+      l.pair_offset.back() == l.pair_j.size() && l.pair_shear.size() == 3 * l.pair_j.size() &&
+      l.wall_offset.back() == l.wall_id.size() && l.wall_shear.size() == 3 * l.wall_id.size() &&
+      l.ref_x.size() == n && l.ref_y.size() == n && l.ref_z.size() == n;
+  if (!sizes_ok || l.pair_offset[0] != 0 || l.wall_offset[0] != 0)
+    throw bad("lists are inconsistent");
+  // Row i of each list: offsets that never decrease, and the rows' entries as build() makes
+  // them - partners j > i in increasing order (each pair once), walls of this container in
+  // increasing order.
+  bool present[kWallCount] = {};
+  for (int w : box_.walls()) present[w] = true;
+  // First every offset (never decreasing from 0 to the size bounds them all), then the rows.
+  for (std::size_t i = 0; i < n; ++i)
+    if (l.pair_offset[i + 1] < l.pair_offset[i] || l.wall_offset[i + 1] < l.wall_offset[i])
+      throw bad("lists are inconsistent (an offset decreases)");
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t last = i;
+    for (std::size_t k = l.pair_offset[i]; k < l.pair_offset[i + 1]; ++k) {
+      if (l.pair_j[k] <= last || l.pair_j[k] >= n)
+        throw bad("lists are inconsistent (a contact partner out of order or range)");
+      last = l.pair_j[k];
+    }
+    int last_wall = -1;
+    for (std::size_t k = l.wall_offset[i]; k < l.wall_offset[i + 1]; ++k) {
+      const int w = l.wall_id[k];
+      if (w <= last_wall || w >= kWallCount || !present[w])
+        throw bad("lists are inconsistent (a wall out of order or not of this container)");
+      last_wall = w;
+    }
+  }
+  for (const auto* v : {&l.pair_shear, &l.wall_shear, &l.ref_x, &l.ref_y, &l.ref_z})
+    for (double x : *v)
+      if (!std::isfinite(x)) throw bad("holds a value that is NaN or inf");
+  if (!std::isfinite(l.ref_offset) || l.builds < 0) throw bad("lists are inconsistent");
 }
 
 }  // namespace fingering::dem

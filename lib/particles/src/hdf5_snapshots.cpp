@@ -6,8 +6,10 @@
 #include <optional>
 
 #include "fingering/core/atomic_file.hpp"
+#include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
 #include "fingering/core/natural_sort.hpp"
+#include "fingering/core/parse.hpp"
 #include "fingering/core/version.hpp"
 #include "fingering/h5/h5.hpp"
 #include "fingering/particles/checks.hpp"
@@ -105,6 +107,61 @@ bool read_attr(const Object& o,
   return true;
 }
 
+// A file declares its sizes; a few hundred bytes can declare 2e9 particles or a 2000^3 grid
+// (HDF5 stores no chunk that was never written, and reads it as the fill value). Before we
+// allocate for a dataset, the file must hold its data: every byte without a filter, or at least
+// 1/1032 of them through deflate (zlib's largest ratio; shuffle and checksums keep the size).
+// Other filters (scale-offset, n-bit, szip) have no such bound: there only the memory budget of
+// the caller holds.
+void require_stored(const Object& ds, double declared_bytes) {
+  if (!(declared_bytes > 0.0)) return;
+  double expand = 1.0;
+  const h5::Handle dcpl(H5Dget_create_plist(ds.id()), H5Pclose);
+  const int filters = dcpl.valid() ? H5Pget_nfilters(dcpl.get()) : 0;
+  for (int k = 0; k < filters; ++k) {
+    unsigned flags = 0, config = 0, values[8];
+    std::size_t count = 8;
+    char name[16];
+    const H5Z_filter_t f =
+        H5Pget_filter2(dcpl.get(), unsigned(k), &flags, &count, values, sizeof name, name, &config);
+    if (f == H5Z_FILTER_DEFLATE)
+      expand *= 1032.0;
+    else if (f != H5Z_FILTER_SHUFFLE && f != H5Z_FILTER_FLETCHER32)
+      return;
+  }
+  const double stored = static_cast<double>(H5Dget_storage_size(ds.id()));
+  if (stored * expand < declared_bytes) {
+    throw InputError(where(ds) + ": declares " + byte_text(declared_bytes) +
+                     " of data but the file holds only " + byte_text(stored) +
+                     " of it (a damaged or hand-made file)");
+  }
+}
+
+// Bytes of a dataset's declared elements in the file's type.
+double declared_bytes(const Object& ds, const std::vector<hsize_t>& dims) {
+  const h5::Handle type(H5Dget_type(ds.id()), H5Tclose);
+  double n = type.valid() ? static_cast<double>(H5Tget_size(type.get())) : 1.0;
+  for (hsize_t d : dims) n *= static_cast<double>(d);
+  return n;
+}
+
+// The rows of dataset `name` (the particle or contact count), to size the memory budget before
+// any dataset is read. 0 when there is none or it is not one-dimensional (read_dataset says
+// what is wrong then).
+double declared_rows(const Object& group, const char* name) {
+  if (!group.has(name)) return 0.0;
+  const auto dims = group.open_dataset(name).dims();
+  return dims.size() == 1 ? static_cast<double>(dims[0]) : 0.0;
+}
+
+// Bytes in memory per particle of a snapshot with every column (id, type, 4 vectors, 3
+// scalars: 132) plus the flat copy a vector is read through (24), rounded up.
+constexpr double kBytesPerParticle = 160.0;
+// Per contact: ids, 4 vectors, periodic and wall id (213) plus a flat copy (24), rounded up.
+constexpr double kBytesPerContact = 240.0;
+// Per gas cell: void fraction, pressure and velocity (40) plus the flat velocity (24).
+constexpr double kBytesPerGasCell = 64.0;
+
 // Reads dataset `name` of shape (rows) or (rows, cols). rows < 0: take the dataset's.
 template <class T>
 bool read_dataset(const Object& group,
@@ -128,6 +185,7 @@ bool read_dataset(const Object& group,
                      " (as many as 'id')");
   }
   rows = n;
+  require_stored(ds, declared_bytes(ds, dims));
   out.resize(static_cast<std::size_t>(n) * cols);
   if (n > 0) ds.read(mem_type, out.data());
   return true;
@@ -398,6 +456,10 @@ Snapshot Hdf5SnapshotReader::read(std::size_t index) const {
   read_attr(g, "box_periodic", H5T_NATIVE_UINT8, periodic.data(), 3, w);
   for (std::size_t a = 0; a < 3; ++a) s.box.periodic[a] = periodic[a] != 0;
 
+  const double rows = declared_rows(g, "id");
+  require_memory_budget(kBytesPerParticle * rows,
+                        default_memory_limit_bytes(),
+                        w + ": the " + number_text(rows) + " particles it declares");
   std::int64_t n = -1;
   if (!read_dataset(g, "id", H5T_NATIVE_INT64, 1, n, s.id)) {
     throw InputError(w + ": dataset 'id' is missing");
@@ -443,6 +505,10 @@ bool Hdf5SnapshotReader::read_contacts(std::size_t index, Contacts& c) const {
   std::array<std::uint8_t, 3> periodic{0, 0, 0};
   read_attr(g, "box_periodic", H5T_NATIVE_UINT8, periodic.data(), 3, w);
   for (std::size_t a = 0; a < 3; ++a) c.box.periodic[a] = periodic[a] != 0;
+  const double rows = declared_rows(cg, "id_i");
+  require_memory_budget(kBytesPerContact * rows,
+                        default_memory_limit_bytes(),
+                        w + ": the " + number_text(rows) + " contacts it declares");
   std::int64_t m = -1;
   if (!read_dataset(cg, "id_i", H5T_NATIVE_INT64, 1, m, c.id_i) ||
       !read_dataset(cg, "id_j", H5T_NATIVE_INT64, 1, m, c.id_j) ||
@@ -474,6 +540,10 @@ bool Hdf5SnapshotReader::read_gas(std::size_t index, GasFields& out) const {
     throw InputError(w + ": 'cells' must be positive");
   const std::vector<hsize_t> dims = {
       hsize_t(out.cells[2]), hsize_t(out.cells[1]), hsize_t(out.cells[0])};
+  const double cells = double(dims[0]) * double(dims[1]) * double(dims[2]);
+  require_memory_budget(kBytesPerGasCell * cells,
+                        default_memory_limit_bytes(),
+                        w + ": the gas grid of " + number_text(cells) + " cells it declares");
   const std::size_t n = std::size_t(dims[0] * dims[1] * dims[2]);
   auto get = [&](const char* name, std::vector<double>& v, bool vec) {
     if (!gg.has(name)) throw InputError(w + ": dataset '" + std::string(name) + "' is missing");
@@ -482,6 +552,7 @@ bool Hdf5SnapshotReader::read_gas(std::size_t index, GasFields& out) const {
     if (vec) want.push_back(3);
     if (ds.dims() != want)
       throw InputError(where(ds) + ": shape does not match the attribute 'cells'");
+    require_stored(ds, declared_bytes(ds, want));
     v.resize(n * (vec ? 3 : 1));
     ds.read(H5T_NATIVE_DOUBLE, v.data());
   };

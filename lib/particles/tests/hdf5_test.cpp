@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <random>
 
@@ -397,6 +399,123 @@ TEST(Hdf5, ReaderRejectsOtherFiles) {
   Hdf5SnapshotReader r(shorter);
   expect_input_error([&] { (void)r.read(0); },
                      {shorter.string() + ":/snapshots/000000/mass", "9 rows, expected 10"});
+}
+
+// Replaces dataset `name` of `group` by a chunked one of `rows` x `cols` doubles to which nothing
+// is written: HDF5 stores no chunk of it, so the file stays a few kB whatever it declares.
+void declare_unwritten(const std::filesystem::path& file,
+                       const char* group,
+                       const char* name,
+                       hsize_t rows,
+                       hsize_t cols) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  const hid_t g = H5Gopen2(f, group, H5P_DEFAULT);
+  H5Ldelete(g, name, H5P_DEFAULT);
+  const hsize_t dims[2] = {rows, cols};
+  const hsize_t chunk[2] = {std::min<hsize_t>(rows, 4096), cols};
+  const int rank = cols == 1 ? 1 : 2;
+  const hid_t sp = H5Screate_simple(rank, dims, nullptr);
+  const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  H5Pset_chunk(dcpl, rank, chunk);
+  H5Dclose(H5Dcreate2(g, name, H5T_IEEE_F64LE, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT));
+  H5Pclose(dcpl);
+  H5Sclose(sp);
+  H5Gclose(g);
+  H5Fclose(f);
+}
+
+// Issue 23 #5: what a file declares is checked against the file and the memory budget before
+// anything is allocated for it (a few kB declaring 2e9 particles ended in std::bad_alloc).
+TEST(Hdf5, DeclaredSizesAreCheckedBeforeAllocating) {
+  ScratchDir dir;
+  const auto huge = dir.file("huge.h5");
+  write_hdf5_snapshots(huge, {make_snapshot(10, 1, true)});
+  declare_unwritten(huge, "/snapshots/000000", "id", 2000000000, 1);
+  EXPECT_LT(std::filesystem::file_size(huge), 100000u);
+  {
+    SCOPED_TRACE("huge");
+    Hdf5SnapshotReader r(huge);
+    expect_input_error([&] { (void)r.read(0); },
+                       {huge.string() + ":/snapshots/000000: the 2e+09 particles it declares",
+                        "more than the memory limit"});
+  }
+  // Within the budget, but the file does not hold the data it declares.
+  const auto hollow = dir.file("hollow.h5");
+  write_hdf5_snapshots(hollow, {make_snapshot(10, 1, true)});
+  declare_unwritten(hollow, "/snapshots/000000", "mass", 10, 1);
+  {
+    SCOPED_TRACE("hollow");
+    Hdf5SnapshotReader r(hollow);
+    expect_input_error([&] { (void)r.read(0); },
+                       {hollow.string() + ":/snapshots/000000/mass: declares 80 B of data but "
+                                          "the file holds only 0 B of it"});
+  }
+  // A gas grid of 2000^3 cells; then one of 20^3 whose pressure was never written (deflate:
+  // the file must hold at least 1/1032 of the declared bytes).
+  const auto grid = dir.file("grid.h5");
+  {
+    GasFields g;
+    g.cells = {1, 1, 2};
+    g.spacing_m = {0.005, 0.005, 0.005};
+    g.void_fraction = {0.5, 0.5};
+    g.pressure_pa = {1e5, 1e5};
+    g.velocity_m_per_s = {{0, 0, 1}, {0, 0, 1}};
+    Hdf5SnapshotWriter out(grid);
+    out.write(make_snapshot(10, 1, true), nullptr, &g);
+    out.commit();
+  }
+  {
+    const hid_t f = H5Fopen(grid.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    const hid_t g = H5Gopen2(f, "/snapshots/000000/gas", H5P_DEFAULT);
+    const hid_t a = H5Aopen(g, "cells", H5P_DEFAULT);
+    ASSERT_GE(a, 0);
+    const int cells[3] = {2000, 2000, 2000};
+    EXPECT_GE(H5Awrite(a, H5T_NATIVE_INT, cells), 0);
+    H5Aclose(a);
+    H5Gclose(g);
+    H5Fclose(f);
+  }
+  {
+    SCOPED_TRACE("grid");
+    Hdf5SnapshotReader r(grid);
+    GasFields g;
+    expect_input_error([&] { (void)r.read_gas(0, g); },
+                       {grid.string() + ":/snapshots/000000/gas: the gas grid of 8e+09 cells",
+                        "more than the memory limit"});
+  }
+  const auto hollow_grid = dir.file("hollow_grid.h5");
+  {
+    GasFields g;
+    g.cells = {20, 20, 20};
+    g.spacing_m = {0.005, 0.005, 0.005};
+    g.void_fraction.assign(8000, 0.5);
+    g.pressure_pa.assign(8000, 1e5);
+    g.velocity_m_per_s.assign(8000, Eigen::Vector3d(0, 0, 1));
+    Hdf5SnapshotWriter out(hollow_grid);
+    out.write(make_snapshot(10, 1, true), nullptr, &g);
+    out.commit();
+  }
+  {
+    const hid_t f = H5Fopen(hollow_grid.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    const hid_t g = H5Gopen2(f, "/snapshots/000000/gas", H5P_DEFAULT);
+    H5Ldelete(g, "pressure", H5P_DEFAULT);
+    const hsize_t dims[3] = {20, 20, 20}, chunk[3] = {5, 5, 5};
+    const hid_t sp = H5Screate_simple(3, dims, nullptr);
+    const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(dcpl, 3, chunk);
+    H5Pset_deflate(dcpl, 1);
+    H5Dclose(H5Dcreate2(g, "pressure", H5T_IEEE_F64LE, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT));
+    H5Pclose(dcpl);
+    H5Sclose(sp);
+    H5Gclose(g);
+    H5Fclose(f);
+    SCOPED_TRACE("hollow grid");
+    Hdf5SnapshotReader r(hollow_grid);
+    GasFields back;
+    expect_input_error([&] { (void)r.read_gas(0, back); },
+                       {hollow_grid.string() + ":/snapshots/000000/gas/pressure: declares",
+                        "but the file holds only 0 B of it"});
+  }
 }
 
 TEST(Hdf5, ReaderTakesUtf8StringAttributes) {

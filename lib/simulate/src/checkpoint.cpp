@@ -1,5 +1,6 @@
 #include "fingering/simulate/checkpoint.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -41,6 +42,12 @@ CheckpointInfo read_header(dem::ByteReader& r) {
   info.snapshots_written = r.pod<std::int64_t>();
   info.dt = r.pod<double>();
   info.log_rows = r.str();
+  // The run divides by dt and counts parts from part_count: a crafted value would end the run
+  // early (or never) and still say it completed. (That dt is the config's: run.cpp.)
+  if (!(std::isfinite(info.dt) && info.dt > 0.0))
+    throw InputError(r.where + ": checkpoint's time step is not a positive number");
+  if (info.part_count < 0 || info.snapshots_written < 0 || info.part_count > info.snapshots_written)
+    throw InputError(r.where + ": checkpoint's snapshot counts are inconsistent");
   if (version == kVersion) {
     const auto phase = r.pod<std::uint8_t>();
     if (phase > static_cast<std::uint8_t>(RunPhase::kVibrating))

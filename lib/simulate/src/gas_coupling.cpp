@@ -219,13 +219,24 @@ void GasCoupling::restore(dem::ByteReader& r, Engine& e) {
   r.vec(explicit_force);
   r.vec(force);
   r.vec(damping);
+  // A checkpoint of a gas run is saved after the first exchange (start): the gas forces are
+  // always there, and the gas state too (save writes it whenever the solver exists).
   const std::size_t n = e.state().size();
-  if (!force.empty() && (force.size() != 3 * n || damping.size() != n))
+  if (force.size() != 3 * n || damping.size() != n)
     throw InputError(r.where + ": checkpoint gas arrays differ in length");
   const std::size_t N = grid_.cells();
-  if (drag.size() != N || explicit_force.size() != 3 * N ||
-      (!eps_in.empty() && (eps_in.size() != N || p_in.size() != N)))
-    throw InputError("checkpoint: the gas state does not match the grid of gas.cell_size_m");
+  if (drag.size() != N || explicit_force.size() != 3 * N || eps_in.size() != N || p_in.size() != N)
+    throw InputError(r.where + ": the gas state does not match the grid of gas.cell_size_m");
+  if (last < -1 || last > e.step_count())
+    throw InputError(r.where + ": checkpoint's last gas exchange is not of this run");
+  for (const auto* v :
+       {&eps_in, &p_in, &face[0], &face[1], &face[2], &drag, &explicit_force, &force, &damping})
+    for (double x : *v)
+      if (!std::isfinite(x))
+        throw InputError(r.where + ": checkpoint holds a gas value that is NaN or inf");
+  for (double x : eps_in)
+    if (!(x > 0.0 && x <= 1.0))
+      throw InputError(r.where + ": checkpoint holds a gas void fraction outside (0, 1]");
   last_step_ = last;
   drag_coefficient_ = Eigen::Map<const gas::CellField>(drag.data(), Eigen::Index(N));
   for (std::size_t c = 0; c < N; ++c)
@@ -238,6 +249,9 @@ void GasCoupling::restore(dem::ByteReader& r, Engine& e) {
     for (std::size_t a = 0; a < 3; ++a)
       u[a] = Eigen::Map<const Eigen::ArrayXd>(face[a].data(), Eigen::Index(face[a].size()));
     solver_ = std::make_unique<gas::Solver>(grid_, solver_options_, eps);
+    for (std::size_t a = 0; a < 3; ++a)
+      if (u[a].size() != solver_->face_velocity(int(a)).size())
+        throw InputError(r.where + ": the gas state does not match the grid of gas.cell_size_m");
     solver_->restore(eps, p, u);
   }
   e.set_external_force(std::move(force), std::move(damping));

@@ -1,5 +1,6 @@
 #include "fingering/simulate/run.hpp"
 
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include "fingering/core/atomic_file.hpp"
 #include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
+#include "fingering/core/folder_lock.hpp"
 #include "fingering/core/progress.hpp"
 #include "fingering/simulate/checkpoint.hpp"
 #include "fingering/simulate/driver.hpp"
@@ -130,6 +132,13 @@ RunSummary drive(Engine& e,
   checkpoints.save(e);
   RunSummary sum;
   sum.snapshots = sink.finish(opt.names.resume + " " + dir.string());
+  if (opt.stop_before_marker) return sum;
+  // Written last but for the parts' removal: until it exists, --resume finishes the run again
+  // from its final checkpoint and parts (a stop during the merge or before the XDMF file).
+  write_text_atomically(dir / kCompleteMarker,
+                        "complete: " + std::to_string(sum.snapshots) + " snapshots, " +
+                            std::to_string(e.step_count()) + " steps\n");
+  sink.remove_parts();
   sum.particles = n;
   sum.steps = e.step_count();
   sum.dt = dt;
@@ -146,27 +155,76 @@ RunSummary drive(Engine& e,
   return sum;
 }
 
-void prepare_dir(const fs::path& dir, bool force, const RunOptions::Names& names) {
+/// A checkpoint's dt must be the one the config gives (dt_s, or for dt_s = 0 the Rayleigh
+/// time's share: of the poured layers, or of the particles themselves for an --initial run;
+/// `restored` is null before the particles are read). A crafted one would run the same
+/// simulated time in another number of steps, or none.
+bool dt_matches(const Config& c, double dt, const ParticleState* restored) {
+  if (c.dt_s > 0.0) return dt == c.dt_s;
+  return dt == choose_dt(c, nullptr, true, "") ||
+         (restored != nullptr && dt == choose_dt(c, restored, true, ""));
+}
+
+/// The step a restored checkpoint stands at lies within its phase (the vibrated run's
+/// `duration_s`, or the settling's).
+void require_step_within(const fs::path& ck, std::int64_t step, std::int64_t last) {
+  if (step < 0 || step > last)
+    throw InputError(ck.string() + ": checkpoint's step " + std::to_string(step) +
+                     " lies outside the run (0 to " + std::to_string(last) + ")");
+}
+
+/// Removes what a process killed while writing into `dir` left: the hidden temporary files of
+/// AtomicOutput (".NAME.tmp-..."), which a SIGKILL gives no chance to clean up. Only while
+/// holding the folder's lock (no other run writes there).
+void remove_stale_temp_files(const fs::path& dir) {
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() > 1 && name[0] == '.' && name.find(".tmp-") != std::string::npos)
+      fs::remove_all(entry.path(), ec);
+  }
+}
+
+/// Makes (or, with `force`, empties) the run folder and locks it for this run.
+FolderLock prepare_dir(const fs::path& dir, bool force, const RunOptions::Names& names) {
   const std::string out = names.out + " " + dir.string();
   if (dir.empty()) throw InputError(names.out + ": an output folder is required");
-  if (fs::exists(dir)) {
+  const bool existed = fs::exists(dir);
+  if (existed) {
     if (!force) throw InputError(out + ": exists (pass " + names.force + " to overwrite)");
     if (!fs::is_directory(dir)) throw InputError(out + ": exists and is not a folder");
-    for (const char* name :
-         {"particles.h5", "particles.xdmf", "log.csv", "checkpoint.bin", "config.toml", ".parts"})
-      fs::remove_all(dir / name);
   }
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw InputError(out + ": cannot create the folder (" + ec.message() + ")");
+  FolderLock lock(dir, out);  // before anything of a run writing there is removed
+  if (existed) {
+    for (const char* name : {"particles.h5",
+                             "particles.xdmf",
+                             "log.csv",
+                             "checkpoint.bin",
+                             "config.toml",
+                             ".parts",
+                             kCompleteMarker})
+      fs::remove_all(dir / name);
+    remove_stale_temp_files(dir);
+  }
   const fs::path probe = dir / ".write_probe";
   std::ofstream f(probe);
   if (!f) throw InputError(out + ": folder is not writable");
   f.close();
   fs::remove(probe);
+  return lock;
 }
 
 }  // namespace
+
+bool run_is_complete(const fs::path& dir) {
+  // Run folders made before the marker: complete once the merge removed the parts.
+  return fs::exists(dir / kCompleteMarker) ||
+         (fs::exists(dir / "particles.h5") && fs::exists(dir / "particles.xdmf") &&
+          !fs::exists(dir / ".parts"));
+}
 
 RunSummary run_fresh(Config c, const RunOptions& opt) {
   validate(c);
@@ -182,7 +240,7 @@ RunSummary run_fresh(Config c, const RunOptions& opt) {
   const double dt = choose_dt(c, particles, opt.force, opt.names.force);
   if (c.gas_enabled) validate_gas(c, dt, largest_diameter(c, particles));
   check_step_counts(c, dt);
-  prepare_dir(opt.out_dir, opt.force, opt.names);
+  const FolderLock lock = prepare_dir(opt.out_dir, opt.force, opt.names);
   const std::string cfg_text = to_toml(c);
   write_text_atomically(opt.out_dir / "config.toml", cfg_text);
   CheckpointInfo info;
@@ -223,9 +281,12 @@ RunSummary run_resume(const fs::path& dir,
   if (!fs::exists(cfg_path))
     throw InputError(opt.names.resume + " " + dir.string() +
                      ": no config.toml (not a simulate run folder)");
-  if (fs::exists(dir / "particles.h5"))
-    throw InputError(opt.names.resume + " " + dir.string() +
-                     ": the run is already complete (particles.h5 exists)");
+  const FolderLock lock(dir, opt.names.resume + " " + dir.string());
+  remove_stale_temp_files(dir);
+  if (run_is_complete(dir)) {
+    fs::remove_all(dir / ".parts");  // a stop after the marker, before they were removed
+    throw InputError(opt.names.resume + " " + dir.string() + ": the run is already complete");
+  }
   Config c;
   load_toml_file(c, cfg_path);
   if (check) {
@@ -246,11 +307,23 @@ RunSummary run_resume(const fs::path& dir,
   const CheckpointInfo head = peek_checkpoint(ck, nullptr);
   if (head.config_hash != config_hash(c))
     throw InputError(ck.string() + ": made with another config than " + cfg_path.string());
+  const auto dt_error = [&] {
+    char text[32];  // the shortest text that reads back as the same double
+    *std::to_chars(text, text + sizeof text - 1, head.dt).ptr = '\0';
+    return InputError(ck.string() + ": checkpoint's time step " + text + " s is not the one " +
+                      cfg_path.string() + " gives");
+  };
+  // For dt_s = 0 a vibrated run's dt may come from its --initial particles: checked once read.
+  if ((c.dt_s > 0.0 || head.phase != RunPhase::kVibrating) && !dt_matches(c, head.dt, nullptr))
+    throw dt_error();
   if (head.phase != RunPhase::kVibrating) {
     // Killed while the initial state was settling: continue the settling from the checkpoint
     // (the same steps, and the heavy layer's pour from the same generator state), then run.
     auto settling = std::make_unique<Engine>(settling_params(c, head.dt), ParticleState{});
     const CheckpointInfo stored = load_checkpoint(ck, *settling);
+    require_step_within(ck,
+                        settling->step_count(),
+                        step_count(c.insertion_settle_time_s, head.dt, "insertion.settle_time_s"));
     std::mt19937_64 rng;
     std::istringstream rng_in(stored.rng_state);
     rng_in.imbue(std::locale::classic());
@@ -276,6 +349,8 @@ RunSummary run_resume(const fs::path& dir,
   if (c.gas_enabled) gas = std::make_unique<GasCoupling>(c, head.dt);
   // Parts committed after the checkpoint belong to steps that will be run again (drive).
   const CheckpointInfo info = load_checkpoint(ck, e, gas.get());
+  if (!dt_matches(c, head.dt, &e.state())) throw dt_error();
+  require_step_within(ck, e.step_count(), step_count(c.duration_s, head.dt, "duration_s"));
   return drive(e, c, dir, info, opt, false, gas.get());
 }
 

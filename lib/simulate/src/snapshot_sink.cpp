@@ -208,8 +208,9 @@ std::size_t Hdf5RunSink::finish(const std::string& retry) {
     out.commit();
   }
   write_text_atomically(dir_ / "particles.xdmf", xdmf_text(times, n, gas_grids));
-  fs::remove_all(parts_);
   return times.size();
 }
+
+void Hdf5RunSink::remove_parts() { fs::remove_all(parts_); }
 
 }  // namespace fingering::simulate

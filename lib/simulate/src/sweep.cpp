@@ -77,7 +77,7 @@ SweepSummary run_sweep(const std::filesystem::path& dir, RunOptions opt, const s
   for (const auto& v : sw.values) {
     opt.out_dir = sw.folder(dir, v);
     opt.names.out = what + " " + sw.key + "=" + v;
-    if (std::filesystem::exists(opt.out_dir / "particles.h5")) {
+    if (run_is_complete(opt.out_dir)) {
       ++summary.already_complete;
       continue;
     }

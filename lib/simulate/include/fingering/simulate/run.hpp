@@ -8,9 +8,12 @@
 //   DIR/particles.xdmf  ParaView/VisIt description of particles.h5
 //   DIR/log.csv         time, energies, contacts, overlap, wall forces, particle-steps/s
 //   DIR/checkpoint.bin  last checkpoint (for --resume)
+//   DIR/complete        written last: the run is complete (one line: snapshots, steps)
+//   DIR/.lock           flock'd while a run or resume writes into DIR (a second is refused)
 // While running, snapshots go to DIR/.parts/part_NNNNNN.h5 (one per checkpoint interval,
 // committed with each checkpoint); the last step merges them into particles.h5
-// (snapshot_sink.hpp).
+// (snapshot_sink.hpp), writes the marker, then removes the parts. A folder without the marker
+// is not complete: --resume finishes it (from the final checkpoint, the merge again).
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -29,6 +32,8 @@ struct RunOptions {
   bool quiet = false;
   /// Stop (as if killed) after this many steps of the vibrated run; 0: never (tests).
   std::int64_t stop_after_steps = 0;
+  /// Stop (as if killed) after the merge, before the completion marker (tests).
+  bool stop_before_marker = false;
   /// How messages name the settings (the command passes its flags, e.g. "--out").
   struct Names {
     std::string out = "out_dir", resume = "resume", force = "force";
@@ -49,6 +54,12 @@ struct RunSummary {
   double gas_s = 0.0;        ///< of wall_s: in the gas and coupling (0 without gas)
   GasTiming gas_timing;
 };
+
+/// The completion marker's name in the run folder.
+inline constexpr const char* kCompleteMarker = "complete";
+/// Whether DIR holds a complete run (its marker; or, for a folder made before the marker,
+/// particles.h5 and particles.xdmf without .parts).
+bool run_is_complete(const std::filesystem::path& dir);
 
 RunSummary run_fresh(Config c, const RunOptions& options);
 /// Continues DIR from its checkpoint. `check`: a config given beside --resume, which must equal

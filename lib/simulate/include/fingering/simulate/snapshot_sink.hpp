@@ -47,10 +47,12 @@ class Hdf5RunSink : public SnapshotSink {
   /// InputError "<what>: snapshot part ... is missing" when a committed one is gone.
   void drop_uncommitted(const std::string& what);
 
-  /// Merges the committed parts into particles.h5, writes particles.xdmf, removes the parts;
-  /// returns the number of snapshots. A merge that fails leaves the parts (`retry`: how the
-  /// message says to try again).
+  /// Merges the committed parts into particles.h5 and writes particles.xdmf; returns the number
+  /// of snapshots. The parts stay until remove_parts(), so that a merge that fails or is killed
+  /// can be done again from them (`retry`: how the message says to try again).
   std::size_t finish(const std::string& retry);
+  /// Removes DIR/.parts (once the run folder is marked complete: run.hpp).
+  void remove_parts();
 
   static std::string part_name(std::int64_t k);
 
