@@ -7,7 +7,8 @@ add_library(fingering_particles
   src/dump_local.cpp
   src/format.cpp
   src/checks.cpp
-  src/hdf5_snapshots.cpp
+  src/hdf5_writer.cpp
+  src/hdf5_reader.cpp
   src/snapshot_source.cpp)
 add_library(fingering::particles ALIAS fingering_particles)
 target_include_directories(fingering_particles
