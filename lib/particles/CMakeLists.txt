@@ -9,7 +9,8 @@ add_library(fingering_particles
   src/checks.cpp
   src/hdf5_writer.cpp
   src/hdf5_reader.cpp
-  src/snapshot_source.cpp)
+  src/snapshot_source.cpp
+  src/snapshot_sink.cpp)
 add_library(fingering::particles ALIAS fingering_particles)
 target_include_directories(fingering_particles
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

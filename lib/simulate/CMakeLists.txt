@@ -8,7 +8,6 @@ add_library(fingering_simulate
   src/setup.cpp
   src/driver.cpp
   src/checkpoint.cpp
-  src/snapshot_sink.cpp
   src/run_hooks.cpp
   src/initial.cpp
   src/gas_coupling.cpp

@@ -15,11 +15,11 @@
 #include "fingering/core/error.hpp"
 #include "fingering/core/folder_lock.hpp"
 #include "fingering/core/progress.hpp"
+#include "fingering/particles/snapshot_sink.hpp"
 #include "fingering/simulate/checkpoint.hpp"
 #include "fingering/simulate/driver.hpp"
 #include "fingering/simulate/initial.hpp"
 #include "fingering/simulate/setup.hpp"
-#include "fingering/simulate/snapshot_sink.hpp"
 #include "run_hooks.hpp"
 
 namespace fingering::simulate {
@@ -83,7 +83,7 @@ RunSummary drive(Engine& e,
   particles::Hdf5WriteOptions wopt;
   wopt.compression_level = static_cast<int>(c.output_compression_level);
   wopt.creator = "fingering simulate";
-  Hdf5RunSink sink(dir, wopt, info.part_count);
+  particles::Hdf5RunSink sink(dir, wopt, info.part_count);
   if (!fresh) sink.drop_uncommitted(opt.names.resume + " " + dir.string());
   const std::size_t n = e.state().size();
 

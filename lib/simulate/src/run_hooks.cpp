@@ -63,7 +63,7 @@ void LogHook::write(const std::filesystem::path& path) const {
 }
 
 SnapshotHook::SnapshotHook(CheckpointInfo& info,
-                           SnapshotSink& sink,
+                           particles::SnapshotSink& sink,
                            std::int64_t every,
                            std::int64_t last,
                            GasFieldsOf gas)
@@ -81,7 +81,7 @@ bool SnapshotHook::after_step(dem::Engine& e) {
 }
 
 CheckpointHook::CheckpointHook(CheckpointInfo& info,
-                               Hdf5RunSink& sink,
+                               particles::Hdf5RunSink& sink,
                                const LogHook& log,
                                const Restartable* extra,
                                std::filesystem::path dir,

@@ -11,9 +11,9 @@
 #include <string>
 
 #include "fingering/core/progress.hpp"
+#include "fingering/particles/snapshot_sink.hpp"
 #include "fingering/simulate/checkpoint.hpp"
 #include "fingering/simulate/driver.hpp"
-#include "fingering/simulate/snapshot_sink.hpp"
 
 namespace fingering::simulate {
 
@@ -41,7 +41,7 @@ class SnapshotHook : public Hook {
   using GasFieldsOf = std::function<particles::GasFields(const dem::Engine&)>;
   /// `gas`: the gas fields to write beside the particles (empty function: none).
   SnapshotHook(CheckpointInfo& info,
-               SnapshotSink& sink,
+               particles::SnapshotSink& sink,
                std::int64_t every,
                std::int64_t last,
                GasFieldsOf gas);
@@ -52,7 +52,7 @@ class SnapshotHook : public Hook {
  private:
   void write(const dem::Engine& e);
   CheckpointInfo& info_;
-  SnapshotSink& sink_;
+  particles::SnapshotSink& sink_;
   std::int64_t every_, last_;
   GasFieldsOf gas_;
 };
@@ -62,7 +62,7 @@ class SnapshotHook : public Hook {
 class CheckpointHook : public Hook {
  public:
   CheckpointHook(CheckpointInfo& info,
-                 Hdf5RunSink& sink,
+                 particles::Hdf5RunSink& sink,
                  const LogHook& log,
                  const Restartable* extra,
                  std::filesystem::path dir,
@@ -74,7 +74,7 @@ class CheckpointHook : public Hook {
 
  private:
   CheckpointInfo& info_;
-  Hdf5RunSink& sink_;
+  particles::Hdf5RunSink& sink_;
   const LogHook& log_;
   const Restartable* extra_;
   std::filesystem::path dir_;

@@ -12,8 +12,8 @@
 //   DIR/.lock           flock'd while a run or resume writes into DIR (a second is refused)
 // While running, snapshots go to DIR/.parts/part_NNNNNN.h5 (one per checkpoint interval,
 // committed with each checkpoint); the last step merges them into particles.h5
-// (snapshot_sink.hpp), writes the marker, then removes the parts. A folder without the marker
-// is not complete: --resume finishes it (from the final checkpoint, the merge again).
+// (particles/snapshot_sink.hpp), writes the marker, then removes the parts. A folder without the
+// marker is not complete: --resume finishes it (from the final checkpoint, the merge again).
 #include <cstdint>
 #include <filesystem>
 #include <optional>

@@ -1,4 +1,4 @@
-#include "fingering/simulate/snapshot_sink.hpp"
+#include "fingering/particles/snapshot_sink.hpp"
 
 #include <cstdio>
 #include <sstream>
@@ -8,7 +8,7 @@
 #include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
 
-namespace fingering::simulate {
+namespace fingering::particles {
 namespace fs = std::filesystem;
 namespace {
 
@@ -16,7 +16,7 @@ namespace {
 struct GasXdmf {
   std::size_t snapshot = 0;  ///< index of the snapshot group holding /gas
   double time = 0.0;
-  particles::GasFields grid;  ///< cells, origin and spacing (values not needed)
+  GasFields grid;  ///< cells, origin and spacing (values not needed)
 };
 
 std::string xdmf_text(const std::vector<double>& times,
@@ -127,19 +127,16 @@ std::string Hdf5RunSink::part_name(std::int64_t k) {
   return buf;
 }
 
-Hdf5RunSink::Hdf5RunSink(fs::path dir, particles::Hdf5WriteOptions options, std::int64_t committed)
+Hdf5RunSink::Hdf5RunSink(fs::path dir, Hdf5WriteOptions options, std::int64_t committed)
     : dir_(std::move(dir)), parts_(dir_ / ".parts"), options_(options), committed_(committed) {
   fs::create_directories(parts_);
 }
 
 Hdf5RunSink::~Hdf5RunSink() = default;
 
-void Hdf5RunSink::write(const particles::Snapshot& s,
-                        const particles::Contacts& contacts,
-                        const particles::GasFields* gas) {
+void Hdf5RunSink::write(const Snapshot& s, const Contacts& contacts, const GasFields* gas) {
   if (!open_)
-    open_ = std::make_unique<particles::Hdf5SnapshotWriter>(parts_ / part_name(committed_ + 1),
-                                                            options_);
+    open_ = std::make_unique<Hdf5SnapshotWriter>(parts_ / part_name(committed_ + 1), options_);
   open_->write(s, &contacts, gas != nullptr && !gas->empty() ? gas : nullptr);
 }
 
@@ -173,7 +170,7 @@ std::size_t Hdf5RunSink::finish(const std::string& retry) {
   double part_bytes = 0.0;
   for (std::int64_t k = 1; k <= committed_; ++k)
     part_bytes += static_cast<double>(fs::file_size(parts_ / part_name(k)));
-  particles::Hdf5WriteOptions merged = options_;
+  Hdf5WriteOptions merged = options_;
   merged.in_memory = part_bytes < 0.25 * static_cast<double>(default_memory_limit_bytes());
   if (!merged.in_memory)
     require_free_space(dir_,
@@ -184,17 +181,17 @@ std::size_t Hdf5RunSink::finish(const std::string& retry) {
   std::vector<GasXdmf> gas_grids;
   std::size_t n = 0;
   {
-    particles::Hdf5SnapshotWriter out(dir_ / "particles.h5", merged);
+    Hdf5SnapshotWriter out(dir_ / "particles.h5", merged);
     for (std::int64_t k = 1; k <= committed_; ++k) {
-      particles::Hdf5SnapshotReader in(parts_ / part_name(k));
-      particles::Snapshot s;
-      particles::Contacts cts;
-      particles::GasFields g;
+      Hdf5SnapshotReader in(parts_ / part_name(k));
+      Snapshot s;
+      Contacts cts;
+      GasFields g;
       while (in.next(s, &cts, &g)) {
         s.source = "fingering simulate, step " + std::to_string(s.step);
         cts.source = s.source;
         if (!g.empty()) {
-          GasXdmf x{times.size(), s.time_s, particles::GasFields{}};
+          GasXdmf x{times.size(), s.time_s, GasFields{}};
           x.grid.cells = g.cells;
           x.grid.origin_m = g.origin_m;
           x.grid.spacing_m = g.spacing_m;
@@ -213,4 +210,4 @@ std::size_t Hdf5RunSink::finish(const std::string& retry) {
 
 void Hdf5RunSink::remove_parts() { fs::remove_all(parts_); }
 
-}  // namespace fingering::simulate
+}  // namespace fingering::particles

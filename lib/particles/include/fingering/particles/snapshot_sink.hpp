@@ -1,9 +1,10 @@
 #pragma once
-// Where a run's snapshots go: the writing side of particles::SnapshotSource. A sink takes the
+// Where a run's snapshots go: the writing side of SnapshotSource. A sink takes the
 // frames of a run as they come, makes what it has so far durable at each checkpoint (so that a
 // killed run loses nothing before its last checkpoint), and assembles the output at the end.
 //
-// Hdf5RunSink is the run folder's (run.hpp): while running, snapshots go to
+// Hdf5RunSink is the run folder's (simulate/run.hpp), beside the reader and writer of the
+// same layout (hdf5_snapshots.hpp): while running, snapshots go to
 // DIR/.parts/part_NNNNNN.h5 (one per checkpoint interval, committed with each checkpoint);
 // finish() merges them into DIR/particles.h5 (layout: particles/hdf5_snapshots.hpp) and writes
 // the XDMF sidecar DIR/particles.xdmf that lets ParaView/VisIt read it (the one place the
@@ -16,15 +17,13 @@
 #include "fingering/particles/hdf5_snapshots.hpp"
 #include "fingering/particles/snapshot.hpp"
 
-namespace fingering::simulate {
+namespace fingering::particles {
 
 class SnapshotSink {
  public:
   virtual ~SnapshotSink() = default;
   /// One frame (gas: nullptr or empty for none).
-  virtual void write(const particles::Snapshot& s,
-                     const particles::Contacts& contacts,
-                     const particles::GasFields* gas) = 0;
+  virtual void write(const Snapshot& s, const Contacts& contacts, const GasFields* gas) = 0;
   /// Makes every frame written so far durable.
   virtual void commit() = 0;
 };
@@ -32,14 +31,10 @@ class SnapshotSink {
 class Hdf5RunSink : public SnapshotSink {
  public:
   /// `committed`: parts already committed (a resumed run's checkpoint count).
-  Hdf5RunSink(std::filesystem::path dir,
-              particles::Hdf5WriteOptions options,
-              std::int64_t committed);
+  Hdf5RunSink(std::filesystem::path dir, Hdf5WriteOptions options, std::int64_t committed);
   ~Hdf5RunSink() override;
 
-  void write(const particles::Snapshot& s,
-             const particles::Contacts& contacts,
-             const particles::GasFields* gas) override;
+  void write(const Snapshot& s, const Contacts& contacts, const GasFields* gas) override;
   void commit() override;
   std::int64_t committed() const { return committed_; }
 
@@ -58,9 +53,9 @@ class Hdf5RunSink : public SnapshotSink {
 
  private:
   std::filesystem::path dir_, parts_;
-  particles::Hdf5WriteOptions options_;
+  Hdf5WriteOptions options_;
   std::int64_t committed_ = 0;
-  std::unique_ptr<particles::Hdf5SnapshotWriter> open_;
+  std::unique_ptr<Hdf5SnapshotWriter> open_;
 };
 
-}  // namespace fingering::simulate
+}  // namespace fingering::particles
