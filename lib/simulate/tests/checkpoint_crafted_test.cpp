@@ -5,6 +5,7 @@
 // lists), hung (a decreasing offset), asserted (an empty gas force) or ran a truncated run with
 // exit 0 (dt 0, NaN or doubled; a negative part count; a step past the end).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
@@ -215,7 +216,8 @@ class CraftedEngine : public ::testing::Test {
     info.snapshots_written = 2;
     path_ = fs::temp_directory_path() /
             ("fingering_crafted_" +
-             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".bin");
+             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+             std::to_string(::getpid()) + ".bin");
     save_checkpoint(path_, e, info);
     original_ = read_bytes(path_);
   }
@@ -338,7 +340,8 @@ class CraftedResume : public ::testing::Test {
   void start(std::initializer_list<const char*> sets) {
     dir_ = fs::temp_directory_path() /
            ("fingering_crafted_resume_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+            std::to_string(::getpid()));
     fs::remove_all(dir_);
     RunOptions o;
     o.out_dir = dir_;

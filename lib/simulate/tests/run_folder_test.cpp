@@ -4,6 +4,7 @@
 // temporary files a SIGKILL left; a second run or resume into a folder whose lock is held is
 // refused before it touches anything.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -24,7 +25,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("fingering_run_folder_" + name);
+  const fs::path d = fs::temp_directory_path() /
+                     ("fingering_run_folder_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   return d;
 }

@@ -62,7 +62,11 @@ void save_checkpoint(const std::filesystem::path& path,
                      const Restartable* extra = nullptr);
 /// Restores into `engine` (which must have been made with the same parameters) and `extra`;
 /// InputError naming the file if it is truncated, corrupt or of another version, or if it holds
-/// an extra section and `extra` is null (or none and `extra` is not).
+/// an extra section and `extra` is null (or none and `extra` is not). The checksum proves no
+/// more than that the file was not damaged (anyone can recompute it), so everything is checked
+/// as input: a positive finite dt, part count <= snapshots written, and Engine::restore's and
+/// the extra section's own checks (lists indexable, values finite; docs/generator.md
+/// "Checkpoints are input"). That dt and the step fit the run's config is run_resume's check.
 CheckpointInfo load_checkpoint(const std::filesystem::path& path,
                                dem::Engine& engine,
                                Restartable* extra = nullptr);
