@@ -1,83 +1,23 @@
-#include "fingering/particles/hdf5_snapshots.hpp"
-
+// The toolkit's HDF5 snapshot files: the reader, which takes a file as untrusted input (layout
+// in hdf5_snapshots.hpp; the writer is hdf5_writer.cpp).
 #include <algorithm>
 #include <array>
-#include <cstdio>
 #include <optional>
 
-#include "fingering/core/atomic_file.hpp"
+#include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
 #include "fingering/core/natural_sort.hpp"
-#include "fingering/core/version.hpp"
+#include "fingering/core/parse.hpp"
 #include "fingering/h5/h5.hpp"
 #include "fingering/particles/checks.hpp"
+#include "fingering/particles/hdf5_snapshots.hpp"
+#include "hdf5_layout.hpp"
 
 namespace fingering::particles {
 namespace {
 
+using detail::kFormat;
 using h5::Object;
-
-constexpr const char* kFormat = "fingering-particles";
-
-// ---------------------------------------------------------------- writing
-
-void write_string_attr(const Object& o, const char* name, const std::string& value) {
-  o.write_string_attr(name, value, Object::StringKind::kAsciiFixed);
-}
-
-template <class T>
-void write_attr(const Object& o,
-                const char* name,
-                hid_t file_type,
-                hid_t mem_type,
-                const T* values,
-                hsize_t count) {
-  o.write_attr(name, file_type, mem_type, values, count);
-}
-
-// rows x cols dataset (cols == 1: one-dimensional), with its "units" attribute.
-void write_dataset(const Object& group,
-                   const char* name,
-                   hid_t file_type,
-                   hid_t mem_type,
-                   const void* data,
-                   std::size_t rows,
-                   std::size_t cols,
-                   const char* units,
-                   int level) {
-  std::vector<hsize_t> dims = {static_cast<hsize_t>(rows)};
-  if (cols != 1) dims.push_back(static_cast<hsize_t>(cols));
-  Object::Storage storage;
-  if (rows > 0 && level > 0 && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
-    storage.chunk = dims;
-    storage.chunk[0] = std::min<hsize_t>(dims[0], 65536);
-    storage.shuffle = true;
-    storage.deflate = level;
-  }
-  const Object ds = group.write_dataset(name, file_type, mem_type, data, dims, storage);
-  write_string_attr(ds, "units", units);
-}
-
-void write_vec3(const Object& g,
-                const char* name,
-                const std::vector<Eigen::Vector3d>& v,
-                const char* units,
-                int level) {
-  write_dataset(g,
-                name,
-                H5T_IEEE_F64LE,
-                H5T_NATIVE_DOUBLE,
-                v.empty() ? nullptr : v.data()->data(),
-                v.size(),
-                3,
-                units,
-                level);
-}
-
-void write_doubles(
-    const Object& g, const char* name, const std::vector<double>& v, const char* units, int level) {
-  write_dataset(g, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.data(), v.size(), 1, units, level);
-}
 
 // ---------------------------------------------------------------- reading
 
@@ -105,6 +45,61 @@ bool read_attr(const Object& o,
   return true;
 }
 
+// A file declares its sizes; a few hundred bytes can declare 2e9 particles or a 2000^3 grid
+// (HDF5 stores no chunk that was never written, and reads it as the fill value). Before we
+// allocate for a dataset, the file must hold its data: every byte without a filter, or at least
+// 1/1032 of them through deflate (zlib's largest ratio; shuffle and checksums keep the size).
+// Other filters (scale-offset, n-bit, szip) have no such bound: there only the memory budget of
+// the caller holds.
+void require_stored(const Object& ds, double declared_bytes) {
+  if (!(declared_bytes > 0.0)) return;
+  double expand = 1.0;
+  const h5::Handle dcpl(H5Dget_create_plist(ds.id()), H5Pclose);
+  const int filters = dcpl.valid() ? H5Pget_nfilters(dcpl.get()) : 0;
+  for (int k = 0; k < filters; ++k) {
+    unsigned flags = 0, config = 0, values[8];
+    std::size_t count = 8;
+    char name[16];
+    const H5Z_filter_t f =
+        H5Pget_filter2(dcpl.get(), unsigned(k), &flags, &count, values, sizeof name, name, &config);
+    if (f == H5Z_FILTER_DEFLATE)
+      expand *= 1032.0;
+    else if (f != H5Z_FILTER_SHUFFLE && f != H5Z_FILTER_FLETCHER32)
+      return;
+  }
+  const double stored = static_cast<double>(H5Dget_storage_size(ds.id()));
+  if (stored * expand < declared_bytes) {
+    throw InputError(where(ds) + ": declares " + byte_text(declared_bytes) +
+                     " of data but the file holds only " + byte_text(stored) +
+                     " of it (a damaged or hand-made file)");
+  }
+}
+
+// Bytes of a dataset's declared elements in the file's type.
+double declared_bytes(const Object& ds, const std::vector<hsize_t>& dims) {
+  const h5::Handle type(H5Dget_type(ds.id()), H5Tclose);
+  double n = type.valid() ? static_cast<double>(H5Tget_size(type.get())) : 1.0;
+  for (hsize_t d : dims) n *= static_cast<double>(d);
+  return n;
+}
+
+// The rows of dataset `name` (the particle or contact count), to size the memory budget before
+// any dataset is read. 0 when there is none or it is not one-dimensional (read_dataset says
+// what is wrong then).
+double declared_rows(const Object& group, const char* name) {
+  if (!group.has(name)) return 0.0;
+  const auto dims = group.open_dataset(name).dims();
+  return dims.size() == 1 ? static_cast<double>(dims[0]) : 0.0;
+}
+
+// Bytes in memory per particle of a snapshot with every column (id, type, 4 vectors, 3
+// scalars: 132) plus the flat copy a vector is read through (24), rounded up.
+constexpr double kBytesPerParticle = 160.0;
+// Per contact: ids, 4 vectors, periodic and wall id (213) plus a flat copy (24), rounded up.
+constexpr double kBytesPerContact = 240.0;
+// Per gas cell: void fraction, pressure and velocity (40) plus the flat velocity (24).
+constexpr double kBytesPerGasCell = 64.0;
+
 // Reads dataset `name` of shape (rows) or (rows, cols). rows < 0: take the dataset's.
 template <class T>
 bool read_dataset(const Object& group,
@@ -128,6 +123,7 @@ bool read_dataset(const Object& group,
                      " (as many as 'id')");
   }
   rows = n;
+  require_stored(ds, declared_bytes(ds, dims));
   out.resize(static_cast<std::size_t>(n) * cols);
   if (n > 0) ds.read(mem_type, out.data());
   return true;
@@ -149,169 +145,6 @@ bool read_vec3(const Object& group,
 }
 
 }  // namespace
-
-// ================================================================ writer
-
-struct Hdf5SnapshotWriter::Impl {
-  Impl(const std::filesystem::path& path, Hdf5WriteOptions o)
-      : file(path, o.in_memory ? h5::FileStorage::kMemory : h5::FileStorage::kDisk), options(o) {}
-  h5::OutputFile file;  // in memory until commit unless options.in_memory is false (lib/h5: why)
-  Hdf5WriteOptions options;
-  std::optional<Object> root;
-  std::optional<Object> snapshots;
-  std::size_t count = 0;
-  bool committed = false;
-};
-
-Hdf5SnapshotWriter::Hdf5SnapshotWriter(const std::filesystem::path& path,
-                                       Hdf5WriteOptions options) {
-  if (options.compression_level < 0 || options.compression_level > 9) {
-    throw InputError(path.string() + ": HDF5 compression level must be 0..9, got " +
-                     std::to_string(options.compression_level));
-  }
-  const auto parent = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  std::error_code ec;
-  if (!std::filesystem::is_directory(parent, ec)) {
-    throw InputError(path.string() + ": folder '" + parent.string() + "' does not exist");
-  }
-  impl_ = std::make_unique<Impl>(path, options);
-  const Object& root = impl_->root.emplace(impl_->file.root());
-  write_string_attr(root, "format", kFormat);
-  const int version = kHdf5FormatVersion;
-  write_attr(root, "format_version", H5T_STD_I32LE, H5T_NATIVE_INT, &version, 1);
-  write_string_attr(root, "creator", options.creator + " (fingering " + kVersion + ")");
-  write_string_attr(root,
-                    "units",
-                    "SI: position m, velocity m/s, radius m, mass kg, density kg/m^3, force N, "
-                    "omega rad/s, time s");
-  impl_->snapshots.emplace(root.create_group("snapshots"));
-}
-
-// Without commit, Impl's members close every handle (in memory) and then remove the temporary
-// file, in that order.
-Hdf5SnapshotWriter::~Hdf5SnapshotWriter() = default;
-
-std::size_t Hdf5SnapshotWriter::count() const { return impl_->count; }
-
-void Hdf5SnapshotWriter::write(const Snapshot& s, const Contacts* contacts, const GasFields* gas) {
-  if (impl_->committed) throw std::logic_error("Hdf5SnapshotWriter::write after commit");
-  validate_snapshot(s);
-  if (contacts != nullptr) validate_contacts(*contacts);
-  if (gas != nullptr) {
-    const std::size_t cells = std::size_t(std::max(gas->cells[0], 0)) *
-                              std::size_t(std::max(gas->cells[1], 0)) *
-                              std::size_t(std::max(gas->cells[2], 0));
-    if (cells == 0 || gas->void_fraction.size() != cells || gas->pressure_pa.size() != cells ||
-        gas->velocity_m_per_s.size() != cells)
-      throw InputError(s.source + ": gas fields do not match their grid");
-  }
-  char name[32];
-  std::snprintf(name, sizeof name, "%06zu", impl_->count);
-  const Object g = impl_->snapshots->create_group(name);
-  const int level = impl_->options.compression_level;
-
-  write_attr(g, "step", H5T_STD_I64LE, H5T_NATIVE_INT64, &s.step, 1);
-  write_attr(g, "time_s", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &s.time_s, 1);
-  const std::uint8_t known = s.time_known ? 1 : 0;
-  write_attr(g, "time_known", H5T_STD_U8LE, H5T_NATIVE_UINT8, &known, 1);
-  write_attr(g, "box_lo_m", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, s.box.lo.data(), 3);
-  write_attr(g, "box_hi_m", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, s.box.hi.data(), 3);
-  const std::array<std::uint8_t, 3> periodic = {
-      s.box.periodic[0], s.box.periodic[1], s.box.periodic[2]};
-  write_attr(g, "box_periodic", H5T_STD_U8LE, H5T_NATIVE_UINT8, periodic.data(), 3);
-  write_string_attr(g, "origin", s.source);
-
-  write_dataset(g, "id", H5T_STD_I64LE, H5T_NATIVE_INT64, s.id.data(), s.id.size(), 1, "1", level);
-  if (s.has_type()) {
-    write_dataset(
-        g, "type", H5T_STD_I32LE, H5T_NATIVE_INT, s.type.data(), s.type.size(), 1, "1", level);
-  }
-  write_vec3(g, "position", s.position_m, "m", level);
-  if (s.has_velocity()) write_vec3(g, "velocity", s.velocity_m_per_s, "m/s", level);
-  if (s.has_radius()) write_doubles(g, "radius", s.radius_m, "m", level);
-  if (s.has_mass()) write_doubles(g, "mass", s.mass_kg, "kg", level);
-  if (s.has_density()) write_doubles(g, "density", s.density_kg_per_m3, "kg/m^3", level);
-  if (s.has_force()) write_vec3(g, "force", s.force_n, "N", level);
-  if (s.has_omega()) write_vec3(g, "omega", s.omega_rad_per_s, "rad/s", level);
-
-  if (contacts != nullptr) {
-    const Contacts& c = *contacts;
-    const Object cg = g.create_group("contacts");
-    write_attr(cg, "step", H5T_STD_I64LE, H5T_NATIVE_INT64, &c.step, 1);
-    write_string_attr(cg, "origin", c.source);
-    const std::size_t m = c.size();
-    write_dataset(cg, "id_i", H5T_STD_I64LE, H5T_NATIVE_INT64, c.id_i.data(), m, 1, "1", level);
-    write_dataset(cg, "id_j", H5T_STD_I64LE, H5T_NATIVE_INT64, c.id_j.data(), m, 1, "1", level);
-    write_vec3(cg, "force", c.force_on_i_n, "N", level);
-    if (c.contact_point_m.size() == m && m > 0)
-      write_vec3(cg, "contact_point", c.contact_point_m, "m", level);
-    if (c.position_i_m.size() == m && m > 0)
-      write_vec3(cg, "position_i", c.position_i_m, "m", level);
-    if (c.position_j_m.size() == m && m > 0)
-      write_vec3(cg, "position_j", c.position_j_m, "m", level);
-    if (c.periodic.size() == m && m > 0) {
-      write_dataset(
-          cg, "periodic", H5T_STD_U8LE, H5T_NATIVE_UINT8, c.periodic.data(), m, 1, "1", level);
-    }
-    if (c.wall_mesh_id.size() == m && m > 0) {
-      write_dataset(cg,
-                    "wall_mesh_id",
-                    H5T_STD_I32LE,
-                    H5T_NATIVE_INT,
-                    c.wall_mesh_id.data(),
-                    m,
-                    1,
-                    "1",
-                    level);
-    }
-  }
-  if (gas != nullptr) {
-    const Object gg = g.create_group("gas");
-    write_attr(gg, "cells", H5T_STD_I32LE, H5T_NATIVE_INT, gas->cells.data(), 3);
-    write_attr(gg, "origin_m", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, gas->origin_m.data(), 3);
-    write_attr(gg, "spacing_m", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, gas->spacing_m.data(), 3);
-    // (nz, ny, nx): C order of the flat index i + nx (j + ny k), as XDMF's 3DCoRectMesh wants.
-    std::vector<hsize_t> dims = {
-        hsize_t(gas->cells[2]), hsize_t(gas->cells[1]), hsize_t(gas->cells[0])};
-    auto put = [&](const char* dataset,
-                   const double* data,
-                   const std::vector<hsize_t>& d,
-                   const char* units) {
-      const Object ds = gg.write_dataset(dataset, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, data, d);
-      write_string_attr(ds, "units", units);
-    };
-    put("void_fraction", gas->void_fraction.data(), dims, "1");
-    put("pressure", gas->pressure_pa.data(), dims, "Pa");
-    std::vector<hsize_t> dims3 = dims;
-    dims3.push_back(3);
-    put("velocity", gas->velocity_m_per_s.data()->data(), dims3, "m/s");
-  }
-  ++impl_->count;
-}
-
-void Hdf5SnapshotWriter::commit() {
-  if (impl_->committed) return;
-  const auto count = static_cast<std::int64_t>(impl_->count);
-  write_attr(*impl_->root, "snapshot_count", H5T_STD_I64LE, H5T_NATIVE_INT64, &count, 1);
-  impl_->snapshots.reset();
-  impl_->root.reset();
-  impl_->file.commit();
-  impl_->committed = true;
-}
-
-void write_hdf5_snapshots(const std::filesystem::path& path,
-                          const std::vector<Snapshot>& snapshots,
-                          const std::vector<Contacts>* contacts,
-                          const Hdf5WriteOptions& options) {
-  if (contacts != nullptr && contacts->size() != snapshots.size()) {
-    throw std::invalid_argument("write_hdf5_snapshots: one Contacts per snapshot expected");
-  }
-  Hdf5SnapshotWriter out(path, options);
-  for (std::size_t k = 0; k < snapshots.size(); ++k) {
-    out.write(snapshots[k], contacts != nullptr ? &(*contacts)[k] : nullptr);
-  }
-  out.commit();
-}
 
 // ================================================================ reader
 
@@ -398,6 +231,10 @@ Snapshot Hdf5SnapshotReader::read(std::size_t index) const {
   read_attr(g, "box_periodic", H5T_NATIVE_UINT8, periodic.data(), 3, w);
   for (std::size_t a = 0; a < 3; ++a) s.box.periodic[a] = periodic[a] != 0;
 
+  const double rows = declared_rows(g, "id");
+  require_memory_budget(kBytesPerParticle * rows,
+                        default_memory_limit_bytes(),
+                        w + ": the " + number_text(rows) + " particles it declares");
   std::int64_t n = -1;
   if (!read_dataset(g, "id", H5T_NATIVE_INT64, 1, n, s.id)) {
     throw InputError(w + ": dataset 'id' is missing");
@@ -443,6 +280,10 @@ bool Hdf5SnapshotReader::read_contacts(std::size_t index, Contacts& c) const {
   std::array<std::uint8_t, 3> periodic{0, 0, 0};
   read_attr(g, "box_periodic", H5T_NATIVE_UINT8, periodic.data(), 3, w);
   for (std::size_t a = 0; a < 3; ++a) c.box.periodic[a] = periodic[a] != 0;
+  const double rows = declared_rows(cg, "id_i");
+  require_memory_budget(kBytesPerContact * rows,
+                        default_memory_limit_bytes(),
+                        w + ": the " + number_text(rows) + " contacts it declares");
   std::int64_t m = -1;
   if (!read_dataset(cg, "id_i", H5T_NATIVE_INT64, 1, m, c.id_i) ||
       !read_dataset(cg, "id_j", H5T_NATIVE_INT64, 1, m, c.id_j) ||
@@ -474,6 +315,10 @@ bool Hdf5SnapshotReader::read_gas(std::size_t index, GasFields& out) const {
     throw InputError(w + ": 'cells' must be positive");
   const std::vector<hsize_t> dims = {
       hsize_t(out.cells[2]), hsize_t(out.cells[1]), hsize_t(out.cells[0])};
+  const double cells = double(dims[0]) * double(dims[1]) * double(dims[2]);
+  require_memory_budget(kBytesPerGasCell * cells,
+                        default_memory_limit_bytes(),
+                        w + ": the gas grid of " + number_text(cells) + " cells it declares");
   const std::size_t n = std::size_t(dims[0] * dims[1] * dims[2]);
   auto get = [&](const char* name, std::vector<double>& v, bool vec) {
     if (!gg.has(name)) throw InputError(w + ": dataset '" + std::string(name) + "' is missing");
@@ -482,6 +327,7 @@ bool Hdf5SnapshotReader::read_gas(std::size_t index, GasFields& out) const {
     if (vec) want.push_back(3);
     if (ds.dims() != want)
       throw InputError(where(ds) + ": shape does not match the attribute 'cells'");
+    require_stored(ds, declared_bytes(ds, want));
     v.resize(n * (vec ? 3 : 1));
     ds.read(H5T_NATIVE_DOUBLE, v.data());
   };
