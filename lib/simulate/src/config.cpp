@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "fingering/core/error.hpp"
+#include "fingering/core/parse.hpp"
 
 namespace fingering::simulate {
 namespace {
@@ -57,6 +58,9 @@ void validate(const Config& c) {
         "container.width_m / container.depth_m: the container must be wider than the particles");
   if (c.run.snapshot_interval_s < c.run.dt_s)
     throw InputError("snapshot_interval_s must be at least dt_s");
+  if (c.insertion.friction < 0.0 && c.insertion.friction != -1.0)
+    throw InputError("insertion.friction = " + number_text(c.insertion.friction) +
+                     ": expected -1 (the run's own friction) or a friction >= 0");
 }
 
 std::string to_toml(const Config& in) {

@@ -113,6 +113,14 @@ Engine pour_and_settle(const Config& c,
   }
   if (!e)
     throw InputError("light.layer_height_m, heavy.layer_height_m: both are 0, nothing to simulate");
+  if (c.insertion.friction >= 0.0) {
+    // The run's friction from t = 0: an engine with the run's parameters on the settled
+    // particles. Its contacts start without tangential history, as a restart from the settled
+    // state (--initial) would; the normal forces, which hold the bed up, are unchanged.
+    Engine run(engine_params(c, dt), e->state());
+    run.prime();
+    return run;
+  }
   e->set_container(c.container);
   e->set_step(0);
   e->prime();

@@ -209,6 +209,10 @@ void export_liggghts(Config c,
     throw InputError(what + ": vibration.ramp_s = " + number_text(c.container.ramp) +
                      " has no LIGGGHTS equivalent (move/mesh wiggle starts at full amplitude); "
                      "export with vibration.ramp_s = 0");
+  if (!initial && c.insertion.friction >= 0.0)
+    throw InputError(what + ": insertion.friction = " + number_text(c.insertion.friction) +
+                     " is not exported (the deck pours with the run's friction); export the "
+                     "settled bed instead (a run's particles.h5 as the initial state)");
   std::optional<ParticleState> parts;
   if (initial) {
     InitialState read = read_initial(*initial, c, initial_snapshot);

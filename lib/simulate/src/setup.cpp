@@ -35,6 +35,7 @@ dem::EngineParams engine_params(const Config& c, double dt) {
 dem::EngineParams settling_params(const Config& c, double dt) {
   dem::EngineParams still = engine_params(c, dt);
   still.container = dem::at_rest(c.container);
+  if (c.insertion.friction >= 0.0) still.friction = still.wall_friction = c.insertion.friction;
   return still;
 }
 

@@ -44,6 +44,11 @@ struct InsertionSettings {
   double packing_fraction = 0.6;
   double settle_time_s = 0.15;
   double max_overlap_fraction = 0.1;
+  /// Particle-particle and particle-wall friction while the layers are poured and settle;
+  /// -1: the run's own (contact.friction, wall.friction). A pour with less friction packs
+  /// denser, as a pour in LIGGGHTS with a lowered coefficientFriction does: the way to reach a
+  /// set solid fraction (the paper's ~0.6) with the run's friction (docs/paper-reproduction.md).
+  double friction = -1.0;
 };
 
 /// The run folder's files (output.*).
@@ -155,6 +160,12 @@ void for_each_field(InsertionSettings& s, F&& f) {
               0,
               1},
     FieldRef{&s.max_overlap_fraction});
+  f(FieldInfo{"insertion.friction",
+              "1",
+              "friction (particles and walls) while pouring and settling; -1: the run's own",
+              -1,
+              inf},
+    FieldRef{&s.friction});
 }
 
 template <class F>
