@@ -32,58 +32,82 @@ Line fit_line(std::span<const double> x, std::span<const double> y) {
 
 namespace {
 
-// One GLS fit at a fixed correlation model, starting from (c, n). Returns false when it cannot
-// proceed.
-bool gls_at(const GlsInput& in,
-            const Corr& corr,
-            double& c,
-            double& n,
-            double& s2,
-            double cov[3],
-            std::vector<double>* std_resid,
-            double bias[2]) {
-  const std::size_t N = in.t.size();
-  std::vector<double> e(N), j0(N), j1(N);
-  // Kalman filter gains of x_i = phi_i x_{i-1} + eta_i (var x = w), e_i = x_i + white (var
-  // 1 - w); they do not depend on the data, so they are computed once per model.
-  std::vector<double> phi(N, 0.0), gain(N), sd(N);
-  {
+// The Kalman filter of the AR(1)-plus-white noise model, x_i = phi_i x_{i-1} + eta_i (var x =
+// w), e_i = x_i + white (var 1 - w): its gains do not depend on the data, so they are computed
+// once per model and then whiten the residuals, the Jacobian's columns and the bias term alike.
+class Whitener {
+ public:
+  Whitener(const GlsInput& in, const Corr& corr)
+      : phi_(in.t.size(), 0.0), gain_(in.t.size()), sd_(in.t.size()) {
+    const std::size_t N = in.t.size();
     const double w = std::clamp(corr.w, 0.0, 1.0), white = 1.0 - w;
     double p = 0;
     for (std::size_t i = 0; i < N; ++i) {
       double pp = w;
       if (i > 0) {
-        phi[i] = corr.rho > 0 ? std::pow(corr.rho, (in.t[i] - in.t[i - 1]) / in.dt) : 0.0;
-        pp = phi[i] * phi[i] * p + w * (1.0 - phi[i] * phi[i]);
+        phi_[i] = corr.rho > 0 ? std::pow(corr.rho, (in.t[i] - in.t[i - 1]) / in.dt) : 0.0;
+        pp = phi_[i] * phi_[i] * p + w * (1.0 - phi_[i] * phi_[i]);
       }
       const double f = std::max(pp + white, 1e-300);
-      gain[i] = pp / f;
-      sd[i] = std::sqrt(f);
-      p = pp * (1.0 - gain[i]);
+      gain_[i] = pp / f;
+      sd_[i] = std::sqrt(f);
+      p = pp * (1.0 - gain_[i]);
     }
   }
-  auto whiten = [&](std::vector<double>& v) {
+
+  /// v's innovations, each divided by its standard deviation: white, unit-variance under the
+  /// model.
+  void operator()(std::vector<double>& v) const {
     double m = 0;
-    for (std::size_t i = 0; i < N; ++i) {
-      const double pred = i > 0 ? phi[i] * m : 0.0;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const double pred = i > 0 ? phi_[i] * m : 0.0;
       const double innov = v[i] - pred;
-      m = pred + gain[i] * innov;
-      v[i] = innov / sd[i];
+      m = pred + gain_[i] * innov;
+      v[i] = innov / sd_[i];
     }
-  };
-  auto evaluate = [&](double cc, double nn) {
+  }
+
+ private:
+  std::vector<double> phi_, gain_, sd_;
+};
+
+// The model power f_i = exp(2c + 2n t_i) and the standard deviation d_i = sqrt(fw_i + q) that
+// standardises sample i (fw from the white fit's (c, n) where the weights are fixed, Eq. G2a).
+struct ModelPoint {
+  double f = 0;
+  double d = 0;
+};
+ModelPoint model_point(const GlsInput& in, double c, double n, std::size_t i) {
+  ModelPoint p;
+  p.f = std::exp(2 * c + 2 * n * in.t[i]);
+  const double fw =
+      in.weights_from ? std::exp(2 * in.weights_from->first + 2 * in.weights_from->second * in.t[i])
+                      : p.f;
+  p.d = std::sqrt(fw + in.q);
+  return p;
+}
+
+// The whitened, standardised residuals e and Jacobian columns (j0 = de/dc, j1 = de/dn, up to
+// sign) of the model Y_i = A_i^2 - P2 = f_i, refreshed by evaluate(c, n).
+struct Residuals {
+  std::vector<double> e, j0, j1;
+
+  explicit Residuals(std::size_t N) : e(N), j0(N), j1(N) {}
+
+  /// The whitened sum of squares at (c, n); `std_resid`, if given, gets the standardised
+  /// residuals before whitening (what the AR(1) iteration estimates rho from).
+  double evaluate(const GlsInput& in,
+                  const Whitener& whiten,
+                  double c,
+                  double n,
+                  std::vector<double>* std_resid) {
     double sse = 0;
-    for (std::size_t i = 0; i < N; ++i) {
-      const double f = std::exp(2 * cc + 2 * nn * in.t[i]);
-      const double fw =
-          in.weights_from
-              ? std::exp(2 * in.weights_from->first + 2 * in.weights_from->second * in.t[i])
-              : f;
-      const double d = std::sqrt(fw + in.q);
+    for (std::size_t i = 0; i < e.size(); ++i) {
+      const ModelPoint p = model_point(in, c, n, i);
       const double y = in.a[i] * in.a[i] - in.p2_sub;
-      e[i] = (y - f) / d;
-      j0[i] = 2 * f / d;
-      j1[i] = 2 * in.t[i] * f / d;
+      e[i] = (y - p.f) / p.d;
+      j0[i] = 2 * p.f / p.d;
+      j1[i] = 2 * in.t[i] * p.f / p.d;
     }
     if (std_resid) *std_resid = e;
     whiten(e);
@@ -91,23 +115,49 @@ bool gls_at(const GlsInput& in,
     whiten(j1);
     for (double v : e) sse += v * v;
     return sse;
-  };
-  double sse = evaluate(c, n);
+  }
+};
+
+// J'J of the whitened Jacobian.
+struct Normal {
+  double a00 = 0, a01 = 0, a11 = 0;
+  double det() const { return a00 * a11 - a01 * a01; }
+};
+Normal normal_matrix(const Residuals& r) {
+  Normal m;
+  for (std::size_t i = 0; i < r.j0.size(); ++i) {
+    m.a00 += r.j0[i] * r.j0[i];
+    m.a01 += r.j0[i] * r.j1[i];
+    m.a11 += r.j1[i] * r.j1[i];
+  }
+  return m;
+}
+
+// Gauss-Newton with step halving from (c, n) until the step is below 1e-11 relative (at most
+// 100 iterations). Returns false when the normal matrix is singular or the model overflows.
+bool gauss_newton(const GlsInput& in,
+                  const Whitener& whiten,
+                  Residuals& r,
+                  double& c,
+                  double& n,
+                  std::vector<double>* std_resid) {
+  double sse = r.evaluate(in, whiten, c, n, std_resid);
   for (int iter = 0; iter < 100; ++iter) {
-    double a00 = 0, a01 = 0, a11 = 0, b0 = 0, b1 = 0;
-    for (std::size_t i = 0; i < N; ++i) {
-      a00 += j0[i] * j0[i];
-      a01 += j0[i] * j1[i];
-      a11 += j1[i] * j1[i];
-      b0 += j0[i] * e[i];
-      b1 += j1[i] * e[i];
+    Normal m;
+    double b0 = 0, b1 = 0;
+    for (std::size_t i = 0; i < r.e.size(); ++i) {
+      m.a00 += r.j0[i] * r.j0[i];
+      m.a01 += r.j0[i] * r.j1[i];
+      m.a11 += r.j1[i] * r.j1[i];
+      b0 += r.j0[i] * r.e[i];
+      b1 += r.j1[i] * r.e[i];
     }
-    const double det = a00 * a11 - a01 * a01;
+    const double det = m.det();
     if (!(det > 0) || !std::isfinite(det)) return false;
-    const double dc = (a11 * b0 - a01 * b1) / det, dn = (a00 * b1 - a01 * b0) / det;
+    const double dc = (m.a11 * b0 - m.a01 * b1) / det, dn = (m.a00 * b1 - m.a01 * b0) / det;
     double step = 1.0, trial = 0;
     for (int h = 0; h < 30; ++h, step *= 0.5) {
-      trial = evaluate(c + step * dc, n + step * dn);
+      trial = r.evaluate(in, whiten, c + step * dc, n + step * dn, std_resid);
       if (std::isfinite(trial) && trial <= sse * (1 + 1e-12)) break;
     }
     if (!std::isfinite(trial)) return false;
@@ -118,43 +168,64 @@ bool gls_at(const GlsInput& in,
     sse = trial;
     if (done) break;
   }
-  sse = evaluate(c, n);
-  double a00 = 0, a01 = 0, a11 = 0;
-  for (std::size_t i = 0; i < N; ++i) {
-    a00 += j0[i] * j0[i];
-    a01 += j0[i] * j1[i];
-    a11 += j1[i] * j1[i];
-  }
-  const double det = a00 * a11 - a01 * a01;
-  if (!(det > 0)) return false;
-  s2 = sse / static_cast<double>(N - 2);
-  cov[0] = s2 * a11 / det;   // var c
-  cov[1] = -s2 * a01 / det;  // cov c n
-  cov[2] = s2 * a00 / det;   // var n
-  // Second-order bias of the estimate (Eq. G6): the model is curved in (c, n), so a symmetric
-  // error of (c, n) raises the fitted curve, E[f(c^, n^)] - f ~ 1/2 tr(H_i Cov), and the fit
-  // pays for it with a biased slope, b = -1/2 (J'J)^-1 J' W q, q_i = tr(H_i Cov) standardised
-  // and whitened like the residuals (Box 1971, for a fixed covariance model). H_i of
-  // exp(2c + 2nt) is 4 f [[1, t], [t, t^2]]. The weights make late samples count most, so the
-  // design is skewed to early times and the bias in n is positive, of the order var(n) / n.
+  return true;
+}
+
+// Second-order bias of the estimate (Eq. G6): the model is curved in (c, n), so a symmetric
+// error of (c, n) raises the fitted curve, E[f(c^, n^)] - f ~ 1/2 tr(H_i Cov), and the fit
+// pays for it with a biased slope, b = -1/2 (J'J)^-1 J' W q, q_i = tr(H_i Cov) standardised
+// and whitened like the residuals (Box 1971, for a fixed covariance model). H_i of
+// exp(2c + 2nt) is 4 f [[1, t], [t, t^2]]. The weights make late samples count most, so the
+// design is skewed to early times and the bias in n is positive, of the order var(n) / n.
+void second_order_bias(const GlsInput& in,
+                       const Whitener& whiten,
+                       const Residuals& r,
+                       const Normal& m,
+                       double c,
+                       double n,
+                       const double cov[3],
+                       double bias[2]) {
+  const std::size_t N = in.t.size();
   std::vector<double> qv(N);
   for (std::size_t i = 0; i < N; ++i) {
-    const double f = std::exp(2 * c + 2 * n * in.t[i]);
-    const double fw =
-        in.weights_from
-            ? std::exp(2 * in.weights_from->first + 2 * in.weights_from->second * in.t[i])
-            : f;
+    const ModelPoint p = model_point(in, c, n, i);
     const double ti = in.t[i];
-    qv[i] = 4 * f / std::sqrt(fw + in.q) * (cov[0] + 2 * ti * cov[1] + ti * ti * cov[2]);
+    qv[i] = 4 * p.f / p.d * (cov[0] + 2 * ti * cov[1] + ti * ti * cov[2]);
   }
   whiten(qv);
   double q0 = 0, q1 = 0;
   for (std::size_t i = 0; i < N; ++i) {
-    q0 += j0[i] * qv[i];
-    q1 += j1[i] * qv[i];
+    q0 += r.j0[i] * qv[i];
+    q1 += r.j1[i] * qv[i];
   }
-  bias[0] = -0.5 * (a11 * q0 - a01 * q1) / det;
-  bias[1] = -0.5 * (a00 * q1 - a01 * q0) / det;
+  const double det = m.det();
+  bias[0] = -0.5 * (m.a11 * q0 - m.a01 * q1) / det;
+  bias[1] = -0.5 * (m.a00 * q1 - m.a01 * q0) / det;
+}
+
+// One GLS fit at a fixed correlation model, starting from (c, n): the fit, its covariance
+// s^2 (J'J)^-1 and its second-order bias. Returns false when it cannot proceed.
+bool gls_at(const GlsInput& in,
+            const Corr& corr,
+            double& c,
+            double& n,
+            double& s2,
+            double cov[3],
+            std::vector<double>* std_resid,
+            double bias[2]) {
+  const std::size_t N = in.t.size();
+  const Whitener whiten(in, corr);
+  Residuals r(N);
+  if (!gauss_newton(in, whiten, r, c, n, std_resid)) return false;
+  const double sse = r.evaluate(in, whiten, c, n, std_resid);
+  const Normal m = normal_matrix(r);
+  const double det = m.det();
+  if (!(det > 0)) return false;
+  s2 = sse / static_cast<double>(N - 2);
+  cov[0] = s2 * m.a11 / det;   // var c
+  cov[1] = -s2 * m.a01 / det;  // cov c n
+  cov[2] = s2 * m.a00 / det;   // var n
+  second_order_bias(in, whiten, r, m, c, n, cov, bias);
   return std::isfinite(c) && std::isfinite(n) && std::isfinite(bias[0]) && std::isfinite(bias[1]);
 }
 
