@@ -255,18 +255,22 @@ class DefaultsAgreeTest(unittest.TestCase):
                 self.assertAlmostEqual(s["k_c_per_mm"], truth["dominant_mode"]["k_per_mm"], 9)
                 self.assertLess(abs(s["growth_rate_per_s"] - truth["dominant_mode"]["n_per_s"]),
                                 3 * s["growth_rate_stderr_per_s"])
-                # The onset (docs/theory.md, G7) within 0.25 s of the truth's 3.00 s, an upper
-                # bound where the plateau's coherent part is not resolved. Not within 2 s.e.:
-                # rendered frames carry a detection error frozen in time (the grain lattice is
-                # the same in every frame), which no time statistic separates from the plateau
-                # (seeds 1, 2, 3: 3.23 +- 0.03 (upper bound), 3.18 +- 0.06 s, within 2 s.e.;
-                # docs/calibration.md, "The onset and k_c").
+                # The onset (docs/theory.md, G7, G8). Resolved: within 2 s.e. of the truth's
+                # 3.00 s, the frozen detection floor (the modes that did not grow) taken out and
+                # the mode's own draw of it in the s.e. (seed 2: 3.16 +- 0.13 s; 3.18 +- 0.06 s,
+                # 3 s.e. late, before G8). Unresolved: an upper bound, the measured plateau's
+                # onset, late by the detection's gain on a sub-grain plateau (0.15 mm against
+                # 1.2-1.7 mm grains; seeds 1, 3: 3.23, 3.03 s; docs/calibration.md, "The onset
+                # and k_c"): the truth below it, and the bound within 0.25 s.
                 true_onset = truth["modes"][truth["dominant_mode"]["index"]]["onset_s"]
-                self.assertLess(abs(s["onset_s"] - true_onset), 0.25,
-                                (s["onset_s"], s["onset_stderr_s"], s["onset_note"]))
+                what = (s["onset_s"], s["onset_stderr_s"], s["onset_note"])
                 if s["onset_note"]:
                     self.assertIn("upper bound", s["onset_note"])
-                    self.assertLessEqual(true_onset, s["onset_s"] + 2 * s["onset_stderr_s"])
+                    self.assertLessEqual(true_onset, s["onset_s"] + 2 * s["onset_stderr_s"], what)
+                    self.assertLess(s["onset_s"] - true_onset, 0.25, what)
+                else:
+                    self.assertLess(abs(s["onset_s"] - true_onset), 2 * s["onset_stderr_s"], what)
+                    self.assertGreater(s["frozen_floor_mm"], 0, what)
                 self.assertNotIn("warning", stderr)
 
     def test_the_other_basis_is_named_in_one_warning_line(self):

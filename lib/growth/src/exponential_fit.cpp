@@ -313,7 +313,8 @@ CoherentPlateau coherent_plateau(std::span<const double> cos_m,
                                  std::span<const double> sin_m,
                                  std::size_t samples,
                                  const NoiseCorrelation& noise,
-                                 std::span<const double> rise_power_m2) {
+                                 std::span<const double> rise_power_m2,
+                                 const FrozenFloor& floor) {
   CoherentPlateau out;
   const std::size_t b = std::min(samples, cos_m.size());
   if (b < 3) return out;
@@ -354,6 +355,9 @@ CoherentPlateau coherent_plateau(std::span<const double> cos_m,
     return 0.5 * (lo + hi);
   };
   double s_amp = r_mean, r2 = 0, var_r2 = 0, noise_power = 0;
+  // The frozen floor per component (Eq. G8): the mode's own frozen error is one draw of it.
+  const double floor_j = floor.power_m2 / (two ? 2.0 : 1.0);
+  const double floor_var_j = std::max(0.0, floor_j);
   // Residuals about the model xbar_j a_i / mean a, a_i = sqrt(S^2 + f_i): three passes, S from
   // the previous one.
   for (int pass = 0; pass < 3; ++pass) {
@@ -375,11 +379,18 @@ CoherentPlateau coherent_plateau(std::span<const double> cos_m,
       const double v = sigma2 * g / bd;
       r2 += mean[comp] * mean[comp] - v;
       noise_power += sigma2;
-      var_r2 += (4.0 * mean[comp] * mean[comp] + 2.0 * v) * v;
+      const double vf = v + floor_var_j;
+      var_r2 += (4.0 * mean[comp] * mean[comp] + 2.0 * vf) * vf;
+    }
+    if (floor.power_m2 != 0 || floor.power_var_m4 != 0) {
+      r2 -= floor.power_m2;
+      var_r2 += floor.power_var_m4;
     }
     s_amp = solve(std::sqrt(std::max(0.0, r2)));
   }
   out.noise_power_m2 = noise_power;
+  out.frozen_floor_m2 = floor.power_m2;
+  out.mean_power_m2 = r2;
   out.power_m2 = s_amp * s_amp;
   // dR/dS = mean S / sqrt(S^2 + f_i); var(R) = var(R^2) / (4 R^2); var(S^2) = 4 S^2 var(S).
   double slope = 0;

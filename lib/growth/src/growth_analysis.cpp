@@ -109,6 +109,42 @@ void classify_modes(const AmplitudeHistory& h,
 // modes above the band that did not grow (detection noise white in x has a flat spectrum, so it
 // is the same in every mode; the median is robust to a stray harmonic or leakage), with the
 // standard error of that median from the modes' spread.
+// The detection error frozen in time at mode m over a plateau of b samples (Eq. G8): the mean
+// coherent power R^2 = sum_j (xbar_j^2 - var xbar_j) (unbiased, negative values kept) of the
+// rules.frozen_floor_modes modes nearest in k that did not grow, over the same samples, and the
+// variance of that mean (their spread squared over their count). None below min_noise_modes.
+steps::FrozenFloor frozen_floor(const AmplitudeHistory& h,
+                                const GrowthAnalysis& g,
+                                std::size_t m,
+                                std::size_t b,
+                                const KcRules& rules) {
+  std::vector<std::pair<double, std::size_t>> near;  // (|k - k_m|, mode)
+  for (std::size_t j = 0; j < g.modes.size(); ++j) {
+    const ModeFit& fj = g.modes[j];
+    if (j == m || fj.status == ModeStatus::kGrew || fj.reached_nonlinear) continue;
+    near.emplace_back(std::abs(fj.k_per_m - g.modes[m].k_per_m), j);
+  }
+  std::sort(near.begin(), near.end());
+  near.resize(std::min(near.size(), rules.frozen_floor_modes));
+  steps::FrozenFloor out;
+  if (near.size() < std::max<std::size_t>(rules.min_noise_modes, 2)) return out;
+  std::vector<double> power;
+  for (const auto& [dk, j] : near) {
+    const std::span<const double> sin_series =
+        h.sin_m.empty() ? std::span<const double>() : std::span<const double>(h.sin_m[j]);
+    power.push_back(
+        steps::coherent_plateau(h.cos_m[j], sin_series, b, g.noise_correlation).mean_power_m2);
+  }
+  const auto P = static_cast<double>(power.size());
+  double mean = 0, var = 0;
+  for (double v : power) mean += v / P;
+  for (double v : power) var += (v - mean) * (v - mean) / (P - 1);
+  out.power_m2 = mean;
+  out.power_var_m4 = var / P;
+  out.modes = power.size();
+  return out;
+}
+
 NoiseFloor noise_floor(const AmplitudeHistory& h,
                        std::size_t end_index,
                        const GrowthAnalysis& g,
@@ -334,8 +370,11 @@ GrowthAnalysis analyse_growth(const AmplitudeHistory& h,
     std::vector<double> rise(b);
     for (std::size_t i = 0; i < b; ++i)
       rise[i] = std::pow(f.a0_m * std::exp(f.n_per_s * h.time_s[i]), 2);
+    const steps::FrozenFloor floor =
+        rules.onset_frozen_floor ? frozen_floor(h, out, m, b, rules) : steps::FrozenFloor{};
     const steps::CoherentPlateau c =
-        steps::coherent_plateau(h.cos_m[m], sin_series, b, out.noise_correlation, rise);
+        steps::coherent_plateau(h.cos_m[m], sin_series, b, out.noise_correlation, rise, floor);
+    f.frozen_floor_m = std::sqrt(std::max(0.0, c.frozen_floor_m2));
     const steps::OnsetAboveNoise on = steps::onset_on_coherent_plateau(f, c);
     f.noise_floor_m = std::sqrt(std::max(0.0, c.noise_power_m2));
     f.plateau_signal_m = on.plateau_signal_m;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -114,6 +115,73 @@ TEST(OnsetCalibration, SmallSampleRecoversTheTruth) {
   ASSERT_GE(fits, 16u);
   EXPECT_GE(static_cast<double>(covered) / static_cast<double>(fits), 0.85);
   EXPECT_GT(late_measured / static_cast<double>(fits), 0.1);
+}
+
+// A detection error frozen in time (Eq. G8): the same coefficient in every frame, in every mode,
+// of the size of the plateaus. No statistic of a mode's own series separates it from the frozen
+// perturbation; the modes that did not grow carry it alone, so their coherent power is its level.
+// Without that floor the coherent plateau holds both and the onsets come late; with it they are
+// covered by +- 2 s.e. (the mode's own draw of the frozen error counted in the s.e.).
+TEST(OnsetCalibration, FrozenDetectionErrorIsTakenOutOfThePlateau) {
+  namespace oc = onset_cases;
+  std::size_t fits = 0, covered = 0, covered_without = 0, bounds = 0;
+  double late_without = 0, late_with = 0, floor_ratio = 0;
+  std::size_t floors = 0;
+  for (bool wall : {true, false}) {
+    AnalysisOptions o;
+    o.spectrum.max_mode = wall ? 40 : 20;
+    AnalysisOptions without = o;
+    without.kc.onset_frozen_floor = false;
+    for (std::uint64_t s = 0; s < 6; ++s) {
+      const oc::Case c = oc::make_case(wall, 0.0, 5000000 + 7919 * s + (wall ? 0 : 300009), 0.3);
+      const InterfaceAnalysis a = analyse_interfaces(c.history, o);
+      const InterfaceAnalysis b = analyse_interfaces(c.history, without);
+      ASSERT_NE(a.growth.kc(), nullptr) << wall << s;
+      for (std::size_t i = 0; i < a.growth.modes.size(); ++i) {
+        const ModeFit& f = a.growth.modes[i];
+        EXPECT_EQ(f.n_per_s, b.growth.modes[i].n_per_s);  // the rates do not depend on it
+        const oc::TrueMode* t = oc::truth_of(c, f.k_per_m);
+        if (f.status != ModeStatus::kGrew || !t) continue;
+        // F per mode: (0.3 coef_sd)^2 (wall: one component). Box: modes 21-40 of the frozen
+        // error are outside the basis (max_mode 20) and leak into it; not compared.
+        if (wall) {
+          const double coef_sd = 3e-4 * std::sqrt(2.0 / 20.0);
+          floor_ratio += f.frozen_floor_m * f.frozen_floor_m / std::pow(0.3 * coef_sd, 2);
+          ++floors;
+        }
+        if (!f.onset_note.empty()) {  // an upper bound: the truth is below it
+          EXPECT_LE(t->onset_s, f.onset_s + 2 * f.onset_stderr_s) << wall << s;
+          ++bounds;
+          continue;
+        }
+        const ModeFit& g = b.growth.modes[i];
+        ++fits;
+        covered += std::abs(f.onset_s - t->onset_s) <= 2 * f.onset_stderr_s ? 1 : 0;
+        late_with += f.onset_s - t->onset_s;
+        if (g.onset_note.empty()) {
+          covered_without += std::abs(g.onset_s - t->onset_s) <= 2 * g.onset_stderr_s ? 1 : 0;
+          late_without += g.onset_s - t->onset_s;
+        } else {
+          late_without += g.onset_s - t->onset_s;  // the measured plateau's onset
+        }
+      }
+    }
+  }
+  std::printf(
+      "frozen floor: %zu fits, covered %zu (without the floor %zu), mean late %.3f s "
+      "(without %.3f s), %zu bounds, F / truth (wall) %.2f\n",
+      fits,
+      covered,
+      covered_without,
+      late_with / static_cast<double>(fits),
+      late_without / static_cast<double>(fits),
+      bounds,
+      floor_ratio / static_cast<double>(floors));
+  ASSERT_GE(fits, 10u);
+  EXPECT_GE(static_cast<double>(covered) / static_cast<double>(fits), 0.85);
+  // The floor's level (wall basis): the mean of max(0, F) over the grown modes against the
+  // truth; each case's F is a mean over 6 modes of one draw each (relative sd 0.6).
+  EXPECT_NEAR(floor_ratio / static_cast<double>(floors), 1.0, 0.5);
 }
 
 }  // namespace

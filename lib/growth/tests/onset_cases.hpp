@@ -42,7 +42,10 @@ inline int mode_number(const Case& c, double k_per_m) {
   return static_cast<int>(std::lround(k_per_m * (c.wall ? 2 * L : L)));
 }
 
-inline Case make_case(bool wall, double tau_s, std::uint64_t seed) {
+/// `frozen_sd`: a detection error frozen in time (as rendered frames' grain lattice gives), a
+/// coefficient of sd `frozen_sd` x the fluctuations' per-coefficient sd in every mode 1..40 (each
+/// component), drawn once from a stream of its own (0: none, and the case is as before).
+inline Case make_case(bool wall, double tau_s, std::uint64_t seed, double frozen_sd = 0.0) {
   constexpr double kPi = std::numbers::pi;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> uni(0.0, 1.0);
@@ -104,6 +107,21 @@ inline Case make_case(bool wall, double tau_s, std::uint64_t seed) {
       fluct.push_back(v);
     }
   }
+  std::vector<double> frozen(h.x_m.size(), 0.0);
+  if (frozen_sd > 0) {
+    std::mt19937_64 frozen_rng(seed ^ 0x6a09e667f3bcc909ull);
+    for (int j = 1; j <= 40; ++j) {
+      for (int part = 0; part < per_mode; ++part) {
+        const double f = frozen_sd * coef_sd * gauss(frozen_rng);
+        for (std::size_t i = 0; i < h.x_m.size(); ++i) {
+          const double x = h.x_m[i];
+          frozen[i] += f * (wall        ? std::cos(kPi * j * x / L)
+                            : part == 0 ? std::cos(2 * kPi * j * x / L)
+                                        : std::sin(2 * kPi * j * x / L));
+        }
+      }
+    }
+  }
   const double rho = tau_s > 0 ? std::exp(-dt / tau_s) : 0.0;
   const double innov = std::sqrt(1.0 - rho * rho);
   std::vector<double> xi(static_cast<std::size_t>(fluct_modes * per_mode));
@@ -124,7 +142,7 @@ inline Case make_case(bool wall, double tau_s, std::uint64_t seed) {
       double z = 0.06 + a2 * harmonic[i];
       for (std::size_t k = 0; k < g.size(); ++k) z += amp[k] * shape[k][i];
       for (std::size_t j = 0; j < xi.size(); ++j) z += xi[j] * fluct[j][i];
-      h.z_m.push_back(z + column_noise * gauss(rng));
+      h.z_m.push_back(z + frozen[i] + column_noise * gauss(rng));
     }
   }
   return c;

@@ -301,6 +301,7 @@ nlohmann::json analysis_summary(const growth::InterfaceAnalysis& a,
   j["noise_correlated_fraction"] = number_or_null(kc, kc ? kc->noise_correlated_fraction : 0);
   j["plateau_mm"] = number_or_null(kc, kc ? units::m_to_mm(kc->plateau_m) : 0);
   j["plateau_signal_mm"] = number_or_null(kc, kc ? units::m_to_mm(kc->plateau_signal_m) : 0);
+  j["frozen_floor_mm"] = number_or_null(kc, kc ? units::m_to_mm(kc->frozen_floor_m) : 0);
   j["noise_floor_mm"] =
       number_or_null(a.growth.noise_floor.known,
                      units::m_to_mm(std::sqrt(std::max(0.0, a.growth.noise_floor.power_m2))));

@@ -107,6 +107,9 @@ struct ModeFit {
   /// P; noise_floor_m the incoherent rms (or sqrt(N2)) taken out, 0 when none, m.
   double plateau_signal_m = 0;
   double noise_floor_m = 0;
+  /// sqrt(F): the detection error frozen in time taken out of the coherent plateau (Eq. G8), m;
+  /// 0 when none was estimated.
+  double frozen_floor_m = 0;
   double onset_s = 0;  ///< ln(plateau_signal / A0) / n (an upper bound when onset_note says so)
   double onset_stderr_s = 0;
   std::string onset_note;          ///< e.g. the plateau is within the noise floor (an upper bound)

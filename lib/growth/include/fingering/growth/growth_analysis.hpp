@@ -23,7 +23,8 @@
 // modes' signed components known (AmplitudeHistory::cos_m, sin_m), the coherent part of the
 // plateau, |mean component|^2 less the variance of that mean (steps::coherent_plateau); the
 // incoherent noise (detection, fluctuations), which biases the measured plateau and so the onset
-// late, averages out of it.
+// late, averages out of it. A detection error frozen in time does not: its level, the coherent
+// power of the nearest modes that did not grow, is taken out too (frozen_floor, Eq. G8).
 //
 // The measurement noise N2 of a mode is estimated as the median power of the modes above the
 // grown band that did not grow (detection noise white in x is the same in every mode); with
@@ -68,6 +69,11 @@ struct KcRules {
   /// (frozen) perturbation without the incoherent noise. Needs AmplitudeHistory::cos_m; takes
   /// precedence over onset_above_noise_floor. Calibrated in docs/calibration.md ("The onset").
   bool onset_coherent_plateau = true;
+  /// Take a detection error frozen in time out of the coherent plateau (Eq. G8): its power per
+  /// mode is the mean coherent power of the `frozen_floor_modes` modes nearest in k that did not
+  /// grow, over the same plateau samples (at least min_noise_modes of them, else none).
+  bool onset_frozen_floor = true;
+  std::size_t frozen_floor_modes = 6;
 };
 
 /// Why a mode that grew is not a candidate for k_c.

@@ -121,10 +121,27 @@ OnsetAboveNoise onset_above_noise(const ModeFit& f,
 /// variance). var(R^2) = sum_j (4 xbar_j^2 + 2 var(xbar_j)) var(xbar_j) (Gaussian noise),
 /// propagated to S^2 through dR/dS. resolved is false when R^2 is not above 2 of its standard
 /// errors or S is 0: the plateau is then within the noise (docs/theory.md, G7).
+///
+/// `floor` is a detection error frozen in time (rendered frames: the grains sit on a lattice
+/// fixed in the frame), of power F per mode (the sum over components), estimated from the modes
+/// that did not grow (frozen_floor): no statistic of one mode's time series separates it from
+/// the frozen perturbation, so it is taken out in expectation, R^2 - F, and the mode's own
+/// frozen error, a draw of variance F / (components), is counted as noise of the mean:
+/// var(xbar_j) + F_j in var(R^2), plus var(F) (Eq. G8).
+/// A detection error frozen in time: its power per mode (summed over the components) and the
+/// variance of that estimate; 0, 0: none (Eq. G8).
+struct FrozenFloor {
+  double power_m2 = 0;
+  double power_var_m4 = 0;
+  std::size_t modes = 0;  ///< the modes it was estimated from
+};
+
 struct CoherentPlateau {
   double power_m2 = 0;  ///< S^2
   double power_stderr_m2 = 0;
-  double noise_power_m2 = 0;  ///< sum_j sigma_j^2: the incoherent part
+  double noise_power_m2 = 0;   ///< sum_j sigma_j^2: the incoherent part
+  double frozen_floor_m2 = 0;  ///< F taken out (FrozenFloor::power_m2)
+  double mean_power_m2 = 0;    ///< R^2 as estimated (unbiased, may be < 0), F taken out
   /// S^2 for R^2 + 2 s.e.: an upper bound of the frozen power (for an unresolved plateau).
   double upper_power_m2 = 0;
   double effective_samples = 0;  ///< b / g
@@ -134,7 +151,8 @@ CoherentPlateau coherent_plateau(std::span<const double> cos_m,
                                  std::span<const double> sin_m,
                                  std::size_t samples,
                                  const NoiseCorrelation& noise,
-                                 std::span<const double> rise_power_m2 = {});
+                                 std::span<const double> rise_power_m2 = {},
+                                 const FrozenFloor& floor = {});
 
 /// Step 5 on the coherent plateau: the onset where sqrt(S^2) meets the fit's exponential, with
 /// var(ln S) = var(S^2) / (4 S^4) in its error. An unresolved plateau (S^2 within 2 s.e. of 0)
