@@ -229,10 +229,39 @@ class ReportReplicates(unittest.TestCase):
         self.assertAlmostEqual(e["growth_rate_per_s"]["mean"], n.mean(), 12)
         cap = self.caption()
         mean, se = e["growth_rate_per_s"]["mean"], e["growth_rate_per_s"]["stderr"]
-        self.assertIn(f"3 replicates, mean n(k_c) = {pm_text(mean, se)} s⁻¹ (ensemble s.e.)", cap)
+        t95, hw = e["growth_rate_per_s"]["t95"], e["growth_rate_per_s"]["half_width_95"]
+        self.assertAlmostEqual(hw, t95 * se, 12)
+        self.assertAlmostEqual(t95, 4.302652730, 8)  # t_2(0.975)
+        # The 95 % interval as `fingering ensemble` writes it (the report computes it the same
+        # way: scripts/report/fingering_report/ensemble.py, student_t95).
+        self.assertIn(f"3 replicates, mean n(k_c) = {pm_text(mean, se)} s⁻¹ (ensemble s.e.; "
+                      f"95 %: ± {hw:.2g} = t_2 {t95:.3g} s.e.)", cap)
         self.assertIn(f"χ²/dof {e['chi2_reduced']:.3g}", cap)
         lam, lerr = e["lambda_c_mm"]["mean"], e["lambda_c_error_mm"]
         self.assertIn(f"λ_c = {pm_text(lam, lerr)} mm", cap)
+
+    def test_an_ensemble_output_beside_the_replicates_is_read(self):
+        # The replicates in a folder of their own with their ensemble.json, its 95 % half-width
+        # set to a value no recomputation gives: the caption quotes it.
+        d = os.path.join(self.tmp, "with_json")
+        os.makedirs(d, exist_ok=True)
+        paths = []
+        for p, _ in self.copies:
+            paths.append(os.path.join(d, os.path.basename(p)))
+            shutil.copy(p, paths[-1])
+        with open(self.ens) as f:
+            e = json.load(f)
+        e["growth_rate_per_s"]["half_width_95"] = 0.777
+        with open(os.path.join(d, "ensemble.json"), "w") as f:
+            json.dump(e, f)
+        out = os.path.join(d, "report")
+        run("report", *[f"{p}:0.1" for p in paths], f"{self.flat}:0.3", "--out", out,
+            "--sweep-key", "mu_p", "--quiet")
+        with open(os.path.join(out, "index.html"), encoding="utf-8") as f:
+            html = f.read()
+        m = re.search(r'<figure id="sweep_kc".*?<figcaption>(.*?)</figcaption>', html, re.S)
+        self.assertIn("95 %: ± 0.78 = t_2 4.3 s.e.", m.group(1))
+        self.assertNotIn("95 %: ± 0.78", self.caption())
 
     def test_no_mode_grew_is_no_point_at_zero(self):
         cap = self.caption()

@@ -193,6 +193,31 @@ def _mode_spacing(r):
     return abs(float(k[j]) - float(k[i]))
 
 
+def ensemble_beside(results):
+    """A `fingering ensemble` output (ensemble.json, any *.json of that format) in the folder of
+    these replicates whose `replicate_results` are exactly these files (by name), parsed, or
+    None: where it is there the figure quotes its numbers, not a recomputation."""
+    names = sorted(r.name for r in results)
+    for d in sorted({os.path.dirname(os.path.abspath(r.path)) for r in results}):
+        try:
+            candidates = sorted(f for f in os.listdir(d) if f.endswith(".json"))
+        except OSError:
+            continue
+        for f in candidates:
+            try:
+                with open(os.path.join(d, f), encoding="utf-8") as fh:
+                    e = json.load(fh)
+            except (OSError, ValueError):
+                continue
+            if not isinstance(e, dict) or e.get("format") != "fingering-ensemble":
+                continue
+            files = sorted(os.path.basename(str(x.get("file", "")))
+                           for x in e.get("replicate_results") or [] if isinstance(x, dict))
+            if files == names:
+                return e
+    return None
+
+
 def sweep_points(results):
     """Per sweep position with a k_c: (x, [results], ensemble.Group), ascending x; and the
     positions where no file has a k_c, with their files. Several files at one value are
@@ -209,7 +234,9 @@ def sweep_points(results):
             continue
         rows = [(float(r.s("growth_rate_per_s")), r.s("growth_rate_stderr_per_s"),
                  float(r.s("lambda_c_mm")), _mode_spacing(r)) for r in grew]
-        points.append((x, grew, ensemble.Group(rows)))
+        g = ensemble.Group(rows)
+        e = ensemble_beside(by_x[x]) if len(by_x[x]) > 1 else None
+        points.append((x, grew, g.use_ensemble_json(e) if e else g))
     return points, empty
 
 
@@ -236,7 +263,15 @@ def fig_sweep_kc(results, label, key=None):
     replicated = any(g.count > 1 for _, _, g in points)
     fig, axes = new_figure(nrows=2, width=7.5, height=6.2, sharex=True)
     a, b = axes[0][0], axes[1][0]
+    # Replicates: also the 95 % interval, ± t_{N-1}(0.975) s.e. (`half_width_95` of `fingering
+    # ensemble`): with the s.e. estimated from few replicates, ± 2 s.e. covers only 70 % (N = 2).
+    hw = np.array([g.n_half_width_95 if g.count > 1 else np.nan for _, _, g in points],
+                  dtype=float)
     if points:
+        if replicated:
+            m = np.isfinite(hw)
+            a.errorbar(x[m], n[m], yerr=hw[m], fmt="none", ecolor="#9ecae1", elinewidth=4,
+                       capsize=0, label="95 % interval (± t_{N−1} s.e.)")
         a.errorbar(x, n, yerr=e, fmt="s-", color="#1f77b4", ms=6, capsize=3,
                    label="mean n(k_c) ± ensemble s.e." if replicated else "n(k_c) ± s.e.")
         b.errorbar(x, lam, yerr=le, fmt="o-", color="#d62728", ms=6, capsize=3,
@@ -249,7 +284,7 @@ def fig_sweep_kc(results, label, key=None):
     for i, (ex, _) in enumerate(empty):  # no point: a line at the value, named in the legend
         for ax in (a, b):
             ax.axvline(ex, color="0.5", ls=":", lw=1.2, label="no mode grew" if i == 0 else None)
-    top = float(np.nanmax(n + e)) if points else 1.0
+    top = float(np.nanmax(np.fmax(n + e, n + hw))) if points else 1.0
     if paper:
         px, pn = zip(*paper)
         a.plot(px, pn, "D--", color="#ff7f0e", mfc="none", ms=7, lw=1,
@@ -283,12 +318,14 @@ def fig_sweep_kc(results, label, key=None):
                f"{': the spread exceeds the fit errors' if g.spread_exceeds else ''})"
                if finite(g.chi2_reduced) else "")
         parts.append(f"{label} = {_v(rs[0])}: {g.count} replicates, mean n(k_c) = "
-                     f"{pm(g.n_mean, g.n_se, 's⁻¹')} (ensemble s.e.){chi}, "
+                     f"{pm(g.n_mean, g.n_se, 's⁻¹')} (ensemble s.e.; 95 %: "
+                     f"± {num(g.n_half_width_95, 2)} = t_{g.count - 1} {num(g.t95, 3)} s.e.){chi}, "
                      f"λ_c = {pm(g.lambda_mean, g.lambda_error, 'mm')}")
     cap = "; ".join(parts) + ("." if parts else "")
     if replicated:
         cap += (" Grey dots: the replicates; a value's error bar is the s.e. of their spread "
-                "(λ_c's with the spectrum's resolution in quadrature), as `fingering ensemble`.")
+                "(λ_c's with the spectrum's resolution in quadrature), the wide pale bar n(k_c)'s "
+                "95 % interval, ± t_{N−1}(0.975) s.e., as `fingering ensemble` (`half_width_95`).")
     if skipped:
         cap += " No mode grew in: " + ", ".join(skipped) + " (dotted where no file of a value grew)."
     if paper:
