@@ -4,6 +4,7 @@ add_library(fingering_particles
   src/line_reader.cpp
   src/dump_header.cpp
   src/dump_custom.cpp
+  src/dump_custom_plan.cpp
   src/dump_local.cpp
   src/format.cpp
   src/checks.cpp
