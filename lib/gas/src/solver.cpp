@@ -6,12 +6,19 @@
 #include <vector>
 
 #include "fingering/core/error.hpp"
+#include "staggered.hpp"
 
 namespace fingering::gas {
 
 namespace {
 
-using Index3 = std::array<int, 3>;
+using detail::FaceArrays;
+using detail::FaceCells;
+using detail::FaceKind;
+using detail::Faces;
+using detail::Index3;
+using detail::Predicted;
+using detail::PredictorInput;
 
 // The solver's inputs come from the coupling (fields on the same grid, void fractions clamped
 // to (0, 1]) and from a checked config (gas::validate): a mismatch is a caller's bug, an
@@ -24,6 +31,129 @@ void check_size(Eigen::Index rows, std::size_t expected, const char* what) {
 void check_void_fraction(const CellField& eps, std::size_t cells) {
   check_size(eps.size(), cells, "void fraction");
   FINGERING_ASSERT((eps > 0.0).all() && (eps <= 1.0).all(), "void fractions in (0, 1]");
+}
+
+// Mass fluxes (kg/s, along +axis) of the old state: they satisfied Eq. (3) with the old eps.
+FaceArrays mass_fluxes(const Faces& faces, double rho, const CellField& eps, const FaceArrays& u) {
+  const Grid& g = faces.g;
+  FaceArrays mflux;
+  for (int d = 0; d < 3; ++d) {
+    mflux[std::size_t(d)].resize(static_cast<Eigen::Index>(g.faces(d)));
+    const double A = g.face_area_m2(d);
+    faces.for_each(d, [&](const Index3& f, std::size_t fi) {
+      mflux[std::size_t(d)][Eigen::Index(fi)] =
+          rho * A * faces.mean(eps, faces.cells(d, f)) * u[std::size_t(d)][Eigen::Index(fi)];
+    });
+  }
+  return mflux;
+}
+
+// The pressure-correction system M phi = rhs.
+struct PressureSystem {
+  Eigen::SparseMatrix<double> matrix;
+  Eigen::VectorXd rhs;
+};
+
+// 2. Pressure correction phi: the corrected velocities u = u_hat - coef grad phi satisfy the
+// discrete Eq. (3), (eps1 - eps0) V / dt + sum_faces A eps_f u = 0, in every cell. The outlet
+// holds phi = 0 half a cell beyond its cell; walls and the inlet have no correction.
+PressureSystem pressure_system(const Faces& faces,
+                               const Predicted& pred,
+                               const CellField& eps0,
+                               const CellField& eps1,
+                               double dt) {
+  const Grid& g = faces.g;
+  const std::size_t N = g.cells();
+  const double V = g.cell_volume_m3();
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(7 * N);
+  PressureSystem sys;
+  sys.rhs = -((eps1 - eps0) * (V / dt)).matrix();
+  for (int d = 0; d < 3; ++d) {
+    const std::size_t du = std::size_t(d);
+    const double A = g.face_area_m2(d);
+    faces.for_each(d, [&](const Index3& f, std::size_t fi) {
+      const Eigen::Index fe = Eigen::Index(fi);
+      const FaceCells fc = faces.cells(d, f);
+      const double flux = A * pred.epsf[du][fe] * pred.uhat[du][fe];
+      if (fc.c0 >= 0) sys.rhs[fc.c0] -= flux;
+      if (fc.c1 >= 0) sys.rhs[fc.c1] += flux;
+      const FaceKind kind = detail::face_kind(g, d, f[du]);
+      if (kind == FaceKind::kInterior) {
+        const double C = A * pred.epsf[du][fe] * pred.coef[du][fe] / g.spacing_m[d];
+        triplets.emplace_back(fc.c0, fc.c0, C);
+        triplets.emplace_back(fc.c1, fc.c1, C);
+        triplets.emplace_back(fc.c0, fc.c1, -C);
+        triplets.emplace_back(fc.c1, fc.c0, -C);
+      } else if (kind == FaceKind::kOutlet) {
+        triplets.emplace_back(
+            fc.c0, fc.c0, A * pred.epsf[du][fe] * pred.coef[du][fe] / (0.5 * g.spacing_m[d]));
+      }
+    });
+  }
+  sys.matrix.resize(static_cast<Eigen::Index>(N), static_cast<Eigen::Index>(N));
+  sys.matrix.setFromTriplets(triplets.begin(), triplets.end());
+  return sys;
+}
+
+// 3. Velocity correction u = u_hat - coef grad phi on every face (written into u); the report's
+// inflow, outflow and Courant number come from the corrected velocities.
+StepReport correct_velocities(const Faces& faces,
+                              const Predicted& pred,
+                              const Eigen::VectorXd& phi,
+                              double rho,
+                              double dt,
+                              FaceArrays& u) {
+  const Grid& g = faces.g;
+  StepReport report;
+  for (int d = 0; d < 3; ++d) {
+    const std::size_t du = std::size_t(d);
+    const double A = g.face_area_m2(d);
+    faces.for_each(d, [&](const Index3& f, std::size_t fi) {
+      const Eigen::Index fe = Eigen::Index(fi);
+      const FaceCells fc = faces.cells(d, f);
+      const FaceKind kind = detail::face_kind(g, d, f[du]);
+      double uf = pred.uhat[du][fe];
+      if (kind == FaceKind::kInterior)
+        uf -= pred.coef[du][fe] * (phi[fc.c1] - phi[fc.c0]) / g.spacing_m[d];
+      else if (kind == FaceKind::kOutlet)
+        uf -= pred.coef[du][fe] * (0.0 - phi[fc.c0]) / (0.5 * g.spacing_m[d]);
+      u[du][fe] = uf;
+      if (kind == FaceKind::kInlet) report.inflow_kg_per_s += rho * A * pred.epsf[du][fe] * uf;
+      if (kind == FaceKind::kOutlet) report.outflow_kg_per_s += rho * A * pred.epsf[du][fe] * uf;
+      report.courant = std::max(report.courant, std::abs(uf) * dt / g.spacing_m[d]);
+    });
+  }
+  return report;
+}
+
+// Residual of the discrete Eq. (3) with the corrected fluxes, and the diffusion number (both into
+// the report).
+void continuity_check(const Faces& faces,
+                      const Predicted& pred,
+                      const FaceArrays& u,
+                      const CellField& eps0,
+                      const CellField& eps1,
+                      const SolverOptions& options,
+                      double dt,
+                      StepReport& report) {
+  const Grid& g = faces.g;
+  const double V = g.cell_volume_m3();
+  const double rho = options.density_kg_per_m3;
+  const double mu = options.viscosity_pa_s;
+  CellField div = (eps1 - eps0) * (V / dt);
+  for (int d = 0; d < 3; ++d) {
+    const std::size_t du = std::size_t(d);
+    const double A = g.face_area_m2(d);
+    faces.for_each(d, [&](const Index3& f, std::size_t fi) {
+      const FaceCells fc = faces.cells(d, f);
+      const double flux = A * pred.epsf[du][Eigen::Index(fi)] * u[du][Eigen::Index(fi)];
+      if (fc.c0 >= 0) div[fc.c0] += flux;
+      if (fc.c1 >= 0) div[fc.c1] -= flux;
+    });
+    report.diffusion_number += mu / rho * dt / (g.spacing_m[d] * g.spacing_m[d]);
+  }
+  report.continuity_residual = div.abs().maxCoeff() * dt / V;
 }
 
 }  // namespace
@@ -43,20 +173,28 @@ Solver::Solver(const Grid& grid, const SolverOptions& options, const CellField& 
     u_[std::size_t(a)] = Eigen::ArrayXd::Zero(static_cast<Eigen::Index>(grid.faces(a)));
 }
 
-Solver::FaceKind Solver::face_kind(int axis, int i) const {
-  if (grid_.periodic(axis)) return FaceKind::kInterior;
-  const int n = grid_.n[std::size_t(axis)];
-  if (axis == 2) {
-    if (i == 0) return FaceKind::kInlet;
-    if (i == n) return FaceKind::kOutlet;
-    return FaceKind::kInterior;
+Eigen::VectorXd Solver::solve_pressure(const Eigen::SparseMatrix<double>& M,
+                                       const Eigen::VectorXd& rhs) {
+  // The sparsity pattern never changes (setFromTriplets keeps entries that sum to zero), so the
+  // fill-reducing ordering is computed once.
+  if (!analysed_) {
+    ldlt_.analyzePattern(M);
+    analysed_ = true;
   }
-  return (i == 0 || i == n) ? FaceKind::kWall : FaceKind::kInterior;
+  ldlt_.factorize(M);
+  FINGERING_ASSERT(ldlt_.info() == Eigen::Success, "pressure matrix factorisation failed");
+  Eigen::VectorXd phi = ldlt_.solve(rhs);
+  // Strong drag makes the coefficients span many decades (eps^2 / (eps rho/dt + K)); two steps of
+  // iterative refinement bring the continuity residual back to round-off.
+  for (int refine = 0; refine < 2; ++refine) phi += ldlt_.solve(rhs - M * phi);
+  FINGERING_ASSERT(ldlt_.info() == Eigen::Success && phi.allFinite(), "pressure solve failed");
+  return phi;
 }
 
+// One step of the staggered-grid projection: predictor, pressure correction, velocity
+// correction, then the checks of the report.
 StepReport Solver::step(const StepInput& in) {
-  const Grid& g = grid_;
-  const std::size_t N = g.cells();
+  const std::size_t N = grid_.cells();
   FINGERING_ASSERT(in.dt_s > 0.0 && std::isfinite(in.dt_s), "a finite dt > 0");
   FINGERING_ASSERT(in.void_fraction != nullptr, "the step needs a void fraction field");
   const CellField& eps1 = *in.void_fraction;
@@ -73,222 +211,17 @@ StepReport Solver::step(const StepInput& in) {
 
   const double dt = in.dt_s;
   const double rho = options_.density_kg_per_m3;
-  const double mu = options_.viscosity_pa_s;
-  const double V = g.cell_volume_m3();
-  const double p_out = options_.outlet_pressure_pa;
-
-  // Cell of (i, j, k), wrapping i on a periodic x.
-  auto cell_of = [&](Index3 c) {
-    if (g.periodic_x) c[0] = (c[0] % g.n[0] + g.n[0]) % g.n[0];
-    return g.cell(c[0], c[1], c[2]);
-  };
-  // The two cells of face `f` of axis d: c0 below (index - 1 along d), c1 above; -1 if outside.
-  struct FaceCells {
-    long c0 = -1, c1 = -1;
-  };
-  auto face_cells = [&](int d, const Index3& f) {
-    FaceCells fc;
-    const int nd = g.n[std::size_t(d)];
-    Index3 lo = f;
-    lo[std::size_t(d)] -= 1;
-    if (lo[std::size_t(d)] >= 0 || g.periodic(d)) fc.c0 = static_cast<long>(cell_of(lo));
-    if (f[std::size_t(d)] < nd) fc.c1 = static_cast<long>(cell_of(f));
-    return fc;
-  };
-  auto face_mean = [&](const auto& field, const FaceCells& fc) {
-    if (fc.c0 >= 0 && fc.c1 >= 0) return 0.5 * (field[fc.c0] + field[fc.c1]);
-    return fc.c0 >= 0 ? double(field[fc.c0]) : double(field[fc.c1]);
-  };
-  auto for_faces = [&](int d, auto&& body) {
-    const auto fcnt = g.face_counts(d);
-    for (int k = 0; k < fcnt[2]; ++k)
-      for (int j = 0; j < fcnt[1]; ++j)
-        for (int i = 0; i < fcnt[0]; ++i) body(Index3{i, j, k}, g.face(d, i, j, k));
-  };
-
-  // Mass fluxes (kg/s, along +axis) of the old state: they satisfied Eq. (3) with the old eps.
-  std::array<Eigen::ArrayXd, 3> mflux;
-  for (int d = 0; d < 3; ++d) {
-    mflux[std::size_t(d)].resize(static_cast<Eigen::Index>(g.faces(d)));
-    const double A = g.face_area_m2(d);
-    for_faces(d, [&](const Index3& f, std::size_t fi) {
-      mflux[std::size_t(d)][Eigen::Index(fi)] =
-          rho * A * face_mean(eps_, face_cells(d, f)) * u_[std::size_t(d)][Eigen::Index(fi)];
-    });
-  }
-
-  // 1. Predictor: u_hat = [eps rho/dt u - conv + visc + eps rho g + f - eps grad p_old] / (eps
-  // rho/dt + K).
-  std::array<Eigen::ArrayXd, 3> uhat, coef, epsf;
-  for (int d = 0; d < 3; ++d) {
-    const std::size_t du = std::size_t(d);
-    const auto fcnt = g.face_counts(d);
-    uhat[du].resize(static_cast<Eigen::Index>(g.faces(d)));
-    coef[du] = Eigen::ArrayXd::Zero(static_cast<Eigen::Index>(g.faces(d)));
-    epsf[du].resize(static_cast<Eigen::Index>(g.faces(d)));
-    const Eigen::ArrayXd& ud = u_[du];
-    for_faces(d, [&](const Index3& f, std::size_t fi) {
-      const Eigen::Index fe = Eigen::Index(fi);
-      const FaceCells fc = face_cells(d, f);
-      const double ef = face_mean(eps1, fc);
-      epsf[du][fe] = ef;
-      const FaceKind kind = face_kind(d, f[du]);
-      if (kind == FaceKind::kWall) {
-        uhat[du][fe] = 0.0;
-        return;
-      }
-      if (kind == FaceKind::kInlet) {
-        uhat[du][fe] = in.inlet_velocity_m_per_s / ef;  // superficial -> interstitial
-        return;
-      }
-      const double uf = ud[fe];
-      double conv = 0.0, visc = 0.0;  // N (per control volume)
-      for (int e = 0; e < 3; ++e) {
-        const std::size_t eu = std::size_t(e);
-        const double Ae = g.face_area_m2(e);
-        const double he = g.spacing_m[e];
-        for (int s = -1; s <= 1; s += 2) {
-          Index3 nb = f;
-          nb[eu] += s;
-          double unb = uf, eps_cv = ef, F_out = 0.0;
-          if (e == d) {
-            if (g.periodic(d)) nb[eu] = (nb[eu] + fcnt[eu]) % fcnt[eu];
-            if (nb[eu] < 0 || nb[eu] >= fcnt[eu]) continue;  // beyond the outlet: zero gradient
-            const std::size_t nbi = g.face(d, nb[0], nb[1], nb[2]);
-            unb = ud[Eigen::Index(nbi)];
-            F_out = s * 0.5 * (mflux[du][fe] + mflux[du][Eigen::Index(nbi)]);
-            const long c_between = s > 0 ? fc.c1 : fc.c0;
-            eps_cv = eps1[c_between];
-          } else {
-            // Mass flux through the control volume's edge: mean of the e-fluxes of the face's cells
-            // on side s.
-            double sum = 0.0;
-            int count = 0;
-            for (long c : {fc.c0, fc.c1}) {
-              if (c < 0) continue;
-              Index3 ci{
-                  int(c % g.n[0]), int((c / g.n[0]) % g.n[1]), int(c / (long(g.n[0]) * g.n[1]))};
-              if (s > 0) ci[eu] += 1;
-              if (g.periodic(e)) ci[eu] %= g.n[eu];
-              sum += mflux[eu][Eigen::Index(g.face(e, ci[0], ci[1], ci[2]))];
-              ++count;
-            }
-            F_out = s * sum / count;
-            const bool outside = nb[eu] < 0 || nb[eu] >= fcnt[eu];
-            if (outside && g.periodic(e)) {
-              nb[eu] = (nb[eu] + fcnt[eu]) % fcnt[eu];
-            }
-            if (outside && !g.periodic(e)) {
-              // Ghost value: mirror for no-slip walls and the inlet (no tangential gas velocity at
-              // the distributor), copy for slip walls and the outlet (zero gradient).
-              const bool mirror = e == 2 ? s < 0 : options_.walls == WallType::kNoSlip;
-              unb = mirror ? -uf : uf;
-            } else {
-              const std::size_t nbi = g.face(d, nb[0], nb[1], nb[2]);
-              unb = ud[Eigen::Index(nbi)];
-              eps_cv = 0.5 * (ef + face_mean(eps1, face_cells(d, nb)));
-            }
-          }
-          if (F_out < 0.0) conv += -F_out * (uf - unb);  // first-order upwind, inflow sides only
-          visc += mu * eps_cv * Ae / he * (unb - uf);
-        }
-      }
-      double grad_p;
-      if (kind == FaceKind::kOutlet)
-        grad_p = (p_out - p_[fc.c0]) / (0.5 * g.spacing_m[d]);
-      else
-        grad_p = (p_[fc.c1] - p_[fc.c0]) / g.spacing_m[d];
-      const double Kf = face_mean(K, fc);
-      const double Sf = face_mean(S.col(d), fc);
-      const double a = ef * rho / dt + Kf;
-      const double rhs = ef * rho / dt * uf + (visc - conv) / V +
-                         ef * rho * in.body_acceleration_m_per_s2[d] + Sf - ef * grad_p;
-      uhat[du][fe] = rhs / a;
-      coef[du][fe] = ef / a;
-    });
-  }
-
-  // 2. Pressure correction phi: the corrected velocities u = u_hat - coef grad phi satisfy the
-  // discrete Eq. (3), (eps1 - eps0) V / dt + sum_faces A eps_f u = 0, in every cell.
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(7 * N);
-  Eigen::VectorXd rhs = -((eps1 - eps_) * (V / dt)).matrix();
-  for (int d = 0; d < 3; ++d) {
-    const std::size_t du = std::size_t(d);
-    const double A = g.face_area_m2(d);
-    for_faces(d, [&](const Index3& f, std::size_t fi) {
-      const Eigen::Index fe = Eigen::Index(fi);
-      const FaceCells fc = face_cells(d, f);
-      const double flux = A * epsf[du][fe] * uhat[du][fe];
-      if (fc.c0 >= 0) rhs[fc.c0] -= flux;
-      if (fc.c1 >= 0) rhs[fc.c1] += flux;
-      const FaceKind kind = face_kind(d, f[du]);
-      if (kind == FaceKind::kInterior) {
-        const double C = A * epsf[du][fe] * coef[du][fe] / g.spacing_m[d];
-        triplets.emplace_back(fc.c0, fc.c0, C);
-        triplets.emplace_back(fc.c1, fc.c1, C);
-        triplets.emplace_back(fc.c0, fc.c1, -C);
-        triplets.emplace_back(fc.c1, fc.c0, -C);
-      } else if (kind == FaceKind::kOutlet) {
-        triplets.emplace_back(
-            fc.c0, fc.c0, A * epsf[du][fe] * coef[du][fe] / (0.5 * g.spacing_m[d]));
-      }
-    });
-  }
-  Eigen::SparseMatrix<double> M(static_cast<Eigen::Index>(N), static_cast<Eigen::Index>(N));
-  M.setFromTriplets(triplets.begin(), triplets.end());
-  // The sparsity pattern never changes (setFromTriplets keeps entries that sum to zero), so the
-  // fill-reducing ordering is computed once.
-  if (!analysed_) {
-    ldlt_.analyzePattern(M);
-    analysed_ = true;
-  }
-  ldlt_.factorize(M);
-  FINGERING_ASSERT(ldlt_.info() == Eigen::Success, "pressure matrix factorisation failed");
-  Eigen::VectorXd phi = ldlt_.solve(rhs);
-  // Strong drag makes the coefficients span many decades (eps^2 / (eps rho/dt + K)); two steps of
-  // iterative refinement bring the continuity residual back to round-off.
-  for (int refine = 0; refine < 2; ++refine) phi += ldlt_.solve(rhs - M * phi);
-  FINGERING_ASSERT(ldlt_.info() == Eigen::Success && phi.allFinite(), "pressure solve failed");
-
-  // 3. Correct velocities and pressure.
-  StepReport report;
-  for (int d = 0; d < 3; ++d) {
-    const std::size_t du = std::size_t(d);
-    const double A = g.face_area_m2(d);
-    for_faces(d, [&](const Index3& f, std::size_t fi) {
-      const Eigen::Index fe = Eigen::Index(fi);
-      const FaceCells fc = face_cells(d, f);
-      const FaceKind kind = face_kind(d, f[du]);
-      double u = uhat[du][fe];
-      if (kind == FaceKind::kInterior)
-        u -= coef[du][fe] * (phi[fc.c1] - phi[fc.c0]) / g.spacing_m[d];
-      else if (kind == FaceKind::kOutlet)
-        u -= coef[du][fe] * (0.0 - phi[fc.c0]) / (0.5 * g.spacing_m[d]);
-      u_[du][fe] = u;
-      if (kind == FaceKind::kInlet) report.inflow_kg_per_s += rho * A * epsf[du][fe] * u;
-      if (kind == FaceKind::kOutlet) report.outflow_kg_per_s += rho * A * epsf[du][fe] * u;
-      report.courant = std::max(report.courant, std::abs(u) * dt / g.spacing_m[d]);
-    });
-  }
+  const Faces faces{grid_};
+  const FaceArrays mflux = mass_fluxes(faces, rho, eps_, u_);
+  const Predicted pred =
+      detail::predict(PredictorInput{faces, u_, mflux, p_, eps1, K, S, in, options_});
+  const PressureSystem sys = pressure_system(faces, pred, eps_, eps1, dt);
+  const Eigen::VectorXd phi = solve_pressure(sys.matrix, sys.rhs);
+  StepReport report = correct_velocities(faces, pred, phi, rho, dt, u_);
   p_ += phi.array();
   report.max_pressure_correction_pa = phi.cwiseAbs().maxCoeff();
-
-  // Residual of the discrete Eq. (3) with the corrected fluxes.
-  CellField div = (eps1 - eps_) * (V / dt);
-  for (int d = 0; d < 3; ++d) {
-    const std::size_t du = std::size_t(d);
-    const double A = g.face_area_m2(d);
-    for_faces(d, [&](const Index3& f, std::size_t fi) {
-      const FaceCells fc = face_cells(d, f);
-      const double flux = A * epsf[du][Eigen::Index(fi)] * u_[du][Eigen::Index(fi)];
-      if (fc.c0 >= 0) div[fc.c0] += flux;
-      if (fc.c1 >= 0) div[fc.c1] -= flux;
-    });
-    report.diffusion_number += mu / rho * dt / (g.spacing_m[d] * g.spacing_m[d]);
-  }
-  report.continuity_residual = div.abs().maxCoeff() * dt / V;
-  report.mass_change_kg = rho * V * (eps1 - eps_).sum();
+  continuity_check(faces, pred, u_, eps_, eps1, options_, dt, report);
+  report.mass_change_kg = rho * grid_.cell_volume_m3() * (eps1 - eps_).sum();
   eps_ = eps1;
   return report;
 }

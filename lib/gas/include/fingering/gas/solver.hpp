@@ -103,8 +103,9 @@ class Solver {
   void set_hydrostatic_pressure(const Eigen::Vector3d& body_acceleration_m_per_s2);
 
  private:
-  enum class FaceKind { kInterior, kWall, kInlet, kOutlet };
-  FaceKind face_kind(int axis, int index_along_axis) const;
+  /// phi of the pressure-correction system M phi = rhs (factorised each step, the ordering of
+  /// the fixed pattern kept from the first), with two steps of iterative refinement.
+  Eigen::VectorXd solve_pressure(const Eigen::SparseMatrix<double>& M, const Eigen::VectorXd& rhs);
 
   Grid grid_;
   SolverOptions options_;
