@@ -2,12 +2,14 @@
 # synthetic frame generator used by tests and by `fingering synth frames`.
 add_library(fingering_imaging
   src/frame_source.cpp
+  src/frame_decode.cpp
   src/jpeg_decode.cpp
   src/frame_clock.cpp
   src/segment.cpp
   src/interface.cpp
   src/runs.cpp
   src/synth.cpp
+  src/synth_render.cpp
   src/synth_write.cpp
   src/history.cpp)
 add_library(fingering::imaging ALIAS fingering_imaging)

@@ -1,34 +1,25 @@
-// The synthetic interface model, its ground truth, and frame rendering.
+// The synthetic interface model and its ground truth (rendering: synth_render.cpp).
 #include "fingering/imaging/synth.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <opencv2/imgproc.hpp>
 #include <random>
 
 #include "fingering/core/error.hpp"
 #include "fingering/core/parse.hpp"
 #include "fingering/core/units.hpp"
+#include "synth_model.hpp"
 
 namespace fingering::imaging {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-// Independent, reproducible stream per frame: the same frame gives the same pixels whatever
-// the thread count or the order frames are rendered in.
-std::mt19937_64 frame_rng(std::uint64_t seed, std::size_t frame) {
-  const auto f = static_cast<std::uint64_t>(frame);
-  std::seed_seq seq{static_cast<std::uint32_t>(seed),
-                    static_cast<std::uint32_t>(seed >> 32),
-                    static_cast<std::uint32_t>(f),
-                    static_cast<std::uint32_t>(f >> 32),
-                    0x5eed1234u};
-  return std::mt19937_64(seq);
-}
+}  // namespace
 
-// Vertical extent of the cap at x (false when x is outside it).
+namespace detail {
+
 bool cap_span(const SynthCap& cap, double x_m, double& bottom_m, double& top_m) {
   if (!cap.present) return false;
   const double u = (x_m - cap.x_m) / cap.half_width_m;
@@ -39,7 +30,7 @@ bool cap_span(const SynthCap& cap, double x_m, double& bottom_m, double& top_m) 
   return true;
 }
 
-}  // namespace
+}  // namespace detail
 
 double SynthMode::amplitude_m(double t_s) const {
   const double e = a0_m * std::exp(n_per_s * t_s);
@@ -249,6 +240,10 @@ std::size_t nearest_frame(const SynthOptions& o, double t_s) {
   return static_cast<std::size_t>(std::max(0L, std::lround(t_s * o.fps)));
 }
 
+}  // namespace
+
+namespace detail {
+
 double z_with(const SynthOptions& o, double x_m, double t_s, const std::vector<double>& xi) {
   const double L = box_width_m(o);
   double z = mean_height_m(o);
@@ -290,7 +285,11 @@ SynthCap cap_with(const SynthOptions& o, double t_s, const std::vector<double>& 
   return cap;
 }
 
-}  // namespace
+}  // namespace detail
+
+using detail::cap_span;
+using detail::cap_with;
+using detail::z_with;
 
 double model_z_m(const SynthOptions& o, double x_m, double t_s) {
   return z_with(o, x_m, t_s, fluctuation_m(o, nearest_frame(o, t_s)));
@@ -337,144 +336,6 @@ SynthTruth truth_columns(const SynthOptions& o, std::size_t frame, int wall_excl
     truth.overhang.push_back(overhang && deepest > 0.0 ? 1 : 0);
   }
   return truth;
-}
-
-cv::Mat render_frame(const SynthOptions& o, std::size_t frame) {
-  const double t = frame_time_s(o, frame);
-  const int W = o.width_px;
-  const int H = o.height_px;
-  const int wall = o.wall_px;
-  const int cols = W - 2 * wall;
-  const double ppm = o.px_per_m;
-  std::mt19937_64 rng = frame_rng(o.seed, frame);
-  const std::vector<double> xi = fluctuation_m(o, frame);
-  const SynthCap cap = cap_with(o, t, xi);
-
-  // Model height (px above the bottom edge) at every interior column centre; disc centres
-  // between columns interpolate linearly (the model varies on the scale of the box, not px).
-  std::vector<double> zcol(static_cast<std::size_t>(cols));
-  for (int c = 0; c < cols; ++c) {
-    zcol[static_cast<std::size_t>(c)] = z_with(o, (c + 0.5) / ppm, t, xi) * ppm;
-  }
-  const auto z_px_at = [&](double x_px) {  // x_px from the left wall, continuous
-    const double u = std::clamp(x_px - 0.5, 0.0, static_cast<double>(cols - 1));
-    const auto i = static_cast<std::size_t>(u);
-    const std::size_t j = std::min(i + 1, static_cast<std::size_t>(cols - 1));
-    const double f = u - static_cast<double>(i);
-    return zcol[i] * (1.0 - f) + zcol[j] * f;
-  };
-  // Heavy test at a continuous point: x_px from the left wall, h_px above the bottom edge.
-  const auto heavy_at = [&](double x_px, double h_px) {
-    if (h_px > z_px_at(x_px)) return true;
-    double bottom = 0.0;
-    double top = 0.0;
-    return cap_span(cap, x_px / ppm, bottom, top) && h_px >= bottom * ppm && h_px <= top * ppm;
-  };
-
-  cv::Mat canvas(H, W, CV_32F);
-  // 1. Interstices: the shade between the discs of each phase. Pixel row r (centre at height
-  // H - r - 0.5 px) is heavy above the model, r < H - 0.5 - z, or inside the cap.
-  std::vector<double> split(static_cast<std::size_t>(cols));
-  std::vector<double> cap_r0(static_cast<std::size_t>(cols), 1.0);
-  std::vector<double> cap_r1(static_cast<std::size_t>(cols), 0.0);
-  for (int c = 0; c < cols; ++c) {
-    const auto j = static_cast<std::size_t>(c);
-    split[j] = H - 0.5 - zcol[j];
-    double bottom = 0.0;
-    double top = 0.0;
-    if (cap_span(cap, (c + 0.5) / ppm, bottom, top)) {
-      cap_r0[j] = H - 0.5 - top * ppm;     // h <= top
-      cap_r1[j] = H - 0.5 - bottom * ppm;  // h >= bottom
-    }
-  }
-  const auto heavy_gap = static_cast<float>(o.heavy_gap_grey);
-  const auto light_gap = static_cast<float>(o.light_gap_grey);
-  for (int r = 0; r < H; ++r) {
-    float* row = canvas.ptr<float>(r) + wall;
-    const double rr = r;
-    for (int c = 0; c < cols; ++c) {
-      const auto j = static_cast<std::size_t>(c);
-      const bool heavy = rr < split[j] || (rr >= cap_r0[j] && rr <= cap_r1[j]);
-      row[c] = heavy ? heavy_gap : light_gap;
-    }
-  }
-
-  // 2. Discs on a jittered hexagonal lattice per phase; a disc belongs to the phase its centre
-  // lies in. Light first, heavy on top: small heavy grains settle into the light ones' gaps.
-  std::uniform_real_distribution<double> uni(-1.0, 1.0);
-  for (int phase = 0; phase < 2; ++phase) {
-    const bool heavy_phase = phase == 1;
-    const double d_px = (heavy_phase ? o.d_heavy_m : o.d_light_m) * ppm;
-    const double cell = o.spacing * d_px;
-    const double row_step = cell * std::sqrt(3.0) / 2.0;
-    std::normal_distribution<double> grey(heavy_phase ? o.heavy_grey : o.light_grey,
-                                          heavy_phase ? o.heavy_grey_sd : o.light_grey_sd);
-    const int n_rows = static_cast<int>(H / row_step) + 2;
-    const int n_cols = static_cast<int>(cols / cell) + 2;
-    for (int j = -1; j < n_rows; ++j) {
-      const double offset = (j % 2 != 0) ? 0.5 * cell : 0.0;
-      for (int i = -1; i < n_cols; ++i) {
-        // Draw all random numbers before any test so the stream does not depend on the model.
-        const double jx = uni(rng) * o.jitter * cell;
-        const double jy = uni(rng) * o.jitter * cell;
-        const double radius = 0.5 * d_px * (1.0 + o.polydispersity * uni(rng));
-        double g = std::clamp(grey(rng), 0.0, 255.0);
-        if (o.heavy == HeavyPhase::kDark) g = 255.0 - g;  // the particles swap shades
-        const double x = (i + 0.5) * cell + offset + jx;  // from the left wall
-        const double y = (j + 0.5) * row_step + jy;       // from the top edge
-        if (x < 0.0 || x >= cols) continue;
-        if (heavy_at(x, H - y) != heavy_phase) continue;
-        // cv::circle puts integer coordinates at pixel centres; shift 4 = 1/16 px precision.
-        const cv::Point centre(static_cast<int>(std::lround((x + wall - 0.5) * 16.0)),
-                               static_cast<int>(std::lround((y - 0.5) * 16.0)));
-        cv::circle(canvas,
-                   centre,
-                   static_cast<int>(std::lround(radius * 16.0)),
-                   cv::Scalar(g),
-                   cv::FILLED,
-                   cv::LINE_8,
-                   4);
-      }
-    }
-  }
-  if (wall > 0) {  // after the discs, which may have spilled onto the walls
-    canvas(cv::Rect(0, 0, wall, H)).setTo(o.wall_grey);
-    canvas(cv::Rect(W - wall, 0, wall, H)).setTo(o.wall_grey);
-  }
-
-  // 3. Pixel noise. cv::RNG is a local object seeded from this frame's stream (no global RNG);
-  // it fills a million normals several times faster than std::normal_distribution.
-  if (o.noise_sd > 0.0) {
-    cv::RNG cvrng(rng());
-    cv::Mat noise(H, W, CV_32F);
-    cvrng.fill(noise, cv::RNG::NORMAL, 0.0, o.noise_sd);
-    canvas += noise;
-  }
-
-  // 4. Specular highlights: saturated spots in both phases (after the noise, so they saturate).
-  const double area = static_cast<double>(cols) * H;
-  const auto spots = static_cast<long>(std::lround(o.highlights_per_mpx * area * 1e-6));
-  const double margin = o.highlight_radius_px;  // keep spots off the walls
-  std::uniform_real_distribution<double> ux(margin, cols - margin);
-  std::uniform_real_distribution<double> uy(0.0, H);
-  for (long s = 0; s < spots; ++s) {
-    const double x = ux(rng);
-    const double y = uy(rng);
-    const cv::Point centre(static_cast<int>(x) + wall, static_cast<int>(y));
-    if (o.highlight_radius_px == 0) {
-      canvas.at<float>(centre) = 255.0f;
-    } else {
-      cv::circle(canvas, centre, o.highlight_radius_px, cv::Scalar(255.0), cv::FILLED, cv::LINE_8);
-    }
-  }
-
-  cv::Mat out;
-  if (o.bit_depth == 16) {
-    canvas.convertTo(out, CV_16U, 257.0);  // 255 -> 65535; noise keeps sub-8-bit detail
-  } else {
-    canvas.convertTo(out, CV_8U);  // rounds and saturates
-  }
-  return out;
 }
 
 }  // namespace fingering::imaging
