@@ -17,6 +17,7 @@ namespace fingering::particles {
 namespace {
 
 using detail::kFormat;
+namespace L = detail::layout;
 using h5::Object;
 
 // ---------------------------------------------------------------- reading
@@ -181,13 +182,13 @@ Hdf5SnapshotReader::Hdf5SnapshotReader(const std::filesystem::path& path)
       }()) {
   const std::string& p = impl_->path;
   const Object& root = impl_->root;
-  const auto format = read_string_attr(root, "format");
+  const auto format = read_string_attr(root, L::kFormatAttr);
   if (!format || *format != kFormat) {
     throw InputError(p + ": not a fingering particle file (root attribute 'format' should be '" +
                      kFormat + "')");
   }
   int version = 0;
-  if (!read_attr(root, "format_version", H5T_NATIVE_INT, &version, 1, p)) {
+  if (!read_attr(root, L::kFormatVersionAttr, H5T_NATIVE_INT, &version, 1, p)) {
     throw InputError(p + ": root attribute 'format_version' is missing");
   }
   if (version < 1 || version > kHdf5FormatVersion) {
@@ -195,8 +196,8 @@ Hdf5SnapshotReader::Hdf5SnapshotReader(const std::filesystem::path& path)
                      " is not supported (this toolkit reads up to " +
                      std::to_string(kHdf5FormatVersion) + ")");
   }
-  if (!root.has("snapshots")) throw InputError(p + ": no group /snapshots");
-  impl_->snapshots.emplace(root.open_group("snapshots"));
+  if (!root.has(L::kSnapshots)) throw InputError(p + ": no group /snapshots");
+  impl_->snapshots.emplace(root.open_group(L::kSnapshots));
   impl_->names = impl_->snapshots->link_names();
   std::sort(impl_->names.begin(),
             impl_->names.end(),
@@ -214,45 +215,46 @@ Snapshot Hdf5SnapshotReader::read(std::size_t index) const {
   const std::string w = where(g);
   Snapshot s;
   s.source = w;
-  if (!read_attr(g, "step", H5T_NATIVE_INT64, &s.step, 1, w)) {
+  if (!read_attr(g, L::kStepAttr, H5T_NATIVE_INT64, &s.step, 1, w)) {
     throw InputError(w + ": attribute 'step' is missing");
   }
-  if (!read_attr(g, "time_s", H5T_NATIVE_DOUBLE, &s.time_s, 1, w)) {
+  if (!read_attr(g, L::kTimeAttr, H5T_NATIVE_DOUBLE, &s.time_s, 1, w)) {
     throw InputError(w + ": attribute 'time_s' is missing");
   }
   std::uint8_t known = 1;
-  read_attr(g, "time_known", H5T_NATIVE_UINT8, &known, 1, w);
+  read_attr(g, L::kTimeKnownAttr, H5T_NATIVE_UINT8, &known, 1, w);
   s.time_known = known != 0;
-  if (!read_attr(g, "box_lo_m", H5T_NATIVE_DOUBLE, s.box.lo.data(), 3, w) ||
-      !read_attr(g, "box_hi_m", H5T_NATIVE_DOUBLE, s.box.hi.data(), 3, w)) {
+  if (!read_attr(g, L::kBoxLoAttr, H5T_NATIVE_DOUBLE, s.box.lo.data(), 3, w) ||
+      !read_attr(g, L::kBoxHiAttr, H5T_NATIVE_DOUBLE, s.box.hi.data(), 3, w)) {
     throw InputError(w + ": attributes 'box_lo_m' and 'box_hi_m' are required");
   }
   std::array<std::uint8_t, 3> periodic{0, 0, 0};
-  read_attr(g, "box_periodic", H5T_NATIVE_UINT8, periodic.data(), 3, w);
+  read_attr(g, L::kBoxPeriodicAttr, H5T_NATIVE_UINT8, periodic.data(), 3, w);
   for (std::size_t a = 0; a < 3; ++a) s.box.periodic[a] = periodic[a] != 0;
 
-  const double rows = declared_rows(g, "id");
+  const double rows = declared_rows(g, L::kId);
   require_memory_budget(kBytesPerParticle * rows,
                         default_memory_limit_bytes(),
                         w + ": the " + number_text(rows) + " particles it declares");
   std::int64_t n = -1;
-  if (!read_dataset(g, "id", H5T_NATIVE_INT64, 1, n, s.id)) {
+  if (!read_dataset(g, L::kId, H5T_NATIVE_INT64, 1, n, s.id)) {
     throw InputError(w + ": dataset 'id' is missing");
   }
   s.columns = {"id"};
-  if (read_dataset(g, "type", H5T_NATIVE_INT, 1, n, s.type)) s.columns.push_back("type");
-  if (!read_vec3(g, "position", n, s.position_m)) {
+  if (read_dataset(g, L::kType, H5T_NATIVE_INT, 1, n, s.type)) s.columns.push_back("type");
+  if (!read_vec3(g, L::kPosition, n, s.position_m)) {
     throw InputError(w + ": dataset 'position' is missing");
   }
   s.columns.insert(s.columns.end(), {"x", "y", "z"});
-  if (read_vec3(g, "velocity", n, s.velocity_m_per_s))
+  if (read_vec3(g, L::kVelocity, n, s.velocity_m_per_s))
     s.columns.insert(s.columns.end(), {"vx", "vy", "vz"});
-  if (read_dataset(g, "radius", H5T_NATIVE_DOUBLE, 1, n, s.radius_m)) s.columns.push_back("radius");
-  if (read_dataset(g, "mass", H5T_NATIVE_DOUBLE, 1, n, s.mass_kg)) s.columns.push_back("mass");
-  if (read_dataset(g, "density", H5T_NATIVE_DOUBLE, 1, n, s.density_kg_per_m3))
+  if (read_dataset(g, L::kRadius, H5T_NATIVE_DOUBLE, 1, n, s.radius_m))
+    s.columns.push_back("radius");
+  if (read_dataset(g, L::kMass, H5T_NATIVE_DOUBLE, 1, n, s.mass_kg)) s.columns.push_back("mass");
+  if (read_dataset(g, L::kDensity, H5T_NATIVE_DOUBLE, 1, n, s.density_kg_per_m3))
     s.columns.push_back("density");
-  if (read_vec3(g, "force", n, s.force_n)) s.columns.insert(s.columns.end(), {"fx", "fy", "fz"});
-  if (read_vec3(g, "omega", n, s.omega_rad_per_s)) {
+  if (read_vec3(g, L::kForce, n, s.force_n)) s.columns.insert(s.columns.end(), {"fx", "fy", "fz"});
+  if (read_vec3(g, L::kOmega, n, s.omega_rad_per_s)) {
     s.columns.insert(s.columns.end(), {"omegax", "omegay", "omegaz"});
   }
   validate_snapshot(s);
@@ -260,56 +262,58 @@ Snapshot Hdf5SnapshotReader::read(std::size_t index) const {
 }
 
 bool Hdf5SnapshotReader::has_contacts(std::size_t index) const {
-  return impl_->open(index).has("contacts");
+  return impl_->open(index).has(L::kContacts);
 }
 
 bool Hdf5SnapshotReader::read_contacts(std::size_t index, Contacts& c) const {
   c = Contacts{};
   const Object g = impl_->open(index);
-  if (!g.has("contacts")) return false;
-  const Object cg = g.open_group("contacts");
+  if (!g.has(L::kContacts)) return false;
+  const Object cg = g.open_group(L::kContacts);
   const std::string w = where(cg);
   c.source = w;
   c.path = impl_->path;
-  if (!read_attr(cg, "step", H5T_NATIVE_INT64, &c.step, 1, w)) {
+  if (!read_attr(cg, L::kStepAttr, H5T_NATIVE_INT64, &c.step, 1, w)) {
     throw InputError(w + ": attribute 'step' is missing");
   }
   // The box is the snapshot's.
-  read_attr(g, "box_lo_m", H5T_NATIVE_DOUBLE, c.box.lo.data(), 3, w);
-  read_attr(g, "box_hi_m", H5T_NATIVE_DOUBLE, c.box.hi.data(), 3, w);
+  read_attr(g, L::kBoxLoAttr, H5T_NATIVE_DOUBLE, c.box.lo.data(), 3, w);
+  read_attr(g, L::kBoxHiAttr, H5T_NATIVE_DOUBLE, c.box.hi.data(), 3, w);
   std::array<std::uint8_t, 3> periodic{0, 0, 0};
-  read_attr(g, "box_periodic", H5T_NATIVE_UINT8, periodic.data(), 3, w);
+  read_attr(g, L::kBoxPeriodicAttr, H5T_NATIVE_UINT8, periodic.data(), 3, w);
   for (std::size_t a = 0; a < 3; ++a) c.box.periodic[a] = periodic[a] != 0;
-  const double rows = declared_rows(cg, "id_i");
+  const double rows = declared_rows(cg, L::kIdI);
   require_memory_budget(kBytesPerContact * rows,
                         default_memory_limit_bytes(),
                         w + ": the " + number_text(rows) + " contacts it declares");
   std::int64_t m = -1;
-  if (!read_dataset(cg, "id_i", H5T_NATIVE_INT64, 1, m, c.id_i) ||
-      !read_dataset(cg, "id_j", H5T_NATIVE_INT64, 1, m, c.id_j) ||
-      !read_vec3(cg, "force", m, c.force_on_i_n)) {
+  if (!read_dataset(cg, L::kIdI, H5T_NATIVE_INT64, 1, m, c.id_i) ||
+      !read_dataset(cg, L::kIdJ, H5T_NATIVE_INT64, 1, m, c.id_j) ||
+      !read_vec3(cg, L::kContactForce, m, c.force_on_i_n)) {
     throw InputError(w + ": datasets 'id_i', 'id_j' and 'force' are required");
   }
-  read_vec3(cg, "contact_point", m, c.contact_point_m);
-  read_vec3(cg, "position_i", m, c.position_i_m);
-  read_vec3(cg, "position_j", m, c.position_j_m);
-  read_dataset(cg, "periodic", H5T_NATIVE_UINT8, 1, m, c.periodic);
-  read_dataset(cg, "wall_mesh_id", H5T_NATIVE_INT, 1, m, c.wall_mesh_id);
+  read_vec3(cg, L::kContactPoint, m, c.contact_point_m);
+  read_vec3(cg, L::kPositionI, m, c.position_i_m);
+  read_vec3(cg, L::kPositionJ, m, c.position_j_m);
+  read_dataset(cg, L::kPeriodic, H5T_NATIVE_UINT8, 1, m, c.periodic);
+  read_dataset(cg, L::kWallMeshId, H5T_NATIVE_INT, 1, m, c.wall_mesh_id);
   validate_contacts(c);
   return true;
 }
 
-bool Hdf5SnapshotReader::has_gas(std::size_t index) const { return impl_->open(index).has("gas"); }
+bool Hdf5SnapshotReader::has_gas(std::size_t index) const {
+  return impl_->open(index).has(L::kGas);
+}
 
 bool Hdf5SnapshotReader::read_gas(std::size_t index, GasFields& out) const {
   out = GasFields{};
   const Object g = impl_->open(index);
-  if (!g.has("gas")) return false;
-  const Object gg = g.open_group("gas");
+  if (!g.has(L::kGas)) return false;
+  const Object gg = g.open_group(L::kGas);
   const std::string w = where(gg);
-  if (!read_attr(gg, "cells", H5T_NATIVE_INT, out.cells.data(), 3, w) ||
-      !read_attr(gg, "origin_m", H5T_NATIVE_DOUBLE, out.origin_m.data(), 3, w) ||
-      !read_attr(gg, "spacing_m", H5T_NATIVE_DOUBLE, out.spacing_m.data(), 3, w))
+  if (!read_attr(gg, L::kCellsAttr, H5T_NATIVE_INT, out.cells.data(), 3, w) ||
+      !read_attr(gg, L::kGridOriginAttr, H5T_NATIVE_DOUBLE, out.origin_m.data(), 3, w) ||
+      !read_attr(gg, L::kSpacingAttr, H5T_NATIVE_DOUBLE, out.spacing_m.data(), 3, w))
     throw InputError(w + ": attributes 'cells', 'origin_m' and 'spacing_m' are required");
   if (out.cells[0] <= 0 || out.cells[1] <= 0 || out.cells[2] <= 0)
     throw InputError(w + ": 'cells' must be positive");
@@ -331,10 +335,10 @@ bool Hdf5SnapshotReader::read_gas(std::size_t index, GasFields& out) const {
     v.resize(n * (vec ? 3 : 1));
     ds.read(H5T_NATIVE_DOUBLE, v.data());
   };
-  get("void_fraction", out.void_fraction, false);
-  get("pressure", out.pressure_pa, false);
+  get(L::kVoidFraction, out.void_fraction, false);
+  get(L::kPressure, out.pressure_pa, false);
   std::vector<double> flat;
-  get("velocity", flat, true);
+  get(L::kGasVelocity, flat, true);
   out.velocity_m_per_s.resize(n);
   for (std::size_t i = 0; i < n; ++i)
     out.velocity_m_per_s[i] = {flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]};

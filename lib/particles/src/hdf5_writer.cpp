@@ -2,7 +2,6 @@
 // hdf5_reader.cpp).
 #include <algorithm>
 #include <array>
-#include <cstdio>
 #include <optional>
 
 #include "fingering/core/error.hpp"
@@ -16,6 +15,7 @@ namespace fingering::particles {
 namespace {
 
 using detail::kFormat;
+namespace L = detail::layout;
 using h5::Object;
 
 // ---------------------------------------------------------------- writing
@@ -54,7 +54,7 @@ void write_dataset(const Object& group,
     storage.deflate = level;
   }
   const Object ds = group.write_dataset(name, file_type, mem_type, data, dims, storage);
-  write_string_attr(ds, "units", units);
+  write_string_attr(ds, L::kUnitsAttr, units);
 }
 
 void write_vec3(const Object& g,
@@ -106,15 +106,15 @@ Hdf5SnapshotWriter::Hdf5SnapshotWriter(const std::filesystem::path& path,
   }
   impl_ = std::make_unique<Impl>(path, options);
   const Object& root = impl_->root.emplace(impl_->file.root());
-  write_string_attr(root, "format", kFormat);
+  write_string_attr(root, L::kFormatAttr, kFormat);
   const int version = kHdf5FormatVersion;
-  write_attr(root, "format_version", H5T_STD_I32LE, H5T_NATIVE_INT, &version, 1);
-  write_string_attr(root, "creator", options.creator + " (fingering " + kVersion + ")");
+  write_attr(root, L::kFormatVersionAttr, H5T_STD_I32LE, H5T_NATIVE_INT, &version, 1);
+  write_string_attr(root, L::kCreatorAttr, options.creator + " (fingering " + kVersion + ")");
   write_string_attr(root,
-                    "units",
+                    L::kUnitsAttr,
                     "SI: position m, velocity m/s, radius m, mass kg, density kg/m^3, force N, "
                     "omega rad/s, time s");
-  impl_->snapshots.emplace(root.create_group("snapshots"));
+  impl_->snapshots.emplace(root.create_group(L::kSnapshots));
 }
 
 // Without commit, Impl's members close every handle (in memory) and then remove the temporary
@@ -135,57 +135,56 @@ void Hdf5SnapshotWriter::write(const Snapshot& s, const Contacts* contacts, cons
         gas->velocity_m_per_s.size() != cells)
       throw InputError(s.source + ": gas fields do not match their grid");
   }
-  char name[32];
-  std::snprintf(name, sizeof name, "%06zu", impl_->count);
-  const Object g = impl_->snapshots->create_group(name);
+  const Object g = impl_->snapshots->create_group(L::snapshot_name(impl_->count));
   const int level = impl_->options.compression_level;
 
-  write_attr(g, "step", H5T_STD_I64LE, H5T_NATIVE_INT64, &s.step, 1);
-  write_attr(g, "time_s", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &s.time_s, 1);
+  write_attr(g, L::kStepAttr, H5T_STD_I64LE, H5T_NATIVE_INT64, &s.step, 1);
+  write_attr(g, L::kTimeAttr, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &s.time_s, 1);
   const std::uint8_t known = s.time_known ? 1 : 0;
-  write_attr(g, "time_known", H5T_STD_U8LE, H5T_NATIVE_UINT8, &known, 1);
-  write_attr(g, "box_lo_m", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, s.box.lo.data(), 3);
-  write_attr(g, "box_hi_m", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, s.box.hi.data(), 3);
+  write_attr(g, L::kTimeKnownAttr, H5T_STD_U8LE, H5T_NATIVE_UINT8, &known, 1);
+  write_attr(g, L::kBoxLoAttr, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, s.box.lo.data(), 3);
+  write_attr(g, L::kBoxHiAttr, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, s.box.hi.data(), 3);
   const std::array<std::uint8_t, 3> periodic = {
       s.box.periodic[0], s.box.periodic[1], s.box.periodic[2]};
-  write_attr(g, "box_periodic", H5T_STD_U8LE, H5T_NATIVE_UINT8, periodic.data(), 3);
-  write_string_attr(g, "origin", s.source);
+  write_attr(g, L::kBoxPeriodicAttr, H5T_STD_U8LE, H5T_NATIVE_UINT8, periodic.data(), 3);
+  write_string_attr(g, L::kOriginAttr, s.source);
 
-  write_dataset(g, "id", H5T_STD_I64LE, H5T_NATIVE_INT64, s.id.data(), s.id.size(), 1, "1", level);
+  write_dataset(
+      g, L::kId, H5T_STD_I64LE, H5T_NATIVE_INT64, s.id.data(), s.id.size(), 1, "1", level);
   if (s.has_type()) {
     write_dataset(
-        g, "type", H5T_STD_I32LE, H5T_NATIVE_INT, s.type.data(), s.type.size(), 1, "1", level);
+        g, L::kType, H5T_STD_I32LE, H5T_NATIVE_INT, s.type.data(), s.type.size(), 1, "1", level);
   }
-  write_vec3(g, "position", s.position_m, "m", level);
-  if (s.has_velocity()) write_vec3(g, "velocity", s.velocity_m_per_s, "m/s", level);
-  if (s.has_radius()) write_doubles(g, "radius", s.radius_m, "m", level);
-  if (s.has_mass()) write_doubles(g, "mass", s.mass_kg, "kg", level);
-  if (s.has_density()) write_doubles(g, "density", s.density_kg_per_m3, "kg/m^3", level);
-  if (s.has_force()) write_vec3(g, "force", s.force_n, "N", level);
-  if (s.has_omega()) write_vec3(g, "omega", s.omega_rad_per_s, "rad/s", level);
+  write_vec3(g, L::kPosition, s.position_m, "m", level);
+  if (s.has_velocity()) write_vec3(g, L::kVelocity, s.velocity_m_per_s, "m/s", level);
+  if (s.has_radius()) write_doubles(g, L::kRadius, s.radius_m, "m", level);
+  if (s.has_mass()) write_doubles(g, L::kMass, s.mass_kg, "kg", level);
+  if (s.has_density()) write_doubles(g, L::kDensity, s.density_kg_per_m3, "kg/m^3", level);
+  if (s.has_force()) write_vec3(g, L::kForce, s.force_n, "N", level);
+  if (s.has_omega()) write_vec3(g, L::kOmega, s.omega_rad_per_s, "rad/s", level);
 
   if (contacts != nullptr) {
     const Contacts& c = *contacts;
-    const Object cg = g.create_group("contacts");
-    write_attr(cg, "step", H5T_STD_I64LE, H5T_NATIVE_INT64, &c.step, 1);
-    write_string_attr(cg, "origin", c.source);
+    const Object cg = g.create_group(L::kContacts);
+    write_attr(cg, L::kStepAttr, H5T_STD_I64LE, H5T_NATIVE_INT64, &c.step, 1);
+    write_string_attr(cg, L::kOriginAttr, c.source);
     const std::size_t m = c.size();
-    write_dataset(cg, "id_i", H5T_STD_I64LE, H5T_NATIVE_INT64, c.id_i.data(), m, 1, "1", level);
-    write_dataset(cg, "id_j", H5T_STD_I64LE, H5T_NATIVE_INT64, c.id_j.data(), m, 1, "1", level);
-    write_vec3(cg, "force", c.force_on_i_n, "N", level);
+    write_dataset(cg, L::kIdI, H5T_STD_I64LE, H5T_NATIVE_INT64, c.id_i.data(), m, 1, "1", level);
+    write_dataset(cg, L::kIdJ, H5T_STD_I64LE, H5T_NATIVE_INT64, c.id_j.data(), m, 1, "1", level);
+    write_vec3(cg, L::kContactForce, c.force_on_i_n, "N", level);
     if (c.contact_point_m.size() == m && m > 0)
-      write_vec3(cg, "contact_point", c.contact_point_m, "m", level);
+      write_vec3(cg, L::kContactPoint, c.contact_point_m, "m", level);
     if (c.position_i_m.size() == m && m > 0)
-      write_vec3(cg, "position_i", c.position_i_m, "m", level);
+      write_vec3(cg, L::kPositionI, c.position_i_m, "m", level);
     if (c.position_j_m.size() == m && m > 0)
-      write_vec3(cg, "position_j", c.position_j_m, "m", level);
+      write_vec3(cg, L::kPositionJ, c.position_j_m, "m", level);
     if (c.periodic.size() == m && m > 0) {
       write_dataset(
-          cg, "periodic", H5T_STD_U8LE, H5T_NATIVE_UINT8, c.periodic.data(), m, 1, "1", level);
+          cg, L::kPeriodic, H5T_STD_U8LE, H5T_NATIVE_UINT8, c.periodic.data(), m, 1, "1", level);
     }
     if (c.wall_mesh_id.size() == m && m > 0) {
       write_dataset(cg,
-                    "wall_mesh_id",
+                    L::kWallMeshId,
                     H5T_STD_I32LE,
                     H5T_NATIVE_INT,
                     c.wall_mesh_id.data(),
@@ -196,10 +195,10 @@ void Hdf5SnapshotWriter::write(const Snapshot& s, const Contacts* contacts, cons
     }
   }
   if (gas != nullptr) {
-    const Object gg = g.create_group("gas");
-    write_attr(gg, "cells", H5T_STD_I32LE, H5T_NATIVE_INT, gas->cells.data(), 3);
-    write_attr(gg, "origin_m", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, gas->origin_m.data(), 3);
-    write_attr(gg, "spacing_m", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, gas->spacing_m.data(), 3);
+    const Object gg = g.create_group(L::kGas);
+    write_attr(gg, L::kCellsAttr, H5T_STD_I32LE, H5T_NATIVE_INT, gas->cells.data(), 3);
+    write_attr(gg, L::kGridOriginAttr, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, gas->origin_m.data(), 3);
+    write_attr(gg, L::kSpacingAttr, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, gas->spacing_m.data(), 3);
     // (nz, ny, nx): C order of the flat index i + nx (j + ny k), as XDMF's 3DCoRectMesh wants.
     std::vector<hsize_t> dims = {
         hsize_t(gas->cells[2]), hsize_t(gas->cells[1]), hsize_t(gas->cells[0])};
@@ -208,13 +207,13 @@ void Hdf5SnapshotWriter::write(const Snapshot& s, const Contacts* contacts, cons
                    const std::vector<hsize_t>& d,
                    const char* units) {
       const Object ds = gg.write_dataset(dataset, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, data, d);
-      write_string_attr(ds, "units", units);
+      write_string_attr(ds, L::kUnitsAttr, units);
     };
-    put("void_fraction", gas->void_fraction.data(), dims, "1");
-    put("pressure", gas->pressure_pa.data(), dims, "Pa");
+    put(L::kVoidFraction, gas->void_fraction.data(), dims, "1");
+    put(L::kPressure, gas->pressure_pa.data(), dims, "Pa");
     std::vector<hsize_t> dims3 = dims;
     dims3.push_back(3);
-    put("velocity", gas->velocity_m_per_s.data()->data(), dims3, "m/s");
+    put(L::kGasVelocity, gas->velocity_m_per_s.data()->data(), dims3, "m/s");
   }
   ++impl_->count;
 }
@@ -222,7 +221,7 @@ void Hdf5SnapshotWriter::write(const Snapshot& s, const Contacts* contacts, cons
 void Hdf5SnapshotWriter::commit() {
   if (impl_->committed) return;
   const auto count = static_cast<std::int64_t>(impl_->count);
-  write_attr(*impl_->root, "snapshot_count", H5T_STD_I64LE, H5T_NATIVE_INT64, &count, 1);
+  write_attr(*impl_->root, L::kSnapshotCountAttr, H5T_STD_I64LE, H5T_NATIVE_INT64, &count, 1);
   impl_->snapshots.reset();
   impl_->root.reset();
   impl_->file.commit();

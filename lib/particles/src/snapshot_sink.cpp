@@ -7,10 +7,13 @@
 #include "fingering/core/atomic_file.hpp"
 #include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
+#include "hdf5_layout.hpp"
 
 namespace fingering::particles {
 namespace fs = std::filesystem;
 namespace {
+
+namespace L = detail::layout;
 
 /// One gas grid of the XDMF file: cell data on a 3DCoRectMesh (ParaView: "Cell Data").
 struct GasXdmf {
@@ -30,10 +33,9 @@ std::string xdmf_text(const std::vector<double>& times,
                   const char* dims,
                   const char* type,
                   int precision) {
-    char g[64];
-    std::snprintf(g, sizeof g, "/snapshots/%06zu/", k);
     x << "     <DataItem Dimensions=\"" << dims << "\" NumberType=\"" << type << "\" Precision=\""
-      << precision << "\" Format=\"HDF\">particles.h5:" << g << path_in_group << "</DataItem>\n";
+      << precision << "\" Format=\"HDF\">particles.h5:" << L::snapshot_path(k) << path_in_group
+      << "</DataItem>\n";
   };
   const std::string n1 = std::to_string(n), n3 = n1 + " 3";
   for (std::size_t k = 0; k < times.size(); ++k) {
@@ -43,7 +45,7 @@ std::string xdmf_text(const std::vector<double>& times,
     x << "    <Time Value=\"" << t << "\"/>\n";
     x << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n";
     x << "    <Geometry GeometryType=\"XYZ\">\n";
-    item("position", k, n3.c_str(), "Float", 8);
+    item(L::kPosition, k, n3.c_str(), "Float", 8);
     x << "    </Geometry>\n";
     const struct {
       const char* name;
@@ -51,12 +53,12 @@ std::string xdmf_text(const std::vector<double>& times,
       bool vec;
       const char* type;
       int precision;
-    } attrs[] = {{"velocity", "Vector", true, "Float", 8},
-                 {"omega", "Vector", true, "Float", 8},
-                 {"force", "Vector", true, "Float", 8},
-                 {"radius", "Scalar", false, "Float", 8},
-                 {"type", "Scalar", false, "Int", 4},
-                 {"id", "Scalar", false, "Int", 8}};
+    } attrs[] = {{L::kVelocity, "Vector", true, "Float", 8},
+                 {L::kOmega, "Vector", true, "Float", 8},
+                 {L::kForce, "Vector", true, "Float", 8},
+                 {L::kRadius, "Scalar", false, "Float", 8},
+                 {L::kType, "Scalar", false, "Int", 4},
+                 {L::kId, "Scalar", false, "Int", 8}};
     for (const auto& a : attrs) {
       x << "    <Attribute Name=\"" << a.name << "\" AttributeType=\"" << a.kind
         << "\" Center=\"Node\">\n";
@@ -99,11 +101,10 @@ std::string xdmf_text(const std::vector<double>& times,
            "Format=\"XML\">"
         << buf << "</DataItem>\n";
       x << "    </Geometry>\n";
-      char path[64];
-      std::snprintf(path, sizeof path, "/snapshots/%06zu/gas/", g.snapshot);
-      for (const auto& [name, vec] : {std::pair<const char*, bool>{"void_fraction", false},
-                                      {"pressure", false},
-                                      {"velocity", true}}) {
+      const std::string path = L::snapshot_path(g.snapshot) + L::kGas + "/";
+      for (const auto& [name, vec] : {std::pair<const char*, bool>{L::kVoidFraction, false},
+                                      {L::kPressure, false},
+                                      {L::kGasVelocity, true}}) {
         x << "    <Attribute Name=\"gas_" << name << "\" AttributeType=\""
           << (vec ? "Vector" : "Scalar") << "\" Center=\"Cell\">\n";
         x << "     <DataItem Dimensions=\"" << cells << (vec ? " 3" : "")
