@@ -160,17 +160,20 @@ class AtomLines {
 };
 
 void AtomLines::parse(std::size_t i, std::string_view line, std::int64_t data_line) {
+  // Locals, not members, in the loop: the stores into the snapshot cannot alias them.
+  const Dest* const dp = dp_;
+  const std::size_t ncols = ncols_;
   const char* p = line.data();
   const char* const e = p + line.size();
   std::size_t c = 0;
   for (;; ++c) {
     while (p < e && blank(*p)) ++p;
     if (p == e) break;
-    if (c >= ncols_) {
+    if (c >= ncols) {
       p = token_end(p, e);
       continue;
     }
-    const Dest& d = dp_[c];
+    const Dest& d = dp[c];
     switch (d.op) {
       case Op::kSkip:
         p = token_end(p, e);
@@ -222,8 +225,8 @@ void AtomLines::parse(std::size_t i, std::string_view line, std::int64_t data_li
       }
     }
   }
-  if (c != ncols_) {
-    in_.fail("expected " + std::to_string(ncols_) + " values (as named by ITEM: ATOMS on line " +
+  if (c != ncols) {
+    in_.fail("expected " + std::to_string(ncols) + " values (as named by ITEM: ATOMS on line " +
              std::to_string(data_line) + "), got " + std::to_string(c));
   }
 }
