@@ -383,6 +383,11 @@ class Simulate(unittest.TestCase):
         self.assertGreater(top_cell, 0.2100 + 0.02)
         self.assertEqual(float(vals["light.layer_height_m"]), 0.1)
         self.assertEqual(float(vals["heavy.layer_height_m"]), 0.1)
+        # The pour reaches the paper's solid fraction ~0.6 with mu = 0.1, the run keeps the
+        # paper's mu_p = mu_w = 0.3 (docs/paper-reproduction.md, "The levers").
+        self.assertEqual(float(vals["insertion.friction"]), 0.1)
+        self.assertEqual(float(vals["contact.friction"]), 0.3)
+        self.assertEqual(float(vals["wall.friction"]), 0.3)
         # The small preset (the default) is coupled too: it grows fingers (docs/generator.md).
         self.assertIn("gas.enabled = true", run("simulate", "--print-config").stdout)
 

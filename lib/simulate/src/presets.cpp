@@ -57,6 +57,12 @@ Config preset_config(const std::string& name, const std::string& what) {
     c.light.layer_height_m = 0.1;
     c.heavy.layer_height_m = 0.1;
     c.insertion.settle_time_s = 0.4;
+    // Poured and settled with mu = 0.1, run with the paper's mu_p = mu_w = 0.3: the paper's bed
+    // has a solid fraction of ~0.6 (its Section 4), which a pour with mu = 0.3 does not reach
+    // (0.578 in the narrow copy: eps 0.42, where the gas then carries 82 % of the weight at
+    // U = 1.13 m/s); with mu = 0.1 the copy settles at 0.597-0.617 and the gas carries 104 %
+    // (docs/paper-reproduction.md, "The levers").
+    c.insertion.friction = 0.1;
     c.gas.enabled = true;
     return c;
   }
