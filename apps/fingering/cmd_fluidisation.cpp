@@ -50,15 +50,17 @@ int run_fluidisation(const FluidisationFlags& f) {
   for (const std::string& s : f.sets) simulate::apply_set(c, s, "--set");
   c = simulate::single_species(c, f.species);
   simulate::validate(c);
+  simulate::FluidisationOptions o;
+  o.velocities_m_per_s = parse_double_list(f.velocities, "--velocities");
+  o.velocities_name = "--velocities";
   if (f.print_config) {
+    // The curve's checks (gas, gravity, time step, memory), nothing run (issue 23 #12).
+    (void)simulate::checked_fluidisation_dt(c, o);
     std::fputs(simulate::to_flat_toml(c).c_str(), stdout);
     return 0;
   }
   if (f.output.out.empty())
     throw InputError("--out: a results file is required (or --print-config)");
-  simulate::FluidisationOptions o;
-  o.velocities_m_per_s = parse_double_list(f.velocities, "--velocities");
-  o.velocities_name = "--velocities";
   std::vector<std::filesystem::path> inputs;
   if (!f.config.empty()) inputs.push_back(f.config);
   check_outputs(f.output, inputs);

@@ -153,7 +153,12 @@ int run_simulate(const SimulateFlags& f) {
     return 0;
   }
   simulate::Config c = build_config(f);
+  if (!f.initial.empty()) opt.initial = f.initial;
+  opt.initial_snapshot = f.initial_snapshot;
   if (f.print_config) {
+    // The checks of a run (time step, gas, memory, step counts; an --initial file's particles
+    // and overlaps), nothing made: what the docs recommend --print-config for (issue 23 #12).
+    (void)simulate::check_fresh_run(c, opt);
     std::fputs(simulate::to_flat_toml(c).c_str(), stdout);
     return 0;
   }
@@ -179,8 +184,6 @@ int run_simulate(const SimulateFlags& f) {
     throw InputError(
         "--out: an output folder is required (or --print-config, --export-liggghts, --resume)");
   opt.out_dir = f.out;
-  if (!f.initial.empty()) opt.initial = f.initial;
-  opt.initial_snapshot = f.initial_snapshot;
   note_interrupt(f.out, false);
   const simulate::RunSummary s = simulate::run_fresh(c, opt);
   if (!f.quiet)

@@ -78,6 +78,22 @@ long long require_count_in_range(
   throw InputError(msg);
 }
 
+void require_regular_file(const std::filesystem::path& path, std::string_view what) {
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);  // follows links
+  if (ec || !std::filesystem::exists(st))
+    throw InputError(path.string() + ": no such file (expected " + std::string(what) + ")");
+  if (std::filesystem::is_regular_file(st)) return;
+  const char* kind = std::filesystem::is_directory(st)        ? "a folder"
+                     : std::filesystem::is_fifo(st)           ? "a FIFO (named pipe)"
+                     : std::filesystem::is_socket(st)         ? "a socket"
+                     : std::filesystem::is_character_file(st) ? "a character device"
+                     : std::filesystem::is_block_file(st)     ? "a block device"
+                                                              : "not a regular file";
+  throw InputError(path.string() + ": is " + kind + ", not a regular file (expected " +
+                   std::string(what) + ")");
+}
+
 std::uint64_t physical_memory_bytes() {
   const long pages = ::sysconf(_SC_PHYS_PAGES);
   const long page = ::sysconf(_SC_PAGE_SIZE);

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <type_traits>
 
+#include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
 #include "fingering/core/parse.hpp"
 
@@ -145,6 +146,7 @@ std::string closest_field_key(const FieldTable& table, const std::string& key) {
 namespace {
 
 std::string read_text(const std::filesystem::path& path) {
+  require_regular_file(path, "a TOML config file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot open the config file");
   std::ostringstream ss;

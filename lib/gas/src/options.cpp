@@ -19,6 +19,16 @@ void require_positive(double value, const char* key, const char* unit) {
   }
 }
 
+// Values that pass as positive numbers but blow up the coupled run or the fluidisation curve
+// (issue 23 #3, #12: a gas density of 1e300, a viscosity of 1e300 ended in assertions, exit 1):
+// bounded generously, with the reason in the message.
+void require_at_most(double value, double hi, const char* key, const char* unit, const char* why) {
+  if (value <= hi) return;
+  std::ostringstream msg;
+  msg << key << " = " << value << ": expected at most " << hi << " " << unit << " (" << why << ")";
+  throw InputError(msg.str());
+}
+
 }  // namespace
 
 void validate(const GasOptions& options,
@@ -28,6 +38,21 @@ void validate(const GasOptions& options,
   require_positive(options.density_kg_per_m3, "gas.density_kg_per_m3", "kg/m^3");
   require_positive(options.viscosity_pa_s, "gas.viscosity_pa_s", "Pa s");
   require_positive(options.outlet_pressure_pa, "gas.outlet_pressure_pa", "Pa (absolute)");
+  require_at_most(options.density_kg_per_m3,
+                  kMaxGasDensity_kg_per_m3,
+                  "gas.density_kg_per_m3",
+                  "kg/m^3",
+                  "air is 1.2, water 1000");
+  require_at_most(options.viscosity_pa_s,
+                  kMaxGasViscosity_pa_s,
+                  "gas.viscosity_pa_s",
+                  "Pa s",
+                  "air is 1.8e-5, water 1e-3");
+  require_at_most(options.outlet_pressure_pa,
+                  kMaxOutletPressure_pa,
+                  "gas.outlet_pressure_pa",
+                  "Pa",
+                  "the atmosphere is 1e5");
   const double u = options.inlet_velocity_m_per_s;
   if (!std::isfinite(u) || u < 0.0 || u > kMaxInletVelocity_m_per_s) {
     std::ostringstream msg;

@@ -2,7 +2,11 @@
 // in hdf5_snapshots.hpp; the writer is hdf5_writer.cpp).
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <cstdio>
 #include <optional>
+#include <string_view>
+#include <utility>
 
 #include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
@@ -100,6 +104,39 @@ constexpr double kBytesPerContact = 240.0;
 // Per gas cell: void fraction, pressure and velocity (40) plus the flat velocity (24).
 constexpr double kBytesPerGasCell = 64.0;
 
+// The unit the toolkit writes for dataset `name` (hdf5_writer.cpp), or null for counts and ids.
+const char* si_unit(const char* name) {
+  static constexpr std::pair<std::string_view, const char*> kUnits[] = {{"position", "m"},
+                                                                        {"contact_point", "m"},
+                                                                        {"position_i", "m"},
+                                                                        {"position_j", "m"},
+                                                                        {"radius", "m"},
+                                                                        {"velocity", "m/s"},
+                                                                        {"mass", "kg"},
+                                                                        {"density", "kg/m^3"},
+                                                                        {"force", "N"},
+                                                                        {"omega", "rad/s"},
+                                                                        {"pressure", "Pa"},
+                                                                        {"void_fraction", "1"}};
+  for (const auto& [n, u] : kUnits)
+    if (n == name) return u;
+  return nullptr;
+}
+
+// A dataset's "units" attribute, where it has one, must be the SI unit the reader takes: a file
+// with positions in mm (units = "mm") was read as metres without a word (issue 23 #12).
+void require_si_units(const Object& ds, const char* name) {
+  const char* want = si_unit(name);
+  if (want == nullptr) return;
+  const std::optional<std::string> units = read_string_attr(ds, "units");
+  if (!units || *units == want) return;
+  std::string shown;
+  for (char ch : units->substr(0, 40)) shown += (ch >= ' ' && ch <= '~') ? ch : '?';
+  throw InputError(where(ds) + ": units = '" + shown + "', expected '" + want +
+                   "' (the toolkit's HDF5 files hold SI values; convert the dataset to " + want +
+                   ")");
+}
+
 // Reads dataset `name` of shape (rows) or (rows, cols). rows < 0: take the dataset's.
 template <class T>
 bool read_dataset(const Object& group,
@@ -123,6 +160,7 @@ bool read_dataset(const Object& group,
                      " (as many as 'id')");
   }
   rows = n;
+  require_si_units(ds, name);
   require_stored(ds, declared_bytes(ds, dims));
   out.resize(static_cast<std::size_t>(n) * cols);
   if (n > 0) ds.read(mem_type, out.data());
@@ -327,9 +365,21 @@ bool Hdf5SnapshotReader::read_gas(std::size_t index, GasFields& out) const {
     if (vec) want.push_back(3);
     if (ds.dims() != want)
       throw InputError(where(ds) + ": shape does not match the attribute 'cells'");
+    require_si_units(ds, name);
     require_stored(ds, declared_bytes(ds, want));
     v.resize(n * (vec ? 3 : 1));
     ds.read(H5T_NATIVE_DOUBLE, v.data());
+    // A NaN or negative void fraction (or a NaN pressure) was stored by `dumps` as it came
+    // (issue 23 #12): the fields must be finite, the void fraction in [0, 1].
+    const bool fraction = std::string_view(name) == "void_fraction";
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (std::isfinite(v[i]) && (!fraction || (v[i] >= 0.0 && v[i] <= 1.0))) continue;
+      char value[32];
+      std::snprintf(value, sizeof value, "%g", v[i]);
+      throw InputError(
+          where(ds) + ": entry " + std::to_string(vec ? i / 3 : i) + " is " + value +
+          (fraction ? ", expected a void fraction in [0, 1]" : ", expected a finite value"));
+    }
   };
   get("void_fraction", out.void_fraction, false);
   get("pressure", out.pressure_pa, false);

@@ -112,6 +112,12 @@ Config fluidisation_column() {
 }
 
 Config single_species(Config c, Species s) {
+  // The heavy layer is emptied below: a height given for it was dropped without a word
+  // (issue 23 #12), though the curve refuses a heavy layer.
+  if (c.heavy.layer_height_m != 0.0 && c.explicitly_set.count("heavy.layer_height_m"))
+    throw InputError("heavy.layer_height_m = " + number_text(c.heavy.layer_height_m) +
+                     ": a fluidisation curve is of one species, whose bed height is "
+                     "light.layer_height_m (for either species); expected 0");
   if (s == Species::kHeavy) {
     const double layer = c.light.layer_height_m;
     const int type = c.light.type;  // the types must stay distinct
@@ -123,7 +129,7 @@ Config single_species(Config c, Species s) {
   return c;
 }
 
-FluidisationCurve fluidisation_curve(const Config& c, const FluidisationOptions& o, bool quiet) {
+double checked_fluidisation_dt(const Config& c, const FluidisationOptions& o) {
   if (!c.gas.enabled) throw InputError("gas.enabled: a fluidisation curve needs the gas on");
   if (c.heavy.layer_height_m != 0.0)
     throw InputError("heavy.layer_height_m: a fluidisation curve is of one species (set it to 0)");
@@ -140,7 +146,21 @@ FluidisationCurve fluidisation_curve(const Config& c, const FluidisationOptions&
     if (i > 0 && !(u > o.velocities_m_per_s[i - 1]))
       throw InputError(o.velocities_name + ": velocities must increase (a fluidisation sweep)");
   }
-  const double dt = checked_poured_dt(c, false);
+  // The curve weighs the bed against the gas: without gravity there is no weight to lift (and
+  // U_mf's formulas divide by it: an assertion, exit 1, before).
+  if (!(c.engine.gravity_m_per_s2 > 0.0))
+    throw InputError("gravity_m_per_s2 = " + number_text(c.engine.gravity_m_per_s2) +
+                     ": a fluidisation curve needs gravity (expected > 0 m/s^2)");
+  if (!(c.gas.density_kg_per_m3 < c.light.density_kg_per_m3))
+    throw InputError("gas.density_kg_per_m3 = " + number_text(c.gas.density_kg_per_m3) +
+                     ": a fluidisation curve needs grains heavier than the gas (the bed's "
+                     "density is " +
+                     number_text(c.light.density_kg_per_m3) + " kg/m^3)");
+  return checked_poured_dt(c, false);
+}
+
+FluidisationCurve fluidisation_curve(const Config& c, const FluidisationOptions& o, bool quiet) {
+  const double dt = checked_fluidisation_dt(c, o);
   Engine e = prepare_poured(c, dt, quiet);
   const ParticleState& s = e.state();
   const double area = c.container.width * c.container.depth;

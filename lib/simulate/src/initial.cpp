@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <locale>
 #include <numbers>
@@ -12,6 +13,7 @@
 
 #include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
+#include "fingering/core/parse.hpp"
 #include "fingering/core/progress.hpp"
 #include "fingering/dem/insertion.hpp"
 #include "fingering/particles/format.hpp"
@@ -146,6 +148,7 @@ namespace {
 
 /// Snapshot `index` of the file (>= 0 from the first, < 0 from the last), read in one pass.
 particles::Snapshot pick_snapshot(const fs::path& path, std::int64_t index) {
+  require_regular_file(path, "a dump custom or HDF5 snapshot file");
   if (particles::detect_format(path) == particles::ParticleFormat::kDumpLocal)
     throw InputError(path.string() +
                      ": a dump local holds contacts, not particles (expected a dump custom or HDF5 "
@@ -170,6 +173,45 @@ particles::Snapshot pick_snapshot(const fs::path& path, std::int64_t index) {
   return std::move(index < 0 ? kept.front() : kept.back());
 }
 
+std::string g3(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+/// One particle of an --initial file, beyond what the snapshot reader checks (finite, radius and
+/// mass > 0): values that pass that but blow up a run at its first steps, or that the run's
+/// writer refuses at step 0 after the folder was made (issue 23 #3). Bounds as generous as the
+/// config's: a density of osmium is 22,600 kg/m^3, a rifle bullet flies at ~1,000 m/s.
+void check_particle(const particles::Snapshot& snap,
+                    std::size_t i,
+                    double r,
+                    double m,
+                    const Config& c,
+                    const std::string& w) {
+  const std::string who = w + ": particle " + std::to_string(snap.id[i]);
+  if (snap.id[i] < 0)
+    throw InputError(who + " has a negative id (expected ids >= 0, as LIGGGHTS writes them)");
+  const double rho = m / (4.0 / 3.0 * std::numbers::pi * r * r * r);
+  if (!(rho > 0.0 && rho <= kMaxParticleDensity))
+    throw InputError(who + ": its " + (snap.has_mass() ? "mass " + g3(m) + " kg" : "density") +
+                     " and radius " + g3(r) + " m give a density of " + g3(rho) +
+                     " kg/m^3, expected (0, " + g3(kMaxParticleDensity) + "]");
+  const double d = 2.0 * r;
+  if (!(d < c.container.width && d < c.container.depth && d < c.container.height))
+    throw InputError(who + ": its diameter " + g3(d) +
+                     " m does not fit the container (width, depth, height " +
+                     g3(c.container.width) + ", " + g3(c.container.depth) + ", " +
+                     g3(c.container.height) + " m)");
+  if (snap.has_velocity() && !(snap.velocity_m_per_s[i].stableNorm() <= kMaxParticleSpeed))
+    throw InputError(who + ": its speed " + g3(snap.velocity_m_per_s[i].stableNorm()) +
+                     " m/s is above " + g3(kMaxParticleSpeed) + " m/s (columns vx, vy, vz)");
+  if (snap.has_omega() && !(snap.omega_rad_per_s[i].stableNorm() * r <= kMaxParticleSpeed))
+    throw InputError(
+        who + ": its surface speed |omega| r = " + g3(snap.omega_rad_per_s[i].stableNorm() * r) +
+        " m/s is above " + g3(kMaxParticleSpeed) + " m/s (columns omegax, omegay, omegaz)");
+}
+
 /// The container the box of the file gives, where the config did not set it.
 InitialBox box_of(const particles::Snapshot& snap, const Config& c, const std::string& w) {
   InitialBox b;
@@ -187,6 +229,41 @@ InitialBox box_of(const particles::Snapshot& snap, const Config& c, const std::s
   if (!(b.width_m > 0) || !(b.depth_m > 0) || !(b.height_m > 0))
     throw InputError(w + ": the box is empty; set container.width_m, depth_m and height_m");
   return b;
+}
+
+/// Largest overlap relative to the smaller radius, and where (for the --initial check).
+std::pair<double, std::string> worst_overlap(const Engine& e) {
+  const ParticleState& s = e.state();
+  const dem::NeighborList& l = e.lists();
+  const dem::ContainerGeometry& g = e.container().geometry();
+  double worst = 0.0;
+  std::string where;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    for (std::size_t k = l.pair_offset[i]; k < l.pair_offset[i + 1]; ++k) {
+      const std::uint32_t j = l.pair_j[k];
+      double dx = s.x[i] - s.x[j];
+      if (g.periodic_x) dx -= g.width * std::round(dx / g.width);
+      const double dy = s.y[i] - s.y[j], dz = s.z[i] - s.z[j];
+      const double delta = s.radius[i] + s.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double f = delta / std::min(s.radius[i], s.radius[j]);
+      if (f > worst) {
+        worst = f;
+        where = "particles " + std::to_string(s.id[i]) + " and " + std::to_string(s.id[j]);
+      }
+    }
+    for (std::size_t k = l.wall_offset[i]; k < l.wall_offset[i + 1]; ++k) {
+      const int w = l.wall_id[k];
+      const dem::Plane& p = e.container().plane(w);
+      const double pos = p.axis == 0 ? s.x[i] : (p.axis == 1 ? s.y[i] : s.z[i]);
+      const double delta = s.radius[i] - p.sign * (pos - e.container().position(w, e.time()));
+      const double f = delta / s.radius[i];
+      if (f > worst) {
+        worst = f;
+        where = "particle " + std::to_string(s.id[i]) + " and wall " + dem::wall_name(w);
+      }
+    }
+  }
+  return {worst, where};
 }
 
 }  // namespace
@@ -230,6 +307,7 @@ InitialState read_initial(const fs::path& path, const Config& config, std::int64
                          ? snap.mass_kg[i]
                          : snap.density_kg_per_m3[i] * 4.0 / 3.0 * std::numbers::pi * r * r * r;
     const Eigen::Vector3d& p = snap.position_m[i];
+    check_particle(snap, i, r, m, c, w);
     const bool inside =
         p.x() >= c.container.x0 - (c.container.periodic_x ? 1e300 : 0.0) &&
         p.x() <= c.container.x0 + c.container.width + (c.container.periodic_x ? 1e300 : 0.0) &&
@@ -253,6 +331,21 @@ InitialState read_initial(const fs::path& path, const Config& config, std::int64
   }
   if (s.size() == 0) throw InputError(w + ": no particles");
   return out;
+}
+
+std::unique_ptr<Engine> checked_initial_engine(const Config& c,
+                                               ParticleState particles,
+                                               double dt,
+                                               const std::string& file) {
+  require_lists_fit(c, &particles, file);
+  auto e = std::make_unique<Engine>(engine_params(c, dt), std::move(particles));
+  e->prime();
+  const auto [worst, where] = worst_overlap(*e);
+  if (worst > c.insertion.max_overlap_fraction)
+    throw InputError(file + ": " + where + " overlap by " + g3(worst) +
+                     " of the smaller radius (more than insertion.max_overlap_fraction = " +
+                     number_text(c.insertion.max_overlap_fraction) + ")");
+  return e;
 }
 
 }  // namespace fingering::simulate

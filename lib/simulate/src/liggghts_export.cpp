@@ -222,6 +222,9 @@ void export_liggghts(Config c,
   // The step the run would take (dt_s = 0 was exported as 1e-5 where simulate takes the
   // automatic step; a dt above the limit went out unchecked).
   const double dt = choose_dt(c, parts ? &*parts : nullptr, unstable_dt, unstable_dt_name);
+  // Overlapping --initial particles ended in LIGGGHTS' MPI_ABORT (issue 23 #10): the run's own
+  // check, before anything is written.
+  if (parts) (void)checked_initial_engine(c, *parts, dt, initial->string());
   std::error_code ec;
   if (dir.has_parent_path()) fs::create_directories(dir.parent_path(), ec);
   TempFolder stage(dir);

@@ -1,5 +1,6 @@
 #include "fingering/simulate/run.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -33,39 +34,32 @@ std::uint64_t config_hash(const Config& c) {
   return fnv1a64(t.data(), t.size());
 }
 
-/// Largest overlap relative to the smaller radius, and where (for the --initial check).
-std::pair<double, std::string> worst_overlap(const Engine& e) {
-  const ParticleState& s = e.state();
-  const dem::NeighborList& l = e.lists();
-  const dem::ContainerGeometry& g = e.container().geometry();
-  double worst = 0.0;
-  std::string where;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    for (std::size_t k = l.pair_offset[i]; k < l.pair_offset[i + 1]; ++k) {
-      const std::uint32_t j = l.pair_j[k];
-      double dx = s.x[i] - s.x[j];
-      if (g.periodic_x) dx -= g.width * std::round(dx / g.width);
-      const double dy = s.y[i] - s.y[j], dz = s.z[i] - s.z[j];
-      const double delta = s.radius[i] + s.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
-      const double f = delta / std::min(s.radius[i], s.radius[j]);
-      if (f > worst) {
-        worst = f;
-        where = "particles " + std::to_string(s.id[i]) + " and " + std::to_string(s.id[j]);
-      }
-    }
-    for (std::size_t k = l.wall_offset[i]; k < l.wall_offset[i + 1]; ++k) {
-      const int w = l.wall_id[k];
-      const dem::Plane& p = e.container().plane(w);
-      const double pos = p.axis == 0 ? s.x[i] : (p.axis == 1 ? s.y[i] : s.z[i]);
-      const double delta = s.radius[i] - p.sign * (pos - e.container().position(w, e.time()));
-      const double f = delta / s.radius[i];
-      if (f > worst) {
-        worst = f;
-        where = "particle " + std::to_string(s.id[i]) + " and wall " + dem::wall_name(w);
-      }
-    }
+/// The keys a run that blew up likely owes it to, with their values (for BlowUpHook's line).
+std::string blow_up_suspects(const Config& c, double dt) {
+  char buf[512];
+  std::snprintf(buf,
+                sizeof buf,
+                "likely keys: dt_s (%g s here) against contact.youngs_modulus_pa = %g and "
+                "wall.youngs_modulus_pa = %g, gravity_m_per_s2 = %g, vibration.amplitude_m = %g "
+                "at vibration.frequency_hz = %g",
+                dt,
+                c.contact.youngs_modulus_pa,
+                c.wall.youngs_modulus_pa,
+                c.engine.gravity_m_per_s2,
+                c.container.amplitude,
+                c.container.frequency);
+  std::string s = buf;
+  if (c.gas.enabled) {
+    std::snprintf(buf,
+                  sizeof buf,
+                  ", gas.inlet_velocity_m_per_s = %g, gas.density_kg_per_m3 = %g, "
+                  "gas.viscosity_pa_s = %g",
+                  c.gas.inlet_velocity_m_per_s,
+                  c.gas.density_kg_per_m3,
+                  c.gas.viscosity_pa_s);
+    s += buf;
   }
-  return {worst, where};
+  return s;
 }
 
 /// Steps the engine to the end of the run (the driver, with the gas, log, snapshot and
@@ -88,6 +82,11 @@ RunSummary drive(Engine& e,
   const std::size_t n = e.state().size();
 
   Driver driver;
+  BlowUpHook blow_up(std::min({steps_per(c.run.log_interval_s, dt, "log_interval_s"),
+                               steps_per(c.run.snapshot_interval_s, dt, "snapshot_interval_s"),
+                               gas ? gas->interval_steps() : std::int64_t{1} << 62}),
+                     blow_up_suspects(c, dt));
+  driver.add(blow_up);
   if (gas) driver.add(*gas);
   LogHook log(info, steps_per(c.run.log_interval_s, dt, "log_interval_s"), total, e);
   driver.add(log);
@@ -226,8 +225,9 @@ bool run_is_complete(const fs::path& dir) {
           !fs::exists(dir / ".parts"));
 }
 
-RunSummary run_fresh(Config c, const RunOptions& opt) {
+CheckedRun check_fresh_run(Config c, const RunOptions& opt) {
   validate(c);
+  CheckedRun out;
   std::optional<ParticleState> initial;
   if (opt.initial) {
     InitialState read = read_initial(*opt.initial, c, opt.initial_snapshot);
@@ -235,30 +235,32 @@ RunSummary run_fresh(Config c, const RunOptions& opt) {
     initial = std::move(read.particles);
   } else {
     require_bed_fits(c);
+    require_lists_fit(c, nullptr);
   }
   const ParticleState* particles = initial ? &*initial : nullptr;
-  const double dt = choose_dt(c, particles, opt.unstable_dt, opt.names.unstable_dt);
-  if (c.gas.enabled) validate_gas(c, dt, largest_diameter(c, particles));
-  check_step_counts(c, dt);
+  out.dt = choose_dt(c, particles, opt.unstable_dt, opt.names.unstable_dt);
+  if (c.gas.enabled) validate_gas(c, out.dt, largest_diameter(c, particles));
+  check_step_counts(c, out.dt);
+  if (initial)
+    out.initial = checked_initial_engine(c, std::move(*initial), out.dt, opt.initial->string());
+  out.config = std::move(c);
+  return out;
+}
+
+RunSummary run_fresh(Config config, const RunOptions& opt) {
+  // Every check before the folder is made: nothing is written for a config or --initial file
+  // that a run refuses (issue 23 #3).
+  CheckedRun checked = check_fresh_run(std::move(config), opt);
+  const Config& c = checked.config;
+  const double dt = checked.dt;
   const FolderLock lock = prepare_dir(opt.out_dir, opt.force, opt.names);
   const std::string cfg_text = to_toml(c);
   write_text_atomically(opt.out_dir / "config.toml", cfg_text);
   CheckpointInfo info;
   info.config_hash = fnv1a64(cfg_text.data(), cfg_text.size());
   info.dt = dt;
-  std::unique_ptr<Engine> e;
-  if (initial) {
-    e = std::make_unique<Engine>(engine_params(c, dt), std::move(*initial));
-    e->prime();
-    const auto [worst, where] = worst_overlap(*e);
-    if (worst > c.insertion.max_overlap_fraction) {
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "%.3g", worst);
-      throw InputError(opt.initial->string() + ": " + where + " overlap by " + buf +
-                       " of the smaller radius (more than insertion.max_overlap_fraction = " +
-                       std::to_string(c.insertion.max_overlap_fraction) + ")");
-    }
-  } else {
+  std::unique_ptr<Engine> e = std::move(checked.initial);
+  if (!e) {
     std::mt19937_64 rng(static_cast<std::uint64_t>(c.run.seed));
     e = std::make_unique<Engine>(
         pour_and_settle(c,

@@ -1,8 +1,10 @@
 #include "run_hooks.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 #include "fingering/core/atomic_file.hpp"
+#include "fingering/core/error.hpp"
 
 namespace fingering::simulate {
 namespace {
@@ -33,6 +35,23 @@ std::string log_row(const dem::Engine& e, double rate) {
 }
 
 }  // namespace
+
+void BlowUpHook::check(const dem::Engine& e) const {
+  const dem::ParticleState& s = e.state();
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double sum = s.x[i] + s.y[i] + s.z[i] + s.vx[i] + s.vy[i] + s.vz[i];
+    if (std::isfinite(sum)) continue;  // NaN or inf in any of them makes the sum so
+    char buf[160];
+    std::snprintf(buf,
+                  sizeof buf,
+                  "the run blew up at t = %.6g s (step %lld): particle %lld's position or "
+                  "velocity is NaN or inf; ",
+                  e.time(),
+                  static_cast<long long>(e.step_count()),
+                  static_cast<long long>(s.id[i]));
+    throw InputError(buf + suspects_);
+  }
+}
 
 LogHook::LogHook(CheckpointInfo& info, std::int64_t every, std::int64_t last, const dem::Engine& e)
     : info_(info),

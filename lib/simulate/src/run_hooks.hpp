@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <utility>
 
 #include "fingering/core/progress.hpp"
 #include "fingering/particles/snapshot_sink.hpp"
@@ -16,6 +17,25 @@
 #include "fingering/simulate/driver.hpp"
 
 namespace fingering::simulate {
+
+/// Stops a run that blew up with one line naming the keys that likely caused it (`suspects`):
+/// every `every` steps, before the other hooks (the gas, the log, the snapshots) read the state,
+/// every position and velocity must be finite. Without it the snapshot writer stopped the run
+/// with "position of entry 0 is NaN or inf", naming no key (issue 23 #3).
+class BlowUpHook : public Hook {
+ public:
+  BlowUpHook(std::int64_t every, std::string suspects)
+      : every_(every), suspects_(std::move(suspects)) {}
+  void start(dem::Engine& e) override { check(e); }
+  void before_step(dem::Engine& e) override {
+    if (e.step_count() % every_ == 0) check(e);
+  }
+
+ private:
+  void check(const dem::Engine& e) const;
+  std::int64_t every_;
+  std::string suspects_;
+};
 
 /// A row of log.csv every `every` steps and at step `last` (and one at the start).
 class LogHook : public Hook {

@@ -183,4 +183,52 @@ void require_bed_fits(const Config& c) {
                         "use a smaller container or thinner layers");
 }
 
+// The engine's cell list (dem::NeighborList::bin, mirrored here so that it is checked before
+// anything is made): cells of 2 R_max + skin over the particles' extent, clamped to the container
+// with margins of two cells (z up to 4 heights, the vibration's amplitude beside); a periodic x
+// needs at least 3 cells. Two particles of an --initial file 10 km apart asked it for 1e16 cells
+// (std::bad_alloc, exit 1) after the run folder was made (issue 23 #3).
+void require_lists_fit(const Config& c, const dem::ParticleState* s, const std::string& where) {
+  const dem::ContainerGeometry& g = c.container;
+  const double cell = largest_diameter(c, s) + c.engine.skin_m;
+  const std::string at = where.empty() ? std::string() : where + ": ";
+  const double margin = 2.0 * cell;
+  const double clo[3] = {g.x0 - margin, g.y0 - margin, g.z0 - std::fabs(g.amplitude) - margin};
+  const double chi[3] = {g.x0 + g.width + margin,
+                         g.y0 + g.depth + margin,
+                         g.z0 + 4.0 * g.height + std::fabs(g.amplitude) + margin};
+  double lo[3] = {clo[0], clo[1], clo[2]}, hi[3] = {chi[0], chi[1], chi[2]};
+  const bool have_particles = s != nullptr && s->size() > 0;
+  if (have_particles) {
+    const std::vector<double>* axes[3] = {&s->x, &s->y, &s->z};
+    for (int a = 0; a < 3; ++a) {
+      const auto [mn, mx] = std::minmax_element(axes[a]->begin(), axes[a]->end());
+      lo[a] = std::max(*mn, clo[a]);
+      hi[a] = std::max(std::min(*mx, chi[a]), lo[a]);
+    }
+  }
+  double n[3];
+  for (int a = 0; a < 3; ++a) n[a] = std::max(1.0, std::floor((hi[a] - lo[a]) / cell) + 1.0);
+  if (g.periodic_x) {
+    n[0] = std::floor(g.width / cell);
+    if (!(n[0] >= 3.0))
+      throw InputError(at + "container.width_m = " + number_text(g.width) +
+                       " m: a periodic container must be at least 3 neighbour cells wide, 3 x "
+                       "(largest diameter " +
+                       number_text(cell - c.engine.skin_m) + " m + skin_m " +
+                       number_text(c.engine.skin_m) + " m) = " + number_text(3.0 * cell) + " m");
+  }
+  const double cells = n[0] * n[1] * n[2];
+  const double particles = have_particles ? static_cast<double>(s->size()) : 0.0;
+  // 8 bytes a cell (its start and the sort's cursor); 1 KiB a particle as require_bed_fits.
+  require_memory_budget(
+      8.0 * cells + 1024.0 * particles,
+      default_memory_limit_bytes(),
+      "the neighbour cell list of " + number_text(n[0]) + " x " + number_text(n[1]) + " x " +
+          number_text(n[2]) + " cells of " + number_text(cell) + " m",
+      have_particles ? "the particles lie far apart or the box is huge: check the "
+                       "positions, or set container.* to the bed's box"
+                     : "use a smaller container");
+}
+
 }  // namespace fingering::simulate

@@ -65,6 +65,12 @@ double require_in_range(double value,
 long long require_count_in_range(
     long long value, long long lo, long long hi, std::string_view flag, std::string_view reason);
 
+/// An input path must name a regular file (a symbolic link to one counts): a FIFO given as a
+/// config or input blocked the read for ever (issue 23 #9), a device reads without end. Checked
+/// by its type before it is opened; InputError "<path>: is a FIFO (named pipe), not a regular
+/// file (expected <what>)" otherwise.
+void require_regular_file(const std::filesystem::path& path, std::string_view what);
+
 /// The default memory limit for one grid or render: min(8 GiB, half of the physical memory).
 /// Half, because the analysis holds other buffers beside the one checked; 8 GiB, because no
 /// analysis of the toolkit's inputs needs more and a typo (--bin-mm 1e-6) should fail at once

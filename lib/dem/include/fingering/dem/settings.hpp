@@ -17,6 +17,14 @@
 
 namespace fingering::dem {
 
+// Bounds of the keys that pass as numbers but blow a run up within its first steps (issue 23 #3,
+// #12: gravity 1e10, an amplitude of 1e300, a container at x0 = 1e300 whose walls coincide in
+// double), generous for any bed: centrifuges reach ~1000 g; the paper shakes by 1-3 mm; a
+// container a kilometre from the origin still resolves positions to 1e-13 m.
+inline constexpr double kMaxGravity = 1e4;    ///< m/s^2
+inline constexpr double kMaxAmplitude = 1.0;  ///< m
+inline constexpr double kMaxOffset = 1e3;     ///< m, |x0|, |y0|, |z0| of the container
+
 /// How the engine runs: threads, gravity and the neighbour-list skin (top-level keys).
 struct EngineSettings {
   std::int64_t threads = 1;
@@ -74,10 +82,12 @@ void for_each_field(EngineSettings& e, F&& f) {
       FieldInfo{
           "threads", "1", "OpenMP threads (results are bit-identical for the same count)", 1, 1024},
       FieldRef{&e.threads});
-  f(
-      FieldInfo{
-          "gravity_m_per_s2", "m/s^2", "gravitational acceleration (magnitude, along -z)", 0, inf},
-      FieldRef{&e.gravity_m_per_s2});
+  f(FieldInfo{"gravity_m_per_s2",
+              "m/s^2",
+              "gravitational acceleration (magnitude, along -z)",
+              0,
+              kMaxGravity},
+    FieldRef{&e.gravity_m_per_s2});
   f(FieldInfo{"skin_m", "m", "neighbour-list skin", 0, inf, true}, FieldRef{&e.skin_m});
 }
 
@@ -93,16 +103,24 @@ void for_each_field(ContainerGeometry& g, F&& f) {
       FieldInfo{
           "container.height_m", "m", "inner height (lid position when lid = true)", 0, inf, true},
       FieldRef{&g.height});
-  f(
-      FieldInfo{
-          "container.x0_m", "m", "x of the left wall (with --initial: the file's box unless set)"},
-      FieldRef{&g.x0});
-  f(FieldInfo{"container.y0_m", "m", "y of the front wall"}, FieldRef{&g.y0});
-  f(FieldInfo{"container.z0_m", "m", "z of the bottom at rest"}, FieldRef{&g.z0});
+  f(FieldInfo{"container.x0_m",
+              "m",
+              "x of the left wall (with --initial: the file's box unless set)",
+              -kMaxOffset,
+              kMaxOffset},
+    FieldRef{&g.x0});
+  f(FieldInfo{"container.y0_m", "m", "y of the front wall", -kMaxOffset, kMaxOffset},
+    FieldRef{&g.y0});
+  f(FieldInfo{"container.z0_m", "m", "z of the bottom at rest", -kMaxOffset, kMaxOffset},
+    FieldRef{&g.z0});
   f(FieldInfo{"container.periodic_x", "bool", "periodic along x (no side walls)"},
     FieldRef{&g.periodic_x});
   f(FieldInfo{"container.lid", "bool", "a lid at z0 + height"}, FieldRef{&g.lid});
-  f(FieldInfo{"vibration.amplitude_m", "m", "container motion z(t) = A sin(2 pi f t)", 0, inf},
+  f(FieldInfo{"vibration.amplitude_m",
+              "m",
+              "container motion z(t) = A sin(2 pi f t)",
+              0,
+              kMaxAmplitude},
     FieldRef{&g.amplitude});
   f(FieldInfo{"vibration.frequency_hz", "Hz", "vibration frequency f", 0, inf},
     FieldRef{&g.frequency});

@@ -26,6 +26,13 @@ struct GasOptions {
 /// paper's particles, so anything above is a typo (mm/s given as m/s) rather than a bed.
 inline constexpr double kMaxInletVelocity_m_per_s = 50.0;
 
+/// Largest accepted density (kg/m^3), viscosity (Pa s) and outlet pressure (Pa): ten times
+/// water's density, a thousand times its viscosity, 10^4 atmospheres. Anything above is a typo
+/// (or a unit slip) that would blow the coupled run up rather than describe a bed.
+inline constexpr double kMaxGasDensity_kg_per_m3 = 1e4;
+inline constexpr double kMaxGasViscosity_pa_s = 1.0;
+inline constexpr double kMaxOutletPressure_pa = 1e9;
+
 /// The keys gas.*. They take any number: validate() checks them with reasons (docs/gas.md).
 template <class F>
 void for_each_field(GasOptions& o, F&& f) {
@@ -65,7 +72,8 @@ inline SolverOptions solver_options(const GasOptions& o) {
 /// Checks `options` for a container of `container_extent_m` (width, depth, height), whose
 /// largest particle has diameter `largest_particle_diameter_m`, run with DEM step `dem_dt_s`.
 /// Throws InputError with one line naming the key, the value and what was expected when:
-/// a value is not finite or not positive (density, viscosity, outlet pressure, interval), the
+/// a value is not finite or not positive (density, viscosity, outlet pressure, interval) or
+/// above its bound (kMaxGas...), the
 /// inlet velocity is negative or above kMaxInletVelocity_m_per_s, the cell size does not divide
 /// every container extent, a cell is smaller than the largest particle (the unresolved model
 /// averages over cells holding several particles: the drag law needs a local void fraction, and

@@ -123,7 +123,7 @@ void for_each_species_field(SpeciesConfig& sp, bool light, F&& f) {
               "kg/m^3",
               "particle density",
               0,
-              inf,
+              1e5,  // osmium, the densest solid, is 22,600 (kMaxParticleDensity, initial.hpp)
               true},
     FieldRef{&sp.density_kg_per_m3});
   f(FieldInfo{light ? "light.layer_height_m" : "heavy.layer_height_m",

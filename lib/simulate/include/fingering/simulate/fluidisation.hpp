@@ -24,7 +24,8 @@ enum class Species { kLight, kHeavy };
 /// deep, its void fraction smeared and its drag too small; docs/gas.md).
 Config fluidisation_column();
 /// `c` with the bed made of `s` only: the heavy species' grains (size, spread, density) moved
-/// into the light slot for kHeavy, the heavy layer emptied.
+/// into the light slot for kHeavy, the heavy layer emptied (InputError when `c` sets
+/// heavy.layer_height_m to a height: the bed's is light.layer_height_m).
 Config single_species(Config c, Species s);
 
 struct FluidisationOptions {
@@ -38,6 +39,10 @@ struct FluidisationOptions {
 
 using coupling::FluidisationCurve;
 using coupling::FluidisationPoint;
+
+/// The checks of fluidisation_curve before anything is run (a one-species gas bed under
+/// gravity, the velocities, and those of a poured run: checked_poured_dt); returns the time step.
+double checked_fluidisation_dt(const Config& c, const FluidisationOptions& o);
 
 /// Pours and settles the bed, then steps U through the options' velocities. InputError (one
 /// line naming the key or the velocity list) for a config that is not a one-species gas bed.

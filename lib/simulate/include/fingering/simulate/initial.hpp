@@ -58,10 +58,25 @@ struct InitialState {
   dem::ParticleState particles;
 };
 
+/// Bounds on the particles of an --initial file (and on the config's densities): the densest
+/// solid (osmium) is 22,600 kg/m^3; a rifle bullet flies at ~1,000 m/s.
+inline constexpr double kMaxParticleDensity = 1e5;  // kg/m^3
+inline constexpr double kMaxParticleSpeed = 1e3;    // m/s
+
 /// Particles of an --initial file (snapshot `index` of a dump custom or HDF5 file, read through
 /// particles::open_snapshots: 0 the first, -1 the last) and the container they sit in.
 InitialState read_initial(const std::filesystem::path& path,
                           const Config& c,
                           std::int64_t index = 0);
+
+/// The checks of an --initial state that need the engine, before anything is written: the cell
+/// list within the memory budget (setup.hpp require_lists_fit), then the engine primed with the
+/// particles and no overlap of two particles, or of a particle and a wall, above
+/// insertion.max_overlap_fraction (InputError naming `file`, the particles' ids or the wall, and
+/// by how much). Returns that engine, ready to step.
+std::unique_ptr<dem::Engine> checked_initial_engine(const Config& c,
+                                                    dem::ParticleState particles,
+                                                    double dt,
+                                                    const std::string& file);
 
 }  // namespace fingering::simulate

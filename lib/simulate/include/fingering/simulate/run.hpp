@@ -16,6 +16,7 @@
 // marker is not complete: --resume finishes it (from the final checkpoint, the merge again).
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -66,6 +67,19 @@ inline constexpr const char* kCompleteMarker = "complete";
 /// Whether DIR holds a complete run (its marker; or, for a folder made before the marker,
 /// particles.h5 and particles.xdmf without .parts).
 bool run_is_complete(const std::filesystem::path& dir);
+
+/// A fresh run's config after every check it needs before anything is written (the config's
+/// ranges, the --initial file and its overlaps, the memory of the bed and of the neighbour lists,
+/// the time step, the gas, every step count): the config as the run takes it (an --initial
+/// file's box applied), its time step, and the engine of the --initial particles (null for a
+/// poured run, which pours once the folder exists).
+struct CheckedRun {
+  Config config;
+  double dt = 0.0;
+  std::unique_ptr<dem::Engine> initial;
+};
+/// The checks of run_fresh (InputError naming the key, flag or file); --print-config runs them.
+CheckedRun check_fresh_run(Config c, const RunOptions& options);
 
 RunSummary run_fresh(Config c, const RunOptions& options);
 /// Continues DIR from its checkpoint. `check`: a config given beside --resume, which must equal

@@ -42,5 +42,10 @@ double choose_dt(const Config& c,
                  const std::string& force_name);
 /// The bed to pour must fit in memory (InputError otherwise).
 void require_bed_fits(const Config& c);
+/// The engine's neighbour cell list for the particles `s` (null: the poured layers) in the
+/// config's container: its memory within the budget, and a periodic x at least 3 cells wide
+/// (InputError naming the key otherwise; `where`, e.g. the --initial file, first), checked before
+/// the run folder is made.
+void require_lists_fit(const Config& c, const dem::ParticleState* s, const std::string& where = "");
 
 }  // namespace fingering::simulate
