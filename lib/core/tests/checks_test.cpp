@@ -11,10 +11,12 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <set>
 #include <string>
 #include <utility>
 
 #include "fingering/core/error.hpp"
+#include "fingering/core/settings.hpp"
 #include "fingering/core/stderr_capture.hpp"
 
 namespace fingering {
@@ -244,6 +246,42 @@ TEST(StderrCapture, TakesWhatIsWrittenToFd2AndRestoresIt) {
   StderrCapture empty;
   EXPECT_EQ(empty.text(), "");
   EXPECT_EQ(empty.suffix(), "");
+}
+
+// A FIFO given as --config or --initial blocked the read for ever (issue 23 #9): the path's type
+// is checked before it is opened, and the settings' TOML reader does so.
+TEST(RegularFile, AFifoAFolderAndAMissingFileAreRefusedByType) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("fingering_regular_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path fifo = dir / "pipe.toml", file = dir / "run.toml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::ofstream(file) << "duration_s = 1\n";
+  auto error_of = [](const std::filesystem::path& p) {
+    try {
+      require_regular_file(p, "a TOML config file");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(
+      error_of(fifo),
+      fifo.string() + ": is a FIFO (named pipe), not a regular file (expected a TOML config file)");
+  EXPECT_EQ(error_of(dir),
+            dir.string() + ": is a folder, not a regular file (expected a TOML config file)");
+  EXPECT_EQ(error_of(dir / "none"),
+            (dir / "none").string() + ": no such file (expected a TOML config file)");
+  EXPECT_EQ(error_of(file), "");
+  std::set<std::string> set;
+  try {
+    core::load_toml_file(core::FieldTable{}, fifo, set);
+    ADD_FAILURE() << "the FIFO was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a FIFO (named pipe)"), std::string::npos);
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -103,5 +103,27 @@ TEST(GasOptions, PhysicalConstantsMustBePositive) {
   EXPECT_NE(error_of(o).find("gas.outlet_pressure_pa = nan"), std::string::npos);
 }
 
+// Positive but absurd: a density or viscosity of 1e300 passed and ended in assertions of the
+// coupled run and the fluidisation curve (issue 23 #3, #12).
+TEST(GasOptions, PhysicalConstantsAreBounded) {
+  GasOptions o;
+  o.density_kg_per_m3 = 1e300;
+  EXPECT_NE(error_of(o).find("gas.density_kg_per_m3 = 1e+300: expected at most 10000 kg/m^3"),
+            std::string::npos)
+      << error_of(o);
+  o = GasOptions{};
+  o.viscosity_pa_s = 1e300;
+  EXPECT_NE(error_of(o).find("gas.viscosity_pa_s = 1e+300: expected at most 1 Pa s"),
+            std::string::npos);
+  o = GasOptions{};
+  o.outlet_pressure_pa = 1e300;
+  EXPECT_NE(error_of(o).find("gas.outlet_pressure_pa = 1e+300: expected at most 1e+09 Pa"),
+            std::string::npos);
+  o = GasOptions{};  // water still passes
+  o.density_kg_per_m3 = 1000.0;
+  o.viscosity_pa_s = 1e-3;
+  EXPECT_EQ(error_of(o), "");
+}
+
 }  // namespace
 }  // namespace fingering::gas

@@ -589,3 +589,93 @@ TEST(Hdf5, LiggghtsSampleSurvivesTheRoundTrip) {
 
 }  // namespace
 }  // namespace fingering::particles
+
+namespace fingering::particles {
+namespace {
+
+// Sets the string attribute `name` of object `path` in `file` (replacing it).
+void set_string_attr(const std::filesystem::path& file,
+                     const char* path,
+                     const char* name,
+                     const std::string& value) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  const hid_t o = H5Oopen(f, path, H5P_DEFAULT);
+  if (H5Aexists(o, name) > 0) H5Adelete(o, name);
+  const hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, value.size());
+  const hid_t sp = H5Screate(H5S_SCALAR);
+  const hid_t a = H5Acreate2(o, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a, t, value.data());
+  H5Aclose(a);
+  H5Sclose(sp);
+  H5Tclose(t);
+  H5Oclose(o);
+  H5Fclose(f);
+}
+
+std::string read_error(const std::filesystem::path& file, bool gas) {
+  try {
+    Hdf5SnapshotReader in(file);
+    Snapshot s;
+    GasFields g;
+    Contacts c;
+    while (in.next(s, &c, gas ? &g : nullptr)) {
+    }
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Issue 23 #12: positions written in mm (units = "mm") were read as metres without a word; a
+// unit other than the SI one the reader takes is refused, naming the dataset. No attribute, or
+// the SI one, reads as before.
+TEST(Hdf5, AUnitOtherThanSiIsRefusedNamingTheDataset) {
+  ScratchDir dir;
+  const auto path = dir.file("mm.h5");
+  {
+    Hdf5SnapshotWriter out(path);
+    out.write(make_snapshot(20, 1, true));
+    out.commit();
+  }
+  EXPECT_EQ(read_error(path, false), "");
+  set_string_attr(path, "/snapshots/000000/position", "units", "mm");
+  EXPECT_EQ(read_error(path, false),
+            path.string() +
+                ":/snapshots/000000/position: units = 'mm', expected 'm' (the toolkit's HDF5 "
+                "files hold SI values; convert the dataset to m)");
+  set_string_attr(path, "/snapshots/000000/position", "units", "m");
+  set_string_attr(path, "/snapshots/000000/velocity", "units", "mm/s");
+  EXPECT_NE(read_error(path, false).find("velocity: units = 'mm/s', expected 'm/s'"),
+            std::string::npos);
+}
+
+// Issue 23 #12: a NaN or negative gas void fraction in particles.h5 was stored by `dumps` as it
+// came; the reader refuses it naming the dataset and the entry.
+TEST(Hdf5, GasFieldsOutsideTheirRangeAreRefusedNamingTheDataset) {
+  const Snapshot a = make_snapshot(20, 1, true);
+  for (const double bad : {std::numeric_limits<double>::quiet_NaN(), -0.2, 1.5}) {
+    ScratchDir dir;
+    const auto path = dir.file("eps.h5");
+    GasFields g;
+    g.cells = {3, 2, 4};
+    g.origin_m = {0.0, 0.0, 0.0};
+    g.spacing_m = {0.005, 0.005, 0.005};
+    for (std::size_t c = 0; c < 24; ++c) {
+      g.void_fraction.push_back(c == 5 ? bad : 0.5);
+      g.pressure_pa.push_back(1.2e5);
+      g.velocity_m_per_s.emplace_back(0.0, 0.0, 1.0);
+    }
+    {
+      Hdf5SnapshotWriter out(path);
+      out.write(a, nullptr, &g);
+      out.commit();
+    }
+    const std::string e = read_error(path, true);
+    EXPECT_NE(e.find(":/snapshots/000000/gas/void_fraction: entry 5 is "), std::string::npos) << e;
+    EXPECT_NE(e.find("expected a void fraction in [0, 1]"), std::string::npos) << e;
+  }
+}
+
+}  // namespace
+}  // namespace fingering::particles

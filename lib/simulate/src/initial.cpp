@@ -226,6 +226,13 @@ InitialBox box_of(const particles::Snapshot& snap, const Config& c, const std::s
   b.height_m = pick("container.height_m", c.container.height, snap.box.hi.z() - snap.box.lo.z());
   b.periodic_x = c.explicitly_set.count("container.periodic_x") ? c.container.periodic_x
                                                                 : snap.box.periodic[0];
+  // The config's container.x0_m, y0_m, z0_m are bounded (dem::kMaxOffset: x0 = 1e300 made the
+  // walls coincide in double); a file's box is held to the same.
+  for (const double v : {b.x0_m, b.y0_m, b.z0_m})
+    if (!(std::fabs(v) <= dem::kMaxOffset))
+      throw InputError(w + ": the box's corner (" + g3(b.x0_m) + ", " + g3(b.y0_m) + ", " +
+                       g3(b.z0_m) + ") m lies more than " + g3(dem::kMaxOffset) +
+                       " m from the origin (set container.x0_m, y0_m, z0_m)");
   if (!(b.width_m > 0) || !(b.depth_m > 0) || !(b.height_m > 0))
     throw InputError(w + ": the box is empty; set container.width_m, depth_m and height_m");
   return b;

@@ -224,7 +224,7 @@ void require_lists_fit(const Config& c, const dem::ParticleState* s, const std::
   require_memory_budget(
       8.0 * cells + 1024.0 * particles,
       default_memory_limit_bytes(),
-      "the neighbour cell list of " + number_text(n[0]) + " x " + number_text(n[1]) + " x " +
+      at + "the neighbour cell list of " + number_text(n[0]) + " x " + number_text(n[1]) + " x " +
           number_text(n[2]) + " cells of " + number_text(cell) + " m",
       have_particles ? "the particles lie far apart or the box is huge: check the "
                        "positions, or set container.* to the bed's box"
