@@ -86,6 +86,8 @@ void check_results_file(const std::string& arg) {
   if (fs::is_directory(path, ec)) {
     throw InputError(path + ": is a folder (expected a results.h5 file)");
   }
+  // By its type before it is opened: a FIFO blocked the open for ever (issue 23 #9).
+  require_regular_file(path, "a results.h5 file");
   std::ifstream probe(path, std::ios::binary);
   if (!probe) throw InputError(path + ": cannot read the file");
   if (!has_hdf5_signature(path)) {

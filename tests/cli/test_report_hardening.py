@@ -73,6 +73,77 @@ class ReportHardening(unittest.TestCase):
             self.assertIn(words, lines[0])
             self.assert_nothing_written(out)
 
+    def test_a_fifo_is_refused_by_its_type_and_never_read(self):
+        """Issue 23 #9: a FIFO given as the results file, or named by a frame_files entry, hung
+        the report (the open blocks until a writer comes). Now one line, exit 2, for the input;
+        the frame is not found (its figure drawn without it), exit 0; both in seconds."""
+        import h5py
+        fifo = os.path.join(self.tmp, "pipe.h5")
+        os.mkfifo(fifo)
+        out = os.path.join(self.tmp, "rep_fifo")
+        p = subprocess.run([BIN, "report", fifo, "--out", out, "--quiet"],
+                           capture_output=True, text=True, timeout=60)
+        lines = p.stderr.strip().splitlines()
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertEqual(len(lines), 1, p.stderr)
+        self.assertIn(fifo + ": is a FIFO (named pipe), not a regular file", lines[0])
+        self.assert_nothing_written(out)
+        frame = os.path.join(self.tmp, "frame_pipe.jpg")
+        os.mkfifo(frame)
+        path = os.path.join(self.tmp, "frames_fifo.h5")
+        shutil.copy(self.good, path)
+        with h5py.File(path, "r+") as h:
+            n = h["interface/frame_files"].shape[0]
+            del h["interface/frame_files"]
+            h["interface"].create_dataset("frame_files", data=[frame.encode()] * n)
+        out = os.path.join(self.tmp, "rep_frame_fifo")
+        p = subprocess.run([BIN, "report", path, "--out", out, "--quiet"],
+                           capture_output=True, text=True, timeout=300)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertTrue(os.path.exists(os.path.join(out, "index.html")))
+
+    def test_a_corrupt_structure_is_never_an_internal_error(self):
+        """Issue 23 #9: groups and datasets of the wrong type or shape (a group made a dataset,
+        strings for numbers, a 0-d or compound dataset, a dangling external link) are notes in
+        the report or one line with exit 2, never exit 1."""
+        import h5py
+        import numpy as np
+
+        def replace(group, name, **kw):
+            del group[name]
+            group.create_dataset(name, **kw)
+
+        def external(group, name):
+            del group[name]
+            group[name] = h5py.ExternalLink("nowhere.h5", "/x")
+
+        cases = {
+            "growth_a_dataset": lambda f: (f.__delitem__("growth"),
+                                           f.create_dataset("growth", data=np.zeros(3))),
+            "z_strings": lambda f: replace(f["interface"], "z_mm", data=np.array([b"x"] * 5)),
+            "time_2d": lambda f: replace(f["interface"], "time_s", data=np.zeros((3, 3))),
+            "k_a_group": lambda f: (f["spectra"].__delitem__("k_per_mm"),
+                                    f["spectra"].create_group("k_per_mm")),
+            "status_empty": lambda f: replace(f["growth"], "status", data=h5py.Empty("f8")),
+            "rates_compound": lambda f: replace(
+                f["growth"], "growth_rate_per_s",
+                data=np.zeros(20, dtype=[("a", "f8"), ("b", "i4")])),
+            "z_external": lambda f: external(f["interface"], "z_mm"),
+            "summary_a_list": lambda f: f.attrs.__setitem__("summary_json", "[1, 2]"),
+        }
+        for name, mutate in cases.items():
+            path = os.path.join(self.tmp, f"corrupt_{name}.h5")
+            shutil.copy(self.good, path)
+            with h5py.File(path, "r+") as h:
+                mutate(h)
+            out = os.path.join(self.tmp, f"rep_corrupt_{name}")
+            p = subprocess.run([BIN, "report", path, "--out", out, "--quiet"],
+                               capture_output=True, text=True, timeout=300)
+            self.assertIn(p.returncode, (0, 2), f"{name}: {p.stderr}")
+            self.assertNotIn("internal error", p.stderr, name)
+            if p.returncode == 2:
+                self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+
     def test_failed_write_names_the_report_and_the_os_error(self):
         out = os.path.join(self.tmp, "rep_efbig")
         limit = lambda: resource.setrlimit(resource.RLIMIT_FSIZE, (50_000, 50_000))  # noqa: E731

@@ -72,6 +72,9 @@ def open_results(path):
         raise InputError(f"{path}: no such file")
     if os.path.isdir(path):
         raise InputError(f"{path}: is a folder (expected a results.h5 file)")
+    if not os.path.isfile(path):  # a FIFO blocked h5py's read for ever (issue 23 #9)
+        raise InputError(f"{path}: is not a regular file (a FIFO or a device; expected a "
+                         "results.h5 file)")
     if not os.access(path, os.R_OK):
         raise InputError(f"{path}: cannot read the file (permission denied)")
     try:
@@ -276,7 +279,7 @@ class Results:
             roots.append(d)
         for root in roots:
             c = os.path.join(root, recorded)
-            if os.path.exists(c):
+            if os.path.isfile(c):
                 return c
         return None
 
@@ -295,6 +298,8 @@ class Results:
         if beside:
             candidates.append(os.path.join(here, os.path.basename(recorded)))
         for c in candidates:
-            if os.path.exists(c):
+            # Regular files only: a frame_files entry naming a FIFO hung the report's image read
+            # (issue 23 #9); a folder or a device is no frame either.
+            if os.path.isfile(c):
                 return c
         return None
