@@ -17,3 +17,4 @@ fingering_fuzz_target(timestamps_csv fingering::imaging)
 fingering_fuzz_target(hdf5_snapshots fingering::particles HDF5::HDF5)  # writes its inputs with HDF5
 fingering_fuzz_target(dem_config fingering::simulate)
 fingering_fuzz_target(checkpoint fingering::simulate)  # the checksum recomputed inside
+fingering_fuzz_target(simulate_config fingering::simulate)  # --print-config's checks

@@ -1,9 +1,11 @@
 #include "fingering/gas/options.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
 
+#include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
 #include "fingering/gas/grid.hpp"
 
@@ -60,6 +62,20 @@ void validate(const GasOptions& options,
         << ": expected an upward superficial velocity in [0, " << kMaxInletVelocity_m_per_s
         << "] m/s (the gas is incompressible, Mach << 1)";
     throw InputError(msg.str());
+  }
+  // The grid's size in double, before make_grid casts its counts to int: a 1 m container in
+  // 1 nm cells overflowed the cast and asked the solver for 1e27 cells (std::bad_alloc after the
+  // run folder was made). ~2 KiB a cell covers the solver's fields, faces, the coupling's
+  // arrays and the pressure matrix's factor (a generous bound; the paper's grid has 3,200).
+  if (std::isfinite(options.cell_size_m) && options.cell_size_m > 0.0) {
+    const double cells = std::max(1.0, std::round(container_extent_m[0] / options.cell_size_m)) *
+                         std::max(1.0, std::round(container_extent_m[1] / options.cell_size_m)) *
+                         std::max(1.0, std::round(container_extent_m[2] / options.cell_size_m));
+    std::ostringstream what;
+    what << "gas.cell_size_m = " << options.cell_size_m << " m: the gas grid of " << cells
+         << " cells";
+    require_memory_budget(
+        2048.0 * cells, default_memory_limit_bytes(), what.str(), "use larger gas cells");
   }
   // Throws for a cell size that is not positive or does not divide the container.
   (void)make_grid(container_extent_m, options.cell_size_m, false);

@@ -119,6 +119,12 @@ TEST(GasOptions, PhysicalConstantsAreBounded) {
   o.outlet_pressure_pa = 1e300;
   EXPECT_NE(error_of(o).find("gas.outlet_pressure_pa = 1e+300: expected at most 1e+09 Pa"),
             std::string::npos);
+  o = GasOptions{};  // 1 nm cells: 4e23 of them (the cast to int overflowed before)
+  o.cell_size_m = 1e-9;
+  EXPECT_NE(error_of(o, 1e-10).find("gas.cell_size_m = 1e-09 m: the gas grid of 4e+23 cells would "
+                                    "need"),
+            std::string::npos)
+      << error_of(o, 1e-10);
   o = GasOptions{};  // water still passes
   o.density_kg_per_m3 = 1000.0;
   o.viscosity_pa_s = 1e-3;
