@@ -403,6 +403,24 @@ class PrintConfig(unittest.TestCase):
     def tearDown(self):
         shutil.rmtree(self.tmp, ignore_errors=True)
 
+    def test_it_runs_the_checks_of_a_run(self):
+        """Issue 23 #9, #12: --print-config checked neither dt, the gas nor memory, and a FIFO
+        as --config hung. Each is one line, exit 2, nothing on stdout."""
+        fifo = os.path.join(self.tmp, "pipe.toml")
+        os.mkfifo(fifo)
+        for args, words in ((["--set", "dt_s=1e-3"], "above the stability limit"),
+                            (["--set", "gas.cell_size_m=0.003"], "does not divide"),
+                            (["--set", "container.width_m=1000"], "more than the memory limit"),
+                            (["--config", fifo], "is a FIFO (named pipe)")):
+            p = run("simulate", *args, "--print-config", check=False, timeout=60)
+            self.assertEqual(p.returncode, 2, p.stderr)
+            self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+            self.assertIn(words, p.stderr)
+            self.assertEqual(p.stdout, "")
+        p = run("simulate", "--set", "dt_s=1e-4", "--set", "gas.coupling_interval_s=1e-3",
+                "--unstable-dt", "--print-config")
+        self.assertIn("\ndt_s = 1e-04 ", p.stdout)
+
     def round_trip(self, *args):
         """Prints with `args`, loads the printout with --config alone: the same printout."""
         first = run(*args, "--print-config").stdout
