@@ -139,6 +139,7 @@ Engine prepare_poured(const Config& c, double dt, bool quiet) {
 double checked_poured_dt(const Config& c, bool force, const std::string& force_name) {
   validate(c);
   require_bed_fits(c);
+  require_lists_fit(c, nullptr);
   const double dt = choose_dt(c, nullptr, force, force_name);
   if (c.gas.enabled) validate_gas(c, dt, largest_diameter(c, nullptr));
   return dt;

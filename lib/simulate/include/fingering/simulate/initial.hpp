@@ -39,8 +39,9 @@ SettleCheckpoint settling_checkpoints(const std::filesystem::path& path,
 /// The initial state from the seed: light layer poured and settled, heavy layer poured on top
 /// and settled (vibration off). Returns the engine at t = 0, ready to step.
 dem::Engine prepare_poured(const Config& c, double dt, bool quiet);
-/// The checks of a poured run before anything is made (config ranges, the bed against the memory
-/// limit, the time step, the gas settings; InputError naming the key) and its time step.
+/// The checks of a poured run before anything is made (config ranges, the bed and the neighbour
+/// cell list against the memory limit, the time step, the gas settings; InputError naming the
+/// key) and its time step.
 /// `force_name`: how the message names the override of the time-step check.
 double checked_poured_dt(const Config& c, bool force, const std::string& force_name = "force");
 
