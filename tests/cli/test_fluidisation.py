@@ -133,10 +133,17 @@ class FluidisationPrintConfig(unittest.TestCase):
             for species in ("light", "heavy"):
                 with self.subTest(species=species):
                     args = ["simulate", "fluidisation", "--species", species]
-                    first = run(*args, "--set", "gas.cell_size_m=0.003", "--print-config").stdout
+                    # 3 mm cells do not divide the 10 mm column: --print-config runs the curve's
+                    # checks (issue 23 #12) and refuses them, one line.
+                    bad = run(*args, "--set", "gas.cell_size_m=0.003", "--print-config",
+                              check=False)
+                    self.assertEqual(bad.returncode, 2, bad.stderr)
+                    self.assertIn("does not divide container.depth_m", bad.stderr)
+                    self.assertEqual(bad.stdout, "")
+                    first = run(*args, "--set", "gas.cell_size_m=0.005", "--print-config").stdout
                     table = tomllib.loads(first)
                     self.assertEqual(table["heavy"]["layer_height_m"], 0.0)
-                    self.assertEqual(table["gas"]["cell_size_m"], 0.003)
+                    self.assertEqual(table["gas"]["cell_size_m"], 0.005)
                     self.assertTrue(table["container"]["periodic_x"])
                     # The heavy column's bed is the heavy grains, in the light slot.
                     self.assertEqual(table["light"]["diameter_m"],
