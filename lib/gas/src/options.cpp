@@ -1,9 +1,11 @@
 #include "fingering/gas/options.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
 
+#include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
 #include "fingering/gas/grid.hpp"
 
@@ -19,6 +21,16 @@ void require_positive(double value, const char* key, const char* unit) {
   }
 }
 
+// Values that pass as positive numbers but blow up the coupled run or the fluidisation curve
+// (issue 23 #3, #12: a gas density of 1e300, a viscosity of 1e300 ended in assertions, exit 1):
+// bounded generously, with the reason in the message.
+void require_at_most(double value, double hi, const char* key, const char* unit, const char* why) {
+  if (value <= hi) return;
+  std::ostringstream msg;
+  msg << key << " = " << value << ": expected at most " << hi << " " << unit << " (" << why << ")";
+  throw InputError(msg.str());
+}
+
 }  // namespace
 
 void validate(const GasOptions& options,
@@ -28,6 +40,21 @@ void validate(const GasOptions& options,
   require_positive(options.density_kg_per_m3, "gas.density_kg_per_m3", "kg/m^3");
   require_positive(options.viscosity_pa_s, "gas.viscosity_pa_s", "Pa s");
   require_positive(options.outlet_pressure_pa, "gas.outlet_pressure_pa", "Pa (absolute)");
+  require_at_most(options.density_kg_per_m3,
+                  kMaxGasDensity_kg_per_m3,
+                  "gas.density_kg_per_m3",
+                  "kg/m^3",
+                  "air is 1.2, water 1000");
+  require_at_most(options.viscosity_pa_s,
+                  kMaxGasViscosity_pa_s,
+                  "gas.viscosity_pa_s",
+                  "Pa s",
+                  "air is 1.8e-5, water 1e-3");
+  require_at_most(options.outlet_pressure_pa,
+                  kMaxOutletPressure_pa,
+                  "gas.outlet_pressure_pa",
+                  "Pa",
+                  "the atmosphere is 1e5");
   const double u = options.inlet_velocity_m_per_s;
   if (!std::isfinite(u) || u < 0.0 || u > kMaxInletVelocity_m_per_s) {
     std::ostringstream msg;
@@ -35,6 +62,20 @@ void validate(const GasOptions& options,
         << ": expected an upward superficial velocity in [0, " << kMaxInletVelocity_m_per_s
         << "] m/s (the gas is incompressible, Mach << 1)";
     throw InputError(msg.str());
+  }
+  // The grid's size in double, before make_grid casts its counts to int: a 1 m container in
+  // 1 nm cells overflowed the cast and asked the solver for 1e27 cells (std::bad_alloc after the
+  // run folder was made). ~2 KiB a cell covers the solver's fields, faces, the coupling's
+  // arrays and the pressure matrix's factor (a generous bound; the paper's grid has 3,200).
+  if (std::isfinite(options.cell_size_m) && options.cell_size_m > 0.0) {
+    const double cells = std::max(1.0, std::round(container_extent_m[0] / options.cell_size_m)) *
+                         std::max(1.0, std::round(container_extent_m[1] / options.cell_size_m)) *
+                         std::max(1.0, std::round(container_extent_m[2] / options.cell_size_m));
+    std::ostringstream what;
+    what << "gas.cell_size_m = " << options.cell_size_m << " m: the gas grid of " << cells
+         << " cells";
+    require_memory_budget(
+        2048.0 * cells, default_memory_limit_bytes(), what.str(), "use larger gas cells");
   }
   // Throws for a cell size that is not positive or does not divide the container.
   (void)make_grid(container_extent_m, options.cell_size_m, false);
