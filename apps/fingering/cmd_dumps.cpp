@@ -137,7 +137,6 @@ int run_dumps(const DumpsFlags& f) {
   Progress progress("snapshots", 0, Progress::resolve(f.output.progress, f.output.quiet));
   const dumps::Analysis a = dumps::analyse(*source, options, &progress);
   warn_dumps(a, f.src.contact_files.empty() ? f.src.wall_contact_files : f.src.contact_files);
-  warn_if_other_basis(a.history, a.growth.basis, a.growth.edge_end_s);
   // 3. Outputs.
   results::Provenance prov;
   prov.kind = "dumps";
@@ -146,6 +145,8 @@ int run_dumps(const DumpsFlags& f) {
   prov.inputs = source->inputs();
   prov.parameters = parameters(f);
   results::write_dumps({f.output.out, f.output.summary}, prov, a, options);
+  // Warned once the results are written: a failed write is then the run's only line.
+  warn_if_other_basis(a.history, a.growth.basis, a.growth.edge_end_s);
   // 4. The account.
   print_dumps(a, options, f.output);
   return 0;

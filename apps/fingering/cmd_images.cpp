@@ -179,7 +179,6 @@ int run_images(const ImagesFlags& f) {
 
   // 3. The shared analysis.
   const growth::InterfaceAnalysis a = growth::analyse_interfaces(e.history, analysis);
-  warn_if_other_basis(e.history, a.basis, a.edge_end_s);
 
   // 4. Outputs.
   results::Provenance prov;
@@ -190,6 +189,8 @@ int run_images(const ImagesFlags& f) {
   prov.parameters = parameters(f, e.skipped);
   results::write_images({f.output.out, f.output.summary}, prov, e, a, analysis, extra);
   if (!f.csv_dir.empty()) results::write_csv_exports(f.csv_dir, e.history, a, "--csv-dir");
+  // Warned once the results are written: a failed write is then the run's only line.
+  warn_if_other_basis(e.history, a.basis, a.edge_end_s);
 
   // 5. The account.
   if (!f.output.quiet) {

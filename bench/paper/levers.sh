@@ -8,14 +8,19 @@
 #
 # WORK/headroom is the settled start: the preset poured and settled in the narrow container
 # (made here when missing); WORK/pour-mu0 the same pour with frictionless particles and walls
-# (a denser packing), whose settled state starts the `dense` lever with the preset's friction.
+# (a denser packing), whose settled state starts the `dense` lever with the preset's friction;
+# WORK/pour-mu01 the pour with mu = 0.1 (the paper's solid fraction ~0.6) for `dense01`, and
+# `dense01-t1` continues that run from its last snapshot (t = 1 s) for 2 s more.
+# The headroom start is the preset as it was before it took insertion.friction = 0.1: the
+# friction while settling is set to the run's 0.3 here.
 set -euo pipefail
 BIN=$1
 WORK=$2
 shift 2
 LEVERS=("$@")
-[ ${#LEVERS[@]} -gt 0 ] || LEVERS=(base limitforce u130 u145 ramp wallmu0 dense)
-NARROW=(--preset paper --set container.width_m=0.02 --set container.height_m=0.3 --set threads=1)
+[ ${#LEVERS[@]} -gt 0 ] || LEVERS=(base limitforce u130 u145 ramp wallmu0 dense dense01)
+NARROW=(--preset paper --set container.width_m=0.02 --set container.height_m=0.3 --set threads=1
+  --set insertion.friction=-1)
 mkdir -p "$WORK"
 
 settled() {  # $1: folder, then extra settings; writes the settled state as snapshot 0
@@ -52,6 +57,13 @@ for l in "${LEVERS[@]}"; do
       settled pour-mu0 --set contact.friction=0 --set wall.friction=0
       lever dense pour-mu0
       ;;
-    *) echo "levers.sh: unknown lever '$l' (expected base limitforce u130 u145 ramp wallmu0 dense)" >&2; exit 2 ;;
+    dense01)
+      settled pour-mu01 --set contact.friction=0.1 --set wall.friction=0.1
+      lever dense01 pour-mu01
+      [ -e "$WORK/dense01-t1/complete" ] || "$BIN" simulate "${NARROW[@]}" \
+        --initial "$WORK/dense01/particles.h5" --initial-snapshot -1 --set duration_s=2.0 \
+        --set snapshot_interval_s=0.05 --progress none --out "$WORK/dense01-t1"
+      ;;
+    *) echo "levers.sh: unknown lever '$l' (expected base limitforce u130 u145 ramp wallmu0 dense dense01)" >&2; exit 2 ;;
   esac
 done

@@ -1,4 +1,4 @@
-add_library(fingering_growth src/gls.cpp src/exponential_fit.cpp src/growth_analysis.cpp src/dispersion_fit.cpp src/interface_analysis.cpp)
+add_library(fingering_growth src/gls.cpp src/exponential_fit.cpp src/onset_steps.cpp src/growth_analysis.cpp src/mode_classes.cpp src/dispersion_fit.cpp src/interface_analysis.cpp)
 add_library(fingering::growth ALIAS fingering_growth)
 target_include_directories(fingering_growth PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(fingering_growth PUBLIC fingering::core fingering::theory fingering::spectral PRIVATE GSL::gsl NLopt::nlopt)

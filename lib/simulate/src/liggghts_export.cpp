@@ -191,6 +191,108 @@ void write_pours(std::ostream& in, const Config& c, long long settle) {
   }
 }
 
+/// What the export cannot write, refused before anything is read or written.
+void check_exportable(const Config& c, const std::string& what, bool has_initial) {
+  if (!((c.light.type == 1 && c.heavy.type == 2) || (c.light.type == 2 && c.heavy.type == 1)))
+    throw InputError(what + ": light.type and heavy.type must be 1 and 2 (the walls are type 3)");
+  if (c.container.ramp > 0)
+    throw InputError(what + ": vibration.ramp_s = " + number_text(c.container.ramp) +
+                     " has no LIGGGHTS equivalent (move/mesh wiggle starts at full amplitude); "
+                     "export with vibration.ramp_s = 0");
+  if (!has_initial && c.insertion.friction >= 0.0)
+    throw InputError(what + ": insertion.friction = " + number_text(c.insertion.friction) +
+                     " is not exported (the deck pours with the run's friction); export the "
+                     "settled bed instead (a run's particles.h5 as the initial state)");
+}
+
+/// The deck's opening lines: what it is, the gas left out, the atom style and units.
+void write_header(std::ostream& in, const Config& c) {
+  in << "# LIGGGHTS-PUBLIC 3.8 deck exported by `fingering simulate --export-liggghts` (preset "
+     << c.preset << ")\n"
+     << "# Run: liggghts -in in.fingering -screen /dev/null   (or: mpirun -np P liggghts -in "
+        "in.fingering ...)\n"
+     << "# Same contact model, walls, vibration and time step as the toolkit's engine "
+        "(docs/generator.md).\n\n"
+     << (c.gas.enabled
+             ? "# The gas (gas.enabled = true in the config) is NOT exported: LIGGGHTS alone "
+               "has no gas phase (CFDEM couples one); this deck is the DEM only.\n\n"
+             : "")
+     << "atom_style      granular\natom_modify     map array\n"
+     << (std::max(c.contact.youngs_modulus_pa, c.wall.youngs_modulus_pa) > 1e9
+             ? "hard_particles  yes  # a Young's modulus above LIGGGHTS' 1e9 Pa guard\n"
+             : "")
+     << "boundary        " << (c.container.periodic_x ? "p" : "f") << " f f\n"
+     << "newton          off\ncommunicate     single vel yes\nunits           si\n\n";
+}
+
+/// Neighbour list, materials, the contact model (pair and walls), integrator, gravity, computes.
+void write_contacts(std::ostream& in, const Config& c, double dt, const std::vector<Quad>& walls) {
+  const bool rolling = c.contact.rolling_friction > 0 || c.wall.rolling_friction > 0;
+  const std::string model =
+      std::string("model hertz tangential history") + (rolling ? " rolling_friction cdt" : "");
+  // A model keyword follows every model_type/model_name pair (gran_model_hertz); in the wall fix
+  // after its mesh list (LIGGGHTS 3.8 refuses it before `mesh`).
+  const std::string limit = c.contact.limit_force ? " limitForce on" : "";
+  in << "neighbor        " << num(c.engine.skin_m) << " bin\nneigh_modify    delay 0\n\n"
+     << "# Materials: types 1, 2 particles, type 3 the walls\n"
+     << "fix             m1 all property/global youngsModulus peratomtype "
+     << num(c.contact.youngs_modulus_pa) << " " << num(c.contact.youngs_modulus_pa) << " "
+     << num(c.wall.youngs_modulus_pa) << "\n"
+     << "fix             m2 all property/global poissonsRatio peratomtype "
+     << num(c.contact.poisson_ratio) << " " << num(c.contact.poisson_ratio) << " "
+     << num(c.wall.poisson_ratio) << "\n"
+     << "fix             m3 all property/global coefficientRestitution peratomtypepair "
+     << matrix3(c.contact.restitution, c.wall.restitution) << "\n"
+     << "fix             m4 all property/global coefficientFriction peratomtypepair "
+     << matrix3(c.contact.friction, c.wall.friction) << "\n";
+  if (rolling)
+    in << "fix             m5 all property/global coefficientRollingFriction peratomtypepair "
+       << matrix3(c.contact.rolling_friction, c.wall.rolling_friction) << "\n";
+  in << "\npair_style      gran " << model << limit << "\npair_coeff      * *\ntimestep        "
+     << num(dt) << "\n\n";
+  std::string names;
+  for (const Quad& q : walls) {
+    in << "fix             " << q.name << " all mesh/surface/planar file " << q.name
+       << ".stl type 3\n";
+    names += " " + q.name;
+  }
+  in << "fix             walls all wall/gran " << model << " mesh n_meshes " << walls.size()
+     << " meshes" << names << limit << "\n"
+     << "fix             integr all nve/sphere\n"
+     << "fix             grav all gravity " << num(c.engine.gravity_m_per_s2)
+     << " vector 0.0 0.0 -1.0\n\n"
+     << "compute         cpp all pair/gran/local pos id force\ncompute         cwd all "
+        "wall/gran/local\n"
+     << "compute         rke all erotate/sphere\nthermo_style    custom step atoms ke c_rke "
+        "cpu\nthermo          1000\n"
+     << "thermo_modify   lost ignore norm no\n\n";
+}
+
+/// The walls' vibration, the dumps `fingering dumps` reads, and the run.
+void write_vibration_and_dumps(std::ostream& in,
+                               const Config& c,
+                               double dt,
+                               const std::vector<Quad>& walls) {
+  const double A = c.container.amplitude;
+  const double period = c.container.frequency > 0 ? 1.0 / c.container.frequency : 1.0;
+  const auto every =
+      std::max<long long>(1, step_count(c.run.snapshot_interval_s, dt, "snapshot_interval_s"));
+  const auto steps = static_cast<long long>(step_count(c.run.duration_s, dt, "duration_s"));
+  in << "# Vibration z(t) = A sin(2 pi f t) of every wall, and the dumps `fingering dumps` "
+        "reads.\n";
+  if (A > 0 && c.container.frequency > 0)
+    for (const Quad& q : walls)
+      in << "fix             mv_" << q.name << " all move/mesh mesh " << q.name
+         << " wiggle amplitude 0. 0. " << num(A) << " period " << num(period) << "\n";
+  in << "dump            dpart all custom " << every
+     << " dump.*.txt id type x y z vx vy vz fx fy fz radius mass omegax omegay omegaz\n"
+     << "dump            dpair all local " << every << " pair.*.local";
+  for (int k = 1; k <= 12; ++k) in << " c_cpp[" << k << "]";
+  in << "\ndump            dwall all local " << every << " wall.*.local";
+  for (int k = 1; k <= 25; ++k) in << " c_cwd[" << k << "]";
+  in << "\nrun             " << steps << "\n";
+}
+
 }  // namespace
 
 void export_liggghts(Config c,
@@ -203,16 +305,7 @@ void export_liggghts(Config c,
                      bool unstable_dt,
                      const std::string& unstable_dt_name) {
   validate(c);
-  if (!((c.light.type == 1 && c.heavy.type == 2) || (c.light.type == 2 && c.heavy.type == 1)))
-    throw InputError(what + ": light.type and heavy.type must be 1 and 2 (the walls are type 3)");
-  if (c.container.ramp > 0)
-    throw InputError(what + ": vibration.ramp_s = " + number_text(c.container.ramp) +
-                     " has no LIGGGHTS equivalent (move/mesh wiggle starts at full amplitude); "
-                     "export with vibration.ramp_s = 0");
-  if (!initial && c.insertion.friction >= 0.0)
-    throw InputError(what + ": insertion.friction = " + number_text(c.insertion.friction) +
-                     " is not exported (the deck pours with the run's friction); export the "
-                     "settled bed instead (a run's particles.h5 as the initial state)");
+  check_exportable(c, what, initial.has_value());
   std::optional<ParticleState> parts;
   if (initial) {
     InitialState read = read_initial(*initial, c, initial_snapshot);
@@ -249,29 +342,8 @@ void export_liggghts(Config c,
   const std::vector<Quad> walls = container_walls(c, ztop, m);
   for (const Quad& q : walls) write_text_atomically(out / (q.name + ".stl"), stl(q));
 
-  const bool rolling = c.contact.rolling_friction > 0 || c.wall.rolling_friction > 0;
-  const std::string model =
-      std::string("model hertz tangential history") + (rolling ? " rolling_friction cdt" : "");
-  // A model keyword follows every model_type/model_name pair (gran_model_hertz); in the wall fix
-  // after its mesh list (LIGGGHTS 3.8 refuses it before `mesh`).
-  const std::string limit = c.contact.limit_force ? " limitForce on" : "";
   std::ostringstream in;
-  in << "# LIGGGHTS-PUBLIC 3.8 deck exported by `fingering simulate --export-liggghts` (preset "
-     << c.preset << ")\n"
-     << "# Run: liggghts -in in.fingering -screen /dev/null   (or: mpirun -np P liggghts -in "
-        "in.fingering ...)\n"
-     << "# Same contact model, walls, vibration and time step as the toolkit's engine "
-        "(docs/generator.md).\n\n"
-     << (c.gas.enabled
-             ? "# The gas (gas.enabled = true in the config) is NOT exported: LIGGGHTS alone "
-               "has no gas phase (CFDEM couples one); this deck is the DEM only.\n\n"
-             : "")
-     << "atom_style      granular\natom_modify     map array\n"
-     << (std::max(c.contact.youngs_modulus_pa, c.wall.youngs_modulus_pa) > 1e9
-             ? "hard_particles  yes  # a Young's modulus above LIGGGHTS' 1e9 Pa guard\n"
-             : "")
-     << "boundary        " << (c.container.periodic_x ? "p" : "f") << " f f\n"
-     << "newton          off\ncommunicate     single vel yes\nunits           si\n\n";
+  write_header(in, c);
   const double bx0 = c.container.periodic_x ? x0 : x0 - m,
                bx1 = c.container.periodic_x ? x0 + W : x0 + W + m;
   if (parts) {
@@ -282,59 +354,11 @@ void export_liggghts(Config c,
        << " " << num(y0 + D + m) << " " << num(z0 - A - m) << " " << num(ztop)
        << " units box\ncreate_box      3 domain\n";
   }
-  in << "neighbor        " << num(c.engine.skin_m) << " bin\nneigh_modify    delay 0\n\n"
-     << "# Materials: types 1, 2 particles, type 3 the walls\n"
-     << "fix             m1 all property/global youngsModulus peratomtype "
-     << num(c.contact.youngs_modulus_pa) << " " << num(c.contact.youngs_modulus_pa) << " "
-     << num(c.wall.youngs_modulus_pa) << "\n"
-     << "fix             m2 all property/global poissonsRatio peratomtype "
-     << num(c.contact.poisson_ratio) << " " << num(c.contact.poisson_ratio) << " "
-     << num(c.wall.poisson_ratio) << "\n"
-     << "fix             m3 all property/global coefficientRestitution peratomtypepair "
-     << matrix3(c.contact.restitution, c.wall.restitution) << "\n"
-     << "fix             m4 all property/global coefficientFriction peratomtypepair "
-     << matrix3(c.contact.friction, c.wall.friction) << "\n";
-  if (rolling)
-    in << "fix             m5 all property/global coefficientRollingFriction peratomtypepair "
-       << matrix3(c.contact.rolling_friction, c.wall.rolling_friction) << "\n";
-  in << "\npair_style      gran " << model << limit << "\npair_coeff      * *\ntimestep        "
-     << num(dt) << "\n\n";
-  std::string names;
-  for (const Quad& q : walls) {
-    in << "fix             " << q.name << " all mesh/surface/planar file " << q.name
-       << ".stl type 3\n";
-    names += " " + q.name;
-  }
-  in << "fix             walls all wall/gran " << model << " mesh n_meshes " << walls.size()
-     << " meshes" << names << limit << "\n"
-     << "fix             integr all nve/sphere\n"
-     << "fix             grav all gravity " << num(c.engine.gravity_m_per_s2)
-     << " vector 0.0 0.0 -1.0\n\n"
-     << "compute         cpp all pair/gran/local pos id force\ncompute         cwd all "
-        "wall/gran/local\n"
-     << "compute         rke all erotate/sphere\nthermo_style    custom step atoms ke c_rke "
-        "cpu\nthermo          1000\n"
-     << "thermo_modify   lost ignore norm no\n\n";
+  write_contacts(in, c, dt, walls);
   const auto settle =
       static_cast<long long>(step_count(c.insertion.settle_time_s, dt, "insertion.settle_time_s"));
   if (!parts) write_pours(in, c, settle);
-  const double period = c.container.frequency > 0 ? 1.0 / c.container.frequency : 1.0;
-  const auto every =
-      std::max<long long>(1, step_count(c.run.snapshot_interval_s, dt, "snapshot_interval_s"));
-  const auto steps = static_cast<long long>(step_count(c.run.duration_s, dt, "duration_s"));
-  in << "# Vibration z(t) = A sin(2 pi f t) of every wall, and the dumps `fingering dumps` "
-        "reads.\n";
-  if (A > 0 && c.container.frequency > 0)
-    for (const Quad& q : walls)
-      in << "fix             mv_" << q.name << " all move/mesh mesh " << q.name
-         << " wiggle amplitude 0. 0. " << num(A) << " period " << num(period) << "\n";
-  in << "dump            dpart all custom " << every
-     << " dump.*.txt id type x y z vx vy vz fx fy fz radius mass omegax omegay omegaz\n"
-     << "dump            dpair all local " << every << " pair.*.local";
-  for (int k = 1; k <= 12; ++k) in << " c_cpp[" << k << "]";
-  in << "\ndump            dwall all local " << every << " wall.*.local";
-  for (int k = 1; k <= 25; ++k) in << " c_cwd[" << k << "]";
-  in << "\nrun             " << steps << "\n";
+  write_vibration_and_dumps(in, c, dt, walls);
   write_text_atomically(out / "in.fingering", in.str());
   // Into place: an earlier deck (force) goes only now that the new one is complete.
   if (fs::exists(dir)) fs::remove_all(dir, ec);
