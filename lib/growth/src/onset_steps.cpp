@@ -13,7 +13,6 @@
 
 namespace fingering::growth::steps {
 
-
 Onset plateau_onset(double plateau_m,
                     double var_ln_plateau,
                     double ln_a0,
