@@ -110,7 +110,10 @@ bool read_dump_header(LineReader& in,
       in.fail("expected an 'ITEM:' line of a dump " + std::string(custom ? "custom" : "local") +
               " header, got " + quote(trim(line)));
     }
-    const std::string_view name = item_name(line);
+    // A copy: reading an item's value lines refills the reader's buffer, which `line` points
+    // into, and the messages after that name the item.
+    const std::string name_text(item_name(line));
+    const std::string_view name = name_text;
     if (name == "TIMESTEP") {
       out.step = integer_after(in, name);
       have_step = true;

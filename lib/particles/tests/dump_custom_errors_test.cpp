@@ -1,11 +1,13 @@
 // dump custom reader: every error path, each message naming file:line.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "dump_truth.hpp"
+#include "fingering/core/error.hpp"
 #include "fingering/particles/dump_custom.hpp"
 #include "test_util.hpp"
 
@@ -190,6 +192,30 @@ TEST(DumpCustomErrors, FilesAndOptions) {
   expect_input_error([&] { DumpCustomReader r(p, dt(-1.0)); }, {p.string(), "time step"});
   expect_input_error([&] { DumpCustomReader r(p, with_units(length_unit(0.0))); },
                      {p.string(), "unit scale"});
+}
+
+// Inputs the fuzzer found (tests/fuzz/regressions/dump_custom/, replayed by scripts/fuzz.sh too):
+// each must end in InputError or read through, as the fuzz target reads it (4 KiB blocks, so
+// headers straddle refills). box-bounds-after-refill: the header's item name pointed into the
+// reader's buffer, which reading the item's value lines refilled (use after free under ASan).
+TEST(DumpCustomErrors, FuzzerRegressionsEndInInputErrorOrReadThrough) {
+  const std::filesystem::path dir =
+      std::filesystem::path(FINGERING_SOURCE_DIR) / "tests/fuzz/regressions/dump_custom";
+  std::size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    ++files;
+    DumpCustomOptions options;
+    options.timestep_s = 1e-5;
+    options.block_bytes = 4096;
+    try {
+      DumpCustomReader reader(entry.path(), options);
+      Snapshot s;
+      while (reader.next(s)) {
+      }
+    } catch (const InputError&) {
+    }
+  }
+  EXPECT_GE(files, 1u);
 }
 
 }  // namespace
