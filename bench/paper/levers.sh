@@ -34,10 +34,8 @@ lever() {  # $1: name, $2: start folder, then the one change
   local name=$1 start=$2
   shift 2
   [ -e "$WORK/$name/complete" ] && return
-  local resume=()
-  [ -e "$WORK/$name/checkpoint.bin" ] && resume=(--resume)
-  if [ ${#resume[@]} -gt 0 ]; then
-    "$BIN" simulate --resume --out "$WORK/$name" --progress none
+  if [ -e "$WORK/$name/checkpoint.bin" ]; then
+    "$BIN" simulate --resume "$WORK/$name" --progress none
   else
     "$BIN" simulate "${NARROW[@]}" --initial "$WORK/$start/particles.h5" --initial-snapshot 0 \
       --set duration_s=1.0 --set snapshot_interval_s=0.05 "$@" --progress none --out "$WORK/$name"
