@@ -193,6 +193,22 @@ Eigen::VectorXd Solver::solve_pressure(const Eigen::SparseMatrix<double>& M,
 
 // One step of the staggered-grid projection: predictor, pressure correction, velocity
 // correction, then the checks of the report.
+void Solver::inlet_balance(const CellField& eps1,
+                           const CellField& K,
+                           const CellVectorField& S,
+                           const StepInput& in) {
+  const Grid& g = grid_;
+  const double rho = options_.density_kg_per_m3;
+  inlet_dpdz_.resize(Eigen::Index(g.n[0]) * g.n[1]);
+  for (int j = 0; j < g.n[1]; ++j)
+    for (int i = 0; i < g.n[0]; ++i) {
+      const Eigen::Index c = Eigen::Index(g.cell(i, j, 0));
+      const double u_in = in.inlet_velocity_m_per_s / eps1[c];  // the predictor's inlet value
+      inlet_dpdz_[i + Eigen::Index(g.n[0]) * j] =
+          rho * in.body_acceleration_m_per_s2.z() + (S(c, 2) - K[c] * u_in) / eps1[c];
+    }
+}
+
 StepReport Solver::step(const StepInput& in) {
   const std::size_t N = grid_.cells();
   FINGERING_ASSERT(in.dt_s > 0.0 && std::isfinite(in.dt_s), "a finite dt > 0");
@@ -219,6 +235,7 @@ StepReport Solver::step(const StepInput& in) {
   const Eigen::VectorXd phi = solve_pressure(sys.matrix, sys.rhs);
   StepReport report = correct_velocities(faces, pred, phi, rho, dt, u_);
   p_ += phi.array();
+  inlet_balance(eps1, K, S, in);
   report.max_pressure_correction_pa = phi.cwiseAbs().maxCoeff();
   continuity_check(faces, pred, u_, eps_, eps1, options_, dt, report);
   report.mass_change_kg = rho * grid_.cell_volume_m3() * (eps1 - eps_).sum();
@@ -259,11 +276,14 @@ CellVectorField Solver::pressure_gradient() const {
           const double h = g.spacing_m[d];
           double sum = 0.0;
           int count = 0;
-          // Low face: between c - e_d and c.
+          // Low face: between c - e_d and c, or the inlet's half cell.
           if (c[du] > 0 || g.periodic(d)) {
             Index3 lo = c;
             lo[du] = (c[du] - 1 + nd) % nd;
             sum += (p_[ci] - p_[Eigen::Index(g.cell(lo[0], lo[1], lo[2]))]) / h;
+            ++count;
+          } else if (d == 2 && inlet_dpdz_.size() > 0) {
+            sum += inlet_dpdz_[i + Eigen::Index(g.n[0]) * j];
             ++count;
           }
           // High face: between c and c + e_d, or the outlet.
@@ -280,6 +300,19 @@ CellVectorField Solver::pressure_gradient() const {
         }
       }
   return out;
+}
+
+double Solver::inlet_pressure_pa() const {
+  const Grid& g = grid_;
+  const double half = 0.5 * g.spacing_m[2];
+  double sum = 0.0;
+  for (int j = 0; j < g.n[1]; ++j)
+    for (int i = 0; i < g.n[0]; ++i) {
+      const Eigen::Index col = i + Eigen::Index(g.n[0]) * j;
+      const double dpdz = inlet_dpdz_.size() > 0 ? inlet_dpdz_[col] : 0.0;
+      sum += p_[Eigen::Index(g.cell(i, j, 0))] - half * dpdz;
+    }
+  return sum / (g.n[0] * g.n[1]);
 }
 
 double Solver::gas_mass_kg() const {
@@ -305,6 +338,9 @@ void Solver::set_hydrostatic_pressure(const Eigen::Vector3d& body_acceleration_m
             options_.outlet_pressure_pa + options_.density_kg_per_m3 *
                                               body_acceleration_m_per_s2[2] *
                                               (grid_.cell_centre(i, j, k)[2] - top);
+  inlet_dpdz_ =
+      Eigen::ArrayXd::Constant(Eigen::Index(grid_.n[0]) * grid_.n[1],
+                               options_.density_kg_per_m3 * body_acceleration_m_per_s2[2]);
 }
 
 void Solver::restore(const CellField& void_fraction,
@@ -316,6 +352,7 @@ void Solver::restore(const CellField& void_fraction,
   eps_ = void_fraction;
   p_ = pressure_pa;
   u_ = face_velocity;
+  inlet_dpdz_.resize(0);
 }
 
 }  // namespace fingering::gas

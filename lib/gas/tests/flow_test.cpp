@@ -143,6 +143,45 @@ TEST(GasFlow, DarcyLayerPressureDropIsExact) {
   EXPECT_NEAR(-dpdz, K_bed * 0.5 / (0.4 * 0.4) + 1.2 * kG, 1e-6 * K_bed);
 }
 
+TEST(GasFlow, InletPressureCarriesTheDragOfTheLowestHalfCell) {
+  // A bed filling the column (eps 0.4, so every face has the cells' eps) whose lowest cell
+  // drags twice as hard: the drop is sum_c K_c U h / eps^2 (each cell's drag over its whole
+  // height) plus the gas column. The inlet face has no momentum equation, so the lower half of
+  // cell 0 is only in inlet_pressure_pa's half-cell balance; extrapolating the two lowest
+  // layers linearly (what fluidisation did before) misses a quarter of cell 0's excess.
+  const double h = 5e-3, U = 0.5, eps_bed = 0.4, K_bed = 2932.0 * 0.6, H = 0.1;
+  const Grid grid = make_grid({0.02, 0.01, H}, h, false);
+  SolverOptions opt;
+  opt.walls = WallType::kSlip;
+  CellField eps = CellField::Ones(Eigen::Index(grid.cells()));
+  CellField K = CellField::Zero(Eigen::Index(grid.cells()));
+  double sum_K = 0.0;
+  for (int k = 0; k < grid.n[2]; ++k) {
+    const double Kk = k == 0 ? 2.0 * K_bed : K_bed;
+    sum_K += Kk;
+    for (int j = 0; j < grid.n[1]; ++j)
+      for (int i = 0; i < grid.n[0]; ++i) {
+        eps[Eigen::Index(grid.cell(i, j, k))] = eps_bed;
+        K[Eigen::Index(grid.cell(i, j, k))] = Kk;
+      }
+  }
+  Solver solver(grid, opt, eps);
+  StepInput in;
+  in.dt_s = 5e-4;
+  in.void_fraction = &eps;
+  in.drag_coefficient = &K;
+  in.inlet_velocity_m_per_s = U;
+  test::run_to_steady(solver, in, 1e-10, 3000);
+  const double gas_column = opt.density_kg_per_m3 * kG * H;
+  const double exact = sum_K * U * h / (eps_bed * eps_bed);
+  const double drop = solver.inlet_pressure_pa() - opt.outlet_pressure_pa - gas_column;
+  EXPECT_NEAR(drop, exact, 1e-6 * exact);
+  const double extrapolated =
+      1.5 * test::layer_pressure(solver, 0) - 0.5 * test::layer_pressure(solver, 1);
+  const double old_drop = extrapolated - opt.outlet_pressure_pa - gas_column;
+  EXPECT_NEAR((exact - old_drop) / exact, 0.25 * K_bed / sum_K, 1e-6);
+}
+
 TEST(GasFlow, MassIsConservedToRoundOffWithMovingVoidFraction) {
   // A void-fraction wave travels through the domain (as a bed of particles would move); the
   // change of the gas mass must equal the net boundary flux, step by step.

@@ -62,7 +62,8 @@ void write_fluidisation(const OutputPaths& paths,
     g.write("pressure_drop_pa",
             dp,
             "Pa",
-            "bed pressure drop: inlet (extrapolated) - outlet - gas column, mean over the hold");
+            "bed pressure drop: inlet (Eq. G10 of docs/gas.md) - outlet - gas column, mean over "
+            "the hold");
     g.write("pressure_drop_per_weight", per_weight, "1", "pressure drop / buoyant weight per area");
     g.write("distributor_pa", bottom, "Pa", "force of the bed on the bottom wall / area");
     g.write("momentum_rate_pa",

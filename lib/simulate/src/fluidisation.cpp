@@ -18,21 +18,6 @@ using dem::Engine;
 using dem::ParticleState;
 namespace {
 
-// Inlet pressure: the two lowest cell layers, averaged over x and y, extrapolated to z = 0.
-double inlet_pressure(const GasCoupling& gas) {
-  const gas::Grid& g = gas.grid();
-  const gas::CellField& p = gas.solver()->pressure_pa();
-  double p0 = 0.0, p1 = 0.0;
-  for (int j = 0; j < g.n[1]; ++j)
-    for (int i = 0; i < g.n[0]; ++i) {
-      p0 += p[Eigen::Index(g.cell(i, j, 0))];
-      p1 += p[Eigen::Index(g.cell(i, j, 1))];
-    }
-  p0 /= g.n[0] * g.n[1];
-  p1 /= g.n[0] * g.n[1];
-  return 1.5 * p0 - 0.5 * p1;
-}
-
 // Mean gas-grid void fraction of the cells wholly inside [one cell, top - one cell] with top the
 // nominal layer height: away from the distributor and the free surface, where the kernel smears
 // the bed's edge (and the highest grain would make a noisy top).
@@ -65,7 +50,7 @@ class HoldSampler : public Hook {
     sample_ = gas_.exchanged_now(e) && k >= from_;
     if (sample_) {
       pressure_drop_pa +=
-          inlet_pressure(gas_) - c_.gas.outlet_pressure_pa -
+          gas_.solver()->inlet_pressure_pa() - c_.gas.outlet_pressure_pa -
           c_.gas.density_kg_per_m3 * c_.engine.gravity_m_per_s2 * c_.container.height;
       ++samples;
     }

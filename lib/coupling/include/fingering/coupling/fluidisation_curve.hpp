@@ -8,9 +8,10 @@ namespace fingering::coupling {
 
 struct FluidisationPoint {
   double u_m_per_s = 0;
-  bool fixed_bed = true;        ///< classified by the Koch-Hill U_mf at 0.4 (above)
-  double pressure_drop_pa = 0;  ///< inlet (extrapolated) - outlet - gas column, window mean
-  double distributor_pa = 0;    ///< force of the bed on the bottom / area, window mean
+  bool fixed_bed = true;  ///< classified by the Koch-Hill U_mf at 0.4 (above)
+  double pressure_drop_pa =
+      0;                      ///< inlet (Eq. G10 of docs/gas.md) - outlet - gas column, window mean
+  double distributor_pa = 0;  ///< force of the bed on the bottom / area, window mean
   double momentum_rate_pa = 0;  ///< change of the bed's z momentum over the window / area
 };
 

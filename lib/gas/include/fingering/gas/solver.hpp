@@ -85,8 +85,12 @@ class Solver {
   /// Interstitial velocity at cell centres: mean of the two faces per axis.
   CellVectorField cell_velocity() const;
   /// Pressure gradient at cell centres, Pa/m: mean of the two face differences per axis (the
-  /// outlet face uses p_out half a cell away; an inlet or wall face takes the other side's).
+  /// outlet face uses p_out half a cell away, the inlet face the half cell's balance of the last
+  /// step; a wall face, or the inlet right after restore(), takes the other side's).
   CellVectorField pressure_gradient() const;
+  /// Pressure on the inlet face (z = grid.lo[2]), mean over its faces, Pa: p_0 - h/2 dp/dz of
+  /// the inlet's half cell (below). Outlet pressure before the first step.
+  double inlet_pressure_pa() const;
   /// sum_cells eps rho V, kg.
   double gas_mass_kg() const;
   /// Largest dt the explicit convection and diffusion allow for the current velocity, with
@@ -105,6 +109,11 @@ class Solver {
  private:
   /// phi of the pressure-correction system M phi = rhs (factorised each step, the ordering of
   /// the fixed pattern kept from the first), with two steps of iterative refinement.
+  /// inlet_dpdz_ from the step's input (after its pressure).
+  void inlet_balance(const CellField& eps1,
+                     const CellField& K,
+                     const CellVectorField& S,
+                     const StepInput& in);
   Eigen::VectorXd solve_pressure(const Eigen::SparseMatrix<double>& M, const Eigen::VectorXd& rhs);
 
   Grid grid_;
@@ -112,6 +121,13 @@ class Solver {
   CellField eps_;
   CellField p_;
   std::array<Eigen::ArrayXd, 3> u_;
+  /// dp/dz of the half cell between the inlet and the lowest cell centres, one per column (i +
+  /// n_x j), from the last step's steady balance. The staggered grid has no momentum equation
+  /// there (the inlet velocity is given, not solved), so without it the drag on the lower half
+  /// of the lowest cells would have no reaction in the pressure (docs/gas.md, "The inlet's half
+  /// cell"): eps_0 dp/dz = eps_0 rho b_z + S_z - K u_in, u_in = U/eps_0. Empty after restore()
+  /// until the next step (the coupling always steps before it asks for a gradient).
+  Eigen::ArrayXd inlet_dpdz_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
   bool analysed_ = false;  ///< ldlt_ holds the ordering of the (fixed) pressure-matrix pattern
 };
