@@ -67,11 +67,11 @@ PHASES = {0: "settling light", 1: "settling heavy", 2: "vibrating"}
 
 
 def checkpoint_phase(path):
-    """The run phase of a checkpoint (lib/dem checkpoint.hpp, version 3): "FINGDEM1", u32
+    """The run phase of a checkpoint (lib/simulate checkpoint.cpp, version 4): "FINGDEM1", u32
     version, u64 config hash, i64 parts, i64 snapshots, f64 dt, u64 + the log rows, u8 phase."""
     with open(path, "rb") as f:
         b = f.read()
-    assert b[:8] == b"FINGDEM1" and int.from_bytes(b[8:12], "little") == 3, path
+    assert b[:8] == b"FINGDEM1" and int.from_bytes(b[8:12], "little") == 4, path
     n = int.from_bytes(b[44:52], "little")
     return PHASES[b[52 + n]]
 
@@ -560,6 +560,46 @@ settle_time_s = 0.1
 [gas]
 enabled = false
 """
+
+
+class SimulateGasSorted(unittest.TestCase):
+    """The gas run with spatial sorting on (sort_interval_steps: the engine reorders its
+    particles by cell, the gas forces with them): killed and resumed it is bit-identical to its
+    uninterrupted run, and its files list the particles as the unsorted run does."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="fingering_simulate_sorted_")
+        cls.cfg = os.path.join(cls.tmp, "sorted.toml")
+        with open(cls.cfg, "w") as f:
+            f.write("sort_interval_steps = 25\n" + GAS)
+        plain = os.path.join(cls.tmp, "plain.toml")
+        with open(plain, "w") as f:
+            f.write(GAS)
+        cls.full = os.path.join(cls.tmp, "full")
+        cls.plain = os.path.join(cls.tmp, "plain")
+        run("simulate", "--config", cls.cfg, "--out", cls.full, "--quiet")
+        run("simulate", "--config", plain, "--out", cls.plain, "--quiet")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_kill_and_resume_is_bit_identical_with_sorting(self):
+        kill_resume_and_compare(self, self.cfg, self.full, os.path.join(self.tmp, "killed"))
+
+    def test_snapshots_keep_the_particles_order(self):
+        a = snapshots(os.path.join(self.plain, "particles.h5"))
+        b = snapshots(os.path.join(self.full, "particles.h5"))
+        self.assertEqual(sorted(a), sorted(b))
+        moved = 0.0
+        for k in a:
+            if k.endswith(("/id", "/type", "/radius", "/mass")) and "contacts" not in k:
+                self.assertTrue(np.array_equal(a[k], b[k]), k)
+            if k.endswith("/position") and "contacts" not in k:
+                moved = max(moved, np.abs(a[k] - b[k]).max())
+        # The key reached the engine: the sums ran in another order, another trajectory.
+        self.assertGreater(moved, 0.0)
 
 
 class DeepBed(unittest.TestCase):

@@ -5,6 +5,7 @@
 // engine_forces.cpp, the outputs in engine_output.cpp.
 #include <algorithm>
 #include <cstring>
+#include <numeric>
 
 #include "fingering/core/error.hpp"
 
@@ -52,6 +53,39 @@ Engine::Engine(EngineParams params, ParticleState state)
   thread_counts_.resize(static_cast<std::size_t>(threads_));
   block_.resize(static_cast<std::size_t>(threads_) + 1);
   reach_.resize(static_cast<std::size_t>(threads_));
+  input_index_.resize(s_.size());
+  std::iota(input_index_.begin(), input_index_.end(), std::uint32_t{0});
+}
+
+void Engine::build_lists(bool sort) {
+  lists_.build(s_, box_, time(), params_.skin, parallel() ? threads_ : 1, sort);
+  if (!sort) return;
+  // As LIGGGHTS: the next sort at the first rebuild on or after the next multiple of the
+  // interval (a function of the step, so a resumed run sorts where the uninterrupted one does).
+  next_sort_ = (step_ / params_.sort_interval + 1) * params_.sort_interval;
+  const std::vector<std::uint32_t>& from = lists_.moved_from;
+  const std::size_t n = from.size();
+  std::vector<std::uint32_t> idx(n);
+  for (std::size_t a = 0; a < n; ++a) idx[a] = input_index_[from[a]];
+  input_index_.swap(idx);
+  if (!ext_force_.empty()) {
+    std::vector<double> f(3 * n), d(n);
+    for (std::size_t a = 0; a < n; ++a) {
+      for (std::size_t c = 0; c < 3; ++c) f[3 * a + c] = ext_force_[3 * from[a] + c];
+      d[a] = ext_damping_[from[a]];
+    }
+    ext_force_.swap(f);
+    ext_damping_.swap(d);
+  }
+}
+
+ParticleState Engine::state_in_input_order() const {
+  ParticleState s = s_;
+  std::vector<std::uint32_t> from(s_.size());
+  for (std::size_t i = 0; i < from.size(); ++i)
+    from[input_index_[i]] = static_cast<std::uint32_t>(i);
+  s.permute(from);
+  return s;
 }
 
 void Engine::set_external_force(std::vector<double> force, std::vector<double> damping) {
@@ -71,6 +105,8 @@ void Engine::set_container(const ContainerGeometry& g) {
 std::size_t Engine::bytes() const {
   std::size_t b = lists_.bytes();
   b += s_.size() * (19 * sizeof(double) + sizeof(std::int64_t) + 1);
+  b += input_index_.capacity() * sizeof(std::uint32_t);
+  b += (ext_force_.capacity() + ext_damping_.capacity()) * sizeof(double);
   for (const auto& v : buf_) b += v.capacity() * sizeof(double);
   for (const auto& v : scratch_d_) b += v.capacity() * sizeof(double);
   for (const auto& v : scratch_n_) b += v.capacity() * sizeof(std::int32_t);
@@ -80,7 +116,7 @@ std::size_t Engine::bytes() const {
 }
 
 void Engine::prime() {
-  lists_.build(s_, box_, time(), params_.skin, parallel() ? threads_ : 1);
+  build_lists(params_.sort_interval > 0);  // LIGGGHTS sorts at every run's setup
   // LIGGGHTS evaluates the setup forces without advancing the springs.
   const std::vector<double> pair_keep = lists_.pair_shear, wall_keep = lists_.wall_shear;
   compute_forces<true, false>();
@@ -149,9 +185,8 @@ void Engine::step(bool record) {
   }
   if (!refs) max_d2 = 0.0;
   ++step_;
-  const double t = time();
   if (!refs || 4.0 * max_d2 > params_.skin * params_.skin)
-    lists_.build(s_, box_, t, params_.skin, parallel() ? threads_ : 1);
+    build_lists(params_.sort_interval > 0 && step_ >= next_sort_);
   if (record) {
     compute_forces<true, true>();
   } else {

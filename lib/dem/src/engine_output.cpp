@@ -70,22 +70,29 @@ particles::Snapshot Engine::snapshot() const {
   out.box.hi = Eigen::Vector3d(g.x0 + g.width, g.y0 + g.depth, g.z0 + g.height + off);
   out.box.periodic = {g.periodic_x, false, false};
   out.source = "fingering simulate, step " + std::to_string(step_);
-  out.id = s_.id;
+  // Output place o holds the particle given o-th (input order), whatever the sorting.
+  std::vector<std::uint32_t> at(n);
+  for (std::size_t i = 0; i < n; ++i) at[input_index_[i]] = static_cast<std::uint32_t>(i);
+  out.id.resize(n);
   out.type.resize(n);
   out.position_m.resize(n);
   out.velocity_m_per_s.resize(n);
   out.omega_rad_per_s.resize(n);
   out.force_n.resize(n);
-  out.radius_m = s_.radius;
-  out.mass_kg = s_.mass;
+  out.radius_m.resize(n);
+  out.mass_kg.resize(n);
   out.density_kg_per_m3.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    out.type[i] = params_.species[s_.species[i]].type;
-    out.position_m[i] = Eigen::Vector3d(s_.x[i], s_.y[i], s_.z[i]);
-    out.velocity_m_per_s[i] = Eigen::Vector3d(s_.vx[i], s_.vy[i], s_.vz[i]);
-    out.omega_rad_per_s[i] = Eigen::Vector3d(s_.wx[i], s_.wy[i], s_.wz[i]);
-    out.force_n[i] = Eigen::Vector3d(s_.fx[i], s_.fy[i], s_.fz[i]);
-    out.density_kg_per_m3[i] =
+  for (std::size_t o = 0; o < n; ++o) {
+    const std::size_t i = at[o];
+    out.id[o] = s_.id[i];
+    out.type[o] = params_.species[s_.species[i]].type;
+    out.position_m[o] = Eigen::Vector3d(s_.x[i], s_.y[i], s_.z[i]);
+    out.velocity_m_per_s[o] = Eigen::Vector3d(s_.vx[i], s_.vy[i], s_.vz[i]);
+    out.omega_rad_per_s[o] = Eigen::Vector3d(s_.wx[i], s_.wy[i], s_.wz[i]);
+    out.force_n[o] = Eigen::Vector3d(s_.fx[i], s_.fy[i], s_.fz[i]);
+    out.radius_m[o] = s_.radius[i];
+    out.mass_kg[o] = s_.mass[i];
+    out.density_kg_per_m3[o] =
         s_.mass[i] / (4.0 / 3.0 * std::numbers::pi * s_.radius[i] * s_.radius[i] * s_.radius[i]);
   }
   out.columns = {"id",
@@ -137,26 +144,55 @@ particles::Contacts Engine::contacts() const {
     c.periodic.push_back(per);
     c.wall_mesh_id.push_back(mesh);
   };
-  for (std::size_t i = 0; i < s_.size(); ++i) {
-    const Eigen::Vector3d xi(s_.x[i], s_.y[i], s_.z[i]);
+  // Rows in input order, as an engine that never sorted writes them: by the first particle's
+  // input place, its pairs (partners later in input order, ascending) before its walls. A pair
+  // whose list order is the reverse of its input order is written from its other particle: the
+  // force on that one is minus the stored force on the list's i.
+  struct Row {
+    std::uint32_t first, second;  ///< input places; second: the partner, or n + wall
+    std::size_t entry;            ///< index into the pair or wall list
+    bool swapped;                 ///< the list's i is the row's j
+  };
+  const std::size_t n = s_.size();
+  std::vector<Row> rows;
+  for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t k = lists_.pair_offset[i]; k < lists_.pair_offset[i + 1]; ++k) {
-      const std::uint32_t j = lists_.pair_j[k];
+      const std::uint32_t a = input_index_[i], b = input_index_[lists_.pair_j[k]];
+      rows.push_back(a < b ? Row{a, b, k, false} : Row{b, a, k, true});
+    }
+    for (std::size_t k = lists_.wall_offset[i]; k < lists_.wall_offset[i + 1]; ++k)
+      rows.push_back(
+          Row{input_index_[i], static_cast<std::uint32_t>(n + lists_.wall_id[k]), k, false});
+  }
+  std::sort(rows.begin(), rows.end(), [](const Row& p, const Row& q) {
+    return p.first != q.first ? p.first < q.first : p.second < q.second;
+  });
+  std::vector<std::uint32_t> at(n);
+  for (std::size_t i = 0; i < n; ++i) at[input_index_[i]] = static_cast<std::uint32_t>(i);
+  for (const Row& row : rows) {
+    const std::size_t i = at[row.first];
+    const Eigen::Vector3d xi(s_.x[i], s_.y[i], s_.z[i]);
+    if (row.second < n) {
+      const std::size_t k = row.entry;
+      const std::size_t j = at[row.second];
       Eigen::Vector3d d = xi - Eigen::Vector3d(s_.x[j], s_.y[j], s_.z[j]);
       if (pair_periodic_[k]) d.x() -= g.width * std::round(d.x() / g.width);
       const double r = d.norm();
       const double delta = s_.radius[i] + s_.radius[j] - r;
       if (delta <= 0.0) continue;
       const Eigen::Vector3d nrm = d / r;
+      const double sign = row.swapped ? -1.0 : 1.0;
       add(s_.id[i],
           s_.id[j],
-          Eigen::Vector3d(pair_force_[3 * k], pair_force_[3 * k + 1], pair_force_[3 * k + 2]),
+          sign *
+              Eigen::Vector3d(pair_force_[3 * k], pair_force_[3 * k + 1], pair_force_[3 * k + 2]),
           xi - (s_.radius[i] - 0.5 * delta) * nrm,
           xi,
           Eigen::Vector3d(s_.x[j], s_.y[j], s_.z[j]),
           pair_periodic_[k],
           -1);
-    }
-    for (std::size_t k = lists_.wall_offset[i]; k < lists_.wall_offset[i + 1]; ++k) {
+    } else {
+      const std::size_t k = row.entry;
       const int w = lists_.wall_id[k];
       const Plane& p = box_.plane(w);
       const double pos = p.axis == 0 ? s_.x[i] : (p.axis == 1 ? s_.y[i] : s_.z[i]);

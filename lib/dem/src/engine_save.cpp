@@ -1,9 +1,11 @@
 // Engine::save / restore: the engine's complete hot state, so that a restored engine continues
 // bit for bit (nothing that influences later steps is recomputed). The layout is the body of a
 // run checkpoint (lib/simulate checkpoint.hpp): u64 particle count, i64 step, the particle
-// arrays, then the neighbour lists with their contact springs.
+// arrays (in the engine's own order), then the neighbour lists with their contact springs, then
+// each index's input place and the step of the next spatial sort (version 4 of the checkpoint).
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include "fingering/core/error.hpp"
 #include "fingering/dem/bytes.hpp"
@@ -55,13 +57,15 @@ void Engine::save(ByteWriter& w) const {
   w.vec(lists_.ref_z);
   w.pod(lists_.ref_offset);
   w.pod(lists_.builds);
+  w.vec(input_index_);
+  w.pod(next_sort_);
 }
 
 // A checkpoint is input: its checksum only proves it was not damaged, not that its writer was
 // this program (anyone can recompute it). Everything the loops index with is checked here, so
 // that a crafted file is an InputError and never an out-of-range read, a loop that does not end
 // (a decreasing offset is a huge unsigned count) or a particle without mass.
-void Engine::restore(ByteReader& r) {
+void Engine::restore(ByteReader& r, bool with_order) {
   const std::string& where = r.where;
   const auto bad = [&where](const char* what) {
     return InputError(where + ": checkpoint " + what);
@@ -139,6 +143,21 @@ void Engine::restore(ByteReader& r) {
     for (double x : *v)
       if (!std::isfinite(x)) throw bad("holds a value that is NaN or inf");
   if (!std::isfinite(l.ref_offset) || l.builds < 0) throw bad("lists are inconsistent");
+  if (with_order) {
+    r.vec(input_index_);
+    next_sort_ = r.pod<std::int64_t>();
+    if (input_index_.size() != n) throw bad("arrays differ in length");
+    std::vector<std::uint8_t> seen(n, 0);
+    for (std::uint32_t k : input_index_) {
+      if (k >= n || seen[k] != 0) throw bad("holds an input order that is not a permutation");
+      seen[k] = 1;
+    }
+    if (next_sort_ < 0) throw bad("holds a negative step of the next sort");
+  } else {
+    input_index_.resize(n);
+    std::iota(input_index_.begin(), input_index_.end(), std::uint32_t{0});
+    next_sort_ = 0;
+  }
 }
 
 }  // namespace fingering::dem

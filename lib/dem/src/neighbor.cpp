@@ -23,7 +23,7 @@ std::size_t NeighborList::bytes() const {
   return b(pair_offset) + b(pair_j) + b(pair_shear) + b(wall_offset) + b(wall_id) + b(wall_shear) +
          b(ref_x) + b(ref_y) + b(ref_z) + b(cell_start_) + b(cell_items_) + b(cell_of_) +
          b(pair_count_) + b(wall_count_) + b(old_pair_offset_) + b(old_wall_offset_) +
-         b(old_pair_j_) + b(old_wall_id_) + b(old_pair_shear_) + b(old_wall_shear_);
+         b(old_pair_j_) + b(old_wall_id_) + b(old_pair_shear_) + b(old_wall_shear_) + b(moved_from);
 }
 
 void NeighborList::bin(const ParticleState& s, const Container& c, double cell) {
@@ -86,6 +86,72 @@ void NeighborList::bin(const ParticleState& s, const Container& c, double cell) 
   fill.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t i = 0; i < n; ++i)
     cell_items_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+}
+
+void NeighborList::sort_by_cell(ParticleState& s, bool have_old) {
+  const std::size_t n = s.size();
+  // cell_items_ lists the particles cell by cell, each cell in index order: the new order.
+  moved_from.assign(cell_items_.begin(), cell_items_.end());
+  s.permute(moved_from);
+  std::vector<std::uint32_t> to(n);  // old index -> new index
+  for (std::size_t a = 0; a < n; ++a) to[moved_from[a]] = static_cast<std::uint32_t>(a);
+  std::vector<std::uint32_t> cell(n);
+  for (std::size_t a = 0; a < n; ++a) {
+    cell[a] = cell_of_[moved_from[a]];
+    cell_items_[a] = static_cast<std::uint32_t>(a);
+  }
+  cell_of_.swap(cell);  // cell_start_ is unchanged: the same particles per cell
+  if (!have_old) return;
+  // The previous pair list renumbered: pair (i, j), i < j, becomes (to[i], to[j]), kept under
+  // the smaller new index. Counted per new row, then each row sorted by partner (a row is a
+  // few entries), so the rows are as build() makes them and the carry-over merge applies.
+  std::vector<std::size_t> off(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = old_pair_offset_[i]; k < old_pair_offset_[i + 1]; ++k)
+      ++off[std::min(to[i], to[old_pair_j_[k]]) + 1];
+  for (std::size_t a = 0; a < n; ++a) off[a + 1] += off[a];
+  std::vector<std::size_t> fill(off.begin(), off.end() - 1);
+  std::vector<std::uint32_t> pj(old_pair_j_.size());
+  std::vector<double> sh(old_pair_shear_.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t k = old_pair_offset_[i]; k < old_pair_offset_[i + 1]; ++k) {
+      const std::uint32_t a = to[i], b = to[old_pair_j_[k]];
+      const bool swapped = b < a;
+      const std::size_t q = fill[swapped ? b : a]++;
+      pj[q] = swapped ? a : b;
+      for (int c = 0; c < 3; ++c) {
+        const double v = old_pair_shear_[3 * k + c];
+        sh[3 * q + c] = swapped ? -v : v;
+      }
+    }
+  }
+  for (std::size_t a = 0; a < n; ++a) {  // insertion sort of row a by partner, springs along
+    for (std::size_t q = off[a] + 1; q < off[a + 1]; ++q) {
+      for (std::size_t p = q; p > off[a] && pj[p - 1] > pj[p]; --p) {
+        std::swap(pj[p - 1], pj[p]);
+        for (int c = 0; c < 3; ++c) std::swap(sh[3 * (p - 1) + c], sh[3 * p + c]);
+      }
+    }
+  }
+  old_pair_offset_.swap(off);
+  old_pair_j_.swap(pj);
+  old_pair_shear_.swap(sh);
+  // Wall rows move with their particle unchanged.
+  std::vector<std::size_t> woff(n + 1, 0);
+  for (std::size_t a = 0; a < n; ++a)
+    woff[a + 1] = woff[a] + old_wall_offset_[moved_from[a] + 1] - old_wall_offset_[moved_from[a]];
+  std::vector<std::uint8_t> wid(old_wall_id_.size());
+  std::vector<double> wsh(old_wall_shear_.size());
+  for (std::size_t a = 0; a < n; ++a) {
+    const std::size_t src = old_wall_offset_[moved_from[a]];
+    for (std::size_t e = 0; e < woff[a + 1] - woff[a]; ++e) {
+      wid[woff[a] + e] = old_wall_id_[src + e];
+      for (int c = 0; c < 3; ++c) wsh[3 * (woff[a] + e) + c] = old_wall_shear_[3 * (src + e) + c];
+    }
+  }
+  old_wall_offset_.swap(woff);
+  old_wall_id_.swap(wid);
+  old_wall_shear_.swap(wsh);
 }
 
 template <bool Fill>
@@ -162,7 +228,8 @@ void NeighborList::scan(
   }
 }
 
-void NeighborList::build(ParticleState& s, const Container& c, double t, double skin, int threads) {
+void NeighborList::build(
+    ParticleState& s, const Container& c, double t, double skin, int threads, bool sort) {
   const std::size_t n = s.size();
   const ContainerGeometry& g = c.geometry();
   if (g.periodic_x) {
@@ -184,6 +251,11 @@ void NeighborList::build(ParticleState& s, const Container& c, double t, double 
   const bool have_old = old_pair_offset_.size() == n + 1;
 
   bin(s, c, 2.0 * rmax + skin);
+  if (sort) {
+    sort_by_cell(s, have_old);
+  } else {
+    moved_from.clear();
+  }
   pair_count_.resize(n);
   wall_count_.resize(n);
   scan<false>(s, c, t, skin, threads);

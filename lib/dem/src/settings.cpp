@@ -25,6 +25,7 @@ EngineParams engine_params(const EngineSettings& engine,
   p.gravity = engine.gravity_m_per_s2;
   p.dt = dt;
   p.skin = engine.skin_m;
+  p.sort_interval = engine.sort_interval_steps;
   p.threads = static_cast<int>(engine.threads);
   return p;
 }

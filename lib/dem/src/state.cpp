@@ -1,6 +1,16 @@
 #include "fingering/dem/state.hpp"
 
 namespace fingering::dem {
+namespace {
+
+template <class T>
+void permute_one(std::vector<T>& v, const std::vector<std::uint32_t>& from) {
+  std::vector<T> out(v.size());
+  for (std::size_t a = 0; a < from.size(); ++a) out[a] = v[from[a]];
+  v.swap(out);
+}
+
+}  // namespace
 
 void ParticleState::resize(std::size_t n) {
   id.resize(n);
@@ -47,6 +57,31 @@ void ParticleState::update_derived() {
     inv_mass[i] = 1.0 / mass[i];
     inv_inertia[i] = 1.0 / (0.4 * mass[i] * radius[i] * radius[i]);
   }
+}
+
+void ParticleState::permute(const std::vector<std::uint32_t>& from) {
+  permute_one(id, from);
+  permute_one(species, from);
+  for (auto* v : {&x,
+                  &y,
+                  &z,
+                  &vx,
+                  &vy,
+                  &vz,
+                  &wx,
+                  &wy,
+                  &wz,
+                  &fx,
+                  &fy,
+                  &fz,
+                  &tx,
+                  &ty,
+                  &tz,
+                  &radius,
+                  &mass,
+                  &inv_mass,
+                  &inv_inertia})
+    permute_one(*v, from);
 }
 
 }  // namespace fingering::dem

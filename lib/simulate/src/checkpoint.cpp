@@ -12,8 +12,11 @@ namespace fingering::simulate {
 namespace {
 
 constexpr char kMagic[8] = {'F', 'I', 'N', 'G', 'D', 'E', 'M', '1'};
-constexpr std::uint32_t kVersion = 3;
-constexpr std::uint32_t kVersionWithoutPhase = 2;  // still read: a vibrating-phase checkpoint
+constexpr std::uint32_t kVersion = 4;
+// Still read: without the engine's input order (before spatial sorting; the order is the
+// identity), and also without the run phase (a vibrating-phase checkpoint).
+constexpr std::uint32_t kVersionWithoutOrder = 3;
+constexpr std::uint32_t kVersionWithoutPhase = 2;
 
 std::string read_verified(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -31,10 +34,11 @@ std::string read_verified(const std::filesystem::path& path) {
   return buf;
 }
 
-CheckpointInfo read_header(dem::ByteReader& r) {
+CheckpointInfo read_header(dem::ByteReader& r, std::uint32_t* version_out = nullptr) {
   r.pos = sizeof kMagic;
   const auto version = r.pod<std::uint32_t>();
-  if (version != kVersion && version != kVersionWithoutPhase)
+  if (version_out != nullptr) *version_out = version;
+  if (version != kVersion && version != kVersionWithoutOrder && version != kVersionWithoutPhase)
     throw InputError(r.where + ": checkpoint of another version");
   CheckpointInfo info;
   info.config_hash = r.pod<std::uint64_t>();
@@ -48,7 +52,7 @@ CheckpointInfo read_header(dem::ByteReader& r) {
     throw InputError(r.where + ": checkpoint's time step is not a positive number");
   if (info.part_count < 0 || info.snapshots_written < 0 || info.part_count > info.snapshots_written)
     throw InputError(r.where + ": checkpoint's snapshot counts are inconsistent");
-  if (version == kVersion) {
+  if (version != kVersionWithoutPhase) {
     const auto phase = r.pod<std::uint8_t>();
     if (phase > static_cast<std::uint8_t>(RunPhase::kVibrating))
       throw InputError(r.where + ": checkpoint names an unknown run phase");
@@ -104,8 +108,9 @@ CheckpointInfo load_checkpoint(const std::filesystem::path& path,
                                Restartable* extra) {
   const std::string buf = read_verified(path);
   dem::ByteReader r{buf, 0, path.string()};
-  CheckpointInfo info = read_header(r);
-  engine.restore(r);
+  std::uint32_t version = 0;
+  CheckpointInfo info = read_header(r, &version);
+  engine.restore(r, version == kVersion);
   const bool has_extra = r.pod<std::uint8_t>() != 0;
   if (has_extra != (extra != nullptr))
     throw InputError(path.string() + (has_extra

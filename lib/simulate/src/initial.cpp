@@ -92,7 +92,7 @@ Engine pour_and_settle(const Config& c,
       double z_start = c.container.z0;
       ParticleState s;
       if (e) {
-        s = e->state();
+        s = e->state_in_input_order();  // the new engine's input order: as poured
         for (std::size_t i = 0; i < s.size(); ++i)
           z_start = std::max(z_start, s.z[i] + s.radius[i]);
       }
@@ -119,7 +119,7 @@ Engine pour_and_settle(const Config& c,
     // The run's friction from t = 0: an engine with the run's parameters on the settled
     // particles. Its contacts start without tangential history, as a restart from the settled
     // state (--initial) would; the normal forces, which hold the bed up, are unchanged.
-    Engine run(engine_params(c, dt), e->state());
+    Engine run(engine_params(c, dt), e->state_in_input_order());
     run.prime();
     return run;
   }

@@ -8,6 +8,10 @@
 // with I = 2/5 m r^2 and F the total force including gravity. step() advances one time step; record
 // steps also keep every contact's force for output (snapshot(), contacts()) and the diagnostics.
 //
+// Index order: state() is in the engine's own order, which spatial sorting (sort_interval)
+// changes at list rebuilds; input_index() maps it to the order the particles were given in, and
+// snapshot(), contacts() and state_in_input_order() are in that order, whatever the sorting.
+//
 // Determinism: every loop over particles is independent per particle except the force sum.
 // Pair forces go into one buffer per thread (contiguous particle blocks of equal list work, fixed
 // by the lists), summed in thread order; so results are identical for the same thread count, and
@@ -67,6 +71,11 @@ struct EngineParams {
   double gravity = 9.81;  ///< magnitude, along -z
   double dt = 1e-5;
   double skin = 2e-4;
+  /// Spatial sorting, as LIGGGHTS' `atom_modify sort N`: the particles are reordered by
+  /// neighbour cell at prime() and then at the first list rebuild on or after each multiple of
+  /// this many steps (neighbor.hpp); 0: never. Outputs keep the order the particles were given
+  /// in (input_index()).
+  std::int64_t sort_interval = 0;
   int threads = 1;
   /// Below this many particles the loops run serially (a parallel region costs microseconds,
   /// far more on a loaded machine); the choice is fixed per run, so determinism holds.
@@ -112,9 +121,15 @@ class Engine {
   /// Elastic energy of the normal springs plus gravitational potential energy, J (tests).
   double potential_energy() const;
   double kinetic_energy() const;
-  /// The current state (record step required for contacts).
+  /// The current state (record step required for contacts), particles in input order (the
+  /// order of the ParticleState the engine was made with); contact rows by the first particle's
+  /// input place, each pair once with its earlier particle as i, as without sorting.
   particles::Snapshot snapshot() const;
   particles::Contacts contacts() const;
+  /// For each index of state(): its place in the input order (identity until a sort).
+  const std::vector<std::uint32_t>& input_index() const { return input_index_; }
+  /// The state with the particles in input order (to make another engine of it).
+  ParticleState state_in_input_order() const;
   /// Bytes held by the engine (state, lists, buffers).
   std::size_t bytes() const;
 
@@ -122,11 +137,14 @@ class Engine {
   /// restore() into an engine made with the same parameters continues bit for bit. The
   /// external force is its setter's to save (the gas coupling's restart). InputError naming
   /// r.where for arrays of unequal length or lists that do not fit the particles.
+  /// with_order: the stream ends with the input order and the next sort's step (checkpoint
+  /// version 4); without (older checkpoints, made before sorting), the order is the identity.
   void save(ByteWriter& w) const;
-  void restore(ByteReader& r);
+  void restore(ByteReader& r, bool with_order = true);
 
   /// External per-particle force, linear in the particle's own velocity, added at every force
   /// evaluation until replaced: f_i = force[3i..3i+2] - damping[i] v_i (N). The gas coupling
+  /// Indexed as state() is when set; a sort later permutes it with the particles.
   /// (docs/gas.md) sets it once per coupling interval: force = Eq. 6's pressure force plus
   /// K_p u_f, damping = K_p, so the drag acts on the current velocity (CFDEM's implicit DEM
   /// drag). Empty arrays (the default) switch it off and leave the DEM bit-identical.
@@ -144,6 +162,9 @@ class Engine {
   void reduce_diagnostics();  ///< record steps: the threads' wall forces and counts
   detail::ContactArgs contact_args(const Plane* planes, const double* wall_pos, double t);
   bool parallel() const { return threads_ > 1 && s_.size() >= params_.min_parallel_particles; }
+  /// Rebuilds the lists, sorting when asked, and permutes what the engine keeps per particle
+  /// beside the state (input order, external force) as the lists sorted it.
+  void build_lists(bool sort);
 
   EngineParams params_;
   Container box_;
@@ -170,6 +191,8 @@ class Engine {
   std::vector<std::array<std::size_t, 2>> thread_counts_;
   Diagnostics diag_;
   std::vector<double> ext_force_, ext_damping_;  ///< see set_external_force
+  std::vector<std::uint32_t> input_index_;       ///< see input_index()
+  std::int64_t next_sort_ = 0;                   ///< the first rebuild at or after this step sorts
 };
 
 }  // namespace fingering::dem

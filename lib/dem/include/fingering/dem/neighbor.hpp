@@ -7,7 +7,16 @@
 // doubles); a rebuild carries the springs of pairs that stay in the list over to their new slots
 // (merge of the two sorted per-particle lists), so history survives rebuilds exactly.
 //
-// No allocation in steady state: vectors keep their capacity between builds.
+// Spatial sorting (LIGGGHTS' atom_modify sort): a build with sort = true first reorders the
+// particles by cell (the cell grid's z-major order, particles of a cell in their previous order:
+// a stable counting sort, so the order is a function of the state alone). Every array of the
+// ParticleState is permuted, and the previous lists with their springs are renumbered before the
+// carry-over: a pair whose two particles swap order (j < i after the sort) is stored under the
+// other particle and its spring negated (the spring is i's tangential displacement relative to
+// j). Particles that are near in space are then near in memory, which the contact loop's reads
+// of j and the threads' force buffers (j - i is small) profit from.
+//
+// No allocation in steady state: vectors keep their capacity between builds (a sort allocates).
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -21,8 +30,14 @@ class NeighborList {
  public:
   /// Builds the lists (wrapping x into the container first when periodic), carrying history
   /// over from the previous build. t: current time (wall positions).
-  /// threads: OpenMP threads for the scans (1: serial).
-  void build(ParticleState& s, const Container& c, double t, double skin, int threads = 1);
+  /// threads: OpenMP threads for the scans (1: serial). sort: reorder the particles by cell
+  /// first (above); `moved_from` then holds the permutation (new index a was moved_from[a]).
+  void build(ParticleState& s,
+             const Container& c,
+             double t,
+             double skin,
+             int threads = 1,
+             bool sort = false);
 
   // Pair list (CSR over particles).
   std::vector<std::size_t> pair_offset;  ///< N + 1
@@ -36,6 +51,8 @@ class NeighborList {
   std::vector<double> ref_x, ref_y, ref_z;
   double ref_offset = 0.0;
   std::int64_t builds = 0;
+  /// The last sorting build's permutation (empty before one, or after builds without sort).
+  std::vector<std::uint32_t> moved_from;
 
   std::size_t pairs() const { return pair_j.size(); }
   /// Bytes held (capacity) by the lists and the cell grid.
@@ -43,6 +60,9 @@ class NeighborList {
 
  private:
   void bin(const ParticleState& s, const Container& c, double cell);
+  /// Sorts s by the cells of bin() (then the identity order of the grid) and renumbers the
+  /// previous lists (their springs negated where a pair's order swaps).
+  void sort_by_cell(ParticleState& s, bool have_old);
   template <bool Fill>
   void scan(const ParticleState& s, const Container& c, double t, double skin, int threads);
 

@@ -25,11 +25,16 @@ inline constexpr double kMaxGravity = 1e4;    ///< m/s^2
 inline constexpr double kMaxAmplitude = 1.0;  ///< m
 inline constexpr double kMaxOffset = 1e3;     ///< m, |x0|, |y0|, |z0| of the container
 
-/// How the engine runs: threads, gravity and the neighbour-list skin (top-level keys).
+/// How the engine runs: threads, gravity, the neighbour-list skin and the spatial sorting
+/// (top-level keys).
 struct EngineSettings {
   std::int64_t threads = 1;
   double gravity_m_per_s2 = 9.81;
   double skin_m = 2e-4;
+  /// EngineParams::sort_interval. Off by default for now: sorting changes the order in which
+  /// contact forces are summed, so every result changes in its last bits (and a chaotic bed's
+  /// details beyond them).
+  std::int64_t sort_interval_steps = 0;
 };
 
 /// One contact's material and dissipation (Hertz-Mindlin with the Coulomb limit and cdt
@@ -89,6 +94,13 @@ void for_each_field(EngineSettings& e, F&& f) {
               kMaxGravity},
     FieldRef{&e.gravity_m_per_s2});
   f(FieldInfo{"skin_m", "m", "neighbour-list skin", 0, inf, true}, FieldRef{&e.skin_m});
+  f(FieldInfo{"sort_interval_steps",
+              "steps",
+              "reorder particles by neighbour cell at the first list rebuild on or after every "
+              "this many steps (LIGGGHTS atom_modify sort), 0: off",
+              0,
+              1e15},
+    FieldRef{&e.sort_interval_steps});
 }
 
 template <class F>

@@ -1,7 +1,9 @@
 #pragma once
 // The engine's hot state: one structure of arrays, one entry per particle, SI units.
-// Converted to particles::Snapshot only at output (engine.hpp). Index order never changes
-// during a run (neighbour lists and contact history refer to indices).
+// Converted to particles::Snapshot only at output (engine.hpp). The index order changes only
+// when the neighbour list sorts the particles by cell (NeighborList::build with sort, at a
+// rebuild, which remaps the lists and their contact history with them); the engine keeps each
+// index's place in the order it was given (Engine::input_index) and writes its outputs in that.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -27,6 +29,8 @@ struct ParticleState {
   void push(std::int64_t pid, std::uint8_t sp, double px, double py, double pz, double r, double m);
   /// Recomputes inv_mass and inv_inertia from mass and radius.
   void update_derived();
+  /// Reorders every array: new index a holds what index from[a] held (from: a permutation).
+  void permute(const std::vector<std::uint32_t>& from);
 };
 
 }  // namespace fingering::dem
