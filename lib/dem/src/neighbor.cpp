@@ -104,15 +104,20 @@ void NeighborList::sort_by_cell(ParticleState& s, bool have_old) {
   if (!have_old) return;
   // The previous pair list renumbered: pair (i, j), i < j, becomes (to[i], to[j]), kept under
   // the smaller new index. Counted per new row, then each row sorted by partner (a row is a
-  // few entries), so the rows are as build() makes them and the carry-over merge applies.
-  std::vector<std::size_t> off(n + 1, 0);
+  // few entries), so the rows are as build() makes them and the carry-over merge applies. The
+  // renumbered lists are written into the current lists' storage (the lists of two builds ago,
+  // which this build overwrites anyway), so a sort needs no second copy of the lists.
+  std::vector<std::size_t>& off = pair_offset;
+  off.assign(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t k = old_pair_offset_[i]; k < old_pair_offset_[i + 1]; ++k)
       ++off[std::min(to[i], to[old_pair_j_[k]]) + 1];
   for (std::size_t a = 0; a < n; ++a) off[a + 1] += off[a];
   std::vector<std::size_t> fill(off.begin(), off.end() - 1);
-  std::vector<std::uint32_t> pj(old_pair_j_.size());
-  std::vector<double> sh(old_pair_shear_.size());
+  std::vector<std::uint32_t>& pj = pair_j;
+  std::vector<double>& sh = pair_shear;
+  pj.resize(old_pair_j_.size());
+  sh.resize(old_pair_shear_.size());
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t k = old_pair_offset_[i]; k < old_pair_offset_[i + 1]; ++k) {
       const std::uint32_t a = to[i], b = to[old_pair_j_[k]];
@@ -137,11 +142,14 @@ void NeighborList::sort_by_cell(ParticleState& s, bool have_old) {
   old_pair_j_.swap(pj);
   old_pair_shear_.swap(sh);
   // Wall rows move with their particle unchanged.
-  std::vector<std::size_t> woff(n + 1, 0);
+  std::vector<std::size_t>& woff = wall_offset;
+  woff.assign(n + 1, 0);
   for (std::size_t a = 0; a < n; ++a)
     woff[a + 1] = woff[a] + old_wall_offset_[moved_from[a] + 1] - old_wall_offset_[moved_from[a]];
-  std::vector<std::uint8_t> wid(old_wall_id_.size());
-  std::vector<double> wsh(old_wall_shear_.size());
+  std::vector<std::uint8_t>& wid = wall_id;
+  std::vector<double>& wsh = wall_shear;
+  wid.resize(old_wall_id_.size());
+  wsh.resize(old_wall_shear_.size());
   for (std::size_t a = 0; a < n; ++a) {
     const std::size_t src = old_wall_offset_[moved_from[a]];
     for (std::size_t e = 0; e < woff[a + 1] - woff[a]; ++e) {
