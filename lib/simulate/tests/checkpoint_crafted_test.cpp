@@ -93,6 +93,8 @@ class Crafted {
     add_vec("ref_z", 8);
     add_pod("ref_offset", 8);
     add_pod("builds", 8);
+    add_vec("input_index", 4);  // version 4: each index's input place, the next sort's step
+    add_pod("next_sort", 8);
     add_pod("has_gas", 1);
     if (get<std::uint8_t>("has_gas") != 0) {
       add_pod("gas.last_step", 8);
@@ -317,6 +319,29 @@ TEST_F(CraftedEngine, BadParticlesAreRefused) {
     Crafted c = crafted();
     c.set<std::int64_t>("id", -1, 0);
     expect_refused(c, "checkpoint holds a negative particle id");
+  }
+}
+
+TEST_F(CraftedEngine, AnInputOrderThatIsNotAPermutationIsRefused) {
+  {
+    Crafted c = crafted();  // two particles with one input place
+    c.set<std::uint32_t>("input_index", c.get<std::uint32_t>("input_index", 0), 1);
+    expect_refused(c, "checkpoint holds an input order that is not a permutation");
+  }
+  {
+    Crafted c = crafted();  // a place beyond the particles
+    c.set<std::uint32_t>("input_index", static_cast<std::uint32_t>(c.count("input_index")), 0);
+    expect_refused(c, "checkpoint holds an input order that is not a permutation");
+  }
+  {
+    Crafted c = crafted();
+    c.set_vec<std::uint32_t>("input_index", {0, 1});
+    expect_refused(c, "checkpoint arrays differ in length");
+  }
+  {
+    Crafted c = crafted();
+    c.set<std::int64_t>("next_sort", -1);
+    expect_refused(c, "checkpoint holds a negative step of the next sort");
   }
 }
 
