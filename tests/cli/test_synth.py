@@ -121,6 +121,8 @@ class SynthFramesTest(unittest.TestCase):
         self.assertEqual(geo["box_roi_px"], [4, 0, 200, 120])
         self.assertAlmostEqual(geo["box_width_mm"], 100.0)
         self.assertAlmostEqual(geo["px_per_mm"], 2.0)
+        # The grains move with the interface (docs/imaging.md, "Grain texture").
+        self.assertTrue(truth["particles"]["texture"].startswith("advected"))
         # Default modes: wall modes w3, w4, w6..w12 (a bed between side walls), w6 (k = 3 / L)
         # fastest at 1.7/s with its onset at 3 s; k = m / 2L.
         self.assertEqual(truth["basis"], "wall")
@@ -255,21 +257,19 @@ class DefaultsAgreeTest(unittest.TestCase):
                 self.assertAlmostEqual(s["k_c_per_mm"], truth["dominant_mode"]["k_per_mm"], 9)
                 self.assertLess(abs(s["growth_rate_per_s"] - truth["dominant_mode"]["n_per_s"]),
                                 3 * s["growth_rate_stderr_per_s"])
-                # The onset (docs/theory.md, G7, G8). Resolved: within 2 s.e. of the truth's
-                # 3.00 s, the frozen detection floor (the modes that did not grow) taken out and
-                # the mode's own draw of it in the s.e. (seed 2: 3.16 +- 0.13 s; 3.18 +- 0.06 s,
-                # 3 s.e. late, before G8). Unresolved: an upper bound, the measured plateau's
-                # onset, late by the detection's gain on a sub-grain plateau (0.15 mm against
-                # 1.2-1.7 mm grains; seeds 1, 3: 3.23, 3.03 s; docs/calibration.md, "The onset
-                # and k_c"): the truth below it, and the bound within 0.25 s.
+                # The onset (docs/theory.md, G7, G8) within 2 s.e. of the truth's 3.00 s,
+                # resolved or not: the grains move with the interface, so the detection error is
+                # frozen in the material and the measured plateau is the truth's (seeds 1-3:
+                # 2.967 +- 0.030, 2.975 +- 0.031, 2.995 +- 0.031 s; before, with the texture fixed
+                # in the frame, 3.23, 3.16, 3.03 s, up to 8 s.e. late). Flagged an upper bound
+                # where the pooled noise of the growth (rho 0.93-0.95, slow: b/g < 8) leaves the
+                # coherent plateau unresolved (docs/calibration.md, "Rendered frames").
                 true_onset = truth["modes"][truth["dominant_mode"]["index"]]["onset_s"]
                 what = (s["onset_s"], s["onset_stderr_s"], s["onset_note"])
+                self.assertLess(abs(s["onset_s"] - true_onset), 2 * s["onset_stderr_s"], what)
                 if s["onset_note"]:
                     self.assertIn("upper bound", s["onset_note"])
-                    self.assertLessEqual(true_onset, s["onset_s"] + 2 * s["onset_stderr_s"], what)
-                    self.assertLess(s["onset_s"] - true_onset, 0.25, what)
                 else:
-                    self.assertLess(abs(s["onset_s"] - true_onset), 2 * s["onset_stderr_s"], what)
                     self.assertGreater(s["frozen_floor_mm"], 0, what)
                 self.assertNotIn("warning", stderr)
 

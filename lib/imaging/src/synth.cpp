@@ -244,19 +244,39 @@ std::size_t nearest_frame(const SynthOptions& o, double t_s) {
 
 namespace detail {
 
-double z_with(const SynthOptions& o, double x_m, double t_s, const std::vector<double>& xi) {
+std::vector<DisplacementTerm> displacement_terms(const SynthOptions& o,
+                                                 double t_s,
+                                                 const std::vector<double>& xi) {
   const double L = box_width_m(o);
-  double z = mean_height_m(o);
+  std::vector<DisplacementTerm> terms;
+  terms.reserve(o.modes.size() + xi.size());
   for (const SynthMode& m : o.modes) {
     if (m.wall) {
-      z += m.amplitude_m(t_s) * std::cos(std::numbers::pi * m.m * x_m / L) *
-           (std::cos(m.phase_rad) < 0.0 ? -1.0 : 1.0);
+      terms.push_back({m.amplitude_m(t_s) * (std::cos(m.phase_rad) < 0.0 ? -1.0 : 1.0),
+                       std::numbers::pi * m.m / L,
+                       0.0});
     } else {
-      z += m.amplitude_m(t_s) * std::cos(kTwoPi * m.m * x_m / L + m.phase_rad);
+      terms.push_back({m.amplitude_m(t_s), kTwoPi * m.m / L, m.phase_rad});
     }
   }
   for (std::size_t j = 0; j < xi.size(); ++j) {
-    z += xi[j] * std::cos(std::numbers::pi * static_cast<double>(j + 1) * x_m / L);
+    terms.push_back({xi[j], std::numbers::pi * static_cast<double>(j + 1) / L, 0.0});
+  }
+  return terms;
+}
+
+double advection_share(const std::vector<DisplacementTerm>& terms) {
+  // sum |a| k bounds both |dD/dx| and |dD/dz| of D = sum a cos(kx + phase) exp(-k |z - z0|)
+  // everywhere (each is largest at the interface, where the decays are 1).
+  double strain = 0.0;
+  for (const DisplacementTerm& d : terms) strain += std::abs(d.amplitude_m) * d.k_rad_per_m;
+  return strain > kMaxTextureStrain ? kMaxTextureStrain / strain : 1.0;
+}
+
+double z_with(const SynthOptions& o, double x_m, double t_s, const std::vector<double>& xi) {
+  double z = mean_height_m(o);
+  for (const DisplacementTerm& d : displacement_terms(o, t_s, xi)) {
+    z += d.amplitude_m * std::cos(d.k_rad_per_m * x_m + d.phase_rad);
   }
   return z;
 }

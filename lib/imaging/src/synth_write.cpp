@@ -13,6 +13,7 @@
 #include "fingering/imaging/frame_source.hpp"
 #include "fingering/imaging/frame_writer.hpp"
 #include "fingering/imaging/synth.hpp"
+#include "synth_model.hpp"
 
 namespace fingering::imaging {
 namespace {
@@ -140,6 +141,7 @@ std::string truth_json(const SynthOptions& o, const SynthWriteOptions& w) {
       {"z0_mm", mean_height_m(o) * mm},
       {"heavy_phase", o.heavy == HeavyPhase::kBright ? "bright" : "dark"},
   };
+  static_assert(detail::kMaxTextureStrain == 0.3, "the texture note below spells it");
   j["particles"] = {
       {"d_heavy_mm", o.d_heavy_m * mm},
       {"d_light_mm", o.d_light_m * mm},
@@ -149,6 +151,13 @@ std::string truth_json(const SynthOptions& o, const SynthWriteOptions& w) {
       {"light_grey", o.light_grey},
       {"noise_sd", o.noise_sd},
       {"highlights_per_mpx", o.highlights_per_mpx},
+      // The grains are the material (docs/imaging.md, "Grain texture"): a site at height h of
+      // the flat reference bed moves to h + g sum_m a_m(t) c_m(x) exp(-k_m |h - z0|).
+      {"texture",
+       "advected: each grain moves vertically with the interface's displacement, decaying as "
+       "exp(-k |z - z0|) per mode, and keeps its phase; the grains follow a share g = min(1, "
+       "0.3 / sum_m k_m |a_m(t)|) of it (1 until the fingers are large; beyond, the rest passes "
+       "through them)"},
   };
   json modes = json::array();
   std::size_t dominant = 0;

@@ -210,6 +210,53 @@ TEST(SynthRender, DeterministicPerFrameAndSeed) {
   EXPECT_GT(cv::countNonZero(a(cv::Rect(4, 200, 400, 40)) == 255), 0);
 }
 
+TEST(SynthRender, GrainsMoveWithTheInterface) {
+  // The grains are the material: each moves with the interface's displacement field, so the
+  // detection error (detected minus true z) is frozen in the material and the same in every
+  // frame, while the interface moves by more than two heavy grain rows (0.92 mm). Everything
+  // drawn per frame is switched off (jitter, sizes, greys, noise, highlights), so what changes
+  // is the model alone. A lattice fixed in the frame, the interface passing through it, gives
+  // an error that changes with the interface's position.
+  SynthOptions o = small_options();
+  o.modes = {{1.5, 1.0, 0.3e-3, 0.3e-3, 0.4}};  // a 0.42 mm at frame 0, 2.2 mm at frame 40
+  o.jitter = 0.0;
+  o.polydispersity = 0.0;
+  o.heavy_grey_sd = 0.0;
+  o.light_grey_sd = 0.0;
+  o.noise_sd = 0.0;
+  o.highlights_per_mpx = 0.0;
+  const ExtractOptions e = extraction_for(o);
+  const auto error_px = [&](std::size_t frame) {
+    const Interface f = extract_interface(render_frame(o, frame), e);
+    const SynthTruth truth = truth_columns(o, frame, 10);
+    EXPECT_EQ(f.status, FrameStatus::kOk);
+    std::vector<double> err(truth.z_m.size());
+    for (std::size_t j = 0; j < err.size(); ++j) err[j] = (f.z_m[j] - truth.z_m[j]) * o.px_per_m;
+    return err;
+  };
+  const std::vector<double> e0 = error_px(0);
+  const std::vector<double> e1 = error_px(40);
+  double moved = 0.0;
+  double change = 0.0;
+  double level = 0.0;
+  const double L = box_width_m(o);
+  for (std::size_t j = 0; j < e0.size(); ++j) {
+    const double x = (10.0 + static_cast<double>(j) + 0.5) / o.px_per_m;
+    moved = std::max(moved, std::abs(model_z_m(o, x, 2.0) - model_z_m(o, x, 0.0)) * o.px_per_m);
+    change += (e1[j] - e0[j]) * (e1[j] - e0[j]);
+    level += e0[j] * e0[j];
+  }
+  change = std::sqrt(change / static_cast<double>(e0.size()));
+  level = std::sqrt(level / static_cast<double>(e0.size()));
+  EXPECT_NEAR(L, 0.1, 1e-12);
+  EXPECT_GT(moved, 7.0);  // px: the crests moved by two heavy rows
+  EXPECT_GT(level, 0.5);  // px: there is an error to keep
+  // px: and it is kept. 0.63 px rms of 1.74 (the discs' edges quantised to pixels at sub-pixel
+  // moves, the texture's strain k a = 0.2); with the advection off 1.71 px of 1.30.
+  EXPECT_LT(change, 1.0);
+  EXPECT_LT(change, 0.5 * level);
+}
+
 TEST(SynthExtract, MatchesTruthWithinAGrainOnTexturedNoisyFrames) {
   const SynthOptions o = small_options();
   const double d_light_px = o.d_light_m * o.px_per_m;  // 6.8 px
