@@ -19,7 +19,10 @@
 // Frame layout: `wall_px` columns of near-black wall at both sides inside the frame; the box
 // interior (ROI x = wall_px, y = 0, w = width_px - 2 wall_px, h = height_px) holds the particles:
 // discs of the two diameters, heavy bright grey (~200 +- 30 of 255), light dark (~50 +- 20), with
-// darker interstices, Gaussian pixel noise and saturated specular highlights in both phases.
+// darker interstices, Gaussian pixel noise and saturated specular highlights in both phases. The
+// grains move with the material: each is displaced vertically by the interface's displacement,
+// decaying as exp(-k |z - z0|) per mode, so it keeps its phase (docs/imaging.md, "Grain
+// texture").
 // Optionally a mushroom cap on the deepest heavy finger makes the interface multi-valued.
 // Everything is deterministic from `seed` (std::mt19937_64 per frame, seeded from seed and the
 // frame index, so frames can be rendered in any order on any number of threads).
