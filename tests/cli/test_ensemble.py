@@ -59,6 +59,8 @@ def fake_results(path, k_per_mm, kc, n, ne, onset, kind="images"):
             if kc >= 0:
                 a[kc] = v
             g[name] = a
+        g["status"] = np.array(["grew" if i == kc else "no growth" for i in range(m)],
+                               dtype=h5py.string_dtype())
     return path
 
 
@@ -170,6 +172,31 @@ class EnsembleCommand(unittest.TestCase):
         with open(self.out) as f:
             self.assertEqual(json.load(f)["replicates"], 3)
         run("ensemble", *self.files, self.flat, "--out", self.out, "--force", "--quiet")
+
+    def test_a_fifo_and_a_status_that_is_not_text_are_refused(self):
+        # A FIFO was reported as "no such file"; an integer /growth/status went through, exit 0
+        # (issue 23, last session's notes). Both: one line naming the file, nothing written.
+        out = os.path.join(self.tmp, "refused.json")
+        fifo = os.path.join(self.tmp, "fifo.h5")
+        os.mkfifo(fifo)
+        self.assert_bad(run("ensemble", self.files[0], fifo, "--out", out, check=False),
+                        fifo, "is a FIFO (named pipe), not a regular file")
+        for name, status in (("int_status.h5", np.arange(len(K), dtype=np.int64)),
+                             ("short_status.h5", np.array(["grew"], dtype=h5py.string_dtype()))):
+            bad = os.path.join(self.tmp, name)
+            shutil.copy(self.files[0], bad)
+            with h5py.File(bad, "a") as f:
+                del f["growth/status"]
+                f["growth/status"] = status
+            self.assert_bad(run("ensemble", self.files[1], bad, "--out", out, check=False),
+                            bad, "/growth/status")
+        no_status = os.path.join(self.tmp, "no_status.h5")
+        shutil.copy(self.files[0], no_status)
+        with h5py.File(no_status, "a") as f:
+            del f["growth/status"]
+        self.assert_bad(run("ensemble", self.files[1], no_status, "--out", out, check=False),
+                        no_status, "status")
+        self.assertFalse(os.path.exists(out))
 
 
 class ReportReplicates(unittest.TestCase):

@@ -143,6 +143,13 @@ class ReportHardening(unittest.TestCase):
             self.assertNotIn("internal error", p.stderr, name)
             if p.returncode == 2:
                 self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+            else:  # failed figures: one warning line for all of them (--quiet), with a reason
+                warnings = [l for l in p.stderr.splitlines()
+                            if l.strip() and not l.startswith("report: ")]
+                self.assertLessEqual(len(warnings), 1, f"{name}: {p.stderr}")
+                if warnings:
+                    self.assertRegex(warnings[0], r"^warning: \d+ figure\(s\) failed: .*\(first: ",
+                                     name)
 
     def test_failed_write_names_the_report_and_the_os_error(self):
         out = os.path.join(self.tmp, "rep_efbig")

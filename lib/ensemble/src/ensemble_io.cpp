@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
 #include "fingering/core/version.hpp"
 #include "fingering/h5/h5.hpp"
@@ -37,12 +38,26 @@ nlohmann::json spread_json(const Spread& s, double scale) {
           {"half_width_95", number_or_null(s.half_width_95, scale)}};
 }
 
+/// /growth/status (docs/formats.md) names each mode's fate as text; a file whose status is of
+/// another type or length was not written by images or dumps, so its numbers are not trusted
+/// either (an integer status went through with exit 0).
+void check_status(const h5::Object& g, std::size_t modes) {
+  if (!g.has("status")) g.fail("no dataset 'status' (one text per mode) in");
+  const h5::Object ds = g.open_dataset("status");
+  const h5::Handle type(H5Dget_type(ds.id()), H5Tclose);
+  if (!type.valid() || H5Tget_class(type.get()) != H5T_STRING)
+    ds.fail("expected text (grew, no growth, ...) in");
+  const std::vector<hsize_t> dims = ds.dims();
+  if (dims.size() != 1 || dims[0] != modes)
+    ds.fail("expected one text per mode of k_per_mm (" + std::to_string(modes) + ") in");
+}
+
 }  // namespace
 
 Replicate read_replicate(const std::filesystem::path& results_h5) {
   const std::string p = results_h5.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(results_h5, ec)) throw InputError(p + ": no such file");
+  // By its type first: a FIFO was reported as missing, and a read of one would block.
+  require_regular_file(results_h5, "a results.h5 file of images or dumps");
   h5::init();
   if (H5Fis_hdf5(p.c_str()) <= 0) {
     H5Eclear2(H5E_DEFAULT);
@@ -64,6 +79,7 @@ Replicate read_replicate(const std::filesystem::path& results_h5) {
   if (!g.has_attr("kc_index")) g.fail("attribute kc_index is missing in");
   g.read_attr("kc_index", H5T_NATIVE_INT64, &kc);
   const std::vector<double> k = read_doubles(g, "k_per_mm");
+  check_status(g, k.size());
   Replicate r;
   r.name = p;
   if (kc < 0) {

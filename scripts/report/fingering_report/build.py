@@ -9,6 +9,7 @@ import re
 import shutil
 import sys
 import tempfile
+import warnings
 
 import matplotlib
 
@@ -104,6 +105,18 @@ class Output:
         self.vector = vector
 
 
+def one_line(text):
+    """A message on one line: an exception's text (h5py, numpy and matplotlib put newlines and
+    indented detail into theirs) with its runs of white space made single spaces."""
+    return " ".join(str(text).split())
+
+
+def one_line_warnings(message, category, filename, lineno, file=None, line=None):
+    """warnings.showwarning that prints one line, "warning: Category: text" (Python's own prints
+    the file and line, then the source line below it: two lines per numpy RuntimeWarning)."""
+    print(f"warning: {category.__name__}: {one_line(message)}", file=file or sys.stderr)
+
+
 def render(name, heading, make, outdir, pdf, strict, log, output, source=None):
     """Calls make() -> (fig, caption); saves the PNG, the vector files and a PDF page. `source`
     (the results file's name) goes into the caption and the PDF page's footer, not the title."""
@@ -114,7 +127,7 @@ def render(name, heading, make, outdir, pdf, strict, log, output, source=None):
     except Exception as e:  # a bug or an unforeseen file: visible note, not a traceback
         if strict:
             raise
-        log(f"warning: figure {name} failed: {type(e).__name__}: {e}")
+        log(f"warning: figure {name} failed: {type(e).__name__}: {one_line(e)}")
         plt.close("all")
         return Figure(name, heading, error=f"{type(e).__name__}: {e}")
     try:
@@ -310,6 +323,7 @@ def make_report(args):
     output = output_of(args)
     style.apply(args.style)
     warn = lambda m: print(m, file=sys.stderr)  # noqa: E731
+    warnings.showwarning = one_line_warnings
     # 1. Validate every input and the output folder before writing anything.
     pairs = [split_file_value(a) for a in args.results]
     results = []
@@ -346,14 +360,14 @@ def make_report(args):
                     for name, heading, fn in sweep.sweep_figures():
                         log(f"report: sweep figure {name}")
                         f = render(name, heading, lambda fn=fn: fn(results, label, args.sweep_key), tmp, pdf,
-                                   args.strict, warn, output)
+                                   args.strict, log, output)
                         sweep_figs.append(f)
                 for r in results:
                     log(f"report: {r.path}")
                     figs = []
                     for name, heading, fn in kind_of(r).per_file_figures(r):
                         figs.append(render(f"{r.id}_{name}", heading, lambda fn=fn: fn(r), tmp, pdf,
-                                           args.strict, warn, output, r.label()))
+                                           args.strict, log, output, r.label()))
                     all_figs += figs
                     sections.append(file_section(r, figs))
             all_figs += sweep_figs
@@ -378,10 +392,13 @@ def make_report(args):
             with open(os.path.join(tmp, MARKER), "w", encoding="utf-8") as fh:
                 json.dump({"inputs": [r.abspath for r in results],
                            "figures": [p for f in all_figs for p in f.files]}, fh, indent=1)
-            failed = [f.name for f in all_figs if f.error]
+            # One warning line for all failed figures, with the first reason (each figure's
+            # own line is progress: shown without --quiet); the report holds every note.
+            failed = [f for f in all_figs if f.error]
             if failed:
-                warn(f"warning: {len(failed)} figure(s) failed: {', '.join(failed)} "
-                     "(notes in the report)")
+                warn(f"warning: {len(failed)} figure(s) failed: "
+                     f"{', '.join(f.name for f in failed)} (first: {one_line(failed[0].error)}; "
+                     "notes in the report)")
             commit(tmp, out)
             tmp = None
         finally:
