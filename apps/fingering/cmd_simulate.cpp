@@ -163,6 +163,9 @@ int run_simulate(const SimulateFlags& f) {
     return 0;
   }
   if (!f.export_dir.empty()) {
+    // The checks a run makes (the bed's memory among them: a box of 1 km was exported for
+    // LIGGGHTS to pour 7e7 grains into), so that a deck is written only for a config that runs.
+    (void)simulate::check_fresh_run(c, opt);
     simulate::export_liggghts(c,
                               f.export_dir,
                               f.initial.empty() ? std::nullopt : std::optional(f.initial),
@@ -176,7 +179,7 @@ int run_simulate(const SimulateFlags& f) {
       std::fprintf(stderr, "simulate: LIGGGHTS deck written to %s\n", f.export_dir.c_str());
     if (c.gas.enabled)  // said even with --quiet: the deck is not the run the config describes
       std::fprintf(stderr,
-                   "simulate: note: the gas (gas.enabled = true) is not in the deck: LIGGGHTS "
+                   "fingering: warning: the gas (gas.enabled = true) is not in the deck: LIGGGHTS "
                    "alone runs the DEM only\n");
     if (f.out.empty()) return 0;
   }

@@ -160,6 +160,15 @@ bool read_dump_header(LineReader& in,
         in.fail("expected three boundary flags after 'ITEM: BOX BOUNDS' (e.g. 'pp pp ff'), got " +
                 quote(name));
       }
+      // LAMMPS writes "pp" (periodic) or two of f, s, m (each side fixed, shrink-wrapped or
+      // shrink-wrapped with a minimum): anything else ("xx") was read as not periodic.
+      for (std::string_view f : flags) {
+        const auto side = [](char c) { return c == 'f' || c == 's' || c == 'm'; };
+        if (!(f == "pp" || (f.size() == 2 && side(f[0]) && side(f[1])))) {
+          in.fail("boundary flag " + quote(f) + " after 'ITEM: BOX BOUNDS' is not pp or two of " +
+                  "f, s, m (e.g. 'pp pp ff')");
+        }
+      }
       for (int axis = 0; axis < 3; ++axis) {
         const std::string_view v = value_line(in, name);
         const auto tokens = split(v);

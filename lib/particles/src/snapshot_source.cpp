@@ -3,6 +3,7 @@
 #include <map>
 #include <set>
 
+#include "fingering/core/checks.hpp"
 #include "fingering/core/error.hpp"
 #include "fingering/particles/dump_custom.hpp"
 #include "fingering/particles/dump_local.hpp"
@@ -97,6 +98,9 @@ class FileSource final : public SnapshotSource {
 
  private:
   void open_file(const std::filesystem::path& path) {
+    // By its type before a byte is read: detecting the format of a FIFO blocked `render` and
+    // `dumps` for ever (issue 23's re-measure).
+    require_regular_file(path, "a particle snapshot file (LIGGGHTS dump or HDF5)");
     const ParticleFormat fmt = options_.format ? *options_.format : detect_format(path);
     if (fmt == ParticleFormat::kDumpLocal) {
       throw InputError(path.string() + ": a dump local (contacts) file; pass it as " +

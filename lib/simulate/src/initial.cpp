@@ -244,6 +244,13 @@ InitialBox box_of(const particles::Snapshot& snap, const Config& c, const std::s
                        " m from the origin (set container.x0_m, y0_m, z0_m)");
   if (!(b.width_m > 0) || !(b.depth_m > 0) || !(b.height_m > 0))
     throw InputError(w + ": the box is empty; set container.width_m, depth_m and height_m");
+  // As the corner: a box of 1e300 m from the file ran with exit 0 (the cell list, clamped to
+  // the particles, never noticed; the gas grid would not fit).
+  for (const double v : {b.width_m, b.depth_m, b.height_m})
+    if (!(v <= 2.0 * dem::kMaxOffset))
+      throw InputError(w + ": the box (" + g3(b.width_m) + " x " + g3(b.depth_m) + " x " +
+                       g3(b.height_m) + " m) is more than " + g3(2.0 * dem::kMaxOffset) +
+                       " m on a side (set container.width_m, depth_m, height_m)");
   return b;
 }
 
@@ -324,12 +331,15 @@ InitialState read_initial(const fs::path& path, const Config& config, std::int64
                          : snap.density_kg_per_m3[i] * 4.0 / 3.0 * std::numbers::pi * r * r * r;
     const Eigen::Vector3d& p = snap.position_m[i];
     check_particle(snap, i, r, m, c, w);
-    const bool inside =
-        p.x() >= c.container.x0 - (c.container.periodic_x ? 1e300 : 0.0) &&
-        p.x() <= c.container.x0 + c.container.width + (c.container.periodic_x ? 1e300 : 0.0) &&
-        p.y() >= c.container.y0 && p.y() <= c.container.y0 + c.container.depth &&
-        p.z() >= c.container.z0 &&
-        (!c.container.lid || p.z() <= c.container.z0 + c.container.height);
+    // Open sides (a periodic x, no lid) are bounded too, by dem::kMaxOffset beyond the box:
+    // z = 1e300 above a lidless box ran with exit 0 (a grain that never lands).
+    const double slack_x = c.container.periodic_x ? dem::kMaxOffset : 0.0;
+    const double top =
+        c.container.z0 + c.container.height + (c.container.lid ? 0.0 : dem::kMaxOffset);
+    const bool inside = p.x() >= c.container.x0 - slack_x &&
+                        p.x() <= c.container.x0 + c.container.width + slack_x &&
+                        p.y() >= c.container.y0 && p.y() <= c.container.y0 + c.container.depth &&
+                        p.z() >= c.container.z0 && p.z() <= top;
     if (!inside)
       throw InputError(w + ": particle " + std::to_string(snap.id[i]) +
                        " lies outside the container");

@@ -218,6 +218,12 @@ FolderLock prepare_dir(const fs::path& dir, bool force, const RunOptions::Names&
 
 }  // namespace
 
+void tidy_complete_run(const fs::path& dir) {
+  std::error_code ec;
+  fs::remove_all(dir / ".parts", ec);  // a stop after the marker, before they were removed
+  remove_stale_temp_files(dir);
+}
+
 bool run_is_complete(const fs::path& dir) {
   // Run folders made before the marker: complete once the merge removed the parts.
   return fs::exists(dir / kCompleteMarker) ||
@@ -286,7 +292,7 @@ RunSummary run_resume(const fs::path& dir,
   const FolderLock lock(dir, opt.names.resume + " " + dir.string());
   remove_stale_temp_files(dir);
   if (run_is_complete(dir)) {
-    fs::remove_all(dir / ".parts");  // a stop after the marker, before they were removed
+    tidy_complete_run(dir);
     throw InputError(opt.names.resume + " " + dir.string() + ": the run is already complete");
   }
   Config c;
@@ -305,7 +311,12 @@ RunSummary run_resume(const fs::path& dir,
   }
   const fs::path ck = dir / "checkpoint.bin";
   if (!fs::exists(ck))
-    throw InputError(opt.names.resume + " " + dir.string() + ": no checkpoint.bin to resume from");
+    // Stopped before its first checkpoint: its config.toml alone does not say whether it
+    // started from --initial particles, so it cannot be restarted from here; say what to run.
+    throw InputError(opt.names.resume + " " + dir.string() +
+                     ": no checkpoint.bin to resume from (the run stopped before its first "
+                     "checkpoint; run it again with " +
+                     opt.names.force + ")");
   const CheckpointInfo head = peek_checkpoint(ck, nullptr);
   if (head.config_hash != config_hash(c))
     throw InputError(ck.string() + ": made with another config than " + cfg_path.string());
@@ -353,6 +364,13 @@ RunSummary run_resume(const fs::path& dir,
   const CheckpointInfo info = load_checkpoint(ck, e, gas.get());
   if (!dt_matches(c, head.dt, &e.state())) throw dt_error();
   require_step_within(ck, e.step_count(), step_count(c.run.duration_s, head.dt, "duration_s"));
+  // At most one snapshot per interval since step 0 (and the last step's): a crafted count of
+  // 2^62 went through with exit 0 (found by scripts/reliability_generator.py).
+  const std::int64_t every = steps_per(c.run.snapshot_interval_s, head.dt, "snapshot_interval_s");
+  if (info.snapshots_written > e.step_count() / every + 2)
+    throw InputError(ck.string() + ": checkpoint's snapshot counts are inconsistent (" +
+                     std::to_string(info.snapshots_written) + " snapshots by step " +
+                     std::to_string(e.step_count()) + ")");
   return drive(e, c, dir, info, opt, false, gas.get());
 }
 

@@ -7,6 +7,7 @@
 
 #include "fingering/core/atomic_file.hpp"
 #include "fingering/core/error.hpp"
+#include "fingering/core/folder_lock.hpp"
 #include "fingering/simulate/initial.hpp"
 #include "fingering/simulate/setup.hpp"
 
@@ -48,9 +49,17 @@ void prepare_sweep(const Config& base,
     check_step_counts(c, dt);
     configs.push_back(to_toml(c));
   }
+  const std::string out = options.names.out + " " + dir.string();
   if (std::filesystem::exists(dir) && !options.force)
-    throw InputError(options.names.out + " " + dir.string() + ": exists (pass " +
-                     options.names.force + " to overwrite)");
+    throw InputError(out + ": exists (pass " + options.names.force + " to overwrite)");
+  if (std::filesystem::exists(dir) && !std::filesystem::is_directory(dir))
+    throw InputError(out + ": exists and is not a folder");
+  std::error_code made;
+  std::filesystem::create_directories(dir, made);
+  if (made) throw InputError(out + ": cannot create the folder (" + made.message() + ")");
+  // One writer per folder, as for a run: a sweep --force into a folder that a run (or another
+  // sweep) is writing took it with exit 0 (issue 23 #7). run_sweep locks it again for the runs.
+  const FolderLock lock(dir, out);
   for (std::size_t i = 0; i < sw.values.size(); ++i) {
     const auto run_dir = sw.folder(dir, sw.values[i]);
     std::error_code ec;
@@ -78,11 +87,15 @@ SweepSummary run_sweep(const std::filesystem::path& dir, RunOptions opt, const s
   }
   if (sw.key.empty() || sw.values.empty())
     throw InputError(opt.names.resume + " " + (dir / "sweep.txt").string() + ": not a sweep list");
+  const FolderLock lock(dir, what + " " + dir.string());  // see prepare_sweep
   SweepSummary summary{sw.key, sw.values.size(), 0};
   for (const auto& v : sw.values) {
     opt.out_dir = sw.folder(dir, v);
     opt.names.out = what + " " + sw.key + "=" + v;
     if (run_is_complete(opt.out_dir)) {
+      // A stop after its marker left .parts (found by scripts/reliability_generator.py).
+      const FolderLock run_lock(opt.out_dir, opt.names.out);
+      tidy_complete_run(opt.out_dir);
       ++summary.already_complete;
       continue;
     }

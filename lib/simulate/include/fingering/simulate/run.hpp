@@ -67,6 +67,10 @@ inline constexpr const char* kCompleteMarker = "complete";
 /// Whether DIR holds a complete run (its marker; or, for a folder made before the marker,
 /// particles.h5 and particles.xdmf without .parts).
 bool run_is_complete(const std::filesystem::path& dir);
+/// Of a complete run in DIR, removes what a stop after its marker left (.parts, hidden
+/// temporary files): --resume does it for one run, a sweep's resume for each complete run.
+/// Only while holding the folder's lock.
+void tidy_complete_run(const std::filesystem::path& dir);
 
 /// A fresh run's config after every check it needs before anything is written (the config's
 /// ranges, the --initial file and its overlaps, the memory of the bed and of the neighbour lists,
