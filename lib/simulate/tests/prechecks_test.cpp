@@ -120,14 +120,20 @@ TEST(Prechecks, APeriodicBoxTooNarrowForTheCellListIsRefusedBeforeTheFolder) {
 }
 
 TEST(Prechecks, ParticlesFarApartAreRefusedAgainstTheMemoryBudget) {
+  // 1 km apart (a box of 10 km is refused by its size first: below).
   const fs::path in =
       dump("far",
-           {{1, 0.001, 0.003, 0.002, 0, kR, kMass}, {2, 1e4, 1e4, 1e4, 0, kR, kMass}},
-           {0, 1e4 + 0.01, 0, 1e4 + 0.01, 0, 1e4 + 0.01});
+           {{1, 0.001, 0.003, 0.002, 0, kR, kMass}, {2, 1e3, 1e3, 1e3, 0, kR, kMass}},
+           {0, 1e3 + 0.01, 0, 1e3 + 0.01, 0, 1e3 + 0.01});
   const std::string e = fresh_run_error(no_gas(), in, "far");
   EXPECT_HAS(e, "the neighbour cell list of ");
   EXPECT_HAS(e, "more than the memory limit");
   EXPECT_HAS(e, in.string() + ": ");
+  const fs::path wide =
+      dump("wide",
+           {{1, 0.001, 0.003, 0.002, 0, kR, kMass}, {2, 1e4, 1e4, 1e4, 0, kR, kMass}},
+           {0, 1e4 + 0.01, 0, 1e4 + 0.01, 0, 1e4 + 0.01});
+  EXPECT_HAS(fresh_run_error(no_gas(), wide, "wide"), "m on a side");
   // A box a light year from the origin passes no range check of the config's keys.
   const fs::path away = dump("away",
                              {{1, 1e16, 0.003, 0.002, 0, kR, kMass}},
