@@ -85,7 +85,7 @@ def render_cases(ctx):
     yield Case("render", "--out in /proc", f"{F} render {run} --out /proc/fr --quiet", "refuse")
     yield Case("render", "--out the input folder", f"{F} render {run} --out {run} --quiet",
                "refuse")
-    yield Case("render", "a full disk (ulimit -f 8)", f"ulimit -f 8; {r} --px-per-mm 40", "refuse")
+    yield Case("render", "a full disk (ulimit -f 1)", f"ulimit -f 1; {r} --px-per-mm 40", "refuse")
     fifo = ctx.path("render_fifo.h5")
     if not os.path.exists(fifo):
         os.mkfifo(fifo)

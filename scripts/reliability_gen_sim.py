@@ -742,7 +742,10 @@ def sweep_cases(ctx):
                 _, err = p.communicate(timeout=300)
                 if p.returncode not in (0, -sig):
                     return p.returncode, err.decode(), "the interrupted sweep"
+                listed = os.path.exists(os.path.join(out, "sweep.txt"))
                 rc, err = sh(f"{F} simulate --resume {out} --quiet", folder, 300)
+                if rc == 2 and not listed and "sweep again" in err:
+                    return 0, "", None  # stopped while its folders were made: said so
                 if rc != 0:
                     return rc, err, "the sweep's resume"
                 for s in (1, 2, 3):

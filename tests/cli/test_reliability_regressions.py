@@ -147,6 +147,14 @@ class Regressions(unittest.TestCase):
         shutil.copy(os.path.join(self.run_dir, "config.toml"), d)
         self.refused(run("simulate", "--resume", d), "no checkpoint.bin", "--force")
 
+    def test_a_sweep_stopped_before_its_list_says_to_start_again(self):
+        # Interrupted while its folders were made (sweep.txt is written last): the resume said
+        # "no config.toml (not a simulate run folder)".
+        sw = os.path.join(self.tmp, "sw_unlisted")
+        os.makedirs(os.path.join(sw, "seed=1"))
+        shutil.copy(os.path.join(self.run_dir, "config.toml"), os.path.join(sw, "seed=1"))
+        self.refused(run("simulate", "--resume", sw), "before its list (sweep.txt)", "--force")
+
     def test_the_export_checks_what_a_run_checks_and_warns_in_one_line(self):
         deck = os.path.join(self.tmp, "deck_km")
         self.refused(run("simulate", "--config", self.tiny, "--set", "container.width_m=1000",

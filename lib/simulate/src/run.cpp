@@ -198,13 +198,10 @@ FolderLock prepare_dir(const fs::path& dir, bool force, const RunOptions::Names&
   if (ec) throw InputError(out + ": cannot create the folder (" + ec.message() + ")");
   FolderLock lock(dir, out);  // before anything of a run writing there is removed
   if (existed) {
-    for (const char* name : {"particles.h5",
-                             "particles.xdmf",
-                             "log.csv",
-                             "checkpoint.bin",
-                             "config.toml",
-                             ".parts",
-                             kCompleteMarker})
+    // Not config.toml: it is replaced atomically once the run's is written, and a stop in
+    // between (a sweep's run started afresh) left a folder that --resume could not read.
+    for (const char* name :
+         {"particles.h5", "particles.xdmf", "log.csv", "checkpoint.bin", ".parts", kCompleteMarker})
       fs::remove_all(dir / name);
     remove_stale_temp_files(dir);
   }
@@ -286,9 +283,19 @@ RunSummary run_resume(const fs::path& dir,
                       const std::optional<Config>& check,
                       const RunOptions& opt) {
   const fs::path cfg_path = dir / "config.toml";
-  if (!fs::exists(cfg_path))
+  if (!fs::exists(cfg_path)) {
+    // A sweep stopped while its folders were made has them but not yet its list (sweep.txt,
+    // written last): it cannot be resumed, only started again.
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(dir, ec))
+      if (fs::exists(entry.path() / "config.toml"))
+        throw InputError(opt.names.resume + " " + dir.string() +
+                         ": a sweep stopped before its list (sweep.txt) was written; start the "
+                         "sweep again (with " +
+                         opt.names.force + ")");
     throw InputError(opt.names.resume + " " + dir.string() +
                      ": no config.toml (not a simulate run folder)");
+  }
   const FolderLock lock(dir, opt.names.resume + " " + dir.string());
   remove_stale_temp_files(dir);
   if (run_is_complete(dir)) {
