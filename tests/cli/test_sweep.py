@@ -73,8 +73,9 @@ class SimulateSweep(unittest.TestCase):
         return os.path.join(self.out, f"contact.friction={v}")
 
     def test_one_run_folder_per_value(self):
+        # .lock: the sweep's folder lock (one writer per folder, as for a run folder).
         self.assertEqual(sorted(os.listdir(self.out)),
-                         ["contact.friction=0", "contact.friction=0.3", "sweep.txt"])
+                         [".lock", "contact.friction=0", "contact.friction=0.3", "sweep.txt"])
         for v in ("0", "0.3"):
             for name in ("particles.h5", "config.toml", "log.csv", "checkpoint.bin"):
                 self.assertTrue(os.path.exists(os.path.join(self.folder(v), name)), (v, name))
