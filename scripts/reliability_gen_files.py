@@ -8,11 +8,13 @@ import shutil
 import signal
 import subprocess
 import time
+import warnings
 
 import numpy as np
 
-from reliability_gen_sim import good_rows, kill_when, write_dump  # noqa: F401
-from reliability_generator import Case, sh, temp_leftovers
+warnings.simplefilter("ignore", RuntimeWarning)  # NaN cast to int8 in a mutation: on purpose
+
+from reliability_generator import Case, sh
 
 SAMPLES = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "data_samples")
 DEEP = """duration_s = 0.002
@@ -167,7 +169,7 @@ def mutations(ctx, src, tag, n_struct, n_bytes, n_bits, skip=()):
         try:
             with h5py.File(p, "r+") as f:
                 fn(f)
-        except Exception as e:  # a mutation h5py cannot make: not a case
+        except Exception:  # a mutation h5py cannot make: not a case
             return None
         return (label, p, "structured")
 
