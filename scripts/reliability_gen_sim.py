@@ -478,12 +478,16 @@ def signal_cases(ctx):
                                                 lambda: os.path.exists(nxt), sig)
                             if rc not in (0, -sig):
                                 return rc, err, "the interrupted resume"
-                        if not os.path.exists(os.path.join(out, "complete")):
+                        if rc != 0:  # as the interrupted run says: --resume (which also
+                            # tidies a run stopped past its marker; "already complete" then)
                             had = os.path.exists(os.path.join(out, "checkpoint.bin"))
+                            done = os.path.exists(os.path.join(out, "complete"))
                             rc, err = sh(f"{F} simulate --resume {out} --quiet", folder)
                             if rc == 2 and not had and "--force" in err:
                                 return 0, "", None  # stopped before its first checkpoint: said so
-                            if rc != 0:
+                            if rc == 2 and done and "already complete" in err:
+                                rc = 0
+                            elif rc != 0:
                                 return rc, err, "the resume"
                         left = temp_leftovers(out)
                         if left:
@@ -504,14 +508,17 @@ def signal_cases(ctx):
                                     lambda: time.time() > t, sig)
                 if rc not in (0, -sig):
                     return rc, err, "the interrupted run"
-                if not os.path.exists(os.path.join(out, "complete")):
+                if rc != 0:  # as the interrupted run says: --resume (see above)
                     if not os.path.exists(os.path.join(out, "config.toml")):
                         return 0, "", None  # stopped before the folder: nothing to resume
                     had = os.path.exists(os.path.join(out, "checkpoint.bin"))
+                    done = os.path.exists(os.path.join(out, "complete"))
                     rc, err = sh(f"{F} simulate --resume {out} --quiet", folder)
                     if rc == 2 and not had and "--force" in err:
                         return 0, "", None  # stopped before its first checkpoint: said so
-                    if rc != 0:
+                    if rc == 2 and done and "already complete" in err:
+                        rc = 0
+                    elif rc != 0:
                         return rc, err, "the resume"
                 left = temp_leftovers(out)
                 return 0, err, ("stale temp files: " + ", ".join(left[:3])) if left else \
