@@ -7,7 +7,8 @@ with a bad format_version or kind).
 
   /usr/bin/python3 scripts/reliability_cases.py build/ci/apps/fingering/fingering > table.md
 
-A case without a command carries the note that says where it is tested.
+A case without a command carries the note that says where it is tested. Issue 23's table of
+generated cases (twelve classes, thousands of cases) is scripts/reliability_generator.py.
 """
 import os
 import shutil
