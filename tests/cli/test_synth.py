@@ -244,6 +244,7 @@ class DefaultsAgreeTest(unittest.TestCase):
             return json.load(f), json.load(t), r.stderr
 
     def test_truth_says_wall_and_images_recovers_it(self):
+        resolved = 0
         for seed, (s, truth, stderr) in self.runs.items():
             with self.subTest(seed=seed):
                 self.assertEqual(truth["basis"], "wall")
@@ -262,8 +263,11 @@ class DefaultsAgreeTest(unittest.TestCase):
                 # frozen in the material and the measured plateau is the truth's (seeds 1-3:
                 # 2.967 +- 0.030, 2.975 +- 0.031, 2.995 +- 0.031 s; before, with the texture fixed
                 # in the frame, 3.23, 3.16, 3.03 s, up to 8 s.e. late). Flagged an upper bound
-                # where the pooled noise of the growth (rho 0.93-0.95, slow: b/g < 8) leaves the
-                # coherent plateau unresolved (docs/calibration.md, "Rendered frames").
+                # where the rates' pooled noise of the growth (rho 0.93-0.95, slow: b/g < 8) is
+                # not rejected by the plateau's own frames, which leaves the coherent plateau
+                # unresolved (seeds 1, 2); seed 3's plateau frames reject it (their noise is
+                # white), so its onset is resolved, 2.965 +- 0.082 s (docs/calibration.md,
+                # "Rendered frames").
                 true_onset = truth["modes"][truth["dominant_mode"]["index"]]["onset_s"]
                 what = (s["onset_s"], s["onset_stderr_s"], s["onset_note"])
                 self.assertLess(abs(s["onset_s"] - true_onset), 2 * s["onset_stderr_s"], what)
@@ -271,7 +275,10 @@ class DefaultsAgreeTest(unittest.TestCase):
                     self.assertIn("upper bound", s["onset_note"])
                 else:
                     self.assertGreater(s["frozen_floor_mm"], 0, what)
+                    resolved += 1
                 self.assertNotIn("warning", stderr)
+        # At least one of the three resolved (seed 3; before the plateau's own noise model none).
+        self.assertGreaterEqual(resolved, 1)
 
     def test_the_other_basis_is_named_in_one_warning_line(self):
         # The wall frames analysed as periodic: w3 leaks into every box mode.

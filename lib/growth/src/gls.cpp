@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "noise_lags.hpp"
+
 namespace fingering::growth {
 namespace detail {
 
@@ -394,16 +396,16 @@ using detail::lag_traces;
 using detail::LagTraces;
 using detail::Line;
 
-NoiseCorrelation pooled_noise_correlation(std::span<const double> t,
-                                          const std::vector<std::span<const double>>& power,
-                                          const std::vector<std::size_t>& ends,
-                                          double max_correlation) {
+namespace detail {
+
+PooledLags pooled_lags(std::span<const double> t,
+                       const std::vector<std::span<const double>>& power,
+                       const std::vector<std::size_t>& ends) {
   // Lags 1..kLags of the detrended A^2: lag one alone cannot tell an AR(1) process from an
   // AR(1) process plus white noise (pixel-level noise on the interface), and the white part
   // hides most of the long-run correlation that the rate's error depends on.
-  constexpr std::size_t kLags = 6;
-  std::vector<double> num(kLags, 0.0);
-  double den = 0, segments = 0, samples = 0;
+  std::vector<double> num(PooledLags::kLags, 0.0);
+  double den = 0, segments = 0, samples = 0, den2_per_b = 0;
   for (std::size_t k = 0; k < power.size(); ++k) {
     const std::size_t b = std::min(ends[k], power[k].size());
     if (b < 8) continue;
@@ -416,18 +418,60 @@ NoiseCorrelation pooled_noise_correlation(std::span<const double> t,
     if (!(var > 0)) continue;
     // Weighted by each segment's noise power: the loud modes are those whose noise matters for a
     // growing mode's fit (a mode with only the white pixel-level noise says little about it).
-    for (std::size_t lag = 1; lag <= kLags; ++lag) {
+    for (std::size_t lag = 1; lag <= PooledLags::kLags; ++lag) {
       for (std::size_t i = lag; i < b; ++i) num[lag - 1] += d[i] * d[i - lag];
     }
     den += var;
     segments += 1;
     samples += static_cast<double>(b);
+    den2_per_b += var * var / static_cast<double>(b);
   }
-  NoiseCorrelation out;
+  PooledLags out;
   if (segments == 0) return out;
-  std::vector<double> r(kLags);
-  for (std::size_t lag = 0; lag < kLags; ++lag) r[lag] = num[lag] / den;
-  const auto mean_len = static_cast<std::size_t>(std::lround(samples / segments));
+  out.r.resize(PooledLags::kLags);
+  for (std::size_t lag = 0; lag < PooledLags::kLags; ++lag) out.r[lag] = num[lag] / den;
+  out.mean_len = static_cast<std::size_t>(std::lround(samples / segments));
+  out.samples = samples;
+  out.effective_samples = den * den / den2_per_b;
+  return out;
+}
+
+double lag1_z(const PooledLags& lags, const NoiseCorrelation& model) {
+  if (lags.r.empty() || lags.mean_len < 8 || !(lags.effective_samples > 0)) return 0.0;
+  // A^2 of Gaussian noise with corr(lag k) = w rho^k has corr(lag k) = W phi^k, W = w^2,
+  // phi = rho^2 (Eq. G3b); its expected lag-one estimate after a line is removed (G3a) ...
+  const double W = model.correlated_fraction * model.correlated_fraction;
+  const double phi = model.rho * model.rho;
+  const LagTraces white = lag_traces(0.0, lags.mean_len, 1);
+  const LagTraces ar = lag_traces(phi, lags.mean_len, 1);
+  const double d = (1 - W) * white.den + W * ar.den;
+  if (!(d > 0)) return 0.0;
+  const double expected = ((1 - W) * white.num[0] + W * ar.num[0]) / d;
+  // ... and its variance, Bartlett's 1 + 2 sum_j c_j^2 (c_j = W phi^j) per effective sample
+  // (the segments' weights, Kish's count).
+  const double c2 = phi < 1 ? W * W * phi * phi / (1 - phi * phi) : 1e9;
+  const double var = (1 + 2 * c2) / lags.effective_samples;
+  return (lags.r[0] - expected) / std::sqrt(var);
+}
+
+}  // namespace detail
+
+NoiseCorrelation pooled_noise_correlation(std::span<const double> t,
+                                          const std::vector<std::span<const double>>& power,
+                                          const std::vector<std::size_t>& ends,
+                                          double max_correlation) {
+  return detail::noise_correlation_from_lags(detail::pooled_lags(t, power, ends), max_correlation);
+}
+
+namespace detail {
+
+NoiseCorrelation noise_correlation_from_lags(const PooledLags& lags, double max_correlation) {
+  constexpr std::size_t kLags = PooledLags::kLags;
+  const double samples = lags.samples;
+  const std::vector<double>& r = lags.r;
+  const std::size_t mean_len = lags.mean_len;
+  NoiseCorrelation out;
+  if (r.empty()) return out;
   // For Gaussian noise with corr(eps_i, eps_j) = w rho^|i-j| (i != j), A^2 has the correlation
   // matrix (1 - W) I + W R(phi), W = w^2, phi = rho^2 (Eq. G3b). Its expected lag-k estimates
   // after a line is removed (G3a, for the mean segment length) are linear-fractional in W; (W, phi)
@@ -465,4 +509,5 @@ NoiseCorrelation pooled_noise_correlation(std::span<const double> t,
   return out;
 }
 
+}  // namespace detail
 }  // namespace fingering::growth

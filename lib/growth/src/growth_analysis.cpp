@@ -12,6 +12,7 @@
 #include "fingering/core/units.hpp"
 #include "fingering/growth/mode_fit_steps.hpp"
 #include "mode_classes.hpp"
+#include "noise_lags.hpp"
 
 namespace fingering::growth {
 
@@ -211,8 +212,55 @@ void onsets_above_noise_floor(const AmplitudeHistory& h,
   }
 }
 
-// The onsets on the coherent plateau (mode_fit_steps.hpp, coherent_plateau).
+// The noise model (w, rho) of the onset of a mode whose plateau is [0, b). The rates' model
+// (fit_modes) is pooled over the whole linear regime of the modes that did not grow, growth
+// included; on rendered frames the detected interface's error drifts slowly there (the texture
+// strained by the fingers) while over the plateau it is frozen plus white, and that drift (rho
+// 0.84-0.98) left plateaus far above their noise unresolved (b / g < 8; docs/calibration.md,
+// "Rendered frames"). So the same pooling is redone over the plateau's own frames (every mode's
+// noise-only segment cut at b) and the rates' model is kept unless those frames reject it: their
+// pooled lag-one correlation more than kRejectZ of its standard errors from what the rates'
+// model predicts there. Not the plateau's own fit outright: a plateau of 12-50 frames cannot
+// identify slow noise (AR(1) with tau 0.4-1 s fitted as white or weaker; resolved, those onsets
+// were 0.2-0.3 s off and covered by 2 s.e. in 25-60 %, measured on the onset bench).
+NoiseCorrelation plateau_noise_correlation(const AmplitudeHistory& h,
+                                           const GrowthAnalysis& out,
+                                           std::size_t end_index,
+                                           std::size_t b,
+                                           const FitOptions& options) {
+  constexpr double kRejectZ = 3.0;
+  const std::size_t T = h.time_s.size();
+  std::vector<std::vector<double>> powers(out.modes.size());
+  std::vector<std::size_t> ends;
+  for (std::size_t j = 0; j < out.modes.size(); ++j) {
+    const ModeFit& f = out.modes[j];
+    const bool grew = f.status == ModeStatus::kGrew;
+    std::size_t e = end_index;
+    if (grew || f.reached_nonlinear) {
+      e = static_cast<std::size_t>(
+          std::lower_bound(h.time_s.begin(), h.time_s.end(), f.plateau_end_s) - h.time_s.begin());
+    }
+    e = std::min({e, b, T});
+    powers[j].resize(e);
+    for (std::size_t t = 0; t < e; ++t) {
+      const double a = h.amplitude_m[j][t];
+      const double signal = grew ? std::pow(f.a0_m * std::exp(f.n_per_s * h.time_s[t]), 2) : 0.0;
+      powers[j][t] = a * a - signal;
+    }
+    ends.push_back(e);
+  }
+  std::vector<std::span<const double>> series(powers.begin(), powers.end());
+  const detail::PooledLags lags = detail::pooled_lags(h.time_s, series, ends);
+  if (lags.r.empty() || std::abs(detail::lag1_z(lags, out.noise_correlation)) <= kRejectZ)
+    return out.noise_correlation;
+  return detail::noise_correlation_from_lags(lags, options.max_correlation);
+}
+
+// The onsets on the coherent plateau (mode_fit_steps.hpp, coherent_plateau), each with the noise
+// model of its own plateau's frames (plateau_noise_correlation).
 void onsets_on_coherent_plateau(const AmplitudeHistory& h,
+                                std::size_t end_index,
+                                const FitOptions& options,
                                 const KcRules& rules,
                                 GrowthAnalysis& out) {
   const bool components = !h.cos_m.empty();
@@ -226,10 +274,11 @@ void onsets_on_coherent_plateau(const AmplitudeHistory& h,
     std::vector<double> rise(b);
     for (std::size_t i = 0; i < b; ++i)
       rise[i] = std::pow(f.a0_m * std::exp(f.n_per_s * h.time_s[i]), 2);
+    const NoiseCorrelation noise = plateau_noise_correlation(h, out, end_index, b, options);
     const steps::FrozenFloor floor =
-        rules.onset_frozen_floor ? frozen_floor(h, out, m, b, rules) : steps::FrozenFloor{};
+        rules.onset_frozen_floor ? frozen_floor(h, out, m, b, noise, rules) : steps::FrozenFloor{};
     const steps::CoherentPlateau c =
-        steps::coherent_plateau(h.cos_m[m], sin_series, b, out.noise_correlation, rise, floor);
+        steps::coherent_plateau(h.cos_m[m], sin_series, b, noise, rise, floor);
     f.frozen_floor_m = std::sqrt(std::max(0.0, c.frozen_floor_m2));
     const steps::OnsetAboveNoise on = steps::onset_on_coherent_plateau(f, c);
     f.noise_floor_m = std::sqrt(std::max(0.0, c.noise_power_m2));
@@ -311,7 +360,7 @@ GrowthAnalysis analyse_growth(const AmplitudeHistory& h,
   const std::size_t end_index = fit_modes(h, options, out);
   classify_modes(h, end_index, rules, out);
   onsets_above_noise_floor(h, end_index, rules, out);
-  onsets_on_coherent_plateau(h, rules, out);
+  onsets_on_coherent_plateau(h, end_index, options, rules, out);
   choose_kc(out);
   dominant_modes(h, out);
   return out;

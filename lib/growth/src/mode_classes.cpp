@@ -110,12 +110,14 @@ void classify_modes(const AmplitudeHistory& h,
 // standard error of that median from the modes' spread.
 // The detection error frozen in time at mode m over a plateau of b samples (Eq. G8): the mean
 // coherent power R^2 = sum_j (xbar_j^2 - var xbar_j) (unbiased, negative values kept) of the
-// rules.frozen_floor_modes modes nearest in k that did not grow, over the same samples, and the
-// variance of that mean (their spread squared over their count). None below min_noise_modes.
+// rules.frozen_floor_modes modes nearest in k that did not grow, over the same samples with the
+// same noise model `noise` (the plateau's, as the mode's own R^2), and the variance of that mean
+// (their spread squared over their count). None below min_noise_modes.
 steps::FrozenFloor frozen_floor(const AmplitudeHistory& h,
                                 const GrowthAnalysis& g,
                                 std::size_t m,
                                 std::size_t b,
+                                const NoiseCorrelation& noise,
                                 const KcRules& rules) {
   std::vector<std::pair<double, std::size_t>> near;  // (|k - k_m|, mode)
   for (std::size_t j = 0; j < g.modes.size(); ++j) {
@@ -131,8 +133,7 @@ steps::FrozenFloor frozen_floor(const AmplitudeHistory& h,
   for (const auto& [dk, j] : near) {
     const std::span<const double> sin_series =
         h.sin_m.empty() ? std::span<const double>() : std::span<const double>(h.sin_m[j]);
-    power.push_back(
-        steps::coherent_plateau(h.cos_m[j], sin_series, b, g.noise_correlation).mean_power_m2);
+    power.push_back(steps::coherent_plateau(h.cos_m[j], sin_series, b, noise).mean_power_m2);
   }
   const auto P = static_cast<double>(power.size());
   double mean = 0, var = 0;

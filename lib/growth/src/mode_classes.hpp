@@ -20,6 +20,7 @@ steps::FrozenFloor frozen_floor(const AmplitudeHistory& h,
                                 const GrowthAnalysis& g,
                                 std::size_t m,
                                 std::size_t b,
+                                const NoiseCorrelation& noise,
                                 const KcRules& rules);
 /// The measurement noise floor from the modes that did not grow.
 NoiseFloor noise_floor(const AmplitudeHistory& h,
