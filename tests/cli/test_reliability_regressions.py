@@ -102,6 +102,12 @@ class Regressions(unittest.TestCase):
         struct.pack_into("<q", body, OFF_SNAPS, 2 ** 62)  # 2^62 snapshots written: exit 0 before
         with open(ck, "wb") as f:
             f.write(bytes(body) + struct.pack("<Q", fnv1a64(bytes(body))))
+        # A SIGKILL that lands inside a checkpoint write leaves its temporary file (resume removes
+        # such files, refused or not): take it away first, so the listing below does not depend
+        # on where the kill landed (CI once caught '.checkpoint.bin.tmp-*' there).
+        for name in os.listdir(killed):
+            if ".tmp-" in name:
+                os.remove(os.path.join(killed, name))
         before = sorted(os.listdir(killed))
         self.refused(run("simulate", "--resume", killed), "snapshot counts are inconsistent")
         self.assertEqual(sorted(os.listdir(killed)), before)
