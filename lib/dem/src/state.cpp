@@ -1,5 +1,7 @@
 #include "fingering/dem/state.hpp"
 
+#include <array>
+
 namespace fingering::dem {
 namespace {
 
@@ -10,31 +12,36 @@ void permute_one(std::vector<T>& v, const std::vector<std::uint32_t>& from) {
   v.swap(out);
 }
 
+// Every per-particle double array, listed once: resize and permute must cover the same set (a
+// field that permute missed would silently belong to another particle after a sort).
+std::array<std::vector<double>*, 19> double_arrays(ParticleState& s) {
+  return {&s.x,
+          &s.y,
+          &s.z,
+          &s.vx,
+          &s.vy,
+          &s.vz,
+          &s.wx,
+          &s.wy,
+          &s.wz,
+          &s.fx,
+          &s.fy,
+          &s.fz,
+          &s.tx,
+          &s.ty,
+          &s.tz,
+          &s.radius,
+          &s.mass,
+          &s.inv_mass,
+          &s.inv_inertia};
+}
+
 }  // namespace
 
 void ParticleState::resize(std::size_t n) {
   id.resize(n);
   species.resize(n);
-  for (auto* v : {&x,
-                  &y,
-                  &z,
-                  &vx,
-                  &vy,
-                  &vz,
-                  &wx,
-                  &wy,
-                  &wz,
-                  &fx,
-                  &fy,
-                  &fz,
-                  &tx,
-                  &ty,
-                  &tz,
-                  &radius,
-                  &mass,
-                  &inv_mass,
-                  &inv_inertia})
-    v->resize(n, 0.0);
+  for (std::vector<double>* v : double_arrays(*this)) v->resize(n, 0.0);
 }
 
 void ParticleState::push(
@@ -62,26 +69,7 @@ void ParticleState::update_derived() {
 void ParticleState::permute(const std::vector<std::uint32_t>& from) {
   permute_one(id, from);
   permute_one(species, from);
-  for (auto* v : {&x,
-                  &y,
-                  &z,
-                  &vx,
-                  &vy,
-                  &vz,
-                  &wx,
-                  &wy,
-                  &wz,
-                  &fx,
-                  &fy,
-                  &fz,
-                  &tx,
-                  &ty,
-                  &tz,
-                  &radius,
-                  &mass,
-                  &inv_mass,
-                  &inv_inertia})
-    permute_one(*v, from);
+  for (std::vector<double>* v : double_arrays(*this)) permute_one(*v, from);
 }
 
 }  // namespace fingering::dem
